@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# One idempotent set-up for `npm start` and `npm test`: installs what is
+# missing, skips what is done. `--test` adds what the tests need (Chromium).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+want_test=0
+[ "${1:-}" = "--test" ] && want_test=1
+say() { echo "setup: $*" >&2; }
+
+# Rust toolchain and the wasm target.
+if ! command -v cargo >/dev/null 2>&1; then
+  [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
+fi
+command -v cargo >/dev/null 2>&1 || { say "error: Rust (cargo) is not installed; install it with rustup"; exit 1; }
+if rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+  say "wasm32 target: present"
+else
+  say "adding the wasm32-unknown-unknown target"
+  rustup target add wasm32-unknown-unknown
+fi
+
+# wasm-bindgen CLI pinned to the crate version in Cargo.lock.
+if [ ! -f Cargo.lock ]; then cargo generate-lockfile; fi
+wb_version=$(awk '/^name = "wasm-bindgen"$/{getline; gsub(/version = |"/,""); print; exit}' Cargo.lock)
+have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+if [ "$have" = "$wb_version" ]; then
+  say "wasm-bindgen CLI $wb_version: present"
+else
+  say "installing wasm-bindgen CLI $wb_version (builds from source, a few minutes)"
+  CARGO_PROFILE_RELEASE_DEBUG=0 cargo install wasm-bindgen-cli --version "$wb_version" --bin wasm-bindgen --force
+fi
+
+# npm dependencies: reinstall when package-lock.json is newer than node_modules.
+if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+  say "installing npm dependencies"
+  npm ci --no-audit --no-fund --loglevel=error
+  touch node_modules/.package-lock.json
+else
+  say "npm dependencies: present"
+fi
+
+if [ "$want_test" = 1 ]; then
+  if [ -x /usr/bin/chromium ]; then
+    say "chromium: present"
+  else
+    say "installing Debian's chromium for the browser tests"
+    SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium >/dev/null
+  fi
+fi

@@ -1,0 +1,226 @@
+//! The only crate that knows wasm-bindgen. Each function converts its
+//! arguments, calls `tuft-core`, and maps a core error to a JS `Error` whose
+//! message names what is wrong. Nothing here panics across the boundary:
+//! every fallible call returns `Result<_, JsError>`.
+//!
+//! Arrays cross as typed arrays: inputs are borrowed views of the caller's
+//! typed arrays (`&[f32]`), outputs are one copy out of wasm memory into a
+//! JS-owned typed array, which the worker then transfers without copying.
+
+use tuft_core::demo::{self, DemoParams};
+use tuft_core::groom::Groom;
+use tuft_core::{kmeans, render_hairs, PolyMesh};
+use wasm_bindgen::prelude::*;
+
+fn err(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// Converts a JS number to a seed: a non-negative integer up to 2^53.
+fn seed_from(name: &str, x: f64) -> Result<u64, JsError> {
+    if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 9_007_199_254_740_992.0 {
+        Ok(x as u64)
+    } else {
+        Err(JsError::new(&format!("parameter '{name}' is {x}; expected an integer from 0 to 2^53")))
+    }
+}
+
+/// Forwards core progress to an optional JS callback `(stage, fraction)`.
+struct JsProgress<'a>(Option<&'a js_sys::Function>);
+
+impl tuft_core::Progress for JsProgress<'_> {
+    fn report(&mut self, stage: &str, fraction: f32) {
+        if let Some(f) = self.0 {
+            // A throwing callback must not abort the work.
+            let _ = f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction as f64));
+        }
+    }
+}
+
+fn json_str(s: &str) -> String {
+    let mut o = String::with_capacity(s.len() + 2);
+    o.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+/// Validates a polygon mesh given as flat arrays; returns a JSON summary
+/// `{vertices, faces, triangles, quads, ngons}` or throws naming the problem.
+#[wasm_bindgen(js_name = meshSummary)]
+pub fn mesh_summary(face_offsets: &[u32], face_vertices: &[u32], positions: &[f32]) -> Result<String, JsError> {
+    let m = PolyMesh::new(face_offsets.to_vec(), face_vertices.to_vec(), positions.to_vec()).map_err(err)?;
+    let c = m.face_degree_counts();
+    Ok(format!(
+        "{{\"vertices\":{},\"faces\":{},\"triangles\":{},\"quads\":{},\"ngons\":{}}}",
+        m.vertex_count(),
+        m.face_count(),
+        c.triangles,
+        c.quads,
+        c.ngons
+    ))
+}
+
+/// A groom living in wasm memory.
+#[wasm_bindgen]
+pub struct WasmGroom {
+    inner: Groom,
+    style_guides: Vec<Vec<u32>>,
+}
+
+/// Generates the built-in demo creature at `size` ∈ (0, 1] of production scale.
+#[wasm_bindgen(js_name = demoGroom)]
+pub fn demo_groom(size: f64, seed: f64, progress: Option<js_sys::Function>) -> Result<WasmGroom, JsError> {
+    let params = DemoParams { size, seed: seed_from("seed", seed)?, ..DemoParams::default() };
+    let inner = demo::generate(&params, &mut JsProgress(progress.as_ref())).map_err(err)?;
+    let style_guides = vec![Vec::new(); inner.layers.len()];
+    Ok(WasmGroom { inner, style_guides })
+}
+
+#[wasm_bindgen]
+impl WasmGroom {
+    #[wasm_bindgen(js_name = layerCount)]
+    pub fn layer_count(&self) -> usize {
+        self.inner.layers.len()
+    }
+
+    /// JSON array of `{name, scope, role, curves, points, color, renderDensity}`.
+    #[wasm_bindgen(js_name = layersJson)]
+    pub fn layers_json(&self) -> String {
+        let items: Vec<String> = self
+            .inner
+            .layers
+            .iter()
+            .map(|l| {
+                format!(
+                    "{{\"name\":{},\"scope\":\"{}\",\"role\":\"{}\",\"curves\":{},\"points\":{},\"color\":[{},{},{}],\"renderDensity\":{}}}",
+                    json_str(&l.name),
+                    l.scope.name(),
+                    l.role.name(),
+                    l.curves.len(),
+                    l.curves.point_count(),
+                    l.color[0],
+                    l.color[1],
+                    l.color[2],
+                    l.render_density
+                )
+            })
+            .collect();
+        format!("[{}]", items.join(","))
+    }
+
+    #[wasm_bindgen(js_name = scalpPositions)]
+    pub fn scalp_positions(&self) -> Vec<f32> {
+        self.inner.scalp.positions().to_vec()
+    }
+    #[wasm_bindgen(js_name = scalpNormals)]
+    pub fn scalp_normals(&self) -> Vec<f32> {
+        self.inner.scalp.vertex_normals_f32()
+    }
+    #[wasm_bindgen(js_name = scalpTriangles)]
+    pub fn scalp_triangles(&self) -> Vec<u32> {
+        self.inner.scalp.triangle_indices()
+    }
+    #[wasm_bindgen(js_name = scalpFaceOffsets)]
+    pub fn scalp_face_offsets(&self) -> Vec<u32> {
+        self.inner.scalp.topology().face_offsets().to_vec()
+    }
+    #[wasm_bindgen(js_name = scalpFaceVertices)]
+    pub fn scalp_face_vertices(&self) -> Vec<u32> {
+        self.inner.scalp.topology().face_vertices().to_vec()
+    }
+    /// Per scalp vertex, the layer growing there (65535 = bare).
+    #[wasm_bindgen(js_name = scalpRegions)]
+    pub fn scalp_regions(&self) -> Vec<u16> {
+        self.inner.dominant_layer_per_vertex()
+    }
+
+    #[wasm_bindgen(js_name = layerPoints)]
+    pub fn layer_points(&self, layer: usize) -> Result<Vec<f32>, JsError> {
+        Ok(self.inner.layer(layer).map_err(err)?.curves.points().to_vec())
+    }
+    #[wasm_bindgen(js_name = layerOffsets)]
+    pub fn layer_offsets(&self, layer: usize) -> Result<Vec<u32>, JsError> {
+        Ok(self.inner.layer(layer).map_err(err)?.curves.offsets().to_vec())
+    }
+    #[wasm_bindgen(js_name = layerRootNormals)]
+    pub fn layer_root_normals(&self, layer: usize) -> Result<Vec<f32>, JsError> {
+        render_hairs::guide_root_normals(&self.inner, layer).map_err(err)
+    }
+    #[wasm_bindgen(js_name = layerRootDistances)]
+    pub fn layer_root_distances(&self, layer: usize) -> Result<Vec<f32>, JsError> {
+        Ok(self.inner.layer(layer).map_err(err)?.roots.distance.clone())
+    }
+    #[wasm_bindgen(js_name = layerDensity)]
+    pub fn layer_density(&self, layer: usize) -> Result<Vec<f32>, JsError> {
+        Ok(self.inner.layer(layer).map_err(err)?.density.clone())
+    }
+
+    /// Picks style guides by k-means at `percent` of each layer's sim guides.
+    #[wasm_bindgen(js_name = selectStyleGuides)]
+    pub fn select_style_guides(&mut self, percent: f64, seed: f64) -> Result<(), JsError> {
+        self.style_guides = kmeans::select_style_guides(&self.inner, percent, seed_from("seed", seed)?).map_err(err)?;
+        Ok(())
+    }
+    /// Indices (into the layer's sim guides) of the layer's style guides.
+    #[wasm_bindgen(js_name = styleGuides)]
+    pub fn style_guides(&self, layer: usize) -> Result<Vec<u32>, JsError> {
+        self.inner.layer(layer).map_err(err)?;
+        Ok(self.style_guides[layer].clone())
+    }
+
+    /// Scatters about `count` render hairs and binds them to the sim guides.
+    #[wasm_bindgen(js_name = renderHairs)]
+    pub fn render_hairs(
+        &self,
+        count: f64,
+        seed: f64,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmRenderHairs, JsError> {
+        let count = seed_from("count", count)?;
+        let inner = render_hairs::build(&self.inner, count, seed_from("seed", seed)?, &mut JsProgress(progress.as_ref()))
+            .map_err(err)?;
+        Ok(WasmRenderHairs { inner })
+    }
+}
+
+/// Packed render-hair instance data (24 bytes per hair).
+#[wasm_bindgen]
+pub struct WasmRenderHairs {
+    inner: render_hairs::RenderHairs,
+}
+
+#[wasm_bindgen]
+impl WasmRenderHairs {
+    #[wasm_bindgen(getter)]
+    pub fn count(&self) -> usize {
+        self.inner.len()
+    }
+    #[wasm_bindgen(getter, js_name = bytesPerHair)]
+    pub fn bytes_per_hair(&self) -> usize {
+        render_hairs::BYTES_PER_HAIR
+    }
+    #[wasm_bindgen(js_name = layerStart)]
+    pub fn layer_start(&self) -> Vec<u32> {
+        self.inner.layer_start.clone()
+    }
+    pub fn triangle(&self) -> Vec<u32> {
+        self.inner.triangle.clone()
+    }
+    pub fn uv(&self) -> Vec<u16> {
+        self.inner.uv.clone()
+    }
+    pub fn guides(&self) -> Vec<u16> {
+        self.inner.guides.clone()
+    }
+    pub fn weights(&self) -> Vec<u16> {
+        self.inner.weights.clone()
+    }
+}

@@ -1,0 +1,280 @@
+//! Kernel interpolation from guides (algorithms.md §6.3): the render-hair
+//! binding, and the blend the GPU evaluates.
+//!
+//! Each point `x` is bound to its `K = 4` nearest guide roots of the same
+//! layer with Wendland C2 weights `φ(t) = (1 − t)⁴ (4t + 1)`, `t = d_i / d_{K+1}`,
+//! normalised (the (K+1)-th neighbour gets weight 0, so weights stay
+//! continuous when the neighbour set changes). A layer with at most `K`
+//! guides uses all of them with inverse-distance weights (Blender's rule).
+//!
+//! The blended curve is `p_i = x + Σ_k w_k Q(n_k → n_x) (G_{k,i} − G_{k,0})`:
+//! root-relative guide offsets, rotated by the minimal rotation between the
+//! guide's and the hair's surface normals.
+
+use glam::DVec3;
+use rstar::primitives::GeomWithData;
+use rstar::RTree;
+
+/// Guides per render hair.
+pub const K: usize = 4;
+
+type GuidePoint = GeomWithData<[f64; 3], u32>;
+
+/// The K nearest guides of one point and their normalised weights.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KernelBinding {
+    pub guides: [u32; K],
+    pub weights: [f64; K],
+}
+
+/// Nearest-guide queries over one layer's guide roots.
+pub struct GuideIndex {
+    tree: RTree<GuidePoint>,
+    roots: Vec<DVec3>,
+}
+
+/// Wendland C2 kernel on `[0, 1]`.
+#[inline]
+pub fn wendland_c2(t: f64) -> f64 {
+    if t >= 1.0 {
+        0.0
+    } else {
+        let a = 1.0 - t;
+        a * a * a * a * (4.0 * t + 1.0)
+    }
+}
+
+impl GuideIndex {
+    pub fn new(roots: Vec<DVec3>) -> Self {
+        let pts = roots.iter().enumerate().map(|(i, p)| GuidePoint::new(p.to_array(), i as u32)).collect();
+        Self { tree: RTree::bulk_load(pts), roots }
+    }
+
+    pub fn len(&self) -> usize {
+        self.roots.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.roots.is_empty()
+    }
+
+    /// Guides that can be among the K+1 nearest of any point within `radius`
+    /// of `center` (exact superset: triangle inequality).
+    pub fn candidates(&self, center: DVec3, radius: f64, out: &mut Vec<u32>) {
+        out.clear();
+        if self.roots.len() <= K + 1 {
+            out.extend(0..self.roots.len() as u32);
+            return;
+        }
+        let c = center.to_array();
+        let r_k1 = self
+            .tree
+            .nearest_neighbor_iter_with_distance_2(c)
+            .nth(K)
+            .map(|(_, d2)| d2.sqrt())
+            .unwrap_or(0.0);
+        let r = r_k1 + 2.0 * radius;
+        // Tiny relative slack so points exactly on the sphere are kept.
+        let r2 = r * r * (1.0 + 1e-9) + 1e-300;
+        out.extend(self.tree.locate_within_distance(c, r2).map(|g| g.data));
+        out.sort_unstable();
+    }
+
+    /// Binds `x` using the guides listed in `candidates` (see [`Self::candidates`]).
+    pub fn bind_with(&self, x: DVec3, candidates: &[u32]) -> KernelBinding {
+        // The K+1 nearest, by (distance², index) so ties are deterministic.
+        let mut best = [(f64::INFINITY, u32::MAX); K + 1];
+        for &g in candidates {
+            let d2 = self.roots[g as usize].distance_squared(x);
+            if (d2, g) < best[K] {
+                let mut j = K;
+                while j > 0 && (d2, g) < best[j - 1] {
+                    best[j] = best[j - 1];
+                    j -= 1;
+                }
+                best[j] = (d2, g);
+            }
+        }
+        let n = candidates.len().min(K + 1);
+        let mut guides = [0u32; K];
+        let mut weights = [0.0f64; K];
+        let used = n.min(K);
+        for k in 0..used {
+            guides[k] = best[k].1;
+        }
+        for k in used..K {
+            guides[k] = guides[0];
+        }
+        if n > K {
+            let dmax = best[K].0.sqrt();
+            for k in 0..K {
+                weights[k] = if dmax > 0.0 { wendland_c2(best[k].0.sqrt() / dmax) } else { 0.0 };
+            }
+        }
+        if weights.iter().sum::<f64>() <= 0.0 {
+            // Few guides, or every neighbour equidistant: inverse distance.
+            for k in 0..used {
+                weights[k] = 1.0 / best[k].0.sqrt().max(1e-6);
+            }
+        }
+        let s: f64 = weights.iter().sum();
+        for w in &mut weights {
+            *w /= s;
+        }
+        KernelBinding { guides, weights }
+    }
+
+    /// Binds one point by a direct query (no shared candidate set).
+    pub fn bind(&self, x: DVec3) -> KernelBinding {
+        let mut c = Vec::new();
+        self.candidates(x, 0.0, &mut c);
+        self.bind_with(x, &c)
+    }
+}
+
+/// The minimal rotation taking unit `a` to unit `b`, applied to `x`.
+#[inline]
+pub fn rotate_min_arc(a: DVec3, b: DVec3, x: DVec3) -> DVec3 {
+    let v = a.cross(b);
+    let c = a.dot(b);
+    if c <= -1.0 + 1e-12 {
+        // 180°: rotate about a deterministic axis ⟂ a.
+        let axis = if a.x.abs() > 0.9 { a.cross(DVec3::Y) } else { a.cross(DVec3::X) }.normalize();
+        return 2.0 * axis.dot(x) * axis - x;
+    }
+    x * c + v.cross(x) + v * (v.dot(x) / (1.0 + c))
+}
+
+/// Reference (CPU) evaluation of the blend for one point `i` of a hair with
+/// root `x` and normal `n`: `x + Σ_k w_k Q(n_k → n)(G_{k,i} − G_{k,0})`.
+/// `guide_offset(k, i)` returns guide `k`'s root-relative point `i` and
+/// `guide_normal(k)` its root normal.
+pub fn blend_point(
+    x: DVec3,
+    n: DVec3,
+    binding: &KernelBinding,
+    guide_offset: impl Fn(u32) -> DVec3,
+    guide_normal: impl Fn(u32) -> DVec3,
+) -> DVec3 {
+    let mut p = x;
+    for k in 0..K {
+        let w = binding.weights[k];
+        if w != 0.0 {
+            let g = binding.guides[k];
+            p += w * rotate_min_arc(guide_normal(g), n, guide_offset(g));
+        }
+    }
+    p
+}
+
+/// Quantises weights summing to 1 into unorm16 values summing to exactly 65535.
+pub fn quantize_weights(w: &[f64; K]) -> [u16; K] {
+    let mut q = [0u16; K];
+    let mut sum: i64 = 0;
+    for k in 0..K {
+        q[k] = (w[k].clamp(0.0, 1.0) * 65535.0).round() as u16;
+        sum += q[k] as i64;
+    }
+    let largest = (0..K).max_by(|&a, &b| w[a].total_cmp(&w[b]).then(b.cmp(&a))).unwrap_or(0);
+    q[largest] = (q[largest] as i64 + 65535 - sum).clamp(0, 65535) as u16;
+    q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    fn random_points(n: usize, seed: u64) -> Vec<DVec3> {
+        let mut r = Rng::new(seed);
+        (0..n).map(|_| DVec3::new(r.uniform(), r.uniform(), 0.1 * r.uniform())).collect()
+    }
+
+    #[test]
+    fn nearest_guides_match_brute_force() {
+        let roots = random_points(500, 11);
+        let idx = GuideIndex::new(roots.clone());
+        let mut r = Rng::new(12);
+        let mut cand = Vec::new();
+        for _ in 0..400 {
+            let c = DVec3::new(r.uniform(), r.uniform(), 0.05);
+            let radius = 0.02;
+            idx.candidates(c, radius, &mut cand);
+            // A point within `radius` of the centre, bound through the shared set.
+            let x = c + DVec3::new(r.range(-0.7, 0.7), r.range(-0.7, 0.7), 0.0) * radius;
+            let b = idx.bind_with(x, &cand);
+            let mut order: Vec<u32> = (0..roots.len() as u32).collect();
+            order.sort_by(|&a, &b| roots[a as usize].distance_squared(x).total_cmp(&roots[b as usize].distance_squared(x)).then(a.cmp(&b)));
+            assert_eq!(&b.guides[..], &order[..K], "seed 12");
+            assert!((b.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            assert!(b.weights.windows(2).all(|w| w[0] >= w[1]));
+        }
+    }
+
+    #[test]
+    fn weights_are_continuous_when_the_neighbour_set_changes() {
+        // Moving x along a line, the bound weight function is continuous:
+        // the (K+1)-th neighbour has weight 0 at the switch.
+        let roots = random_points(60, 3);
+        let idx = GuideIndex::new(roots.clone());
+        let field = |x: DVec3| {
+            let b = idx.bind(x);
+            b.guides.iter().zip(b.weights).map(|(&g, w)| w * roots[g as usize].x).sum::<f64>()
+        };
+        let n = 4000;
+        let mut max_jump = 0.0f64;
+        let mut prev = field(DVec3::new(0.0, 0.5, 0.05));
+        for i in 1..=n {
+            let x = DVec3::new(i as f64 / n as f64, 0.5, 0.05);
+            let f = field(x);
+            max_jump = max_jump.max((f - prev).abs());
+            prev = f;
+        }
+        assert!(max_jump < 0.01, "max jump {max_jump}");
+    }
+
+    #[test]
+    fn few_guides_use_inverse_distance_and_quantisation_sums_to_one() {
+        let idx = GuideIndex::new(vec![DVec3::ZERO, DVec3::X]);
+        let b = idx.bind(DVec3::new(0.25, 0.0, 0.0));
+        assert_eq!(&b.guides[..2], &[0, 1]);
+        assert!((b.weights[0] - 0.75).abs() < 1e-12 && (b.weights[1] - 0.25).abs() < 1e-12);
+        let q = quantize_weights(&b.weights);
+        assert_eq!(q.iter().map(|&x| x as u32).sum::<u32>(), 65535);
+        let q = quantize_weights(&[1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.0]);
+        assert_eq!(q.iter().map(|&x| x as u32).sum::<u32>(), 65535);
+    }
+
+    #[test]
+    fn min_arc_rotation_maps_a_to_b_and_keeps_lengths() {
+        let mut r = Rng::new(5);
+        for _ in 0..100 {
+            let a = DVec3::new(r.normal(), r.normal(), r.normal()).normalize();
+            let b = DVec3::new(r.normal(), r.normal(), r.normal()).normalize();
+            let x = DVec3::new(r.normal(), r.normal(), r.normal());
+            assert!((rotate_min_arc(a, b, a) - b).length() < 1e-12);
+            assert!((rotate_min_arc(a, b, x).length() - x.length()).abs() < 1e-12);
+        }
+        let a = DVec3::Z;
+        assert!((rotate_min_arc(a, -a, a) + a).length() < 1e-12);
+        assert_eq!(rotate_min_arc(a, a, DVec3::X), DVec3::X);
+    }
+
+    #[test]
+    fn blend_is_a_partition_of_unity_and_rotates_with_the_normal() {
+        let roots = random_points(30, 8);
+        let idx = GuideIndex::new(roots.clone());
+        let b = idx.bind(roots[7]);
+        // At a guide's own root that guide has the largest weight (φ(0) = 1).
+        assert_eq!(b.guides[0], 7);
+        assert!(b.weights[0] > b.weights[1]);
+        // Identical guides are reproduced exactly (weights sum to one) ...
+        let off = DVec3::new(0.1, 0.2, 0.3);
+        let p = blend_point(roots[7], DVec3::Z, &b, |_| off, |_| DVec3::Z);
+        assert!((p - (roots[7] + off)).length() < 1e-12);
+        // ... and follow the hair's normal: a guide offset along its normal
+        // lands along the hair's normal.
+        let n = DVec3::new(1.0, 0.0, 1.0).normalize();
+        let p = blend_point(DVec3::ZERO, n, &b, |_| DVec3::Z * 0.5, |_| DVec3::Z);
+        assert!((p - n * 0.5).length() < 1e-12);
+    }
+}

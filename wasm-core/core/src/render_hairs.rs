@@ -1,0 +1,195 @@
+//! Render hairs as compact GPU instance data.
+//!
+//! Render hairs are never expanded into points on the CPU: each one is a
+//! root (fan triangle + barycentric) and a kernel binding to `K = 4` sim
+//! guides of its layer; the vertex shader blends the guides' points from a
+//! float texture. Per hair this is 24 bytes:
+//!
+//! | field    | type       | bytes |
+//! |----------|------------|-------|
+//! | triangle | u32        | 4     |
+//! | uv       | 2 × unorm16| 4     |
+//! | guides   | 4 × u16    | 8     | (layer-local index; the layer's base is a uniform)
+//! | weights  | 4 × unorm16| 8     | (sum exactly 65535)
+//!
+//! Hairs are grouped by layer (one draw per layer, so hiding a layer costs
+//! nothing) and, within a layer, ordered by a stable random key so that any
+//! prefix is a uniform subset: level of detail is a draw count.
+
+use crate::error::GroomError;
+use crate::groom::Groom;
+use crate::kernel_interpolation::{quantize_weights, GuideIndex, K};
+use crate::progress::{Progress, SubProgress};
+use crate::scatter::scatter;
+use glam::DVec3;
+
+/// GPU bytes per render hair (beyond the shared guide and scalp textures).
+pub const BYTES_PER_HAIR: usize = 4 + 4 + 2 * K + 2 * K;
+
+/// Render hairs of a groom, packed for instanced drawing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RenderHairs {
+    /// Layer `l` owns hairs `layer_start[l]..layer_start[l + 1]`.
+    pub layer_start: Vec<u32>,
+    pub triangle: Vec<u32>,
+    pub uv: Vec<u16>,
+    pub guides: Vec<u16>,
+    pub weights: Vec<u16>,
+}
+
+impl RenderHairs {
+    pub fn len(&self) -> usize {
+        self.triangle.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.triangle.is_empty()
+    }
+    /// Bytes of instance data (what the GPU holds per hair, in total).
+    pub fn instance_bytes(&self) -> usize {
+        self.triangle.len() * 4 + self.uv.len() * 2 + self.guides.len() * 2 + self.weights.len() * 2
+    }
+    /// Root `(u, v)` of hair `h` as decoded by the shader.
+    pub fn uv_f64(&self, h: usize) -> (f64, f64) {
+        (self.uv[2 * h] as f64 / 65535.0, self.uv[2 * h + 1] as f64 / 65535.0)
+    }
+}
+
+/// Scatters about `count` render hairs and binds each to its layer's guides.
+pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) -> Result<RenderHairs, GroomError> {
+    let roots = scatter(groom, count, seed, &mut SubProgress { parent: progress, start: 0.0, end: 0.35 })?;
+    let total: usize = roots.iter().map(|r| r.len()).sum();
+    let mesh = &groom.scalp;
+    let mut out = RenderHairs {
+        layer_start: Vec::with_capacity(groom.layers.len() + 1),
+        triangle: Vec::with_capacity(total),
+        uv: Vec::with_capacity(2 * total),
+        guides: Vec::with_capacity(K * total),
+        weights: Vec::with_capacity(K * total),
+    };
+    out.layer_start.push(0);
+    // Per triangle: centre, radius, and a candidate guide list shared by its hairs.
+    let ntri = mesh.triangles().len();
+    let mut cand_start = vec![u32::MAX; ntri];
+    let mut cand: Vec<u32> = Vec::new();
+    let mut scratch = Vec::new();
+    for (li, layer_roots) in roots.iter().enumerate() {
+        progress.report("binding render hairs", 0.35 + 0.65 * li as f32 / roots.len() as f32);
+        let layer = &groom.layers[li];
+        if !layer_roots.is_empty() {
+            if layer.curves.len() > u16::MAX as usize + 1 {
+                return Err(GroomError::TooMany {
+                    what: "sim guides in one layer for render-hair binding",
+                    count: layer.curves.len() as u64,
+                    limit: u16::MAX as u64 + 1,
+                });
+            }
+            let index = GuideIndex::new((0..layer.curves.len()).map(|c| layer.curves.root(c)).collect());
+            cand.clear();
+            cand_start.iter_mut().for_each(|c| *c = u32::MAX);
+            let mut cand_ranges: Vec<(u32, u32)> = Vec::new();
+            for r in layer_roots {
+                let t = r.triangle as usize;
+                if cand_start[t] == u32::MAX {
+                    let [a, b, c] = mesh.triangles()[t];
+                    let (pa, pb, pc) = (mesh.position(a), mesh.position(b), mesh.position(c));
+                    let centre = (pa + pb + pc) / 3.0;
+                    let radius = centre.distance(pa).max(centre.distance(pb)).max(centre.distance(pc));
+                    index.candidates(centre, radius, &mut scratch);
+                    cand_start[t] = cand_ranges.len() as u32;
+                    cand_ranges.push((cand.len() as u32, (cand.len() + scratch.len()) as u32));
+                    cand.extend_from_slice(&scratch);
+                }
+                let (s, e) = cand_ranges[cand_start[t] as usize];
+                let (u, v) = (r.u as f64, r.v as f64);
+                let x: DVec3 = mesh.triangle_point(t, u, v);
+                let b = index.bind_with(x, &cand[s as usize..e as usize]);
+                out.triangle.push(r.triangle);
+                out.uv.extend([(u * 65535.0).round() as u16, (v * 65535.0).round() as u16]);
+                out.guides.extend(b.guides.map(|g| g as u16));
+                out.weights.extend(quantize_weights(&b.weights));
+            }
+        }
+        out.layer_start.push(out.triangle.len() as u32);
+    }
+    progress.report("binding render hairs", 1.0);
+    Ok(out)
+}
+
+/// Per-guide root normals (interpolated vertex normals at the root binding),
+/// xyz interleaved, for the shader's `Q(n_guide → n_hair)`.
+pub fn guide_root_normals(groom: &Groom, layer: usize) -> Result<Vec<f32>, GroomError> {
+    let l = groom.layer(layer)?;
+    let mut out = Vec::with_capacity(3 * l.roots.len());
+    for c in 0..l.roots.len() {
+        let n = groom.scalp.triangle_normal(l.roots.triangle[c] as usize, l.roots.uv[2 * c] as f64, l.roots.uv[2 * c + 1] as f64);
+        out.extend([n.x as f32, n.y as f32, n.z as f32]);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::demo::{generate, DemoParams};
+    use crate::kernel_interpolation::blend_point;
+    use crate::progress::NoProgress;
+
+    #[test]
+    fn packs_24_bytes_per_hair_and_matches_a_direct_binding() {
+        let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let rh = build(&g, 20_000, 3, &mut NoProgress).unwrap();
+        assert_eq!(BYTES_PER_HAIR, 24);
+        assert_eq!(rh.instance_bytes(), rh.len() * BYTES_PER_HAIR);
+        assert_eq!(*rh.layer_start.last().unwrap() as usize, rh.len());
+        for li in 0..g.layers.len() {
+            let layer = &g.layers[li];
+            let index = GuideIndex::new((0..layer.curves.len()).map(|c| layer.curves.root(c)).collect());
+            let (s, e) = (rh.layer_start[li] as usize, rh.layer_start[li + 1] as usize);
+            for h in (s..e).step_by(7) {
+                let w: u32 = rh.weights[4 * h..4 * h + 4].iter().map(|&w| w as u32).sum();
+                assert_eq!(w, 65535);
+                let t = rh.triangle[h] as usize;
+                // The shared per-triangle candidate set gives the same guides
+                // as a direct query at the same (unquantised) point.
+                let (u, v) = rh.uv_f64(h);
+                let x = g.scalp.triangle_point(t, u, v);
+                let direct = index.bind(x);
+                let packed: Vec<u32> = rh.guides[4 * h..4 * h + 4].iter().map(|&g| g as u32).collect();
+                // Quantised uv moves x by < 1e-4 of a triangle: the nearest guide agrees.
+                assert_eq!(packed[0], direct.guides[0], "layer {} hair {h}", layer.name);
+                assert!(packed.iter().all(|&g| (g as usize) < layer.curves.len()));
+            }
+        }
+    }
+
+    #[test]
+    fn a_hair_blends_its_guides_shapes() {
+        let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let rh = build(&g, 2_000, 3, &mut NoProgress).unwrap();
+        let li = 0;
+        let layer = &g.layers[li];
+        let normals = guide_root_normals(&g, li).unwrap();
+        let h = rh.layer_start[li] as usize;
+        let (u, v) = rh.uv_f64(h);
+        let t = rh.triangle[h] as usize;
+        let x = g.scalp.triangle_point(t, u, v);
+        let n = g.scalp.triangle_normal(t, u, v);
+        let b = crate::kernel_interpolation::KernelBinding {
+            guides: std::array::from_fn(|k| rh.guides[4 * h + k] as u32),
+            weights: std::array::from_fn(|k| rh.weights[4 * h + k] as f64 / 65535.0),
+        };
+        let last = layer.curves.max_points() - 1;
+        let tip = blend_point(
+            x,
+            n,
+            &b,
+            |g| layer.curves.point(g as usize, last) - layer.curves.root(g as usize),
+            |g| DVec3::new(normals[3 * g as usize] as f64, normals[3 * g as usize + 1] as f64, normals[3 * g as usize + 2] as f64),
+        );
+        // The tip is about one hair length from the root.
+        let mean_len: f64 = (0..layer.curves.len()).map(|c| layer.curves.point(c, last).distance(layer.curves.root(c))).sum::<f64>()
+            / layer.curves.len() as f64;
+        let d = tip.distance(x);
+        assert!(d > 0.3 * mean_len && d < 1.5 * mean_len, "{d} vs {mean_len}");
+    }
+}

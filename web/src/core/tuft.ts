@@ -1,0 +1,184 @@
+/**
+ * Tuft's TypeScript facade over the wasm core: the one module that imports
+ * the generated bindings. The browser app (in its worker), the Node tests
+ * and the command line all go through it.
+ */
+import init, { initSync, demoGroom, meshSummary as wasmMeshSummary, WasmGroom } from './pkg/tuft_wasm.js';
+
+export type Scope = 'head' | 'eye' | 'face' | 'body';
+export type Role = 'sim' | 'style' | 'render';
+export const SCOPES: readonly Scope[] = ['head', 'eye', 'face', 'body'];
+
+/** Called as long work advances: a stage name and a fraction in [0, 1]. */
+export type ProgressFn = (stage: string, fraction: number) => void;
+
+export interface LayerInfo {
+  name: string;
+  scope: Scope;
+  role: Role;
+  curves: number;
+  points: number;
+  /** Display colour, linear RGB in [0, 1]. */
+  color: [number, number, number];
+  renderDensity: number;
+}
+
+export interface ScalpArrays {
+  /** xyz interleaved. */
+  positions: Float32Array;
+  normals: Float32Array;
+  /** Fan triangles of the polygon faces, 3 indices each. */
+  triangles: Uint32Array;
+  faceOffsets: Uint32Array;
+  faceVertices: Uint32Array;
+  /** Per vertex, the layer growing there (65535 = bare). */
+  regions: Uint16Array;
+}
+
+export interface CurveArrays {
+  points: Float32Array;
+  offsets: Uint32Array;
+  /** Surface normal at each curve's root. */
+  rootNormals: Float32Array;
+}
+
+/** Render hairs packed for instanced drawing (see render_hairs.rs). */
+export interface RenderHairArrays {
+  count: number;
+  bytesPerHair: number;
+  /** Layer l owns hairs layerStart[l] .. layerStart[l + 1]. */
+  layerStart: Uint32Array;
+  triangle: Uint32Array;
+  /** Root barycentrics, 2 × unorm16 per hair. */
+  uv: Uint16Array;
+  /** Four layer-local guide indices per hair. */
+  guides: Uint16Array;
+  /** Four unorm16 weights per hair, summing to 65535. */
+  weights: Uint16Array;
+}
+
+export interface MeshSummary {
+  vertices: number;
+  faces: number;
+  triangles: number;
+  quads: number;
+  ngons: number;
+}
+
+let ready = false;
+
+/**
+ * Loads the wasm module. In a browser call it without arguments (the module
+ * is fetched next to the glue); in Node pass the bytes of `tuft_wasm_bg.wasm`
+ * (see `node.ts`).
+ */
+export async function initTuft(wasm?: BufferSource | WebAssembly.Module): Promise<void> {
+  if (ready) return;
+  if (wasm) initSync({ module: wasm });
+  else await init();
+  ready = true;
+}
+
+function requireReady(): void {
+  if (!ready) throw new Error('tuft: the wasm core is not loaded; await initTuft() first');
+}
+
+/** Validates a polygon mesh given as flat arrays; throws an Error naming what is wrong. */
+export function meshSummary(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): MeshSummary {
+  requireReady();
+  return JSON.parse(wasmMeshSummary(faceOffsets, faceVertices, positions)) as MeshSummary;
+}
+
+export interface DemoOptions {
+  /** Fraction of production scale in (0, 1]: 1 = 12,000 sim guides of 32 points. */
+  size?: number;
+  seed?: number;
+  onProgress?: ProgressFn;
+}
+
+/** A groom held by the wasm core. Call `dispose()` when done. */
+export class Groom {
+  readonly layers: LayerInfo[];
+  #inner: WasmGroom | null;
+
+  private constructor(inner: WasmGroom) {
+    this.#inner = inner;
+    this.layers = JSON.parse(inner.layersJson()) as LayerInfo[];
+  }
+
+  /** The built-in demo creature. */
+  static demo(options: DemoOptions = {}): Groom {
+    requireReady();
+    return new Groom(demoGroom(options.size ?? 1, options.seed ?? 2022, options.onProgress));
+  }
+
+  get #g(): WasmGroom {
+    if (!this.#inner) throw new Error('tuft: this groom has been disposed');
+    return this.#inner;
+  }
+
+  get simGuideCount(): number {
+    return this.layers.filter((l) => l.role === 'sim').reduce((s, l) => s + l.curves, 0);
+  }
+
+  scalp(): ScalpArrays {
+    const g = this.#g;
+    return {
+      positions: g.scalpPositions(),
+      normals: g.scalpNormals(),
+      triangles: g.scalpTriangles(),
+      faceOffsets: g.scalpFaceOffsets(),
+      faceVertices: g.scalpFaceVertices(),
+      regions: g.scalpRegions(),
+    };
+  }
+
+  curves(layer: number): CurveArrays {
+    const g = this.#g;
+    return { points: g.layerPoints(layer), offsets: g.layerOffsets(layer), rootNormals: g.layerRootNormals(layer) };
+  }
+
+  /** Per scalp vertex render-hair density of a layer. */
+  density(layer: number): Float32Array {
+    return this.#g.layerDensity(layer);
+  }
+
+  /** Distance of each curve's root from the scalp. */
+  rootDistances(layer: number): Float32Array {
+    return this.#g.layerRootDistances(layer);
+  }
+
+  /** Picks style guides by k-means at `percent` of each layer; returns them per layer. */
+  selectStyleGuides(percent: number, seed = 1): Uint32Array[] {
+    const g = this.#g;
+    g.selectStyleGuides(percent, seed);
+    return this.layers.map((_, i) => g.styleGuides(i));
+  }
+
+  styleGuides(layer: number): Uint32Array {
+    return this.#g.styleGuides(layer);
+  }
+
+  /** Scatters about `count` render hairs over the layers' density maps and binds them to sim guides. */
+  renderHairs(count: number, seed = 1, onProgress?: ProgressFn): RenderHairArrays {
+    const r = this.#g.renderHairs(count, seed, onProgress);
+    try {
+      return {
+        count: r.count,
+        bytesPerHair: r.bytesPerHair,
+        layerStart: r.layerStart(),
+        triangle: r.triangle(),
+        uv: r.uv(),
+        guides: r.guides(),
+        weights: r.weights(),
+      };
+    } finally {
+      r.free();
+    }
+  }
+
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}

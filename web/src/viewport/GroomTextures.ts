@@ -1,0 +1,101 @@
+/**
+ * The shared float textures the render-hair shader reads: sim-guide points,
+ * per-guide root normal and point count, scalp vertex positions and normals,
+ * and scalp triangles. Render hairs themselves are only instance attributes.
+ *
+ * Layouts (named constants, mirrored in the shader):
+ * - linear textures: element i at texel (i % LINEAR_WIDTH, i / LINEAR_WIDTH);
+ * - guide points: guide g occupies `stride` consecutive texels of one row,
+ *   `guidesPerRow = floor(LINEAR_WIDTH / stride)` guides per row; curves with
+ *   fewer points repeat their last point.
+ */
+import * as THREE from 'three';
+import type { GroomPayload } from '../worker/protocol';
+
+export const LINEAR_WIDTH = 2048;
+
+function linearTexture(values: Float32Array, itemSize: number, count: number): THREE.DataTexture {
+  const h = Math.max(1, Math.ceil(count / LINEAR_WIDTH));
+  const data = new Float32Array(LINEAR_WIDTH * h * 4);
+  for (let i = 0; i < count; i++) for (let c = 0; c < itemSize; c++) data[i * 4 + c] = values[i * itemSize + c];
+  return dataTexture(data, LINEAR_WIDTH, h);
+}
+
+function dataTexture(data: Float32Array, w: number, h: number): THREE.DataTexture {
+  const t = new THREE.DataTexture(data, w, h, THREE.RGBAFormat, THREE.FloatType);
+  t.minFilter = t.magFilter = THREE.NearestFilter;
+  t.generateMipmaps = false;
+  t.needsUpdate = true;
+  return t;
+}
+
+export class GroomTextures {
+  readonly guidePoints: THREE.DataTexture;
+  readonly guideInfo: THREE.DataTexture;
+  readonly scalpPositions: THREE.DataTexture;
+  readonly scalpNormals: THREE.DataTexture;
+  readonly scalpTriangles: THREE.DataTexture;
+  readonly stride: number;
+  readonly guidesPerRow: number;
+  /** First global guide index of each layer. */
+  readonly layerBase: number[];
+  readonly guideCount: number;
+
+  constructor(g: GroomPayload) {
+    this.layerBase = [];
+    let total = 0;
+    let stride = 2;
+    for (const c of g.curves) {
+      this.layerBase.push(total);
+      total += c.offsets.length - 1;
+      for (let i = 0; i + 1 < c.offsets.length; i++) stride = Math.max(stride, c.offsets[i + 1] - c.offsets[i]);
+    }
+    this.guideCount = total;
+    this.stride = stride;
+    this.guidesPerRow = Math.floor(LINEAR_WIDTH / stride);
+    const rows = Math.max(1, Math.ceil(total / this.guidesPerRow));
+    const pts = new Float32Array(LINEAR_WIDTH * rows * 4);
+    const info = new Float32Array(total * 4);
+    let gi = 0;
+    for (const c of g.curves) {
+      const n = c.offsets.length - 1;
+      for (let k = 0; k < n; k++, gi++) {
+        const start = c.offsets[k];
+        const count = c.offsets[k + 1] - start;
+        const row = Math.floor(gi / this.guidesPerRow);
+        const col = (gi % this.guidesPerRow) * stride;
+        for (let i = 0; i < stride; i++) {
+          const src = (start + Math.min(i, count - 1)) * 3;
+          const dst = (row * LINEAR_WIDTH + col + i) * 4;
+          pts[dst] = c.points[src];
+          pts[dst + 1] = c.points[src + 1];
+          pts[dst + 2] = c.points[src + 2];
+          pts[dst + 3] = 1;
+        }
+        info[gi * 4] = c.rootNormals[k * 3];
+        info[gi * 4 + 1] = c.rootNormals[k * 3 + 1];
+        info[gi * 4 + 2] = c.rootNormals[k * 3 + 2];
+        info[gi * 4 + 3] = count;
+      }
+    }
+    this.guidePoints = dataTexture(pts, LINEAR_WIDTH, rows);
+    this.guideInfo = linearTexture(info, 4, total);
+    const nv = g.scalp.positions.length / 3;
+    this.scalpPositions = linearTexture(g.scalp.positions, 3, nv);
+    this.scalpNormals = linearTexture(g.scalp.normals, 3, nv);
+    const tris = new Float32Array(g.scalp.triangles); // exact below 2^24 vertices
+    this.scalpTriangles = linearTexture(tris, 3, tris.length / 3);
+  }
+
+  /** GPU bytes of the shared textures. */
+  get bytes(): number {
+    return [this.guidePoints, this.guideInfo, this.scalpPositions, this.scalpNormals, this.scalpTriangles].reduce(
+      (s, t) => s + t.image.width * t.image.height * 16,
+      0,
+    );
+  }
+
+  dispose(): void {
+    [this.guidePoints, this.guideInfo, this.scalpPositions, this.scalpNormals, this.scalpTriangles].forEach((t) => t.dispose());
+  }
+}

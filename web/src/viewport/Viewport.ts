@@ -1,0 +1,143 @@
+/**
+ * The three.js viewport: renderer, camera, OrbitControls, lights and the
+ * groom's drawables. Renders on demand (a change of view or state asks for a
+ * frame), so an idle review session costs nothing.
+ */
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import type { GroomPayload } from '../worker/protocol';
+import { GroomTextures } from './GroomTextures';
+import { RenderHairs } from './RenderHairs';
+import { Scalp } from './Scalp';
+import { SimGuides, StyleGuides } from './Guides';
+
+export interface GroomDrawables {
+  textures: GroomTextures;
+  scalp: Scalp;
+  renderHairs: RenderHairs;
+  simGuides: SimGuides;
+  styleGuides: StyleGuides;
+}
+
+export class Viewport {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  readonly camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
+  readonly controls: OrbitControls;
+  groom: GroomDrawables | null = null;
+  /** CPU time of the last frame's render call, and an exponential average. */
+  lastFrameMs = 0;
+  avgFrameMs = 0;
+  frames = 0;
+  onFrame: (() => void) | null = null;
+  #pending = false;
+  #resolution = new THREE.Vector2(1, 1);
+  #frameWaiters: (() => void)[] = [];
+
+  constructor(readonly container: HTMLElement) {
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    this.renderer.setClearColor(0x1d2126);
+    this.renderer.domElement.setAttribute('aria-label', 'Groom viewport');
+    this.renderer.domElement.tabIndex = 0;
+    container.appendChild(this.renderer.domElement);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = false;
+    this.controls.addEventListener('change', () => this.requestRender());
+    this.camera.position.set(1.6, 1.1, 2.4);
+    this.controls.target.set(0, 0.65, 0);
+    this.controls.update();
+    this.scene.add(new THREE.HemisphereLight(0xdfe8ff, 0x3a2a20, 1.4));
+    const key = new THREE.DirectionalLight(0xffffff, 2.2);
+    key.position.set(2, 3, 2.5);
+    this.scene.add(key);
+    new ResizeObserver(() => this.resize()).observe(container);
+    this.resize();
+  }
+
+  resize(): void {
+    const w = Math.max(1, this.container.clientWidth);
+    const h = Math.max(1, this.container.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.renderer.getDrawingBufferSize(this.#resolution);
+    this.groom?.styleGuides.setResolution(this.#resolution);
+    this.requestRender();
+  }
+
+  setGroom(g: GroomPayload): GroomDrawables {
+    this.clearGroom();
+    const textures = new GroomTextures(g);
+    const d: GroomDrawables = {
+      textures,
+      scalp: new Scalp(g),
+      renderHairs: new RenderHairs(g, textures),
+      simGuides: new SimGuides(g),
+      styleGuides: new StyleGuides(g, this.#resolution),
+    };
+    this.scene.add(d.scalp.mesh, d.renderHairs.group, d.simGuides.group, d.styleGuides.group);
+    this.groom = d;
+    this.frame(d.scalp.mesh.geometry.boundingSphere!);
+    this.requestRender();
+    return d;
+  }
+
+  /** Points the camera at a bounding sphere, keeping the view direction. */
+  frame(s: THREE.Sphere): void {
+    const dir = this.camera.position.clone().sub(this.controls.target).normalize();
+    const dist = s.radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 1.05;
+    this.controls.target.copy(s.center);
+    this.camera.position.copy(s.center).addScaledVector(dir, dist);
+    this.camera.near = dist / 100;
+    this.camera.far = dist * 10;
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
+  }
+
+  clearGroom(): void {
+    const g = this.groom;
+    if (!g) return;
+    this.scene.remove(g.scalp.mesh, g.renderHairs.group, g.simGuides.group, g.styleGuides.group);
+    g.scalp.dispose();
+    g.renderHairs.dispose();
+    g.simGuides.dispose();
+    g.styleGuides.dispose();
+    g.textures.dispose();
+    this.groom = null;
+  }
+
+  requestRender(): void {
+    if (this.#pending) return;
+    this.#pending = true;
+    requestAnimationFrame(() => this.renderNow());
+  }
+
+  /** Resolves after the next frame has been rendered. */
+  nextFrame(): Promise<void> {
+    return new Promise((r) => {
+      this.#frameWaiters.push(r);
+      this.requestRender();
+    });
+  }
+
+  renderNow(): void {
+    this.#pending = false;
+    const t0 = performance.now();
+    this.renderer.render(this.scene, this.camera);
+    this.lastFrameMs = performance.now() - t0;
+    this.avgFrameMs = this.frames === 0 ? this.lastFrameMs : 0.8 * this.avgFrameMs + 0.2 * this.lastFrameMs;
+    this.frames++;
+    this.onFrame?.();
+    const w = this.#frameWaiters.splice(0);
+    w.forEach((f) => f());
+  }
+
+  dispose(): void {
+    this.clearGroom();
+    this.controls.dispose();
+    this.renderer.dispose();
+    this.renderer.domElement.remove();
+  }
+}
