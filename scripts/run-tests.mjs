@@ -1,0 +1,63 @@
+// Runs every suite (Rust, Node on the wasm build, Playwright in Chromium) and
+// ends with one line: `N passed, N failed`. Exits non-zero on any failure.
+import { spawn } from 'node:child_process';
+import { existsSync, readFileSync, rmSync } from 'node:fs';
+
+function run(name, cmd, args, env = {}) {
+  return new Promise((resolve) => {
+    console.log(`\n=== ${name}: ${cmd} ${args.join(' ')}`);
+    const child = spawn(cmd, args, { env: { ...process.env, ...env }, stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '';
+    const tee = (stream, sink) =>
+      stream.on('data', (d) => {
+        out += d;
+        sink.write(d);
+      });
+    tee(child.stdout, process.stdout);
+    tee(child.stderr, process.stderr);
+    child.on('close', (code) => resolve({ code: code ?? 1, out }));
+  });
+}
+
+const results = [];
+function record(name, passed, failed, code) {
+  // A suite that exits non-zero without reporting a failed test still counts as one failure.
+  if (code !== 0 && failed === 0) failed = 1;
+  results.push({ name, passed, failed });
+}
+
+{
+  const r = await run('rust', 'cargo', ['test', '--workspace', '--color', 'never']);
+  let p = 0;
+  let f = 0;
+  for (const m of r.out.matchAll(/test result: \w+\. (\d+) passed; (\d+) failed/g)) {
+    p += Number(m[1]);
+    f += Number(m[2]);
+  }
+  record('rust', p, f, r.code);
+}
+{
+  const r = await run('node', process.execPath, ['--test', '--test-reporter=spec', 'tests/node/']);
+  const p = Number(/[ℹ#] pass (\d+)/.exec(r.out)?.[1] ?? 0);
+  const f = Number(/[ℹ#] fail (\d+)/.exec(r.out)?.[1] ?? 0);
+  record('node', p, f, r.code);
+}
+{
+  const json = 'test-results/playwright.json';
+  rmSync(json, { force: true });
+  const r = await run('browser', process.execPath, ['node_modules/@playwright/test/cli.js', 'test']);
+  let p = 0;
+  let f = 0;
+  if (existsSync(json)) {
+    const s = JSON.parse(readFileSync(json, 'utf8')).stats;
+    p = s.expected + s.flaky;
+    f = s.unexpected;
+  }
+  record('browser', p, f, r.code);
+}
+
+console.log('\n' + results.map((r) => `${r.name}: ${r.passed} passed, ${r.failed} failed`).join('\n'));
+const passed = results.reduce((s, r) => s + r.passed, 0);
+const failed = results.reduce((s, r) => s + r.failed, 0);
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed > 0 ? 1 : 0);
