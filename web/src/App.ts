@@ -60,6 +60,8 @@ export interface TuftApi {
   state(): AppState;
   setVisible(kind: DrawableKind, visible: boolean): Promise<void>;
   setLod(lod: { fraction?: number; pointsPerHair?: number }): Promise<void>;
+  /** Orbits the camera: azimuth 0 looks at the creature's front; degrees. */
+  setView(view: { azimuth: number; elevation: number }): Promise<void>;
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
 }
@@ -93,6 +95,10 @@ export class App {
       },
       setLod: (l) => {
         this.setLod(l);
+        return this.viewport.nextFrame();
+      },
+      setView: (v) => {
+        this.viewport.setView(v.azimuth, v.elevation);
         return this.viewport.nextFrame();
       },
       frame: () => this.viewport.nextFrame(),

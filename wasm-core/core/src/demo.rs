@@ -236,14 +236,14 @@ fn head_point(d: DVec3) -> DVec3 {
 
 fn head_info(d: DVec3) -> VertexInfo {
     let side = if d.x >= 0.0 { 1.0 } else { -1.0 };
-    let eye = DVec3::new(0.42 * side, 0.2, 0.885).normalize();
+    let eye = DVec3::new(0.40 * side, 0.30, 0.866).normalize();
     let a = d.dot(eye).clamp(-1.0, 1.0).acos();
     let mut extra = NONE;
-    let (layer, comb) = if a < 0.09 || (d.z > 0.975 && d.y > -0.25 && d.y < 0.05) {
+    let (layer, comb) = if a < 0.12 || (d.z > 0.985 && d.y > -0.2 && d.y < 0.02) {
         (NONE, DVec3::Z) // eye, nose: bare
-    } else if a < 0.13 && d.y > eye.y - 0.02 {
+    } else if a < 0.16 && d.y > eye.y - 0.02 {
         (LASHES, DVec3::new(0.3 * side, 0.7, 1.0))
-    } else if a > 0.15 && a < 0.26 && d.y - eye.y > 0.06 {
+    } else if a > 0.17 && a < 0.29 && d.y - eye.y > 0.07 {
         (BROWS, DVec3::new(0.6 * side, 1.0, 0.2))
     } else if d.z > 0.7 && d.y < 0.05 {
         if d.z < 0.9 && d.y > -0.32 && d.y < -0.04 && d.x.abs() > 0.28 {
@@ -257,7 +257,6 @@ fn head_info(d: DVec3) -> VertexInfo {
     } else {
         (CROWN, DVec3::new(0.15 * d.x, 0.1, -1.0))
     };
-    let comb = if extra == WHISKERS { comb } else { comb };
     VertexInfo { layer, extra, comb }
 }
 
@@ -419,7 +418,8 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
         // Oversample, then take the first n by random key (a uniform subset).
         let mut scale = 1.2 * n as f64 / w + 1.0;
         let roots = loop {
-            let r = scatter_layer(&scalp, &areas, &densities[li], scale * 1.0, params.seed, 1000 + li as u64);
+            let mut r = scatter_layer(&scalp, &areas, &densities[li], scale, params.seed, 1000 + li as u64);
+            r.sort_unstable_by_key(|r| r.key);
             if r.len() >= n {
                 break r;
             }

@@ -79,15 +79,17 @@ impl GuideIndex {
         out.sort_unstable();
     }
 
-    /// Binds `x` using the guides listed in `candidates` (see [`Self::candidates`]).
+    /// Binds `x` using the guides listed in `candidates` (see [`Self::candidates`]),
+    /// which must be in ascending order.
     pub fn bind_with(&self, x: DVec3, candidates: &[u32]) -> KernelBinding {
-        // The K+1 nearest, by (distance², index) so ties are deterministic.
+        // The K+1 nearest. Candidates come in ascending index order and only a
+        // strictly smaller distance displaces, so ties go to the smaller index.
         let mut best = [(f64::INFINITY, u32::MAX); K + 1];
         for &g in candidates {
             let d2 = self.roots[g as usize].distance_squared(x);
-            if (d2, g) < best[K] {
+            if d2 < best[K].0 {
                 let mut j = K;
-                while j > 0 && (d2, g) < best[j - 1] {
+                while j > 0 && d2 < best[j - 1].0 {
                     best[j] = best[j - 1];
                     j -= 1;
                 }

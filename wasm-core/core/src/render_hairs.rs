@@ -20,7 +20,7 @@ use crate::error::GroomError;
 use crate::groom::Groom;
 use crate::kernel_interpolation::{quantize_weights, GuideIndex, K};
 use crate::progress::{Progress, SubProgress};
-use crate::scatter::scatter;
+use crate::scatter::scatter_in_triangle_order;
 use glam::DVec3;
 
 /// GPU bytes per render hair (beyond the shared guide and scalp textures).
@@ -54,9 +54,46 @@ impl RenderHairs {
     }
 }
 
+/// Stable LSD radix sort by the top 32 bits of `key` (4 passes of 8 bits);
+/// equal top bits keep their (triangle) order. O(n), deterministic.
+fn radix_sort_by_key_top32(v: &mut Vec<Packed>, spare: &mut Vec<Packed>) {
+    if v.len() < 2048 {
+        v.sort_by_key(|p| p.key >> 32);
+        return;
+    }
+    spare.clear();
+    spare.resize(v.len(), Packed { key: 0, triangle: 0, uv: [0; 2], guides: [0; K], weights: [0; K] });
+    for pass in 0..4 {
+        let shift = 32 + 8 * pass;
+        let mut count = [0usize; 257];
+        for p in v.iter() {
+            count[((p.key >> shift) & 0xFF) as usize + 1] += 1;
+        }
+        for i in 1..257 {
+            count[i] += count[i - 1];
+        }
+        for p in v.iter() {
+            let d = ((p.key >> shift) & 0xFF) as usize;
+            spare[count[d]] = *p;
+            count[d] += 1;
+        }
+        std::mem::swap(v, spare);
+    }
+}
+
+/// One hair's packed record while sorting.
+#[derive(Clone, Copy)]
+struct Packed {
+    key: u64,
+    triangle: u32,
+    uv: [u16; 2],
+    guides: [u16; K],
+    weights: [u16; K],
+}
+
 /// Scatters about `count` render hairs and binds each to its layer's guides.
 pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) -> Result<RenderHairs, GroomError> {
-    let roots = scatter(groom, count, seed, &mut SubProgress { parent: progress, start: 0.0, end: 0.35 })?;
+    let roots = scatter_in_triangle_order(groom, count, seed, &mut SubProgress { parent: progress, start: 0.0, end: 0.2 })?;
     let total: usize = roots.iter().map(|r| r.len()).sum();
     let mesh = &groom.scalp;
     let mut out = RenderHairs {
@@ -67,13 +104,11 @@ pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) 
         weights: Vec::with_capacity(K * total),
     };
     out.layer_start.push(0);
-    // Per triangle: centre, radius, and a candidate guide list shared by its hairs.
-    let ntri = mesh.triangles().len();
-    let mut cand_start = vec![u32::MAX; ntri];
     let mut cand: Vec<u32> = Vec::new();
-    let mut scratch = Vec::new();
+    let mut records: Vec<Packed> = Vec::new();
+    let mut spare: Vec<Packed> = Vec::new();
     for (li, layer_roots) in roots.iter().enumerate() {
-        progress.report("binding render hairs", 0.35 + 0.65 * li as f32 / roots.len() as f32);
+        progress.report("binding render hairs", 0.2 + 0.8 * li as f32 / roots.len() as f32);
         let layer = &groom.layers[li];
         if !layer_roots.is_empty() {
             if layer.curves.len() > u16::MAX as usize + 1 {
@@ -84,29 +119,38 @@ pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) 
                 });
             }
             let index = GuideIndex::new((0..layer.curves.len()).map(|c| layer.curves.root(c)).collect());
-            cand.clear();
-            cand_start.iter_mut().for_each(|c| *c = u32::MAX);
-            let mut cand_ranges: Vec<(u32, u32)> = Vec::new();
+            records.clear();
+            records.reserve(layer_roots.len());
+            // Roots arrive in triangle order: one candidate query per triangle.
+            let mut current = u32::MAX;
             for r in layer_roots {
                 let t = r.triangle as usize;
-                if cand_start[t] == u32::MAX {
+                if r.triangle != current {
+                    current = r.triangle;
                     let [a, b, c] = mesh.triangles()[t];
                     let (pa, pb, pc) = (mesh.position(a), mesh.position(b), mesh.position(c));
                     let centre = (pa + pb + pc) / 3.0;
                     let radius = centre.distance(pa).max(centre.distance(pb)).max(centre.distance(pc));
-                    index.candidates(centre, radius, &mut scratch);
-                    cand_start[t] = cand_ranges.len() as u32;
-                    cand_ranges.push((cand.len() as u32, (cand.len() + scratch.len()) as u32));
-                    cand.extend_from_slice(&scratch);
+                    index.candidates(centre, radius, &mut cand);
                 }
-                let (s, e) = cand_ranges[cand_start[t] as usize];
                 let (u, v) = (r.u as f64, r.v as f64);
                 let x: DVec3 = mesh.triangle_point(t, u, v);
-                let b = index.bind_with(x, &cand[s as usize..e as usize]);
-                out.triangle.push(r.triangle);
-                out.uv.extend([(u * 65535.0).round() as u16, (v * 65535.0).round() as u16]);
-                out.guides.extend(b.guides.map(|g| g as u16));
-                out.weights.extend(quantize_weights(&b.weights));
+                let b = index.bind_with(x, &cand);
+                records.push(Packed {
+                    key: r.key,
+                    triangle: r.triangle,
+                    uv: [(u * 65535.0).round() as u16, (v * 65535.0).round() as u16],
+                    guides: b.guides.map(|g| g as u16),
+                    weights: quantize_weights(&b.weights),
+                });
+            }
+            // Random-key order: every prefix is a uniform subset (LOD).
+            radix_sort_by_key_top32(&mut records, &mut spare);
+            for p in &records {
+                out.triangle.push(p.triangle);
+                out.uv.extend(p.uv);
+                out.guides.extend(p.guides);
+                out.weights.extend(p.weights);
             }
         }
         out.layer_start.push(out.triangle.len() as u32);

@@ -68,6 +68,21 @@ pub fn scatter(
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<Vec<Vec<ScatteredRoot>>, GroomError> {
+    let mut roots = scatter_in_triangle_order(groom, count, seed, progress)?;
+    for r in &mut roots {
+        r.sort_unstable_by_key(|r| r.key);
+    }
+    Ok(roots)
+}
+
+/// [`scatter`] without the final sort: roots come in triangle order, which
+/// keeps per-triangle work (binding) cache-friendly.
+pub fn scatter_in_triangle_order(
+    groom: &Groom,
+    count: u64,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<Vec<Vec<ScatteredRoot>>, GroomError> {
     if count > MAX_RENDER_HAIRS {
         return Err(GroomError::TooMany { what: "render hairs", count, limit: MAX_RENDER_HAIRS });
     }
@@ -100,7 +115,7 @@ pub fn scatter(
 
 /// Scatters one density map: expected count `scale · A_t · ρ̄_t` per fan
 /// triangle (`areas` are the triangle areas). `stream` separates independent
-/// uses (layers, guide roots vs render roots). Sorted by key.
+/// uses (layers, guide roots vs render roots). Roots come in triangle order.
 pub fn scatter_layer(
     mesh: &crate::mesh::PolyMesh,
     areas: &[f64],
@@ -139,7 +154,6 @@ pub fn scatter_layer(
             });
         }
     }
-    roots.sort_unstable_by_key(|r| r.key);
     roots
 }
 

@@ -45,7 +45,7 @@ export class Viewport {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
     this.controls.addEventListener('change', () => this.requestRender());
-    this.camera.position.set(1.6, 1.1, 2.4);
+    this.camera.position.set(1.2, 0.9, 2.6);
     this.controls.target.set(0, 0.65, 0);
     this.controls.update();
     this.scene.add(new THREE.HemisphereLight(0xdfe8ff, 0x3a2a20, 1.4));
@@ -94,6 +94,17 @@ export class Viewport {
     this.camera.far = dist * 10;
     this.camera.updateProjectionMatrix();
     this.controls.update();
+  }
+
+  /** Orbits the camera to an azimuth (0 = front, +z) and elevation, in degrees. */
+  setView(azimuthDeg: number, elevationDeg: number): void {
+    const dist = this.camera.position.distanceTo(this.controls.target);
+    const az = THREE.MathUtils.degToRad(azimuthDeg);
+    const el = THREE.MathUtils.degToRad(elevationDeg);
+    const dir = new THREE.Vector3(Math.sin(az) * Math.cos(el), Math.sin(el), Math.cos(az) * Math.cos(el));
+    this.camera.position.copy(this.controls.target).addScaledVector(dir, dist);
+    this.controls.update();
+    this.requestRender();
   }
 
   clearGroom(): void {
