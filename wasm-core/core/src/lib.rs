@@ -15,6 +15,7 @@ pub mod groom;
 pub mod kernel_interpolation;
 pub mod kmeans;
 pub mod mesh;
+pub mod operators;
 pub mod progress;
 pub mod render_hairs;
 pub mod rng;
