@@ -4,10 +4,15 @@ import { ViewportPage } from './ViewportPage.mjs';
 test('opens on the demo creature with a progress bar, then shows the groom and its counts', async ({ page }) => {
   const vp = new ViewportPage(page);
   await page.goto('./?size=0.02&hairs=20000&lod=1&points=8');
-  await expect(vp.progress).toBeVisible();
   await page.evaluate(() => window.tuft.ready);
   await expect(vp.progress).toBeHidden();
   const s = await vp.state();
+  // The bar went through the generation, binding and upload stages, never backwards.
+  const stages = new Set(s.progress.map((p) => p.stage));
+  for (const stage of ['generating demo creature', 'growing sim guides', 'binding render hairs', 'uploading to the GPU'])
+    expect(stages).toContain(stage);
+  const f = s.progress.map((p) => p.fraction);
+  expect(f.every((x, i) => i === 0 || x >= f[i - 1])).toBe(true);
   expect(s.loaded).toBe(true);
   expect(s.layers.length).toBeGreaterThanOrEqual(12);
   expect(new Set(s.layers.map((l) => l.scope))).toEqual(new Set(['head', 'eye', 'face', 'body']));

@@ -51,6 +51,8 @@ export interface AppState {
   stats: StatsValues;
   timings: { generateMs: number; renderHairsMs: number } | null;
   error: string | null;
+  /** Every progress report shown while loading, in order. */
+  progress: { stage: string; fraction: number }[];
 }
 
 /** The automation API on `window.tuft`. */
@@ -75,6 +77,7 @@ export class App {
   readonly #gui: GUI;
   #payload: GroomPayload | null = null;
   #error: string | null = null;
+  readonly #progressLog: { stage: string; fraction: number }[] = [];
   readonly #visible: Record<DrawableKind, boolean> = { scalp: true, renderHairs: true, simGuides: false, styleGuides: true };
   readonly #lod: { fraction: number; pointsPerHair: number };
 
@@ -136,13 +139,17 @@ export class App {
 
   async #load(): Promise<void> {
     const o = this.options;
-    this.#progress.show('generating demo creature', 0);
+    const show = (stage: string, fraction: number) => {
+      this.#progressLog.push({ stage, fraction });
+      this.#progress.show(stage, fraction);
+    };
+    show('generating demo creature', 0);
     try {
       const g = await this.#core.demo(
         { size: o.size, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent },
-        (stage, f) => this.#progress.show(stage, f),
+        show,
       );
-      this.#progress.show('uploading to the GPU', 0.97);
+      show('uploading to the GPU', 0.97);
       this.#payload = g;
       const d = this.viewport.setGroom(g);
       d.renderHairs.setFraction(this.#lod.fraction);
@@ -217,6 +224,7 @@ export class App {
       stats: this.#statsValues(),
       timings: this.#payload?.timings ?? null,
       error: this.#error,
+      progress: [...this.#progressLog],
     };
   }
 }

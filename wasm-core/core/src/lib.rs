@@ -12,6 +12,7 @@ pub mod curves;
 pub mod demo;
 pub mod error;
 pub mod groom;
+pub mod interpolation;
 pub mod kernel_interpolation;
 pub mod kmeans;
 pub mod mesh;
@@ -20,6 +21,7 @@ pub mod progress;
 pub mod render_hairs;
 pub mod rng;
 pub mod scatter;
+pub mod style_mover;
 
 pub use curves::CurveSet;
 pub use error::{CurveError, GroomError, MeshError};

@@ -85,3 +85,24 @@ pub fn transport(n_v: DVec3, t1_v: DVec3, n_f: DVec3, t1_f: DVec3, t2_f: DVec3) 
 pub fn to_complex(d: DVec3, t1: DVec3, t2: DVec3) -> c64 {
     c64::new(t1.dot(d), t2.dot(d))
 }
+
+impl Frames {
+    /// Frames of a validated mesh, using its own (area-weighted) vertex normals,
+    /// so they agree bitwise with [`crate::mesh::PolyMesh::triangle_normal`].
+    pub fn of_polymesh(mesh: &crate::mesh::PolyMesh) -> Self {
+        let n = mesh.vertex_count();
+        let mut hint = vec![DVec3::X; n];
+        let mut seen = vec![false; n];
+        for f in 0..mesh.face_count() {
+            let vs = mesh.topology().face(f);
+            for i in 0..vs.len() {
+                let v = vs[i] as usize;
+                if !seen[v] {
+                    seen[v] = true;
+                    hint[v] = mesh.position(vs[(i + 1) % vs.len()]) - mesh.position(vs[i]);
+                }
+            }
+        }
+        Self::from_normals_and_hints(mesh.vertex_normals().to_vec(), &hint)
+    }
+}

@@ -1,0 +1,276 @@
+//! Surface-aware interpolation of style-guide data over the scalp (the
+//! de Goes 2020 grooming technique as used by the hair style mover,
+//! algorithms.md §4), and the kernel baseline it replaced (§6.3).
+//!
+//! Per layer, the domain `Ω_ℓ` is the faces holding the layer's roots,
+//! dilated by two rings, restricted to components with a style root. Style
+//! roots are inserted as mesh vertices (option A of §4.4) and constrained
+//! exactly; the tangential parts of segments solve the connection Laplacian
+//! `L∇_UU z_U = −L∇_UC z_C` (complex Hermitian) and the normal parts and
+//! lengths the scalar `L_UU h_U = −L_UC h_C`, both by faer's sparse
+//! Cholesky (one symbolic analysis, shared by the two). Because the solves
+//! are linear in the data, what is stored is the linear-weight form (§4.6):
+//! for each sim root `r` and style guide `g`, a complex `Ω_rg` and a real
+//! `W_rg`, truncated to the largest influences per sim root.
+
+pub mod domain;
+pub mod kernel;
+
+use crate::error::GroomError;
+use crate::groom::RootBindings;
+use crate::mesh::PolyMesh;
+use crate::operators::frames::{tangent_from, transport, Frames};
+use crate::operators::{connection_laplacian, scalar_laplacian, Surface};
+use domain::Domain;
+use faer::c64;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+use glam::DVec3;
+
+/// Default number of influences kept per sim root (algorithms.md §4.6).
+pub const DEFAULT_INFLUENCES: usize = 32;
+
+/// A root frame `[t1, t2, n]` (right-handed, `n` the smooth surface normal).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub t1: DVec3,
+    pub t2: DVec3,
+    pub n: DVec3,
+}
+
+impl Frame {
+    /// World vector → local coordinates `(t1·d, t2·d, n·d)`.
+    #[inline]
+    pub fn to_local(&self, d: DVec3) -> DVec3 {
+        DVec3::new(self.t1.dot(d), self.t2.dot(d), self.n.dot(d))
+    }
+    /// Local coordinates → world vector.
+    #[inline]
+    pub fn to_world(&self, l: DVec3) -> DVec3 {
+        self.t1 * l.x + self.t2 * l.y + self.n * l.z
+    }
+}
+
+/// The frame at a surface point `(fan triangle, u, v)` of the scalp: the
+/// interpolated vertex normal, and `t1` = the polygon face's first edge
+/// projected on the normal's plane. Every root (sim and style) gets its
+/// frame from this one rule, so a style guide and its source sim guide share
+/// a frame exactly.
+pub fn root_frame(scalp: &PolyMesh, triangle: usize, u: f64, v: f64) -> Frame {
+    let n = scalp.triangle_normal(triangle, u, v);
+    let face = scalp.topology().face(scalp.triangle_face(triangle) as usize);
+    let t1 = tangent_from(n, scalp.position(face[1]) - scalp.position(face[0]));
+    Frame { t1, t2: n.cross(t1), n }
+}
+
+/// Linear interpolation weights from a layer's style guides to its sim roots,
+/// as a CSR matrix over sim roots.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Influences {
+    pub offsets: Vec<u32>,
+    /// Index into the layer's style-guide list.
+    pub style: Vec<u32>,
+    /// Real weight (normal parts and lengths).
+    pub w: Vec<f64>,
+    /// Complex weight (tangential parts), in the sim root's frame.
+    pub omega: Vec<c64>,
+}
+
+impl Influences {
+    pub fn row(&self, r: usize) -> std::ops::Range<usize> {
+        self.offsets[r] as usize..self.offsets[r + 1] as usize
+    }
+    pub fn sim_count(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+}
+
+/// What the domain construction did, for reports and the confidence map.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DomainReport {
+    pub vertices: usize,
+    pub faces: usize,
+    pub inserted_vertices: usize,
+    pub edge_splits: usize,
+    /// Style guides dropped because another style root coincides with theirs.
+    pub merged_duplicates: usize,
+    /// Sim roots in components without a style root (moved by identity).
+    pub identity_roots: usize,
+}
+
+/// The surface interpolator of one layer.
+#[derive(Clone, Debug)]
+pub struct SurfaceInterpolation {
+    pub influences: Influences,
+    pub sim_frames: Vec<Frame>,
+    pub style_frames: Vec<Frame>,
+    /// Sim roots without any influence (identity).
+    pub identity: Vec<bool>,
+    pub report: DomainReport,
+}
+
+impl SurfaceInterpolation {
+    /// Builds the weights of one layer. `roots` are the layer's sim-root
+    /// bindings, `style` the sim-guide index of each style guide.
+    /// `max_influences` truncates each row (`usize::MAX` keeps all).
+    pub fn new(
+        scalp: &PolyMesh,
+        scalp_frames: &Frames,
+        roots: &RootBindings,
+        style: &[u32],
+        max_influences: usize,
+    ) -> Result<Self, GroomError> {
+        let n_sim = roots.len();
+        let frame_of = |i: usize| {
+            root_frame(scalp, roots.triangle[i] as usize, roots.uv[2 * i] as f64, roots.uv[2 * i + 1] as f64)
+        };
+        let sim_frames: Vec<Frame> = (0..n_sim).map(frame_of).collect();
+        let style_frames: Vec<Frame> = style.iter().map(|&s| sim_frames[s as usize]).collect();
+        if let Some(&s) = style.iter().find(|&&s| s as usize >= n_sim) {
+            return Err(GroomError::InvalidParameter {
+                name: "style guide source",
+                value: s as f64,
+                expected: "an index of a sim guide of the layer",
+            });
+        }
+        let dom = Domain::build(scalp, scalp_frames, roots, style, &style_frames)?;
+        let report = dom.report.clone();
+        let m = style.len();
+        let nv = dom.vertex_count();
+
+        // Partition vertices: constrained (style vertices) and free.
+        let mut style_of_vertex = vec![u32::MAX; nv];
+        for (g, sv) in dom.style_vertex.iter().enumerate() {
+            if let Some(v) = sv {
+                style_of_vertex[*v as usize] = g as u32;
+            }
+        }
+        let mut free_index = vec![u32::MAX; nv];
+        let mut n_free = 0usize;
+        for v in 0..nv {
+            if style_of_vertex[v] == u32::MAX {
+                free_index[v] = n_free as u32;
+                n_free += 1;
+            }
+        }
+        let l = scalar_laplacian(&dom);
+        let lc = connection_laplacian(&dom, &dom.frames);
+        let (wr, wc) = solve_responses(&l, &lc, &free_index, &style_of_vertex, n_free, m)?;
+        // Vertex response of vertex v to style guide g.
+        let resp_r = |v: u32, g: usize| -> f64 {
+            let s = style_of_vertex[v as usize];
+            if s != u32::MAX {
+                (s as usize == g) as u8 as f64
+            } else {
+                wr[(free_index[v as usize] as usize, g)]
+            }
+        };
+        let resp_c = |v: u32, g: usize| -> c64 {
+            let s = style_of_vertex[v as usize];
+            if s != u32::MAX {
+                c64::new((s as usize == g) as u8 as f64, 0.0)
+            } else {
+                wc[(free_index[v as usize] as usize, g)]
+            }
+        };
+
+        let mut inf = Influences { offsets: vec![0], ..Default::default() };
+        let mut identity = vec![false; n_sim];
+        let mut row_w = vec![0.0; m];
+        let mut row_c = vec![c64::new(0.0, 0.0); m];
+        let mut order: Vec<usize> = Vec::with_capacity(m);
+        for r in 0..n_sim {
+            let corners = &dom.sim_corners[r];
+            if corners.is_empty() || m == 0 {
+                identity[r] = true;
+                inf.offsets.push(inf.style.len() as u32);
+                continue;
+            }
+            let fr = &sim_frames[r];
+            row_w.iter_mut().for_each(|x| *x = 0.0);
+            row_c.iter_mut().for_each(|x| *x = c64::new(0.0, 0.0));
+            for &(v, beta) in corners {
+                let rho = transport(dom.frames.normal[v as usize], dom.frames.t1[v as usize], fr.n, fr.t1, fr.t2);
+                for g in 0..m {
+                    row_w[g] += beta * resp_r(v, g);
+                    row_c[g] += rho * resp_c(v, g) * beta;
+                }
+            }
+            order.clear();
+            order.extend((0..m).filter(|&g| row_w[g] != 0.0 || row_c[g].norm() != 0.0));
+            if order.len() > max_influences {
+                order.sort_by(|&a, &b| row_w[b].abs().total_cmp(&row_w[a].abs()).then(a.cmp(&b)));
+                order.truncate(max_influences);
+                order.sort_unstable();
+                let kept: f64 = order.iter().map(|&g| row_w[g]).sum();
+                let scale = if kept.abs() > 1e-12 { 1.0 / kept } else { 1.0 };
+                for &g in &order {
+                    row_w[g] *= scale;
+                    row_c[g] *= scale;
+                }
+            }
+            for &g in &order {
+                inf.style.push(g as u32);
+                inf.w.push(row_w[g]);
+                inf.omega.push(row_c[g]);
+            }
+            inf.offsets.push(inf.style.len() as u32);
+        }
+        Ok(Self { influences: inf, sim_frames, style_frames, identity, report })
+    }
+}
+
+/// Solves `L_UU X = −L_UC` (real) and `L∇_UU X = −L∇_UC` (complex) for the
+/// vertex responses to unit data at each style vertex.
+fn solve_responses(
+    l: &SparseColMat<u32, f64>,
+    lc: &SparseColMat<u32, c64>,
+    free_index: &[u32],
+    style_of_vertex: &[u32],
+    n_free: usize,
+    m: usize,
+) -> Result<(Mat<f64>, Mat<c64>), GroomError> {
+    let mut tr = Vec::new();
+    let mut tc = Vec::new();
+    let mut br = Mat::<f64>::zeros(n_free, m);
+    let mut bc = Mat::<c64>::zeros(n_free, m);
+    for j in 0..l.ncols() {
+        let rows = l.symbolic().row_idx_of_col_raw(j);
+        let (vr, vc) = (l.val_of_col(j), lc.val_of_col(j));
+        debug_assert_eq!(rows, lc.symbolic().row_idx_of_col_raw(j));
+        for (k, &i) in rows.iter().enumerate() {
+            let (fi, fj) = (free_index[i as usize], free_index[j]);
+            if fi != u32::MAX && fj != u32::MAX {
+                tr.push(Triplet::new(fi, fj, vr[k]));
+                tc.push(Triplet::new(fi, fj, vc[k]));
+            } else if fi != u32::MAX {
+                // Column j is a constrained vertex: move to the right-hand side.
+                let g = style_of_vertex[j] as usize;
+                br[(fi as usize, g)] -= vr[k];
+                bc[(fi as usize, g)] -= vc[k];
+            }
+        }
+    }
+    if n_free == 0 || m == 0 {
+        return Ok((br, bc));
+    }
+    let a = SparseColMat::<u32, f64>::try_new_from_triplets(n_free, n_free, &tr).map_err(|_| solver_error("assembly"))?;
+    let ac = SparseColMat::<u32, c64>::try_new_from_triplets(n_free, n_free, &tc).map_err(|_| solver_error("assembly"))?;
+    let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|_| solver_error("symbolic analysis"))?;
+    let llt = Llt::try_new_with_symbolic(sym.clone(), a.as_ref(), Side::Lower)
+        .map_err(|_| solver_error("scalar Laplacian is not positive definite"))?;
+    let lltc = Llt::try_new_with_symbolic(sym, ac.as_ref(), Side::Lower)
+        .map_err(|_| solver_error("connection Laplacian is not positive definite"))?;
+    llt.solve_in_place(br.as_mut());
+    lltc.solve_in_place(bc.as_mut());
+    Ok((br, bc))
+}
+
+fn solver_error(what: &'static str) -> GroomError {
+    GroomError::InvalidParameter { name: "style-mover solve", value: f64::NAN, expected: what }
+}
+
+#[cfg(test)]
+pub(crate) mod tests;

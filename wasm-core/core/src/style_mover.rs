@@ -1,0 +1,668 @@
+//! The hair style mover (talk §3; algorithms.md §5): carries sculpts of style
+//! guides back to the sim guides.
+//!
+//! Rest and sculpted style guides are encoded per segment in their root
+//! frames (`ζ = t1·e + i t2·e`, `η = n·e`, `ℓ = |e|`), interpolated to every
+//! sim root with the surface weights (`ζ_r = Σ Ω_rg ζ_g`, `η_r = Σ W_rg η_g`,
+//! `ℓ_r = Σ W_rg ℓ_g`), and for each segment the rotation (minimal arc plus
+//! the scalp-up twist, "UpRef") and scale `s = |b|/|a|` between the two
+//! interpolated curves are applied to the current sim guide in its root
+//! frame. Points are rebuilt by accumulating displacements, so an unchanged
+//! sculpt leaves the sim guides bitwise unchanged.
+//!
+//! [`StyleMover::new`] prefactors once per style set; [`StyleMover::set_sculpt`]
+//! updates only the sim roots a style guide influences; [`StyleMover::apply`]
+//! writes into caller buffers. The kernel baselines (KB1–KB3) sit behind the
+//! same interface ([`Method::Kernel`]).
+
+use crate::error::GroomError;
+use crate::groom::{Groom, Role};
+use crate::interpolation::kernel::{KernelVariant, KernelWeights};
+use crate::interpolation::{DomainReport, Frame, SurfaceInterpolation, DEFAULT_INFLUENCES};
+use crate::kernel_interpolation::rotate_min_arc;
+use crate::operators::Frames;
+use crate::progress::Progress;
+use faer::c64;
+use glam::{DMat3, DVec3};
+
+/// How sculpts travel from style guides to sim guides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The surface-aware hair style mover.
+    Mover,
+    /// A kernel-interpolation baseline.
+    Kernel(KernelVariant),
+}
+
+/// Pre-simulation (sculpts set the rest/target state) or post-simulation
+/// (sculpts ride on the simulated sim guides).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Pre,
+    Post,
+}
+
+/// Options of [`StyleMover::new`].
+#[derive(Clone, Debug)]
+pub struct MoverOptions {
+    pub method: Method,
+    pub mode: Mode,
+    /// Influences kept per sim root (`usize::MAX`: all).
+    pub max_influences: usize,
+    /// The length channel (§4.2 channel 3).
+    pub length_channel: bool,
+}
+
+impl Default for MoverOptions {
+    fn default() -> Self {
+        Self { method: Method::Mover, mode: Mode::Pre, max_influences: DEFAULT_INFLUENCES, length_channel: true }
+    }
+}
+
+/// One encoded segment: `(Re ζ, Im ζ, η, ℓ)`.
+type Enc = [f64; 4];
+
+/// Per-segment sculpt transform (post-simulation mode): rotation and scale in
+/// the root frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SegTransform {
+    r: DMat3,
+    s: f64,
+}
+
+enum Weights {
+    Surface(SurfaceInterpolation),
+    Kernel { variant: KernelVariant, weights: KernelWeights, sim_frames: Vec<Frame>, style_frames: Vec<Frame> },
+}
+
+/// The mover of one layer.
+pub struct LayerMover {
+    weights: Weights,
+    /// Sim-guide index of each style guide.
+    pub style: Vec<u32>,
+    points: usize,
+    segs: usize,
+    /// Mean segment length of the layer's sim guides (relative thresholds).
+    mean_seg: f64,
+    length_channel: bool,
+    mode: Mode,
+    /// Style guides in world space: rest and sculpt, `points` each.
+    rest_pts: Vec<DVec3>,
+    sculpt_pts: Vec<DVec3>,
+    rest_enc: Vec<Enc>,
+    sculpt_enc: Vec<Enc>,
+    /// Interpolated encodings at each sim root (`segs` each).
+    rest_at_sim: Vec<Enc>,
+    sculpt_at_sim: Vec<Enc>,
+    /// Style guide → sim roots it influences.
+    inverse: Vec<Vec<u32>>,
+    /// Post-simulation sculpt transforms per style guide and segment.
+    transforms: Vec<SegTransform>,
+    /// Degenerate segments met by the last `apply`.
+    pub degenerate_segments: std::cell::Cell<usize>,
+}
+
+/// The mover for every layer of a groom.
+pub struct StyleMover {
+    pub layers: Vec<Option<LayerMover>>,
+    pub options: MoverOptions,
+}
+
+impl StyleMover {
+    /// Prefactors the mover for `style_sets` (per layer, sim-guide indices),
+    /// with the layers' current sim guides as the rest shape of the style guides.
+    pub fn new(
+        groom: &Groom,
+        style_sets: &[Vec<u32>],
+        options: MoverOptions,
+        progress: &mut dyn Progress,
+    ) -> Result<Self, GroomError> {
+        if style_sets.len() != groom.layers.len() {
+            return Err(GroomError::LengthMismatch {
+                what: "style-guide sets (one per layer)",
+                expected: groom.layers.len(),
+                got: style_sets.len(),
+            });
+        }
+        let frames = Frames::of_polymesh(&groom.scalp);
+        let mut layers = Vec::with_capacity(groom.layers.len());
+        for (li, layer) in groom.layers.iter().enumerate() {
+            progress.report("setting up the style mover", li as f32 / groom.layers.len() as f32);
+            let style = &style_sets[li];
+            if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
+                layers.push(None);
+                continue;
+            }
+            let points = layer.curves.max_points();
+            let segs = points - 1;
+            let n = layer.curves.len();
+            let mut total = 0.0;
+            let mut count = 0usize;
+            for c in 0..n {
+                total += layer.curves.length(c);
+                count += layer.curves.curve_len(c) - 1;
+            }
+            let mean_seg = (total / count.max(1) as f64).max(f64::MIN_POSITIVE);
+            let weights = match options.method {
+                Method::Mover => Weights::Surface(SurfaceInterpolation::new(
+                    &groom.scalp,
+                    &frames,
+                    &layer.roots,
+                    style,
+                    options.max_influences,
+                )?),
+                Method::Kernel(variant) => {
+                    let sim_frames: Vec<Frame> = (0..n)
+                        .map(|i| {
+                            crate::interpolation::root_frame(
+                                &groom.scalp,
+                                layer.roots.triangle[i] as usize,
+                                layer.roots.uv[2 * i] as f64,
+                                layer.roots.uv[2 * i + 1] as f64,
+                            )
+                        })
+                        .collect();
+                    let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
+                    let sim_roots: Vec<DVec3> = (0..n).map(|c| layer.curves.root(c)).collect();
+                    let weights = KernelWeights::new(&sim_roots, style.iter().map(|&s| sim_roots[s as usize]).collect());
+                    Weights::Kernel { variant, weights, sim_frames, style_frames }
+                }
+            };
+            let m = style.len();
+            let mut rest_pts = Vec::with_capacity(m * points);
+            for &s in style {
+                rest_pts.extend(resample(&curve_points(&layer.curves, s as usize), points));
+            }
+            let mut lm = LayerMover {
+                weights,
+                style: style.clone(),
+                points,
+                segs,
+                mean_seg,
+                length_channel: options.length_channel,
+                mode: options.mode,
+                sculpt_pts: rest_pts.clone(),
+                rest_pts,
+                rest_enc: Vec::new(),
+                sculpt_enc: Vec::new(),
+                rest_at_sim: Vec::new(),
+                sculpt_at_sim: Vec::new(),
+                inverse: vec![Vec::new(); m],
+                transforms: vec![SegTransform { r: DMat3::IDENTITY, s: 1.0 }; m * segs],
+                degenerate_segments: std::cell::Cell::new(0),
+            };
+            lm.build_inverse(n);
+            lm.rest_enc = lm.encode_all(&lm.rest_pts);
+            lm.sculpt_enc = lm.rest_enc.clone();
+            lm.rest_at_sim = lm.interpolate_all(&lm.rest_enc);
+            lm.sculpt_at_sim = lm.rest_at_sim.clone();
+            layers.push(Some(lm));
+        }
+        progress.report("setting up the style mover", 1.0);
+        Ok(Self { layers, options })
+    }
+
+    pub fn layer(&self, l: usize) -> Result<&LayerMover, GroomError> {
+        self.layers
+            .get(l)
+            .and_then(|x| x.as_ref())
+            .ok_or(GroomError::NoSuchLayer { index: l, layers: self.layers.len() })
+    }
+
+    pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
+        let n = self.layers.len();
+        self.layers.get_mut(l).and_then(|x| x.as_mut()).ok_or(GroomError::NoSuchLayer { index: l, layers: n })
+    }
+}
+
+fn curve_points(c: &crate::curves::CurveSet, i: usize) -> Vec<DVec3> {
+    (0..c.curve_len(i)).map(|k| c.point(i, k)).collect()
+}
+
+/// Resamples a curve to `n` points uniformly in arc length (no-op when it
+/// already has `n` points).
+pub fn resample(p: &[DVec3], n: usize) -> Vec<DVec3> {
+    if p.len() == n || p.len() < 2 {
+        return p.to_vec();
+    }
+    let mut cum = vec![0.0; p.len()];
+    for i in 1..p.len() {
+        cum[i] = cum[i - 1] + p[i].distance(p[i - 1]);
+    }
+    let total = cum[p.len() - 1];
+    (0..n)
+        .map(|k| {
+            let s = total * k as f64 / (n - 1) as f64;
+            let j = cum.partition_point(|&c| c <= s).clamp(1, p.len() - 1);
+            let t = if cum[j] > cum[j - 1] { (s - cum[j - 1]) / (cum[j] - cum[j - 1]) } else { 0.0 };
+            p[j - 1].lerp(p[j], t.clamp(0.0, 1.0))
+        })
+        .collect()
+}
+
+/// `R = Rot(b̂, c·ψ) · Q(â → b̂)`: minimal arc plus the scalp-up twist
+/// (algorithms.md §5.2, "UpRef"); local coordinates, `z` = the root normal.
+pub fn upref_rotation(a: DVec3, b: DVec3) -> DMat3 {
+    let r0 = min_arc_matrix(a, b);
+    let z = DVec3::Z;
+    let ua = z - a * z.dot(a);
+    let ub = z - b * z.dot(b);
+    let (sa, sb) = (ua.length(), ub.length());
+    let lo = 5f64.to_radians().sin();
+    let hi = 20f64.to_radians().sin();
+    let x = ((sa.min(sb) - lo) / (hi - lo)).clamp(0.0, 1.0);
+    let c = x * x * (3.0 - 2.0 * x);
+    if c == 0.0 {
+        return r0;
+    }
+    let w = r0 * (ua / sa);
+    let ubn = ub / sb;
+    let psi = b.dot(w.cross(ubn)).atan2(w.dot(ubn));
+    axis_angle(b, c * psi) * r0
+}
+
+/// Rodrigues `I + sin ψ [b]× + (1 − cos ψ)[b]×²`; exactly `I` for `ψ = 0`.
+fn axis_angle(b: DVec3, psi: f64) -> DMat3 {
+    if psi == 0.0 {
+        return DMat3::IDENTITY;
+    }
+    let k = skew(b);
+    DMat3::IDENTITY + k * psi.sin() + (k * k) * (1.0 - psi.cos())
+}
+
+fn skew(v: DVec3) -> DMat3 {
+    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
+}
+
+/// Minimal rotation matrix taking unit `a` to unit `b` (exactly `I` when `a = b`).
+fn min_arc_matrix(a: DVec3, b: DVec3) -> DMat3 {
+    if a == b {
+        return DMat3::IDENTITY;
+    }
+    DMat3::from_cols(rotate_min_arc(a, b, DVec3::X), rotate_min_arc(a, b, DVec3::Y), rotate_min_arc(a, b, DVec3::Z))
+}
+
+impl LayerMover {
+    pub fn style_count(&self) -> usize {
+        self.style.len()
+    }
+    pub fn points_per_style_guide(&self) -> usize {
+        self.points
+    }
+    pub fn report(&self) -> Option<&DomainReport> {
+        match &self.weights {
+            Weights::Surface(s) => Some(&s.report),
+            Weights::Kernel { .. } => None,
+        }
+    }
+    /// The surface interpolation weights (mover only).
+    pub fn surface(&self) -> Option<&SurfaceInterpolation> {
+        match &self.weights {
+            Weights::Surface(s) => Some(s),
+            Weights::Kernel { .. } => None,
+        }
+    }
+    fn sim_count(&self) -> usize {
+        match &self.weights {
+            Weights::Surface(s) => s.sim_frames.len(),
+            Weights::Kernel { sim_frames, .. } => sim_frames.len(),
+        }
+    }
+    fn style_frame(&self, g: usize) -> Frame {
+        match &self.weights {
+            Weights::Surface(s) => s.style_frames[g],
+            Weights::Kernel { style_frames, .. } => style_frames[g],
+        }
+    }
+    fn sim_frame(&self, r: usize) -> Frame {
+        match &self.weights {
+            Weights::Surface(s) => s.sim_frames[r],
+            Weights::Kernel { sim_frames, .. } => sim_frames[r],
+        }
+    }
+
+    fn build_inverse(&mut self, n: usize) {
+        for r in 0..n {
+            match &self.weights {
+                Weights::Surface(s) => {
+                    for k in s.influences.row(r) {
+                        self.inverse[s.influences.style[k] as usize].push(r as u32);
+                    }
+                }
+                Weights::Kernel { weights, .. } => {
+                    let b = &weights.bindings[r];
+                    for k in 0..b.guides.len() {
+                        if b.weights[k] != 0.0 {
+                            let list = &mut self.inverse[b.guides[k] as usize];
+                            if list.last() != Some(&(r as u32)) {
+                                list.push(r as u32);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn encode_curve(&self, g: usize, pts: &[DVec3], out: &mut [Enc]) {
+        let f = self.style_frame(g);
+        for j in 0..self.segs {
+            let e = pts[j + 1] - pts[j];
+            let l = f.to_local(e);
+            out[j] = [l.x, l.y, l.z, e.length()];
+        }
+    }
+
+    fn encode_all(&self, pts: &[DVec3]) -> Vec<Enc> {
+        let mut out = vec![[0.0; 4]; self.style.len() * self.segs];
+        for g in 0..self.style.len() {
+            let (s, e) = (g * self.points, (g + 1) * self.points);
+            self.encode_curve(g, &pts[s..e], &mut out[g * self.segs..(g + 1) * self.segs]);
+        }
+        out
+    }
+
+    /// Interpolated encoding at sim root `r` (surface weights only).
+    fn interpolate_row(&self, enc: &[Enc], r: usize, out: &mut [Enc]) {
+        out.iter_mut().for_each(|x| *x = [0.0; 4]);
+        if let Weights::Surface(s) = &self.weights {
+            let inf = &s.influences;
+            for k in inf.row(r) {
+                let g = inf.style[k] as usize;
+                let (w, om) = (inf.w[k], inf.omega[k]);
+                let src = &enc[g * self.segs..(g + 1) * self.segs];
+                for (o, e) in out.iter_mut().zip(src) {
+                    let z = om * c64::new(e[0], e[1]);
+                    o[0] += z.re;
+                    o[1] += z.im;
+                    o[2] += w * e[2];
+                    o[3] += w * e[3];
+                }
+            }
+        }
+    }
+
+    fn interpolate_all(&self, enc: &[Enc]) -> Vec<Enc> {
+        let n = self.sim_count();
+        let mut out = vec![[0.0; 4]; n * self.segs];
+        for r in 0..n {
+            self.interpolate_row(enc, r, &mut out[r * self.segs..(r + 1) * self.segs]);
+        }
+        out
+    }
+
+    /// Sets the sculpted shape of style guide `g` (`points` xyz, world space).
+    /// Returns the sim roots whose result changes (sorted).
+    pub fn set_sculpt(&mut self, g: usize, points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        if g >= self.style.len() {
+            return Err(GroomError::InvalidParameter {
+                name: "style guide",
+                value: g as f64,
+                expected: "an index of the layer's style guides",
+            });
+        }
+        if points.len() % 3 != 0 || points.len() / 3 < 2 || points.iter().any(|x| !x.is_finite()) {
+            return Err(GroomError::InvalidParameter {
+                name: "sculpt points",
+                value: points.len() as f64,
+                expected: "at least 2 finite xyz points",
+            });
+        }
+        let pts: Vec<DVec3> =
+            points.chunks_exact(3).map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
+        let rest = &self.rest_pts[g * self.points..(g + 1) * self.points];
+        let pts = resample_like(rest, &pts, self.points);
+        self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&pts);
+        if self.mode == Mode::Post {
+            self.capture_transform(g);
+        }
+        let mut enc = vec![[0.0; 4]; self.segs];
+        self.encode_curve(g, &pts, &mut enc);
+        self.sculpt_enc[g * self.segs..(g + 1) * self.segs].copy_from_slice(&enc);
+        let rows = self.inverse[g].clone();
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
+    /// Recomputes the interpolated sculpt at the given sim roots from all
+    /// their influences (same order as the rest: identical data ⇒ identical bits).
+    fn refresh_rows(&mut self, rows: &[u32]) {
+        let mut buf = vec![[0.0; 4]; self.segs];
+        for &r in rows {
+            self.interpolate_row(&self.sculpt_enc, r as usize, &mut buf);
+            let r = r as usize;
+            self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
+        }
+    }
+
+    /// Post-simulation mode: stores style guide `g`'s sculpt as per-segment
+    /// rotation and scale relative to its rest (in its root frame).
+    fn capture_transform(&mut self, g: usize) {
+        let f = self.style_frame(g);
+        for j in 0..self.segs {
+            let a = f.to_local(self.rest_pts[g * self.points + j + 1] - self.rest_pts[g * self.points + j]);
+            let b = f.to_local(self.sculpt_pts[g * self.points + j + 1] - self.sculpt_pts[g * self.points + j]);
+            let (la, lb) = (a.length(), b.length());
+            self.transforms[g * self.segs + j] = if la > 1e-6 * self.mean_seg && lb > 1e-6 * self.mean_seg {
+                SegTransform { r: upref_rotation(a / la, b / lb), s: lb / la }
+            } else {
+                SegTransform { r: DMat3::IDENTITY, s: 1.0 }
+            };
+        }
+    }
+
+    /// Post-simulation tracking deformer: the style guides' rest follows
+    /// their source sim guides in `sim_points` (exact copy), each sculpt is
+    /// re-derived by applying its stored transforms, and both interpolations
+    /// are recomputed.
+    pub fn track(&mut self, sim_points: &[f32], offsets: &[u32]) {
+        for g in 0..self.style.len() {
+            let s = self.style[g] as usize;
+            let src: Vec<DVec3> = (offsets[s] as usize..offsets[s + 1] as usize)
+                .map(|k| DVec3::new(sim_points[3 * k] as f64, sim_points[3 * k + 1] as f64, sim_points[3 * k + 2] as f64))
+                .collect();
+            let rest = resample(&src, self.points);
+            let f = self.style_frame(g);
+            let mut sc = Vec::with_capacity(self.points);
+            sc.push(rest[0]);
+            let mut disp = DVec3::ZERO;
+            for j in 0..self.segs {
+                let t = self.transforms[g * self.segs + j];
+                let e = f.to_local(rest[j + 1] - rest[j]);
+                let d = f.to_world((t.r * e) * t.s - e);
+                disp += d;
+                sc.push(if disp == DVec3::ZERO { rest[j + 1] } else { rest[j + 1] + disp });
+            }
+            self.rest_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&rest);
+            self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&sc);
+        }
+        self.rest_enc = self.encode_all(&self.rest_pts);
+        self.sculpt_enc = self.encode_all(&self.sculpt_pts);
+        self.rest_at_sim = self.interpolate_all(&self.rest_enc);
+        self.sculpt_at_sim = self.interpolate_all(&self.sculpt_enc);
+    }
+
+    /// Resets every sculpt to the rest shape.
+    pub fn reset_sculpt(&mut self) {
+        self.sculpt_pts.copy_from_slice(&self.rest_pts);
+        self.sculpt_enc.copy_from_slice(&self.rest_enc);
+        self.sculpt_at_sim.copy_from_slice(&self.rest_at_sim);
+        self.transforms.iter_mut().for_each(|t| *t = SegTransform { r: DMat3::IDENTITY, s: 1.0 });
+    }
+
+    /// The sculpted points of style guide `g`.
+    pub fn sculpt(&self, g: usize) -> &[DVec3] {
+        &self.sculpt_pts[g * self.points..(g + 1) * self.points]
+    }
+    pub fn rest(&self, g: usize) -> &[DVec3] {
+        &self.rest_pts[g * self.points..(g + 1) * self.points]
+    }
+
+    /// Applies the sculpt to the current sim guides of the layer
+    /// (`current`/`out`: xyz points in the layer's curve layout).
+    pub fn apply(&self, offsets: &[u32], current: &[f32], out: &mut [f32]) -> Result<(), GroomError> {
+        let n = self.sim_count();
+        self.apply_rows(offsets, current, out, (0..n as u32).collect::<Vec<_>>().as_slice())
+    }
+
+    /// [`Self::apply`] for a subset of sim guides (e.g. those a brush touched).
+    pub fn apply_rows(&self, offsets: &[u32], current: &[f32], out: &mut [f32], rows: &[u32]) -> Result<(), GroomError> {
+        if offsets.len() != self.sim_count() + 1 || current.len() != out.len() || current.len() < 3 * *offsets.last().unwrap_or(&0) as usize {
+            return Err(GroomError::LengthMismatch {
+                what: "sim-guide buffers of the layer",
+                expected: 3 * *offsets.last().unwrap_or(&0) as usize,
+                got: current.len().min(out.len()),
+            });
+        }
+        let mut degenerate = 0usize;
+        let mut seg_map = Vec::new();
+        for &r in rows {
+            let r = r as usize;
+            let (s, e) = (offsets[r] as usize, offsets[r + 1] as usize);
+            out[3 * s..3 * e].copy_from_slice(&current[3 * s..3 * e]);
+            let p = |k: usize| DVec3::new(current[3 * k] as f64, current[3 * k + 1] as f64, current[3 * k + 2] as f64);
+            let nseg = e - s - 1;
+            segment_map(nseg, self.segs, &mut seg_map, (s..e).map(p));
+            match &self.weights {
+                Weights::Surface(_) => {
+                    if self.sim_rows_identity(r) {
+                        continue;
+                    }
+                    let f = self.sim_frame(r);
+                    let ra = &self.rest_at_sim[r * self.segs..(r + 1) * self.segs];
+                    let rb = &self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs];
+                    let mut xf: Vec<Option<(DMat3, f64)>> = Vec::with_capacity(self.segs);
+                    for j in 0..self.segs {
+                        xf.push(self.segment_transform(ra[j], rb[j]));
+                    }
+                    // Degenerate segments copy the nearest valid one (prefer j−1).
+                    let mut filled = Vec::with_capacity(self.segs);
+                    for j in 0..self.segs {
+                        let t = xf[j].or_else(|| (0..self.segs).filter_map(|k| xf[k].map(|x| (k.abs_diff(j) * 2 + (k > j) as usize, x))).min_by_key(|x| x.0).map(|x| x.1));
+                        if xf[j].is_none() {
+                            degenerate += 1;
+                        }
+                        filled.push(t.unwrap_or((DMat3::IDENTITY, 1.0)));
+                    }
+                    let mut disp = DVec3::ZERO;
+                    for i in 0..nseg {
+                        let (rot, sc) = filled[seg_map[i]];
+                        let ei = f.to_local(p(s + i + 1) - p(s + i));
+                        let d = f.to_world((rot * ei) * sc - ei);
+                        disp += d;
+                        if disp != DVec3::ZERO {
+                            let q = p(s + i + 1) + disp;
+                            out[3 * (s + i + 1)..3 * (s + i + 2)].copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                        }
+                    }
+                }
+                Weights::Kernel { variant, weights, sim_frames, style_frames } => {
+                    let b = &weights.bindings[r];
+                    let nr = sim_frames[r].n;
+                    let mut w = b.weights;
+                    if let KernelVariant::RotatedDelta { gate: true } = variant {
+                        for k in 0..w.len() {
+                            w[k] *= nr.dot(style_frames[b.guides[k] as usize].n).max(0.0);
+                        }
+                        let sum: f64 = w.iter().sum();
+                        if sum > 0.0 {
+                            w.iter_mut().for_each(|x| *x /= sum);
+                        }
+                    }
+                    let x0 = p(s);
+                    for i in 1..e - s {
+                        let j = (i * (self.points - 1) + (nseg / 2)) / nseg.max(1);
+                        let j = j.min(self.points - 1);
+                        let mut acc = DVec3::ZERO;
+                        for k in 0..b.guides.len() {
+                            if w[k] == 0.0 {
+                                continue;
+                            }
+                            let g = b.guides[k] as usize;
+                            let rest = self.rest(g);
+                            let sc = self.sculpt(g);
+                            let ng = style_frames[g].n;
+                            acc += w[k]
+                                * match variant {
+                                    KernelVariant::WorldDelta => (sc[j] - sc[0]) - (rest[j] - rest[0]),
+                                    KernelVariant::RotatedDelta { .. } => rotate_min_arc(ng, nr, (sc[j] - sc[0]) - (rest[j] - rest[0])),
+                                    KernelVariant::Shape => rotate_min_arc(ng, nr, sc[j] - sc[0]),
+                                };
+                        }
+                        let q = match variant {
+                            KernelVariant::Shape => x0 + acc,
+                            _ => p(s + i) + acc,
+                        };
+                        if acc != DVec3::ZERO {
+                            out[3 * (s + i)..3 * (s + i + 1)].copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                        }
+                    }
+                }
+            }
+        }
+        self.degenerate_segments.set(degenerate);
+        Ok(())
+    }
+
+    fn sim_rows_identity(&self, r: usize) -> bool {
+        match &self.weights {
+            Weights::Surface(s) => s.identity[r],
+            Weights::Kernel { .. } => false,
+        }
+    }
+
+    /// `(R, s)` between interpolated rest `a` and sculpt `b`, or `None` if degenerate.
+    fn segment_transform(&self, a: Enc, b: Enc) -> Option<(DMat3, f64)> {
+        let mut va = DVec3::new(a[0], a[1], a[2]);
+        let mut vb = DVec3::new(b[0], b[1], b[2]);
+        let eps = 1e-6 * self.mean_seg;
+        let (la, lb) = (va.length(), vb.length());
+        if la < eps || lb < eps {
+            return None;
+        }
+        if self.length_channel {
+            // Interpolated lengths, clamped (W may be slightly negative).
+            va *= a[3].max(eps) / la;
+            vb *= b[3].max(eps) / lb;
+        }
+        let (la, lb) = (va.length(), vb.length());
+        let (ah, bh) = (va / la, vb / lb);
+        if a == b {
+            return Some((DMat3::IDENTITY, 1.0));
+        }
+        Some((upref_rotation(ah, bh), lb / la))
+    }
+}
+
+/// Maps sim-guide segment `i` (of `nseg`) to interpolated segment
+/// `j = min(J−1, ⌊u_i J⌋)` by normalised arc-length midpoint; identity when
+/// the counts agree.
+fn segment_map(nseg: usize, segs: usize, out: &mut Vec<usize>, pts: impl Iterator<Item = DVec3>) {
+    out.clear();
+    if nseg == segs {
+        out.extend(0..segs);
+        return;
+    }
+    let p: Vec<DVec3> = pts.collect();
+    let lens: Vec<f64> = p.windows(2).map(|w| w[1].distance(w[0])).collect();
+    let total: f64 = lens.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let mut acc = 0.0;
+    for l in &lens {
+        let mid = (acc + 0.5 * l) / total;
+        acc += l;
+        out.push(((mid * segs as f64) as usize).min(segs - 1));
+    }
+}
+
+/// Resamples a sculpt at the rest curve's material parameters (§5.1 step 1):
+/// when the counts already match, the sculpt is used as is.
+fn resample_like(rest: &[DVec3], sculpt: &[DVec3], n: usize) -> Vec<DVec3> {
+    if sculpt.len() == n {
+        return sculpt.to_vec();
+    }
+    let _ = rest;
+    resample(sculpt, n)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,243 @@
+//! Invariants of the hair style mover (algorithms.md §5.5).
+use super::*;
+use crate::demo::{generate, DemoParams};
+use crate::interpolation::tests::{fixture_groom, grid_mesh};
+use crate::kmeans::select_style_guides;
+use crate::progress::NoProgress;
+
+fn mover(g: &Groom, style: &[Vec<u32>], options: MoverOptions) -> StyleMover {
+    StyleMover::new(g, style, options, &mut NoProgress).unwrap()
+}
+
+fn every_nth(g: &Groom, n: usize) -> Vec<Vec<u32>> {
+    g.layers.iter().map(|l| (0..l.curves.len() as u32).step_by(n).collect()).collect()
+}
+
+fn flat(points: &[DVec3]) -> Vec<f32> {
+    points.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect()
+}
+
+/// Rotates each point of a curve about the curve's root and axis `axis` by `angle`.
+fn rotate_about_root(points: &[DVec3], axis: DVec3, angle: f64) -> Vec<DVec3> {
+    let r = DMat3::from_axis_angle(axis.normalize(), angle);
+    points.iter().map(|p| points[0] + r * (*p - points[0])).collect()
+}
+
+fn apply_layer(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
+    let c = &g.layers[l].curves;
+    let mut out = vec![0.0; c.points().len()];
+    m.layer(l).unwrap().apply(c.offsets(), c.points(), &mut out).unwrap();
+    out
+}
+
+#[test]
+fn i1_no_sculpt_leaves_sim_guides_bitwise_unchanged() {
+    let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let style = select_style_guides(&g, 5.0, 1).unwrap();
+    for method in [Method::Mover, Method::Kernel(KernelVariant::RotatedDelta { gate: true })] {
+        let mut m = mover(&g, &style, MoverOptions { method, ..Default::default() });
+        for l in 0..g.layers.len() {
+            assert_eq!(apply_layer(&m, &g, l), g.layers[l].curves.points(), "layer {l}");
+        }
+        // Sculpting and then restoring a style guide is exact too.
+        let l = 0;
+        let rest = m.layer(l).unwrap().rest(0).to_vec();
+        let bent = rotate_about_root(&rest, DVec3::Y, 0.5);
+        m.layer_mut(l).unwrap().set_sculpt(0, &flat(&bent)).unwrap();
+        assert_ne!(apply_layer(&m, &g, l), g.layers[l].curves.points());
+        m.layer_mut(l).unwrap().set_sculpt(0, &flat(&rest)).unwrap();
+        assert_eq!(apply_layer(&m, &g, l), g.layers[l].curves.points());
+    }
+}
+
+#[test]
+fn i2_a_style_guides_source_becomes_its_sculpt() {
+    let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let style = select_style_guides(&g, 5.0, 2).unwrap();
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let l = 9; // back
+    let lm = m.layer_mut(l).unwrap();
+    let mut sculpts = Vec::new();
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        let s = rotate_about_root(&rest, DVec3::new(0.3, 1.0, 0.2), 0.4 + 0.01 * k as f64);
+        lm.set_sculpt(k, &flat(&s)).unwrap();
+        sculpts.push(s);
+    }
+    let out = apply_layer(&m, &g, l);
+    let c = &g.layers[l].curves;
+    for (k, &src) in style[l].iter().enumerate() {
+        let len = c.length(src as usize);
+        for i in 0..c.curve_len(src as usize) {
+            let q = 3 * (c.offsets()[src as usize] as usize + i);
+            let got = DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64);
+            assert!(got.distance(sculpts[k][i]) < 1e-5 * len.max(1.0) + 2e-6, "style {k} point {i}: {}", got.distance(sculpts[k][i]));
+        }
+    }
+}
+
+#[test]
+fn i6_a_comb_about_the_normal_on_a_plane_rotates_every_sim_guide_with_its_detail() {
+    let g = fixture_groom(grid_mesh(14, |_, _| 0.0), 400, 10, 7);
+    let style = every_nth(&g, 12);
+    let angle = 0.9;
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let lm = m.layer_mut(0).unwrap();
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, angle))).unwrap();
+    }
+    let out = apply_layer(&m, &g, 0);
+    let c = &g.layers[0].curves;
+    let mut max_err = 0.0f64;
+    for r in 0..c.len() {
+        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
+        let want = rotate_about_root(&pts, DVec3::Z, angle);
+        for i in 0..pts.len() {
+            let q = 3 * (c.offsets()[r] as usize + i);
+            let got = DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64);
+            max_err = max_err.max(got.distance(want[i]));
+        }
+    }
+    // f32 output: the error is rounding of the stored points.
+    assert!(max_err < 2e-6, "comb: max error {max_err}");
+}
+
+#[test]
+fn i7_uniform_lengthening_scales_every_segment() {
+    let g = fixture_groom(grid_mesh(12, |x, y| 0.15 * x * y), 300, 8, 8);
+    let style = every_nth(&g, 10);
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let sigma = 1.3;
+    let lm = m.layer_mut(0).unwrap();
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        let s: Vec<DVec3> = rest.iter().map(|p| rest[0] + (*p - rest[0]) * sigma).collect();
+        lm.set_sculpt(k, &flat(&s)).unwrap();
+    }
+    let out = apply_layer(&m, &g, 0);
+    let c = &g.layers[0].curves;
+    for r in 0..c.len() {
+        let o = c.offsets()[r] as usize;
+        for i in 0..c.curve_len(r) - 1 {
+            let a = c.point(r, i + 1).distance(c.point(r, i));
+            let q = |k: usize| DVec3::new(out[3 * k] as f64, out[3 * k + 1] as f64, out[3 * k + 2] as f64);
+            let b = q(o + i + 1).distance(q(o + i));
+            assert!((b / a - sigma).abs() < 1e-4, "guide {r} seg {i}: {}", b / a);
+        }
+    }
+}
+
+#[test]
+fn i4_rigid_motion_equivariance_and_i10_determinism() {
+    let make = |rot: DMat3, t: DVec3| {
+        let base = grid_mesh(10, |x, y| 0.2 * (2.0 * x).sin() * y);
+        let p: Vec<f32> = base
+            .positions()
+            .chunks_exact(3)
+            .flat_map(|c| {
+                let q = rot * DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64) + t;
+                [q.x as f32, q.y as f32, q.z as f32]
+            })
+            .collect();
+        let mesh = PolyMeshOf::new(base.topology().face_offsets().to_vec(), base.topology().face_vertices().to_vec(), p).unwrap();
+        let mut g = fixture_groom(grid_mesh(10, |x, y| 0.2 * (2.0 * x).sin() * y), 150, 6, 9);
+        let pts: Vec<f32> = g.layers[0]
+            .curves
+            .points()
+            .chunks_exact(3)
+            .flat_map(|c| {
+                let q = rot * DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64) + t;
+                [q.x as f32, q.y as f32, q.z as f32]
+            })
+            .collect();
+        let curves = crate::curves::CurveSet::uniform(6, pts).unwrap();
+        g.layers[0].curves = curves;
+        g.scalp = mesh;
+        g
+    };
+    let rot = DMat3::from_axis_angle(DVec3::new(1.0, 2.0, 0.5).normalize(), 0.8);
+    let t = DVec3::new(0.3, -0.2, 0.7);
+    let g0 = make(DMat3::IDENTITY, DVec3::ZERO);
+    let g1 = make(rot, t);
+    let style = every_nth(&g0, 7);
+    let run = |g: &Groom, rot: DMat3| {
+        let mut m = mover(g, &style, MoverOptions::default());
+        let lm = m.layer_mut(0).unwrap();
+        for k in 0..lm.style_count() {
+            let rest = lm.rest(k).to_vec();
+            lm.set_sculpt(k, &flat(&rotate_about_root(&rest, rot * DVec3::new(0.2, 0.9, 0.3), 0.6))).unwrap();
+        }
+        apply_layer(&m, g, 0)
+    };
+    let a = run(&g0, DMat3::IDENTITY);
+    assert_eq!(a, run(&g0, DMat3::IDENTITY), "determinism");
+    let b = run(&g1, rot);
+    let mut err = 0.0f64;
+    for (pa, pb) in a.chunks_exact(3).zip(b.chunks_exact(3)) {
+        let want = rot * DVec3::new(pa[0] as f64, pa[1] as f64, pa[2] as f64) + t;
+        err = err.max(want.distance(DVec3::new(pb[0] as f64, pb[1] as f64, pb[2] as f64)));
+    }
+    assert!(err < 1e-5, "rigid motion: {err}");
+}
+
+use crate::mesh::PolyMesh as PolyMeshOf;
+
+#[test]
+fn i8_editing_one_layer_leaves_the_others_and_i11_resample_no_op() {
+    let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let style = select_style_guides(&g, 5.0, 3).unwrap();
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let before: Vec<Vec<f32>> = (0..g.layers.len()).map(|l| apply_layer(&m, &g, l)).collect();
+    let lm = m.layer_mut(0).unwrap();
+    let rest = lm.rest(0).to_vec();
+    lm.set_sculpt(0, &flat(&rotate_about_root(&rest, DVec3::X, 0.7))).unwrap();
+    for l in 1..g.layers.len() {
+        assert_eq!(apply_layer(&m, &g, l), before[l], "layer {l}");
+    }
+    let p: Vec<DVec3> = (0..5).map(|i| DVec3::new(i as f64, 0.5 * i as f64, 0.0)).collect();
+    assert_eq!(resample(&p, 5), p);
+    let r = resample(&p, 9);
+    assert_eq!(r.len(), 9);
+    assert!((r[8] - p[4]).length() < 1e-12 && (r[4] - p[2]).length() < 1e-12);
+}
+
+#[test]
+fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
+    let g = fixture_groom(grid_mesh(12, |_, _| 0.0), 200, 8, 11);
+    let style = every_nth(&g, 10);
+    let mut m = mover(&g, &style, MoverOptions { mode: Mode::Post, ..Default::default() });
+    let c = &g.layers[0].curves;
+    // A "simulated" frame: every guide swung about its root normal by 0.3.
+    let sim: Vec<f32> = (0..c.len())
+        .flat_map(|r| {
+            let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
+            flat(&rotate_about_root(&pts, DVec3::Z, 0.3))
+        })
+        .collect();
+    let lm = m.layer_mut(0).unwrap();
+    // No sculpt: the output equals the simulation exactly.
+    lm.track(&sim, c.offsets());
+    let mut out = vec![0.0; sim.len()];
+    lm.apply(c.offsets(), &sim, &mut out).unwrap();
+    assert_eq!(out, sim);
+    // Sculpt at the rest frame: comb by 0.5; then track the simulated frame.
+    lm.track(c.points(), c.offsets());
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, 0.5))).unwrap();
+    }
+    lm.track(&sim, c.offsets());
+    lm.apply(c.offsets(), &sim, &mut out).unwrap();
+    // The edit rides on the motion: total comb 0.8 from the rest shape.
+    let mut err = 0.0f64;
+    for r in 0..c.len() {
+        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
+        let want = rotate_about_root(&pts, DVec3::Z, 0.8);
+        for i in 0..pts.len() {
+            let q = 3 * (c.offsets()[r] as usize + i);
+            err = err.max(want[i].distance(DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64)));
+        }
+    }
+    assert!(err < 2e-6, "post-sim comb: {err}");
+}
