@@ -9,6 +9,8 @@
 
 use tuft_core::demo::{self, DemoParams};
 use tuft_core::groom::Groom;
+use tuft_core::interpolation::kernel::KernelVariant;
+use tuft_core::style_mover::{Method, Mode, MoverOptions, StyleMover};
 use tuft_core::{kmeans, render_hairs, PolyMesh};
 use wasm_bindgen::prelude::*;
 
@@ -21,7 +23,9 @@ fn seed_from(name: &str, x: f64) -> Result<u64, JsError> {
     if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 9_007_199_254_740_992.0 {
         Ok(x as u64)
     } else {
-        Err(JsError::new(&format!("parameter '{name}' is {x}; expected an integer from 0 to 2^53")))
+        Err(JsError::new(&format!(
+            "parameter '{name}' is {x}; expected an integer from 0 to 2^53"
+        )))
     }
 }
 
@@ -32,7 +36,11 @@ impl tuft_core::Progress for JsProgress<'_> {
     fn report(&mut self, stage: &str, fraction: f32) {
         if let Some(f) = self.0 {
             // A throwing callback must not abort the work.
-            let _ = f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction as f64));
+            let _ = f.call2(
+                &JsValue::NULL,
+                &JsValue::from_str(stage),
+                &JsValue::from_f64(fraction as f64),
+            );
         }
     }
 }
@@ -55,8 +63,17 @@ fn json_str(s: &str) -> String {
 /// Validates a polygon mesh given as flat arrays; returns a JSON summary
 /// `{vertices, faces, triangles, quads, ngons}` or throws naming the problem.
 #[wasm_bindgen(js_name = meshSummary)]
-pub fn mesh_summary(face_offsets: &[u32], face_vertices: &[u32], positions: &[f32]) -> Result<String, JsError> {
-    let m = PolyMesh::new(face_offsets.to_vec(), face_vertices.to_vec(), positions.to_vec()).map_err(err)?;
+pub fn mesh_summary(
+    face_offsets: &[u32],
+    face_vertices: &[u32],
+    positions: &[f32],
+) -> Result<String, JsError> {
+    let m = PolyMesh::new(
+        face_offsets.to_vec(),
+        face_vertices.to_vec(),
+        positions.to_vec(),
+    )
+    .map_err(err)?;
     let c = m.face_degree_counts();
     Ok(format!(
         "{{\"vertices\":{},\"faces\":{},\"triangles\":{},\"quads\":{},\"ngons\":{}}}",
@@ -77,11 +94,22 @@ pub struct WasmGroom {
 
 /// Generates the built-in demo creature at `size` ∈ (0, 1] of production scale.
 #[wasm_bindgen(js_name = demoGroom)]
-pub fn demo_groom(size: f64, seed: f64, progress: Option<js_sys::Function>) -> Result<WasmGroom, JsError> {
-    let params = DemoParams { size, seed: seed_from("seed", seed)?, ..DemoParams::default() };
+pub fn demo_groom(
+    size: f64,
+    seed: f64,
+    progress: Option<js_sys::Function>,
+) -> Result<WasmGroom, JsError> {
+    let params = DemoParams {
+        size,
+        seed: seed_from("seed", seed)?,
+        ..DemoParams::default()
+    };
     let inner = demo::generate(&params, &mut JsProgress(progress.as_ref())).map_err(err)?;
     let style_guides = vec![Vec::new(); inner.layers.len()];
-    Ok(WasmGroom { inner, style_guides })
+    Ok(WasmGroom {
+        inner,
+        style_guides,
+    })
 }
 
 #[wasm_bindgen]
@@ -144,11 +172,23 @@ impl WasmGroom {
 
     #[wasm_bindgen(js_name = layerPoints)]
     pub fn layer_points(&self, layer: usize) -> Result<Vec<f32>, JsError> {
-        Ok(self.inner.layer(layer).map_err(err)?.curves.points().to_vec())
+        Ok(self
+            .inner
+            .layer(layer)
+            .map_err(err)?
+            .curves
+            .points()
+            .to_vec())
     }
     #[wasm_bindgen(js_name = layerOffsets)]
     pub fn layer_offsets(&self, layer: usize) -> Result<Vec<u32>, JsError> {
-        Ok(self.inner.layer(layer).map_err(err)?.curves.offsets().to_vec())
+        Ok(self
+            .inner
+            .layer(layer)
+            .map_err(err)?
+            .curves
+            .offsets()
+            .to_vec())
     }
     #[wasm_bindgen(js_name = layerRootNormals)]
     pub fn layer_root_normals(&self, layer: usize) -> Result<Vec<f32>, JsError> {
@@ -166,7 +206,9 @@ impl WasmGroom {
     /// Picks style guides by k-means at `percent` of each layer's sim guides.
     #[wasm_bindgen(js_name = selectStyleGuides)]
     pub fn select_style_guides(&mut self, percent: f64, seed: f64) -> Result<(), JsError> {
-        self.style_guides = kmeans::select_style_guides(&self.inner, percent, seed_from("seed", seed)?).map_err(err)?;
+        self.style_guides =
+            kmeans::select_style_guides(&self.inner, percent, seed_from("seed", seed)?)
+                .map_err(err)?;
         Ok(())
     }
     /// Indices (into the layer's sim guides) of the layer's style guides.
@@ -174,6 +216,75 @@ impl WasmGroom {
     pub fn style_guides(&self, layer: usize) -> Result<Vec<u32>, JsError> {
         self.inner.layer(layer).map_err(err)?;
         Ok(self.style_guides[layer].clone())
+    }
+
+    /// Prefactors the hair style mover for the current style guides.
+    /// `method`: "mover", "kernel-world" (KB1), "kernel-rotated" (KB2),
+    /// "kernel-gated" (KB2 + normal gate), "kernel-shape" (KB3);
+    /// `mode`: "pre" or "post".
+    #[wasm_bindgen(js_name = styleMover)]
+    pub fn style_mover(
+        &self,
+        method: &str,
+        mode: &str,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmStyleMover, JsError> {
+        let method = match method {
+            "mover" => Method::Mover,
+            "kernel-world" => Method::Kernel(KernelVariant::WorldDelta),
+            "kernel-rotated" => Method::Kernel(KernelVariant::RotatedDelta { gate: false }),
+            "kernel-gated" => Method::Kernel(KernelVariant::RotatedDelta { gate: true }),
+            "kernel-shape" => Method::Kernel(KernelVariant::Shape),
+            other => {
+                return Err(JsError::new(&format!(
+                    "method '{other}' is unknown; expected mover, kernel-world, kernel-rotated, kernel-gated or kernel-shape"
+                )))
+            }
+        };
+        let mode = match mode {
+            "pre" => Mode::Pre,
+            "post" => Mode::Post,
+            other => {
+                return Err(JsError::new(&format!(
+                    "mode '{other}' is unknown; expected pre or post"
+                )))
+            }
+        };
+        if self.style_guides.iter().all(|s| s.is_empty()) {
+            return Err(JsError::new(
+                "no style guides: call selectStyleGuides first",
+            ));
+        }
+        let options = MoverOptions {
+            method,
+            mode,
+            ..MoverOptions::default()
+        };
+        let mover = StyleMover::new(
+            &self.inner,
+            &self.style_guides,
+            options,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
+        let offsets = self
+            .inner
+            .layers
+            .iter()
+            .map(|l| l.curves.offsets().to_vec())
+            .collect();
+        let current: Vec<Vec<f32>> = self
+            .inner
+            .layers
+            .iter()
+            .map(|l| l.curves.points().to_vec())
+            .collect();
+        Ok(WasmStyleMover {
+            mover,
+            offsets,
+            out: current.clone(),
+            current,
+        })
     }
 
     /// Scatters about `count` render hairs and binds them to the sim guides.
@@ -185,8 +296,13 @@ impl WasmGroom {
         progress: Option<js_sys::Function>,
     ) -> Result<WasmRenderHairs, JsError> {
         let count = seed_from("count", count)?;
-        let inner = render_hairs::build(&self.inner, count, seed_from("seed", seed)?, &mut JsProgress(progress.as_ref()))
-            .map_err(err)?;
+        let inner = render_hairs::build(
+            &self.inner,
+            count,
+            seed_from("seed", seed)?,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
         Ok(WasmRenderHairs { inner })
     }
 }
@@ -222,5 +338,113 @@ impl WasmRenderHairs {
     }
     pub fn weights(&self) -> Vec<u16> {
         self.inner.weights.clone()
+    }
+}
+
+/// A prefactored hair style mover over a groom's sim guides.
+#[wasm_bindgen]
+pub struct WasmStyleMover {
+    mover: StyleMover,
+    offsets: Vec<Vec<u32>>,
+    current: Vec<Vec<f32>>,
+    out: Vec<Vec<f32>>,
+}
+
+#[wasm_bindgen]
+impl WasmStyleMover {
+    /// Style guides of a layer (0 for layers without).
+    #[wasm_bindgen(js_name = styleCount)]
+    pub fn style_count(&self, layer: usize) -> usize {
+        self.mover
+            .layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map_or(0, |l| l.style_count())
+    }
+    /// Rest points of style guide `g` of `layer` (xyz).
+    #[wasm_bindgen(js_name = styleRest)]
+    pub fn style_rest(&self, layer: usize, g: usize) -> Result<Vec<f32>, JsError> {
+        let l = self.mover.layer(layer).map_err(err)?;
+        if g >= l.style_count() {
+            return Err(JsError::new(&format!(
+                "style guide {g} does not exist (layer {layer} has {})",
+                l.style_count()
+            )));
+        }
+        Ok(l.rest(g)
+            .iter()
+            .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+            .collect())
+    }
+    /// Sets a style guide's sculpt; returns the sim guides it changes.
+    #[wasm_bindgen(js_name = setSculpt)]
+    pub fn set_sculpt(
+        &mut self,
+        layer: usize,
+        g: usize,
+        points: &[f32],
+    ) -> Result<Vec<u32>, JsError> {
+        self.mover
+            .layer_mut(layer)
+            .map_err(err)?
+            .set_sculpt(g, points)
+            .map_err(err)
+    }
+    /// Sets the sculpts of several style guides (points concatenated); returns
+    /// the sim guides they change, each refreshed once.
+    #[wasm_bindgen(js_name = setSculpts)]
+    pub fn set_sculpts(
+        &mut self,
+        layer: usize,
+        guides: &[u32],
+        points: &[f32],
+    ) -> Result<Vec<u32>, JsError> {
+        self.mover
+            .layer_mut(layer)
+            .map_err(err)?
+            .set_sculpts(guides, points)
+            .map_err(err)
+    }
+    /// Moves all sim guides of `layer`; returns their points.
+    pub fn apply(&mut self, layer: usize) -> Result<Vec<f32>, JsError> {
+        let l = self.mover.layer(layer).map_err(err)?;
+        l.apply(
+            &self.offsets[layer],
+            &self.current[layer],
+            &mut self.out[layer],
+        )
+        .map_err(err)?;
+        Ok(self.out[layer].clone())
+    }
+    /// Moves only the given sim guides of `layer` (the rest keep their last result).
+    #[wasm_bindgen(js_name = applyRows)]
+    pub fn apply_rows(&mut self, layer: usize, rows: &[u32]) -> Result<(), JsError> {
+        let l = self.mover.layer(layer).map_err(err)?;
+        let n = self.offsets[layer].len() - 1;
+        if let Some(&r) = rows.iter().find(|&&r| r as usize >= n) {
+            return Err(JsError::new(&format!(
+                "sim guide {r} does not exist (layer {layer} has {n})"
+            )));
+        }
+        l.apply_rows(
+            &self.offsets[layer],
+            &self.current[layer],
+            &mut self.out[layer],
+            rows,
+        )
+        .map_err(err)
+    }
+    /// The last moved points of `layer`.
+    pub fn moved(&self, layer: usize) -> Result<Vec<f32>, JsError> {
+        self.out
+            .get(layer)
+            .cloned()
+            .ok_or_else(|| JsError::new(&format!("layer index {layer} does not exist")))
+    }
+    /// Resets every sculpt of `layer` to the rest shape.
+    #[wasm_bindgen(js_name = resetSculpt)]
+    pub fn reset_sculpt(&mut self, layer: usize) -> Result<(), JsError> {
+        self.mover.layer_mut(layer).map_err(err)?.reset_sculpt();
+        Ok(())
     }
 }

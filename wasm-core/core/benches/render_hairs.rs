@@ -10,7 +10,9 @@ fn bench(c: &mut Criterion) {
     let groom = generate(&DemoParams::default(), &mut NoProgress).expect("demo");
     let mut g = c.benchmark_group("production");
     g.sample_size(10);
-    g.bench_function("demo_generate_12k_guides", |b| b.iter(|| generate(&DemoParams::default(), &mut NoProgress).expect("demo")));
+    g.bench_function("demo_generate_12k_guides", |b| {
+        b.iter(|| generate(&DemoParams::default(), &mut NoProgress).expect("demo"))
+    });
     g.bench_function("scatter_bind_2M_render_hairs", |b| {
         b.iter(|| render_hairs::build(&groom, 2_000_000, 1, &mut NoProgress).expect("render hairs"))
     });

@@ -17,23 +17,35 @@ impl CurveSet {
             return Err(CurveError::PointsNotXyz { len: points.len() });
         }
         if offsets.is_empty() || offsets[0] != 0 {
-            return Err(CurveError::BadOffsets { reason: "the first offset must be 0" });
+            return Err(CurveError::BadOffsets {
+                reason: "the first offset must be 0",
+            });
         }
         if *offsets.last().unwrap_or(&0) as usize != points.len() / 3 {
-            return Err(CurveError::BadOffsets { reason: "the last offset must equal the number of points" });
+            return Err(CurveError::BadOffsets {
+                reason: "the last offset must equal the number of points",
+            });
         }
         for (c, w) in offsets.windows(2).enumerate() {
             if w[1] < w[0] {
-                return Err(CurveError::BadOffsets { reason: "offsets must not decrease" });
+                return Err(CurveError::BadOffsets {
+                    reason: "offsets must not decrease",
+                });
             }
             if w[1] - w[0] < 2 {
-                return Err(CurveError::TooFewPoints { curve: c as u32, points: w[1] - w[0] });
+                return Err(CurveError::TooFewPoints {
+                    curve: c as u32,
+                    points: w[1] - w[0],
+                });
             }
         }
         if let Some(i) = points.iter().position(|x| !x.is_finite()) {
             let p = (i / 3) as u32;
             let c = offsets.partition_point(|&o| o <= p) - 1;
-            return Err(CurveError::NonFinitePoint { curve: c as u32, point: p - offsets[c] });
+            return Err(CurveError::NonFinitePoint {
+                curve: c as u32,
+                point: p - offsets[c],
+            });
         }
         Ok(Self { offsets, points })
     }
@@ -41,13 +53,20 @@ impl CurveSet {
     /// `count` curves of `points_per_curve` points each.
     pub fn uniform(points_per_curve: u32, points: Vec<f32>) -> Result<Self, CurveError> {
         let total = (points.len() / 3) as u32;
-        let n = if points_per_curve == 0 { 0 } else { total / points_per_curve };
+        let n = if points_per_curve == 0 {
+            0
+        } else {
+            total / points_per_curve
+        };
         let offsets = (0..=n).map(|c| c * points_per_curve).collect();
         Self::new(offsets, points)
     }
 
     pub fn empty() -> Self {
-        Self { offsets: vec![0], points: Vec::new() }
+        Self {
+            offsets: vec![0],
+            points: Vec::new(),
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -73,19 +92,29 @@ impl CurveSet {
     }
     /// The largest point count of any curve.
     pub fn max_points(&self) -> usize {
-        self.offsets.windows(2).map(|w| (w[1] - w[0]) as usize).max().unwrap_or(0)
+        self.offsets
+            .windows(2)
+            .map(|w| (w[1] - w[0]) as usize)
+            .max()
+            .unwrap_or(0)
     }
     #[inline]
     pub fn point(&self, c: usize, i: usize) -> DVec3 {
         let k = (self.offsets[c] as usize + i) * 3;
-        DVec3::new(self.points[k] as f64, self.points[k + 1] as f64, self.points[k + 2] as f64)
+        DVec3::new(
+            self.points[k] as f64,
+            self.points[k + 1] as f64,
+            self.points[k + 2] as f64,
+        )
     }
     pub fn root(&self, c: usize) -> DVec3 {
         self.point(c, 0)
     }
     /// Arc length of curve `c`.
     pub fn length(&self, c: usize) -> f64 {
-        (1..self.curve_len(c)).map(|i| self.point(c, i).distance(self.point(c, i - 1))).sum()
+        (1..self.curve_len(c))
+            .map(|i| self.point(c, i).distance(self.point(c, i - 1)))
+            .sum()
     }
 }
 
@@ -102,12 +131,24 @@ mod tests {
         assert!((c.length(1) - 2.0).abs() < 1e-12);
         let mut bad = pts.clone();
         bad[10] = f32::INFINITY;
-        assert_eq!(CurveSet::new(vec![0, 2, 5], bad).unwrap_err(), CurveError::NonFinitePoint { curve: 1, point: 1 });
+        assert_eq!(
+            CurveSet::new(vec![0, 2, 5], bad).unwrap_err(),
+            CurveError::NonFinitePoint { curve: 1, point: 1 }
+        );
         assert_eq!(
             CurveSet::new(vec![0, 1, 5], pts.clone()).unwrap_err(),
-            CurveError::TooFewPoints { curve: 0, points: 1 }
+            CurveError::TooFewPoints {
+                curve: 0,
+                points: 1
+            }
         );
-        assert!(matches!(CurveSet::new(vec![0, 2, 4], pts.clone()), Err(CurveError::BadOffsets { .. })));
-        assert!(matches!(CurveSet::new(vec![0, 2], pts[..4].to_vec()), Err(CurveError::PointsNotXyz { len: 4 })));
+        assert!(matches!(
+            CurveSet::new(vec![0, 2, 4], pts.clone()),
+            Err(CurveError::BadOffsets { .. })
+        ));
+        assert!(matches!(
+            CurveSet::new(vec![0, 2], pts[..4].to_vec()),
+            Err(CurveError::PointsNotXyz { len: 4 })
+        ));
     }
 }

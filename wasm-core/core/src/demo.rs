@@ -34,7 +34,11 @@ pub struct DemoParams {
 
 impl Default for DemoParams {
     fn default() -> Self {
-        Self { size: 1.0, seed: 2022, points_per_guide: 32 }
+        Self {
+            size: 1.0,
+            seed: 2022,
+            points_per_guide: 32,
+        }
     }
 }
 
@@ -76,7 +80,20 @@ const fn style(
     render_density: f32,
     color: [f32; 3],
 ) -> LayerStyle {
-    LayerStyle { name, scope, length, lift_deg, droop, lay, curl, curl_turns, clump, guide_density, render_density, color }
+    LayerStyle {
+        name,
+        scope,
+        length,
+        lift_deg,
+        droop,
+        lay,
+        curl,
+        curl_turns,
+        clump,
+        guide_density,
+        render_density,
+        color,
+    }
 }
 
 const CROWN: usize = 0;
@@ -132,7 +149,14 @@ struct VertexInfo {
 
 impl Builder {
     fn new() -> Self {
-        Self { positions: Vec::new(), offsets: vec![0], indices: Vec::new(), layer: Vec::new(), extra: Vec::new(), comb: Vec::new() }
+        Self {
+            positions: Vec::new(),
+            offsets: vec![0],
+            indices: Vec::new(),
+            layer: Vec::new(),
+            extra: Vec::new(),
+            comb: Vec::new(),
+        }
     }
 
     /// Adds a closed lat-long surface: `nu` around, `nv` rings from the
@@ -176,7 +200,15 @@ impl Builder {
         }
         for j in 1..nv - 1 {
             for i in 0..nu {
-                face(self, &[ring(j, i), ring(j, i + 1), ring(j + 1, i + 1), ring(j + 1, i)]);
+                face(
+                    self,
+                    &[
+                        ring(j, i),
+                        ring(j, i + 1),
+                        ring(j + 1, i + 1),
+                        ring(j + 1, i),
+                    ],
+                );
             }
         }
         for i in 0..nu {
@@ -185,7 +217,11 @@ impl Builder {
         // Signed volume (1/6 Σ over fan triangles of a·(b×c)); flip if inward.
         let p = |v: u32| {
             let k = v as usize * 3;
-            DVec3::new(self.positions[k] as f64, self.positions[k + 1] as f64, self.positions[k + 2] as f64)
+            DVec3::new(
+                self.positions[k] as f64,
+                self.positions[k + 1] as f64,
+                self.positions[k + 2] as f64,
+            )
         };
         let mut vol = 0.0;
         for fi in first_face..self.offsets.len() - 1 {
@@ -205,7 +241,11 @@ impl Builder {
 /// A closed lat-long mesh (for tests and fixtures).
 pub fn lat_long_mesh(nu: usize, nv: usize, f: impl Fn(f64, f64) -> DVec3) -> PolyMesh {
     let mut b = Builder::new();
-    b.add_part(nu, nv, f, |_, _, _| VertexInfo { layer: NONE, extra: NONE, comb: DVec3::ZERO });
+    b.add_part(nu, nv, f, |_, _, _| VertexInfo {
+        layer: NONE,
+        extra: NONE,
+        comb: DVec3::ZERO,
+    });
     PolyMesh::new(b.offsets, b.indices, b.positions).expect("lat-long mesh is valid")
 }
 
@@ -231,7 +271,9 @@ fn head_point(d: DVec3) -> DVec3 {
     let snout = 0.085 * (-((d.y + 0.28).powi(2) / 0.05 + d.x * d.x / 0.07)).exp() * d.z.max(0.0);
     // Cheek ruff: wider low on the sides.
     let wide = 1.0 + 0.12 * (-((d.y + 0.1).powi(2) / 0.1)).exp();
-    HEAD_C + DVec3::new(d.x * HEAD_R.x * wide, d.y * HEAD_R.y, d.z * HEAD_R.z) + DVec3::new(0.0, -0.3 * snout, snout)
+    HEAD_C
+        + DVec3::new(d.x * HEAD_R.x * wide, d.y * HEAD_R.y, d.z * HEAD_R.z)
+        + DVec3::new(0.0, -0.3 * snout, snout)
 }
 
 fn head_info(d: DVec3) -> VertexInfo {
@@ -281,7 +323,12 @@ fn build_scalp(q: f64) -> Builder {
     let r = |n: f64, min: usize| ((n * q).round() as usize).max(min);
     let mut b = Builder::new();
     // Head.
-    b.add_part(r(112.0, 16), r(72.0, 10), |u, v| head_point(sphere_dir(u, v)), |u, v, _| head_info(sphere_dir(u, v)));
+    b.add_part(
+        r(112.0, 16),
+        r(72.0, 10),
+        |u, v| head_point(sphere_dir(u, v)),
+        |u, v, _| head_info(sphere_dir(u, v)),
+    );
     // Ears.
     for side in [-1.0f64, 1.0] {
         let axis = DVec3::new(0.55 * side, 1.0, -0.15).normalize();
@@ -295,8 +342,16 @@ fn build_scalp(q: f64) -> Builder {
             r(28.0, 8),
             move |u, v| ear_point(base, axis, width, front, u, v),
             move |u, _v, _p| {
-                let layer = if (u * TAU).sin() >= 0.0 { EAR_FRONT } else { EAR_BACK };
-                VertexInfo { layer, extra: NONE, comb: axis }
+                let layer = if (u * TAU).sin() >= 0.0 {
+                    EAR_FRONT
+                } else {
+                    EAR_BACK
+                };
+                VertexInfo {
+                    layer,
+                    extra: NONE,
+                    comb: axis,
+                }
             },
         );
     }
@@ -312,9 +367,17 @@ fn build_scalp(q: f64) -> Builder {
         |u, v, _| {
             let d = sphere_dir(u, v);
             if d.z > 0.35 && d.y < 0.55 {
-                VertexInfo { layer: BELLY, extra: NONE, comb: DVec3::new(0.0, -1.0, 0.2) }
+                VertexInfo {
+                    layer: BELLY,
+                    extra: NONE,
+                    comb: DVec3::new(0.0, -1.0, 0.2),
+                }
             } else {
-                VertexInfo { layer: BACK, extra: NONE, comb: DVec3::new(0.2 * d.x, -1.0, -0.5) }
+                VertexInfo {
+                    layer: BACK,
+                    extra: NONE,
+                    comb: DVec3::new(0.2 * d.x, -1.0, -0.5),
+                }
             }
         },
     );
@@ -334,7 +397,11 @@ fn build_scalp(q: f64) -> Builder {
         |_u, v, _| {
             let (_, d) = tail_spine(v);
             let ring = ((v * 9.0).floor() as i64) % 2 == 0;
-            VertexInfo { layer: if ring { TAIL_LIGHT } else { TAIL_DARK }, extra: NONE, comb: d }
+            VertexInfo {
+                layer: if ring { TAIL_LIGHT } else { TAIL_DARK },
+                extra: NONE,
+                comb: d,
+            }
         },
     );
     b
@@ -342,7 +409,13 @@ fn build_scalp(q: f64) -> Builder {
 
 /// Generates the demo groom.
 pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groom, GroomError> {
-    check_range("size", params.size, 1e-4, 1.0, "a fraction of the full demo in (0, 1]")?;
+    check_range(
+        "size",
+        params.size,
+        1e-4,
+        1.0,
+        "a fraction of the full demo in (0, 1]",
+    )?;
     if !(2..=256).contains(&params.points_per_guide) {
         return Err(GroomError::InvalidParameter {
             name: "points_per_guide",
@@ -360,7 +433,9 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
 
     let mut rng = Rng::new(params.seed);
     let phase: [f64; 6] = std::array::from_fn(|_| rng.range(0.0, TAU));
-    let areas: Vec<f64> = (0..scalp.triangles().len()).map(|t| scalp.triangle_area(t)).collect();
+    let areas: Vec<f64> = (0..scalp.triangles().len())
+        .map(|t| scalp.triangle_area(t))
+        .collect();
 
     // Density maps: the layer's region with a gentle noise.
     let densities: Vec<Vec<f32>> = (0..STYLES.len())
@@ -385,7 +460,9 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
                 .triangles()
                 .iter()
                 .enumerate()
-                .map(|(t, tri)| areas[t] * tri.iter().map(|&v| d[v as usize] as f64).sum::<f64>() / 3.0)
+                .map(|(t, tri)| {
+                    areas[t] * tri.iter().map(|&v| d[v as usize] as f64).sum::<f64>() / 3.0
+                })
                 .sum();
             w * s.guide_density
         })
@@ -394,7 +471,10 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
     // Guide counts: largest-remainder split of the total, at least 3 per layer.
     let total = ((FULL_SIM_GUIDES as f64 * params.size).round() as usize).max(3 * STYLES.len());
     let wsum: f64 = region_weight.iter().sum();
-    let mut counts: Vec<usize> = region_weight.iter().map(|w| ((w / wsum) * total as f64).floor() as usize).collect();
+    let mut counts: Vec<usize> = region_weight
+        .iter()
+        .map(|w| ((w / wsum) * total as f64).floor() as usize)
+        .collect();
     let mut order: Vec<usize> = (0..STYLES.len()).collect();
     order.sort_by(|&a, &b| {
         let fa = (region_weight[a] / wsum) * total as f64 - counts[a] as f64;
@@ -412,13 +492,23 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
     let ppg = params.points_per_guide as usize;
     let mut layers = Vec::with_capacity(STYLES.len());
     for (li, st) in STYLES.iter().enumerate() {
-        progress.report("growing sim guides", 0.15 + 0.8 * li as f32 / STYLES.len() as f32);
+        progress.report(
+            "growing sim guides",
+            0.15 + 0.8 * li as f32 / STYLES.len() as f32,
+        );
         let n = counts[li];
         let w = region_weight[li] / st.guide_density;
         // Oversample, then take the first n by random key (a uniform subset).
         let mut scale = 1.2 * n as f64 / w + 1.0;
         let roots = loop {
-            let mut r = scatter_layer(&scalp, &areas, &densities[li], scale, params.seed, 1000 + li as u64);
+            let mut r = scatter_layer(
+                &scalp,
+                &areas,
+                &densities[li],
+                scale,
+                params.seed,
+                1000 + li as u64,
+            );
             r.sort_unstable_by_key(|r| r.key);
             if r.len() >= n {
                 break r;
@@ -435,7 +525,9 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
             let x = scalp.triangle_point(t, u, v);
             let nrm = scalp.triangle_normal(t, u, v);
             let tri = scalp.triangles()[t];
-            let comb = comb_of[tri[0] as usize] * (1.0 - u - v) + comb_of[tri[1] as usize] * u + comb_of[tri[2] as usize] * v;
+            let comb = comb_of[tri[0] as usize] * (1.0 - u - v)
+                + comb_of[tri[1] as usize] * u
+                + comb_of[tri[2] as usize] * v;
             let mut g = Rng::new(hash3(params.seed, li as u64, gi as u64));
             curves.push(grow(st, x, nrm, comb, ppg, &mut g, li == WHISKERS));
             bindings.triangle.push(r.triangle);
@@ -450,8 +542,10 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
                 points.extend([p.x as f32, p.y as f32, p.z as f32]);
             }
         }
-        let curves = CurveSet::uniform(ppg as u32, points)
-            .map_err(|error| GroomError::Curves { layer: st.name.to_string(), error })?;
+        let curves = CurveSet::uniform(ppg as u32, points).map_err(|error| GroomError::Curves {
+            layer: st.name.to_string(),
+            error,
+        })?;
         layers.push(Layer {
             name: st.name.to_string(),
             scope: st.scope,
@@ -468,7 +562,15 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
 }
 
 /// Grows one guide from root `x` with surface normal `n`.
-fn grow(st: &LayerStyle, x: DVec3, n: DVec3, comb: DVec3, points: usize, rng: &mut Rng, stiff: bool) -> Vec<DVec3> {
+fn grow(
+    st: &LayerStyle,
+    x: DVec3,
+    n: DVec3,
+    comb: DVec3,
+    points: usize,
+    rng: &mut Rng,
+    stiff: bool,
+) -> Vec<DVec3> {
     let mut t0 = comb - n * comb.dot(n);
     if t0.length_squared() < 1e-12 {
         t0 = n.any_orthonormal_vector();
@@ -501,7 +603,8 @@ fn grow(st: &LayerStyle, x: DVec3, n: DVec3, comb: DVec3, points: usize, rng: &m
         for (j, q) in out.iter_mut().enumerate() {
             let s = j as f64 / segs;
             let a = TAU * st.curl_turns * s + phase;
-            let off = (side * (a.cos() - phase.cos()) + up * (a.sin() - phase.sin())) * (curl * s.min(1.0));
+            let off = (side * (a.cos() - phase.cos()) + up * (a.sin() - phase.sin()))
+                * (curl * s.min(1.0));
             *q += off;
         }
     }
@@ -511,7 +614,9 @@ fn grow(st: &LayerStyle, x: DVec3, n: DVec3, comb: DVec3, points: usize, rng: &m
 /// Pulls each guide's tip towards the nearest clump centre.
 fn clump(curves: &mut [Vec<DVec3>], strength: f64, seed: u64) {
     let n = curves.len();
-    let centres: Vec<usize> = (0..n).filter(|&i| unit_f64(hash3(seed, i as u64, 77)) < 0.12).collect();
+    let centres: Vec<usize> = (0..n)
+        .filter(|&i| unit_f64(hash3(seed, i as u64, 77)) < 0.12)
+        .collect();
     if centres.is_empty() {
         return;
     }
@@ -540,7 +645,12 @@ impl Groom {
             .map(|v| {
                 let mut best = (0.0f32, u16::MAX);
                 for (l, layer) in self.layers.iter().enumerate() {
-                    let d = layer.density[v] * if layer.render_density < 0.1 { 0.01 } else { 1.0 };
+                    let d = layer.density[v]
+                        * if layer.render_density < 0.1 {
+                            0.01
+                        } else {
+                            1.0
+                        };
                     if d > best.0 {
                         best = (d, l as u16);
                     }
@@ -580,7 +690,10 @@ mod tests {
             assert!(l.curves.len() >= 3, "{}", l.name);
         }
         let c = g.scalp.face_degree_counts();
-        assert!(c.quads as f64 > 0.9 * g.scalp.face_count() as f64, "quad-dominant: {c:?}");
+        assert!(
+            c.quads as f64 > 0.9 * g.scalp.face_count() as f64,
+            "quad-dominant: {c:?}"
+        );
         let v = g.scalp.vertex_count();
         assert!((15_000..=25_000).contains(&v), "{v} vertices");
         assert_eq!(g.scalp.face_components().1, 5, "head, two ears, body, tail");
@@ -588,7 +701,10 @@ mod tests {
 
     #[test]
     fn same_seed_same_groom_and_seed_matters() {
-        let p = DemoParams { size: 0.02, ..DemoParams::default() };
+        let p = DemoParams {
+            size: 0.02,
+            ..DemoParams::default()
+        };
         let a = generate(&p, &mut NoProgress).unwrap();
         let b = generate(&p, &mut NoProgress).unwrap();
         for (la, lb) in a.layers.iter().zip(&b.layers) {
@@ -600,32 +716,80 @@ mod tests {
 
     #[test]
     fn roots_lie_on_the_scalp_and_hairs_grow_outward() {
-        let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let g = generate(
+            &DemoParams {
+                size: 0.05,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap();
         let cp = ClosestPoint::new(&g.scalp);
         for l in &g.layers {
             let rebound = RootBindings::bind(&cp, &l.curves);
-            assert!(rebound.report().max_distance < 1e-6, "{}: {:?}", l.name, rebound.report());
+            assert!(
+                rebound.report().max_distance < 1e-6,
+                "{}: {:?}",
+                l.name,
+                rebound.report()
+            );
             for c in 0..l.curves.len() {
                 let t = l.roots.triangle[c] as usize;
-                let n = g.scalp.triangle_normal(t, l.roots.uv[2 * c] as f64, l.roots.uv[2 * c + 1] as f64);
+                let n = g.scalp.triangle_normal(
+                    t,
+                    l.roots.uv[2 * c] as f64,
+                    l.roots.uv[2 * c + 1] as f64,
+                );
                 let first = l.curves.point(c, 1) - l.curves.point(c, 0);
-                assert!(first.normalize().dot(n) > 0.0, "{} guide {c} grows into the scalp", l.name);
+                assert!(
+                    first.normalize().dot(n) > 0.0,
+                    "{} guide {c} grows into the scalp",
+                    l.name
+                );
             }
         }
     }
 
     #[test]
     fn bad_parameters_are_named() {
-        let e = generate(&DemoParams { size: f64::NAN, ..DemoParams::default() }, &mut NoProgress).unwrap_err();
+        let e = generate(
+            &DemoParams {
+                size: f64::NAN,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("'size'"), "{e}");
-        let e = generate(&DemoParams { points_per_guide: 1, ..DemoParams::default() }, &mut NoProgress).unwrap_err();
+        let e = generate(
+            &DemoParams {
+                points_per_guide: 1,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("points_per_guide"), "{e}");
-        assert!(generate(&DemoParams { size: 2.0, ..DemoParams::default() }, &mut NoProgress).is_err());
+        assert!(generate(
+            &DemoParams {
+                size: 2.0,
+                ..DemoParams::default()
+            },
+            &mut NoProgress
+        )
+        .is_err());
     }
 
     #[test]
     fn every_layer_has_a_density_region_and_the_ears_are_two_sided() {
-        let g = generate(&DemoParams { size: 0.02, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let g = generate(
+            &DemoParams {
+                size: 0.02,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap();
         let dom = g.dominant_layer_per_vertex();
         for (l, layer) in g.layers.iter().enumerate() {
             assert!(layer.density.iter().any(|&d| d > 0.0), "{}", layer.name);

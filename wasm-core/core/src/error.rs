@@ -17,7 +17,11 @@ pub enum MeshError {
     /// A face has fewer than three corners.
     FaceTooSmall { face: u32, degree: u32 },
     /// A face refers to a vertex that does not exist.
-    IndexOutOfRange { face: u32, index: u32, vertex_count: u32 },
+    IndexOutOfRange {
+        face: u32,
+        index: u32,
+        vertex_count: u32,
+    },
     /// A face lists the same vertex twice.
     RepeatedIndex { face: u32, vertex: u32 },
     /// A face has (numerically) zero area.
@@ -74,13 +78,21 @@ pub enum CurveError {
 impl fmt::Display for CurveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::PointsNotXyz { len } => write!(f, "curve points: {len} floats is not a multiple of 3"),
+            Self::PointsNotXyz { len } => {
+                write!(f, "curve points: {len} floats is not a multiple of 3")
+            }
             Self::BadOffsets { reason } => write!(f, "curve offsets: {reason}"),
             Self::NonFinitePoint { curve, point } => {
-                write!(f, "curve {curve} point {point} has a NaN or infinite coordinate")
+                write!(
+                    f,
+                    "curve {curve} point {point} has a NaN or infinite coordinate"
+                )
             }
             Self::TooFewPoints { curve, points } => {
-                write!(f, "curve {curve} has {points} point(s); a curve needs at least 2")
+                write!(
+                    f,
+                    "curve {curve} has {points} point(s); a curve needs at least 2"
+                )
             }
         }
     }
@@ -92,17 +104,37 @@ impl std::error::Error for CurveError {}
 #[derive(Debug, Clone, PartialEq)]
 pub enum GroomError {
     Mesh(MeshError),
-    Curves { layer: String, error: CurveError },
+    Curves {
+        layer: String,
+        error: CurveError,
+    },
     /// A parameter is outside its documented range.
-    InvalidParameter { name: &'static str, value: f64, expected: &'static str },
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
     /// A layer has no curves where curves are required.
-    EmptyLayer { layer: String },
+    EmptyLayer {
+        layer: String,
+    },
     /// A layer index does not exist.
-    NoSuchLayer { index: usize, layers: usize },
+    NoSuchLayer {
+        index: usize,
+        layers: usize,
+    },
     /// A per-vertex array does not match the scalp.
-    LengthMismatch { what: &'static str, expected: usize, got: usize },
+    LengthMismatch {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
     /// Too many elements for a 16-bit guide index or a sane memory budget.
-    TooMany { what: &'static str, count: u64, limit: u64 },
+    TooMany {
+        what: &'static str,
+        count: u64,
+        limit: u64,
+    },
 }
 
 impl fmt::Display for GroomError {
@@ -110,17 +142,30 @@ impl fmt::Display for GroomError {
         match self {
             Self::Mesh(e) => write!(f, "scalp: {e}"),
             Self::Curves { layer, error } => write!(f, "layer '{layer}': {error}"),
-            Self::InvalidParameter { name, value, expected } => {
+            Self::InvalidParameter {
+                name,
+                value,
+                expected,
+            } => {
                 write!(f, "parameter '{name}' is {value}; expected {expected}")
             }
             Self::EmptyLayer { layer } => write!(f, "layer '{layer}' has no curves"),
             Self::NoSuchLayer { index, layers } => {
-                write!(f, "layer index {index} does not exist (the groom has {layers} layers)")
+                write!(
+                    f,
+                    "layer index {index} does not exist (the groom has {layers} layers)"
+                )
             }
-            Self::LengthMismatch { what, expected, got } => {
+            Self::LengthMismatch {
+                what,
+                expected,
+                got,
+            } => {
                 write!(f, "{what}: expected {expected} values, got {got}")
             }
-            Self::TooMany { what, count, limit } => write!(f, "{count} {what} is more than the limit of {limit}"),
+            Self::TooMany { what, count, limit } => {
+                write!(f, "{count} {what} is more than the limit of {limit}")
+            }
         }
     }
 }
@@ -134,10 +179,20 @@ impl From<MeshError> for GroomError {
 }
 
 /// Checks that a float parameter is finite and within `[lo, hi]`.
-pub fn check_range(name: &'static str, value: f64, lo: f64, hi: f64, expected: &'static str) -> Result<(), GroomError> {
+pub fn check_range(
+    name: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    expected: &'static str,
+) -> Result<(), GroomError> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
-        Err(GroomError::InvalidParameter { name, value, expected })
+        Err(GroomError::InvalidParameter {
+            name,
+            value,
+            expected,
+        })
     }
 }

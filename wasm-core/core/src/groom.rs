@@ -46,7 +46,9 @@ impl Role {
         }
     }
     pub fn parse(s: &str) -> Option<Self> {
-        [Role::Sim, Role::Style, Role::Render].into_iter().find(|x| x.name() == s)
+        [Role::Sim, Role::Style, Role::Render]
+            .into_iter()
+            .find(|x| x.name() == s)
     }
 }
 
@@ -154,7 +156,12 @@ impl Groom {
                     got: l.roots.len(),
                 });
             }
-            if let Some(&t) = l.roots.triangle.iter().find(|&&t| t as usize >= scalp.triangles().len()) {
+            if let Some(&t) = l
+                .roots
+                .triangle
+                .iter()
+                .find(|&&t| t as usize >= scalp.triangles().len())
+            {
                 return Err(GroomError::InvalidParameter {
                     name: "root triangle",
                     value: t as f64,
@@ -166,11 +173,18 @@ impl Groom {
     }
 
     pub fn layer(&self, index: usize) -> Result<&Layer, GroomError> {
-        self.layers.get(index).ok_or(GroomError::NoSuchLayer { index, layers: self.layers.len() })
+        self.layers.get(index).ok_or(GroomError::NoSuchLayer {
+            index,
+            layers: self.layers.len(),
+        })
     }
 
     pub fn sim_guide_count(&self) -> usize {
-        self.layers.iter().filter(|l| l.role == Role::Sim).map(|l| l.curves.len()).sum()
+        self.layers
+            .iter()
+            .filter(|l| l.role == Role::Sim)
+            .map(|l| l.curves.len())
+            .sum()
     }
 }
 

@@ -46,8 +46,15 @@ pub fn wendland_c2(t: f64) -> f64 {
 
 impl GuideIndex {
     pub fn new(roots: Vec<DVec3>) -> Self {
-        let pts = roots.iter().enumerate().map(|(i, p)| GuidePoint::new(p.to_array(), i as u32)).collect();
-        Self { tree: RTree::bulk_load(pts), roots }
+        let pts = roots
+            .iter()
+            .enumerate()
+            .map(|(i, p)| GuidePoint::new(p.to_array(), i as u32))
+            .collect();
+        Self {
+            tree: RTree::bulk_load(pts),
+            roots,
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -109,7 +116,11 @@ impl GuideIndex {
         if n > K {
             let dmax = best[K].0.sqrt();
             for k in 0..K {
-                weights[k] = if dmax > 0.0 { wendland_c2(best[k].0.sqrt() / dmax) } else { 0.0 };
+                weights[k] = if dmax > 0.0 {
+                    wendland_c2(best[k].0.sqrt() / dmax)
+                } else {
+                    0.0
+                };
             }
         }
         if weights.iter().sum::<f64>() <= 0.0 {
@@ -140,7 +151,12 @@ pub fn rotate_min_arc(a: DVec3, b: DVec3, x: DVec3) -> DVec3 {
     let c = a.dot(b);
     if c <= -1.0 + 1e-12 {
         // 180°: rotate about a deterministic axis ⟂ a.
-        let axis = if a.x.abs() > 0.9 { a.cross(DVec3::Y) } else { a.cross(DVec3::X) }.normalize();
+        let axis = if a.x.abs() > 0.9 {
+            a.cross(DVec3::Y)
+        } else {
+            a.cross(DVec3::X)
+        }
+        .normalize();
         return 2.0 * axis.dot(x) * axis - x;
     }
     x * c + v.cross(x) + v * (v.dot(x) / (1.0 + c))
@@ -176,7 +192,9 @@ pub fn quantize_weights(w: &[f64; K]) -> [u16; K] {
         q[k] = (w[k].clamp(0.0, 1.0) * 65535.0).round() as u16;
         sum += q[k] as i64;
     }
-    let largest = (0..K).max_by(|&a, &b| w[a].total_cmp(&w[b]).then(b.cmp(&a))).unwrap_or(0);
+    let largest = (0..K)
+        .max_by(|&a, &b| w[a].total_cmp(&w[b]).then(b.cmp(&a)))
+        .unwrap_or(0);
     q[largest] = (q[largest] as i64 + 65535 - sum).clamp(0, 65535) as u16;
     q
 }
@@ -188,7 +206,9 @@ mod tests {
 
     fn random_points(n: usize, seed: u64) -> Vec<DVec3> {
         let mut r = Rng::new(seed);
-        (0..n).map(|_| DVec3::new(r.uniform(), r.uniform(), 0.1 * r.uniform())).collect()
+        (0..n)
+            .map(|_| DVec3::new(r.uniform(), r.uniform(), 0.1 * r.uniform()))
+            .collect()
     }
 
     #[test]
@@ -205,7 +225,12 @@ mod tests {
             let x = c + DVec3::new(r.range(-0.7, 0.7), r.range(-0.7, 0.7), 0.0) * radius;
             let b = idx.bind_with(x, &cand);
             let mut order: Vec<u32> = (0..roots.len() as u32).collect();
-            order.sort_by(|&a, &b| roots[a as usize].distance_squared(x).total_cmp(&roots[b as usize].distance_squared(x)).then(a.cmp(&b)));
+            order.sort_by(|&a, &b| {
+                roots[a as usize]
+                    .distance_squared(x)
+                    .total_cmp(&roots[b as usize].distance_squared(x))
+                    .then(a.cmp(&b))
+            });
             assert_eq!(&b.guides[..], &order[..K], "seed 12");
             assert!((b.weights.iter().sum::<f64>() - 1.0).abs() < 1e-12);
             assert!(b.weights.windows(2).all(|w| w[0] >= w[1]));
@@ -220,7 +245,11 @@ mod tests {
         let idx = GuideIndex::new(roots.clone());
         let field = |x: DVec3| {
             let b = idx.bind(x);
-            b.guides.iter().zip(b.weights).map(|(&g, w)| w * roots[g as usize].x).sum::<f64>()
+            b.guides
+                .iter()
+                .zip(b.weights)
+                .map(|(&g, w)| w * roots[g as usize].x)
+                .sum::<f64>()
         };
         let n = 4000;
         let mut max_jump = 0.0f64;

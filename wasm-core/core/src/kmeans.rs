@@ -34,7 +34,10 @@ pub fn kmeans_plusplus(points: &[DVec3], k: usize, rng: &mut Rng) -> Vec<usize> 
     let mut chosen = Vec::with_capacity(k);
     let first = ((rng.uniform() * n as f64) as usize).min(n - 1);
     chosen.push(first);
-    let mut d2: Vec<f64> = points.iter().map(|p| p.distance_squared(points[first])).collect();
+    let mut d2: Vec<f64> = points
+        .iter()
+        .map(|p| p.distance_squared(points[first]))
+        .collect();
     let mut pot: f64 = d2.iter().sum();
     let trials = 2 + (k as f64).ln().floor() as usize;
     let mut cum = vec![0.0; n];
@@ -72,7 +75,11 @@ pub fn lloyd(points: &[DVec3], mut centers: Vec<DVec3>) -> KMeans {
     let n = points.len();
     let k = centers.len();
     let mean = points.iter().copied().sum::<DVec3>() / n as f64;
-    let var = points.iter().map(|p| (*p - mean) * (*p - mean)).sum::<DVec3>() / n as f64;
+    let var = points
+        .iter()
+        .map(|p| (*p - mean) * (*p - mean))
+        .sum::<DVec3>()
+        / n as f64;
     let tol = TOL * (var.x + var.y + var.z) / 3.0;
     let mut labels = vec![0u32; n];
     let assign = |centers: &[DVec3], labels: &mut [u32]| {
@@ -101,19 +108,31 @@ pub fn lloyd(points: &[DVec3], mut centers: Vec<DVec3>) -> KMeans {
             sums[labels[i] as usize] += *p;
             counts[labels[i] as usize] += 1;
         }
-        let mut new_centers: Vec<DVec3> =
-            (0..k).map(|c| if counts[c] > 0 { sums[c] / counts[c] as f64 } else { centers[c] }).collect();
+        let mut new_centers: Vec<DVec3> = (0..k)
+            .map(|c| {
+                if counts[c] > 0 {
+                    sums[c] / counts[c] as f64
+                } else {
+                    centers[c]
+                }
+            })
+            .collect();
         // Empty clusters: relocate to the points farthest from their centres.
         let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
         if !empty.is_empty() {
-            let mut far: Vec<(f64, usize)> =
-                (0..n).map(|i| (points[i].distance_squared(centers[labels[i] as usize]), i)).collect();
+            let mut far: Vec<(f64, usize)> = (0..n)
+                .map(|i| (points[i].distance_squared(centers[labels[i] as usize]), i))
+                .collect();
             far.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
             for (e, &(_, i)) in empty.iter().zip(&far) {
                 new_centers[*e] = points[i];
             }
         }
-        let shift: f64 = centers.iter().zip(&new_centers).map(|(a, b)| a.distance_squared(*b)).sum();
+        let shift: f64 = centers
+            .iter()
+            .zip(&new_centers)
+            .map(|(a, b)| a.distance_squared(*b))
+            .sum();
         centers = new_centers;
         let changed = assign(&centers, &mut labels);
         if !changed {
@@ -125,8 +144,17 @@ pub fn lloyd(points: &[DVec3], mut centers: Vec<DVec3>) -> KMeans {
         }
     }
     let _ = converged_strict;
-    let inertia = points.iter().zip(&labels).map(|(p, &l)| p.distance_squared(centers[l as usize])).sum();
-    KMeans { centers, labels, inertia, iterations }
+    let inertia = points
+        .iter()
+        .zip(&labels)
+        .map(|(p, &l)| p.distance_squared(centers[l as usize]))
+        .sum();
+    KMeans {
+        centers,
+        labels,
+        inertia,
+        iterations,
+    }
 }
 
 /// k-means++ then Lloyd.
@@ -146,14 +174,22 @@ pub fn representatives(points: &[DVec3], km: &KMeans) -> Vec<u32> {
             best[c] = (d, i as u32);
         }
     }
-    let mut reps: Vec<u32> = best.into_iter().filter(|b| b.1 != u32::MAX).map(|b| b.1).collect();
+    let mut reps: Vec<u32> = best
+        .into_iter()
+        .filter(|b| b.1 != u32::MAX)
+        .map(|b| b.1)
+        .collect();
     reps.sort_unstable();
     reps
 }
 
 /// Style guides per layer at `percent` (0 < percent ≤ 100): the indices of
 /// the chosen sim guides of each sim layer (empty for other layers).
-pub fn select_style_guides(groom: &Groom, percent: f64, seed: u64) -> Result<Vec<Vec<u32>>, GroomError> {
+pub fn select_style_guides(
+    groom: &Groom,
+    percent: f64,
+    seed: u64,
+) -> Result<Vec<Vec<u32>>, GroomError> {
     check_range("percent", percent, 1e-9, 100.0, "a percentage in (0, 100]")?;
     let p = percent / 100.0;
     groom
@@ -182,8 +218,14 @@ mod tests {
     #[test]
     fn separated_blobs_are_found() {
         let mut r = Rng::new(1);
-        let centres = [DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0), DVec3::new(0.0, 10.0, 0.0)];
-        let pts: Vec<DVec3> = (0..300).map(|i| centres[i % 3] + DVec3::new(r.normal(), r.normal(), r.normal()) * 0.1).collect();
+        let centres = [
+            DVec3::ZERO,
+            DVec3::new(10.0, 0.0, 0.0),
+            DVec3::new(0.0, 10.0, 0.0),
+        ];
+        let pts: Vec<DVec3> = (0..300)
+            .map(|i| centres[i % 3] + DVec3::new(r.normal(), r.normal(), r.normal()) * 0.1)
+            .collect();
         let km = kmeans(&pts, 3, 5);
         for i in 0..300 {
             assert_eq!(km.labels[i], km.labels[i % 3], "point {i}");
@@ -193,7 +235,14 @@ mod tests {
 
     #[test]
     fn style_guides_are_distinct_per_layer_and_deterministic() {
-        let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let g = generate(
+            &DemoParams {
+                size: 0.05,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap();
         let s = select_style_guides(&g, 5.0, 7).unwrap();
         assert_eq!(s, select_style_guides(&g, 5.0, 7).unwrap());
         for (l, sel) in g.layers.iter().zip(&s) {

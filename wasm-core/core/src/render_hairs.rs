@@ -50,7 +50,10 @@ impl RenderHairs {
     }
     /// Root `(u, v)` of hair `h` as decoded by the shader.
     pub fn uv_f64(&self, h: usize) -> (f64, f64) {
-        (self.uv[2 * h] as f64 / 65535.0, self.uv[2 * h + 1] as f64 / 65535.0)
+        (
+            self.uv[2 * h] as f64 / 65535.0,
+            self.uv[2 * h + 1] as f64 / 65535.0,
+        )
     }
 }
 
@@ -62,7 +65,16 @@ fn radix_sort_by_key_top32(v: &mut Vec<Packed>, spare: &mut Vec<Packed>) {
         return;
     }
     spare.clear();
-    spare.resize(v.len(), Packed { key: 0, triangle: 0, uv: [0; 2], guides: [0; K], weights: [0; K] });
+    spare.resize(
+        v.len(),
+        Packed {
+            key: 0,
+            triangle: 0,
+            uv: [0; 2],
+            guides: [0; K],
+            weights: [0; K],
+        },
+    );
     for pass in 0..4 {
         let shift = 32 + 8 * pass;
         let mut count = [0usize; 257];
@@ -92,8 +104,22 @@ struct Packed {
 }
 
 /// Scatters about `count` render hairs and binds each to its layer's guides.
-pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) -> Result<RenderHairs, GroomError> {
-    let roots = scatter_in_triangle_order(groom, count, seed, &mut SubProgress { parent: progress, start: 0.0, end: 0.2 })?;
+pub fn build(
+    groom: &Groom,
+    count: u64,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<RenderHairs, GroomError> {
+    let roots = scatter_in_triangle_order(
+        groom,
+        count,
+        seed,
+        &mut SubProgress {
+            parent: progress,
+            start: 0.0,
+            end: 0.2,
+        },
+    )?;
     let total: usize = roots.iter().map(|r| r.len()).sum();
     let mesh = &groom.scalp;
     let mut out = RenderHairs {
@@ -108,7 +134,10 @@ pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) 
     let mut records: Vec<Packed> = Vec::new();
     let mut spare: Vec<Packed> = Vec::new();
     for (li, layer_roots) in roots.iter().enumerate() {
-        progress.report("binding render hairs", 0.2 + 0.8 * li as f32 / roots.len() as f32);
+        progress.report(
+            "binding render hairs",
+            0.2 + 0.8 * li as f32 / roots.len() as f32,
+        );
         let layer = &groom.layers[li];
         if !layer_roots.is_empty() {
             if layer.curves.len() > u16::MAX as usize + 1 {
@@ -118,7 +147,11 @@ pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) 
                     limit: u16::MAX as u64 + 1,
                 });
             }
-            let index = GuideIndex::new((0..layer.curves.len()).map(|c| layer.curves.root(c)).collect());
+            let index = GuideIndex::new(
+                (0..layer.curves.len())
+                    .map(|c| layer.curves.root(c))
+                    .collect(),
+            );
             records.clear();
             records.reserve(layer_roots.len());
             // Roots arrive in triangle order: one candidate query per triangle.
@@ -130,7 +163,10 @@ pub fn build(groom: &Groom, count: u64, seed: u64, progress: &mut dyn Progress) 
                     let [a, b, c] = mesh.triangles()[t];
                     let (pa, pb, pc) = (mesh.position(a), mesh.position(b), mesh.position(c));
                     let centre = (pa + pb + pc) / 3.0;
-                    let radius = centre.distance(pa).max(centre.distance(pb)).max(centre.distance(pc));
+                    let radius = centre
+                        .distance(pa)
+                        .max(centre.distance(pb))
+                        .max(centre.distance(pc));
                     index.candidates(centre, radius, &mut cand);
                 }
                 let (u, v) = (r.u as f64, r.v as f64);
@@ -165,7 +201,11 @@ pub fn guide_root_normals(groom: &Groom, layer: usize) -> Result<Vec<f32>, Groom
     let l = groom.layer(layer)?;
     let mut out = Vec::with_capacity(3 * l.roots.len());
     for c in 0..l.roots.len() {
-        let n = groom.scalp.triangle_normal(l.roots.triangle[c] as usize, l.roots.uv[2 * c] as f64, l.roots.uv[2 * c + 1] as f64);
+        let n = groom.scalp.triangle_normal(
+            l.roots.triangle[c] as usize,
+            l.roots.uv[2 * c] as f64,
+            l.roots.uv[2 * c + 1] as f64,
+        );
         out.extend([n.x as f32, n.y as f32, n.z as f32]);
     }
     Ok(out)
@@ -180,14 +220,25 @@ mod tests {
 
     #[test]
     fn packs_24_bytes_per_hair_and_matches_a_direct_binding() {
-        let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let g = generate(
+            &DemoParams {
+                size: 0.03,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap();
         let rh = build(&g, 20_000, 3, &mut NoProgress).unwrap();
         assert_eq!(BYTES_PER_HAIR, 24);
         assert_eq!(rh.instance_bytes(), rh.len() * BYTES_PER_HAIR);
         assert_eq!(*rh.layer_start.last().unwrap() as usize, rh.len());
         for li in 0..g.layers.len() {
             let layer = &g.layers[li];
-            let index = GuideIndex::new((0..layer.curves.len()).map(|c| layer.curves.root(c)).collect());
+            let index = GuideIndex::new(
+                (0..layer.curves.len())
+                    .map(|c| layer.curves.root(c))
+                    .collect(),
+            );
             let (s, e) = (rh.layer_start[li] as usize, rh.layer_start[li + 1] as usize);
             for h in (s..e).step_by(7) {
                 let w: u32 = rh.weights[4 * h..4 * h + 4].iter().map(|&w| w as u32).sum();
@@ -198,7 +249,10 @@ mod tests {
                 let (u, v) = rh.uv_f64(h);
                 let x = g.scalp.triangle_point(t, u, v);
                 let direct = index.bind(x);
-                let packed: Vec<u32> = rh.guides[4 * h..4 * h + 4].iter().map(|&g| g as u32).collect();
+                let packed: Vec<u32> = rh.guides[4 * h..4 * h + 4]
+                    .iter()
+                    .map(|&g| g as u32)
+                    .collect();
                 // Quantised uv moves x by < 1e-4 of a triangle: the nearest guide agrees.
                 assert_eq!(packed[0], direct.guides[0], "layer {} hair {h}", layer.name);
                 assert!(packed.iter().all(|&g| (g as usize) < layer.curves.len()));
@@ -208,7 +262,14 @@ mod tests {
 
     #[test]
     fn a_hair_blends_its_guides_shapes() {
-        let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+        let g = generate(
+            &DemoParams {
+                size: 0.03,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap();
         let rh = build(&g, 2_000, 3, &mut NoProgress).unwrap();
         let li = 0;
         let layer = &g.layers[li];
@@ -228,12 +289,23 @@ mod tests {
             n,
             &b,
             |g| layer.curves.point(g as usize, last) - layer.curves.root(g as usize),
-            |g| DVec3::new(normals[3 * g as usize] as f64, normals[3 * g as usize + 1] as f64, normals[3 * g as usize + 2] as f64),
+            |g| {
+                DVec3::new(
+                    normals[3 * g as usize] as f64,
+                    normals[3 * g as usize + 1] as f64,
+                    normals[3 * g as usize + 2] as f64,
+                )
+            },
         );
         // The tip is about one hair length from the root.
-        let mean_len: f64 = (0..layer.curves.len()).map(|c| layer.curves.point(c, last).distance(layer.curves.root(c))).sum::<f64>()
+        let mean_len: f64 = (0..layer.curves.len())
+            .map(|c| layer.curves.point(c, last).distance(layer.curves.root(c)))
+            .sum::<f64>()
             / layer.curves.len() as f64;
         let d = tip.distance(x);
-        assert!(d > 0.3 * mean_len && d < 1.5 * mean_len, "{d} vs {mean_len}");
+        assert!(
+            d > 0.3 * mean_len && d < 1.5 * mean_len,
+            "{d} vs {mean_len}"
+        );
     }
 }

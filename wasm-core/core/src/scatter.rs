@@ -48,7 +48,11 @@ pub fn layer_weights(groom: &Groom) -> Vec<f64> {
                 .iter()
                 .enumerate()
                 .map(|(t, tri)| {
-                    let rho = tri.iter().map(|&v| l.density[v as usize] as f64).sum::<f64>() / 3.0;
+                    let rho = tri
+                        .iter()
+                        .map(|&v| l.density[v as usize] as f64)
+                        .sum::<f64>()
+                        / 3.0;
                     if rho > 0.0 {
                         mesh.triangle_area(t) * rho * r
                     } else {
@@ -84,7 +88,11 @@ pub fn scatter_in_triangle_order(
     progress: &mut dyn Progress,
 ) -> Result<Vec<Vec<ScatteredRoot>>, GroomError> {
     if count > MAX_RENDER_HAIRS {
-        return Err(GroomError::TooMany { what: "render hairs", count, limit: MAX_RENDER_HAIRS });
+        return Err(GroomError::TooMany {
+            what: "render hairs",
+            count,
+            limit: MAX_RENDER_HAIRS,
+        });
     }
     let weights = layer_weights(groom);
     let total: f64 = weights.iter().sum();
@@ -95,16 +103,38 @@ pub fn scatter_in_triangle_order(
             expected: "a positive density somewhere on a layer with sim guides",
         });
     }
-    let scale = if count == 0 { 0.0 } else { count as f64 / total };
-    check_range("render-hair density scale", scale, 0.0, f64::MAX, "a finite scale")?;
+    let scale = if count == 0 {
+        0.0
+    } else {
+        count as f64 / total
+    };
+    check_range(
+        "render-hair density scale",
+        scale,
+        0.0,
+        f64::MAX,
+        "a finite scale",
+    )?;
     let mesh = &groom.scalp;
-    let areas: Vec<f64> = (0..mesh.triangles().len()).map(|t| mesh.triangle_area(t)).collect();
+    let areas: Vec<f64> = (0..mesh.triangles().len())
+        .map(|t| mesh.triangle_area(t))
+        .collect();
     let mut out = Vec::with_capacity(groom.layers.len());
     for (li, layer) in groom.layers.iter().enumerate() {
-        progress.report("scattering render hairs", li as f32 / groom.layers.len() as f32);
+        progress.report(
+            "scattering render hairs",
+            li as f32 / groom.layers.len() as f32,
+        );
         if weights[li] > 0.0 {
             let r = layer.render_density as f64 * scale;
-            out.push(scatter_layer(mesh, &areas, &layer.density, r, seed, li as u64));
+            out.push(scatter_layer(
+                mesh,
+                &areas,
+                &layer.density,
+                r,
+                seed,
+                li as u64,
+            ));
         } else {
             out.push(Vec::new());
         }
@@ -165,7 +195,14 @@ mod tests {
     use std::collections::HashSet;
 
     fn small() -> Groom {
-        generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap()
+        generate(
+            &DemoParams {
+                size: 0.03,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -191,10 +228,15 @@ mod tests {
         let a = scatter(&g, 5_000, 9, &mut NoProgress).unwrap();
         let b = scatter(&g, 12_000, 9, &mut NoProgress).unwrap();
         for (la, lb) in a.iter().zip(&b) {
-            let set: HashSet<(u64, u32, u32, u32)> =
-                lb.iter().map(|r| (r.key, r.triangle, r.u.to_bits(), r.v.to_bits())).collect();
+            let set: HashSet<(u64, u32, u32, u32)> = lb
+                .iter()
+                .map(|r| (r.key, r.triangle, r.u.to_bits(), r.v.to_bits()))
+                .collect();
             for r in la {
-                assert!(set.contains(&(r.key, r.triangle, r.u.to_bits(), r.v.to_bits())), "hair moved: {r:?}");
+                assert!(
+                    set.contains(&(r.key, r.triangle, r.u.to_bits(), r.v.to_bits())),
+                    "hair moved: {r:?}"
+                );
             }
             assert!(lb.len() >= la.len());
         }
@@ -220,6 +262,9 @@ mod tests {
             l.density.iter_mut().for_each(|d| *d = 0.0);
         }
         assert!(scatter(&g, 10, 1, &mut NoProgress).is_err());
-        assert!(scatter(&g, 0, 1, &mut NoProgress).unwrap().iter().all(|r| r.is_empty()));
+        assert!(scatter(&g, 0, 1, &mut NoProgress)
+            .unwrap()
+            .iter()
+            .all(|r| r.is_empty()));
     }
 }

@@ -55,7 +55,12 @@ pub struct MoverOptions {
 
 impl Default for MoverOptions {
     fn default() -> Self {
-        Self { method: Method::Mover, mode: Mode::Pre, max_influences: DEFAULT_INFLUENCES, length_channel: true }
+        Self {
+            method: Method::Mover,
+            mode: Mode::Pre,
+            max_influences: DEFAULT_INFLUENCES,
+            length_channel: true,
+        }
     }
 }
 
@@ -72,7 +77,12 @@ struct SegTransform {
 
 enum Weights {
     Surface(SurfaceInterpolation),
-    Kernel { variant: KernelVariant, weights: KernelWeights, sim_frames: Vec<Frame>, style_frames: Vec<Frame> },
+    Kernel {
+        variant: KernelVariant,
+        weights: KernelWeights,
+        sim_frames: Vec<Frame>,
+        style_frames: Vec<Frame>,
+    },
 }
 
 /// The mover of one layer.
@@ -127,7 +137,10 @@ impl StyleMover {
         let frames = Frames::of_polymesh(&groom.scalp);
         let mut layers = Vec::with_capacity(groom.layers.len());
         for (li, layer) in groom.layers.iter().enumerate() {
-            progress.report("setting up the style mover", li as f32 / groom.layers.len() as f32);
+            progress.report(
+                "setting up the style mover",
+                li as f32 / groom.layers.len() as f32,
+            );
             let style = &style_sets[li];
             if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
                 layers.push(None);
@@ -164,8 +177,16 @@ impl StyleMover {
                         .collect();
                     let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
                     let sim_roots: Vec<DVec3> = (0..n).map(|c| layer.curves.root(c)).collect();
-                    let weights = KernelWeights::new(&sim_roots, style.iter().map(|&s| sim_roots[s as usize]).collect());
-                    Weights::Kernel { variant, weights, sim_frames, style_frames }
+                    let weights = KernelWeights::new(
+                        &sim_roots,
+                        style.iter().map(|&s| sim_roots[s as usize]).collect(),
+                    );
+                    Weights::Kernel {
+                        variant,
+                        weights,
+                        sim_frames,
+                        style_frames,
+                    }
                 }
             };
             let m = style.len();
@@ -188,7 +209,13 @@ impl StyleMover {
                 rest_at_sim: Vec::new(),
                 sculpt_at_sim: Vec::new(),
                 inverse: vec![Vec::new(); m],
-                transforms: vec![SegTransform { r: DMat3::IDENTITY, s: 1.0 }; m * segs],
+                transforms: vec![
+                    SegTransform {
+                        r: DMat3::IDENTITY,
+                        s: 1.0
+                    };
+                    m * segs
+                ],
                 degenerate_segments: std::cell::Cell::new(0),
             };
             lm.build_inverse(n);
@@ -206,12 +233,21 @@ impl StyleMover {
         self.layers
             .get(l)
             .and_then(|x| x.as_ref())
-            .ok_or(GroomError::NoSuchLayer { index: l, layers: self.layers.len() })
+            .ok_or(GroomError::NoSuchLayer {
+                index: l,
+                layers: self.layers.len(),
+            })
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
         let n = self.layers.len();
-        self.layers.get_mut(l).and_then(|x| x.as_mut()).ok_or(GroomError::NoSuchLayer { index: l, layers: n })
+        self.layers
+            .get_mut(l)
+            .and_then(|x| x.as_mut())
+            .ok_or(GroomError::NoSuchLayer {
+                index: l,
+                layers: n,
+            })
     }
 }
 
@@ -234,7 +270,11 @@ pub fn resample(p: &[DVec3], n: usize) -> Vec<DVec3> {
         .map(|k| {
             let s = total * k as f64 / (n - 1) as f64;
             let j = cum.partition_point(|&c| c <= s).clamp(1, p.len() - 1);
-            let t = if cum[j] > cum[j - 1] { (s - cum[j - 1]) / (cum[j] - cum[j - 1]) } else { 0.0 };
+            let t = if cum[j] > cum[j - 1] {
+                (s - cum[j - 1]) / (cum[j] - cum[j - 1])
+            } else {
+                0.0
+            };
             p[j - 1].lerp(p[j], t.clamp(0.0, 1.0))
         })
         .collect()
@@ -271,7 +311,11 @@ fn axis_angle(b: DVec3, psi: f64) -> DMat3 {
 }
 
 fn skew(v: DVec3) -> DMat3 {
-    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
+    DMat3::from_cols(
+        DVec3::new(0.0, v.z, -v.y),
+        DVec3::new(-v.z, 0.0, v.x),
+        DVec3::new(v.y, -v.x, 0.0),
+    )
 }
 
 /// Minimal rotation matrix taking unit `a` to unit `b` (exactly `I` when `a = b`).
@@ -279,7 +323,11 @@ fn min_arc_matrix(a: DVec3, b: DVec3) -> DMat3 {
     if a == b {
         return DMat3::IDENTITY;
     }
-    DMat3::from_cols(rotate_min_arc(a, b, DVec3::X), rotate_min_arc(a, b, DVec3::Y), rotate_min_arc(a, b, DVec3::Z))
+    DMat3::from_cols(
+        rotate_min_arc(a, b, DVec3::X),
+        rotate_min_arc(a, b, DVec3::Y),
+        rotate_min_arc(a, b, DVec3::Z),
+    )
 }
 
 impl LayerMover {
@@ -391,9 +439,40 @@ impl LayerMover {
         out
     }
 
+    /// Sets the sculpts of several style guides at once (`points`: their xyz
+    /// points concatenated, `points_per_style_guide()` each) and refreshes
+    /// each affected sim root once. Returns the affected sim roots (sorted).
+    pub fn set_sculpts(&mut self, guides: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        let per = 3 * self.points;
+        if points.len() != guides.len() * per {
+            return Err(GroomError::LengthMismatch {
+                what: "sculpt points (xyz per point of each style guide)",
+                expected: guides.len() * per,
+                got: points.len(),
+            });
+        }
+        let mut rows = Vec::new();
+        for (k, &g) in guides.iter().enumerate() {
+            self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
+            rows.extend_from_slice(&self.inverse[g as usize]);
+        }
+        rows.sort_unstable();
+        rows.dedup();
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
     /// Sets the sculpted shape of style guide `g` (`points` xyz, world space).
     /// Returns the sim roots whose result changes (sorted).
     pub fn set_sculpt(&mut self, g: usize, points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        self.store_sculpt(g, points)?;
+        let rows = self.inverse[g].clone();
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
+    /// Validates, resamples and encodes one sculpt without refreshing the sim roots.
+    fn store_sculpt(&mut self, g: usize, points: &[f32]) -> Result<(), GroomError> {
         if g >= self.style.len() {
             return Err(GroomError::InvalidParameter {
                 name: "style guide",
@@ -408,8 +487,10 @@ impl LayerMover {
                 expected: "at least 2 finite xyz points",
             });
         }
-        let pts: Vec<DVec3> =
-            points.chunks_exact(3).map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect();
+        let pts: Vec<DVec3> = points
+            .chunks_exact(3)
+            .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+            .collect();
         let rest = &self.rest_pts[g * self.points..(g + 1) * self.points];
         let pts = resample_like(rest, &pts, self.points);
         self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&pts);
@@ -419,9 +500,7 @@ impl LayerMover {
         let mut enc = vec![[0.0; 4]; self.segs];
         self.encode_curve(g, &pts, &mut enc);
         self.sculpt_enc[g * self.segs..(g + 1) * self.segs].copy_from_slice(&enc);
-        let rows = self.inverse[g].clone();
-        self.refresh_rows(&rows);
-        Ok(rows)
+        Ok(())
     }
 
     /// Recomputes the interpolated sculpt at the given sim roots from all
@@ -440,14 +519,25 @@ impl LayerMover {
     fn capture_transform(&mut self, g: usize) {
         let f = self.style_frame(g);
         for j in 0..self.segs {
-            let a = f.to_local(self.rest_pts[g * self.points + j + 1] - self.rest_pts[g * self.points + j]);
-            let b = f.to_local(self.sculpt_pts[g * self.points + j + 1] - self.sculpt_pts[g * self.points + j]);
+            let a = f.to_local(
+                self.rest_pts[g * self.points + j + 1] - self.rest_pts[g * self.points + j],
+            );
+            let b = f.to_local(
+                self.sculpt_pts[g * self.points + j + 1] - self.sculpt_pts[g * self.points + j],
+            );
             let (la, lb) = (a.length(), b.length());
-            self.transforms[g * self.segs + j] = if la > 1e-6 * self.mean_seg && lb > 1e-6 * self.mean_seg {
-                SegTransform { r: upref_rotation(a / la, b / lb), s: lb / la }
-            } else {
-                SegTransform { r: DMat3::IDENTITY, s: 1.0 }
-            };
+            self.transforms[g * self.segs + j] =
+                if la > 1e-6 * self.mean_seg && lb > 1e-6 * self.mean_seg {
+                    SegTransform {
+                        r: upref_rotation(a / la, b / lb),
+                        s: lb / la,
+                    }
+                } else {
+                    SegTransform {
+                        r: DMat3::IDENTITY,
+                        s: 1.0,
+                    }
+                };
         }
     }
 
@@ -459,7 +549,13 @@ impl LayerMover {
         for g in 0..self.style.len() {
             let s = self.style[g] as usize;
             let src: Vec<DVec3> = (offsets[s] as usize..offsets[s + 1] as usize)
-                .map(|k| DVec3::new(sim_points[3 * k] as f64, sim_points[3 * k + 1] as f64, sim_points[3 * k + 2] as f64))
+                .map(|k| {
+                    DVec3::new(
+                        sim_points[3 * k] as f64,
+                        sim_points[3 * k + 1] as f64,
+                        sim_points[3 * k + 2] as f64,
+                    )
+                })
                 .collect();
             let rest = resample(&src, self.points);
             let f = self.style_frame(g);
@@ -471,7 +567,11 @@ impl LayerMover {
                 let e = f.to_local(rest[j + 1] - rest[j]);
                 let d = f.to_world((t.r * e) * t.s - e);
                 disp += d;
-                sc.push(if disp == DVec3::ZERO { rest[j + 1] } else { rest[j + 1] + disp });
+                sc.push(if disp == DVec3::ZERO {
+                    rest[j + 1]
+                } else {
+                    rest[j + 1] + disp
+                });
             }
             self.rest_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&rest);
             self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&sc);
@@ -487,7 +587,12 @@ impl LayerMover {
         self.sculpt_pts.copy_from_slice(&self.rest_pts);
         self.sculpt_enc.copy_from_slice(&self.rest_enc);
         self.sculpt_at_sim.copy_from_slice(&self.rest_at_sim);
-        self.transforms.iter_mut().for_each(|t| *t = SegTransform { r: DMat3::IDENTITY, s: 1.0 });
+        self.transforms.iter_mut().for_each(|t| {
+            *t = SegTransform {
+                r: DMat3::IDENTITY,
+                s: 1.0,
+            }
+        });
     }
 
     /// The sculpted points of style guide `g`.
@@ -500,14 +605,33 @@ impl LayerMover {
 
     /// Applies the sculpt to the current sim guides of the layer
     /// (`current`/`out`: xyz points in the layer's curve layout).
-    pub fn apply(&self, offsets: &[u32], current: &[f32], out: &mut [f32]) -> Result<(), GroomError> {
+    pub fn apply(
+        &self,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+    ) -> Result<(), GroomError> {
         let n = self.sim_count();
-        self.apply_rows(offsets, current, out, (0..n as u32).collect::<Vec<_>>().as_slice())
+        self.apply_rows(
+            offsets,
+            current,
+            out,
+            (0..n as u32).collect::<Vec<_>>().as_slice(),
+        )
     }
 
     /// [`Self::apply`] for a subset of sim guides (e.g. those a brush touched).
-    pub fn apply_rows(&self, offsets: &[u32], current: &[f32], out: &mut [f32], rows: &[u32]) -> Result<(), GroomError> {
-        if offsets.len() != self.sim_count() + 1 || current.len() != out.len() || current.len() < 3 * *offsets.last().unwrap_or(&0) as usize {
+    pub fn apply_rows(
+        &self,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+        rows: &[u32],
+    ) -> Result<(), GroomError> {
+        if offsets.len() != self.sim_count() + 1
+            || current.len() != out.len()
+            || current.len() < 3 * *offsets.last().unwrap_or(&0) as usize
+        {
             return Err(GroomError::LengthMismatch {
                 what: "sim-guide buffers of the layer",
                 expected: 3 * *offsets.last().unwrap_or(&0) as usize,
@@ -516,11 +640,19 @@ impl LayerMover {
         }
         let mut degenerate = 0usize;
         let mut seg_map = Vec::new();
+        let mut xf: Vec<Option<(DMat3, f64)>> = Vec::with_capacity(self.segs);
+        let mut filled: Vec<(DMat3, f64)> = Vec::with_capacity(self.segs);
         for &r in rows {
             let r = r as usize;
             let (s, e) = (offsets[r] as usize, offsets[r + 1] as usize);
             out[3 * s..3 * e].copy_from_slice(&current[3 * s..3 * e]);
-            let p = |k: usize| DVec3::new(current[3 * k] as f64, current[3 * k + 1] as f64, current[3 * k + 2] as f64);
+            let p = |k: usize| {
+                DVec3::new(
+                    current[3 * k] as f64,
+                    current[3 * k + 1] as f64,
+                    current[3 * k + 2] as f64,
+                )
+            };
             let nseg = e - s - 1;
             segment_map(nseg, self.segs, &mut seg_map, (s..e).map(p));
             match &self.weights {
@@ -531,14 +663,27 @@ impl LayerMover {
                     let f = self.sim_frame(r);
                     let ra = &self.rest_at_sim[r * self.segs..(r + 1) * self.segs];
                     let rb = &self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs];
-                    let mut xf: Vec<Option<(DMat3, f64)>> = Vec::with_capacity(self.segs);
+                    xf.clear();
+                    let mut any_degenerate = false;
                     for j in 0..self.segs {
-                        xf.push(self.segment_transform(ra[j], rb[j]));
+                        let t = self.segment_transform(ra[j], rb[j]);
+                        any_degenerate |= t.is_none();
+                        xf.push(t);
                     }
                     // Degenerate segments copy the nearest valid one (prefer j−1).
-                    let mut filled = Vec::with_capacity(self.segs);
-                    for j in 0..self.segs {
-                        let t = xf[j].or_else(|| (0..self.segs).filter_map(|k| xf[k].map(|x| (k.abs_diff(j) * 2 + (k > j) as usize, x))).min_by_key(|x| x.0).map(|x| x.1));
+                    filled.clear();
+                    if !any_degenerate {
+                        filled.extend(xf.iter().map(|t| t.unwrap_or((DMat3::IDENTITY, 1.0))));
+                    }
+                    for j in 0..if any_degenerate { self.segs } else { 0 } {
+                        let t = xf[j].or_else(|| {
+                            (0..self.segs)
+                                .filter_map(|k| {
+                                    xf[k].map(|x| (k.abs_diff(j) * 2 + (k > j) as usize, x))
+                                })
+                                .min_by_key(|x| x.0)
+                                .map(|x| x.1)
+                        });
                         if xf[j].is_none() {
                             degenerate += 1;
                         }
@@ -552,11 +697,17 @@ impl LayerMover {
                         disp += d;
                         if disp != DVec3::ZERO {
                             let q = p(s + i + 1) + disp;
-                            out[3 * (s + i + 1)..3 * (s + i + 2)].copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                            out[3 * (s + i + 1)..3 * (s + i + 2)]
+                                .copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
                         }
                     }
                 }
-                Weights::Kernel { variant, weights, sim_frames, style_frames } => {
+                Weights::Kernel {
+                    variant,
+                    weights,
+                    sim_frames,
+                    style_frames,
+                } => {
                     let b = &weights.bindings[r];
                     let nr = sim_frames[r].n;
                     let mut w = b.weights;
@@ -584,8 +735,14 @@ impl LayerMover {
                             let ng = style_frames[g].n;
                             acc += w[k]
                                 * match variant {
-                                    KernelVariant::WorldDelta => (sc[j] - sc[0]) - (rest[j] - rest[0]),
-                                    KernelVariant::RotatedDelta { .. } => rotate_min_arc(ng, nr, (sc[j] - sc[0]) - (rest[j] - rest[0])),
+                                    KernelVariant::WorldDelta => {
+                                        (sc[j] - sc[0]) - (rest[j] - rest[0])
+                                    }
+                                    KernelVariant::RotatedDelta { .. } => rotate_min_arc(
+                                        ng,
+                                        nr,
+                                        (sc[j] - sc[0]) - (rest[j] - rest[0]),
+                                    ),
                                     KernelVariant::Shape => rotate_min_arc(ng, nr, sc[j] - sc[0]),
                                 };
                         }
@@ -594,7 +751,8 @@ impl LayerMover {
                             _ => p(s + i) + acc,
                         };
                         if acc != DVec3::ZERO {
-                            out[3 * (s + i)..3 * (s + i + 1)].copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                            out[3 * (s + i)..3 * (s + i + 1)]
+                                .copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
                         }
                     }
                 }

@@ -3,7 +3,7 @@
  * the generated bindings. The browser app (in its worker), the Node tests
  * and the command line all go through it.
  */
-import init, { initSync, demoGroom, meshSummary as wasmMeshSummary, WasmGroom } from './pkg/tuft_wasm.js';
+import init, { initSync, demoGroom, meshSummary as wasmMeshSummary, WasmGroom, WasmStyleMover } from './pkg/tuft_wasm.js';
 
 export type Scope = 'head' | 'eye' | 'face' | 'body';
 export type Role = 'sim' | 'style' | 'render';
@@ -159,6 +159,16 @@ export class Groom {
     return this.#g.styleGuides(layer);
   }
 
+  /**
+   * Prefactors the hair style mover for the current style guides
+   * (`selectStyleGuides` first). `method` "mover" is the surface-aware mover;
+   * the kernel baselines are "kernel-world" (KB1), "kernel-rotated" (KB2),
+   * "kernel-gated" (KB2 with a normal gate) and "kernel-shape" (KB3).
+   */
+  styleMover(options: { method?: MoverMethod; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {}): StyleMover {
+    return new StyleMover(this.#g.styleMover(options.method ?? 'mover', options.mode ?? 'pre', options.onProgress));
+  }
+
   /** Scatters about `count` render hairs over the layers' density maps and binds them to sim guides. */
   renderHairs(count: number, seed = 1, onProgress?: ProgressFn): RenderHairArrays {
     const r = this.#g.renderHairs(count, seed, onProgress);
@@ -177,6 +187,56 @@ export class Groom {
     }
   }
 
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
+
+export type MoverMethod = 'mover' | 'kernel-world' | 'kernel-rotated' | 'kernel-gated' | 'kernel-shape';
+
+/** Carries sculpts of style guides to the sim guides. Call `dispose()` when done. */
+export class StyleMover {
+  #inner: WasmStyleMover | null;
+
+  constructor(inner: WasmStyleMover) {
+    this.#inner = inner;
+  }
+
+  get #m(): WasmStyleMover {
+    if (!this.#inner) throw new Error('tuft: this style mover has been disposed');
+    return this.#inner;
+  }
+
+  styleCount(layer: number): number {
+    return this.#m.styleCount(layer);
+  }
+  /** Rest points (xyz) of style guide `g` of `layer`. */
+  styleRest(layer: number, g: number): Float32Array {
+    return this.#m.styleRest(layer, g);
+  }
+  /** Sets the sculpted points of a style guide; returns the sim guides whose result changes. */
+  setSculpt(layer: number, g: number, points: Float32Array): Uint32Array {
+    return this.#m.setSculpt(layer, g, points);
+  }
+  /** Sets several sculpts at once (points concatenated); each affected sim guide is refreshed once. */
+  setSculpts(layer: number, guides: Uint32Array, points: Float32Array): Uint32Array {
+    return this.#m.setSculpts(layer, guides, points);
+  }
+  /** Moves every sim guide of `layer`; returns their points (xyz, the layer's curve layout). */
+  apply(layer: number): Float32Array {
+    return this.#m.apply(layer);
+  }
+  /** Moves only `rows` of `layer` (for a brush step); read the result with `moved`. */
+  applyRows(layer: number, rows: Uint32Array): void {
+    this.#m.applyRows(layer, rows);
+  }
+  moved(layer: number): Float32Array {
+    return this.#m.moved(layer);
+  }
+  resetSculpt(layer: number): void {
+    this.#m.resetSculpt(layer);
+  }
   dispose(): void {
     this.#inner?.free();
     this.#inner = null;

@@ -72,7 +72,11 @@ impl Domain {
     ) -> Result<Self, GroomError> {
         let topo = scalp.topology();
         let nf = scalp.face_count();
-        let root_face: Vec<u32> = roots.triangle.iter().map(|&t| scalp.triangle_face(t as usize)).collect();
+        let root_face: Vec<u32> = roots
+            .triangle
+            .iter()
+            .map(|&t| scalp.triangle_face(t as usize))
+            .collect();
         // Vertex → faces adjacency.
         let mut vf_off = vec![0u32; scalp.vertex_count() + 1];
         for &v in topo.face_vertices() {
@@ -174,8 +178,16 @@ impl Domain {
                 .collect();
             let a = scalp.face_vector_area(f);
             let n = a.normalize();
-            let e1 = crate::operators::frames::tangent_from(n, scalp.position(topo.face(f)[1]) - scalp.position(topo.face(f)[0]));
-            let centre = topo.face(f).iter().map(|&v| scalp.position(v)).sum::<DVec3>() / topo.face(f).len() as f64;
+            let e1 = crate::operators::frames::tangent_from(
+                n,
+                scalp.position(topo.face(f)[1]) - scalp.position(topo.face(f)[0]),
+            );
+            let centre = topo
+                .face(f)
+                .iter()
+                .map(|&v| scalp.position(v))
+                .sum::<DVec3>()
+                / topo.face(f).len() as f64;
             d.charts.insert(f as u32, (centre, e1, n.cross(e1)));
             d.add_face(face, f as u32);
         }
@@ -184,15 +196,25 @@ impl Domain {
         let mut style_of_vertex: HashMap<u32, usize> = HashMap::new();
         for (g, &s) in style.iter().enumerate() {
             let s = s as usize;
-            let p = scalp.triangle_point(roots.triangle[s] as usize, roots.uv[2 * s] as f64, roots.uv[2 * s + 1] as f64);
-            let loc = d.locate(root_face[s], p).ok_or(GroomError::InvalidParameter {
-                name: "style root",
-                value: g as f64,
-                expected: "a root inside the layer's domain",
-            })?;
+            let p = scalp.triangle_point(
+                roots.triangle[s] as usize,
+                roots.uv[2 * s] as f64,
+                roots.uv[2 * s + 1] as f64,
+            );
+            let loc = d
+                .locate(root_face[s], p)
+                .ok_or(GroomError::InvalidParameter {
+                    name: "style root",
+                    value: g as f64,
+                    expected: "a root inside the layer's domain",
+                })?;
             let face = d.faces[loc.face as usize].clone();
             let k = face.len();
-            let w = [(0usize, 1.0 - loc.u - loc.v), (loc.a, loc.u), (loc.a + 1, loc.v)];
+            let w = [
+                (0usize, 1.0 - loc.u - loc.v),
+                (loc.a, loc.u),
+                (loc.a + 1, loc.v),
+            ];
             let vertex = if let Some(&(c, _)) = w.iter().find(|(_, x)| *x >= 1.0 - SNAP) {
                 Some(face[c])
             } else {
@@ -215,7 +237,8 @@ impl Domain {
                         Some((i, j)) => {
                             let (x, y) = (face[i], face[j]);
                             let (px, py) = (d.positions[x as usize], d.positions[y as usize]);
-                            let t = ((p - px).dot(py - px) / (py - px).length_squared()).clamp(0.0, 1.0);
+                            let t = ((p - px).dot(py - px) / (py - px).length_squared())
+                                .clamp(0.0, 1.0);
                             let q = d.new_vertex(px + (py - px) * t, &style_frames[g]);
                             d.split_edge(loc.face, x, y, q);
                             d.report.edge_splits += 1;
@@ -240,7 +263,8 @@ impl Domain {
             d.frames.t2[v as usize] = style_frames[g].t2;
             d.style_vertex[g] = Some(v);
         }
-        d.report.inserted_vertices = d.positions.len() - local.iter().filter(|&&l| l != u32::MAX).count();
+        d.report.inserted_vertices =
+            d.positions.len() - local.iter().filter(|&&l| l != u32::MAX).count();
 
         // Locate sim roots.
         let mut source_of: HashMap<usize, u32> = HashMap::new();
@@ -254,11 +278,19 @@ impl Domain {
                 d.sim_corners[i] = vec![(v, 1.0)];
                 continue;
             }
-            let p = scalp.triangle_point(roots.triangle[i] as usize, roots.uv[2 * i] as f64, roots.uv[2 * i + 1] as f64);
+            let p = scalp.triangle_point(
+                roots.triangle[i] as usize,
+                roots.uv[2 * i] as f64,
+                roots.uv[2 * i + 1] as f64,
+            );
             match d.locate(root_face[i], p) {
                 Some(loc) => {
                     let f = &d.faces[loc.face as usize];
-                    d.sim_corners[i] = vec![(f[0], 1.0 - loc.u - loc.v), (f[loc.a], loc.u), (f[loc.a + 1], loc.v)];
+                    d.sim_corners[i] = vec![
+                        (f[0], 1.0 - loc.u - loc.v),
+                        (f[loc.a], loc.u),
+                        (f[loc.a + 1], loc.v),
+                    ];
                 }
                 None => d.report.identity_roots += 1,
             }

@@ -27,6 +27,8 @@ pub struct KernelWeights {
 impl KernelWeights {
     pub fn new(sim_roots: &[DVec3], style_roots: Vec<DVec3>) -> Self {
         let index = GuideIndex::new(style_roots);
-        Self { bindings: sim_roots.iter().map(|&x| index.bind(x)).collect() }
+        Self {
+            bindings: sim_roots.iter().map(|&x| index.bind(x)).collect(),
+        }
     }
 }

@@ -60,9 +60,15 @@ impl Frame {
 /// a frame exactly.
 pub fn root_frame(scalp: &PolyMesh, triangle: usize, u: f64, v: f64) -> Frame {
     let n = scalp.triangle_normal(triangle, u, v);
-    let face = scalp.topology().face(scalp.triangle_face(triangle) as usize);
+    let face = scalp
+        .topology()
+        .face(scalp.triangle_face(triangle) as usize);
     let t1 = tangent_from(n, scalp.position(face[1]) - scalp.position(face[0]));
-    Frame { t1, t2: n.cross(t1), n }
+    Frame {
+        t1,
+        t2: n.cross(t1),
+        n,
+    }
 }
 
 /// Linear interpolation weights from a layer's style guides to its sim roots,
@@ -124,7 +130,12 @@ impl SurfaceInterpolation {
     ) -> Result<Self, GroomError> {
         let n_sim = roots.len();
         let frame_of = |i: usize| {
-            root_frame(scalp, roots.triangle[i] as usize, roots.uv[2 * i] as f64, roots.uv[2 * i + 1] as f64)
+            root_frame(
+                scalp,
+                roots.triangle[i] as usize,
+                roots.uv[2 * i] as f64,
+                roots.uv[2 * i + 1] as f64,
+            )
         };
         let sim_frames: Vec<Frame> = (0..n_sim).map(frame_of).collect();
         let style_frames: Vec<Frame> = style.iter().map(|&s| sim_frames[s as usize]).collect();
@@ -176,7 +187,10 @@ impl SurfaceInterpolation {
             }
         };
 
-        let mut inf = Influences { offsets: vec![0], ..Default::default() };
+        let mut inf = Influences {
+            offsets: vec![0],
+            ..Default::default()
+        };
         let mut identity = vec![false; n_sim];
         let mut row_w = vec![0.0; m];
         let mut row_c = vec![c64::new(0.0, 0.0); m];
@@ -192,7 +206,13 @@ impl SurfaceInterpolation {
             row_w.iter_mut().for_each(|x| *x = 0.0);
             row_c.iter_mut().for_each(|x| *x = c64::new(0.0, 0.0));
             for &(v, beta) in corners {
-                let rho = transport(dom.frames.normal[v as usize], dom.frames.t1[v as usize], fr.n, fr.t1, fr.t2);
+                let rho = transport(
+                    dom.frames.normal[v as usize],
+                    dom.frames.t1[v as usize],
+                    fr.n,
+                    fr.t1,
+                    fr.t2,
+                );
                 for g in 0..m {
                     row_w[g] += beta * resp_r(v, g);
                     row_c[g] += rho * resp_c(v, g) * beta;
@@ -218,7 +238,13 @@ impl SurfaceInterpolation {
             }
             inf.offsets.push(inf.style.len() as u32);
         }
-        Ok(Self { influences: inf, sim_frames, style_frames, identity, report })
+        Ok(Self {
+            influences: inf,
+            sim_frames,
+            style_frames,
+            identity,
+            report,
+        })
     }
 }
 
@@ -256,9 +282,12 @@ fn solve_responses(
     if n_free == 0 || m == 0 {
         return Ok((br, bc));
     }
-    let a = SparseColMat::<u32, f64>::try_new_from_triplets(n_free, n_free, &tr).map_err(|_| solver_error("assembly"))?;
-    let ac = SparseColMat::<u32, c64>::try_new_from_triplets(n_free, n_free, &tc).map_err(|_| solver_error("assembly"))?;
-    let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower).map_err(|_| solver_error("symbolic analysis"))?;
+    let a = SparseColMat::<u32, f64>::try_new_from_triplets(n_free, n_free, &tr)
+        .map_err(|_| solver_error("assembly"))?;
+    let ac = SparseColMat::<u32, c64>::try_new_from_triplets(n_free, n_free, &tc)
+        .map_err(|_| solver_error("assembly"))?;
+    let sym = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
+        .map_err(|_| solver_error("symbolic analysis"))?;
     let llt = Llt::try_new_with_symbolic(sym.clone(), a.as_ref(), Side::Lower)
         .map_err(|_| solver_error("scalar Laplacian is not positive definite"))?;
     let lltc = Llt::try_new_with_symbolic(sym, ac.as_ref(), Side::Lower)
@@ -269,7 +298,11 @@ fn solve_responses(
 }
 
 fn solver_error(what: &'static str) -> GroomError {
-    GroomError::InvalidParameter { name: "style-mover solve", value: f64::NAN, expected: what }
+    GroomError::InvalidParameter {
+        name: "style-mover solve",
+        value: f64::NAN,
+        expected: what,
+    }
 }
 
 #[cfg(test)]

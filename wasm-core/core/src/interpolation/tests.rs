@@ -76,7 +76,18 @@ fn interp(g: &Groom, style: &[u32], max: usize) -> SurfaceInterpolation {
 #[test]
 fn style_roots_are_reproduced_exactly_and_weights_partition_unity() {
     for curved in [false, true] {
-        let g = fixture_groom(grid_mesh(16, |x, y| if curved { 0.2 * (3.0 * x).sin() * y } else { 0.0 }), 300, 8, 1);
+        let g = fixture_groom(
+            grid_mesh(16, |x, y| {
+                if curved {
+                    0.2 * (3.0 * x).sin() * y
+                } else {
+                    0.0
+                }
+            }),
+            300,
+            8,
+            1,
+        );
         let style: Vec<u32> = (0..300).step_by(10).collect();
         let s = interp(&g, &style, usize::MAX);
         assert_eq!(s.report.identity_roots, 0);
@@ -85,8 +96,16 @@ fn style_roots_are_reproduced_exactly_and_weights_partition_unity() {
             let row = s.influences.row(src as usize);
             for k in row {
                 let want = (s.influences.style[k] as usize == gi) as u8 as f64;
-                assert!((s.influences.w[k] - want).abs() < 1e-12, "W at style root {gi}: {} {:?} curved={curved}", s.influences.w[k], s.report);
-                assert!((s.influences.omega[k] - c64::new(want, 0.0)).norm() < 1e-12, "Ω at style root {gi}");
+                assert!(
+                    (s.influences.w[k] - want).abs() < 1e-12,
+                    "W at style root {gi}: {} {:?} curved={curved}",
+                    s.influences.w[k],
+                    s.report
+                );
+                assert!(
+                    (s.influences.omega[k] - c64::new(want, 0.0)).norm() < 1e-12,
+                    "Ω at style root {gi}"
+                );
             }
         }
         for r in 0..300 {
@@ -104,7 +123,11 @@ fn a_constant_tangent_field_is_reproduced_on_a_plane() {
     let d = DVec3::new(0.3, -0.8, 0.0);
     let enc = |f: &Frame| c64::new(f.t1.dot(d), f.t2.dot(d));
     for r in 0..200 {
-        let z: c64 = s.influences.row(r).map(|k| s.influences.omega[k] * enc(&s.style_frames[s.influences.style[k] as usize])).sum();
+        let z: c64 = s
+            .influences
+            .row(r)
+            .map(|k| s.influences.omega[k] * enc(&s.style_frames[s.influences.style[k] as usize]))
+            .sum();
         assert!((z - enc(&s.sim_frames[r])).norm() < 1e-12, "root {r}");
     }
 }
@@ -121,11 +144,19 @@ fn truncation_keeps_the_largest_influences_and_renormalises() {
         let sum: f64 = row.clone().map(|k| cut.influences.w[k]).sum();
         assert!((sum - 1.0).abs() < 1e-9);
         // The kept mass of the untruncated row is most of it.
-        let mass: f64 = full.influences.row(r).map(|k| full.influences.w[k].abs()).sum();
+        let mass: f64 = full
+            .influences
+            .row(r)
+            .map(|k| full.influences.w[k].abs())
+            .sum();
         let kept: f64 = full
             .influences
             .row(r)
-            .filter(|&k| cut.influences.row(r).any(|c| cut.influences.style[c] == full.influences.style[k]))
+            .filter(|&k| {
+                cut.influences
+                    .row(r)
+                    .any(|c| cut.influences.style[c] == full.influences.style[k])
+            })
             .map(|k| full.influences.w[k].abs())
             .sum();
         assert!(kept / mass > 0.9, "row {r}: {kept}/{mass}");

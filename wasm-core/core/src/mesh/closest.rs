@@ -108,14 +108,22 @@ impl ClosestPoint {
                 c: mesh.position(c),
             })
             .collect();
-        Self { tree: RTree::bulk_load(tris) }
+        Self {
+            tree: RTree::bulk_load(tris),
+        }
     }
 
     /// Projects `p` onto the closest point of the mesh.
     pub fn project(&self, p: DVec3) -> Option<SurfacePoint> {
         let tri = self.tree.nearest_neighbor(p.to_array())?;
         let (q, u, v) = closest_on_triangle(p, tri.a, tri.b, tri.c);
-        Some(SurfacePoint { triangle: tri.index, u, v, point: q, distance: q.distance(p) })
+        Some(SurfacePoint {
+            triangle: tri.index,
+            u,
+            v,
+            point: q,
+            distance: q.distance(p),
+        })
     }
 }
 
@@ -128,7 +136,8 @@ mod tests {
         mesh.triangles()
             .iter()
             .map(|&[a, b, c]| {
-                let (q, _, _) = closest_on_triangle(p, mesh.position(a), mesh.position(b), mesh.position(c));
+                let (q, _, _) =
+                    closest_on_triangle(p, mesh.position(a), mesh.position(b), mesh.position(c));
                 q.distance(p)
             })
             .fold(f64::INFINITY, f64::min)
@@ -143,10 +152,18 @@ mod tests {
         let cp = ClosestPoint::new(&mesh);
         let mut rng = Rng::new(42);
         for _ in 0..300 {
-            let p = DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+            let p = DVec3::new(
+                rng.range(-2.0, 2.0),
+                rng.range(-2.0, 2.0),
+                rng.range(-2.0, 2.0),
+            );
             let s = cp.project(p).unwrap();
             let b = brute(&mesh, p);
-            assert!((s.distance - b).abs() < 1e-12, "seed 42: {p} {} vs {b}", s.distance);
+            assert!(
+                (s.distance - b).abs() < 1e-12,
+                "seed 42: {p} {} vs {b}",
+                s.distance
+            );
             let q = mesh.triangle_point(s.triangle as usize, s.u, s.v);
             assert!(q.distance(s.point) < 1e-12);
             assert!(s.u >= -1e-12 && s.v >= -1e-12 && s.u + s.v <= 1.0 + 1e-12);

@@ -65,22 +65,36 @@ pub struct FaceDegreeCounts {
 
 impl PolyMesh {
     /// Validates and builds a mesh. Errors name the first offending element.
-    pub fn new(face_offsets: Vec<u32>, face_vertices: Vec<u32>, positions: Vec<f32>) -> Result<Self, MeshError> {
+    pub fn new(
+        face_offsets: Vec<u32>,
+        face_vertices: Vec<u32>,
+        positions: Vec<f32>,
+    ) -> Result<Self, MeshError> {
         if positions.len() % 3 != 0 {
-            return Err(MeshError::PositionsNotXyz { len: positions.len() });
+            return Err(MeshError::PositionsNotXyz {
+                len: positions.len(),
+            });
         }
         let vertex_count = positions.len() / 3;
         if vertex_count > u32::MAX as usize {
-            return Err(MeshError::TooLarge { what: "vertices", count: vertex_count });
+            return Err(MeshError::TooLarge {
+                what: "vertices",
+                count: vertex_count,
+            });
         }
         if face_vertices.len() > u32::MAX as usize {
-            return Err(MeshError::TooLarge { what: "face corners", count: face_vertices.len() });
+            return Err(MeshError::TooLarge {
+                what: "face corners",
+                count: face_vertices.len(),
+            });
         }
         if vertex_count == 0 || face_offsets.len() < 2 {
             return Err(MeshError::Empty);
         }
         if face_offsets[0] != 0 {
-            return Err(MeshError::BadFaceOffsets { reason: "the first offset must be 0" });
+            return Err(MeshError::BadFaceOffsets {
+                reason: "the first offset must be 0",
+            });
         }
         if *face_offsets.last().unwrap_or(&0) as usize != face_vertices.len() {
             return Err(MeshError::BadFaceOffsets {
@@ -88,28 +102,45 @@ impl PolyMesh {
             });
         }
         if face_offsets.windows(2).any(|w| w[1] < w[0]) {
-            return Err(MeshError::BadFaceOffsets { reason: "offsets must not decrease" });
+            return Err(MeshError::BadFaceOffsets {
+                reason: "offsets must not decrease",
+            });
         }
         if let Some(i) = positions.iter().position(|x| !x.is_finite()) {
-            return Err(MeshError::NonFiniteVertex { vertex: (i / 3) as u32 });
+            return Err(MeshError::NonFiniteVertex {
+                vertex: (i / 3) as u32,
+            });
         }
-        let topology = Topology { face_offsets, face_vertices, vertex_count: vertex_count as u32 };
+        let topology = Topology {
+            face_offsets,
+            face_vertices,
+            vertex_count: vertex_count as u32,
+        };
         let pos = |v: u32| {
             let i = v as usize * 3;
-            DVec3::new(positions[i] as f64, positions[i + 1] as f64, positions[i + 2] as f64)
+            DVec3::new(
+                positions[i] as f64,
+                positions[i + 1] as f64,
+                positions[i + 2] as f64,
+            )
         };
 
         let face_count = topology.face_count();
         let mut face_vector_areas = Vec::with_capacity(face_count);
-        let mut triangles = Vec::with_capacity(topology.face_vertices.len().saturating_sub(2 * face_count));
+        let mut triangles =
+            Vec::with_capacity(topology.face_vertices.len().saturating_sub(2 * face_count));
         let mut triangle_face = Vec::with_capacity(triangles.capacity());
         // Per undirected edge (lo, hi): number of uses and number traversed lo→hi.
-        let mut edges: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(topology.face_vertices.len());
+        let mut edges: HashMap<(u32, u32), (u32, u32)> =
+            HashMap::with_capacity(topology.face_vertices.len());
         for f in 0..face_count {
             let face = topology.face(f);
             let k = face.len();
             if k < 3 {
-                return Err(MeshError::FaceTooSmall { face: f as u32, degree: k as u32 });
+                return Err(MeshError::FaceTooSmall {
+                    face: f as u32,
+                    degree: k as u32,
+                });
             }
             for (i, &v) in face.iter().enumerate() {
                 if v >= topology.vertex_count {
@@ -120,7 +151,10 @@ impl PolyMesh {
                     });
                 }
                 if face[..i].contains(&v) {
-                    return Err(MeshError::RepeatedIndex { face: f as u32, vertex: v });
+                    return Err(MeshError::RepeatedIndex {
+                        face: f as u32,
+                        vertex: v,
+                    });
                 }
             }
             let mut a = DVec3::ZERO;
@@ -174,7 +208,14 @@ impl PolyMesh {
         for n in vertex_normals.iter_mut() {
             *n = n.try_normalize().unwrap_or(DVec3::Z);
         }
-        Ok(Self { topology, positions, triangles, triangle_face, face_vector_areas, vertex_normals })
+        Ok(Self {
+            topology,
+            positions,
+            triangles,
+            triangle_face,
+            face_vector_areas,
+            vertex_normals,
+        })
     }
 
     pub fn topology(&self) -> &Topology {
@@ -193,7 +234,11 @@ impl PolyMesh {
     #[inline]
     pub fn position(&self, v: u32) -> DVec3 {
         let i = v as usize * 3;
-        DVec3::new(self.positions[i] as f64, self.positions[i + 1] as f64, self.positions[i + 2] as f64)
+        DVec3::new(
+            self.positions[i] as f64,
+            self.positions[i + 1] as f64,
+            self.positions[i + 2] as f64,
+        )
     }
     #[inline]
     pub fn vertex_normal(&self, v: u32) -> DVec3 {
@@ -204,7 +249,10 @@ impl PolyMesh {
     }
     /// Vertex normals as interleaved `f32` xyz (for the GPU).
     pub fn vertex_normals_f32(&self) -> Vec<f32> {
-        self.vertex_normals.iter().flat_map(|n| [n.x as f32, n.y as f32, n.z as f32]).collect()
+        self.vertex_normals
+            .iter()
+            .flat_map(|n| [n.x as f32, n.y as f32, n.z as f32])
+            .collect()
     }
     pub fn face_vector_area(&self, f: usize) -> DVec3 {
         self.face_vector_areas[f]
@@ -237,7 +285,9 @@ impl PolyMesh {
     #[inline]
     pub fn triangle_normal(&self, t: usize, u: f64, v: f64) -> DVec3 {
         let [a, b, c] = self.triangles[t];
-        let n = self.vertex_normal(a) * (1.0 - u - v) + self.vertex_normal(b) * u + self.vertex_normal(c) * v;
+        let n = self.vertex_normal(a) * (1.0 - u - v)
+            + self.vertex_normal(b) * u
+            + self.vertex_normal(c) * v;
         n.try_normalize().unwrap_or_else(|| {
             self.face_vector_areas[self.triangle_face[t] as usize].normalize_or(DVec3::Z)
         })
@@ -308,9 +358,12 @@ mod tests {
     /// A unit cube of six quads, CCW from outside.
     pub(crate) fn cube() -> (Vec<u32>, Vec<u32>, Vec<f32>) {
         let p = vec![
-            0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0., 0., 0., 1., 1., 0., 1., 1., 1., 1., 0., 1., 1.,
+            0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0., 0., 0., 1., 1., 0., 1., 1., 1., 1., 0.,
+            1., 1.,
         ];
-        let f = vec![0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 2, 3, 7, 6, 1, 2, 6, 5, 0, 4, 7, 3];
+        let f = vec![
+            0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 2, 3, 7, 6, 1, 2, 6, 5, 0, 4, 7, 3,
+        ];
         (vec![0, 4, 8, 12, 16, 20, 24], f, p)
     }
 
@@ -326,7 +379,14 @@ mod tests {
             let out = (m.position(v) - c).normalize();
             assert!((m.vertex_normal(v).dot(out) - 1.0).abs() < 1e-12);
         }
-        assert_eq!(m.face_degree_counts(), FaceDegreeCounts { triangles: 0, quads: 6, ngons: 0 });
+        assert_eq!(
+            m.face_degree_counts(),
+            FaceDegreeCounts {
+                triangles: 0,
+                quads: 6,
+                ngons: 0
+            }
+        );
         assert_eq!(m.face_components().1, 1);
     }
 
@@ -350,29 +410,48 @@ mod tests {
         let (o, f, p) = cube();
         let mut bad = p.clone();
         bad[7] = f32::NAN;
-        assert_eq!(PolyMesh::new(o.clone(), f.clone(), bad).unwrap_err(), MeshError::NonFiniteVertex { vertex: 2 });
+        assert_eq!(
+            PolyMesh::new(o.clone(), f.clone(), bad).unwrap_err(),
+            MeshError::NonFiniteVertex { vertex: 2 }
+        );
         let mut bad = f.clone();
         bad[1] = 99;
         assert_eq!(
             PolyMesh::new(o.clone(), bad, p.clone()).unwrap_err(),
-            MeshError::IndexOutOfRange { face: 0, index: 99, vertex_count: 8 }
+            MeshError::IndexOutOfRange {
+                face: 0,
+                index: 99,
+                vertex_count: 8
+            }
         );
         let mut bad = f.clone();
         bad[1] = 0;
-        assert_eq!(PolyMesh::new(o.clone(), bad, p.clone()).unwrap_err(), MeshError::RepeatedIndex { face: 0, vertex: 0 });
+        assert_eq!(
+            PolyMesh::new(o.clone(), bad, p.clone()).unwrap_err(),
+            MeshError::RepeatedIndex { face: 0, vertex: 0 }
+        );
         assert_eq!(
             PolyMesh::new(vec![0, 2], vec![0, 1], p.clone()).unwrap_err(),
             MeshError::FaceTooSmall { face: 0, degree: 2 }
         );
-        assert_eq!(PolyMesh::new(o.clone(), f.clone(), p[..23].to_vec()).unwrap_err(), MeshError::PositionsNotXyz { len: 23 });
-        assert_eq!(PolyMesh::new(vec![0], vec![], p.clone()).unwrap_err(), MeshError::Empty);
+        assert_eq!(
+            PolyMesh::new(o.clone(), f.clone(), p[..23].to_vec()).unwrap_err(),
+            MeshError::PositionsNotXyz { len: 23 }
+        );
+        assert_eq!(
+            PolyMesh::new(vec![0], vec![], p.clone()).unwrap_err(),
+            MeshError::Empty
+        );
         assert!(matches!(
             PolyMesh::new(vec![1, 4], vec![0, 1, 2], p.clone()).unwrap_err(),
             MeshError::BadFaceOffsets { .. }
         ));
         // Collinear triangle.
         let line = vec![0., 0., 0., 1., 0., 0., 2., 0., 0.];
-        assert_eq!(PolyMesh::new(vec![0, 3], vec![0, 1, 2], line).unwrap_err(), MeshError::DegenerateFace { face: 0 });
+        assert_eq!(
+            PolyMesh::new(vec![0, 3], vec![0, 1, 2], line).unwrap_err(),
+            MeshError::DegenerateFace { face: 0 }
+        );
         // A flipped face repeats a directed edge.
         let mut flipped = f.clone();
         flipped[0..4].reverse();
@@ -383,7 +462,17 @@ mod tests {
         // Three triangles fanning around one edge (0-1): non-manifold.
         let fin = vec![0., 0., 0., 1., 0., 0., 0., 1., 0., 0., -1., 0., 0., 0., 1.];
         let e = PolyMesh::new(vec![0, 3, 6, 9], vec![0, 1, 2, 1, 0, 3, 0, 1, 4], fin).unwrap_err();
-        assert_eq!(e, MeshError::NonManifoldEdge { a: 0, b: 1, faces: 3 });
-        assert_eq!(e.to_string(), "mesh edge 0-1 is non-manifold: shared by 3 faces");
+        assert_eq!(
+            e,
+            MeshError::NonManifoldEdge {
+                a: 0,
+                b: 1,
+                faces: 3
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "mesh edge 0-1 is non-manifold: shared by 3 faces"
+        );
     }
 }

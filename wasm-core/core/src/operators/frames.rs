@@ -37,7 +37,11 @@ pub fn tangent_from(n: DVec3, hint: DVec3) -> DVec3 {
 impl Frames {
     /// Frames from normals and, per vertex, a tangent hint (e.g. an outgoing edge).
     pub fn from_normals_and_hints(normal: Vec<DVec3>, hints: &[DVec3]) -> Self {
-        let t1: Vec<DVec3> = normal.iter().zip(hints).map(|(&n, &h)| tangent_from(n, h)).collect();
+        let t1: Vec<DVec3> = normal
+            .iter()
+            .zip(hints)
+            .map(|(&n, &h)| tangent_from(n, h))
+            .collect();
         let t2 = normal.iter().zip(&t1).map(|(n, t)| n.cross(*t)).collect();
         Self { normal, t1, t2 }
     }

@@ -73,7 +73,9 @@ impl FaceOperators {
         let area = a.length();
         let normal = a / area;
         let centroid = x.iter().copied().sum::<DVec3>() / k as f64;
-        let gradient = (0..k).map(|i| normal.cross(x[(i + k - 1) % k] - x[(i + 1) % k]) / (2.0 * area)).collect();
+        let gradient = (0..k)
+            .map(|i| normal.cross(x[(i + k - 1) % k] - x[(i + 1) % k]) / (2.0 * area))
+            .collect();
         let flat = (0..k)
             .map(|i| {
                 let e = x[(i + 1) % k] - x[i];
@@ -83,7 +85,16 @@ impl FaceOperators {
         let sharp = (0..k)
             .map(|i| normal.cross(0.5 * (x[i] + x[(i + 1) % k]) - centroid) / area)
             .collect();
-        Self { k, vector_area: a, area, normal, centroid, gradient, flat, sharp }
+        Self {
+            k,
+            vector_area: a,
+            area,
+            normal,
+            centroid,
+            gradient,
+            flat,
+            sharp,
+        }
     }
 
     /// `P_f = I − V_f U_f`, row-major `k×k`.
@@ -179,7 +190,15 @@ pub fn connection_laplacian<S: Surface>(s: &S, frames: &Frames) -> SparseColMat<
         let vs = s.face(f);
         let (t1f, t2f) = frames::face_tangents(op.normal, x[1] - x[0]);
         rho.clear();
-        rho.extend(vs.iter().map(|&v| transport(frames.normal[v as usize], frames.t1[v as usize], op.normal, t1f, t2f)));
+        rho.extend(vs.iter().map(|&v| {
+            transport(
+                frames.normal[v as usize],
+                frames.t1[v as usize],
+                op.normal,
+                t1f,
+                t2f,
+            )
+        }));
         for i in 0..op.k {
             for j in 0..op.k {
                 let w = rho[i].conj() * rho[j] * lf[i * op.k + j];

@@ -67,7 +67,9 @@ fn dense<T: Copy + Default>(m: &SparseColMat<u32, T>) -> Vec<Vec<T>> {
 }
 
 fn matvec(d: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
-    d.iter().map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum()).collect()
+    d.iter()
+        .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+        .collect()
 }
 
 fn interior(n: usize) -> Vec<usize> {
@@ -118,7 +120,11 @@ fn planar_linear_functions_are_harmonic_at_interior_vertices() {
     for tri in [false, true] {
         let s = grid(12, tri, |_, _| 0.0);
         let l = dense(&scalar_laplacian(&s));
-        let u: Vec<f64> = s.positions.iter().map(|p| 2.0 * p.x - 3.0 * p.y + 0.5).collect();
+        let u: Vec<f64> = s
+            .positions
+            .iter()
+            .map(|p| 2.0 * p.x - 3.0 * p.y + 0.5)
+            .collect();
         let lu = matvec(&l, &u);
         for v in interior(12) {
             assert!(lu[v].abs() < 1e-12, "vertex {v}: {}", lu[v]);
@@ -160,7 +166,9 @@ fn per_face_identities_on_random_non_planar_polygons() {
             // The inner product is symmetric positive definite on 1-forms.
             let m = op.inner_product();
             let w: Vec<f64> = (0..k).map(|_| rng.normal()).collect();
-            let q: f64 = (0..k).map(|i| (0..k).map(|j| w[i] * m[i * k + j] * w[j]).sum::<f64>()).sum();
+            let q: f64 = (0..k)
+                .map(|i| (0..k).map(|j| w[i] * m[i * k + j] * w[j]).sum::<f64>())
+                .sum();
             assert!(q > 0.0);
         }
     }
@@ -172,8 +180,15 @@ fn cotan_laplacian(s: &Soup) -> Vec<Vec<f64>> {
     let mut l = vec![vec![0.0; n]; n];
     for f in &s.faces {
         for c in 0..3 {
-            let (i, j, o) = (f[c] as usize, f[(c + 1) % 3] as usize, f[(c + 2) % 3] as usize);
-            let (a, b) = (s.positions[i] - s.positions[o], s.positions[j] - s.positions[o]);
+            let (i, j, o) = (
+                f[c] as usize,
+                f[(c + 1) % 3] as usize,
+                f[(c + 2) % 3] as usize,
+            );
+            let (a, b) = (
+                s.positions[i] - s.positions[o],
+                s.positions[j] - s.positions[o],
+            );
             let cot = a.dot(b) / a.cross(b).length();
             l[i][j] -= 0.5 * cot;
             l[j][i] -= 0.5 * cot;
@@ -191,7 +206,12 @@ fn equals_the_cotan_laplacian_on_triangle_meshes() {
     let c = cotan_laplacian(&s);
     for i in 0..l.len() {
         for j in 0..l.len() {
-            assert!((l[i][j] - c[i][j]).abs() < 1e-12, "({i},{j}) {} vs {}", l[i][j], c[i][j]);
+            assert!(
+                (l[i][j] - c[i][j]).abs() < 1e-12,
+                "({i},{j}) {} vs {}",
+                l[i][j],
+                c[i][j]
+            );
         }
     }
 }
@@ -206,7 +226,10 @@ fn lumped_mass_sums_to_the_area() {
 #[test]
 fn connection_laplacian_is_hermitian_psd_and_kills_parallel_fields_on_planes() {
     let mut rng = Rng::new(3);
-    for (height, planar) in [(curved as fn(f64, f64) -> f64, false), (|_: f64, _: f64| 0.0, true)] {
+    for (height, planar) in [
+        (curved as fn(f64, f64) -> f64, false),
+        (|_: f64, _: f64| 0.0, true),
+    ] {
         for tri in [false, true] {
             let s = grid(12, tri, height);
             let fr = Frames::of_surface(&s);
@@ -218,8 +241,12 @@ fn connection_laplacian_is_hermitian_psd_and_kills_parallel_fields_on_planes() {
                 }
             }
             for _ in 0..10 {
-                let z: Vec<c64> = (0..n).map(|_| c64::new(rng.normal(), rng.normal())).collect();
-                let q: c64 = (0..n).map(|i| z[i].conj() * (0..n).map(|j| lc[i][j] * z[j]).sum::<c64>()).sum();
+                let z: Vec<c64> = (0..n)
+                    .map(|_| c64::new(rng.normal(), rng.normal()))
+                    .collect();
+                let q: c64 = (0..n)
+                    .map(|i| z[i].conj() * (0..n).map(|j| lc[i][j] * z[j]).sum::<c64>())
+                    .sum();
                 assert!(q.re >= -1e-12 && q.im.abs() < 1e-9);
             }
             // A constant ambient direction, expressed in each vertex frame.
@@ -230,11 +257,16 @@ fn connection_laplacian_is_hermitian_psd_and_kills_parallel_fields_on_planes() {
                     frames::to_complex(t, fr.t1[v], fr.t2[v])
                 })
                 .collect();
-            let res: f64 = (0..n).map(|i| (0..n).map(|j| lc[i][j] * z[j]).sum::<c64>().norm()).fold(0.0, f64::max);
+            let res: f64 = (0..n)
+                .map(|i| (0..n).map(|j| lc[i][j] * z[j]).sum::<c64>().norm())
+                .fold(0.0, f64::max);
             if planar {
                 assert!(res < 1e-12, "parallel field not in the kernel: {res}");
             } else {
-                assert!(res > 1e-3, "curved mesh should transport non-trivially: {res}");
+                assert!(
+                    res > 1e-3,
+                    "curved mesh should transport non-trivially: {res}"
+                );
             }
         }
     }
@@ -243,7 +275,10 @@ fn connection_laplacian_is_hermitian_psd_and_kills_parallel_fields_on_planes() {
 #[test]
 fn connection_laplacian_equals_scalar_laplacian_with_identity_transport_on_a_plane() {
     let s = grid(6, false, |_, _| 0.0);
-    let fr = Frames::from_normals_and_hints(vec![DVec3::Z; s.positions.len()], &vec![DVec3::X; s.positions.len()]);
+    let fr = Frames::from_normals_and_hints(
+        vec![DVec3::Z; s.positions.len()],
+        &vec![DVec3::X; s.positions.len()],
+    );
     let l = dense(&scalar_laplacian(&s));
     let lc = dense(&connection_laplacian(&s, &fr));
     for i in 0..l.len() {

@@ -10,34 +10,67 @@ fn mover(g: &Groom, style: &[Vec<u32>], options: MoverOptions) -> StyleMover {
 }
 
 fn every_nth(g: &Groom, n: usize) -> Vec<Vec<u32>> {
-    g.layers.iter().map(|l| (0..l.curves.len() as u32).step_by(n).collect()).collect()
+    g.layers
+        .iter()
+        .map(|l| (0..l.curves.len() as u32).step_by(n).collect())
+        .collect()
 }
 
 fn flat(points: &[DVec3]) -> Vec<f32> {
-    points.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect()
+    points
+        .iter()
+        .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+        .collect()
 }
 
 /// Rotates each point of a curve about the curve's root and axis `axis` by `angle`.
 fn rotate_about_root(points: &[DVec3], axis: DVec3, angle: f64) -> Vec<DVec3> {
     let r = DMat3::from_axis_angle(axis.normalize(), angle);
-    points.iter().map(|p| points[0] + r * (*p - points[0])).collect()
+    points
+        .iter()
+        .map(|p| points[0] + r * (*p - points[0]))
+        .collect()
 }
 
 fn apply_layer(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
     let c = &g.layers[l].curves;
     let mut out = vec![0.0; c.points().len()];
-    m.layer(l).unwrap().apply(c.offsets(), c.points(), &mut out).unwrap();
+    m.layer(l)
+        .unwrap()
+        .apply(c.offsets(), c.points(), &mut out)
+        .unwrap();
     out
 }
 
 #[test]
 fn i1_no_sculpt_leaves_sim_guides_bitwise_unchanged() {
-    let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let g = generate(
+        &DemoParams {
+            size: 0.05,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
     let style = select_style_guides(&g, 5.0, 1).unwrap();
-    for method in [Method::Mover, Method::Kernel(KernelVariant::RotatedDelta { gate: true })] {
-        let mut m = mover(&g, &style, MoverOptions { method, ..Default::default() });
+    for method in [
+        Method::Mover,
+        Method::Kernel(KernelVariant::RotatedDelta { gate: true }),
+    ] {
+        let mut m = mover(
+            &g,
+            &style,
+            MoverOptions {
+                method,
+                ..Default::default()
+            },
+        );
         for l in 0..g.layers.len() {
-            assert_eq!(apply_layer(&m, &g, l), g.layers[l].curves.points(), "layer {l}");
+            assert_eq!(
+                apply_layer(&m, &g, l),
+                g.layers[l].curves.points(),
+                "layer {l}"
+            );
         }
         // Sculpting and then restoring a style guide is exact too.
         let l = 0;
@@ -52,7 +85,14 @@ fn i1_no_sculpt_leaves_sim_guides_bitwise_unchanged() {
 
 #[test]
 fn i2_a_style_guides_source_becomes_its_sculpt() {
-    let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let g = generate(
+        &DemoParams {
+            size: 0.05,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
     let style = select_style_guides(&g, 5.0, 2).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
     let l = 9; // back
@@ -71,7 +111,11 @@ fn i2_a_style_guides_source_becomes_its_sculpt() {
         for i in 0..c.curve_len(src as usize) {
             let q = 3 * (c.offsets()[src as usize] as usize + i);
             let got = DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64);
-            assert!(got.distance(sculpts[k][i]) < 1e-5 * len.max(1.0) + 2e-6, "style {k} point {i}: {}", got.distance(sculpts[k][i]));
+            assert!(
+                got.distance(sculpts[k][i]) < 1e-5 * len.max(1.0) + 2e-6,
+                "style {k} point {i}: {}",
+                got.distance(sculpts[k][i])
+            );
         }
     }
 }
@@ -85,7 +129,8 @@ fn i6_a_comb_about_the_normal_on_a_plane_rotates_every_sim_guide_with_its_detail
     let lm = m.layer_mut(0).unwrap();
     for k in 0..lm.style_count() {
         let rest = lm.rest(k).to_vec();
-        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, angle))).unwrap();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, angle)))
+            .unwrap();
     }
     let out = apply_layer(&m, &g, 0);
     let c = &g.layers[0].curves;
@@ -112,7 +157,10 @@ fn i7_uniform_lengthening_scales_every_segment() {
     let lm = m.layer_mut(0).unwrap();
     for k in 0..lm.style_count() {
         let rest = lm.rest(k).to_vec();
-        let s: Vec<DVec3> = rest.iter().map(|p| rest[0] + (*p - rest[0]) * sigma).collect();
+        let s: Vec<DVec3> = rest
+            .iter()
+            .map(|p| rest[0] + (*p - rest[0]) * sigma)
+            .collect();
         lm.set_sculpt(k, &flat(&s)).unwrap();
     }
     let out = apply_layer(&m, &g, 0);
@@ -121,7 +169,13 @@ fn i7_uniform_lengthening_scales_every_segment() {
         let o = c.offsets()[r] as usize;
         for i in 0..c.curve_len(r) - 1 {
             let a = c.point(r, i + 1).distance(c.point(r, i));
-            let q = |k: usize| DVec3::new(out[3 * k] as f64, out[3 * k + 1] as f64, out[3 * k + 2] as f64);
+            let q = |k: usize| {
+                DVec3::new(
+                    out[3 * k] as f64,
+                    out[3 * k + 1] as f64,
+                    out[3 * k + 2] as f64,
+                )
+            };
             let b = q(o + i + 1).distance(q(o + i));
             assert!((b / a - sigma).abs() < 1e-4, "guide {r} seg {i}: {}", b / a);
         }
@@ -140,7 +194,12 @@ fn i4_rigid_motion_equivariance_and_i10_determinism() {
                 [q.x as f32, q.y as f32, q.z as f32]
             })
             .collect();
-        let mesh = PolyMeshOf::new(base.topology().face_offsets().to_vec(), base.topology().face_vertices().to_vec(), p).unwrap();
+        let mesh = PolyMeshOf::new(
+            base.topology().face_offsets().to_vec(),
+            base.topology().face_vertices().to_vec(),
+            p,
+        )
+        .unwrap();
         let mut g = fixture_groom(grid_mesh(10, |x, y| 0.2 * (2.0 * x).sin() * y), 150, 6, 9);
         let pts: Vec<f32> = g.layers[0]
             .curves
@@ -166,7 +225,15 @@ fn i4_rigid_motion_equivariance_and_i10_determinism() {
         let lm = m.layer_mut(0).unwrap();
         for k in 0..lm.style_count() {
             let rest = lm.rest(k).to_vec();
-            lm.set_sculpt(k, &flat(&rotate_about_root(&rest, rot * DVec3::new(0.2, 0.9, 0.3), 0.6))).unwrap();
+            lm.set_sculpt(
+                k,
+                &flat(&rotate_about_root(
+                    &rest,
+                    rot * DVec3::new(0.2, 0.9, 0.3),
+                    0.6,
+                )),
+            )
+            .unwrap();
         }
         apply_layer(&m, g, 0)
     };
@@ -185,17 +252,29 @@ use crate::mesh::PolyMesh as PolyMeshOf;
 
 #[test]
 fn i8_editing_one_layer_leaves_the_others_and_i11_resample_no_op() {
-    let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let g = generate(
+        &DemoParams {
+            size: 0.03,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
     let style = select_style_guides(&g, 5.0, 3).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
-    let before: Vec<Vec<f32>> = (0..g.layers.len()).map(|l| apply_layer(&m, &g, l)).collect();
+    let before: Vec<Vec<f32>> = (0..g.layers.len())
+        .map(|l| apply_layer(&m, &g, l))
+        .collect();
     let lm = m.layer_mut(0).unwrap();
     let rest = lm.rest(0).to_vec();
-    lm.set_sculpt(0, &flat(&rotate_about_root(&rest, DVec3::X, 0.7))).unwrap();
+    lm.set_sculpt(0, &flat(&rotate_about_root(&rest, DVec3::X, 0.7)))
+        .unwrap();
     for l in 1..g.layers.len() {
         assert_eq!(apply_layer(&m, &g, l), before[l], "layer {l}");
     }
-    let p: Vec<DVec3> = (0..5).map(|i| DVec3::new(i as f64, 0.5 * i as f64, 0.0)).collect();
+    let p: Vec<DVec3> = (0..5)
+        .map(|i| DVec3::new(i as f64, 0.5 * i as f64, 0.0))
+        .collect();
     assert_eq!(resample(&p, 5), p);
     let r = resample(&p, 9);
     assert_eq!(r.len(), 9);
@@ -206,7 +285,14 @@ fn i8_editing_one_layer_leaves_the_others_and_i11_resample_no_op() {
 fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
     let g = fixture_groom(grid_mesh(12, |_, _| 0.0), 200, 8, 11);
     let style = every_nth(&g, 10);
-    let mut m = mover(&g, &style, MoverOptions { mode: Mode::Post, ..Default::default() });
+    let mut m = mover(
+        &g,
+        &style,
+        MoverOptions {
+            mode: Mode::Post,
+            ..Default::default()
+        },
+    );
     let c = &g.layers[0].curves;
     // A "simulated" frame: every guide swung about its root normal by 0.3.
     let sim: Vec<f32> = (0..c.len())
@@ -225,7 +311,8 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
     lm.track(c.points(), c.offsets());
     for k in 0..lm.style_count() {
         let rest = lm.rest(k).to_vec();
-        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, 0.5))).unwrap();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, 0.5)))
+            .unwrap();
     }
     lm.track(&sim, c.offsets());
     lm.apply(c.offsets(), &sim, &mut out).unwrap();
@@ -236,7 +323,11 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
         let want = rotate_about_root(&pts, DVec3::Z, 0.8);
         for i in 0..pts.len() {
             let q = 3 * (c.offsets()[r] as usize + i);
-            err = err.max(want[i].distance(DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64)));
+            err = err.max(want[i].distance(DVec3::new(
+                out[q] as f64,
+                out[q + 1] as f64,
+                out[q + 2] as f64,
+            )));
         }
     }
     assert!(err < 2e-6, "post-sim comb: {err}");

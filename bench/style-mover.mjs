@@ -1,0 +1,115 @@
+// Benchmark (wasm build in Node, one thread): style guides and the hair style
+// mover on the full demo (12,000 sim guides × 32 points, 13 layers, 19,570-vertex
+// quad-dominant scalp), 5 % style guides.
+//   node bench/style-mover.mjs [--runs 5]
+import os from 'node:os';
+import { Groom } from '../tests/node/helpers.mjs';
+
+const arg = (k, d) => {
+  const i = process.argv.indexOf(`--${k}`);
+  return i > 0 ? Number(process.argv[i + 1]) : d;
+};
+const runs = arg('runs', 5);
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+const time = (f) => {
+  const t = performance.now();
+  const r = f();
+  return [performance.now() - t, r];
+};
+const bar = (stage, f) => {
+  if (process.stderr.isTTY) process.stderr.write(`\r${stage.padEnd(28)} [${'#'.repeat(Math.round(f * 30)).padEnd(30)}] ${(f * 100).toFixed(0)}%${f >= 1 ? '\n' : ''}`);
+};
+
+function rotY(p, a) {
+  const out = new Float32Array(p.length);
+  const c = Math.cos(a);
+  const s = Math.sin(a);
+  for (let i = 0; i < p.length; i += 3) {
+    const x = p[i] - p[0];
+    const z = p[i + 2] - p[2];
+    out[i] = p[0] + c * x + s * z;
+    out[i + 1] = p[i + 1];
+    out[i + 2] = p[2] - s * x + c * z;
+  }
+  return out;
+}
+
+const groom = Groom.demo({ size: 1 });
+const kmeansMs = [];
+let sel;
+for (let i = 0; i < runs; i++) {
+  const [ms, s] = time(() => groom.selectStyleGuides(5, 1 + i));
+  kmeansMs.push(ms);
+  sel = s;
+}
+sel = groom.selectStyleGuides(5, 1);
+const setupMs = [];
+let mover;
+for (let i = 0; i < Math.min(runs, 3); i++) {
+  mover?.dispose();
+  const [ms, m] = time(() => groom.styleMover({ onProgress: i === 0 ? bar : undefined }));
+  setupMs.push(ms);
+  mover = m;
+}
+const layers = groom.layers.map((_, l) => l);
+const rests = layers.map((l) => Array.from({ length: mover.styleCount(l) }, (_, g) => mover.styleRest(l, g)));
+
+// Full update: every style guide moved, then every layer's sim guides.
+const fullMs = [];
+const applyMs = [];
+for (let i = 0; i < runs; i++) {
+  const a = 0.2 + 0.05 * i;
+  const t0 = performance.now();
+  for (const l of layers) {
+    const n = rests[l].length;
+    if (n === 0) continue;
+    const pts = new Float32Array(n * rests[l][0].length);
+    for (let g = 0; g < n; g++) pts.set(rotY(rests[l][g], a), g * rests[l][0].length);
+    mover.setSculpts(l, Uint32Array.from({ length: n }, (_, g) => g), pts);
+  }
+  const t1 = performance.now();
+  for (const l of layers) mover.apply(l);
+  const t2 = performance.now();
+  fullMs.push(t2 - t0);
+  applyMs.push(t2 - t1);
+}
+
+// Brush step: the 30 style guides of the back layer nearest one point.
+const back = groom.layers.findIndex((l) => l.name === 'back');
+const c = rests[back][0];
+const near = rests[back]
+  .map((p, g) => [(p[0] - c[0]) ** 2 + (p[1] - c[1]) ** 2 + (p[2] - c[2]) ** 2, g])
+  .sort((a, b) => a[0] - b[0])
+  .slice(0, 30)
+  .map((x) => x[1]);
+const brushMs = [];
+let touched = 0;
+for (let i = 0; i < runs * 4; i++) {
+  const a = 0.3 + 0.01 * i;
+  const t0 = performance.now();
+  const per = rests[back][0].length;
+  const pts = new Float32Array(near.length * per);
+  near.forEach((g, k) => pts.set(rotY(rests[back][g], a), k * per));
+  const rows = mover.setSculpts(back, Uint32Array.from(near), pts);
+  mover.applyRows(back, rows);
+  brushMs.push(performance.now() - t0);
+  touched = rows.length;
+}
+const round = (x) => Math.round(x * 10) / 10;
+console.log(
+  JSON.stringify(
+    {
+      machine: `${os.cpus()[0].model}, ${os.cpus().length} cores, Node ${process.version}`,
+      simGuides: groom.simGuideCount,
+      styleGuides: sel.reduce((s, x) => s + x.length, 0),
+      kmeansAllLayersMs: round(median(kmeansMs)),
+      setupMs: { median: round(median(setupMs)), target: 3000 },
+      fullUpdateMs: { median: round(median(fullMs)), applyOnlyMs: round(median(applyMs)), target: 16 },
+      brushStep30Ms: { median: round(median(brushMs)), simGuidesTouched: touched, target: 4 },
+    },
+    null,
+    2,
+  ),
+);
+mover.dispose();
+groom.dispose();
