@@ -86,6 +86,12 @@ impl GuideIndex {
         out.sort_unstable();
     }
 
+    /// Guides within distance `r` of `x` (any order).
+    pub fn within(&self, x: DVec3, r: f64, out: &mut Vec<u32>) {
+        out.clear();
+        out.extend(self.tree.locate_within_distance(x.to_array(), r * r).map(|g| g.data));
+    }
+
     /// Binds `x` using the guides listed in `candidates` (see [`Self::candidates`]),
     /// which must be in ascending order.
     pub fn bind_with(&self, x: DVec3, candidates: &[u32]) -> KernelBinding {

@@ -1,257 +1,410 @@
 //! Style-guide selection by k-means on sim-guide roots (talk §2,
 //! algorithms.md §2).
 //!
-//! Per layer: `k = max(1, round(p · N))`; greedy k-means++ initialisation as
-//! scikit-learn defines it (`2 + ⌊ln k⌋` candidates per centre, keep the one
-//! with the smallest potential); Lloyd iterations until labels stop changing
-//! or the centre shift `Σ |c_new − c_old|² ≤ tol · mean_d Var(y_d)`
-//! (`tol = 1e-4`, scikit-learn's rule), at most 300; empty clusters move to
-//! the points farthest from their centres. Each cluster's member nearest its
-//! centroid becomes a style guide, so style guides are distinct and never mix
-//! layers. Same seed, same result.
+//! Per layer and per connected scalp region of the layer: `k = max(1,
+//! round(p · N))` split over the regions by largest remainder with at least
+//! one each; greedy k-means++ initialisation as scikit-learn defines it
+//! (`2 + ⌊ln k⌋` candidates per centre drawn by inverse CDF on `D²`, keep the
+//! one with the smallest potential); Lloyd iterations until labels stop
+//! changing or the centre shift `Σ |c_new − c_old|² ≤ tol · mean_d Var(y_d)`
+//! (`tol = 1e-4`, scikit-learn's rule), at most 300, with a final assignment
+//! so labels match the centres; empty clusters move to the points farthest
+//! from their centres. Each cluster's member nearest its centroid becomes a
+//! style guide, so style guides are distinct and never mix layers.
+//!
+//! Where a layer covers both sides of a thin part (ears, lids), features are
+//! normal-augmented, `y = [x, s̄ n]` with `s̄ = √(A_ℓ / k_ℓ)` the expected
+//! style-guide spacing, so roots on opposite sheets are never clustered
+//! together. Same seed, same result.
 
 use crate::error::{check_range, GroomError};
-use crate::groom::{Groom, Role};
+use crate::groom::{Groom, Layer, Role};
+use crate::kernel_interpolation::GuideIndex;
+use crate::mesh::PolyMesh;
 use crate::rng::{hash3, Rng};
 use glam::DVec3;
+
+pub const MAX_ITER: usize = 300;
+pub const TOL: f64 = 1e-4;
+
+/// A set of `n` points of dimension `dim`, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Points {
+    pub data: Vec<f64>,
+    pub dim: usize,
+}
+
+impl Points {
+    pub fn new(data: Vec<f64>, dim: usize) -> Self {
+        Self { data, dim }
+    }
+    pub fn from_vec3(p: &[DVec3]) -> Self {
+        Self { data: p.iter().flat_map(|x| x.to_array()).collect(), dim: 3 }
+    }
+    pub fn len(&self) -> usize {
+        self.data.len() / self.dim
+    }
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.dim..(i + 1) * self.dim]
+    }
+}
+
+#[inline]
+fn d2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
 
 /// k-means result on one point set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KMeans {
-    pub centers: Vec<DVec3>,
+    pub centers: Points,
     pub labels: Vec<u32>,
     pub inertia: f64,
     pub iterations: usize,
 }
 
-pub const MAX_ITER: usize = 300;
-pub const TOL: f64 = 1e-4;
-
-/// Greedy k-means++ (scikit-learn's `_kmeans_plusplus`): returns the indices
-/// of the chosen initial centres.
-pub fn kmeans_plusplus(points: &[DVec3], k: usize, rng: &mut Rng) -> Vec<usize> {
-    let n = points.len();
+/// Greedy k-means++ (scikit-learn's `_kmeans_plusplus`): the indices of the
+/// chosen initial centres.
+pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
+    let n = x.len();
     let mut chosen = Vec::with_capacity(k);
     let first = ((rng.uniform() * n as f64) as usize).min(n - 1);
     chosen.push(first);
-    let mut d2: Vec<f64> = points
-        .iter()
-        .map(|p| p.distance_squared(points[first]))
-        .collect();
-    let mut pot: f64 = d2.iter().sum();
+    let mut closest: Vec<f64> = (0..n).map(|i| d2(x.row(i), x.row(first))).collect();
+    let mut pot: f64 = closest.iter().sum();
     let trials = 2 + (k as f64).ln().floor() as usize;
     let mut cum = vec![0.0; n];
-    let mut best_d2 = vec![0.0; n];
-    let mut cand_d2 = vec![0.0; n];
+    let mut best_d = vec![0.0; n];
+    let mut cand_d = vec![0.0; n];
     for _ in 1..k {
         let mut acc = 0.0;
         for i in 0..n {
-            acc += d2[i];
+            acc += closest[i];
             cum[i] = acc;
         }
         let mut best = (f64::INFINITY, 0usize);
         for _ in 0..trials {
             let r = rng.uniform() * pot;
-            let c = cum.partition_point(|&x| x <= r).min(n - 1);
+            // numpy searchsorted(side="left"): first index with cum >= r.
+            let c = cum.partition_point(|&v| v < r).min(n - 1);
             let mut p = 0.0;
             for i in 0..n {
-                cand_d2[i] = d2[i].min(points[i].distance_squared(points[c]));
-                p += cand_d2[i];
+                cand_d[i] = closest[i].min(d2(x.row(i), x.row(c)));
+                p += cand_d[i];
             }
             if p < best.0 {
                 best = (p, c);
-                std::mem::swap(&mut best_d2, &mut cand_d2);
+                std::mem::swap(&mut best_d, &mut cand_d);
             }
         }
         chosen.push(best.1);
         pot = best.0;
-        std::mem::swap(&mut d2, &mut best_d2);
+        std::mem::swap(&mut closest, &mut best_d);
     }
     chosen
 }
 
-/// Lloyd iterations from given centres.
-pub fn lloyd(points: &[DVec3], mut centers: Vec<DVec3>) -> KMeans {
-    let n = points.len();
-    let k = centers.len();
-    let mean = points.iter().copied().sum::<DVec3>() / n as f64;
-    let var = points
-        .iter()
-        .map(|p| (*p - mean) * (*p - mean))
-        .sum::<DVec3>()
-        / n as f64;
-    let tol = TOL * (var.x + var.y + var.z) / 3.0;
-    let mut labels = vec![0u32; n];
-    let assign = |centers: &[DVec3], labels: &mut [u32]| {
-        let mut changed = false;
-        for (i, p) in points.iter().enumerate() {
-            let mut best = (f64::INFINITY, 0u32);
-            for (c, q) in centers.iter().enumerate() {
-                let d = p.distance_squared(*q);
-                if d < best.0 {
-                    best = (d, c as u32);
-                }
+fn assign(x: &Points, centers: &Points, labels: &mut [u32]) -> bool {
+    let mut changed = false;
+    for i in 0..x.len() {
+        let xi = x.row(i);
+        let mut best = (f64::INFINITY, 0u32);
+        for c in 0..centers.len() {
+            let d = d2(xi, centers.row(c));
+            if d < best.0 {
+                best = (d, c as u32);
             }
-            changed |= labels[i] != best.1;
-            labels[i] = best.1;
         }
-        changed
-    };
-    assign(&centers, &mut labels);
+        changed |= labels[i] != best.1;
+        labels[i] = best.1;
+    }
+    changed
+}
+
+/// Lloyd iterations from the given centres, with scikit-learn's stopping rule.
+pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
+    let (n, dim, k) = (x.len(), x.dim, centers.len());
+    let mut mean = vec![0.0; dim];
+    for i in 0..n {
+        for d in 0..dim {
+            mean[d] += x.row(i)[d] / n as f64;
+        }
+    }
+    let mut var = 0.0;
+    for i in 0..n {
+        for d in 0..dim {
+            var += (x.row(i)[d] - mean[d]).powi(2) / n as f64;
+        }
+    }
+    let tol = TOL * var / dim as f64;
+    let mut labels = vec![u32::MAX; n];
+    assign(x, &centers, &mut labels);
     let mut iterations = 0;
-    let mut converged_strict = false;
+    let mut sums = vec![0.0; k * dim];
+    let mut counts = vec![0usize; k];
     for it in 0..MAX_ITER {
         iterations = it + 1;
-        let mut sums = vec![DVec3::ZERO; k];
-        let mut counts = vec![0usize; k];
-        for (i, p) in points.iter().enumerate() {
-            sums[labels[i] as usize] += *p;
-            counts[labels[i] as usize] += 1;
-        }
-        let mut new_centers: Vec<DVec3> = (0..k)
-            .map(|c| {
-                if counts[c] > 0 {
-                    sums[c] / counts[c] as f64
-                } else {
-                    centers[c]
-                }
-            })
-            .collect();
-        // Empty clusters: relocate to the points farthest from their centres.
-        let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
-        if !empty.is_empty() {
-            let mut far: Vec<(f64, usize)> = (0..n)
-                .map(|i| (points[i].distance_squared(centers[labels[i] as usize]), i))
-                .collect();
-            far.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-            for (e, &(_, i)) in empty.iter().zip(&far) {
-                new_centers[*e] = points[i];
+        sums.iter_mut().for_each(|s| *s = 0.0);
+        counts.iter_mut().for_each(|c| *c = 0);
+        for i in 0..n {
+            let l = labels[i] as usize;
+            counts[l] += 1;
+            for d in 0..dim {
+                sums[l * dim + d] += x.row(i)[d];
             }
         }
-        let shift: f64 = centers
-            .iter()
-            .zip(&new_centers)
-            .map(|(a, b)| a.distance_squared(*b))
-            .sum();
+        // Empty clusters: take the points farthest from their current centre
+        // (and remove them from the cluster they leave), as scikit-learn does.
+        let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
+        if !empty.is_empty() {
+            let mut far: Vec<(f64, usize)> =
+                (0..n).map(|i| (d2(x.row(i), centers.row(labels[i] as usize)), i)).collect();
+            far.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            for (&e, &(_, i)) in empty.iter().zip(&far) {
+                let old = labels[i] as usize;
+                if counts[old] > 1 {
+                    counts[old] -= 1;
+                    for d in 0..dim {
+                        sums[old * dim + d] -= x.row(i)[d];
+                    }
+                    counts[e] = 1;
+                    for d in 0..dim {
+                        sums[e * dim + d] = x.row(i)[d];
+                    }
+                }
+            }
+        }
+        let mut new_centers = centers.clone();
+        for c in 0..k {
+            if counts[c] > 0 {
+                for d in 0..dim {
+                    new_centers.data[c * dim + d] = sums[c * dim + d] / counts[c] as f64;
+                }
+            }
+        }
+        let shift: f64 = (0..k).map(|c| d2(centers.row(c), new_centers.row(c))).sum();
         centers = new_centers;
-        let changed = assign(&centers, &mut labels);
-        if !changed {
-            converged_strict = true;
-            break;
-        }
-        if shift <= tol {
+        let changed = assign(x, &centers, &mut labels);
+        if !changed || shift <= tol {
             break;
         }
     }
-    let _ = converged_strict;
-    let inertia = points
-        .iter()
-        .zip(&labels)
-        .map(|(p, &l)| p.distance_squared(centers[l as usize]))
-        .sum();
-    KMeans {
-        centers,
-        labels,
-        inertia,
-        iterations,
-    }
+    let inertia = (0..n).map(|i| d2(x.row(i), centers.row(labels[i] as usize))).sum();
+    KMeans { centers, labels, inertia, iterations }
 }
 
 /// k-means++ then Lloyd.
-pub fn kmeans(points: &[DVec3], k: usize, seed: u64) -> KMeans {
+pub fn kmeans(x: &Points, k: usize, seed: u64) -> KMeans {
     let mut rng = Rng::new(seed);
-    let init = kmeans_plusplus(points, k, &mut rng);
-    lloyd(points, init.iter().map(|&i| points[i]).collect())
+    let init = kmeans_plusplus(x, k, &mut rng);
+    let mut c = Vec::with_capacity(k * x.dim);
+    for &i in &init {
+        c.extend_from_slice(x.row(i));
+    }
+    lloyd(x, Points::new(c, x.dim))
 }
 
 /// For each cluster, the member nearest its centre (ties: smallest index).
-pub fn representatives(points: &[DVec3], km: &KMeans) -> Vec<u32> {
+pub fn representatives(x: &Points, km: &KMeans) -> Vec<u32> {
     let mut best = vec![(f64::INFINITY, u32::MAX); km.centers.len()];
-    for (i, p) in points.iter().enumerate() {
+    for i in 0..x.len() {
         let c = km.labels[i] as usize;
-        let d = p.distance_squared(km.centers[c]);
+        let d = d2(x.row(i), km.centers.row(c));
         if (d, i as u32) < best[c] {
             best[c] = (d, i as u32);
         }
     }
-    let mut reps: Vec<u32> = best
-        .into_iter()
-        .filter(|b| b.1 != u32::MAX)
-        .map(|b| b.1)
-        .collect();
+    let mut reps: Vec<u32> = best.into_iter().filter(|b| b.1 != u32::MAX).map(|b| b.1).collect();
     reps.sort_unstable();
     reps
 }
 
+/// Splits `k` over groups of the given sizes: largest remainder, at least 1
+/// per non-empty group, never more than a group's size.
+pub fn split_count(k: usize, sizes: &[usize]) -> Vec<usize> {
+    let n: usize = sizes.iter().sum();
+    if n == 0 {
+        return vec![0; sizes.len()];
+    }
+    let exact: Vec<f64> = sizes.iter().map(|&s| k as f64 * s as f64 / n as f64).collect();
+    let mut out: Vec<usize> = exact.iter().zip(sizes).map(|(&e, &s)| (e.floor() as usize).max((s > 0) as usize).min(s)).collect();
+    let mut order: Vec<usize> = (0..sizes.len()).collect();
+    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())).then(a.cmp(&b)));
+    let mut total: usize = out.iter().sum();
+    // Too many (the minimum of one per group): take back from the groups
+    // furthest above their exact share, never below one.
+    while total > k {
+        let Some(g) = (0..sizes.len()).filter(|&g| out[g] > 1).max_by(|&a, &b| {
+            (out[a] as f64 - exact[a]).total_cmp(&(out[b] as f64 - exact[b])).then(b.cmp(&a))
+        }) else {
+            break;
+        };
+        out[g] -= 1;
+        total -= 1;
+    }
+    for &g in order.iter().cycle().take(4 * sizes.len() + k) {
+        if total >= k {
+            break;
+        }
+        if out[g] < sizes[g] {
+            out[g] += 1;
+            total += 1;
+        }
+    }
+    out
+}
+
+/// Connected regions of a layer on the scalp (faces where its density is
+/// positive or a root lies, joined through shared vertices): one region id
+/// per root, and the region count.
+pub fn layer_regions(scalp: &PolyMesh, layer: &Layer) -> (Vec<u32>, usize) {
+    let topo = scalp.topology();
+    let nf = scalp.face_count();
+    let mut in_region = vec![false; nf];
+    for f in 0..nf {
+        in_region[f] = topo.face(f).iter().any(|&v| layer.density.get(v as usize).is_some_and(|&d| d > 0.0));
+    }
+    for &t in &layer.roots.triangle {
+        in_region[scalp.triangle_face(t as usize) as usize] = true;
+    }
+    let mut parent: Vec<u32> = (0..scalp.vertex_count() as u32).collect();
+    fn find(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for f in (0..nf).filter(|&f| in_region[f]) {
+        let vs = topo.face(f);
+        let r0 = find(&mut parent, vs[0]);
+        for &v in &vs[1..] {
+            let r = find(&mut parent, v);
+            if r != r0 {
+                parent[r as usize] = r0;
+            }
+        }
+    }
+    let mut ids = std::collections::HashMap::new();
+    let region: Vec<u32> = layer
+        .roots
+        .triangle
+        .iter()
+        .map(|&t| {
+            let v = topo.face(scalp.triangle_face(t as usize) as usize)[0];
+            let r = find(&mut parent, v);
+            let next = ids.len() as u32;
+            *ids.entry(r).or_insert(next)
+        })
+        .collect();
+    let count = ids.len();
+    (region, count)
+}
+
+/// Whether roots with (nearly) opposite normals sit closer than `spacing`
+/// (both sides of a thin part in one layer).
+pub fn covers_thin_part(roots: &[DVec3], normals: &[DVec3], spacing: f64) -> bool {
+    if roots.len() < 2 {
+        return false;
+    }
+    let index = GuideIndex::new(roots.to_vec());
+    let mut hits = 0usize;
+    let mut near = Vec::new();
+    for (i, &x) in roots.iter().enumerate() {
+        index.within(x, spacing, &mut near);
+        if near.iter().any(|&g| normals[g as usize].dot(normals[i]) < -0.5) {
+            hits += 1;
+        }
+    }
+    // More than 2 % of the roots see the other side within one spacing.
+    hits * 50 >= roots.len()
+}
+
+/// Options of [`select_style_guides_with`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Features {
+    /// Normal-augmented where a layer covers a thin part, plain roots elsewhere.
+    Auto,
+    Positions,
+    NormalAugmented,
+}
+
 /// Style guides per layer at `percent` (0 < percent ≤ 100): the indices of
 /// the chosen sim guides of each sim layer (empty for other layers).
-pub fn select_style_guides(
+pub fn select_style_guides(groom: &Groom, percent: f64, seed: u64) -> Result<Vec<Vec<u32>>, GroomError> {
+    select_style_guides_with(groom, percent, seed, Features::Auto)
+}
+
+pub fn select_style_guides_with(
     groom: &Groom,
     percent: f64,
     seed: u64,
+    features: Features,
 ) -> Result<Vec<Vec<u32>>, GroomError> {
     check_range("percent", percent, 1e-9, 100.0, "a percentage in (0, 100]")?;
     let p = percent / 100.0;
-    groom
-        .layers
-        .iter()
-        .enumerate()
-        .map(|(li, l)| {
-            if l.role != Role::Sim || l.curves.is_empty() {
-                return Ok(Vec::new());
+    let scalp = &groom.scalp;
+    let mut out = Vec::with_capacity(groom.layers.len());
+    for (li, l) in groom.layers.iter().enumerate() {
+        if l.role != Role::Sim || l.curves.is_empty() {
+            out.push(Vec::new());
+            continue;
+        }
+        let n = l.curves.len();
+        let roots: Vec<DVec3> = (0..n).map(|c| l.curves.root(c)).collect();
+        let normals: Vec<DVec3> = (0..n)
+            .map(|c| scalp.triangle_normal(l.roots.triangle[c] as usize, l.roots.uv[2 * c] as f64, l.roots.uv[2 * c + 1] as f64))
+            .collect();
+        let k = ((p * n as f64).round() as usize).clamp(1, n);
+        let (region, regions) = layer_regions(scalp, l);
+        let mut sizes = vec![0usize; regions];
+        for &r in &region {
+            sizes[r as usize] += 1;
+        }
+        let ks = split_count(k, &sizes);
+        // Expected spacing s̄ = √(A_ℓ / k) with A_ℓ the area of the faces holding roots.
+        let mut seen = vec![false; scalp.face_count()];
+        let mut area = 0.0;
+        for &t in &l.roots.triangle {
+            let f = scalp.triangle_face(t as usize) as usize;
+            if !seen[f] {
+                seen[f] = true;
+                area += scalp.face_area(f);
             }
-            let n = l.curves.len();
-            let pts: Vec<DVec3> = (0..n).map(|c| l.curves.root(c)).collect();
-            let k = ((p * n as f64).round() as usize).clamp(1, n);
-            let km = kmeans(&pts, k, hash3(seed, li as u64, 0x57_1E));
-            Ok(representatives(&pts, &km))
-        })
-        .collect()
+        }
+        let spacing = (area / k as f64).sqrt();
+        let augment = match features {
+            Features::Positions => false,
+            Features::NormalAugmented => true,
+            Features::Auto => covers_thin_part(&roots, &normals, spacing),
+        };
+        let mut chosen = Vec::with_capacity(k);
+        for (r, &kr) in ks.iter().enumerate() {
+            if kr == 0 {
+                continue;
+            }
+            let members: Vec<usize> = (0..n).filter(|&i| region[i] as usize == r).collect();
+            let dim = if augment { 6 } else { 3 };
+            let mut data = Vec::with_capacity(members.len() * dim);
+            for &i in &members {
+                data.extend(roots[i].to_array());
+                if augment {
+                    data.extend((normals[i] * spacing).to_array());
+                }
+            }
+            let x = Points::new(data, dim);
+            let km = kmeans(&x, kr, hash3(seed, li as u64, r as u64));
+            chosen.extend(representatives(&x, &km).into_iter().map(|j| members[j as usize] as u32));
+        }
+        chosen.sort_unstable();
+        out.push(chosen);
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::demo::{generate, DemoParams};
-    use crate::progress::NoProgress;
-
-    #[test]
-    fn separated_blobs_are_found() {
-        let mut r = Rng::new(1);
-        let centres = [
-            DVec3::ZERO,
-            DVec3::new(10.0, 0.0, 0.0),
-            DVec3::new(0.0, 10.0, 0.0),
-        ];
-        let pts: Vec<DVec3> = (0..300)
-            .map(|i| centres[i % 3] + DVec3::new(r.normal(), r.normal(), r.normal()) * 0.1)
-            .collect();
-        let km = kmeans(&pts, 3, 5);
-        for i in 0..300 {
-            assert_eq!(km.labels[i], km.labels[i % 3], "point {i}");
-        }
-        assert!(km.inertia < 300.0 * 0.1 * 0.1 * 3.0 * 1.5);
-    }
-
-    #[test]
-    fn style_guides_are_distinct_per_layer_and_deterministic() {
-        let g = generate(
-            &DemoParams {
-                size: 0.05,
-                ..DemoParams::default()
-            },
-            &mut NoProgress,
-        )
-        .unwrap();
-        let s = select_style_guides(&g, 5.0, 7).unwrap();
-        assert_eq!(s, select_style_guides(&g, 5.0, 7).unwrap());
-        for (l, sel) in g.layers.iter().zip(&s) {
-            let k = ((0.05 * l.curves.len() as f64).round() as usize).max(1);
-            assert_eq!(sel.len(), k, "{}", l.name);
-            assert!(sel.windows(2).all(|w| w[0] < w[1]));
-            assert!(sel.iter().all(|&i| (i as usize) < l.curves.len()));
-        }
-        assert!(select_style_guides(&g, 0.0, 1).is_err());
-        assert!(select_style_guides(&g, f64::NAN, 1).is_err());
-    }
-}
+mod tests;

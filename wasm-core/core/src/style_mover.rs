@@ -301,6 +301,49 @@ pub fn upref_rotation(a: DVec3, b: DVec3) -> DMat3 {
     axis_angle(b, c * psi) * r0
 }
 
+/// A per-segment transform `e ↦ s R e`, in the cheapest exact form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum SegXf {
+    /// Rest and sculpt agree: exactly the identity.
+    Identity,
+    /// `R = F_b F_aᵀ` with `F_x = [x̂, û_x, x̂ × û_x]` (the UpRef rotation when
+    /// the twist weight is 1): no trigonometry.
+    LookAt { a: [DVec3; 3], b: [DVec3; 3], s: f64 },
+    /// The general UpRef rotation (twist faded near the normal).
+    Matrix { r: DMat3, s: f64 },
+}
+
+impl SegXf {
+    #[inline]
+    fn apply(&self, e: DVec3) -> DVec3 {
+        match self {
+            SegXf::Identity => e,
+            SegXf::LookAt { a, b, s } => (b[0] * a[0].dot(e) + b[1] * a[1].dot(e) + b[2] * a[2].dot(e)) * *s,
+            SegXf::Matrix { r, s } => (*r * e) * *s,
+        }
+    }
+}
+
+/// The look-at frame `[x̂, û, x̂ × û]` of a unit segment direction (up = local z).
+#[inline]
+fn look_at(x: DVec3) -> Option<[DVec3; 3]> {
+    let u = DVec3::Z - x * x.z;
+    let su = u.length();
+    if su < 20f64.to_radians().sin() {
+        return None;
+    }
+    let u = u / su;
+    Some([x, u, x.cross(u)])
+}
+
+/// [`upref_rotation`] as a [`SegXf`] with scale `s`.
+fn upref_xf(a: DVec3, b: DVec3, s: f64) -> SegXf {
+    match (look_at(a), look_at(b)) {
+        (Some(fa), Some(fb)) => SegXf::LookAt { a: fa, b: fb, s },
+        _ => SegXf::Matrix { r: upref_rotation(a, b), s },
+    }
+}
+
 /// Rodrigues `I + sin ψ [b]× + (1 − cos ψ)[b]×²`; exactly `I` for `ψ = 0`.
 fn axis_angle(b: DVec3, psi: f64) -> DMat3 {
     if psi == 0.0 {
@@ -451,13 +494,17 @@ impl LayerMover {
                 got: points.len(),
             });
         }
-        let mut rows = Vec::new();
+        let mut hit = vec![false; self.sim_count()];
         for (k, &g) in guides.iter().enumerate() {
+            if g as usize >= self.style.len() {
+                return Err(GroomError::InvalidParameter { name: "style guide", value: g as f64, expected: "an index of the layer's style guides" });
+            }
             self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
-            rows.extend_from_slice(&self.inverse[g as usize]);
+            for &r in &self.inverse[g as usize] {
+                hit[r as usize] = true;
+            }
         }
-        rows.sort_unstable();
-        rows.dedup();
+        let rows: Vec<u32> = (0..hit.len() as u32).filter(|&r| hit[r as usize]).collect();
         self.refresh_rows(&rows);
         Ok(rows)
     }
@@ -640,8 +687,8 @@ impl LayerMover {
         }
         let mut degenerate = 0usize;
         let mut seg_map = Vec::new();
-        let mut xf: Vec<Option<(DMat3, f64)>> = Vec::with_capacity(self.segs);
-        let mut filled: Vec<(DMat3, f64)> = Vec::with_capacity(self.segs);
+        let mut xf: Vec<Option<SegXf>> = Vec::with_capacity(self.segs);
+        let mut filled: Vec<SegXf> = Vec::with_capacity(self.segs);
         for &r in rows {
             let r = r as usize;
             let (s, e) = (offsets[r] as usize, offsets[r + 1] as usize);
@@ -673,7 +720,7 @@ impl LayerMover {
                     // Degenerate segments copy the nearest valid one (prefer j−1).
                     filled.clear();
                     if !any_degenerate {
-                        filled.extend(xf.iter().map(|t| t.unwrap_or((DMat3::IDENTITY, 1.0))));
+                        filled.extend(xf.iter().map(|t| t.unwrap_or(SegXf::Identity)));
                     }
                     for j in 0..if any_degenerate { self.segs } else { 0 } {
                         let t = xf[j].or_else(|| {
@@ -687,13 +734,21 @@ impl LayerMover {
                         if xf[j].is_none() {
                             degenerate += 1;
                         }
-                        filled.push(t.unwrap_or((DMat3::IDENTITY, 1.0)));
+                        filled.push(t.unwrap_or(SegXf::Identity));
                     }
                     let mut disp = DVec3::ZERO;
                     for i in 0..nseg {
-                        let (rot, sc) = filled[seg_map[i]];
+                        let xf = filled[seg_map[i]];
+                        if xf == SegXf::Identity {
+                            if disp != DVec3::ZERO {
+                                let q = p(s + i + 1) + disp;
+                                out[3 * (s + i + 1)..3 * (s + i + 2)]
+                                    .copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                            }
+                            continue;
+                        }
                         let ei = f.to_local(p(s + i + 1) - p(s + i));
-                        let d = f.to_world((rot * ei) * sc - ei);
+                        let d = f.to_world(xf.apply(ei) - ei);
                         disp += d;
                         if disp != DVec3::ZERO {
                             let q = p(s + i + 1) + disp;
@@ -770,7 +825,7 @@ impl LayerMover {
     }
 
     /// `(R, s)` between interpolated rest `a` and sculpt `b`, or `None` if degenerate.
-    fn segment_transform(&self, a: Enc, b: Enc) -> Option<(DMat3, f64)> {
+    fn segment_transform(&self, a: Enc, b: Enc) -> Option<SegXf> {
         let mut va = DVec3::new(a[0], a[1], a[2]);
         let mut vb = DVec3::new(b[0], b[1], b[2]);
         let eps = 1e-6 * self.mean_seg;
@@ -786,9 +841,9 @@ impl LayerMover {
         let (la, lb) = (va.length(), vb.length());
         let (ah, bh) = (va / la, vb / lb);
         if a == b {
-            return Some((DMat3::IDENTITY, 1.0));
+            return Some(SegXf::Identity);
         }
-        Some((upref_rotation(ah, bh), lb / la))
+        Some(upref_xf(ah, bh, lb / la))
     }
 }
 
