@@ -16,6 +16,7 @@ pub mod interpolation;
 pub mod kernel_interpolation;
 pub mod kmeans;
 pub mod mesh;
+pub mod metrics;
 pub mod operators;
 pub mod progress;
 pub mod render_hairs;

@@ -687,8 +687,8 @@ impl LayerMover {
         }
         let mut degenerate = 0usize;
         let mut seg_map = Vec::new();
-        let mut xf: Vec<Option<SegXf>> = Vec::with_capacity(self.segs);
-        let mut filled: Vec<SegXf> = Vec::with_capacity(self.segs);
+        let mut valid: Vec<bool> = Vec::with_capacity(self.segs);
+        let mut source: Vec<u32> = Vec::with_capacity(self.segs);
         for &r in rows {
             let r = r as usize;
             let (s, e) = (offsets[r] as usize, offsets[r + 1] as usize);
@@ -710,35 +710,30 @@ impl LayerMover {
                     let f = self.sim_frame(r);
                     let ra = &self.rest_at_sim[r * self.segs..(r + 1) * self.segs];
                     let rb = &self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs];
-                    xf.clear();
-                    let mut any_degenerate = false;
+                    // Which interpolated segments are usable; a degenerate one
+                    // borrows the nearest valid segment (prefer j−1).
+                    valid.clear();
+                    valid.extend((0..self.segs).map(|j| self.segment_valid(ra[j], rb[j])));
+                    source.clear();
                     for j in 0..self.segs {
-                        let t = self.segment_transform(ra[j], rb[j]);
-                        any_degenerate |= t.is_none();
-                        xf.push(t);
-                    }
-                    // Degenerate segments copy the nearest valid one (prefer j−1).
-                    filled.clear();
-                    if !any_degenerate {
-                        filled.extend(xf.iter().map(|t| t.unwrap_or(SegXf::Identity)));
-                    }
-                    for j in 0..if any_degenerate { self.segs } else { 0 } {
-                        let t = xf[j].or_else(|| {
-                            (0..self.segs)
-                                .filter_map(|k| {
-                                    xf[k].map(|x| (k.abs_diff(j) * 2 + (k > j) as usize, x))
-                                })
-                                .min_by_key(|x| x.0)
-                                .map(|x| x.1)
-                        });
-                        if xf[j].is_none() {
+                        if valid[j] {
+                            source.push(j as u32);
+                        } else {
                             degenerate += 1;
+                            let k = (0..self.segs)
+                                .filter(|&k| valid[k])
+                                .min_by_key(|&k| k.abs_diff(j) * 2 + (k > j) as usize);
+                            source.push(k.map_or(u32::MAX, |k| k as u32));
                         }
-                        filled.push(t.unwrap_or(SegXf::Identity));
                     }
                     let mut disp = DVec3::ZERO;
                     for i in 0..nseg {
-                        let xf = filled[seg_map[i]];
+                        let j = source[seg_map[i]];
+                        let xf = if j == u32::MAX {
+                            SegXf::Identity
+                        } else {
+                            self.segment_transform(ra[j as usize], rb[j as usize])
+                        };
                         if xf == SegXf::Identity {
                             if disp != DVec3::ZERO {
                                 let q = p(s + i + 1) + disp;
@@ -824,26 +819,31 @@ impl LayerMover {
         }
     }
 
-    /// `(R, s)` between interpolated rest `a` and sculpt `b`, or `None` if degenerate.
-    fn segment_transform(&self, a: Enc, b: Enc) -> Option<SegXf> {
-        let mut va = DVec3::new(a[0], a[1], a[2]);
-        let mut vb = DVec3::new(b[0], b[1], b[2]);
-        let eps = 1e-6 * self.mean_seg;
-        let (la, lb) = (va.length(), vb.length());
-        if la < eps || lb < eps {
-            return None;
+    /// Whether both interpolated segments are long enough to define a transform.
+    #[inline]
+    fn segment_valid(&self, a: Enc, b: Enc) -> bool {
+        let eps2 = (1e-6 * self.mean_seg).powi(2);
+        a[0] * a[0] + a[1] * a[1] + a[2] * a[2] >= eps2 && b[0] * b[0] + b[1] * b[1] + b[2] * b[2] >= eps2
+    }
+
+    /// `e ↦ s R e` between interpolated rest `a` and sculpt `b` (both valid).
+    #[inline]
+    fn segment_transform(&self, a: Enc, b: Enc) -> SegXf {
+        if a == b {
+            return SegXf::Identity;
         }
-        if self.length_channel {
-            // Interpolated lengths, clamped (W may be slightly negative).
-            va *= a[3].max(eps) / la;
-            vb *= b[3].max(eps) / lb;
-        }
+        let va = DVec3::new(a[0], a[1], a[2]);
+        let vb = DVec3::new(b[0], b[1], b[2]);
         let (la, lb) = (va.length(), vb.length());
         let (ah, bh) = (va / la, vb / lb);
-        if a == b {
-            return Some(SegXf::Identity);
-        }
-        Some(upref_xf(ah, bh, lb / la))
+        let s = if self.length_channel {
+            // Interpolated lengths, clamped (W may be slightly negative).
+            let eps = 1e-6 * self.mean_seg;
+            b[3].max(eps) / a[3].max(eps)
+        } else {
+            lb / la
+        };
+        upref_xf(ah, bh, s)
     }
 }
 
@@ -879,3 +879,5 @@ fn resample_like(rest: &[DVec3], sculpt: &[DVec3], n: usize) -> Vec<DVec3> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod protocol;
