@@ -60,3 +60,21 @@ test('style-mover errors are named', () => {
   m.dispose();
   g.dispose();
 });
+
+test('manual add and remove of a style guide refactors one layer', () => {
+  const g = Groom.demo({ size: 0.03 });
+  const sel = g.selectStyleGuides(5, 1);
+  const m = g.styleMover();
+  const l = 9;
+  const n = g.layers[l].curves;
+  const extra = [...Array(n).keys()].find((i) => !sel[l].includes(i));
+  const added = g.setLayerStyleGuides(m, l, Uint32Array.from([...sel[l], extra]));
+  assert.equal(added.length, sel[l].length + 1);
+  assert.equal(m.styleCount(l), added.length);
+  assert.deepEqual(g.styleGuides(l), added);
+  const removed = g.setLayerStyleGuides(m, l, sel[l]);
+  assert.deepEqual([...removed], [...sel[l]]);
+  assert.throws(() => g.setLayerStyleGuides(m, l, Uint32Array.from([n + 5])), /style guide source/);
+  m.dispose();
+  g.dispose();
+});

@@ -287,6 +287,16 @@ impl WasmGroom {
         })
     }
 
+    /// Manual add/remove: sets the style guides of one layer (sim-guide
+    /// indices) and updates `mover` for that layer only, keeping the sculpts
+    /// of style guides that stay. Returns the layer's new style-guide list.
+    #[wasm_bindgen(js_name = setLayerStyleGuides)]
+    pub fn set_layer_style_guides(&mut self, mover: &mut WasmStyleMover, layer: usize, indices: &[u32]) -> Result<Vec<u32>, JsError> {
+        let set = mover.mover.set_style_guides(&self.inner, layer, indices.to_vec()).map_err(err)?;
+        self.style_guides[layer] = set.clone();
+        Ok(set)
+    }
+
     /// Scatters about `count` render hairs and binds them to the sim guides.
     #[wasm_bindgen(js_name = renderHairs)]
     pub fn render_hairs(

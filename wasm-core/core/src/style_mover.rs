@@ -136,97 +136,57 @@ impl StyleMover {
         }
         let frames = Frames::of_polymesh(&groom.scalp);
         let mut layers = Vec::with_capacity(groom.layers.len());
-        for (li, layer) in groom.layers.iter().enumerate() {
-            progress.report(
-                "setting up the style mover",
-                li as f32 / groom.layers.len() as f32,
-            );
-            let style = &style_sets[li];
-            if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
-                layers.push(None);
-                continue;
-            }
-            let points = layer.curves.max_points();
-            let segs = points - 1;
-            let n = layer.curves.len();
-            let mut total = 0.0;
-            let mut count = 0usize;
-            for c in 0..n {
-                total += layer.curves.length(c);
-                count += layer.curves.curve_len(c) - 1;
-            }
-            let mean_seg = (total / count.max(1) as f64).max(f64::MIN_POSITIVE);
-            let weights = match options.method {
-                Method::Mover => Weights::Surface(SurfaceInterpolation::new(
-                    &groom.scalp,
-                    &frames,
-                    &layer.roots,
-                    style,
-                    options.max_influences,
-                )?),
-                Method::Kernel(variant) => {
-                    let sim_frames: Vec<Frame> = (0..n)
-                        .map(|i| {
-                            crate::interpolation::root_frame(
-                                &groom.scalp,
-                                layer.roots.triangle[i] as usize,
-                                layer.roots.uv[2 * i] as f64,
-                                layer.roots.uv[2 * i + 1] as f64,
-                            )
-                        })
-                        .collect();
-                    let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
-                    let sim_roots: Vec<DVec3> = (0..n).map(|c| layer.curves.root(c)).collect();
-                    let weights = KernelWeights::new(
-                        &sim_roots,
-                        style.iter().map(|&s| sim_roots[s as usize]).collect(),
-                    );
-                    Weights::Kernel {
-                        variant,
-                        weights,
-                        sim_frames,
-                        style_frames,
-                    }
-                }
-            };
-            let m = style.len();
-            let mut rest_pts = Vec::with_capacity(m * points);
-            for &s in style {
-                rest_pts.extend(resample(&curve_points(&layer.curves, s as usize), points));
-            }
-            let mut lm = LayerMover {
-                weights,
-                style: style.clone(),
-                points,
-                segs,
-                mean_seg,
-                length_channel: options.length_channel,
-                mode: options.mode,
-                sculpt_pts: rest_pts.clone(),
-                rest_pts,
-                rest_enc: Vec::new(),
-                sculpt_enc: Vec::new(),
-                rest_at_sim: Vec::new(),
-                sculpt_at_sim: Vec::new(),
-                inverse: vec![Vec::new(); m],
-                transforms: vec![
-                    SegTransform {
-                        r: DMat3::IDENTITY,
-                        s: 1.0
-                    };
-                    m * segs
-                ],
-                degenerate_segments: std::cell::Cell::new(0),
-            };
-            lm.build_inverse(n);
-            lm.rest_enc = lm.encode_all(&lm.rest_pts);
-            lm.sculpt_enc = lm.rest_enc.clone();
-            lm.rest_at_sim = lm.interpolate_all(&lm.rest_enc);
-            lm.sculpt_at_sim = lm.rest_at_sim.clone();
-            layers.push(Some(lm));
+        for li in 0..groom.layers.len() {
+            progress.report("setting up the style mover", li as f32 / groom.layers.len() as f32);
+            layers.push(LayerMover::build(groom, li, &style_sets[li], &options, &frames)?);
         }
         progress.report("setting up the style mover", 1.0);
         Ok(Self { layers, options })
+    }
+
+    /// Replaces the style guides of one layer (manual add and remove): only
+    /// that layer is refactored; style guides kept from the old set keep
+    /// their sculpts. Returns the layer's new style-guide list.
+    pub fn set_style_guides(&mut self, groom: &Groom, layer: usize, mut style: Vec<u32>) -> Result<Vec<u32>, GroomError> {
+        let l = groom.layer(layer)?;
+        if let Some(&s) = style.iter().find(|&&s| s as usize >= l.curves.len()) {
+            return Err(GroomError::InvalidParameter { name: "style guide source", value: s as f64, expected: "an index of a sim guide of the layer" });
+        }
+        style.sort_unstable();
+        style.dedup();
+        let frames = Frames::of_polymesh(&groom.scalp);
+        let mut fresh = LayerMover::build(groom, layer, &style, &self.options, &frames)?;
+        if let (Some(new), Some(old)) = (fresh.as_mut(), self.layers[layer].as_ref()) {
+            let mut keep = Vec::new();
+            let mut pts = Vec::new();
+            for (g, s) in new.style.iter().enumerate() {
+                if let Ok(k) = old.style.binary_search(s) {
+                    if old.sculpt(k) != old.rest(k) {
+                        keep.push(g as u32);
+                        pts.extend(old.sculpt(k).iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]));
+                    }
+                }
+            }
+            if !keep.is_empty() {
+                new.set_sculpts(&keep, &pts)?;
+            }
+        }
+        self.layers[layer] = fresh;
+        Ok(style)
+    }
+
+    /// Adds sim guide `sim` of `layer` as a style guide.
+    pub fn add_style_guide(&mut self, groom: &Groom, layer: usize, sim: u32) -> Result<Vec<u32>, GroomError> {
+        let mut s = self.layers.get(layer).and_then(|l| l.as_ref()).map(|l| l.style.clone()).unwrap_or_default();
+        s.push(sim);
+        self.set_style_guides(groom, layer, s)
+    }
+
+    /// Removes the style guide made from sim guide `sim` of `layer`.
+    pub fn remove_style_guide(&mut self, groom: &Groom, layer: usize, sim: u32) -> Result<Vec<u32>, GroomError> {
+        let mut s = self.layers.get(layer).and_then(|l| l.as_ref()).map(|l| l.style.clone()).unwrap_or_default();
+        s.retain(|&x| x != sim);
+        self.set_style_guides(groom, layer, s)
     }
 
     pub fn layer(&self, l: usize) -> Result<&LayerMover, GroomError> {
@@ -248,6 +208,96 @@ impl StyleMover {
                 index: l,
                 layers: n,
             })
+    }
+}
+
+
+impl LayerMover {
+    /// Prefactors the mover of layer `li` for the style guides `style`
+    /// (sim-guide indices); `None` for layers without sim guides or style guides.
+    fn build(groom: &Groom, li: usize, style: &[u32], options: &MoverOptions, frames: &Frames) -> Result<Option<Self>, GroomError> {
+        let layer = &groom.layers[li];
+        if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
+            return Ok(None);
+        }
+        let points = layer.curves.max_points();
+        let segs = points - 1;
+        let n = layer.curves.len();
+        let mut total = 0.0;
+        let mut count = 0usize;
+        for c in 0..n {
+            total += layer.curves.length(c);
+            count += layer.curves.curve_len(c) - 1;
+        }
+        let mean_seg = (total / count.max(1) as f64).max(f64::MIN_POSITIVE);
+        let weights = match options.method {
+            Method::Mover => Weights::Surface(SurfaceInterpolation::new(
+                &groom.scalp,
+                frames,
+                &layer.roots,
+                style,
+                options.max_influences,
+            )?),
+            Method::Kernel(variant) => {
+                let sim_frames: Vec<Frame> = (0..n)
+                    .map(|i| {
+                        crate::interpolation::root_frame(
+                            &groom.scalp,
+                            layer.roots.triangle[i] as usize,
+                            layer.roots.uv[2 * i] as f64,
+                            layer.roots.uv[2 * i + 1] as f64,
+                        )
+                    })
+                    .collect();
+                let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
+                let sim_roots: Vec<DVec3> = (0..n).map(|c| layer.curves.root(c)).collect();
+                let weights = KernelWeights::new(
+                    &sim_roots,
+                    style.iter().map(|&s| sim_roots[s as usize]).collect(),
+                );
+                Weights::Kernel {
+                    variant,
+                    weights,
+                    sim_frames,
+                    style_frames,
+                }
+            }
+        };
+        let m = style.len();
+        let mut rest_pts = Vec::with_capacity(m * points);
+        for &s in style {
+            rest_pts.extend(resample(&curve_points(&layer.curves, s as usize), points));
+        }
+        let mut lm = LayerMover {
+            weights,
+            style: style.to_vec(),
+            points,
+            segs,
+            mean_seg,
+            length_channel: options.length_channel,
+            mode: options.mode,
+            sculpt_pts: rest_pts.clone(),
+            rest_pts,
+            rest_enc: Vec::new(),
+            sculpt_enc: Vec::new(),
+            rest_at_sim: Vec::new(),
+            sculpt_at_sim: Vec::new(),
+            inverse: vec![Vec::new(); m],
+            transforms: vec![
+                SegTransform {
+                    r: DMat3::IDENTITY,
+                    s: 1.0
+                };
+                m * segs
+            ],
+            degenerate_segments: std::cell::Cell::new(0),
+        };
+        lm.build_inverse(n);
+        lm.rest_enc = lm.encode_all(&lm.rest_pts);
+        lm.sculpt_enc = lm.rest_enc.clone();
+        lm.rest_at_sim = lm.interpolate_all(&lm.rest_enc);
+        lm.sculpt_at_sim = lm.rest_at_sim.clone();
+        Ok(Some(lm))
     }
 }
 

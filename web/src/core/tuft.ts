@@ -169,6 +169,15 @@ export class Groom {
     return new StyleMover(this.#g.styleMover(options.method ?? 'mover', options.mode ?? 'pre', options.onProgress));
   }
 
+  /**
+   * Manual add/remove of style guides: sets one layer's style guides (sim-guide
+   * indices) and refactors `mover` for that layer only; sculpts of style guides
+   * that stay are kept. Returns the new list.
+   */
+  setLayerStyleGuides(mover: StyleMover, layer: number, simGuides: Uint32Array): Uint32Array {
+    return this.#g.setLayerStyleGuides(mover.wasm, layer, simGuides);
+  }
+
   /** Scatters about `count` render hairs over the layers' density maps and binds them to sim guides. */
   renderHairs(count: number, seed = 1, onProgress?: ProgressFn): RenderHairArrays {
     const r = this.#g.renderHairs(count, seed, onProgress);
@@ -201,6 +210,11 @@ export class StyleMover {
 
   constructor(inner: WasmStyleMover) {
     this.#inner = inner;
+  }
+
+  /** @internal The wasm handle (for Groom.setLayerStyleGuides). */
+  get wasm(): WasmStyleMover {
+    return this.#m;
   }
 
   get #m(): WasmStyleMover {

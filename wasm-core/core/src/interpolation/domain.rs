@@ -194,8 +194,12 @@ impl Domain {
 
         // Insert style roots.
         let mut style_of_vertex: HashMap<u32, usize> = HashMap::new();
-        for (g, &s) in style.iter().enumerate() {
-            let s = s as usize;
+        // Canonical insertion order (by source sim guide), so the remeshed
+        // domain, and so the result, does not depend on the style guides' order.
+        let mut order: Vec<usize> = (0..style.len()).collect();
+        order.sort_by_key(|&g| (style[g], g));
+        for g in order {
+            let s = style[g] as usize;
             let p = scalp.triangle_point(
                 roots.triangle[s] as usize,
                 roots.uv[2 * s] as f64,

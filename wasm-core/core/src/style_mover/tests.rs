@@ -332,3 +332,106 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
     }
     assert!(err < 2e-6, "post-sim comb: {err}");
 }
+
+#[test]
+fn manual_add_and_remove_rebuild_one_layer_and_keep_the_other_sculpts() {
+    let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let style = select_style_guides(&g, 5.0, 4).unwrap();
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let l = 9;
+    let other: Vec<Vec<f32>> = (0..g.layers.len()).map(|k| apply_layer(&m, &g, k)).collect();
+    // Sculpt style guide 1, then add a sim guide that is not a style guide yet.
+    let rest1 = m.layer(l).unwrap().rest(1).to_vec();
+    let bent = rotate_about_root(&rest1, DVec3::Y, 0.4);
+    m.layer_mut(l).unwrap().set_sculpt(1, &flat(&bent)).unwrap();
+    let kept_source = style[l][1];
+    let new_sim = (0..g.layers[l].curves.len() as u32).find(|s| !style[l].contains(s)).unwrap();
+    let after = m.add_style_guide(&g, l, new_sim).unwrap();
+    assert_eq!(after.len(), style[l].len() + 1);
+    assert!(after.contains(&new_sim));
+    let lm = m.layer(l).unwrap();
+    let k = lm.style.iter().position(|&s| s == kept_source).unwrap();
+    let drift = lm.sculpt(k).iter().zip(&bent).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+    assert!(drift < 1e-6, "the existing sculpt survives the rebuild (to f32): {drift}");
+    // The new style guide's source is reproduced exactly (it is now constrained).
+    let out = apply_layer(&m, &g, l);
+    let c = &g.layers[l].curves;
+    let o = c.offsets()[new_sim as usize] as usize;
+    for i in 0..c.curve_len(new_sim as usize) {
+        let p = c.point(new_sim as usize, i);
+        let q = DVec3::new(out[3 * (o + i)] as f64, out[3 * (o + i) + 1] as f64, out[3 * (o + i) + 2] as f64);
+        assert!(p.distance(q) < 1e-5, "unsculpted new style guide keeps its source in place");
+    }
+    for k in (0..g.layers.len()).filter(|&k| k != l) {
+        assert_eq!(apply_layer(&m, &g, k), other[k], "layer {k} untouched");
+    }
+    let removed = m.remove_style_guide(&g, l, new_sim).unwrap();
+    assert_eq!(removed, style[l]);
+    assert!(m.set_style_guides(&g, l, vec![u32::MAX]).is_err());
+}
+
+#[test]
+fn i3_segment_lengths_scale_by_the_interpolated_ratio_and_i5_scale_equivariance() {
+    let build = |alpha: f64| {
+        let mut g = fixture_groom(grid_mesh(10, |x, y| 0.2 * x * y), 200, 8, 12);
+        let s = |v: &[f32]| v.iter().map(|x| (*x as f64 * alpha) as f32).collect::<Vec<f32>>();
+        let mesh = crate::mesh::PolyMesh::new(g.scalp.topology().face_offsets().to_vec(), g.scalp.topology().face_vertices().to_vec(), s(g.scalp.positions())).unwrap();
+        g.layers[0].curves = crate::curves::CurveSet::uniform(8, s(g.layers[0].curves.points())).unwrap();
+        g.scalp = mesh;
+        g
+    };
+    let run = |g: &Groom| {
+        let style = every_nth(g, 9);
+        let mut m = mover(g, &style, MoverOptions::default());
+        let lm = m.layer_mut(0).unwrap();
+        for k in 0..lm.style_count() {
+            let rest = lm.rest(k).to_vec();
+            // Stretch the outer half of each style guide by 1.5 and bend it.
+            let mut s = rotate_about_root(&rest, DVec3::new(0.3, 0.2, 1.0), 0.5);
+            for i in (s.len() / 2)..s.len() {
+                let base = s[s.len() / 2 - 1];
+                s[i] = base + (s[i] - base) * 1.5;
+            }
+            lm.set_sculpt(k, &flat(&s)).unwrap();
+        }
+        apply_layer(&m, g, 0)
+    };
+    let (g1, g2) = (build(1.0), build(3.0));
+    let (a, b) = (run(&g1), run(&g2));
+    let mut err = 0.0f64;
+    for (x, y) in a.iter().zip(&b) {
+        err = err.max((*x as f64 * 3.0 - *y as f64).abs());
+    }
+    assert!(err < 1e-5, "I5 scale equivariance: {err}");
+    // I3: each sim segment's length changes by one factor per interpolated
+    // segment: the inner half keeps its length (ratio 1), the outer grows.
+    let c = &g1.layers[0].curves;
+    for r in 0..c.len() {
+        let o = c.offsets()[r] as usize;
+        let q = |k: usize| DVec3::new(a[3 * k] as f64, a[3 * k + 1] as f64, a[3 * k + 2] as f64);
+        for i in 0..2 {
+            let ratio = q(o + i + 1).distance(q(o + i)) / c.point(r, i + 1).distance(c.point(r, i));
+            assert!((ratio - 1.0).abs() < 1e-4, "guide {r} inner segment {i}: {ratio}");
+        }
+    }
+}
+
+#[test]
+fn i9_the_order_of_style_guides_does_not_matter() {
+    let g = fixture_groom(grid_mesh(10, |x, _| 0.1 * x), 200, 6, 13);
+    let fwd: Vec<u32> = (0..200).step_by(9).collect();
+    let mut rev = fwd.clone();
+    rev.reverse();
+    let run = |style: Vec<u32>| {
+        let mut m = mover(&g, &[style.clone()], MoverOptions::default());
+        let lm = m.layer_mut(0).unwrap();
+        for (k, &s) in style.iter().enumerate() {
+            let rest = lm.rest(k).to_vec();
+            lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, 0.2 + 0.001 * s as f64))).unwrap();
+        }
+        apply_layer(&m, &g, 0)
+    };
+    let (a, b) = (run(fwd), run(rev));
+    let err = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
+    assert!(err < 1e-6, "{err}");
+}
