@@ -49,7 +49,7 @@ test('style guides: k-means picks distinct sim guides per layer at the given per
     const n = g.layers[l].curves;
     // k = max(1, round(p·N)), raised where a layer has more connected regions than that.
     const k = Math.max(1, Math.round(0.05 * n));
-    assert.ok(s.length >= k && s.length <= k + 2, `${g.layers[l].name}: ${s.length} vs ${k}`);
+    assert.ok(s.length >= k && s.length <= Math.max(k, 5), `${g.layers[l].name}: ${s.length} vs ${k}`); // the ringed tail layers have 5 regions
     assert.equal(new Set(s).size, s.length);
     assert.ok(s.every((i) => i < n));
   });
