@@ -85,6 +85,27 @@ pub fn mesh_summary(
     ))
 }
 
+/// k-means (greedy k-means++ then Lloyd, scikit-learn's rules) on `n × dim`
+/// points, row-major. Returns `[inertia, iterations, label_0, label_1, …]`.
+#[wasm_bindgen(js_name = kmeans)]
+pub fn kmeans_points(points: &[f64], dim: usize, k: usize, seed: f64) -> Result<Vec<f64>, JsError> {
+    if dim == 0 || points.len() % dim != 0 || points.is_empty() {
+        return Err(JsError::new(&format!("k-means points: {} values do not form rows of {dim}", points.len())));
+    }
+    if let Some(i) = points.iter().position(|x| !x.is_finite()) {
+        return Err(JsError::new(&format!("k-means points: value {i} is NaN or infinite")));
+    }
+    let n = points.len() / dim;
+    if k == 0 || k > n {
+        return Err(JsError::new(&format!("k-means: k = {k} must be between 1 and the {n} points")));
+    }
+    let x = kmeans::Points::new(points.to_vec(), dim);
+    let km = kmeans::kmeans(&x, k, seed_from("seed", seed)?);
+    let mut out = vec![km.inertia, km.iterations as f64];
+    out.extend(km.labels.iter().map(|&l| l as f64));
+    Ok(out)
+}
+
 /// A groom living in wasm memory.
 #[wasm_bindgen]
 pub struct WasmGroom {

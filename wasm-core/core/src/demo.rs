@@ -276,16 +276,18 @@ fn head_point(d: DVec3) -> DVec3 {
         + DVec3::new(0.0, -0.3 * snout, snout)
 }
 
-fn head_info(d: DVec3) -> VertexInfo {
+/// `band`: the angular width of the lash ring, at least ~1.5 vertex spacings
+/// of the head grid so that coarse (small-size) demos still have lashes.
+fn head_info(d: DVec3, band: f64) -> VertexInfo {
     let side = if d.x >= 0.0 { 1.0 } else { -1.0 };
     let eye = DVec3::new(0.40 * side, 0.30, 0.866).normalize();
     let a = d.dot(eye).clamp(-1.0, 1.0).acos();
     let mut extra = NONE;
     let (layer, comb) = if a < 0.12 || (d.z > 0.985 && d.y > -0.2 && d.y < 0.02) {
         (NONE, DVec3::Z) // eye, nose: bare
-    } else if a < 0.16 && d.y > eye.y - 0.02 {
+    } else if a < 0.12 + band && d.y > eye.y - 0.02 {
         (LASHES, DVec3::new(0.3 * side, 0.7, 1.0))
-    } else if a > 0.17 && a < 0.29 && d.y - eye.y > 0.07 {
+    } else if a > 0.13 + band && a < 0.25 + band && d.y - eye.y > 0.07 {
         (BROWS, DVec3::new(0.6 * side, 1.0, 0.2))
     } else if d.z > 0.7 && d.y < 0.05 {
         if d.z < 0.9 && d.y > -0.32 && d.y < -0.04 && d.x.abs() > 0.28 {
@@ -323,11 +325,13 @@ fn build_scalp(q: f64) -> Builder {
     let r = |n: f64, min: usize| ((n * q).round() as usize).max(min);
     let mut b = Builder::new();
     // Head.
+    let head_nv = r(72.0, 10);
+    let band = (1.6 * PI / head_nv as f64).max(0.04);
     b.add_part(
         r(112.0, 16),
-        r(72.0, 10),
+        head_nv,
         |u, v| head_point(sphere_dir(u, v)),
-        |u, v, _| head_info(sphere_dir(u, v)),
+        move |u, v, _| head_info(sphere_dir(u, v), band),
     );
     // Ears.
     for side in [-1.0f64, 1.0] {
@@ -499,6 +503,13 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
         let n = counts[li];
         let w = region_weight[li] / st.guide_density;
         // Oversample, then take the first n by random key (a uniform subset).
+        if !(w > 0.0) {
+            return Err(GroomError::InvalidParameter {
+                name: "size",
+                value: params.size,
+                expected: "a size whose scalp resolves every layer's region",
+            });
+        }
         let mut scale = 1.2 * n as f64 / w + 1.0;
         let roots = loop {
             let mut r = scatter_layer(
@@ -798,5 +809,20 @@ mod tests {
             }
         }
         assert!(dom.contains(&u16::MAX), "bare eyes and nose");
+    }
+}
+
+#[cfg(test)]
+mod size_tests {
+    use super::*;
+    use crate::progress::NoProgress;
+
+    #[test]
+    fn every_size_resolves_every_layer() {
+        for size in [1e-4, 0.001, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0] {
+            let g = generate(&DemoParams { size, ..DemoParams::default() }, &mut NoProgress)
+                .unwrap_or_else(|e| panic!("size {size}: {e}"));
+            assert!(g.layers.iter().all(|l| l.curves.len() >= 3), "size {size}");
+        }
     }
 }

@@ -197,7 +197,135 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
     KMeans { centers, labels, inertia, iterations }
 }
 
-/// k-means++ then Lloyd.
+/// Hamerly's accelerated Lloyd (Hamerly 2010, "Making k-means even faster"):
+/// the same iterations as [`lloyd`] (same assignments, centres and stopping
+/// rule), skipping distance computations with one upper bound (to the
+/// assigned centre) and one lower bound (to the second closest) per point.
+pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
+    let (n, dim, k) = (x.len(), x.dim, centers.len());
+    if k < 2 {
+        return lloyd(x, centers);
+    }
+    let mut mean = vec![0.0; dim];
+    for i in 0..n {
+        for d in 0..dim {
+            mean[d] += x.row(i)[d] / n as f64;
+        }
+    }
+    let mut var = 0.0;
+    for i in 0..n {
+        for d in 0..dim {
+            var += (x.row(i)[d] - mean[d]).powi(2) / n as f64;
+        }
+    }
+    let tol = TOL * var / dim as f64;
+    let mut labels = vec![0u32; n];
+    let mut upper = vec![0.0f64; n];
+    let mut lower = vec![0.0f64; n];
+    // Full assignment: closest and second-closest distances.
+    let full = |xi: &[f64], centers: &Points| {
+        let (mut b1, mut b2, mut a) = (f64::INFINITY, f64::INFINITY, 0u32);
+        for c in 0..k {
+            let d = d2(xi, centers.row(c));
+            if d < b1 {
+                b2 = b1;
+                b1 = d;
+                a = c as u32;
+            } else if d < b2 {
+                b2 = d;
+            }
+        }
+        (a, b1.sqrt(), b2.sqrt())
+    };
+    for i in 0..n {
+        let (a, u, l) = full(x.row(i), &centers);
+        labels[i] = a;
+        upper[i] = u;
+        lower[i] = l;
+    }
+    let mut sums = vec![0.0; k * dim];
+    let mut counts = vec![0usize; k];
+    let mut half = vec![0.0f64; k];
+    let mut iterations = 0;
+    for it in 0..MAX_ITER {
+        iterations = it + 1;
+        sums.iter_mut().for_each(|s| *s = 0.0);
+        counts.iter_mut().for_each(|c| *c = 0);
+        for i in 0..n {
+            let l = labels[i] as usize;
+            counts[l] += 1;
+            for d in 0..dim {
+                sums[l * dim + d] += x.row(i)[d];
+            }
+        }
+        let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
+        if !empty.is_empty() {
+            // Rare: fall back to plain Lloyd from here (it relocates exactly as scikit-learn).
+            return lloyd(x, centers);
+        }
+        let mut new_centers = centers.clone();
+        for c in 0..k {
+            for d in 0..dim {
+                new_centers.data[c * dim + d] = sums[c * dim + d] / counts[c] as f64;
+            }
+        }
+        let moved: Vec<f64> = (0..k).map(|c| d2(centers.row(c), new_centers.row(c)).sqrt()).collect();
+        let shift: f64 = moved.iter().map(|m| m * m).sum();
+        centers = new_centers;
+        // Bounds follow the centres.
+        let (mut m1, mut m1c, mut m2) = (0.0f64, 0usize, 0.0f64);
+        for (c, &m) in moved.iter().enumerate() {
+            if m > m1 {
+                m2 = m1;
+                m1 = m;
+                m1c = c;
+            } else if m > m2 {
+                m2 = m;
+            }
+        }
+        for i in 0..n {
+            let a = labels[i] as usize;
+            upper[i] += moved[a];
+            lower[i] -= if a == m1c { m2 } else { m1 };
+        }
+        for c in 0..k {
+            let mut best = f64::INFINITY;
+            for o in 0..k {
+                if o != c {
+                    best = best.min(d2(centers.row(c), centers.row(o)));
+                }
+            }
+            half[c] = 0.5 * best.sqrt();
+        }
+        let mut changed = false;
+        for i in 0..n {
+            let a = labels[i] as usize;
+            let m = half[a].max(lower[i]);
+            // Strict: a tie could prefer a smaller index in Lloyd's scan.
+            if upper[i] < m {
+                continue;
+            }
+            upper[i] = d2(x.row(i), centers.row(a)).sqrt();
+            if upper[i] < m {
+                continue;
+            }
+            let (na, u, l) = full(x.row(i), &centers);
+            if na as usize != a {
+                changed = true;
+            }
+            labels[i] = na;
+            upper[i] = u;
+            lower[i] = l;
+        }
+        if !changed || shift <= tol {
+            break;
+        }
+    }
+    let inertia = (0..n).map(|i| d2(x.row(i), centers.row(labels[i] as usize))).sum();
+    KMeans { centers, labels, inertia, iterations }
+}
+
+/// k-means++ then Lloyd (accelerated by Hamerly's bounds).
 pub fn kmeans(x: &Points, k: usize, seed: u64) -> KMeans {
     let mut rng = Rng::new(seed);
     let init = kmeans_plusplus(x, k, &mut rng);
@@ -205,7 +333,7 @@ pub fn kmeans(x: &Points, k: usize, seed: u64) -> KMeans {
     for &i in &init {
         c.extend_from_slice(x.row(i));
     }
-    lloyd(x, Points::new(c, x.dim))
+    hamerly(x, Points::new(c, x.dim))
 }
 
 /// For each cluster, the member nearest its centre (ties: smallest index).

@@ -3,7 +3,7 @@
  * the generated bindings. The browser app (in its worker), the Node tests
  * and the command line all go through it.
  */
-import init, { initSync, demoGroom, meshSummary as wasmMeshSummary, WasmGroom, WasmStyleMover } from './pkg/tuft_wasm.js';
+import init, { initSync, demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmGroom, WasmStyleMover } from './pkg/tuft_wasm.js';
 
 export type Scope = 'head' | 'eye' | 'face' | 'body';
 export type Role = 'sim' | 'style' | 'render';
@@ -87,6 +87,19 @@ function requireReady(): void {
 export function meshSummary(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): MeshSummary {
   requireReady();
   return JSON.parse(wasmMeshSummary(faceOffsets, faceVertices, positions)) as MeshSummary;
+}
+
+export interface KMeansResult {
+  inertia: number;
+  iterations: number;
+  labels: Uint32Array;
+}
+
+/** k-means (greedy k-means++, Lloyd with scikit-learn's stopping rule) on `n × dim` points, row-major. */
+export function kmeans(points: Float64Array, dim: number, k: number, seed = 0): KMeansResult {
+  requireReady();
+  const r = wasmKmeans(points, dim, k, seed);
+  return { inertia: r[0], iterations: r[1], labels: Uint32Array.from(r.subarray(2)) };
 }
 
 export interface DemoOptions {

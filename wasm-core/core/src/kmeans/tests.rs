@@ -139,3 +139,25 @@ fn median_inertia_over_20_seeds_is_within_2_percent_of_scikit_learn() {
         assert!((a - b).abs() <= 0.02 * b, "{name}: median inertia {a} vs scikit-learn {b}");
     }
 }
+
+#[test]
+fn hamerly_gives_lloyds_labels_and_centres() {
+    for set in sklearn_sets() {
+        let x = Points::new(floats(&set["points"]), 3);
+        let init = Points::new(floats(&set["init"]), 3);
+        let a = lloyd(&x, init.clone());
+        let b = hamerly(&x, init);
+        assert_eq!(a.labels, b.labels, "{}", set["name"]);
+        assert!((a.inertia - b.inertia).abs() <= 1e-9 * a.inertia);
+    }
+    let g = generate(&DemoParams { size: 0.1, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let l = &g.layers[0];
+    let pts: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
+    let x = Points::from_vec3(&pts);
+    for seed in 0..5 {
+        let mut rng = Rng::new(seed);
+        let init = kmeans_plusplus(&x, 20, &mut rng);
+        let c: Vec<f64> = init.iter().flat_map(|&i| x.row(i).to_vec()).collect();
+        assert_eq!(lloyd(&x, Points::new(c.clone(), 3)).labels, hamerly(&x, Points::new(c, 3)).labels, "seed {seed}");
+    }
+}

@@ -1,0 +1,67 @@
+// Benchmark: k-means for all layers of the full demo (5 %, same k per layer,
+// n_init = 1, one thread), Tuft's wasm build against scikit-learn in the same run.
+//   node bench/kmeans-vs-sklearn.mjs [--runs 5]   (needs python3 with scikit-learn and threadpoolctl)
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import { join } from 'node:path';
+import { Groom, kmeans } from '../tests/node/helpers.mjs';
+
+const i = process.argv.indexOf('--runs');
+const runs = i > 0 ? Number(process.argv[i + 1]) : 5;
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
+
+const groom = Groom.demo({ size: 1 });
+const sets = groom.layers.map((l, li) => {
+  const c = groom.curves(li);
+  const pts = new Float64Array(3 * l.curves);
+  for (let r = 0; r < l.curves; r++) for (let d = 0; d < 3; d++) pts[3 * r + d] = c.points[3 * c.offsets[r] + d];
+  return { name: l.name, k: Math.max(1, Math.round(0.05 * l.curves)), points: pts };
+});
+groom.dispose();
+
+const times = [];
+const inertia = [];
+for (let seed = 0; seed < runs; seed++) {
+  const t = performance.now();
+  let total = 0;
+  for (const s of sets) total += kmeans(s.points, 3, s.k, seed).inertia;
+  times.push(performance.now() - t);
+  inertia.push(total);
+}
+
+const dir = mkdtempSync(join(os.tmpdir(), 'tuft-kmeans-'));
+const file = join(dir, 'sets.json');
+writeFileSync(file, JSON.stringify(sets.map((s) => ({ name: s.name, k: s.k, points: Array.from(s.points) }))));
+const env = { ...process.env };
+delete env.OPENBLAS_CORETYPE;
+delete env.OPENBLAS_L2_SIZE;
+let sk;
+try {
+  sk = JSON.parse(execFileSync('python3', [new URL('./sklearn_kmeans.py', import.meta.url).pathname, file, String(runs)], { env, encoding: 'utf8' }));
+} catch (e) {
+  console.error('bench: scikit-learn is needed for the reference (pip install scikit-learn threadpoolctl)');
+  process.exit(1);
+}
+const ours = median(times);
+const theirs = median(sk.times_ms);
+console.log(
+  JSON.stringify(
+    {
+      machine: `${os.cpus()[0].model}, ${os.cpus().length} cores, Node ${process.version}`,
+      layers: sets.length,
+      points: sets.reduce((a, s) => a + s.points.length / 3, 0),
+      k: sets.reduce((a, s) => a + s.k, 0),
+      tuftWasmMs: Math.round(ours * 10) / 10,
+      sklearnMs: Math.round(theirs * 10) / 10,
+      sklearnVersion: sk.sklearn,
+      timeRatio: +(ours / theirs).toFixed(3),
+      targetTimeRatio: 0.2,
+      inertiaRatio: +(mean(inertia) / mean(sk.inertia)).toFixed(4),
+      targetInertiaRatio: 1.01,
+    },
+    null,
+    2,
+  ),
+);
