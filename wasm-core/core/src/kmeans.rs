@@ -53,9 +53,21 @@ impl Points {
     }
 }
 
-#[inline]
+/// Squared distance, unrolled for the feature sizes used (3 and 6).
+#[inline(always)]
 fn d2(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+    match (a.len(), b.len()) {
+        (3, 3) => {
+            let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+            x * x + y * y + z * z
+        }
+        (6, 6) => {
+            let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+            let (u, v, w) = (a[3] - b[3], a[4] - b[4], a[5] - b[5]);
+            (x * x + y * y + z * z) + (u * u + v * v + w * w)
+        }
+        _ => a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum(),
+    }
 }
 
 /// k-means result on one point set.
