@@ -81,41 +81,87 @@ pub struct KMeans {
 
 /// Greedy k-means++ (scikit-learn's `_kmeans_plusplus`): the indices of the
 /// chosen initial centres.
+///
+/// Exact, with triangle-inequality pruning: a point `i` whose closest centre
+/// is `j` can only get nearer to a candidate `c` if `|c − c_j| < 2 √D²_i`, so
+/// whole groups of points (those of centre `j`, with `R_j = max √D²_i`) are
+/// skipped when `|c − c_j| ≥ 2 R_j`; a candidate's potential is
+/// `φ − Σ (D²_i − |x_i − c|²)` over the points that improve.
 pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
     let n = x.len();
     let mut chosen = Vec::with_capacity(k);
     let first = ((rng.uniform() * n as f64) as usize).min(n - 1);
     chosen.push(first);
     let mut closest: Vec<f64> = (0..n).map(|i| d2(x.row(i), x.row(first))).collect();
-    let mut pot: f64 = closest.iter().sum();
     let trials = 2 + (k as f64).ln().floor() as usize;
     let mut cum = vec![0.0; n];
-    let mut best_d = vec![0.0; n];
-    let mut cand_d = vec![0.0; n];
+    // Members of each chosen centre and their largest distance.
+    let mut groups: Vec<Vec<u32>> = vec![(0..n as u32).collect()];
+    let mut radius: Vec<f64> = vec![closest.iter().fold(0.0f64, |m, &d| m.max(d)).sqrt()];
+    let mut near_groups: Vec<usize> = Vec::new();
     for _ in 1..k {
         let mut acc = 0.0;
         for i in 0..n {
             acc += closest[i];
             cum[i] = acc;
         }
+        let pot = acc;
         let mut best = (f64::INFINITY, 0usize);
         for _ in 0..trials {
             let r = rng.uniform() * pot;
             // numpy searchsorted(side="left"): first index with cum >= r.
             let c = cum.partition_point(|&v| v < r).min(n - 1);
-            let mut p = 0.0;
-            for i in 0..n {
-                cand_d[i] = closest[i].min(d2(x.row(i), x.row(c)));
-                p += cand_d[i];
+            let cx = x.row(c);
+            let mut gain = 0.0;
+            for (j, members) in groups.iter().enumerate() {
+                let dc = d2(cx, x.row(chosen[j])).sqrt();
+                if dc >= 2.0 * radius[j] {
+                    continue;
+                }
+                for &i in members {
+                    let d = d2(x.row(i as usize), cx);
+                    if d < closest[i as usize] {
+                        gain += closest[i as usize] - d;
+                    }
+                }
             }
+            let p = pot - gain;
             if p < best.0 {
                 best = (p, c);
-                std::mem::swap(&mut best_d, &mut cand_d);
             }
         }
-        chosen.push(best.1);
-        pot = best.0;
-        std::mem::swap(&mut closest, &mut best_d);
+        // Accept the best candidate: move the points it is nearest to.
+        let c = best.1;
+        let cx = x.row(c).to_vec();
+        let new_group = groups.len();
+        near_groups.clear();
+        for j in 0..groups.len() {
+            if d2(&cx, x.row(chosen[j])).sqrt() < 2.0 * radius[j] {
+                near_groups.push(j);
+            }
+        }
+        let mut moved = Vec::new();
+        for &j in &near_groups {
+            let mut keep = Vec::with_capacity(groups[j].len());
+            let mut rmax = 0.0f64;
+            for &i in &groups[j] {
+                let d = d2(x.row(i as usize), &cx);
+                if d < closest[i as usize] {
+                    closest[i as usize] = d;
+                    moved.push(i);
+                } else {
+                    rmax = rmax.max(closest[i as usize]);
+                    keep.push(i);
+                }
+            }
+            groups[j] = keep;
+            radius[j] = rmax.sqrt();
+        }
+        let r_new = moved.iter().fold(0.0f64, |m, &i| m.max(closest[i as usize])).sqrt();
+        groups.push(moved);
+        radius.push(r_new);
+        chosen.push(c);
+        debug_assert_eq!(groups.len(), new_group + 1);
     }
     chosen
 }
