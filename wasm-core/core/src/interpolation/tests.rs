@@ -28,16 +28,29 @@ pub(crate) fn grid_mesh(n: usize, height: impl Fn(f64, f64) -> f64) -> PolyMesh 
 /// Sim guides rooted at random points of the scalp: `points` points, tilted
 /// 35° off the normal towards a random azimuth, with a sideways wave.
 pub(crate) fn fixture_groom(scalp: PolyMesh, n: usize, points: usize, seed: u64) -> Groom {
+    fixture_groom_spread(scalp, n, points, seed, 0.6, |_| false)
+}
+
+/// [`fixture_groom`] with the azimuth spread of the guides' directions (radians).
+/// `straight(i)`: guide `i` gets no sideways wave.
+pub(crate) fn fixture_groom_spread(
+    scalp: PolyMesh,
+    n: usize,
+    points: usize,
+    seed: u64,
+    spread: f64,
+    straight: impl Fn(usize) -> bool,
+) -> Groom {
     let mut rng = Rng::new(seed);
     let cp = ClosestPoint::new(&scalp);
     let mut pts = Vec::new();
-    for _ in 0..n {
+    for gi in 0..n {
         let q = DVec3::new(rng.range(0.05, 0.95), rng.range(0.05, 0.95), 0.0);
         let s = cp.project(q).unwrap();
         let nrm = scalp.triangle_normal(s.triangle as usize, s.u, s.v);
         let t = tangent_from(nrm, DVec3::new(1.0, 0.3, 0.0));
         let b = nrm.cross(t);
-        let az = rng.range(-0.6, 0.6);
+        let az = if spread > 0.0 { rng.range(-spread, spread) } else { 0.0 };
         let dir_t = t * az.cos() + b * az.sin();
         let el = 35f64.to_radians();
         let side = nrm.cross(dir_t);
@@ -46,7 +59,8 @@ pub(crate) fn fixture_groom(scalp: PolyMesh, n: usize, points: usize, seed: u64)
         for k in 0..points {
             if k > 0 {
                 let u = k as f64 / (points - 1) as f64;
-                let d = dir_t * el.cos() + nrm * el.sin() + side * (0.25 * (8.0 * u + phase).sin());
+                let wave = if straight(gi) { 0.0 } else { 0.25 * (8.0 * u + phase).sin() };
+                let d = dir_t * el.cos() + nrm * el.sin() + side * wave;
                 p += d.normalize() * 0.01;
             }
             pts.extend([p.x as f32, p.y as f32, p.z as f32]);

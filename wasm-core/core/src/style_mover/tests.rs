@@ -1,7 +1,7 @@
 //! Invariants of the hair style mover (algorithms.md §5.5).
 use super::*;
 use crate::demo::{generate, DemoParams};
-use crate::interpolation::tests::{fixture_groom, grid_mesh};
+use crate::interpolation::tests::{fixture_groom, fixture_groom_spread, grid_mesh};
 use crate::kmeans::select_style_guides;
 use crate::progress::NoProgress;
 
@@ -434,4 +434,34 @@ fn i9_the_order_of_style_guides_does_not_matter() {
     let (a, b) = (run(fwd), run(rev));
     let err = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
     assert!(err < 1e-6, "{err}");
+}
+
+#[test]
+fn i6b_a_lift_about_the_horizontal_axis_lifts_every_sim_guide_rigidly() {
+    // All guides combed the same way (no azimuth spread), so one horizontal
+    // axis is perpendicular to every guide's direction; the style guides are
+    // straight, the other sim guides keep their sideways detail.
+    let g = fixture_groom_spread(grid_mesh(14, |_, _| 0.0), 300, 10, 14, 0.0, |i| i % 10 == 0);
+    let style = every_nth(&g, 10);
+    let c = &g.layers[0].curves;
+    let dir = (c.point(0, 1) - c.point(0, 0)) * DVec3::new(1.0, 1.0, 0.0);
+    let axis = DVec3::Z.cross(dir).normalize();
+    let lift = 0.3;
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let lm = m.layer_mut(0).unwrap();
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, axis, -lift))).unwrap();
+    }
+    let out = apply_layer(&m, &g, 0);
+    let mut err = 0.0f64;
+    for r in 0..c.len() {
+        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
+        let want = rotate_about_root(&pts, axis, -lift);
+        for i in 0..pts.len() {
+            let q = 3 * (c.offsets()[r] as usize + i);
+            err = err.max(want[i].distance(DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64)));
+        }
+    }
+    assert!(err < 2e-6, "lift: {err}");
 }
