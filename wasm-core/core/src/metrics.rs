@@ -37,6 +37,9 @@ pub struct Report {
     pub detail: f64,
     /// M7 fraction of points below the surface (`below(p)`), if given.
     pub penetration: f64,
+    /// M6 seam measure: p99 displacement difference of neighbouring guides
+    /// over their distance, relative to the same for the ground truth.
+    pub seam: f64,
 }
 
 /// Compares curves (`P` points each, xyz f32 or f64 as DVec3) over `guides`.
@@ -80,5 +83,6 @@ pub fn compare(got: &[Vec<DVec3>], truth: &[Vec<DVec3>], guides: &[usize], below
         total_length_ratio: tot / guides.len().max(1) as f64,
         detail: det / ndet.max(1) as f64,
         penetration: pen as f64 / npts.max(1) as f64,
+        seam: 0.0,
     }
 }

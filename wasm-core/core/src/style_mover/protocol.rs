@@ -162,6 +162,24 @@ fn head() -> Fixture {
     Fixture { groom, truth, below: Some(Box::new(|p: DVec3, len: f64| p.length() < 1.0 - 0.0031 - 1e-3 * len)) }
 }
 
+/// M6 seams: p99 over pairs of sim guides closer than `rho` of
+/// `|Δ_a − Δ_b| / d(a, b)` (Δ = mean point displacement of a guide).
+fn seam_p99(rest: &[Vec<DVec3>], moved: &[Vec<DVec3>], guides: &[usize], rho: f64) -> f64 {
+    let disp = |g: usize| moved[g].iter().zip(&rest[g]).map(|(a, b)| *a - *b).sum::<DVec3>() / rest[g].len() as f64;
+    let d: Vec<DVec3> = guides.iter().map(|&g| disp(g)).collect();
+    let mut v = Vec::new();
+    for a in 0..guides.len() {
+        for b in a + 1..guides.len() {
+            let dist = rest[guides[a]][0].distance(rest[guides[b]][0]);
+            if dist < rho && dist > 0.0 {
+                v.push((d[a] - d[b]).length() / dist);
+            }
+        }
+    }
+    v.sort_by(f64::total_cmp);
+    v.get(((v.len() as f64 * 0.99) as usize).min(v.len().saturating_sub(1))).copied().unwrap_or(0.0)
+}
+
 fn run(f: &Fixture, pct: f64, method: Method) -> (Report, f64) {
     let g = &f.groom;
     let style = select_style_guides(g, pct, 1).expect("style guides");
@@ -182,7 +200,46 @@ fn run(f: &Fixture, pct: f64, method: Method) -> (Report, f64) {
         .collect();
     let sources: std::collections::HashSet<u32> = style[0].iter().copied().collect();
     let others: Vec<usize> = (0..c.len()).filter(|r| !sources.contains(&(*r as u32))).collect();
-    (compare(&got, &f.truth, &others, f.below.as_deref()), drift)
+    let mut report = compare(&got, &f.truth, &others, f.below.as_deref());
+    let rest: Vec<Vec<DVec3>> = (0..c.len()).map(|r| (0..c.curve_len(r)).map(|i| c.point(r, i)).collect()).collect();
+    let rho = 0.06;
+    report.seam = seam_p99(&rest, &got, &others, rho) / seam_p99(&rest, &f.truth, &others, rho).max(1e-300);
+    (report, drift)
+}
+
+/// M5 leakage across the fold: comb the style guides of the upper sheet by
+/// an extra 30°; `Λ` = mean displacement of the lower sheet's sim guides over
+/// the mean displacement of the combed style guides.
+fn leakage(f: &Fixture, method: Method) -> f64 {
+    let g = &f.groom;
+    let style = select_style_guides(g, 5.0, 1).expect("style guides");
+    let mut m = StyleMover::new(g, &style, MoverOptions { method, ..Default::default() }, &mut NoProgress).expect("mover");
+    let c = &g.layers[0].curves;
+    let n = |r: usize| g.scalp.triangle_normal(g.layers[0].roots.triangle[r] as usize, g.layers[0].roots.uv[2 * r] as f64, g.layers[0].roots.uv[2 * r + 1] as f64);
+    let lm = m.layer_mut(0).expect("layer");
+    let mut delta = 0.0;
+    let mut count = 0;
+    for (k, &src) in style[0].iter().enumerate() {
+        if n(src as usize).z > 0.99 {
+            let rest = lm.rest(k).to_vec();
+            let r = DMat3::from_axis_angle(DVec3::Z, 30f64.to_radians());
+            let moved: Vec<DVec3> = rest.iter().map(|p| rest[0] + r * (*p - rest[0])).collect();
+            delta += moved.iter().zip(&rest).map(|(a, b)| a.distance(*b)).sum::<f64>() / rest.len() as f64;
+            count += 1;
+            lm.set_sculpt(k, &moved.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect::<Vec<_>>()).expect("sculpt");
+        }
+    }
+    let mut out = vec![0.0; c.points().len()];
+    lm.apply(c.offsets(), c.points(), &mut out).expect("apply");
+    let (mut moved, mut nlow) = (0.0, 0);
+    for r in 0..c.len() {
+        if n(r).z < -0.99 {
+            let (s, e) = (c.offsets()[r] as usize, c.offsets()[r + 1] as usize);
+            moved += (s..e).map(|k| (0..3).map(|d| (out[3 * k + d] - c.points()[3 * k + d]) as f64).map(|x| x * x).sum::<f64>().sqrt()).sum::<f64>() / (e - s) as f64;
+            nlow += 1;
+        }
+    }
+    (moved / nlow.max(1) as f64) / (delta / count.max(1) as f64)
 }
 
 const METHODS: [(&str, Method); 5] = [
@@ -194,14 +251,14 @@ const METHODS: [(&str, Method); 5] = [
 ];
 
 fn protocol(name: &str, f: &Fixture) {
-    println!("\n{name}: method | M1 mean / p95 / max | M2 deg | M3 mean / max | total len | M4 | M7 | M8");
+    println!("\n{name}: method | M1 mean / p95 / max | M2 deg | M3 mean / max | total len | M4 | M6 | M7 | M8");
     let mut results = Vec::new();
     for (label, method) in METHODS {
         let (r, drift) = run(f, 5.0, method);
         println!(
-            "{name} 5%: {label:22} | {:.2}% / {:.2}% / {:.2}% | {:.2} | {:.2}% / {:.2}% | {:.4} | {:.4} | {:.4} | {drift:e}",
+            "{name} 5%: {label:22} | {:.2}% / {:.2}% / {:.2}% | {:.2} | {:.2}% / {:.2}% | {:.4} | {:.4} | {:.2} | {:.4} | {drift:e}",
             100.0 * r.shape.mean, 100.0 * r.shape.p95, 100.0 * r.shape.max, r.direction_deg,
-            100.0 * r.length.mean, 100.0 * r.length.max, r.total_length_ratio, r.detail, r.penetration
+            100.0 * r.length.mean, 100.0 * r.length.max, r.total_length_ratio, r.detail, r.seam, r.penetration
         );
         results.push((label, r, drift));
     }
@@ -219,7 +276,19 @@ fn protocol(name: &str, f: &Fixture) {
 
 #[test]
 fn ground_truth_protocol_on_a_thin_fold() {
-    protocol("thin fold", &fold(0.03));
+    let f = fold(0.03);
+    protocol("thin fold", &f);
+    // M5: leakage from the upper sheet to the lower one, 0.06 apart in space.
+    let mut lk = Vec::new();
+    for (label, method) in METHODS {
+        let l = leakage(&f, method);
+        println!("thin fold M5 leakage Λ(lower ← upper) {label}: {l:.4}");
+        lk.push(l);
+    }
+    // The mover's residual leakage travels along the surface, around the bend;
+    // spatial kernels leak straight across the gap unless gated by normals.
+    assert!(lk[0] < 0.05, "mover leaks across the fold: {}", lk[0]);
+    assert!(lk[0] < 0.25 * lk[1], "mover {} vs world-space kernel {}", lk[0], lk[1]);
 }
 
 #[test]
