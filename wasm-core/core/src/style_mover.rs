@@ -692,6 +692,39 @@ impl LayerMover {
         });
     }
 
+    /// Decodes the interpolated rest and sculpted curves at any scalp point
+    /// `(fan triangle, u, v)` (surface mover only; `None` outside the layer's
+    /// domain): per segment `d = Re ζ t1 + Im ζ t2 + η n`, rescaled to the
+    /// interpolated length, accumulated from the point.
+    pub fn interpolated_at(&self, scalp: &crate::mesh::PolyMesh, triangle: usize, u: f64, v: f64) -> Option<(Vec<DVec3>, Vec<DVec3>)> {
+        let Weights::Surface(s) = &self.weights else { return None };
+        let (fr, w) = s.weights_at(scalp, triangle, u, v)?;
+        let p0 = scalp.triangle_point(triangle, u, v);
+        let decode = |enc: &[Enc]| {
+            let mut pts = vec![p0];
+            for j in 0..self.segs {
+                let mut acc = [0.0f64; 4];
+                for &(g, wg, om) in &w {
+                    let e = enc[g as usize * self.segs + j];
+                    let z = om * c64::new(e[0], e[1]);
+                    acc[0] += z.re;
+                    acc[1] += z.im;
+                    acc[2] += wg * e[2];
+                    acc[3] += wg * e[3];
+                }
+                let mut d = fr.to_world(DVec3::new(acc[0], acc[1], acc[2]));
+                let l = d.length();
+                if self.length_channel && l > 1e-12 * acc[3].abs().max(f64::MIN_POSITIVE) {
+                    d *= acc[3].max(0.0) / l;
+                }
+                let last = pts[pts.len() - 1];
+                pts.push(last + d);
+            }
+            pts
+        };
+        Some((decode(&self.rest_enc), decode(&self.sculpt_enc)))
+    }
+
     /// The sculpted points of style guide `g`.
     pub fn sculpt(&self, g: usize) -> &[DVec3] {
         &self.sculpt_pts[g * self.points..(g + 1) * self.points]

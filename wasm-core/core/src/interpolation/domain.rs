@@ -304,6 +304,13 @@ impl Domain {
         Ok(d)
     }
 
+    /// The `(vertex, weight)` corners of a point of original face `orig`.
+    pub fn corners_of(&self, orig: u32, p: DVec3) -> Option<Vec<(u32, f64)>> {
+        let loc = self.locate(orig, p)?;
+        let f = &self.faces[loc.face as usize];
+        Some(vec![(f[0], 1.0 - loc.u - loc.v), (f[loc.a], loc.u), (f[loc.a + 1], loc.v)])
+    }
+
     fn new_vertex(&mut self, p: DVec3, frame: &Frame) -> u32 {
         self.positions.push(p);
         self.frames.normal.push(frame.n);

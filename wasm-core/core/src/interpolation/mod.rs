@@ -107,7 +107,7 @@ pub struct DomainReport {
 }
 
 /// The surface interpolator of one layer.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct SurfaceInterpolation {
     pub influences: Influences,
     pub sim_frames: Vec<Frame>,
@@ -115,7 +115,24 @@ pub struct SurfaceInterpolation {
     /// Sim roots without any influence (identity).
     pub identity: Vec<bool>,
     pub report: DomainReport,
+    /// What [`Self::weights_at`] needs: the domain, its partition and factors.
+    query: Option<Query>,
 }
+
+struct Query {
+    domain: Domain,
+    solver: Option<Solver>,
+    free_index: Vec<u32>,
+    style_of_vertex: Vec<u32>,
+}
+
+impl std::fmt::Debug for Query {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Query {{ {:?} }}", self.solver)
+    }
+}
+
+
 
 impl SurfaceInterpolation {
     /// Builds the weights of one layer. `roots` are the layer's sim-root
@@ -168,7 +185,7 @@ impl SurfaceInterpolation {
         }
         let l = scalar_laplacian(&dom);
         let lc = connection_laplacian(&dom, &dom.frames);
-        let (wr, wc) = solve_responses(&l, &lc, &free_index, &style_of_vertex, n_free, m)?;
+        let (wr, wc, solver) = solve_responses(&l, &lc, &free_index, &style_of_vertex, n_free, m)?;
         // Vertex response of vertex v to style guide g.
         let resp_r = |v: u32, g: usize| -> f64 {
             let s = style_of_vertex[v as usize];
@@ -244,7 +261,40 @@ impl SurfaceInterpolation {
             style_frames,
             identity,
             report,
+            query: Some(Query { domain: dom, solver, free_index, style_of_vertex }),
         })
+    }
+
+    /// Decoding at any surface point: the interpolation weights `(style
+    /// guide, W, Ω)` at the scalp point `(fan triangle, u, v)`, in that
+    /// point's root frame ([`root_frame`]). `None` outside the layer's domain.
+    /// Costs one real and one complex solve per free corner of the point.
+    pub fn weights_at(&self, scalp: &PolyMesh, triangle: usize, u: f64, v: f64) -> Option<(Frame, Vec<(u32, f64, c64)>)> {
+        let q = self.query.as_ref()?;
+        let fr = root_frame(scalp, triangle, u, v);
+        let p = scalp.triangle_point(triangle, u, v);
+        let corners = q.domain.corners_of(scalp.triangle_face(triangle), p)?;
+        let m = self.style_frames.len();
+        let mut w = vec![0.0; m];
+        let mut c = vec![c64::new(0.0, 0.0); m];
+        for (vtx, beta) in corners {
+            if beta == 0.0 {
+                continue;
+            }
+            let rho = transport(q.domain.frames.normal[vtx as usize], q.domain.frames.t1[vtx as usize], fr.n, fr.t1, fr.t2);
+            let s = q.style_of_vertex[vtx as usize];
+            if s != u32::MAX {
+                w[s as usize] += beta;
+                c[s as usize] += rho * beta;
+            } else if let Some(solver) = &q.solver {
+                let (rr, rc) = solver.response_rows(q.free_index[vtx as usize] as usize);
+                for g in 0..m {
+                    w[g] += beta * rr[g];
+                    c[g] += rho * rc[g] * beta;
+                }
+            }
+        }
+        Some((fr, (0..m).filter(|&g| w[g] != 0.0 || c[g].norm() != 0.0).map(|g| (g as u32, w[g], c[g])).collect()))
     }
 }
 
@@ -257,8 +307,10 @@ fn solve_responses(
     style_of_vertex: &[u32],
     n_free: usize,
     m: usize,
-) -> Result<(Mat<f64>, Mat<c64>), GroomError> {
+) -> Result<(Mat<f64>, Mat<c64>, Option<Solver>), GroomError> {
     let mut tr = Vec::new();
+    let mut uc_r = Vec::new();
+    let mut uc_c = Vec::new();
     let mut tc = Vec::new();
     let mut br = Mat::<f64>::zeros(n_free, m);
     let mut bc = Mat::<c64>::zeros(n_free, m);
@@ -276,11 +328,13 @@ fn solve_responses(
                 let g = style_of_vertex[j] as usize;
                 br[(fi as usize, g)] -= vr[k];
                 bc[(fi as usize, g)] -= vc[k];
+                uc_r.push((fi, g as u32, vr[k]));
+                uc_c.push((fi, g as u32, vc[k]));
             }
         }
     }
     if n_free == 0 || m == 0 {
-        return Ok((br, bc));
+        return Ok((br, bc, None));
     }
     let a = SparseColMat::<u32, f64>::try_new_from_triplets(n_free, n_free, &tr)
         .map_err(|_| solver_error("assembly"))?;
@@ -294,7 +348,47 @@ fn solve_responses(
         .map_err(|_| solver_error("connection Laplacian is not positive definite"))?;
     llt.solve_in_place(br.as_mut());
     lltc.solve_in_place(bc.as_mut());
-    Ok((br, bc))
+    Ok((br, bc, Some(Solver { llt, lltc, uc_r, uc_c, n_free, m })))
+}
+
+/// The factorizations of one layer's free block, kept for queries at
+/// arbitrary surface points (a few solves per query).
+pub struct Solver {
+    llt: Llt<u32, f64>,
+    lltc: Llt<u32, c64>,
+    /// Entries of `L_UC` and `L∇_UC`: (free row, style guide, value).
+    uc_r: Vec<(u32, u32, f64)>,
+    uc_c: Vec<(u32, u32, c64)>,
+    n_free: usize,
+    m: usize,
+}
+
+impl std::fmt::Debug for Solver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Solver {{ free: {}, style guides: {} }}", self.n_free, self.m)
+    }
+}
+
+impl Solver {
+    /// Row `u` (a free vertex) of the responses: `X[u, ·] = −e_uᵀ A⁻¹ L_UC`.
+    /// For the Hermitian complex system `e_uᵀ A⁻¹ = conj(A⁻¹ e_u)ᵀ`.
+    fn response_rows(&self, u: usize) -> (Vec<f64>, Vec<c64>) {
+        let mut y = Mat::<f64>::zeros(self.n_free, 1);
+        y[(u, 0)] = 1.0;
+        self.llt.solve_in_place(y.as_mut());
+        let mut z = Mat::<c64>::zeros(self.n_free, 1);
+        z[(u, 0)] = c64::new(1.0, 0.0);
+        self.lltc.solve_in_place(z.as_mut());
+        let mut wr = vec![0.0; self.m];
+        let mut wc = vec![c64::new(0.0, 0.0); self.m];
+        for &(i, g, v) in &self.uc_r {
+            wr[g as usize] -= y[(i as usize, 0)] * v;
+        }
+        for &(i, g, v) in &self.uc_c {
+            wc[g as usize] -= z[(i as usize, 0)].conj() * v;
+        }
+        (wr, wc)
+    }
 }
 
 fn solver_error(what: &'static str) -> GroomError {

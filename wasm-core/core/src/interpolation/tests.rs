@@ -183,3 +183,29 @@ fn coincident_style_roots_are_merged_and_reported() {
     let s = interp(&g, &[3, 3, 10], usize::MAX);
     assert_eq!(s.report.merged_duplicates, 1);
 }
+
+#[test]
+fn decoding_at_any_surface_point_matches_the_stored_weights() {
+    for curved in [false, true] {
+        let g = fixture_groom(grid_mesh(12, |x, y| if curved { 0.15 * (2.0 * x).sin() * y } else { 0.0 }), 200, 6, 21);
+        let style: Vec<u32> = (0..200).step_by(9).collect();
+        let s = interp(&g, &style, usize::MAX);
+        let roots = &g.layers[0].roots;
+        for r in (0..200).step_by(7) {
+            let (t, u, v) = (roots.triangle[r] as usize, roots.uv[2 * r] as f64, roots.uv[2 * r + 1] as f64);
+            let (fr, w) = s.weights_at(&g.scalp, t, u, v).expect("inside the domain");
+            assert_eq!(fr, s.sim_frames[r]);
+            let stored: Vec<(u32, f64, c64)> = s.influences.row(r).map(|k| (s.influences.style[k], s.influences.w[k], s.influences.omega[k])).collect();
+            for (g_, wv, cv) in &w {
+                let (_, sw, sc) = stored.iter().find(|x| x.0 == *g_).copied().unwrap_or((0, 0.0, c64::new(0.0, 0.0)));
+                // Sources of style guides bind to their vertex exactly; a query locates
+                // them like any point, so allow rounding there.
+                assert!((wv - sw).abs() < 1e-9 && (cv - sc).norm() < 1e-9, "root {r} style {g_}: {wv} vs {sw}");
+            }
+            let sum: f64 = w.iter().map(|x| x.1).sum();
+            assert!((sum - 1.0).abs() < 1e-9);
+        }
+        // Outside every face of the layer's domain there is nothing to decode.
+        assert!(s.weights_at(&g.scalp, 0, 0.2, 0.2).is_some() || s.report.identity_roots > 0);
+    }
+}

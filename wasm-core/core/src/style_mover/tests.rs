@@ -465,3 +465,22 @@ fn i6b_a_lift_about_the_horizontal_axis_lifts_every_sim_guide_rigidly() {
     }
     assert!(err < 2e-6, "lift: {err}");
 }
+
+#[test]
+fn decoding_at_a_style_root_returns_the_style_guide() {
+    let g = fixture_groom(grid_mesh(12, |x, y| 0.1 * x * y), 200, 8, 22);
+    let style = every_nth(&g, 9);
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let lm = m.layer_mut(0).unwrap();
+    let rest = lm.rest(2).to_vec();
+    let sc = rotate_about_root(&rest, DVec3::new(0.2, 0.4, 1.0), 0.7);
+    lm.set_sculpt(2, &flat(&sc)).unwrap();
+    let src = style[0][2] as usize;
+    let roots = &g.layers[0].roots;
+    let (r, s) = lm.interpolated_at(&g.scalp, roots.triangle[src] as usize, roots.uv[2 * src] as f64, roots.uv[2 * src + 1] as f64).unwrap();
+    let len = g.layers[0].curves.length(src);
+    for i in 0..rest.len() {
+        assert!(r[i].distance(rest[i]) < 1e-6 * len + 1e-7, "rest point {i}: {}", r[i].distance(rest[i]));
+        assert!(s[i].distance(sc[i]) < 1e-6 * len + 1e-7, "sculpt point {i}: {}", s[i].distance(sc[i]));
+    }
+}
