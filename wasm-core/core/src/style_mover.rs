@@ -510,12 +510,12 @@ impl LayerMover {
             let inf = &s.influences;
             for k in inf.row(r) {
                 let g = inf.style[k] as usize;
-                let (w, om) = (inf.w[k], inf.omega[k]);
+                let (w, or, oi) = (inf.w[k], inf.omega[k].re, inf.omega[k].im);
                 let src = &enc[g * self.segs..(g + 1) * self.segs];
                 for (o, e) in out.iter_mut().zip(src) {
-                    let z = om * c64::new(e[0], e[1]);
-                    o[0] += z.re;
-                    o[1] += z.im;
+                    // Ω·ζ, written out so it vectorises.
+                    o[0] += or * e[0] - oi * e[1];
+                    o[1] += or * e[1] + oi * e[0];
                     o[2] += w * e[2];
                     o[3] += w * e[3];
                 }
