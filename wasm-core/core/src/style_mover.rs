@@ -758,6 +758,43 @@ impl LayerMover {
         out: &mut [f32],
         rows: &[u32],
     ) -> Result<(), GroomError> {
+        self.apply_in_frames(offsets, current, out, rows, None)
+    }
+
+    /// Pre-simulation on a posed scalp (algorithms.md §5.6): the interpolated
+    /// local curves are pose-independent, so only the sim roots' frames are
+    /// re-evaluated on `posed` (same topology as the rest scalp, same root
+    /// bindings). `current` are the sim guides warped to the pose
+    /// ([`warp_to_pose`]).
+    pub fn apply_posed(
+        &self,
+        posed: &crate::mesh::PolyMesh,
+        roots: &crate::groom::RootBindings,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+    ) -> Result<(), GroomError> {
+        if roots.len() != self.sim_count() {
+            return Err(GroomError::LengthMismatch { what: "root bindings of the posed layer", expected: self.sim_count(), got: roots.len() });
+        }
+        if let Some(&t) = roots.triangle.iter().find(|&&t| t as usize >= posed.triangles().len()) {
+            return Err(GroomError::InvalidParameter { name: "root triangle", value: t as f64, expected: "a triangle of the posed scalp" });
+        }
+        let frames: Vec<Frame> = (0..roots.len())
+            .map(|i| crate::interpolation::root_frame(posed, roots.triangle[i] as usize, roots.uv[2 * i] as f64, roots.uv[2 * i + 1] as f64))
+            .collect();
+        let rows: Vec<u32> = (0..self.sim_count() as u32).collect();
+        self.apply_in_frames(offsets, current, out, &rows, Some(&frames))
+    }
+
+    fn apply_in_frames(
+        &self,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+        rows: &[u32],
+        posed: Option<&[Frame]>,
+    ) -> Result<(), GroomError> {
         if offsets.len() != self.sim_count() + 1
             || current.len() != out.len()
             || current.len() < 3 * *offsets.last().unwrap_or(&0) as usize
@@ -790,7 +827,7 @@ impl LayerMover {
                     if self.sim_rows_identity(r) {
                         continue;
                     }
-                    let f = self.sim_frame(r);
+                    let f = posed.map_or_else(|| self.sim_frame(r), |fr| fr[r]);
                     let ra = &self.rest_at_sim[r * self.segs..(r + 1) * self.segs];
                     let rb = &self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs];
                     // Which interpolated segments are usable; a degenerate one
@@ -842,11 +879,12 @@ impl LayerMover {
                     style_frames,
                 } => {
                     let b = &weights.bindings[r];
-                    let nr = sim_frames[r].n;
+                    let frame_of = |k: usize| posed.map_or(sim_frames[k], |fr| fr[k]);
+                    let nr = frame_of(r).n;
                     let mut w = b.weights;
                     if let KernelVariant::RotatedDelta { gate: true } = variant {
                         for k in 0..w.len() {
-                            w[k] *= nr.dot(style_frames[b.guides[k] as usize].n).max(0.0);
+                            w[k] *= nr.dot(posed.map_or(style_frames[b.guides[k] as usize], |fr| fr[self.style[b.guides[k] as usize] as usize]).n).max(0.0);
                         }
                         let sum: f64 = w.iter().sum();
                         if sum > 0.0 {
@@ -865,7 +903,7 @@ impl LayerMover {
                             let g = b.guides[k] as usize;
                             let rest = self.rest(g);
                             let sc = self.sculpt(g);
-                            let ng = style_frames[g].n;
+                            let ng = posed.map_or(style_frames[g], |fr| fr[self.style[g] as usize]).n;
                             acc += w[k]
                                 * match variant {
                                     KernelVariant::WorldDelta => {
@@ -928,6 +966,34 @@ impl LayerMover {
         };
         upref_xf(ah, bh, s)
     }
+}
+
+/// Warps curves bound to the rest scalp onto a posed scalp of the same
+/// topology: `p_pose = x_pose + F_pose F_restᵀ (p − x_rest)` with each root's
+/// frame from [`crate::interpolation::root_frame`] on either mesh.
+pub fn warp_to_pose(
+    rest: &crate::mesh::PolyMesh,
+    posed: &crate::mesh::PolyMesh,
+    roots: &crate::groom::RootBindings,
+    curves: &crate::curves::CurveSet,
+) -> Result<Vec<f32>, GroomError> {
+    if rest.topology() != posed.topology() {
+        return Err(GroomError::InvalidParameter { name: "posed scalp", value: posed.face_count() as f64, expected: "the rest scalp's topology (same faces, same vertex count)" });
+    }
+    if roots.len() != curves.len() {
+        return Err(GroomError::LengthMismatch { what: "root bindings (one per curve)", expected: curves.len(), got: roots.len() });
+    }
+    let mut out = Vec::with_capacity(curves.points().len());
+    for c in 0..curves.len() {
+        let (t, u, v) = (roots.triangle[c] as usize, roots.uv[2 * c] as f64, roots.uv[2 * c + 1] as f64);
+        let (fa, fb) = (crate::interpolation::root_frame(rest, t, u, v), crate::interpolation::root_frame(posed, t, u, v));
+        let (xa, xb) = (rest.triangle_point(t, u, v), posed.triangle_point(t, u, v));
+        for i in 0..curves.curve_len(c) {
+            let q = xb + fb.to_world(fa.to_local(curves.point(c, i) - xa));
+            out.extend([q.x as f32, q.y as f32, q.z as f32]);
+        }
+    }
+    Ok(out)
 }
 
 /// Maps sim-guide segment `i` (of `nseg`) to interpolated segment

@@ -484,3 +484,52 @@ fn decoding_at_a_style_root_returns_the_style_guide() {
         assert!(s[i].distance(sc[i]) < 1e-6 * len + 1e-7, "sculpt point {i}: {}", s[i].distance(sc[i]));
     }
 }
+
+#[test]
+fn pre_simulation_on_a_posed_scalp_rides_the_pose() {
+    let g = fixture_groom(grid_mesh(10, |x, y| 0.15 * (2.0 * x).sin() * y), 150, 8, 23);
+    let style = every_nth(&g, 8);
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let lm = m.layer_mut(0).unwrap();
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::new(0.1, 0.3, 1.0), 0.5))).unwrap();
+    }
+    let c = &g.layers[0].curves;
+    let roots = &g.layers[0].roots;
+    let at_rest = apply_layer(&m, &g, 0);
+    // A rigid pose of the scalp.
+    let rot = DMat3::from_axis_angle(DVec3::new(0.3, 1.0, 0.2).normalize(), 0.9);
+    let t = DVec3::new(0.5, -0.1, 0.3);
+    let moved = |v: &[f32]| -> Vec<f32> {
+        v.chunks_exact(3)
+            .flat_map(|p| {
+                let q = rot * DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) + t;
+                [q.x as f32, q.y as f32, q.z as f32]
+            })
+            .collect()
+    };
+    let topo = g.scalp.topology();
+    let posed = crate::mesh::PolyMesh::new(topo.face_offsets().to_vec(), topo.face_vertices().to_vec(), moved(g.scalp.positions())).unwrap();
+    let warped = warp_to_pose(&g.scalp, &posed, roots, c).unwrap();
+    let want_warp = moved(c.points());
+    let werr = warped.iter().zip(&want_warp).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    assert!(werr < 2e-6, "warp of a rigid pose is the rigid motion: {werr}");
+    let mut out = vec![0.0; warped.len()];
+    m.layer(0).unwrap().apply_posed(&posed, roots, c.offsets(), &warped, &mut out).unwrap();
+    let want = moved(&at_rest);
+    let err = out.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    assert!(err < 1e-5, "the sculpt rides the pose: {err}");
+    // A non-rigid pose (a bend): roots stay on the posed scalp and the sculpt still applies.
+    let bent: Vec<f32> = g.scalp.positions().chunks_exact(3).flat_map(|p| [p[0], p[1], p[2] + 0.2 * p[0] * p[0]]).collect();
+    let bent = crate::mesh::PolyMesh::new(topo.face_offsets().to_vec(), topo.face_vertices().to_vec(), bent).unwrap();
+    let warped = warp_to_pose(&g.scalp, &bent, roots, c).unwrap();
+    m.layer(0).unwrap().apply_posed(&bent, roots, c.offsets(), &warped, &mut out).unwrap();
+    for r in 0..c.len() {
+        let k = 3 * c.offsets()[r] as usize;
+        let x = bent.triangle_point(roots.triangle[r] as usize, roots.uv[2 * r] as f64, roots.uv[2 * r + 1] as f64);
+        assert!((DVec3::new(out[k] as f64, out[k + 1] as f64, out[k + 2] as f64) - x).length() < 1e-6);
+    }
+    let other = grid_mesh(4, |_, _| 0.0);
+    assert!(warp_to_pose(&g.scalp, &other, roots, c).is_err());
+}
