@@ -166,6 +166,25 @@ pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
     chosen
 }
 
+/// scikit-learn's `_tolerance`: `tol` times the mean over features of the
+/// per-feature variance.
+fn tolerance(x: &Points) -> f64 {
+    let (n, dim) = (x.len(), x.dim);
+    let mut mean = vec![0.0; dim];
+    for i in 0..n {
+        for d in 0..dim {
+            mean[d] += x.row(i)[d] / n as f64;
+        }
+    }
+    let mut var = 0.0;
+    for i in 0..n {
+        for d in 0..dim {
+            var += (x.row(i)[d] - mean[d]).powi(2) / n as f64;
+        }
+    }
+    TOL * var / dim as f64
+}
+
 fn assign(x: &Points, centers: &Points, labels: &mut [u32]) -> bool {
     let mut changed = false;
     for i in 0..x.len() {
@@ -186,19 +205,7 @@ fn assign(x: &Points, centers: &Points, labels: &mut [u32]) -> bool {
 /// Lloyd iterations from the given centres, with scikit-learn's stopping rule.
 pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
     let (n, dim, k) = (x.len(), x.dim, centers.len());
-    let mut mean = vec![0.0; dim];
-    for i in 0..n {
-        for d in 0..dim {
-            mean[d] += x.row(i)[d] / n as f64;
-        }
-    }
-    let mut var = 0.0;
-    for i in 0..n {
-        for d in 0..dim {
-            var += (x.row(i)[d] - mean[d]).powi(2) / n as f64;
-        }
-    }
-    let tol = TOL * var / dim as f64;
+    let tol = tolerance(x);
     let mut labels = vec![u32::MAX; n];
     assign(x, &centers, &mut labels);
     let mut iterations = 0;
@@ -264,19 +271,7 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
     if k < 2 {
         return lloyd(x, centers);
     }
-    let mut mean = vec![0.0; dim];
-    for i in 0..n {
-        for d in 0..dim {
-            mean[d] += x.row(i)[d] / n as f64;
-        }
-    }
-    let mut var = 0.0;
-    for i in 0..n {
-        for d in 0..dim {
-            var += (x.row(i)[d] - mean[d]).powi(2) / n as f64;
-        }
-    }
-    let tol = TOL * var / dim as f64;
+    let tol = tolerance(x);
     let mut labels = vec![0u32; n];
     let mut upper = vec![0.0f64; n];
     let mut lower = vec![0.0f64; n];
