@@ -588,8 +588,9 @@ impl LayerMover {
             .chunks_exact(3)
             .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
             .collect();
-        let rest = &self.rest_pts[g * self.points..(g + 1) * self.points];
-        let pts = resample_like(rest, &pts, self.points);
+        // A sculpt given with another point count is resampled by arc length
+        // (a no-op when the count matches, §5.1 step 1).
+        let pts = resample(&pts, self.points);
         self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&pts);
         if self.mode == Mode::Post {
             self.capture_transform(g);
@@ -1016,15 +1017,7 @@ fn segment_map(nseg: usize, segs: usize, out: &mut Vec<usize>, pts: impl Iterato
     }
 }
 
-/// Resamples a sculpt at the rest curve's material parameters (§5.1 step 1):
-/// when the counts already match, the sculpt is used as is.
-fn resample_like(rest: &[DVec3], sculpt: &[DVec3], n: usize) -> Vec<DVec3> {
-    if sculpt.len() == n {
-        return sculpt.to_vec();
-    }
-    let _ = rest;
-    resample(sculpt, n)
-}
+
 
 #[cfg(test)]
 mod tests;
