@@ -512,13 +512,7 @@ impl LayerMover {
                 let g = inf.style[k] as usize;
                 let (w, or, oi) = (inf.w[k], inf.omega[k].re, inf.omega[k].im);
                 let src = &enc[g * self.segs..(g + 1) * self.segs];
-                for (o, e) in out.iter_mut().zip(src) {
-                    // Ω·ζ, written out so it vectorises.
-                    o[0] += or * e[0] - oi * e[1];
-                    o[1] += or * e[1] + oi * e[0];
-                    o[2] += w * e[2];
-                    o[3] += w * e[3];
-                }
+                accumulate(out, src, or, oi, w);
             }
         }
     }
@@ -995,6 +989,42 @@ pub fn warp_to_pose(
         }
     }
     Ok(out)
+}
+
+/// `out[j] += (Ω·ζ_j, W η_j, W ℓ_j)` for one influence, `Ω = or + i·oi`.
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+#[inline(always)]
+fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
+    for (o, e) in out.iter_mut().zip(src) {
+        o[0] += or * e[0] - oi * e[1];
+        o[1] += or * e[1] + oi * e[0];
+        o[2] += w * e[2];
+        o[3] += w * e[3];
+    }
+}
+
+/// The same with wasm `simd128`: two f64x2 lanes per segment. Identical
+/// arithmetic to the scalar version (same products and sums, no FMA).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+#[inline(always)]
+fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
+    use core::arch::wasm32::*;
+    let vor = f64x2_splat(or);
+    let voi = f64x2(-oi, oi);
+    let vw = f64x2_splat(w);
+    for (o, e) in out.iter_mut().zip(src) {
+        let z = f64x2(e[0], e[1]);
+        let zs = f64x2(e[1], e[0]);
+        let h = f64x2(e[2], e[3]);
+        let acc01 = f64x2(o[0], o[1]);
+        let acc23 = f64x2(o[2], o[3]);
+        let r01 = f64x2_add(acc01, f64x2_add(f64x2_mul(vor, z), f64x2_mul(voi, zs)));
+        let r23 = f64x2_add(acc23, f64x2_mul(vw, h));
+        o[0] = f64x2_extract_lane::<0>(r01);
+        o[1] = f64x2_extract_lane::<1>(r01);
+        o[2] = f64x2_extract_lane::<0>(r23);
+        o[3] = f64x2_extract_lane::<1>(r23);
+    }
 }
 
 /// Maps sim-guide segment `i` (of `nseg`) to interpolated segment
