@@ -20,7 +20,7 @@
 use crate::error::{check_range, GroomError};
 use crate::groom::{Groom, Layer, Role};
 use crate::kernel_interpolation::GuideIndex;
-use crate::mesh::PolyMesh;
+use crate::mesh::{find_root as find, PolyMesh};
 use crate::rng::{hash3, Rng};
 use glam::DVec3;
 
@@ -453,13 +453,6 @@ pub fn layer_regions(scalp: &PolyMesh, layer: &Layer) -> (Vec<u32>, usize) {
         in_region[scalp.triangle_face(t as usize) as usize] = true;
     }
     let mut parent: Vec<u32> = (0..scalp.vertex_count() as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
     for f in (0..nf).filter(|&f| in_region[f]) {
         let vs = topo.face(f);
         let r0 = find(&mut parent, vs[0]);

@@ -13,7 +13,7 @@
 use super::{DomainReport, Frame};
 use crate::error::GroomError;
 use crate::groom::RootBindings;
-use crate::mesh::PolyMesh;
+use crate::mesh::{find_root as find, PolyMesh};
 use crate::operators::{Frames, Surface};
 use glam::DVec3;
 use std::collections::HashMap;
@@ -118,13 +118,6 @@ impl Domain {
         }
         // Components (over shared vertices) that hold a style root.
         let mut parent: Vec<u32> = (0..nf as u32).collect();
-        fn find(p: &mut [u32], mut x: u32) -> u32 {
-            while p[x as usize] != x {
-                p[x as usize] = p[p[x as usize] as usize];
-                x = p[x as usize];
-            }
-            x
-        }
         for v in 0..scalp.vertex_count() {
             let fs = &vf[vf_off[v] as usize..vf_off[v + 1] as usize];
             let mut first = None;

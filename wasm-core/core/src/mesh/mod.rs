@@ -11,6 +11,7 @@
 pub mod closest;
 
 use crate::error::MeshError;
+
 use glam::DVec3;
 use std::collections::HashMap;
 
@@ -53,6 +54,16 @@ pub struct PolyMesh {
     face_vector_areas: Vec<DVec3>,
     /// Area-weighted vertex normals (unit).
     vertex_normals: Vec<DVec3>,
+}
+
+/// Union–find root with path halving (connected components of faces and
+/// regions share it).
+pub fn find_root(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        parent[x as usize] = parent[parent[x as usize] as usize];
+        x = parent[x as usize];
+    }
+    x
 }
 
 /// Counts of faces by degree, for reports ("quad-dominant").
@@ -311,18 +322,11 @@ impl PolyMesh {
     pub fn face_components(&self) -> (Vec<u32>, usize) {
         let n = self.vertex_count();
         let mut parent: Vec<u32> = (0..n as u32).collect();
-        fn find(p: &mut [u32], mut x: u32) -> u32 {
-            while p[x as usize] != x {
-                p[x as usize] = p[p[x as usize] as usize];
-                x = p[x as usize];
-            }
-            x
-        }
         for f in 0..self.face_count() {
             let face = self.topology.face(f);
-            let r0 = find(&mut parent, face[0]);
+            let r0 = find_root(&mut parent, face[0]);
             for &v in &face[1..] {
-                let r = find(&mut parent, v);
+                let r = find_root(&mut parent, v);
                 if r != r0 {
                     parent[r as usize] = r0;
                 }
@@ -331,7 +335,7 @@ impl PolyMesh {
         let mut ids = HashMap::new();
         let comps: Vec<u32> = (0..self.face_count())
             .map(|f| {
-                let r = find(&mut parent, self.topology.face(f)[0]);
+                let r = find_root(&mut parent, self.topology.face(f)[0]);
                 let next = ids.len() as u32;
                 *ids.entry(r).or_insert(next)
             })
