@@ -185,6 +185,25 @@ fn tolerance(x: &Points) -> f64 {
     TOL * var / dim as f64
 }
 
+/// Per-cluster coordinate sums and member counts for the given labels.
+fn cluster_sums(x: &Points, labels: &[u32], sums: &mut [f64], counts: &mut [usize]) {
+    let dim = x.dim;
+    sums.iter_mut().for_each(|s| *s = 0.0);
+    counts.iter_mut().for_each(|c| *c = 0);
+    for (i, &l) in labels.iter().enumerate() {
+        let l = l as usize;
+        counts[l] += 1;
+        for d in 0..dim {
+            sums[l * dim + d] += x.row(i)[d];
+        }
+    }
+}
+
+/// `Σ_i |x_i − c_{label(i)}|²` (scikit-learn's `inertia_`).
+fn inertia(x: &Points, centers: &Points, labels: &[u32]) -> f64 {
+    labels.iter().enumerate().map(|(i, &l)| d2(x.row(i), centers.row(l as usize))).sum()
+}
+
 fn assign(x: &Points, centers: &Points, labels: &mut [u32]) -> bool {
     let mut changed = false;
     for i in 0..x.len() {
@@ -213,15 +232,7 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
     let mut counts = vec![0usize; k];
     for it in 0..MAX_ITER {
         iterations = it + 1;
-        sums.iter_mut().for_each(|s| *s = 0.0);
-        counts.iter_mut().for_each(|c| *c = 0);
-        for i in 0..n {
-            let l = labels[i] as usize;
-            counts[l] += 1;
-            for d in 0..dim {
-                sums[l * dim + d] += x.row(i)[d];
-            }
-        }
+        cluster_sums(x, &labels, &mut sums, &mut counts);
         // Empty clusters: take the points farthest from their current centre
         // (and remove them from the cluster they leave), as scikit-learn does.
         let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
@@ -258,7 +269,7 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
             break;
         }
     }
-    let inertia = (0..n).map(|i| d2(x.row(i), centers.row(labels[i] as usize))).sum();
+    let inertia = inertia(x, &centers, &labels);
     KMeans { centers, labels, inertia, iterations }
 }
 
@@ -302,15 +313,7 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
     let mut iterations = 0;
     for it in 0..MAX_ITER {
         iterations = it + 1;
-        sums.iter_mut().for_each(|s| *s = 0.0);
-        counts.iter_mut().for_each(|c| *c = 0);
-        for i in 0..n {
-            let l = labels[i] as usize;
-            counts[l] += 1;
-            for d in 0..dim {
-                sums[l * dim + d] += x.row(i)[d];
-            }
-        }
+        cluster_sums(x, &labels, &mut sums, &mut counts);
         let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
         if !empty.is_empty() {
             // Rare: fall back to plain Lloyd from here (it relocates exactly as scikit-learn).
@@ -374,7 +377,7 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
             break;
         }
     }
-    let inertia = (0..n).map(|i| d2(x.row(i), centers.row(labels[i] as usize))).sum();
+    let inertia = inertia(x, &centers, &labels);
     KMeans { centers, labels, inertia, iterations }
 }
 

@@ -32,6 +32,21 @@ fn rotate_about_root(points: &[DVec3], axis: DVec3, angle: f64) -> Vec<DVec3> {
         .collect()
 }
 
+/// Largest distance between `out` and every curve of `c` rotated about its
+/// root by `angle` around `axis`.
+fn max_error_vs_rotated(c: &crate::curves::CurveSet, out: &[f32], axis: DVec3, angle: f64) -> f64 {
+    let mut err = 0.0f64;
+    for r in 0..c.len() {
+        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
+        let want = rotate_about_root(&pts, axis, angle);
+        for (i, w) in want.iter().enumerate() {
+            let q = 3 * (c.offsets()[r] as usize + i);
+            err = err.max(w.distance(DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64)));
+        }
+    }
+    err
+}
+
 fn apply_layer(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
     let c = &g.layers[l].curves;
     let mut out = vec![0.0; c.points().len()];
@@ -134,16 +149,7 @@ fn i6_a_comb_about_the_normal_on_a_plane_rotates_every_sim_guide_with_its_detail
     }
     let out = apply_layer(&m, &g, 0);
     let c = &g.layers[0].curves;
-    let mut max_err = 0.0f64;
-    for r in 0..c.len() {
-        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
-        let want = rotate_about_root(&pts, DVec3::Z, angle);
-        for i in 0..pts.len() {
-            let q = 3 * (c.offsets()[r] as usize + i);
-            let got = DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64);
-            max_err = max_err.max(got.distance(want[i]));
-        }
-    }
+    let max_err = max_error_vs_rotated(c, &out, DVec3::Z, angle);
     // f32 output: the error is rounding of the stored points.
     assert!(max_err < 2e-6, "comb: max error {max_err}");
 }
@@ -317,19 +323,7 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
     lm.track(&sim, c.offsets());
     lm.apply(c.offsets(), &sim, &mut out).unwrap();
     // The edit rides on the motion: total comb 0.8 from the rest shape.
-    let mut err = 0.0f64;
-    for r in 0..c.len() {
-        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
-        let want = rotate_about_root(&pts, DVec3::Z, 0.8);
-        for i in 0..pts.len() {
-            let q = 3 * (c.offsets()[r] as usize + i);
-            err = err.max(want[i].distance(DVec3::new(
-                out[q] as f64,
-                out[q + 1] as f64,
-                out[q + 2] as f64,
-            )));
-        }
-    }
+    let err = max_error_vs_rotated(c, &out, DVec3::Z, 0.8);
     assert!(err < 2e-6, "post-sim comb: {err}");
 }
 
@@ -454,15 +448,7 @@ fn i6b_a_lift_about_the_horizontal_axis_lifts_every_sim_guide_rigidly() {
         lm.set_sculpt(k, &flat(&rotate_about_root(&rest, axis, -lift))).unwrap();
     }
     let out = apply_layer(&m, &g, 0);
-    let mut err = 0.0f64;
-    for r in 0..c.len() {
-        let pts: Vec<DVec3> = (0..c.curve_len(r)).map(|i| c.point(r, i)).collect();
-        let want = rotate_about_root(&pts, axis, -lift);
-        for i in 0..pts.len() {
-            let q = 3 * (c.offsets()[r] as usize + i);
-            err = err.max(want[i].distance(DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64)));
-        }
-    }
+    let err = max_error_vs_rotated(c, &out, axis, -lift);
     assert!(err < 2e-6, "lift: {err}");
 }
 
