@@ -13,6 +13,7 @@ pub mod demo;
 pub mod error;
 pub mod groom;
 pub mod interpolation;
+pub mod io;
 pub mod kernel_interpolation;
 pub mod kmeans;
 pub mod mesh;

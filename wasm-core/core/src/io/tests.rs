@@ -1,0 +1,360 @@
+//! Readers on real files, round trips through Tuft's own writers, and one
+//! named error per kind of bad input.
+
+use super::*;
+use crate::curves::CurveSet;
+use crate::groom::{Role, Scope};
+
+fn fixture(path: &str) -> Vec<u8> {
+    let p = format!("{}/../../tests/fixtures/grooms/{path}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read(&p).unwrap_or_else(|e| panic!("fixture {p}: {e}"))
+}
+
+fn small_curves() -> CurveSet {
+    // Three strands of 2, 3 and 4 points with non-representable-looking values.
+    let mut pts = Vec::new();
+    for (c, n) in [2, 3, 4].iter().enumerate() {
+        for i in 0..*n {
+            pts.extend([c as f32 * 0.1 + 0.01, i as f32 * 0.37, -(c as f32) * 1.25e-3]);
+        }
+    }
+    CurveSet::new(vec![0, 2, 5, 9], pts).unwrap()
+}
+
+fn grid_mesh(n: usize) -> crate::PolyMesh {
+    let mut pos = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            pos.extend([i as f32 / n as f32, 0.0, j as f32 / n as f32]);
+        }
+    }
+    let mut off = vec![0u32];
+    let mut fv = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let v = (j * (n + 1) + i) as u32;
+            fv.extend([v, v + (n + 1) as u32, v + (n + 2) as u32, v + 1]);
+            off.push(fv.len() as u32);
+        }
+    }
+    crate::PolyMesh::new(off, fv, pos).unwrap()
+}
+
+fn uniform_curves(strands: usize, per: usize) -> CurveSet {
+    let mut pts = Vec::new();
+    for s in 0..strands {
+        let x = (s % 7) as f32 / 7.0 + 0.05;
+        let z = (s / 7) as f32 / 7.0 + 0.05;
+        for i in 0..per {
+            pts.extend([x + 0.01 * i as f32, 0.1 * i as f32, z]);
+        }
+    }
+    CurveSet::uniform(per as u32, pts).unwrap()
+}
+
+// ------------------------------------------------------------ real files
+
+#[test]
+fn sintel_tfx4_and_obj_make_a_groom() {
+    let doc = read(&fixture("sintel/sintel_hair.tfx"), "sintel_hair.tfx").unwrap();
+    assert_eq!(doc.format, Format::Tfx4);
+    assert_eq!(doc.layers.len(), 1);
+    assert_eq!(doc.layers[0].name, "sintel_hair");
+    assert_eq!(doc.layers[0].curves.len(), 228);
+    assert_eq!(doc.layers[0].curves.point_count(), 228 * 32);
+    let (scalp, _w) = read_mesh(&fixture("sintel/sintel.obj"), "sintel.obj").unwrap();
+    assert_eq!(scalp.vertex_count(), 3046);
+    assert!(scalp.face_count() <= 5952 && scalp.face_count() > 5900);
+    let g = doc.into_groom(Some(scalp)).unwrap();
+    assert_eq!(g.groom.layers[0].curves.len(), 228);
+    assert_eq!(g.groom.layers[0].roots.len(), 228);
+    // Sintel's roots sit on the bust: every root within 2 % of its size.
+    let (lo, hi) = g.groom.scalp.bounds();
+    assert!(g.groom.layers[0].roots.report().max_distance < 0.02 * lo.distance(hi));
+}
+
+#[test]
+fn ratboy_tfx4_and_tfxmesh() {
+    let doc = read(&fixture("ratboy/Ratboy_mohawk.tfx"), "Ratboy_mohawk.tfx").unwrap();
+    assert_eq!(doc.layers[0].curves.len(), 2228);
+    assert_eq!(doc.layers[0].curves.max_points(), 32);
+    let first = doc.layers[0].curves.root(0);
+    assert!((first.x - -0.055161941796541214).abs() < 1e-7);
+    let (body, _) = read_mesh(&fixture("ratboy/Ratboy_body.tfxmesh"), "Ratboy_body.tfxmesh").unwrap();
+    assert_eq!(body.vertex_count(), 12909);
+    assert!(body.face_count() > 25000);
+    let g = doc.into_groom(Some(body)).unwrap();
+    assert_eq!(g.groom.sim_guide_count(), 2228);
+}
+
+// ------------------------------------------------------------ round trips
+
+#[test]
+fn hair_salon_and_tfx_round_trips_are_exact() {
+    let c = small_curves();
+    let (h, w) = hair::read(&hair::write(&c)).unwrap();
+    assert_eq!(h, c);
+    assert!(w.is_empty());
+    let (s, _) = salon::read(&salon::write(&c)).unwrap();
+    assert_eq!(s, c);
+    let u = uniform_curves(20, 5);
+    for bytes in [tfx::write_v4(&u).unwrap(), tfx::write_v3(&u).unwrap()] {
+        let doc = read(&bytes, "x.tfx").unwrap();
+        assert_eq!(doc.layers[0].curves, u);
+    }
+    assert!(matches!(tfx::write_v4(&c), Err(ReadError::Invalid { .. })));
+}
+
+#[test]
+fn obj_and_ply_keep_polygons_of_any_degree() {
+    // A pentagon next to a quad and a triangle.
+    let pos = vec![0., 0., 0., 1., 0., 0., 1.5, 0., 0.8, 0.5, 0., 1.4, -0.5, 0., 0.8, 2., 0., 0., 2., 0., 1.];
+    let m = crate::PolyMesh::new(vec![0, 5, 9, 12], vec![0, 1, 2, 3, 4, 1, 5, 6, 2, 6, 5, 1], pos.clone());
+    // Orientation: make the triangle consistent by construction check.
+    let m = m.unwrap_or_else(|_| crate::PolyMesh::new(vec![0, 5, 9], vec![0, 1, 2, 3, 4, 1, 5, 6, 2], pos).unwrap());
+    let (o, _) = read_mesh(obj::write(&m).as_bytes(), "m.obj").unwrap();
+    assert_eq!(o.topology(), m.topology());
+    assert_eq!(o.positions(), m.positions());
+    let (p, _) = read_mesh(&ply::write_binary(&m), "m.ply").unwrap();
+    assert_eq!(p.topology(), m.topology());
+    assert_eq!(p.positions(), m.positions());
+    let ascii = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 255\n1 0 0 0\n1 0 1 0\n0 0 1 0\n4 0 3 2 1\n";
+    let (a, _) = read_mesh(ascii.as_bytes(), "a.ply").unwrap();
+    assert_eq!(a.face_count(), 1);
+    assert_eq!(a.topology().face(0), &[0, 3, 2, 1]);
+}
+
+fn tuft_document() -> Document {
+    let scalp = grid_mesh(6);
+    let sim = uniform_curves(30, 6);
+    let style_src = vec![2u32, 11, 25];
+    let mut style_pts = Vec::new();
+    let mut off = vec![0u32];
+    for &s in &style_src {
+        let o = sim.offsets()[s as usize] as usize;
+        style_pts.extend_from_slice(&sim.points()[3 * o..3 * (o + 6)]);
+        off.push((style_pts.len() / 3) as u32);
+    }
+    Document {
+        format: Format::Usda,
+        scalp: Some(scalp),
+        layers: vec![
+            DocLayer {
+                name: "mane".into(),
+                scope: Scope::Head,
+                role: Role::Sim,
+                curves: sim.clone(),
+                sim_layer: None,
+                source: None,
+            },
+            DocLayer {
+                name: "mane_style".into(),
+                scope: Scope::Head,
+                role: Role::Style,
+                curves: CurveSet::new(off, style_pts).unwrap(),
+                sim_layer: Some("mane".into()),
+                source: Some(style_src),
+            },
+            DocLayer {
+                name: "brows".into(),
+                scope: Scope::Eye,
+                role: Role::Sim,
+                curves: small_curves(),
+                sim_layer: None,
+                source: None,
+            },
+        ],
+        warnings: Vec::new(),
+    }
+}
+
+fn assert_same(a: &Document, b: &Document) {
+    assert_eq!(a.scalp.as_ref().map(|m| m.topology().clone()), b.scalp.as_ref().map(|m| m.topology().clone()));
+    assert_eq!(
+        a.scalp.as_ref().map(|m| m.positions().to_vec()),
+        b.scalp.as_ref().map(|m| m.positions().to_vec())
+    );
+    assert_eq!(a.layers.len(), b.layers.len());
+    for (x, y) in a.layers.iter().zip(&b.layers) {
+        // The writer orders layers by scope; match by name.
+        let y = b.layers.iter().find(|l| l.name == x.name).unwrap_or(y);
+        assert_eq!(x, y, "layer {}", x.name);
+    }
+}
+
+#[test]
+fn usd_round_trips_in_all_three_encodings() {
+    let doc = tuft_document();
+    let text = usd::write_usda(&doc).unwrap();
+    assert!(text.starts_with("#usda 1.0"), "{}", &text[..40]);
+    assert!(text.contains("custom string tuft:role = \"scalp\""), "{text}");
+    let a = read(text.as_bytes(), "g.usda").unwrap();
+    assert_eq!(a.format, Format::Usda);
+    assert_same(&doc, &a);
+    // read → write → read is identical.
+    let again = read(usd::write_usda(&a).unwrap().as_bytes(), "g.usda").unwrap();
+    assert_same(&a, &again);
+    let c = read(&usd::write_usdc(&doc).unwrap(), "g.usdc").unwrap();
+    assert_eq!(c.format, Format::Usdc);
+    assert_same(&doc, &c);
+    let z = read(&usd::write_usdz(&doc).unwrap(), "g.usdz").unwrap();
+    assert_eq!(z.format, Format::Usdz);
+    assert_same(&doc, &z);
+    // And the groom: style layer → style guides of its sim layer.
+    let g = a.into_groom(None).unwrap();
+    assert_eq!(g.groom.layers.len(), 2);
+    assert_eq!(g.style_guides, vec![vec![2, 11, 25], vec![]]);
+}
+
+#[test]
+fn foreign_usd_scopes_transforms_and_cubic_curves() {
+    let text = r#"#usda 1.0
+(
+    defaultPrim = "World"
+)
+def Xform "World" (
+)
+{
+    double3 xformOp:translate = (10, 0, 0)
+    uniform token[] xformOpOrder = ["xformOp:translate"]
+
+    def Mesh "Hat"
+    {
+        int[] faceVertexCounts = [4]
+        int[] faceVertexIndices = [0, 1, 2, 3]
+        point3f[] points = [(0, 5, 0), (1, 5, 0), (1, 5, 1), (0, 5, 1)]
+    }
+    def Mesh "Skin"
+    {
+        int[] faceVertexCounts = [4]
+        int[] faceVertexIndices = [0, 3, 2, 1]
+        point3f[] points = [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)]
+    }
+    def Xform "Face"
+    {
+        def BasisCurves "beard"
+        {
+            uniform token type = "cubic"
+            uniform token basis = "bezier"
+            int[] curveVertexCounts = [4, 7, 1]
+            point3f[] points = [(0.5, 0, 0.5), (0.5, 1, 0.5), (0.5, 2, 0.5), (0.5, 3, 0.5),
+                                (0.2, 0, 0.2), (0.2, 1, 0.2), (0.3, 2, 0.2), (0.4, 3, 0.2), (0.5, 4, 0.2), (0.6, 5, 0.2), (0.7, 6, 0.2),
+                                (0, 0, 0)]
+        }
+    }
+    def BasisCurves "fuzz"
+    {
+        uniform token type = "linear"
+        int[] curveVertexCounts = [2]
+        point3f[] points = [(0.1, 0, 0.1), (0.1, 1, 0.1)]
+    }
+}
+"#;
+    let doc = read(text.as_bytes(), "foreign.usda").unwrap();
+    let names: Vec<_> = doc.layers.iter().map(|l| (l.name.as_str(), l.scope)).collect();
+    assert_eq!(names, vec![("beard", Scope::Face), ("fuzz", Scope::Head)]);
+    let beard = &doc.layers[0].curves;
+    // One point curve skipped with a warning; 2 cubic bezier curves evaluated.
+    assert_eq!(beard.len(), 2);
+    assert!(doc.warnings.iter().any(|w| w.contains("fewer than 2 points")), "{:?}", doc.warnings);
+    assert_eq!(beard.curve_len(0), usd::CUBIC_SAMPLES + 1);
+    assert_eq!(beard.curve_len(1), 2 * usd::CUBIC_SAMPLES + 1);
+    // Bezier passes through its end points, translated by the parent Xform.
+    assert_eq!(beard.point(0, 0).to_array(), [10.5, 0.0, 0.5]);
+    assert_eq!(beard.point(0, usd::CUBIC_SAMPLES).to_array(), [10.5, 3.0, 0.5]);
+    assert!((beard.point(1, 2 * usd::CUBIC_SAMPLES).x - 10.7).abs() < 1e-5);
+    // The scalp is the mesh the roots lie on (Skin), not the Hat above it.
+    let scalp = doc.scalp.as_ref().unwrap();
+    assert!(scalp.positions().chunks(3).all(|p| p[1] == 0.0));
+    assert!((scalp.positions()[0] - 10.0).abs() < 1e-6);
+}
+
+#[test]
+fn bspline_and_catmull_rom_reproduce_lines() {
+    for basis in ["bspline", "catmullRom"] {
+        let text = format!(
+            "#usda 1.0\ndef BasisCurves \"c\"\n{{\n uniform token type = \"cubic\"\n uniform token basis = \"{basis}\"\n int[] curveVertexCounts = [6]\n point3f[] points = [(0,0,0),(0,1,0),(0,2,0),(0,3,0),(0,4,0),(0,5,0)]\n}}\n"
+        );
+        let doc = read(text.as_bytes(), "c.usda").unwrap();
+        let c = &doc.layers[0].curves;
+        assert_eq!(c.len(), 1);
+        // Both bases reproduce linear data: points stay on the line, in order.
+        let mut last = -1.0;
+        for i in 0..c.curve_len(0) {
+            let p = c.point(0, i);
+            assert!(p.x.abs() < 1e-6 && p.z.abs() < 1e-6);
+            assert!(p.y > last);
+            last = p.y;
+        }
+        // Catmull-Rom interpolates its interior control points.
+        if basis == "catmullRom" {
+            assert!((c.point(0, 0).y - 1.0).abs() < 1e-6);
+        }
+    }
+}
+
+// ------------------------------------------------------------ bad input
+
+fn err(bytes: &[u8], name: &str) -> String {
+    read(bytes, name).map(|_| ()).unwrap_err().to_string()
+}
+
+#[test]
+fn bad_input_gets_named_errors() {
+    let c = small_curves();
+    let hair = hair::write(&c);
+    // Truncated.
+    let e = err(&hair[..hair.len() - 5], "a.hair");
+    assert_eq!(e, "points: the file declares 9, but its size allows at most 8");
+    let e = err(&hair[..100], "a.hair");
+    assert!(e.starts_with("truncated: strand data"), "{e}");
+    // Wrong magic.
+    let mut bad = hair.clone();
+    bad[0] = b'X';
+    assert!(err(&bad, "a.hair").contains("not a Cem Yuksel .hair file"));
+    assert!(err(b"hello", "a.usda").contains("not a USD file"));
+    assert!(err(b"", "a.tfx").contains("truncated"));
+    assert!(err(b"\0\0\0\0", "a.tfx").contains("version 3.0 or 4.0"));
+    assert!(err(b"x", "a.xyz").contains("unknown file format"));
+    // Counts larger than the file / absurd declared sizes.
+    let mut big = hair.clone();
+    big[4..8].copy_from_slice(&u32::MAX.to_le_bytes());
+    let e = err(&big, "a.hair");
+    assert!(e.contains("strands: the file declares 4294967295"), "{e}");
+    let mut tfx = tfx::write_v4(&uniform_curves(3, 4)).unwrap();
+    tfx[4..8].copy_from_slice(&1_000_000_000u32.to_le_bytes());
+    assert!(err(&tfx, "a.tfx").contains("declares 4000000000"));
+    let salon = [i32::MAX.to_le_bytes()].concat();
+    assert!(err(&salon, "a.data").contains("strands: the file declares 2147483647"));
+    // NaN / Inf points.
+    let mut nan = salon::write(&c);
+    nan[8..12].copy_from_slice(&f32::NAN.to_le_bytes());
+    assert_eq!(err(&nan, "a.data"), "strand 0 point 0 is NaN or infinite");
+    let e = err(b"v 0 0 inf\n", "a.obj");
+    assert!(e.contains("NaN or infinite"), "{e}");
+    // Faces with out-of-range indices are errors; repeated ones are dropped.
+    let e = err(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "a.obj");
+    assert!(e.contains("line 4") && e.contains("out of range"), "{e}");
+    let (m, w) = read_mesh(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 2 3\n", "a.obj").unwrap();
+    assert_eq!(m.face_count(), 1);
+    assert!(w[0].contains("listing a vertex twice"), "{w:?}");
+    // Curves with 0 or 1 points: skipped and counted.
+    let mut one = salon::write(&c);
+    one.extend_from_slice(&1i32.to_le_bytes());
+    one.extend_from_slice(&[0u8; 12]);
+    one[0..4].copy_from_slice(&4i32.to_le_bytes());
+    let d = read(&one, "a.data").unwrap();
+    assert_eq!(d.layers[0].curves.len(), 3);
+    assert_eq!(d.warnings, vec!["1 strand(s) with fewer than 2 points skipped".to_string()]);
+    // A file of only short strands: an empty layer, dropped with a warning.
+    let d = read(&[1i32.to_le_bytes(), 0i32.to_le_bytes()].concat(), "e.data").unwrap();
+    assert!(d.layers.is_empty());
+    assert!(d.warnings.iter().any(|w| w.contains("no curves")));
+    assert_eq!(d.into_groom(Some(grid_mesh(2))).unwrap_err(), ReadError::NoCurves);
+    // USD with inconsistent counts.
+    let e = err(b"#usda 1.0\ndef BasisCurves \"c\"\n{\n int[] curveVertexCounts = [3]\n point3f[] points = [(0,0,0),(0,1,0)]\n}\n", "c.usda");
+    assert!(e.contains("curveVertexCounts add up to 3, but there are 2 points"), "{e}");
+    // No scalp for work that needs one.
+    let d = read(&hair, "a.hair").unwrap();
+    assert_eq!(d.into_groom(None).unwrap_err(), ReadError::NoScalp);
+}

@@ -1,0 +1,811 @@
+//! USD `.usda`, `.usdc` and `.usdz` through the `openusd` crate, at the
+//! layer level (one file, no composition arcs to other files).
+//!
+//! Reading follows the Tuft convention (README, "The Tuft USD convention")
+//! and also takes foreign files: every `BasisCurves` prim becomes a layer
+//! named after the prim, its scope from the nearest ancestor named head, eye,
+//! face or body (else head); cubic curves (bezier, bspline, catmullRom) are
+//! evaluated to points; the mesh marked `tuft:role = "scalp"`, else the mesh
+//! the curve roots lie closest to, is the scalp. Transforms (`xformOp:*`) are
+//! applied, so points come out in world space.
+
+use std::io::Cursor;
+
+use glam::{DMat4, DQuat, DVec3};
+use openusd::sdf::{self, AbstractData, ChildrenKey, FieldKey, SpecType, Specifier, Value, Variability};
+
+use super::document::{DocLayer, Document};
+use super::mesh_repair::{self, RawMesh};
+use super::strands::Strands;
+use super::{Format, ReadError};
+use crate::groom::{Role, Scope};
+use crate::mesh::closest::ClosestPoint;
+
+fn usd_error(e: impl std::fmt::Display) -> ReadError {
+    // anyhow's alternate form carries the cause chain on one line.
+    ReadError::Invalid {
+        what: format!("USD: {e:#}"),
+    }
+}
+
+/// Opens the layer data of a USD file of any of the three encodings.
+fn open(bytes: &[u8], format: Format) -> Result<Box<dyn AbstractData>, ReadError> {
+    match format {
+        Format::Usda => {
+            let text = std::str::from_utf8(bytes).map_err(|e| ReadError::Invalid {
+                what: format!("USD text is not UTF-8 (byte {})", e.valid_up_to()),
+            })?;
+            Ok(Box::new(openusd::usda::parse(text).map_err(usd_error)?))
+        }
+        Format::Usdc => Ok(Box::new(
+            openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true).map_err(usd_error)?,
+        )),
+        Format::Usdz => {
+            let mut archive =
+                openusd::usdz::Archive::from_reader(Cursor::new(bytes.to_vec())).map_err(usd_error)?;
+            archive.read_first_layer().map_err(usd_error)
+        }
+        other => Err(ReadError::Unsupported {
+            what: format!("{} is not a USD encoding", other.name()),
+        }),
+    }
+}
+
+/// A prim's field, `None` when absent or unreadable.
+fn field(data: &dyn AbstractData, path: &sdf::Path, name: &str) -> Option<Value> {
+    data.try_field(path, name).ok().flatten().map(|v| v.into_owned())
+}
+
+/// An attribute's value: its default, else its first time sample.
+fn attr(data: &dyn AbstractData, prim: &sdf::Path, name: &str) -> Option<(Value, bool)> {
+    let p = prim.append_property(name).ok()?;
+    if !data.has_spec(&p) {
+        return None;
+    }
+    if let Some(v) = field(data, &p, FieldKey::Default.as_str()) {
+        if !matches!(v, Value::ValueBlock | Value::None) {
+            return Some((v, false));
+        }
+    }
+    match field(data, &p, FieldKey::TimeSamples.as_str()) {
+        Some(Value::TimeSamples(s)) => s.into_iter().next().map(|(_, v)| (v, true)),
+        _ => None,
+    }
+}
+
+fn token(v: &Value) -> Option<String> {
+    match v {
+        Value::Token(t) => Some(t.as_str().to_string()),
+        Value::String(s) => Some(s.clone()),
+        _ => None,
+    }
+}
+
+fn ints(v: Value) -> Option<Vec<i64>> {
+    Some(match v {
+        Value::IntVec(v) => v.into_iter().map(i64::from).collect(),
+        Value::UintVec(v) => v.into_iter().map(i64::from).collect(),
+        Value::Int64Vec(v) => v,
+        _ => return None,
+    })
+}
+
+fn points3(v: Value) -> Option<Vec<DVec3>> {
+    Some(match v {
+        Value::Vec3fVec(v) => v.into_iter().map(|p| DVec3::new(p.x as f64, p.y as f64, p.z as f64)).collect(),
+        Value::Vec3dVec(v) => v.into_iter().map(|p| DVec3::new(p.x, p.y, p.z)).collect(),
+        Value::Vec3hVec(v) => v
+            .into_iter()
+            .map(|p| DVec3::new(p.x.to_f64(), p.y.to_f64(), p.z.to_f64()))
+            .collect(),
+        _ => return None,
+    })
+}
+
+fn vec3(v: &Value) -> Option<DVec3> {
+    match v {
+        Value::Vec3f(p) => Some(DVec3::new(p.x as f64, p.y as f64, p.z as f64)),
+        Value::Vec3d(p) => Some(DVec3::new(p.x, p.y, p.z)),
+        Value::Vec3h(p) => Some(DVec3::new(p.x.to_f64(), p.y.to_f64(), p.z.to_f64())),
+        _ => None,
+    }
+}
+
+fn scalar(v: &Value) -> Option<f64> {
+    match v {
+        Value::Float(x) => Some(*x as f64),
+        Value::Double(x) => Some(*x),
+        Value::Half(x) => Some(x.to_f64()),
+        _ => None,
+    }
+}
+
+/// The local transform of a prim from its `xformOpOrder`, and whether it
+/// resets the parent's transform. Column-vector convention: the first op in
+/// the order is the outermost.
+fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<String>) -> (DMat4, bool) {
+    let Some((Value::TokenVec(order), _)) = attr(data, prim, "xformOpOrder") else {
+        return (DMat4::IDENTITY, false);
+    };
+    let mut m = DMat4::IDENTITY;
+    let mut reset = false;
+    for op in order {
+        let op = op.as_str();
+        if op == "!resetXformStack!" {
+            reset = true;
+            m = DMat4::IDENTITY;
+            continue;
+        }
+        let (invert, name) = match op.strip_prefix("!invert!") {
+            Some(n) => (true, n),
+            None => (false, op),
+        };
+        let Some((v, _)) = attr(data, prim, name) else {
+            warnings.push(format!("{prim}: xformOp '{name}' has no value; ignored"));
+            continue;
+        };
+        let kind = name.strip_prefix("xformOp:").unwrap_or(name);
+        let kind = kind.split(':').next().unwrap_or(kind);
+        let deg = |x: f64| x.to_radians();
+        let op_m = match kind {
+            "translate" => vec3(&v).map(DMat4::from_translation),
+            "scale" => vec3(&v).map(DMat4::from_scale),
+            "rotateX" => scalar(&v).map(|a| DMat4::from_rotation_x(deg(a))),
+            "rotateY" => scalar(&v).map(|a| DMat4::from_rotation_y(deg(a))),
+            "rotateZ" => scalar(&v).map(|a| DMat4::from_rotation_z(deg(a))),
+            "rotateXYZ" | "rotateXZY" | "rotateYXZ" | "rotateYZX" | "rotateZXY" | "rotateZYX" => {
+                vec3(&v).map(|r| {
+                    let axes = &kind[6..];
+                    let mut rm = DMat4::IDENTITY;
+                    // The first named axis is applied first (innermost).
+                    for ax in axes.chars() {
+                        let a = match ax {
+                            'X' => DMat4::from_rotation_x(deg(r.x)),
+                            'Y' => DMat4::from_rotation_y(deg(r.y)),
+                            _ => DMat4::from_rotation_z(deg(r.z)),
+                        };
+                        rm = a * rm;
+                    }
+                    rm
+                })
+            }
+            "orient" => match &v {
+                Value::Quatf(q) => Some(DMat4::from_quat(
+                    DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64).normalize(),
+                )),
+                Value::Quatd(q) => Some(DMat4::from_quat(DQuat::from_xyzw(q.x, q.y, q.z, q.w).normalize())),
+                _ => None,
+            },
+            // USD matrices are row-major for row vectors: as a flat array
+            // they are the column-major form of the column-vector matrix.
+            "transform" => match &v {
+                Value::Matrix4d(mat) => Some(DMat4::from_cols_array(&mat.0)),
+                _ => None,
+            },
+            _ => None,
+        };
+        match op_m {
+            Some(om) => m *= if invert { om.inverse() } else { om },
+            None => warnings.push(format!("{prim}: xformOp '{name}' is not supported; ignored")),
+        }
+    }
+    (m, reset)
+}
+
+/// Samples of one cubic span per basis, in column-vector form: the point
+/// at parameter t is Σ_k b_k(t) P_k for the span's four control points.
+fn cubic_weights(basis: &str, t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    let s = 1.0 - t;
+    match basis {
+        "bezier" => [s * s * s, 3.0 * s * s * t, 3.0 * s * t2, t3],
+        "bspline" => [
+            s * s * s / 6.0,
+            (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+            (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
+            t3 / 6.0,
+        ],
+        // catmullRom
+        _ => [
+            0.5 * (-t3 + 2.0 * t2 - t),
+            0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+            0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+            0.5 * (t3 - t2),
+        ],
+    }
+}
+
+/// Samples per cubic span when cubic curves are evaluated to points.
+pub const CUBIC_SAMPLES: usize = 4;
+
+/// Evaluates one cubic curve (`cv` control points) to points.
+fn evaluate_cubic(basis: &str, wrap: &str, cv: &[DVec3]) -> Vec<DVec3> {
+    let n = cv.len();
+    let mut pts = Vec::new();
+    if basis == "bezier" {
+        // Spans share end points: 4, 7, 10, ... control points.
+        if n < 4 {
+            return cv.to_vec();
+        }
+        let spans = (n - 1) / 3;
+        for s in 0..spans {
+            let p = &cv[3 * s..3 * s + 4];
+            for k in 0..CUBIC_SAMPLES {
+                let w = cubic_weights(basis, k as f64 / CUBIC_SAMPLES as f64);
+                pts.push(p[0] * w[0] + p[1] * w[1] + p[2] * w[2] + p[3] * w[3]);
+            }
+        }
+        pts.push(cv[3 * spans]);
+        return pts;
+    }
+    // bspline / catmullRom: "pinned" repeats the end points so the curve
+    // reaches them; "periodic" wraps around.
+    let mut c: Vec<DVec3> = cv.to_vec();
+    if wrap == "pinned" && n >= 2 {
+        let (a, b) = (cv[0], cv[n - 1]);
+        if basis == "bspline" {
+            c.insert(0, 2.0 * a - cv[1]);
+            c.push(2.0 * b - cv[n - 2]);
+        } else {
+            c.insert(0, 2.0 * a - cv[1]);
+            c.push(2.0 * b - cv[n - 2]);
+        }
+    }
+    if wrap == "periodic" && n >= 3 {
+        c.extend_from_slice(&cv[..3]);
+    }
+    if c.len() < 4 {
+        return cv.to_vec();
+    }
+    let spans = c.len() - 3;
+    for s in 0..spans {
+        let p = &c[s..s + 4];
+        for k in 0..CUBIC_SAMPLES {
+            let w = cubic_weights(basis, k as f64 / CUBIC_SAMPLES as f64);
+            pts.push(p[0] * w[0] + p[1] * w[1] + p[2] * w[2] + p[3] * w[3]);
+        }
+    }
+    let p = &c[spans - 1..spans + 3];
+    let w = cubic_weights(basis, 1.0);
+    pts.push(p[0] * w[0] + p[1] * w[1] + p[2] * w[2] + p[3] * w[3]);
+    pts
+}
+
+struct FoundMesh {
+    path: String,
+    raw: RawMesh,
+    marked: bool,
+}
+
+pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
+    let data = open(bytes, format)?;
+    let data: &dyn AbstractData = data.as_ref();
+    let mut warnings = Vec::new();
+    let mut meshes: Vec<FoundMesh> = Vec::new();
+    let mut layers: Vec<DocLayer> = Vec::new();
+    let mut sampled = false;
+    // Depth-first in authored order, carrying the parent's world transform
+    // and the nearest scope-named ancestor.
+    let mut stack: Vec<(sdf::Path, DMat4, Scope)> = Vec::new();
+    let root = sdf::Path::abs_root();
+    push_children(data, &root, DMat4::IDENTITY, Scope::Head, &mut stack);
+    let mut visited = 0usize;
+    while let Some((path, parent, scope)) = stack.pop() {
+        visited += 1;
+        if visited > 1_000_000 {
+            return Err(ReadError::CountTooLarge {
+                what: "USD prims".into(),
+                count: visited as u64,
+                available: 1_000_000,
+            });
+        }
+        if matches!(field(data, &path, FieldKey::Specifier.as_str()), Some(Value::Specifier(Specifier::Class)))
+            || matches!(field(data, &path, FieldKey::Active.as_str()), Some(Value::Bool(false)))
+        {
+            continue;
+        }
+        let name = path.name().unwrap_or_default().to_string();
+        let scope = Scope::parse(&name.to_ascii_lowercase()).unwrap_or(scope);
+        let (local, reset) = local_xform(data, &path, &mut warnings);
+        let world = if reset { local } else { parent * local };
+        let type_name = field(data, &path, FieldKey::TypeName.as_str())
+            .as_ref()
+            .and_then(token)
+            .unwrap_or_default();
+        let role_attr = attr(data, &path, "tuft:role").and_then(|(v, _)| token(&v));
+        match type_name.as_str() {
+            "Mesh" => {
+                if let Some(raw) = read_mesh_prim(data, &path, &world, &mut sampled)? {
+                    meshes.push(FoundMesh {
+                        path: path.as_str().to_string(),
+                        raw,
+                        marked: role_attr.as_deref() == Some("scalp"),
+                    });
+                }
+            }
+            "BasisCurves" => {
+                let (curves, skipped) = read_curves_prim(data, &path, &world, &mut sampled)?;
+                let role = match role_attr.as_deref() {
+                    Some(r) => Role::parse(r).ok_or_else(|| ReadError::Invalid {
+                        what: format!("{path}: tuft:role '{r}' is not sim, style or render"),
+                    })?,
+                    None => Role::Sim,
+                };
+                let scope = match attr(data, &path, "tuft:scope").and_then(|(v, _)| token(&v)) {
+                    Some(s) => Scope::parse(&s).ok_or_else(|| ReadError::Invalid {
+                        what: format!("{path}: tuft:scope '{s}' is not head, eye, face or body"),
+                    })?,
+                    None => scope,
+                };
+                let sim_layer = attr(data, &path, "tuft:layer").and_then(|(v, _)| token(&v));
+                let source = match attr(data, &path, "primvars:tuft:source") {
+                    Some((v, _)) => {
+                        let s = ints(v).ok_or_else(|| ReadError::Invalid {
+                            what: format!("{path}: primvars:tuft:source is not an int array"),
+                        })?;
+                        if let Some(bad) = s.iter().find(|&&i| i < 0 || i > u32::MAX as i64) {
+                            return Err(ReadError::Invalid {
+                                what: format!("{path}: primvars:tuft:source has index {bad}"),
+                            });
+                        }
+                        Some(s.into_iter().map(|i| i as u32).collect::<Vec<u32>>())
+                    }
+                    None => None,
+                };
+                if skipped > 0 {
+                    warnings.push(format!("{path}: {skipped} curve(s) with fewer than 2 points skipped"));
+                }
+                if let (Some(src), true) = (&source, skipped > 0) {
+                    if src.len() != curves.len() {
+                        return Err(ReadError::Invalid {
+                            what: format!("{path}: curves with fewer than 2 points break primvars:tuft:source"),
+                        });
+                    }
+                }
+                layers.push(DocLayer {
+                    name,
+                    scope,
+                    role,
+                    curves,
+                    sim_layer,
+                    source,
+                });
+            }
+            _ => {}
+        }
+        push_children(data, &path, world, scope, &mut stack);
+    }
+    if sampled {
+        warnings.push("time-sampled points: the first sample is used".into());
+    }
+    let scalp = pick_scalp(meshes, &layers, &mut warnings)?;
+    Ok(Document {
+        format,
+        scalp,
+        layers,
+        warnings,
+    })
+}
+
+fn push_children(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    world: DMat4,
+    scope: Scope,
+    stack: &mut Vec<(sdf::Path, DMat4, Scope)>,
+) {
+    if let Some(Value::TokenVec(children)) = field(data, path, ChildrenKey::PrimChildren.as_str()) {
+        for c in children.iter().rev() {
+            if let Ok(p) = path.append_path(c.as_str()) {
+                if data.has_spec(&p) {
+                    stack.push((p, world, scope));
+                }
+            }
+        }
+    }
+}
+
+fn transform_points(world: &DMat4, pts: &[DVec3], path: &sdf::Path) -> Result<Vec<f32>, ReadError> {
+    let mut out = Vec::with_capacity(3 * pts.len());
+    for (i, p) in pts.iter().enumerate() {
+        let q = world.transform_point3(*p);
+        if !q.is_finite() {
+            return Err(ReadError::NonFinite {
+                what: format!("{path}: point {i}"),
+            });
+        }
+        out.extend([q.x as f32, q.y as f32, q.z as f32]);
+    }
+    Ok(out)
+}
+
+fn read_mesh_prim(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    world: &DMat4,
+    sampled: &mut bool,
+) -> Result<Option<RawMesh>, ReadError> {
+    let Some((pv, s)) = attr(data, path, "points") else {
+        return Ok(None);
+    };
+    *sampled |= s;
+    let pts = points3(pv).ok_or_else(|| ReadError::Invalid {
+        what: format!("{path}: points is not a point3f[] array"),
+    })?;
+    let counts = attr(data, path, "faceVertexCounts")
+        .and_then(|(v, _)| ints(v))
+        .ok_or_else(|| ReadError::Invalid {
+            what: format!("{path}: Mesh without faceVertexCounts"),
+        })?;
+    let indices = attr(data, path, "faceVertexIndices")
+        .and_then(|(v, _)| ints(v))
+        .ok_or_else(|| ReadError::Invalid {
+            what: format!("{path}: Mesh without faceVertexIndices"),
+        })?;
+    let total: i64 = counts.iter().map(|&c| c.max(0)).sum();
+    if counts.iter().any(|&c| c < 0) || total != indices.len() as i64 {
+        return Err(ReadError::Invalid {
+            what: format!(
+                "{path}: faceVertexCounts add up to {total}, but there are {} faceVertexIndices",
+                indices.len()
+            ),
+        });
+    }
+    let mut raw = RawMesh {
+        positions: transform_points(world, &pts, path)?,
+        ..RawMesh::default()
+    };
+    raw.face_offsets.push(0);
+    let mut k = 0usize;
+    for (f, &c) in counts.iter().enumerate() {
+        for _ in 0..c {
+            let v = indices[k];
+            k += 1;
+            if v < 0 || v as usize >= pts.len() {
+                return Err(ReadError::Invalid {
+                    what: format!("{path}: face {f} refers to point {v}, but there are {}", pts.len()),
+                });
+            }
+            raw.face_vertices.push(v as u32);
+        }
+        raw.end_face();
+    }
+    // A left-handed mesh flips its winding so normals point the same way.
+    if let Some(Value::Token(o)) = attr(data, path, "orientation").map(|(v, _)| v) {
+        if o.as_str() == "leftHanded" {
+            for w in raw.face_offsets.windows(2) {
+                raw.face_vertices[w[0] as usize..w[1] as usize].reverse();
+            }
+        }
+    }
+    Ok(Some(raw))
+}
+
+/// Reads one BasisCurves prim; returns its curves and how many were skipped
+/// for having fewer than two points.
+fn read_curves_prim(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    world: &DMat4,
+    sampled: &mut bool,
+) -> Result<(crate::CurveSet, usize), ReadError> {
+    let Some((pv, s)) = attr(data, path, "points") else {
+        return Ok((crate::CurveSet::empty(), 0));
+    };
+    *sampled |= s;
+    let pts = points3(pv).ok_or_else(|| ReadError::Invalid {
+        what: format!("{path}: points is not a point3f[] array"),
+    })?;
+    let counts = attr(data, path, "curveVertexCounts")
+        .and_then(|(v, _)| ints(v))
+        .ok_or_else(|| ReadError::Invalid {
+            what: format!("{path}: BasisCurves without curveVertexCounts"),
+        })?;
+    let total: i64 = counts.iter().map(|&c| c.max(0)).sum();
+    if counts.iter().any(|&c| c < 0) || total != pts.len() as i64 {
+        return Err(ReadError::Invalid {
+            what: format!(
+                "{path}: curveVertexCounts add up to {total}, but there are {} points",
+                pts.len()
+            ),
+        });
+    }
+    let get_token = |name: &str, default: &str| {
+        attr(data, path, name)
+            .and_then(|(v, _)| token(&v))
+            .unwrap_or_else(|| default.to_string())
+    };
+    let ty = get_token("type", "cubic");
+    let basis = get_token("basis", "bezier");
+    let wrap = get_token("wrap", "nonperiodic");
+    if ty != "linear" && ty != "cubic" {
+        return Err(ReadError::Unsupported {
+            what: format!("{path}: curve type '{ty}'"),
+        });
+    }
+    if ty == "cubic" && !["bezier", "bspline", "catmullRom"].contains(&basis.as_str()) {
+        return Err(ReadError::Unsupported {
+            what: format!("{path}: cubic basis '{basis}' (Tuft reads bezier, bspline and catmullRom)"),
+        });
+    }
+    let world_pts = transform_points(world, &pts, path)?;
+    let mut out = Strands::with_capacity(counts.len(), pts.len());
+    let mut start = 0usize;
+    for &c in &counts {
+        let c = c as usize;
+        let range = &world_pts[3 * start..3 * (start + c)];
+        if ty == "linear" || c < 2 {
+            out.push(range)?;
+        } else {
+            let cv: Vec<DVec3> = range
+                .chunks_exact(3)
+                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+                .collect();
+            let ev: Vec<f32> = evaluate_cubic(&basis, &wrap, &cv)
+                .iter()
+                .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+                .collect();
+            out.push(&ev)?;
+        }
+        start += c;
+    }
+    let skipped = out.skipped_short;
+    let (curves, _) = out.into_curves();
+    Ok((curves, skipped))
+}
+
+/// The scalp: the mesh marked `tuft:role = "scalp"`, else the mesh closest to
+/// the curve roots (mean distance), else the only mesh.
+fn pick_scalp(
+    meshes: Vec<FoundMesh>,
+    layers: &[DocLayer],
+    warnings: &mut Vec<String>,
+) -> Result<Option<crate::PolyMesh>, ReadError> {
+    if meshes.is_empty() {
+        return Ok(None);
+    }
+    if let Some(i) = meshes.iter().position(|m| m.marked) {
+        let m = meshes.into_iter().nth(i).map(|m| m.raw).unwrap_or_default();
+        return Ok(Some(mesh_repair::build(m, warnings)?));
+    }
+    let mut best: Option<(f64, crate::PolyMesh, String)> = None;
+    let many = meshes.len() > 1;
+    for m in meshes {
+        let mut w = Vec::new();
+        let Ok(mesh) = mesh_repair::build(m.raw.clone(), &mut w) else {
+            if !many {
+                return Ok(Some(mesh_repair::build(m.raw, warnings)?));
+            }
+            warnings.push(format!("{}: mesh is not usable as a scalp; skipped", m.path));
+            continue;
+        };
+        let cp = ClosestPoint::new(&mesh);
+        let mut sum = 0.0;
+        let mut n = 0usize;
+        for l in layers {
+            for c in (0..l.curves.len()).step_by((l.curves.len() / 256).max(1)) {
+                if let Some(s) = cp.project(l.curves.root(c)) {
+                    sum += s.distance;
+                    n += 1;
+                }
+            }
+        }
+        let d = if n == 0 { 0.0 } else { sum / n as f64 };
+        if best.as_ref().is_none_or(|b| d < b.0) {
+            warnings.extend(w);
+            best = Some((d, mesh, m.path));
+        }
+    }
+    if let Some((_, mesh, path)) = best {
+        if many {
+            warnings.push(format!("scalp: {path} (the mesh the roots lie closest to)"));
+        }
+        return Ok(Some(mesh));
+    }
+    Ok(None)
+}
+
+// ---------------------------------------------------------------- writing
+
+/// A USD identifier from a layer name: letters, digits and `_`, not starting
+/// with a digit.
+pub fn identifier(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .collect();
+    if s.is_empty() || s.as_bytes()[0].is_ascii_digit() {
+        s.insert(0, '_');
+    }
+    s
+}
+
+struct Writer {
+    data: sdf::Data,
+}
+
+impl Writer {
+    fn prim(&mut self, path: &sdf::Path, type_name: &str, children: Vec<String>, props: Vec<String>) {
+        let spec = self.data.create_spec(path.clone(), SpecType::Prim);
+        spec.add(FieldKey::Specifier, Value::Specifier(Specifier::Def));
+        spec.add(FieldKey::TypeName, Value::Token(type_name.into()));
+        if !children.is_empty() {
+            spec.add(
+                ChildrenKey::PrimChildren,
+                Value::TokenVec(children.into_iter().map(Into::into).collect()),
+            );
+        }
+        if !props.is_empty() {
+            spec.add(
+                ChildrenKey::PropertyChildren,
+                Value::TokenVec(props.into_iter().map(Into::into).collect()),
+            );
+        }
+    }
+
+    fn attr(
+        &mut self,
+        prim: &sdf::Path,
+        name: &str,
+        type_name: &str,
+        value: Value,
+        custom: bool,
+        uniform: bool,
+        interpolation: Option<&str>,
+    ) -> Result<(), ReadError> {
+        let p = prim.append_property(name).map_err(usd_error)?;
+        let spec = self.data.create_spec(p, SpecType::Attribute);
+        spec.add(FieldKey::TypeName, Value::Token(type_name.into()));
+        spec.add(FieldKey::Default, value);
+        if custom {
+            spec.add(FieldKey::Custom, Value::Bool(true));
+        }
+        if uniform {
+            spec.add(FieldKey::Variability, Value::Variability(Variability::Uniform));
+        }
+        if let Some(i) = interpolation {
+            spec.add("interpolation", Value::Token(i.into()));
+        }
+        Ok(())
+    }
+}
+
+fn vec3f(points: &[f32]) -> Value {
+    Value::Vec3fVec(
+        points
+            .chunks_exact(3)
+            .map(|p| openusd::gf::Vec3f { x: p[0], y: p[1], z: p[2] })
+            .collect(),
+    )
+}
+
+/// Builds the layer data of a document in the Tuft convention.
+fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
+    let mut w = Writer { data: sdf::Data::new() };
+    let root = sdf::Path::abs_root();
+    let groom = sdf::path("/Groom").map_err(usd_error)?;
+    {
+        let spec = w.data.create_spec(root.clone(), SpecType::PseudoRoot);
+        spec.add(ChildrenKey::PrimChildren, Value::TokenVec(vec!["Groom".into()]));
+        spec.add(FieldKey::DefaultPrim, Value::Token("Groom".into()));
+        spec.add("upAxis", Value::Token("Y".into()));
+        spec.add("metersPerUnit", Value::Double(0.01));
+    }
+    let scopes: Vec<Scope> = Scope::ALL
+        .into_iter()
+        .filter(|s| doc.layers.iter().any(|l| l.scope == *s))
+        .collect();
+    let mut children: Vec<String> = Vec::new();
+    if doc.scalp.is_some() {
+        children.push("Scalp".into());
+    }
+    children.extend(scopes.iter().map(|s| s.name().to_string()));
+    w.prim(&groom, "Xform", children, Vec::new());
+    if let Some(m) = &doc.scalp {
+        let p = groom.append_path("Scalp").map_err(usd_error)?;
+        w.prim(
+            &p,
+            "Mesh",
+            Vec::new(),
+            ["faceVertexCounts", "faceVertexIndices", "points", "subdivisionScheme", "tuft:role"]
+                .map(String::from)
+                .to_vec(),
+        );
+        let t = m.topology();
+        let counts = (0..t.face_count()).map(|f| t.face(f).len() as i32).collect();
+        w.attr(&p, "faceVertexCounts", "int[]", Value::IntVec(counts), false, false, None)?;
+        let idx = t.face_vertices().iter().map(|&v| v as i32).collect();
+        w.attr(&p, "faceVertexIndices", "int[]", Value::IntVec(idx), false, false, None)?;
+        w.attr(&p, "points", "point3f[]", vec3f(m.positions()), false, false, None)?;
+        w.attr(&p, "subdivisionScheme", "token", Value::Token("none".into()), false, true, None)?;
+        w.attr(&p, "tuft:role", "string", Value::String("scalp".into()), true, false, None)?;
+    }
+    let mut used: Vec<String> = Vec::new();
+    for s in &scopes {
+        let sp = groom.append_path(s.name()).map_err(usd_error)?;
+        let names: Vec<String> = doc
+            .layers
+            .iter()
+            .filter(|l| l.scope == *s)
+            .map(|l| {
+                let mut n = identifier(&l.name);
+                while used.contains(&n) {
+                    n.push('_');
+                }
+                used.push(n.clone());
+                n
+            })
+            .collect();
+        w.prim(&sp, "Scope", names.clone(), Vec::new());
+        for (l, name) in doc.layers.iter().filter(|l| l.scope == *s).zip(names) {
+            let lp = sp.append_path(name.as_str()).map_err(usd_error)?;
+            let mut props: Vec<String> = [
+                "basis",
+                "curveVertexCounts",
+                "points",
+                "type",
+                "widths",
+                "wrap",
+                "tuft:role",
+                "tuft:scope",
+            ]
+            .map(String::from)
+            .to_vec();
+            if l.sim_layer.is_some() {
+                props.push("tuft:layer".into());
+            }
+            if l.source.is_some() {
+                props.push("primvars:tuft:source".into());
+            }
+            w.prim(&lp, "BasisCurves", Vec::new(), props);
+            let c = &l.curves;
+            let counts = (0..c.len()).map(|i| c.curve_len(i) as i32).collect();
+            w.attr(&lp, "curveVertexCounts", "int[]", Value::IntVec(counts), false, false, None)?;
+            w.attr(&lp, "points", "point3f[]", vec3f(c.points()), false, false, None)?;
+            w.attr(&lp, "type", "token", Value::Token("linear".into()), false, true, None)?;
+            w.attr(&lp, "basis", "token", Value::Token("bezier".into()), false, true, None)?;
+            w.attr(&lp, "wrap", "token", Value::Token("nonperiodic".into()), false, true, None)?;
+            let width = layer_width(c);
+            w.attr(&lp, "widths", "float[]", Value::FloatVec(vec![width]), false, false, Some("constant"))?;
+            w.attr(&lp, "tuft:role", "string", Value::String(l.role.name().into()), true, false, None)?;
+            w.attr(&lp, "tuft:scope", "string", Value::String(l.scope.name().into()), true, false, None)?;
+            if let Some(sl) = &l.sim_layer {
+                w.attr(&lp, "tuft:layer", "string", Value::String(sl.clone()), true, false, None)?;
+            }
+            if let Some(src) = &l.source {
+                let v = src.iter().map(|&i| i as i32).collect();
+                w.attr(&lp, "primvars:tuft:source", "int[]", Value::IntVec(v), false, true, Some("uniform"))?;
+            }
+        }
+    }
+    Ok(w.data)
+}
+
+/// A display width for a layer: 1/200 of its mean strand length.
+fn layer_width(c: &crate::CurveSet) -> f32 {
+    let n = c.len().min(64).max(1);
+    let mean: f64 = (0..c.len().min(64)).map(|i| c.length(i)).sum::<f64>() / n as f64;
+    (mean / 200.0).max(1e-6) as f32
+}
+
+/// Writes a document as `.usda` text.
+pub fn write_usda(doc: &Document) -> Result<String, ReadError> {
+    let data = build(doc)?;
+    openusd::usda::TextWriter::write_to_string(&data).map_err(usd_error)
+}
+
+/// Writes a document as binary `.usdc`.
+pub fn write_usdc(doc: &Document) -> Result<Vec<u8>, ReadError> {
+    let data = build(doc)?;
+    let mut out = Cursor::new(Vec::new());
+    openusd::usdc::CrateWriter::write(&data, &mut out).map_err(usd_error)?;
+    Ok(out.into_inner())
+}
+
+/// Writes a document as a `.usdz` archive holding one `.usdc` layer.
+pub fn write_usdz(doc: &Document) -> Result<Vec<u8>, ReadError> {
+    let layer = write_usdc(doc)?;
+    let mut zip = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
+    zip.add_layer("groom.usdc", &layer).map_err(usd_error)?;
+    Ok(zip.finish().map_err(usd_error)?.into_inner())
+}
