@@ -17,6 +17,7 @@ pub mod document;
 pub mod hair;
 pub mod mesh_repair;
 pub mod obj;
+pub mod ops;
 pub mod ply;
 pub mod salon;
 pub mod strands;

@@ -1,0 +1,198 @@
+//! The command line's operations on documents, in the core so Node, the
+//! browser and the native tests share them: pick style guides, carry a
+//! sculpt back to the sim guides, expand render hairs.
+
+use super::document::{DocLayer, Document};
+use super::ReadError;
+use crate::curves::CurveSet;
+use crate::groom::Role;
+use crate::kmeans;
+use crate::progress::{Progress, SubProgress};
+use crate::style_mover::{resample, MoverOptions, StyleMover};
+use crate::{render_hairs, PolyMesh};
+use glam::DVec3;
+
+/// Picks style guides at `percent` of each sim layer by k-means and returns
+/// the groom with a style layer per sim layer (replacing any it had).
+pub fn select_style_guides(doc: Document, scalp: Option<PolyMesh>, percent: f64, seed: u64) -> Result<Document, ReadError> {
+    let mut warnings = doc.warnings.clone();
+    let loaded = doc.into_groom(scalp)?;
+    warnings.extend(loaded.warnings);
+    let style = kmeans::select_style_guides(&loaded.groom, percent, seed)?;
+    let mut out = Document::from_groom(&loaded.groom, &style, None, None)?;
+    out.warnings = warnings;
+    Ok(out)
+}
+
+/// What [`move_groom`] did, for the command line's report.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MoveReport {
+    /// Style curves whose sculpt differs from their rest shape.
+    pub sculpted: usize,
+    /// Sim guides whose points changed.
+    pub moved: usize,
+}
+
+/// Applies the sculpt in `sculpt` (the style layers of `doc`, same names and
+/// curve counts, new points) to the sim guides with the mover or the kernel
+/// baseline. The result is `doc` with moved sim layers and the sculpted
+/// style layers.
+pub fn move_groom(
+    doc: Document,
+    sculpt: &Document,
+    scalp: Option<PolyMesh>,
+    options: MoverOptions,
+    progress: &mut dyn Progress,
+) -> Result<(Document, MoveReport), ReadError> {
+    let original = doc.clone();
+    if !original.layers.iter().any(|l| l.role == Role::Style) {
+        return Err(ReadError::Invalid {
+            what: "the groom has no style layers (run `tuft style-guides` first)".into(),
+        });
+    }
+    let loaded = doc.into_groom(scalp)?;
+    let groom = &loaded.groom;
+    let mut warnings = original.warnings.clone();
+    warnings.extend(loaded.warnings.iter().cloned());
+    let mut mover = StyleMover::new(
+        groom,
+        &loaded.style_guides,
+        options,
+        &mut SubProgress {
+            parent: progress,
+            start: 0.0,
+            end: 0.6,
+        },
+    )?;
+    // Groom layer index of every non-style document layer.
+    let mut groom_index = Vec::with_capacity(original.layers.len());
+    let mut gi = 0usize;
+    for l in &original.layers {
+        if l.role == Role::Style {
+            groom_index.push(usize::MAX);
+        } else {
+            groom_index.push(gi);
+            gi += 1;
+        }
+    }
+    let mut report = MoveReport::default();
+    let mut out_layers = original.layers.clone();
+    for (di, l) in original.layers.iter().enumerate() {
+        if l.role != Role::Style {
+            continue;
+        }
+        let Some(s) = sculpt.layers.iter().find(|s| s.name == l.name) else {
+            warnings.push(format!("style layer '{}' is not in the sculpt; left at rest", l.name));
+            continue;
+        };
+        if s.curves.len() != l.curves.len() {
+            return Err(ReadError::Invalid {
+                what: format!(
+                    "sculpt layer '{}' has {} curves, the groom's {}",
+                    l.name,
+                    s.curves.len(),
+                    l.curves.len()
+                ),
+            });
+        }
+        let target = l.sim_layer.clone().unwrap_or_else(|| l.name.trim_end_matches("_style").to_string());
+        let li = groom
+            .layers
+            .iter()
+            .position(|g| g.role == Role::Sim && g.name == target)
+            .ok_or_else(|| ReadError::Invalid {
+                what: format!("style layer '{}' names sim layer '{target}', which the groom does not have", l.name),
+            })?;
+        let sorted = &loaded.style_guides[li];
+        let source = l.source.clone().unwrap_or_default();
+        let lm = mover.layer_mut(li)?;
+        let mut guides = Vec::new();
+        let mut pts = Vec::new();
+        for (c, src) in source.iter().enumerate() {
+            let Ok(g) = sorted.binary_search(src) else { continue };
+            let rest_len = lm.rest(g).len();
+            let curve: Vec<DVec3> = (0..s.curves.curve_len(c)).map(|k| s.curves.point(c, k)).collect();
+            let curve = resample(&curve, rest_len);
+            if curve.iter().zip(lm.rest(g)).any(|(a, b)| a.distance(*b) > 1e-6) {
+                report.sculpted += 1;
+            }
+            guides.push(g as u32);
+            pts.extend(curve.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]));
+        }
+        lm.set_sculpts(&guides, &pts)?;
+        out_layers[di].curves = s.curves.clone();
+    }
+    for (di, l) in original.layers.iter().enumerate() {
+        let li = groom_index[di];
+        if li == usize::MAX || groom.layers[li].role != Role::Sim {
+            continue;
+        }
+        progress.report("moving sim guides", 0.6 + 0.4 * di as f32 / original.layers.len() as f32);
+        let Ok(lm) = mover.layer(li) else { continue };
+        let current = l.curves.points();
+        let mut moved = current.to_vec();
+        lm.apply(l.curves.offsets(), current, &mut moved)?;
+        report.moved += (0..l.curves.len())
+            .filter(|&c| {
+                let (a, b) = (3 * l.curves.offsets()[c] as usize, 3 * l.curves.offsets()[c + 1] as usize);
+                current[a..b] != moved[a..b]
+            })
+            .count();
+        out_layers[di].curves = CurveSet::new(l.curves.offsets().to_vec(), moved).map_err(|error| ReadError::Curves {
+            layer: l.name.clone(),
+            error,
+        })?;
+    }
+    progress.report("moving sim guides", 1.0);
+    Ok((
+        Document {
+            format: original.format,
+            scalp: Some(groom.scalp.clone()),
+            layers: out_layers,
+            warnings,
+        },
+        report,
+    ))
+}
+
+/// Scatters about `count` render hairs, blends each from its sim guides and
+/// adds them as `<layer>_render` layers (role render) after the groom's own.
+pub fn render_hairs(
+    doc: Document,
+    scalp: Option<PolyMesh>,
+    count: u64,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<Document, ReadError> {
+    let mut out = doc.clone();
+    let loaded = doc.into_groom(scalp)?;
+    out.warnings.extend(loaded.warnings.iter().cloned());
+    let hairs = render_hairs::build(
+        &loaded.groom,
+        count,
+        seed,
+        &mut SubProgress {
+            parent: progress,
+            start: 0.0,
+            end: 0.5,
+        },
+    )?;
+    progress.report("blending render hairs", 0.5);
+    let curves = render_hairs::expand(&loaded.groom, &hairs, 0)?;
+    progress.report("blending render hairs", 1.0);
+    out.scalp = Some(loaded.groom.scalp.clone());
+    for (l, c) in loaded.groom.layers.iter().zip(curves) {
+        if c.is_empty() {
+            continue;
+        }
+        out.layers.push(DocLayer {
+            name: format!("{}_render", l.name),
+            scope: l.scope,
+            role: Role::Render,
+            curves: c,
+            sim_layer: Some(l.name.clone()),
+            source: None,
+        });
+    }
+    Ok(out)
+}
