@@ -14,12 +14,14 @@ use tuft_core::style_mover::{Method, Mode, MoverOptions, StyleMover};
 use tuft_core::{kmeans, render_hairs, PolyMesh};
 use wasm_bindgen::prelude::*;
 
-fn err(e: impl std::fmt::Display) -> JsError {
+mod files;
+
+pub(crate) fn err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
 /// Converts a JS number to a seed: a non-negative integer up to 2^53.
-fn seed_from(name: &str, x: f64) -> Result<u64, JsError> {
+pub(crate) fn seed_from(name: &str, x: f64) -> Result<u64, JsError> {
     if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 9_007_199_254_740_992.0 {
         Ok(x as u64)
     } else {
@@ -30,7 +32,7 @@ fn seed_from(name: &str, x: f64) -> Result<u64, JsError> {
 }
 
 /// Forwards core progress to an optional JS callback `(stage, fraction)`.
-struct JsProgress<'a>(Option<&'a js_sys::Function>);
+pub(crate) struct JsProgress<'a>(Option<&'a js_sys::Function>);
 
 impl tuft_core::Progress for JsProgress<'_> {
     fn report(&mut self, stage: &str, fraction: f32) {
@@ -45,7 +47,7 @@ impl tuft_core::Progress for JsProgress<'_> {
     }
 }
 
-fn json_str(s: &str) -> String {
+pub(crate) fn json_str(s: &str) -> String {
     let mut o = String::with_capacity(s.len() + 2);
     o.push('"');
     for c in s.chars() {
@@ -106,11 +108,43 @@ pub fn kmeans_points(points: &[f64], dim: usize, k: usize, seed: f64) -> Result<
     Ok(out)
 }
 
+/// Parses the mover's `method` ("mover", "kernel-world" (KB1),
+/// "kernel-rotated" (KB2), "kernel-gated" (KB2 + normal gate),
+/// "kernel-shape" (KB3)) and `mode` ("pre" or "post").
+pub(crate) fn mover_options(method: &str, mode: &str) -> Result<MoverOptions, JsError> {
+    let method = match method {
+        "mover" => Method::Mover,
+        "kernel" | "kernel-rotated" => Method::Kernel(KernelVariant::RotatedDelta { gate: false }),
+        "kernel-world" => Method::Kernel(KernelVariant::WorldDelta),
+        "kernel-gated" => Method::Kernel(KernelVariant::RotatedDelta { gate: true }),
+        "kernel-shape" => Method::Kernel(KernelVariant::Shape),
+        other => {
+            return Err(JsError::new(&format!(
+                "method '{other}' is unknown; expected mover, kernel, kernel-world, kernel-rotated, kernel-gated or kernel-shape"
+            )))
+        }
+    };
+    let mode = match mode {
+        "pre" => Mode::Pre,
+        "post" => Mode::Post,
+        other => {
+            return Err(JsError::new(&format!(
+                "mode '{other}' is unknown; expected pre or post"
+            )))
+        }
+    };
+    Ok(MoverOptions {
+        method,
+        mode,
+        ..MoverOptions::default()
+    })
+}
+
 /// A groom living in wasm memory.
 #[wasm_bindgen]
 pub struct WasmGroom {
-    inner: Groom,
-    style_guides: Vec<Vec<u32>>,
+    pub(crate) inner: Groom,
+    pub(crate) style_guides: Vec<Vec<u32>>,
 }
 
 /// Generates the built-in demo creature at `size` ∈ (0, 1] of production scale.
@@ -250,37 +284,12 @@ impl WasmGroom {
         mode: &str,
         progress: Option<js_sys::Function>,
     ) -> Result<WasmStyleMover, JsError> {
-        let method = match method {
-            "mover" => Method::Mover,
-            "kernel-world" => Method::Kernel(KernelVariant::WorldDelta),
-            "kernel-rotated" => Method::Kernel(KernelVariant::RotatedDelta { gate: false }),
-            "kernel-gated" => Method::Kernel(KernelVariant::RotatedDelta { gate: true }),
-            "kernel-shape" => Method::Kernel(KernelVariant::Shape),
-            other => {
-                return Err(JsError::new(&format!(
-                    "method '{other}' is unknown; expected mover, kernel-world, kernel-rotated, kernel-gated or kernel-shape"
-                )))
-            }
-        };
-        let mode = match mode {
-            "pre" => Mode::Pre,
-            "post" => Mode::Post,
-            other => {
-                return Err(JsError::new(&format!(
-                    "mode '{other}' is unknown; expected pre or post"
-                )))
-            }
-        };
         if self.style_guides.iter().all(|s| s.is_empty()) {
             return Err(JsError::new(
                 "no style guides: call selectStyleGuides first",
             ));
         }
-        let options = MoverOptions {
-            method,
-            mode,
-            ..MoverOptions::default()
-        };
+        let options = mover_options(method, mode)?;
         let mover = StyleMover::new(
             &self.inner,
             &self.style_guides,
@@ -375,10 +384,10 @@ impl WasmRenderHairs {
 /// A prefactored hair style mover over a groom's sim guides.
 #[wasm_bindgen]
 pub struct WasmStyleMover {
-    mover: StyleMover,
+    pub(crate) mover: StyleMover,
     offsets: Vec<Vec<u32>>,
     current: Vec<Vec<f32>>,
-    out: Vec<Vec<f32>>,
+    pub(crate) out: Vec<Vec<f32>>,
 }
 
 #[wasm_bindgen]

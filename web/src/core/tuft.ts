@@ -3,7 +3,16 @@
  * the generated bindings. The browser app (in its worker), the Node tests
  * and the command line all go through it.
  */
-import init, { initSync, demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmGroom, WasmStyleMover } from './pkg/tuft_wasm.js';
+import init, {
+  initSync,
+  demoGroom,
+  kmeans as wasmKmeans,
+  meshSummary as wasmMeshSummary,
+  readDocument,
+  WasmDocument,
+  WasmGroom,
+  WasmStyleMover,
+} from './pkg/tuft_wasm.js';
 
 export type Scope = 'head' | 'eye' | 'face' | 'body';
 export type Role = 'sim' | 'style' | 'render';
@@ -117,6 +126,26 @@ export class Groom {
   private constructor(inner: WasmGroom) {
     this.#inner = inner;
     this.layers = JSON.parse(inner.layersJson()) as LayerInfo[];
+  }
+
+  /**
+   * Binds a document's layers to its scalp (set one with `setScalp` if the
+   * file has none); its style layers become the groom's style guides.
+   */
+  static fromDocument(doc: GroomDocument): { groom: Groom; warnings: string[] } {
+    requireReady();
+    const loaded = doc.wasm.toGroom();
+    try {
+      const warnings = JSON.parse(loaded.warningsJson) as string[];
+      return { groom: new Groom(loaded.takeGroom()), warnings };
+    } finally {
+      loaded.free();
+    }
+  }
+
+  /** The groom as a document for export; with `mover`, the sim guides as it last moved them. */
+  toDocument(mover?: StyleMover): GroomDocument {
+    return new GroomDocument(mover ? mover.wasm.toDocument(this.#g) : this.#g.toDocument());
   }
 
   /** The built-in demo creature. */
@@ -264,6 +293,98 @@ export class StyleMover {
   resetSculpt(layer: number): void {
     this.#m.resetSculpt(layer);
   }
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
+
+/** Encodings Tuft writes (it reads .usdc too; see the README for why it does not write it). */
+export type UsdEncoding = 'usda' | 'usdz';
+
+export interface DocumentInfo {
+  format: string;
+  scalp: { vertices: number; faces: number } | null;
+  layers: { name: string; scope: Scope; role: Role; curves: number; points: number }[];
+  warnings: string[];
+}
+
+/**
+ * A groom file's content as read by the core: an optional scalp and curve
+ * layers. Reads USD (usda/usdc/usdz), .hair, .data, TressFX .tfx, Alembic
+ * .abc, and scalp meshes (.obj, .ply, .tfxmesh). Call `dispose()` when done.
+ */
+export class GroomDocument {
+  #inner: WasmDocument | null;
+
+  /** @internal */
+  constructor(inner: WasmDocument) {
+    this.#inner = inner;
+  }
+
+  /** Reads a file's bytes; `name` is the file name. Throws an Error naming what is wrong. */
+  static read(bytes: Uint8Array, name: string): GroomDocument {
+    requireReady();
+    return new GroomDocument(readDocument(bytes, name));
+  }
+
+  /** @internal */
+  get wasm(): WasmDocument {
+    if (!this.#inner) throw new Error('tuft: this document has been disposed');
+    return this.#inner;
+  }
+
+  info(): DocumentInfo {
+    return JSON.parse(this.wasm.infoJson()) as DocumentInfo;
+  }
+
+  /** A layer's curves: points (xyz) and offsets; style layers also carry their source sim guides. */
+  layer(i: number): { points: Float32Array; offsets: Uint32Array; source: Uint32Array } {
+    const w = this.wasm;
+    return { points: w.layerPoints(i), offsets: w.layerOffsets(i), source: w.layerSource(i) };
+  }
+
+  /** Uses the mesh in a file (.obj, .ply, .tfxmesh or a USD groom's scalp) as the scalp. */
+  setScalp(bytes: Uint8Array, name: string): void {
+    this.wasm.setScalpFile(bytes, name);
+  }
+
+  /** Uses a mesh given as flat polygon arrays as the scalp. */
+  setScalpMesh(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): void {
+    this.wasm.setScalpMesh(faceOffsets, faceVertices, positions);
+  }
+
+  /** Writes the document in the Tuft USD convention. */
+  toUsd(encoding: UsdEncoding = 'usda'): Uint8Array {
+    const w = this.wasm;
+    if (encoding === 'usda') return new TextEncoder().encode(w.toUsda());
+    if (encoding === 'usdz') return w.toUsdz();
+    throw new Error(`tuft: Tuft writes USD as usda or usdz, not '${String(encoding)}'`);
+  }
+
+  /** A copy with style guides picked at `percent` % of each sim layer (k-means, seeded). */
+  withStyleGuides(percent: number, seed = 1): GroomDocument {
+    return new GroomDocument(this.wasm.withStyleGuides(percent, seed));
+  }
+
+  /** Carries a sculpt (the style layers with new points) to the sim guides. */
+  moved(
+    sculpt: GroomDocument,
+    options: { method?: MoverMethod | 'kernel'; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {},
+  ): { document: GroomDocument; sculpted: number; moved: number } {
+    const r = this.wasm.moved(sculpt.wasm, options.method ?? 'mover', options.mode ?? 'pre', options.onProgress);
+    try {
+      return { document: new GroomDocument(r.takeDocument()), sculpted: r.sculpted, moved: r.moved };
+    } finally {
+      r.free();
+    }
+  }
+
+  /** A copy with explicit render-hair layers (about `count` hairs blended from the sim guides). */
+  withRenderHairs(count: number, seed = 1, onProgress?: ProgressFn): GroomDocument {
+    return new GroomDocument(this.wasm.withRenderHairs(count, seed, onProgress));
+  }
+
   dispose(): void {
     this.#inner?.free();
     this.#inner = null;

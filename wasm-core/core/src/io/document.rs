@@ -28,6 +28,9 @@ pub struct Document {
     pub scalp: Option<PolyMesh>,
     pub layers: Vec<DocLayer>,
     pub warnings: Vec<String>,
+    /// Length unit in metres (USD `metersPerUnit`); `None` where the file
+    /// does not say (written as USD's own fallback, centimetres).
+    pub meters_per_unit: Option<f64>,
 }
 
 /// A groom ready for the numerics: the [`Groom`], its style guides per layer
@@ -67,6 +70,7 @@ impl Document {
                 source: None,
             }],
             warnings,
+            meters_per_unit: None,
         }
     }
 
@@ -292,6 +296,7 @@ impl Document {
             scalp: Some(groom.scalp.clone()),
             layers,
             warnings: Vec::new(),
+            meters_per_unit: None,
         })
     }
 }

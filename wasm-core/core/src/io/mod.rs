@@ -296,6 +296,7 @@ pub fn read(bytes: &[u8], name: &str) -> Result<Document, ReadError> {
                 scalp: Some(mesh),
                 layers: Vec::new(),
                 warnings,
+                meters_per_unit: None,
             }
         }
     };

@@ -16,11 +16,13 @@ use glam::DVec3;
 /// the groom with a style layer per sim layer (replacing any it had).
 pub fn select_style_guides(doc: Document, scalp: Option<PolyMesh>, percent: f64, seed: u64) -> Result<Document, ReadError> {
     let mut warnings = doc.warnings.clone();
+    let units = doc.meters_per_unit;
     let loaded = doc.into_groom(scalp)?;
     warnings.extend(loaded.warnings);
     let style = kmeans::select_style_guides(&loaded.groom, percent, seed)?;
     let mut out = Document::from_groom(&loaded.groom, &style, None, None)?;
     out.warnings = warnings;
+    out.meters_per_unit = units;
     Ok(out)
 }
 
@@ -150,6 +152,7 @@ pub fn move_groom(
             scalp: Some(groom.scalp.clone()),
             layers: out_layers,
             warnings,
+            meters_per_unit: original.meters_per_unit,
         },
         report,
     ))

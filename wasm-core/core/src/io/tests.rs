@@ -165,6 +165,7 @@ fn tuft_document() -> Document {
             },
         ],
         warnings: Vec::new(),
+        meters_per_unit: Some(1.0),
     }
 }
 
@@ -174,6 +175,7 @@ fn assert_same(a: &Document, b: &Document) {
         a.scalp.as_ref().map(|m| m.positions().to_vec()),
         b.scalp.as_ref().map(|m| m.positions().to_vec())
     );
+    assert_eq!(a.meters_per_unit, b.meters_per_unit);
     assert_eq!(a.layers.len(), b.layers.len());
     for (x, y) in a.layers.iter().zip(&b.layers) {
         // The writer orders layers by scope; match by name.
@@ -183,7 +185,7 @@ fn assert_same(a: &Document, b: &Document) {
 }
 
 #[test]
-fn usd_round_trips_in_all_three_encodings() {
+fn usd_round_trips_in_usda_and_usdz() {
     let doc = tuft_document();
     let text = usd::write_usda(&doc).unwrap();
     assert!(text.starts_with("#usda 1.0"), "{}", &text[..40]);
@@ -194,9 +196,6 @@ fn usd_round_trips_in_all_three_encodings() {
     // read → write → read is identical.
     let again = read(usd::write_usda(&a).unwrap().as_bytes(), "g.usda").unwrap();
     assert_same(&a, &again);
-    let c = read(&usd::write_usdc(&doc).unwrap(), "g.usdc").unwrap();
-    assert_eq!(c.format, Format::Usdc);
-    assert_same(&doc, &c);
     let z = read(&usd::write_usdz(&doc).unwrap(), "g.usdz").unwrap();
     assert_eq!(z.format, Format::Usdz);
     assert_same(&doc, &z);
@@ -435,6 +434,45 @@ fn explicit_render_hairs_grow_from_the_scalp() {
         assert!(cp.project(r.curves.root(c)).unwrap().distance < 1e-3);
     }
     // Written as USD, the render layer reads back as role render.
-    let back = read(&usd::write_usdc(&out).unwrap(), "r.usdc").unwrap();
+    let back = read(&usd::write_usdz(&out).unwrap(), "r.usdz").unwrap();
     assert!(back.layers.iter().any(|l| l.role == Role::Render && l.curves == r.curves));
+}
+
+// Files written by Pixar's usd-core (tests/usd/make_fixtures.py).
+fn usd_fixture(name: &str) -> Vec<u8> {
+    let p = format!("{}/../../tests/fixtures/usd/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read(&p).unwrap_or_else(|e| panic!("fixture {p}: {e}"))
+}
+
+#[test]
+fn reads_usdc_and_usda_written_by_pixar_usd() {
+    let a = read(&usd_fixture("tuft_groom.usda"), "tuft_groom.usda").unwrap();
+    let c = read(&usd_fixture("tuft_groom.usdc"), "tuft_groom.usdc").unwrap();
+    assert_eq!(c.format, Format::Usdc);
+    assert_same(&a, &c);
+    let names: Vec<_> = c.layers.iter().map(|l| (l.name.as_str(), l.scope, l.role)).collect();
+    assert_eq!(names, vec![("whiskers", Scope::Face, Role::Sim), ("whiskers_style", Scope::Face, Role::Style)]);
+    assert_eq!(c.layers[0].curves.len(), 12);
+    assert_eq!(c.layers[1].source, Some(vec![1, 6, 10]));
+    assert_eq!(c.layers[1].sim_layer.as_deref(), Some("whiskers"));
+    assert_eq!(c.scalp.as_ref().unwrap().face_count(), 16);
+    let g = c.into_groom(None).unwrap();
+    assert_eq!(g.style_guides, vec![vec![1, 6, 10]]);
+}
+
+#[test]
+fn foreign_usdc_xforms_bspline_and_time_samples() {
+    let d = read(&usd_fixture("foreign.usdc"), "foreign.usdc").unwrap();
+    assert_eq!(d.layers.len(), 1);
+    let fur = &d.layers[0];
+    assert_eq!((fur.name.as_str(), fur.scope, fur.role), ("fur", Scope::Body, Role::Sim));
+    assert!(d.warnings.iter().any(|w| w.contains("time-sampled")), "{:?}", d.warnings);
+    // Pinned bspline: the curve starts at its first control point, which the
+    // Xform maps (scale 2, rotate Y 90°, translate y+2) to world space.
+    let p = fur.curves.root(0);
+    let expect = glam::DVec3::new(0.5, 2.0, -0.5);
+    assert!(p.distance(expect) < 1e-5, "{p}");
+    // The scalp is the skin the roots lie on, not the hat.
+    let scalp = d.scalp.as_ref().unwrap();
+    assert_eq!(scalp.face_count(), 9);
 }

@@ -379,11 +379,17 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         warnings.push("time-sampled points: the first sample is used".into());
     }
     let scalp = pick_scalp(meshes, &layers, &mut warnings)?;
+    let meters_per_unit = match field(data, &root, "metersPerUnit") {
+        Some(Value::Double(m)) if m.is_finite() && m > 0.0 => Some(m),
+        Some(Value::Float(m)) if m.is_finite() && m > 0.0 => Some(m as f64),
+        _ => None,
+    };
     Ok(Document {
         format,
         scalp,
         layers,
         warnings,
+        meters_per_unit,
     })
 }
 
@@ -689,7 +695,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
         spec.add(ChildrenKey::PrimChildren, Value::TokenVec(vec!["Groom".into()]));
         spec.add(FieldKey::DefaultPrim, Value::Token("Groom".into()));
         spec.add("upAxis", Value::Token("Y".into()));
-        spec.add("metersPerUnit", Value::Double(0.01));
+        spec.add("metersPerUnit", Value::Double(doc.meters_per_unit.unwrap_or(0.01)));
     }
     let scopes: Vec<Scope> = Scope::ALL
         .into_iter()
@@ -794,18 +800,15 @@ pub fn write_usda(doc: &Document) -> Result<String, ReadError> {
     openusd::usda::TextWriter::write_to_string(&data).map_err(usd_error)
 }
 
-/// Writes a document as binary `.usdc`.
-pub fn write_usdc(doc: &Document) -> Result<Vec<u8>, ReadError> {
-    let data = build(doc)?;
-    let mut out = Cursor::new(Vec::new());
-    openusd::usdc::CrateWriter::write(&data, &mut out).map_err(usd_error)?;
-    Ok(out.into_inner())
-}
-
-/// Writes a document as a `.usdz` archive holding one `.usdc` layer.
+/// Writes a document as a `.usdz` archive holding one `.usda` layer.
+///
+/// Binary `.usdc` is not written: the crate writer of openusd 0.6 (the newest
+/// release that builds with this toolchain) produces files whose prim
+/// children Pixar's USD rejects ("Invalid children found in primChildren"),
+/// and every file Tuft writes must open in Pixar's USD. `.usdc` is read.
 pub fn write_usdz(doc: &Document) -> Result<Vec<u8>, ReadError> {
-    let layer = write_usdc(doc)?;
+    let layer = write_usda(doc)?;
     let mut zip = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
-    zip.add_layer("groom.usdc", &layer).map_err(usd_error)?;
+    zip.add_layer("groom.usda", layer.as_bytes()).map_err(usd_error)?;
     Ok(zip.finish().map_err(usd_error)?.into_inner())
 }

@@ -1,0 +1,237 @@
+#!/usr/bin/env node
+// The `tuft` command line: reads, converts and edits grooms with the same
+// wasm core as the browser app. Exit 0 on success; on bad input exit 1 with
+// one line `tuft: error: <file>: <what is wrong>`; usage errors exit 2.
+import { readFileSync, writeFileSync } from 'node:fs';
+import { basename, extname } from 'node:path';
+import { parseArgs } from 'node:util';
+
+const USAGE = {
+  main: `usage: tuft <command> [options]
+
+Commands:
+  info FILE [--json] [--scalp MESH]          what a groom file holds
+  convert IN -o OUT.usda [--scalp MESH]      any groom to USD (Tuft convention)
+  style-guides IN --percent P [--seed N] -o OUT.usda
+                                             pick style guides by k-means
+  move IN --sculpt SCULPT.usda [--method mover|kernel] [--mode pre|post] -o OUT.usda
+                                             carry a sculpt to the sim guides
+  render-hairs IN --count N [--seed N] -o OUT.usda
+                                             explicit render hairs for renderers
+
+Reads .usda .usdc .usdz .hair .data .tfx .abc (and scalps .obj .ply .tfxmesh).
+Writes .usda or .usdz (chosen by the extension of OUT).
+Run 'tuft <command> --help' for a command's options.`,
+  info: `usage: tuft info FILE [--json] [--scalp MESH]
+
+Prints the format, the scalp's vertex and face counts, the layers (name,
+scope, role, curves, points) and any warnings. --json prints one JSON object
+with the keys format, scalp ({vertices, faces} or null), layers and warnings.`,
+  convert: `usage: tuft convert IN -o OUT [--scalp MESH]
+
+Writes IN as USD in the Tuft convention (OUT ends in .usda or .usdz).
+--scalp MESH   use this mesh (.obj, .ply, .tfxmesh or a USD groom) as the scalp`,
+  'style-guides': `usage: tuft style-guides IN --percent P [--seed N] [--scalp MESH] -o OUT
+
+Picks style guides at P % of each sim layer's guides by k-means on the roots
+(at least one per connected scalp region) and writes the groom with a style
+layer per sim layer. --seed N (default 1) makes the choice reproducible.`,
+  move: `usage: tuft move IN --sculpt SCULPT [--method mover|kernel] [--mode pre|post] [--scalp MESH] -o OUT
+
+Carries the sculpt (SCULPT holds IN's style layers, same paths and curve
+counts, with new points) back to the sim guides and writes the result.
+--method mover   surface-aware Poisson interpolation (default)
+--method kernel  the kernel-interpolation baseline
+--mode pre|post  before (default) or after simulation`,
+  'render-hairs': `usage: tuft render-hairs IN --count N [--seed N] [--scalp MESH] -o OUT
+
+Scatters about N render hairs by the layers' density, blends each from its
+sim guides (as the viewport does) and writes them as render layers.`,
+};
+
+class Failure extends Error {
+  constructor(file, message, code = 1) {
+    super(message);
+    this.file = file;
+    this.code = code;
+  }
+}
+
+const usageError = (message) => new Failure(null, `${message} (see tuft --help)`, 2);
+
+function progressBar() {
+  if (!process.stderr.isTTY) return undefined;
+  let last = '';
+  return (stage, fraction) => {
+    const width = 28;
+    const filled = Math.round(Math.max(0, Math.min(1, fraction)) * width);
+    const line = `${stage.padEnd(24).slice(0, 24)} [${'#'.repeat(filled)}${'.'.repeat(width - filled)}] ${String(Math.round(fraction * 100)).padStart(3)}%`;
+    if (line !== last) process.stderr.write(`\r${line}`);
+    last = line;
+  };
+}
+
+function endProgress(bar) {
+  if (bar) process.stderr.write('\r\x1b[2K');
+}
+
+function readBytes(file) {
+  try {
+    return new Uint8Array(readFileSync(file));
+  } catch (e) {
+    throw new Failure(file, e.code === 'ENOENT' ? 'no such file' : e.code === 'EISDIR' ? 'is a folder, not a file' : `cannot read (${e.code ?? e.message})`);
+  }
+}
+
+/** Runs `fn`, blaming its error on `file`. */
+function blame(file, fn) {
+  try {
+    return fn();
+  } catch (e) {
+    if (e instanceof Failure) throw e;
+    throw new Failure(file, e instanceof Error ? e.message : String(e));
+  }
+}
+
+async function main(argv) {
+  const [command, ...rest] = argv;
+  if (!command || command === '--help' || command === '-h' || command === 'help') {
+    process.stdout.write(USAGE.main + '\n');
+    return 0;
+  }
+  if (command === '--version') {
+    const pkg = JSON.parse(readFileSync(new URL('../package.json', import.meta.url), 'utf8'));
+    process.stdout.write(`tuft ${pkg.version}\n`);
+    return 0;
+  }
+  if (!(command in USAGE) || command === 'main') throw usageError(`unknown command '${command}'`);
+  const options = {
+    help: { type: 'boolean', short: 'h' },
+    json: { type: 'boolean' },
+    output: { type: 'string', short: 'o' },
+    scalp: { type: 'string' },
+    percent: { type: 'string' },
+    seed: { type: 'string' },
+    sculpt: { type: 'string' },
+    method: { type: 'string' },
+    mode: { type: 'string' },
+    count: { type: 'string' },
+  };
+  let parsed;
+  try {
+    parsed = parseArgs({ args: rest, options, allowPositionals: true, strict: true });
+  } catch (e) {
+    throw usageError(e.message.split('\n')[0]);
+  }
+  const { values: v, positionals } = parsed;
+  if (v.help) {
+    process.stdout.write(USAGE[command] + '\n');
+    return 0;
+  }
+  const allowed = {
+    info: ['json', 'scalp'],
+    convert: ['output', 'scalp'],
+    'style-guides': ['output', 'scalp', 'percent', 'seed'],
+    move: ['output', 'scalp', 'sculpt', 'method', 'mode'],
+    'render-hairs': ['output', 'scalp', 'count', 'seed'],
+  }[command];
+  for (const k of Object.keys(v)) {
+    if (!allowed.includes(k)) throw usageError(`'${command}' takes no --${k}`);
+  }
+  if (positionals.length !== 1) throw usageError(`'${command}' needs exactly one input file`);
+  const input = positionals[0];
+  const needsOutput = command !== 'info';
+  if (needsOutput && !v.output) throw usageError(`'${command}' needs -o OUT.usda`);
+  const encoding = needsOutput ? extname(v.output).slice(1).toLowerCase() : null;
+  if (needsOutput && !['usda', 'usdz'].includes(encoding)) {
+    throw usageError(`output '${v.output}' must end in .usda or .usdz (Tuft reads .usdc but does not write it)`);
+  }
+  const number = (name, { integer = false, min = -Infinity, max = Infinity } = {}) => {
+    const s = v[name];
+    const x = Number(s);
+    if (s === undefined || s.trim() === '' || !Number.isFinite(x) || (integer && !Number.isInteger(x)) || x < min || x > max) {
+      throw usageError(`--${name} '${s}' must be ${integer ? 'an integer' : 'a number'} from ${min} to ${max}`);
+    }
+    return x;
+  };
+  const percent = command === 'style-guides' ? (v.percent === undefined ? (() => { throw usageError("'style-guides' needs --percent P"); })() : number('percent', { min: 0, max: 100 })) : 0;
+  const seed = v.seed === undefined ? 1 : number('seed', { integer: true, min: 0, max: Number.MAX_SAFE_INTEGER });
+  const count = command === 'render-hairs' ? (v.count === undefined ? (() => { throw usageError("'render-hairs' needs --count N"); })() : number('count', { integer: true, min: 1, max: 100_000_000 })) : 0;
+  const method = v.method ?? 'mover';
+  if (!['mover', 'kernel'].includes(method)) throw usageError(`--method '${method}' must be mover or kernel`);
+  const mode = v.mode ?? 'pre';
+  if (!['pre', 'post'].includes(mode)) throw usageError(`--mode '${mode}' must be pre or post`);
+  if (command === 'move' && !v.sculpt) throw usageError("'move' needs --sculpt SCULPT.usda");
+
+  const { initTuftNode, GroomDocument } = await import('../build/lib/node.js');
+  await initTuftNode();
+  const bytes = readBytes(input);
+  const doc = blame(input, () => GroomDocument.read(bytes, basename(input)));
+  if (v.scalp) {
+    const s = readBytes(v.scalp);
+    blame(v.scalp, () => doc.setScalp(s, basename(v.scalp)));
+  }
+  if (command === 'info') {
+    const info = doc.info();
+    if (v.json) {
+      process.stdout.write(JSON.stringify(info) + '\n');
+    } else {
+      const lines = [`${input}: ${info.format}`];
+      lines.push(info.scalp ? `scalp: ${info.scalp.vertices} vertices, ${info.scalp.faces} faces` : 'scalp: none');
+      lines.push(`layers: ${info.layers.length}`);
+      const w = Math.max(4, ...info.layers.map((l) => l.name.length));
+      for (const l of info.layers) {
+        lines.push(`  ${l.name.padEnd(w)}  ${l.scope.padEnd(4)}  ${l.role.padEnd(6)}  ${String(l.curves).padStart(8)} curves  ${String(l.points).padStart(10)} points`);
+      }
+      for (const x of info.warnings) lines.push(`warning: ${x}`);
+      process.stdout.write(lines.join('\n') + '\n');
+    }
+    return 0;
+  }
+  const bar = progressBar();
+  let out;
+  let summary = '';
+  try {
+    if (command === 'convert') {
+      out = doc;
+    } else if (command === 'style-guides') {
+      out = blame(input, () => doc.withStyleGuides(percent, seed));
+      const styles = out.info().layers.filter((l) => l.role === 'style');
+      summary = `${styles.reduce((s, l) => s + l.curves, 0)} style guides in ${styles.length} layer(s)`;
+    } else if (command === 'move') {
+      const sb = readBytes(v.sculpt);
+      const sculpt = blame(v.sculpt, () => GroomDocument.read(sb, basename(v.sculpt)));
+      const r = blame(input, () => doc.moved(sculpt, { method, mode, onProgress: bar }));
+      out = r.document;
+      summary = `${r.sculpted} sculpted style guide(s) moved ${r.moved} sim guide(s)`;
+    } else if (command === 'render-hairs') {
+      out = blame(input, () => doc.withRenderHairs(count, seed, bar));
+      const renders = out.info().layers.filter((l) => l.role === 'render');
+      summary = `${renders.reduce((s, l) => s + l.curves, 0)} render hairs in ${renders.length} layer(s)`;
+    }
+  } finally {
+    endProgress(bar);
+  }
+  const data = blame(input, () => out.toUsd(encoding));
+  try {
+    writeFileSync(v.output, data);
+  } catch (e) {
+    throw new Failure(v.output, `cannot write (${e.code ?? e.message})`);
+  }
+  // Warnings about the data go to stdout with the report: stderr stays
+  // empty on success, as scripts expect.
+  const report = [`wrote ${v.output}${summary ? `: ${summary}` : ''}`];
+  for (const x of out.info().warnings) report.push(`warning: ${x}`);
+  process.stdout.write(report.join('\n') + '\n');
+  return 0;
+}
+
+main(process.argv.slice(2)).then(
+  (code) => process.exit(code),
+  (e) => {
+    const message = (e instanceof Error ? e.message : String(e)).split('\n')[0];
+    const where = e instanceof Failure && e.file ? `${e.file}: ` : '';
+    process.stderr.write(`tuft: error: ${where}${message}\n`);
+    process.exit(e instanceof Failure ? e.code : 1);
+  },
+);

@@ -1,0 +1,244 @@
+//! Reading and writing grooms: thin wrappers over `tuft_core::io`.
+
+use crate::{err, json_str, mover_options, seed_from, JsProgress, WasmGroom, WasmStyleMover};
+use tuft_core::io::{self, ops, Document};
+use tuft_core::PolyMesh;
+use wasm_bindgen::prelude::*;
+
+/// A file's content: scalp (if any), layers and warnings.
+#[wasm_bindgen]
+pub struct WasmDocument {
+    inner: Document,
+}
+
+/// Reads any supported groom or mesh file; `name` is its file name (the
+/// extension helps formats without a magic number).
+#[wasm_bindgen(js_name = readDocument)]
+pub fn read_document(bytes: &[u8], name: &str) -> Result<WasmDocument, JsError> {
+    Ok(WasmDocument {
+        inner: io::read(bytes, name).map_err(err)?,
+    })
+}
+
+impl WasmDocument {
+    fn layer(&self, i: usize) -> Result<&io::DocLayer, JsError> {
+        self.inner.layers.get(i).ok_or_else(|| {
+            JsError::new(&format!("layer index {i} does not exist (the document has {} layers)", self.inner.layers.len()))
+        })
+    }
+}
+
+fn warnings_json(w: &[String]) -> String {
+    format!("[{}]", w.iter().map(|s| json_str(s)).collect::<Vec<_>>().join(","))
+}
+
+#[wasm_bindgen]
+impl WasmDocument {
+    /// `{format, scalp: {vertices, faces} | null, layers: [{name, scope,
+    /// role, curves, points}], warnings}` as JSON.
+    #[wasm_bindgen(js_name = infoJson)]
+    pub fn info_json(&self) -> String {
+        let d = &self.inner;
+        let scalp = match &d.scalp {
+            Some(m) => format!("{{\"vertices\":{},\"faces\":{}}}", m.vertex_count(), m.face_count()),
+            None => "null".into(),
+        };
+        let layers: Vec<String> = d
+            .layers
+            .iter()
+            .map(|l| {
+                format!(
+                    "{{\"name\":{},\"scope\":\"{}\",\"role\":\"{}\",\"curves\":{},\"points\":{}}}",
+                    json_str(&l.name),
+                    l.scope.name(),
+                    l.role.name(),
+                    l.curves.len(),
+                    l.curves.point_count()
+                )
+            })
+            .collect();
+        format!(
+            "{{\"format\":\"{}\",\"scalp\":{scalp},\"layers\":[{}],\"warnings\":{}}}",
+            d.format.name(),
+            layers.join(","),
+            warnings_json(&d.warnings)
+        )
+    }
+
+    /// Points (xyz) of layer `i`.
+    #[wasm_bindgen(js_name = layerPoints)]
+    pub fn layer_points(&self, i: usize) -> Result<Vec<f32>, JsError> {
+        Ok(self.layer(i)?.curves.points().to_vec())
+    }
+    /// Curve offsets of layer `i` (curve c owns points offsets[c]..offsets[c+1]).
+    #[wasm_bindgen(js_name = layerOffsets)]
+    pub fn layer_offsets(&self, i: usize) -> Result<Vec<u32>, JsError> {
+        Ok(self.layer(i)?.curves.offsets().to_vec())
+    }
+    /// Style layers: the source sim guide of each curve (empty otherwise).
+    #[wasm_bindgen(js_name = layerSource)]
+    pub fn layer_source(&self, i: usize) -> Result<Vec<u32>, JsError> {
+        Ok(self.layer(i)?.source.clone().unwrap_or_default())
+    }
+
+    /// Replaces the scalp with the mesh in `bytes` (any mesh file, or the
+    /// scalp of a USD groom).
+    #[wasm_bindgen(js_name = setScalpFile)]
+    pub fn set_scalp_file(&mut self, bytes: &[u8], name: &str) -> Result<(), JsError> {
+        let (mesh, warnings) = io::read_mesh(bytes, name).map_err(err)?;
+        self.inner.scalp = Some(mesh);
+        self.inner.warnings.extend(warnings);
+        Ok(())
+    }
+
+    /// Replaces the scalp with a mesh given as flat arrays (a glTF mesh read
+    /// by three.js in the browser).
+    #[wasm_bindgen(js_name = setScalpMesh)]
+    pub fn set_scalp_mesh(&mut self, face_offsets: &[u32], face_vertices: &[u32], positions: &[f32]) -> Result<(), JsError> {
+        let raw = io::mesh_repair::RawMesh {
+            face_offsets: face_offsets.to_vec(),
+            face_vertices: face_vertices.to_vec(),
+            positions: positions.to_vec(),
+        };
+        let mesh: PolyMesh = io::mesh_repair::build(raw, &mut self.inner.warnings).map_err(err)?;
+        self.inner.scalp = Some(mesh);
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = toUsda)]
+    pub fn to_usda(&self) -> Result<String, JsError> {
+        io::usd::write_usda(&self.inner).map_err(err)
+    }
+    #[wasm_bindgen(js_name = toUsdz)]
+    pub fn to_usdz(&self) -> Result<Vec<u8>, JsError> {
+        io::usd::write_usdz(&self.inner).map_err(err)
+    }
+
+    /// Style guides at `percent` % of each sim layer (k-means, seeded).
+    #[wasm_bindgen(js_name = withStyleGuides)]
+    pub fn with_style_guides(&self, percent: f64, seed: f64) -> Result<WasmDocument, JsError> {
+        Ok(WasmDocument {
+            inner: ops::select_style_guides(self.inner.clone(), None, percent, seed_from("seed", seed)?).map_err(err)?,
+        })
+    }
+
+    /// Carries the sculpt (a document with the style layers' new points) to
+    /// the sim guides. The report is on [`Self::report_json`] of the result.
+    #[wasm_bindgen(js_name = moved)]
+    pub fn moved(
+        &self,
+        sculpt: &WasmDocument,
+        method: &str,
+        mode: &str,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmMoveResult, JsError> {
+        let (doc, report) = ops::move_groom(
+            self.inner.clone(),
+            &sculpt.inner,
+            None,
+            mover_options(method, mode)?,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
+        Ok(WasmMoveResult {
+            doc: Some(WasmDocument { inner: doc }),
+            sculpted: report.sculpted,
+            moved: report.moved,
+        })
+    }
+
+    /// The groom plus explicit render-hair layers (about `count` hairs).
+    #[wasm_bindgen(js_name = withRenderHairs)]
+    pub fn with_render_hairs(&self, count: f64, seed: f64, progress: Option<js_sys::Function>) -> Result<WasmDocument, JsError> {
+        Ok(WasmDocument {
+            inner: ops::render_hairs(
+                self.inner.clone(),
+                None,
+                seed_from("count", count)?,
+                seed_from("seed", seed)?,
+                &mut JsProgress(progress.as_ref()),
+            )
+            .map_err(err)?,
+        })
+    }
+
+    /// Binds the layers to the scalp and makes a groom for the viewport
+    /// (style layers become its style guides). Warnings come back in JSON.
+    #[wasm_bindgen(js_name = toGroom)]
+    pub fn to_groom(&self) -> Result<WasmLoaded, JsError> {
+        let loaded = self.inner.clone().into_groom(None).map_err(err)?;
+        let mut warnings = self.inner.warnings.clone();
+        warnings.extend(loaded.warnings);
+        Ok(WasmLoaded {
+            groom: Some(WasmGroom {
+                inner: loaded.groom,
+                style_guides: loaded.style_guides,
+            }),
+            warnings: warnings_json(&warnings),
+        })
+    }
+}
+
+/// The result of [`WasmDocument::moved`].
+#[wasm_bindgen]
+pub struct WasmMoveResult {
+    doc: Option<WasmDocument>,
+    /// Style curves whose sculpt differs from rest.
+    #[wasm_bindgen(readonly)]
+    pub sculpted: usize,
+    /// Sim guides whose points changed.
+    #[wasm_bindgen(readonly)]
+    pub moved: usize,
+}
+
+#[wasm_bindgen]
+impl WasmMoveResult {
+    /// Takes the moved document (once).
+    #[wasm_bindgen(js_name = takeDocument)]
+    pub fn take_document(&mut self) -> Result<WasmDocument, JsError> {
+        self.doc.take().ok_or_else(|| JsError::new("the moved document was already taken"))
+    }
+}
+
+/// A groom made from a document, with the warnings of binding it.
+#[wasm_bindgen]
+pub struct WasmLoaded {
+    groom: Option<WasmGroom>,
+    warnings: String,
+}
+
+#[wasm_bindgen]
+impl WasmLoaded {
+    #[wasm_bindgen(getter, js_name = warningsJson)]
+    pub fn warnings_json(&self) -> String {
+        self.warnings.clone()
+    }
+    #[wasm_bindgen(js_name = takeGroom)]
+    pub fn take_groom(&mut self) -> Result<WasmGroom, JsError> {
+        self.groom.take().ok_or_else(|| JsError::new("the groom was already taken"))
+    }
+}
+
+#[wasm_bindgen]
+impl WasmGroom {
+    /// The groom as a document for export, its style guides as style layers.
+    #[wasm_bindgen(js_name = toDocument)]
+    pub fn to_document(&self) -> Result<WasmDocument, JsError> {
+        Ok(WasmDocument {
+            inner: Document::from_groom(&self.inner, &self.style_guides, None, None).map_err(err)?,
+        })
+    }
+}
+
+#[wasm_bindgen]
+impl WasmStyleMover {
+    /// `groom` as a document for export, with the sim guides as this mover
+    /// last moved them (and the style layers, which equal them at their
+    /// sources, sculpted).
+    #[wasm_bindgen(js_name = toDocument)]
+    pub fn to_document(&self, groom: &WasmGroom) -> Result<WasmDocument, JsError> {
+        Ok(WasmDocument {
+            inner: Document::from_groom(&groom.inner, &groom.style_guides, Some(&self.out), None).map_err(err)?,
+        })
+    }
+}
