@@ -19,7 +19,7 @@ Commands:
   render-hairs IN --count N [--seed N] -o OUT.usda
                                              explicit render hairs for renderers
 
-Reads .usda .usdc .usdz .hair .data .tfx .abc (and scalps .obj .ply .tfxmesh).
+Reads .usda .usdc .usdz .hair .data .tfx (and scalps .obj .ply .tfxmesh).
 Writes .usda or .usdz (chosen by the extension of OUT).
 Run 'tuft <command> --help' for a command's options.`,
   info: `usage: tuft info FILE [--json] [--scalp MESH]

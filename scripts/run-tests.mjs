@@ -56,6 +56,16 @@ function record(name, passed, failed, code) {
   record('browser', p, f, r.code);
 }
 
+{
+  // Every reader's fuzz target for a bounded time (scripts/fuzz.sh); longer
+  // runs are recorded in FUZZING.md.
+  const secs = process.env.TUFT_FUZZ_SECONDS ?? '5';
+  const r = await run('fuzz', 'bash', ['scripts/fuzz.sh', secs]);
+  const p = (r.out.match(/^fuzz \S+: ok/gm) ?? []).length;
+  const f = (r.out.match(/^fuzz \S+: CRASH/gm) ?? []).length;
+  record('fuzz', p, f, r.code);
+}
+
 console.log('\n' + results.map((r) => `${r.name}: ${r.passed} passed, ${r.failed} failed`).join('\n'));
 const passed = results.reduce((s, r) => s + r.passed, 0);
 const failed = results.reduce((s, r) => s + r.failed, 0);

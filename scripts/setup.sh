@@ -41,6 +41,20 @@ else
 fi
 
 if [ "$want_test" = 1 ]; then
+  # Pixar's usd-core: the tests open every USD file Tuft writes with it.
+  if python3 -c "import pxr.Usd" >/dev/null 2>&1; then
+    say "usd-core: present"
+  else
+    say "installing Pixar's usd-core (PyPI) for the USD tests"
+    python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore "usd-core==26.11"
+  fi
+  # cargo-fuzz for the bounded fuzz runs of every reader.
+  if cargo fuzz --version >/dev/null 2>&1; then
+    say "cargo-fuzz: present"
+  else
+    say "installing cargo-fuzz (builds from source, about a minute)"
+    cargo install cargo-fuzz --version 0.13.1
+  fi
   if [ -x /usr/bin/chromium ]; then
     say "chromium: present"
   else

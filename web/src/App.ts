@@ -6,7 +6,8 @@
 import GUI from 'lil-gui';
 import type { LayerInfo } from './core/tuft';
 import { CoreClient } from './worker/CoreClient';
-import type { GroomPayload } from './worker/protocol';
+import type { FileBytes, GroomPayload, OpenRequest } from './worker/protocol';
+import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp';
 import { ProgressBar } from './ui/ProgressBar';
 import { StatsReadout, type StatsValues } from './ui/StatsReadout';
 import { Viewport } from './viewport/Viewport';
@@ -45,6 +46,10 @@ export type DrawableKind = 'scalp' | 'renderHairs' | 'simGuides' | 'styleGuides'
 
 export interface AppState {
   loaded: boolean;
+  /** What is on show: "demo creature" or the opened file names. */
+  source: string;
+  /** Warnings from reading and binding the groom. */
+  warnings: string[];
   layers: LayerInfo[];
   visible: Record<DrawableKind, boolean>;
   lod: { fraction: number; pointsPerHair: number };
@@ -66,7 +71,22 @@ export interface TuftApi {
   setView(view: { azimuth: number; elevation: number }): Promise<void>;
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
+  /**
+   * Opens a groom file, optionally with a separate scalp mesh (.obj, .ply,
+   * .tfxmesh, .gltf/.glb or a USD groom). Which file is the scalp is decided
+   * by extension. Rejects with the error shown to the user; the groom on
+   * show stays if a file is bad.
+   */
+  open(files: (File | FileBytes)[]): Promise<void>;
+  /** The groom on show, with its style guides, as USD bytes. */
+  exportUsd(encoding?: 'usda' | 'usdz'): Promise<Uint8Array>;
 }
+
+/** Extensions of files that can only be a scalp. */
+const MESH_EXTENSIONS = ['obj', 'ply', 'tfxmesh', ...GLTF_EXTENSIONS];
+const OPEN_ACCEPT = '.usda,.usdc,.usdz,.usd,.hair,.data,.tfx,.obj,.ply,.tfxmesh,.gltf,.glb';
+
+const extension = (name: string) => (name.includes('.') ? name.slice(name.lastIndexOf('.') + 1).toLowerCase() : '');
 
 export class App {
   readonly viewport: Viewport;
@@ -105,7 +125,137 @@ export class App {
         return this.viewport.nextFrame();
       },
       frame: () => this.viewport.nextFrame(),
+      open: (files) => this.open(files),
+      exportUsd: async (encoding = 'usda') => (await this.#core.exportUsd(encoding)).bytes,
     };
+    this.#installFileInput(root);
+  }
+
+  #fileInput!: HTMLInputElement;
+  #source = 'demo creature';
+  #warnings: string[] = [];
+  #errorBox: HTMLElement | null = null;
+
+  #installFileInput(root: HTMLElement): void {
+    const input = document.createElement('input');
+    input.type = 'file';
+    input.multiple = true;
+    input.accept = OPEN_ACCEPT;
+    input.hidden = true;
+    input.setAttribute('aria-label', 'Open groom files');
+    input.addEventListener('change', () => {
+      const files = Array.from(input.files ?? []);
+      input.value = '';
+      if (files.length) this.open(files).catch(() => {});
+    });
+    root.appendChild(input);
+    this.#fileInput = input;
+    // Drag and drop anywhere on the page.
+    const overlay = document.createElement('div');
+    overlay.className = 'tuft-drop';
+    overlay.textContent = 'Drop a groom file (and its scalp mesh) to open it';
+    overlay.hidden = true;
+    root.appendChild(overlay);
+    let depth = 0;
+    window.addEventListener('dragenter', (e) => {
+      if (!e.dataTransfer?.types.includes('Files')) return;
+      depth++;
+      overlay.hidden = false;
+    });
+    window.addEventListener('dragleave', () => {
+      depth = Math.max(0, depth - 1);
+      if (depth === 0) overlay.hidden = true;
+    });
+    window.addEventListener('dragover', (e) => e.preventDefault());
+    window.addEventListener('drop', (e) => {
+      e.preventDefault();
+      depth = 0;
+      overlay.hidden = true;
+      const files = Array.from(e.dataTransfer?.files ?? []);
+      if (files.length) this.open(files).catch(() => {});
+    });
+  }
+
+  /** Opens a groom (and optionally its scalp); see TuftApi.open. */
+  async open(files: (File | FileBytes)[]): Promise<void> {
+    const read = async (f: File | FileBytes): Promise<FileBytes> =>
+      f instanceof File ? { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) } : { name: f.name, bytes: f.bytes.slice() };
+    const show = (stage: string, fraction: number) => this.#progress.show(stage, fraction);
+    this.#clearError();
+    try {
+      if (files.length === 0 || files.length > 2) throw new Error('open one groom file, and optionally one scalp mesh');
+      const all = await Promise.all(files.map(read));
+      const meshes = all.filter((f) => MESH_EXTENSIONS.includes(extension(f.name)));
+      const grooms = all.filter((f) => !MESH_EXTENSIONS.includes(extension(f.name)));
+      // Two grooms: the second one's mesh is the scalp (a USD scalp file).
+      const groom = grooms[0] ?? null;
+      const scalpFile = meshes[0] ?? grooms[1] ?? null;
+      if (!groom) throw new Error(`${all.map((f) => f.name).join(', ')}: a scalp mesh alone is not a groom; open it together with a groom file`);
+      show(`reading ${groom.name}`, 0);
+      let scalp: OpenRequest['scalp'];
+      if (scalpFile && GLTF_EXTENSIONS.includes(extension(scalpFile.name))) {
+        scalp = { name: scalpFile.name, mesh: await gltfScalp(scalpFile.bytes, scalpFile.name) };
+      } else if (scalpFile) {
+        scalp = scalpFile;
+      }
+      const o = this.options;
+      const g = await this.#core.open({ groom, scalp, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent }, show);
+      await this.#show(g);
+    } catch (e) {
+      this.#progress.hide();
+      this.#showError(`Could not open: ${e instanceof Error ? e.message : String(e)}`);
+      throw e;
+    }
+  }
+
+  /** Asks for a file download of the groom as USD. */
+  async download(encoding: 'usda' | 'usdz'): Promise<void> {
+    try {
+      const f = await this.#core.exportUsd(encoding);
+      const url = URL.createObjectURL(new Blob([f.bytes as BlobPart], { type: encoding === 'usda' ? 'text/plain' : 'model/vnd.usdz+zip' }));
+      const a = document.createElement('a');
+      a.href = url;
+      a.download = f.name;
+      a.click();
+      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+    } catch (e) {
+      this.#showError(`Could not export: ${e instanceof Error ? e.message : String(e)}`);
+    }
+  }
+
+  #showError(message: string): void {
+    this.#clearError();
+    const box = document.createElement('div');
+    box.className = 'tuft-error';
+    box.setAttribute('role', 'alert');
+    box.textContent = message;
+    const close = document.createElement('button');
+    close.textContent = 'Dismiss';
+    close.addEventListener('click', () => this.#clearError());
+    box.appendChild(close);
+    document.body.appendChild(box);
+    this.#errorBox = box;
+  }
+
+  #clearError(): void {
+    this.#errorBox?.remove();
+    this.#errorBox = null;
+  }
+
+  /** Puts a loaded groom on screen. */
+  async #show(g: GroomPayload): Promise<void> {
+    this.#progress.show('uploading to the GPU', 0.97);
+    this.#payload = g;
+    this.#source = g.source;
+    this.#warnings = g.warnings;
+    const name = document.getElementById('groom-name');
+    if (name) name.textContent = g.source;
+    const d = this.viewport.setGroom(g);
+    d.renderHairs.setFraction(this.#lod.fraction);
+    d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
+    this.#applyVisibility();
+    await this.viewport.nextFrame();
+    this.#progress.hide();
   }
 
   #buildPanel(): GUI {
@@ -129,6 +279,15 @@ export class App {
       .add(this.#lod, 'pointsPerHair', 2, 32, 1)
       .name('Points per hair')
       .onChange((v: number) => this.setLod({ pointsPerHair: v }));
+    const file = gui.addFolder('File');
+    const actions = {
+      open: () => this.#fileInput.click(),
+      usda: () => this.download('usda'),
+      usdz: () => this.download('usdz'),
+    };
+    file.add(actions, 'open').name('Open groom…');
+    file.add(actions, 'usda').name('Export USD (.usda)');
+    file.add(actions, 'usdz').name('Export USD (.usdz)');
     // Give every input the accessible name it shows.
     for (const c of gui.controllersRecursive()) {
       const input = c.domElement.querySelector('input');
@@ -149,22 +308,11 @@ export class App {
         { size: o.size, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent },
         show,
       );
-      show('uploading to the GPU', 0.97);
-      this.#payload = g;
-      const d = this.viewport.setGroom(g);
-      d.renderHairs.setFraction(this.#lod.fraction);
-      d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
-      this.#applyVisibility();
-      await this.viewport.nextFrame();
-      this.#progress.hide();
+      await this.#show(g);
     } catch (e) {
       this.#progress.hide();
       this.#error = e instanceof Error ? e.message : String(e);
-      const box = document.createElement('div');
-      box.className = 'tuft-error';
-      box.setAttribute('role', 'alert');
-      box.textContent = `Could not load the groom: ${this.#error}`;
-      document.body.appendChild(box);
+      this.#showError(`Could not load the groom: ${this.#error}`);
       throw e;
     }
   }
@@ -218,6 +366,8 @@ export class App {
   state(): AppState {
     return {
       loaded: this.viewport.groom !== null,
+      source: this.#source,
+      warnings: [...this.#warnings],
       layers: this.#payload?.layers ?? [],
       visible: { ...this.#visible },
       lod: { ...this.#lod },

@@ -311,8 +311,8 @@ export interface DocumentInfo {
 
 /**
  * A groom file's content as read by the core: an optional scalp and curve
- * layers. Reads USD (usda/usdc/usdz), .hair, .data, TressFX .tfx, Alembic
- * .abc, and scalp meshes (.obj, .ply, .tfxmesh). Call `dispose()` when done.
+ * layers. Reads USD (usda/usdc/usdz), .hair, .data, TressFX .tfx, and scalp
+ * meshes (.obj, .ply, .tfxmesh). Call `dispose()` when done.
  */
 export class GroomDocument {
   #inner: WasmDocument | null;

@@ -1,12 +1,15 @@
-/** UI-side handle on the core worker: one request at a time per id, with progress. */
-import type { GroomPayload, WorkerRequest, WorkerResponse } from './protocol';
+/** UI-side handle on the core worker: requests with ids, progress, and replies. */
+import type { ExportRequest, FileBytes, GroomPayload, OpenRequest, WorkerRequest, WorkerResponse } from './protocol';
 
 export type Progress = (stage: string, fraction: number) => void;
+
+type Reply = GroomPayload | FileBytes;
+type Omit2<T> = T extends unknown ? Omit<T, 'type' | 'id'> : never;
 
 export class CoreClient {
   #worker: Worker;
   #next = 1;
-  #pending = new Map<number, { resolve: (g: GroomPayload) => void; reject: (e: Error) => void; progress: Progress }>();
+  #pending = new Map<number, { resolve: (r: Reply) => void; reject: (e: Error) => void; progress: Progress }>();
 
   constructor() {
     this.#worker = new Worker(new URL('./core.worker.ts', import.meta.url), { type: 'module' });
@@ -18,6 +21,7 @@ export class CoreClient {
       else {
         this.#pending.delete(m.id);
         if (m.type === 'groom') p.resolve(m.groom);
+        else if (m.type === 'file') p.resolve(m.file);
         else p.reject(new Error(m.message));
       }
     };
@@ -27,12 +31,29 @@ export class CoreClient {
     };
   }
 
-  demo(opts: Omit<Extract<WorkerRequest, { type: 'demo' }>, 'type' | 'id'>, progress: Progress): Promise<GroomPayload> {
+  #request<T extends Reply>(msg: Omit2<WorkerRequest> & { type: WorkerRequest['type'] }, progress: Progress, transfer: Transferable[] = []): Promise<T> {
     const id = this.#next++;
-    return new Promise((resolve, reject) => {
-      this.#pending.set(id, { resolve, reject, progress });
-      this.#worker.postMessage({ type: 'demo', id, ...opts } satisfies WorkerRequest);
+    return new Promise<T>((resolve, reject) => {
+      this.#pending.set(id, { resolve: resolve as (r: Reply) => void, reject, progress });
+      this.#worker.postMessage({ ...msg, id } as WorkerRequest, transfer);
     });
+  }
+
+  demo(opts: Omit<Extract<WorkerRequest, { type: 'demo' }>, 'type' | 'id'>, progress: Progress): Promise<GroomPayload> {
+    return this.#request<GroomPayload>({ type: 'demo', ...opts }, progress);
+  }
+
+  /** Opens a groom file (and optionally a scalp); the bytes are transferred. */
+  open(opts: Omit<OpenRequest, 'type' | 'id'>, progress: Progress): Promise<GroomPayload> {
+    const transfer: Transferable[] = [opts.groom.bytes.buffer as ArrayBuffer];
+    const s = opts.scalp;
+    if (s && 'bytes' in s) transfer.push(s.bytes.buffer as ArrayBuffer);
+    if (s && 'mesh' in s) transfer.push(s.mesh.faceOffsets.buffer as ArrayBuffer, s.mesh.faceVertices.buffer as ArrayBuffer, s.mesh.positions.buffer as ArrayBuffer);
+    return this.#request<GroomPayload>({ type: 'open', ...opts }, progress, transfer);
+  }
+
+  exportUsd(encoding: ExportRequest['encoding']): Promise<FileBytes> {
+    return this.#request<FileBytes>({ type: 'export', encoding }, () => {});
   }
 
   dispose(): void {

@@ -219,7 +219,7 @@ impl fmt::Display for ReadError {
         match self {
             Self::UnknownFormat { name } => write!(
                 f,
-                "unknown file format for '{name}' (Tuft reads .usda .usdc .usdz .hair .data .tfx .abc .obj .ply .tfxmesh)"
+                "unknown file format for '{name}' (Tuft reads .usda .usdc .usdz .hair .data .tfx .obj .ply .tfxmesh)"
             ),
             Self::BadMagic {
                 format,

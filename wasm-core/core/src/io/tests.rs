@@ -315,6 +315,7 @@ fn bad_input_gets_named_errors() {
     assert!(err(b"", "a.tfx").contains("truncated"));
     assert!(err(b"\0\0\0\0", "a.tfx").contains("version 3.0 or 4.0"));
     assert!(err(b"x", "a.xyz").contains("unknown file format"));
+    assert!(err(b"Ogawa\xff\x01\x00", "a.abc").starts_with("unsupported: Alembic .abc files are recognised but not read"));
     // Counts larger than the file / absurd declared sizes.
     let mut big = hair.clone();
     big[4..8].copy_from_slice(&u32::MAX.to_le_bytes());
@@ -475,4 +476,43 @@ fn foreign_usdc_xforms_bspline_and_time_samples() {
     // The scalp is the skin the roots lie on, not the hat.
     let scalp = d.scalp.as_ref().unwrap();
     assert_eq!(scalp.face_count(), 9);
+}
+
+// ------------------------------------------------------------ fuzz regressions
+//
+// Inputs the fuzz targets (wasm-core/fuzz) found; each must give an error,
+// never a panic. FUZZING.md lists them.
+
+fn fuzz_case(name: &str) -> Vec<u8> {
+    let p = format!("{}/../../tests/fixtures/fuzz/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read(&p).unwrap_or_else(|e| panic!("fixture {p}: {e}"))
+}
+
+#[test]
+fn fuzz_usdc_fields_count_mismatch_is_an_error() {
+    // A crate file whose FIELDS section decodes fewer fields than it
+    // declares (openusd debug-asserts on it).
+    let e = read(&fuzz_case("usdc-fields-count-mismatch.usdc"), "x.usdc").map(|_| ()).unwrap_err();
+    assert!(e.to_string().starts_with("USD:") || e.to_string().contains("crate"), "{e}");
+}
+
+#[test]
+fn fuzz_tfx_zero_points_per_strand_is_quick() {
+    // A header of 4e9 strands × 0 points: skipped with one warning, not
+    // walked strand by strand.
+    let mut b = tfx::write_v4(&uniform_curves(2, 3)).unwrap();
+    b[4..8].copy_from_slice(&4_000_000_000u32.to_le_bytes());
+    b[8..12].copy_from_slice(&0u32.to_le_bytes());
+    let d = read(&b, "z.tfx").unwrap();
+    assert!(d.layers.is_empty());
+    assert!(d.warnings[0].starts_with("4000000000 strand(s) with fewer than 2 points skipped"), "{:?}", d.warnings);
+}
+
+#[test]
+fn usdc_older_than_0_4_is_named() {
+    let mut b = fuzz_case("usdc-fields-count-mismatch.usdc");
+    b[8] = 0;
+    b[9] = 3;
+    let e = read(&b, "x.usdc").map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("USD crate version 0.3.0"), "{e}");
 }

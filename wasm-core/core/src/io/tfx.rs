@@ -35,6 +35,13 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
         });
     }
     r.seek(offset, "positions")?;
+    if per < 2 {
+        // Every strand is too short to be a curve: say so without walking them.
+        return Ok((
+            CurveSet::empty(),
+            vec![format!("{strands} strand(s) with fewer than 2 points skipped (the header gives {per} points per strand)")],
+        ));
+    }
     let total = strands.checked_mul(per).ok_or_else(|| ReadError::CountTooLarge {
         what: "points (strands × points per strand)".into(),
         count: u64::MAX,

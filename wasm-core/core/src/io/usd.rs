@@ -37,9 +37,12 @@ fn open(bytes: &[u8], format: Format) -> Result<Box<dyn AbstractData>, ReadError
             })?;
             Ok(Box::new(openusd::usda::parse(text).map_err(usd_error)?))
         }
-        Format::Usdc => Ok(Box::new(
+        Format::Usdc => {
+            check_crate_header(bytes)?;
+            Ok(Box::new(
             openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true).map_err(usd_error)?,
-        )),
+        ))
+        }
         Format::Usdz => {
             let mut archive =
                 openusd::usdz::Archive::from_reader(Cursor::new(bytes.to_vec())).map_err(usd_error)?;
@@ -49,6 +52,34 @@ fn open(bytes: &[u8], format: Format) -> Result<Box<dyn AbstractData>, ReadError
             what: format!("{} is not a USD encoding", other.name()),
         }),
     }
+}
+
+/// Checks a `.usdc` bootstrap header before openusd reads it: the magic,
+/// a crate version openusd implements (0.4.0 or newer: older versions reach
+/// unimplemented code in openusd 0.6) and a table of contents inside the file.
+fn check_crate_header(bytes: &[u8]) -> Result<(), ReadError> {
+    let mut r = super::binary::Bytes::new(bytes);
+    let magic = r.take(8, "USD crate magic")?;
+    if magic != b"PXR-USDC" {
+        return Err(ReadError::BadMagic {
+            format: "USD crate (.usdc)",
+            expected: "'PXR-USDC'".into(),
+            found: String::from_utf8_lossy(magic).into_owned(),
+        });
+    }
+    let v = r.take(8, "USD crate version")?;
+    if (v[0], v[1]) < (0, 4) {
+        return Err(ReadError::Unsupported {
+            what: format!("USD crate version {}.{}.{} (Tuft reads 0.4.0 and newer; re-save the file with a current USD)", v[0], v[1], v[2]),
+        });
+    }
+    let toc = r.u32("USD crate table of contents offset")? as u64 | (r.u32("USD crate table of contents offset")? as u64) << 32;
+    if toc < 88 || toc.saturating_add(8) > bytes.len() as u64 {
+        return Err(ReadError::Invalid {
+            what: format!("USD crate table of contents at byte {toc} is outside the {}-byte file", bytes.len()),
+        });
+    }
+    Ok(())
 }
 
 /// A prim's field, `None` when absent or unreadable.

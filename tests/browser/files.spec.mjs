@@ -1,0 +1,82 @@
+import { test, expect } from '@playwright/test';
+import { ViewportPage } from './ViewportPage.mjs';
+import { FilesPage, FIXTURES, gridGlb, hairGrid } from './FilesPage.mjs';
+
+const small = 'size=0.02&hairs=4000&lod=1&points=8';
+
+test('opens the real Sintel groom with its bust mesh from the file picker, with progress', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  const files = new FilesPage(page);
+  await vp.open(small);
+  await files.pick([FIXTURES + 'sintel/sintel_hair.tfx', FIXTURES + 'sintel/sintel.obj']);
+  await files.waitForSource('sintel_hair.tfx + sintel.obj');
+  const s = await vp.state();
+  expect(s.layers.map((l) => [l.name, l.scope, l.role, l.curves])).toEqual([['sintel_hair', 'head', 'sim', 228]]);
+  expect(s.stats.scalpVertices).toBe(3046);
+  expect(s.stats.renderHairsTotal).toBeGreaterThan(3000);
+  expect(s.stats.styleGuidesDrawn).toBeGreaterThan(0);
+  await expect(files.title).toHaveText('sintel_hair.tfx + sintel.obj');
+  await expect(vp.progress).toBeHidden();
+  const px = await vp.foregroundPixels();
+  expect(px.foreground / px.total).toBeGreaterThan(0.03);
+  await page.screenshot({ path: 'test-results/sintel-opened.png' });
+});
+
+test('drag and drop: a .hair groom with a glTF (GLB) scalp read by three.js', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  const files = new FilesPage(page);
+  await vp.open(small);
+  await files.drop([
+    { name: 'tufts.hair', bytes: hairGrid(8) },
+    { name: 'plane.glb', bytes: gridGlb(6) },
+  ]);
+  await files.waitForSource('tufts.hair + plane.glb');
+  const s = await vp.state();
+  expect(s.layers).toHaveLength(1);
+  expect(s.layers[0].curves).toBe(64);
+  expect(s.stats.scalpVertices).toBe(49);
+  expect(s.stats.scalpFaces).toBe(72);
+});
+
+test('a bad file names the problem and keeps the groom on show', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  const files = new FilesPage(page);
+  await vp.open(small);
+  const before = await vp.state();
+  const bytes = files.fixture('sintel/sintel_hair.tfx').bytes.subarray(0, 2000);
+  await expect(page.evaluate((b) => window.tuft.open([{ name: 'cut.tfx', bytes: new Uint8Array(b) }]), Array.from(bytes))).rejects.toThrow(
+    /cut\.tfx: points \(strands × points per strand\): the file declares 7296/,
+  );
+  await expect(files.alert).toContainText('Could not open: cut.tfx: points');
+  const after = await vp.state();
+  expect(after.source).toBe('demo creature');
+  expect(after.layers).toEqual(before.layers);
+  // A groom without a scalp says what to do.
+  await expect(page.evaluate((b) => window.tuft.open([{ name: 'lone.tfx', bytes: new Uint8Array(b) }]), Array.from(files.fixture('sintel/sintel_hair.tfx').bytes))).rejects.toThrow(
+    /lone\.tfx: no scalp mesh/,
+  );
+  await page.getByRole('button', { name: 'Dismiss' }).click();
+  await expect(files.alert).toBeHidden();
+});
+
+test('exports the groom on show as USD with its style guides, and opens the export again', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  const files = new FilesPage(page);
+  await vp.open(small);
+  const s = await vp.state();
+  const usda = await page.evaluate(async () => Array.from(await window.tuft.exportUsd('usda')));
+  const text = Buffer.from(usda).toString('utf8');
+  expect(text.startsWith('#usda 1.0')).toBe(true);
+  expect(text).toContain('custom string tuft:role = "scalp"');
+  expect(text).toContain('primvars:tuft:source');
+  // The download button hands over a file named after the groom.
+  const download = page.waitForEvent('download');
+  await files.exportUsda.click();
+  expect((await download).suggestedFilename()).toBe('demo creature.usda');
+  // Round trip in the app: the same layers and style guides come back.
+  await page.evaluate((b) => window.tuft.open([{ name: 'again.usda', bytes: new Uint8Array(b) }]), usda);
+  const again = await vp.state();
+  expect(again.source).toBe('again.usda');
+  expect(again.layers.map((l) => [l.name, l.scope, l.curves])).toEqual(s.layers.map((l) => [l.name, l.scope, l.curves]));
+  expect(again.stats.styleGuidesDrawn).toBe(s.stats.styleGuidesDrawn);
+});
