@@ -6,10 +6,9 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { join } from 'node:path';
 import { Groom, kmeans } from '../tests/node/helpers.mjs';
+import { arg, median } from './util.mjs';
 
-const i = process.argv.indexOf('--runs');
-const runs = i > 0 ? Number(process.argv[i + 1]) : 5;
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+const runs = arg('runs', 5);
 const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
 
 const groom = Groom.demo({ size: 1 });

@@ -3,14 +3,10 @@
 //   node bench/render-hairs.mjs [--count 2000000] [--runs 5]
 import os from 'node:os';
 import { Groom } from '../tests/node/helpers.mjs';
+import { arg, median } from './util.mjs';
 
-const arg = (k, d) => {
-  const i = process.argv.indexOf(`--${k}`);
-  return i > 0 ? Number(process.argv[i + 1]) : d;
-};
 const count = arg('count', 2_000_000);
 const runs = arg('runs', 5);
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 const bar = (stage, f) => {
   if (process.stderr.isTTY) process.stderr.write(`\r${stage.padEnd(24)} [${'#'.repeat(Math.round(f * 30)).padEnd(30)}] ${(f * 100).toFixed(0)}%`);

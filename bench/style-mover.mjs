@@ -4,18 +4,9 @@
 //   node bench/style-mover.mjs [--runs 5]
 import os from 'node:os';
 import { Groom } from '../tests/node/helpers.mjs';
+import { arg, median, time } from './util.mjs';
 
-const arg = (k, d) => {
-  const i = process.argv.indexOf(`--${k}`);
-  return i > 0 ? Number(process.argv[i + 1]) : d;
-};
 const runs = arg('runs', 5);
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-const time = (f) => {
-  const t = performance.now();
-  const r = f();
-  return [performance.now() - t, r];
-};
 const bar = (stage, f) => {
   if (process.stderr.isTTY) process.stderr.write(`\r${stage.padEnd(28)} [${'#'.repeat(Math.round(f * 30)).padEnd(30)}] ${(f * 100).toFixed(0)}%${f >= 1 ? '\n' : ''}`);
 };

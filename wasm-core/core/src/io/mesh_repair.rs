@@ -80,16 +80,9 @@ pub fn build(raw: RawMesh, warnings: &mut Vec<String>) -> Result<PolyMesh, ReadE
             repeated += 1;
             continue;
         }
-        let k = face.len();
-        let mut area = DVec3::ZERO;
-        let mut perimeter = 0.0;
-        for i in 0..k {
-            let (p, q) = (pos(face[i]), pos(face[(i + 1) % k]));
-            area += p.cross(q);
-            perimeter += (q - p).length();
-        }
+        let (area, perimeter) = crate::mesh::polygon_area(&face, pos);
         // Twice PolyMesh's own relative threshold, so no kept face trips it.
-        if 0.5 * area.length() <= 2e-12 * perimeter * perimeter || perimeter == 0.0 {
+        if crate::mesh::is_degenerate(area, perimeter, 2.0) {
             degenerate += 1;
             continue;
         }

@@ -516,3 +516,18 @@ fn usdc_older_than_0_4_is_named() {
     let e = read(&b, "x.usdc").map(|_| ()).unwrap_err().to_string();
     assert!(e.contains("USD crate version 0.3.0"), "{e}");
 }
+
+#[test]
+fn fuzz_usdc_huge_declared_size_is_an_error() {
+    // A crate section that declares a 2^61-byte block: openusd 0.6 allocated
+    // it (an abort in wasm); the patched reader fails at the end of the data.
+    let e = read(&fuzz_case("usdc-huge-declared-size.usdc"), "x.usdc").map(|_| ()).unwrap_err();
+    assert!(e.to_string().starts_with("USD:"), "{e}");
+}
+
+#[test]
+fn fuzz_usdc_path_index_out_of_range_is_an_error() {
+    // A PATHS section whose indices point past its tables.
+    let e = read(&fuzz_case("usdc-path-index-out-of-range.usdc"), "x.usdc").map(|_| ()).unwrap_err();
+    assert!(e.to_string().starts_with("USD:"), "{e}");
+}

@@ -62,15 +62,21 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
     Ok(out.into_curves())
 }
 
-/// Writes equal-length curves as a version 4 `.tfx` (roots pinned: w = 0 on
-/// the first two points, as TressFX exporters do).
-pub fn write_v4(curves: &CurveSet) -> Result<Vec<u8>, ReadError> {
+/// The common point count of curves that all have the same, as TressFX needs.
+fn equal_length(curves: &CurveSet) -> Result<usize, ReadError> {
     let per = curves.max_points();
     if (0..curves.len()).any(|c| curves.curve_len(c) != per) {
         return Err(ReadError::Invalid {
             what: "TressFX needs every strand to have the same number of points".into(),
         });
     }
+    Ok(per)
+}
+
+/// Writes equal-length curves as a version 4 `.tfx` (roots pinned: w = 0 on
+/// the first two points, as TressFX exporters do).
+pub fn write_v4(curves: &CurveSet) -> Result<Vec<u8>, ReadError> {
+    let per = equal_length(curves)?;
     let mut out = Vec::with_capacity(V4_HEADER + 16 * curves.point_count());
     out.extend_from_slice(&4.0f32.to_le_bytes());
     for v in [curves.len() as u32, per as u32, V4_HEADER as u32, 0, 0, 0, 0] {
@@ -88,12 +94,7 @@ pub fn write_v4(curves: &CurveSet) -> Result<Vec<u8>, ReadError> {
 
 /// Writes equal-length curves as a version 3 `.tfx` (float3 vertices).
 pub fn write_v3(curves: &CurveSet) -> Result<Vec<u8>, ReadError> {
-    let per = curves.max_points();
-    if (0..curves.len()).any(|c| curves.curve_len(c) != per) {
-        return Err(ReadError::Invalid {
-            what: "TressFX needs every strand to have the same number of points".into(),
-        });
-    }
+    let per = equal_length(curves)?;
     let mut out = Vec::with_capacity(V3_HEADER + 12 * curves.point_count());
     out.extend_from_slice(&3.0f32.to_le_bytes());
     for v in [curves.len() as u32, per as u32, 0, 0] {

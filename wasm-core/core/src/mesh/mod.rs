@@ -66,6 +66,26 @@ pub fn find_root(parent: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
+/// Vector area (half the sum of edge cross products) and perimeter of a
+/// polygon given by vertex indices and a position lookup.
+pub fn polygon_area(face: &[u32], pos: impl Fn(u32) -> DVec3) -> (DVec3, f64) {
+    let k = face.len();
+    let mut a = DVec3::ZERO;
+    let mut perimeter = 0.0;
+    for i in 0..k {
+        let (p, q) = (pos(face[i]), pos(face[(i + 1) % k]));
+        a += p.cross(q);
+        perimeter += (q - p).length();
+    }
+    (0.5 * a, perimeter)
+}
+
+/// The degenerate-face test: area at most `1e-12 · slack` of the squared
+/// perimeter (a relative threshold), or no perimeter at all.
+pub fn is_degenerate(area: DVec3, perimeter: f64, slack: f64) -> bool {
+    area.length() <= 1e-12 * slack * perimeter * perimeter || perimeter == 0.0
+}
+
 /// Counts of faces by degree, for reports ("quad-dominant").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FaceDegreeCounts {
@@ -168,16 +188,8 @@ impl PolyMesh {
                     });
                 }
             }
-            let mut a = DVec3::ZERO;
-            let mut perimeter = 0.0;
-            for i in 0..k {
-                let (p, q) = (pos(face[i]), pos(face[(i + 1) % k]));
-                a += p.cross(q);
-                perimeter += (q - p).length();
-            }
-            a *= 0.5;
-            // Relative threshold: area against the square of the perimeter.
-            if a.length() <= 1e-12 * perimeter * perimeter || perimeter == 0.0 {
+            let (a, perimeter) = polygon_area(face, pos);
+            if is_degenerate(a, perimeter, 1.0) {
                 return Err(MeshError::DegenerateFace { face: f as u32 });
             }
             face_vector_areas.push(a);
