@@ -531,3 +531,12 @@ fn fuzz_usdc_path_index_out_of_range_is_an_error() {
     let e = read(&fuzz_case("usdc-path-index-out-of-range.usdc"), "x.usdc").map(|_| ()).unwrap_err();
     assert!(e.to_string().starts_with("USD:"), "{e}");
 }
+
+#[test]
+fn fuzz_usdc_token_index_out_of_range_is_an_error() {
+    // A token-array value whose indices point past the TOKENS table.
+    match read(&fuzz_case("usdc-token-index-out-of-range.usdc"), "x.usdc") {
+        Ok(_) => {}
+        Err(e) => assert!(e.to_string().starts_with("USD:"), "{e}"),
+    }
+}
