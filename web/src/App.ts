@@ -180,8 +180,9 @@ export class App {
   async open(files: (File | FileBytes)[]): Promise<void> {
     const read = async (f: File | FileBytes): Promise<FileBytes> =>
       f instanceof File ? { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) } : { name: f.name, bytes: f.bytes.slice() };
-    const show = (stage: string, fraction: number) => this.#progress.show(stage, fraction);
+    const show = (stage: string, fraction: number) => this.#report(stage, fraction);
     this.#clearError();
+    this.#progressLog.length = 0;
     try {
       if (files.length === 0 || files.length > 2) throw new Error('open one groom file, and optionally one scalp mesh');
       const all = await Promise.all(files.map(read));
@@ -242,9 +243,15 @@ export class App {
     this.#errorBox = null;
   }
 
+  /** Shows a progress report and records it for `state().progress`. */
+  #report(stage: string, fraction: number): void {
+    this.#progressLog.push({ stage, fraction });
+    this.#progress.show(stage, fraction);
+  }
+
   /** Puts a loaded groom on screen. */
   async #show(g: GroomPayload): Promise<void> {
-    this.#progress.show('uploading to the GPU', 0.97);
+    this.#report('uploading to the GPU', 0.97);
     this.#payload = g;
     this.#source = g.source;
     this.#warnings = g.warnings;
@@ -298,10 +305,7 @@ export class App {
 
   async #load(): Promise<void> {
     const o = this.options;
-    const show = (stage: string, fraction: number) => {
-      this.#progressLog.push({ stage, fraction });
-      this.#progress.show(stage, fraction);
-    };
+    const show = (stage: string, fraction: number) => this.#report(stage, fraction);
     show('generating demo creature', 0);
     try {
       const g = await this.#core.demo(

@@ -540,3 +540,12 @@ fn fuzz_usdc_token_index_out_of_range_is_an_error() {
         Err(e) => assert!(e.to_string().starts_with("USD:"), "{e}"),
     }
 }
+
+#[test]
+fn fuzz_tfx_no_strands_with_huge_points_per_strand() {
+    // 0 strands × 2.4e9 points per strand: nothing to read, nothing allocated.
+    for case in ["tfx-no-strands-huge-points.tfx", "tfx3-no-strands-huge-points.tfx"] {
+        let d = read(&fuzz_case(case), "x.tfx").unwrap();
+        assert!(d.layers.is_empty(), "{case}");
+    }
+}

@@ -35,6 +35,9 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
         });
     }
     r.seek(offset, "positions")?;
+    if strands == 0 {
+        return Ok((CurveSet::empty(), Vec::new()));
+    }
     if per < 2 {
         // Every strand is too short to be a curve: say so without walking them.
         return Ok((

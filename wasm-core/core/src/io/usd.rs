@@ -82,26 +82,34 @@ fn check_crate_header(bytes: &[u8]) -> Result<(), ReadError> {
     Ok(())
 }
 
-/// A prim's field, `None` when absent or unreadable.
-fn field(data: &dyn AbstractData, path: &sdf::Path, name: &str) -> Option<Value> {
-    data.try_field(path, name).ok().flatten().map(|v| v.into_owned())
+/// A prim's field, `None` when absent; an error when the file's data for it
+/// cannot be decoded.
+fn field(data: &dyn AbstractData, path: &sdf::Path, name: &str) -> Result<Option<Value>, ReadError> {
+    data.try_field(path, name)
+        .map(|v| v.map(|v| v.into_owned()))
+        .map_err(|e| ReadError::Invalid {
+            what: format!("USD: {path}: field '{name}' cannot be read: {e}"),
+        })
 }
 
-/// An attribute's value: its default, else its first time sample.
-fn attr(data: &dyn AbstractData, prim: &sdf::Path, name: &str) -> Option<(Value, bool)> {
-    let p = prim.append_property(name).ok()?;
+/// An attribute's value: its default, else its first time sample (the flag
+/// says which).
+fn attr(data: &dyn AbstractData, prim: &sdf::Path, name: &str) -> Result<Option<(Value, bool)>, ReadError> {
+    let Ok(p) = prim.append_property(name) else {
+        return Ok(None);
+    };
     if !data.has_spec(&p) {
-        return None;
+        return Ok(None);
     }
-    if let Some(v) = field(data, &p, FieldKey::Default.as_str()) {
+    if let Some(v) = field(data, &p, FieldKey::Default.as_str())? {
         if !matches!(v, Value::ValueBlock | Value::None) {
-            return Some((v, false));
+            return Ok(Some((v, false)));
         }
     }
-    match field(data, &p, FieldKey::TimeSamples.as_str()) {
+    Ok(match field(data, &p, FieldKey::TimeSamples.as_str())? {
         Some(Value::TimeSamples(s)) => s.into_iter().next().map(|(_, v)| (v, true)),
         _ => None,
-    }
+    })
 }
 
 fn token(v: &Value) -> Option<String> {
@@ -154,9 +162,9 @@ fn scalar(v: &Value) -> Option<f64> {
 /// The local transform of a prim from its `xformOpOrder`, and whether it
 /// resets the parent's transform. Column-vector convention: the first op in
 /// the order is the outermost.
-fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<String>) -> (DMat4, bool) {
-    let Some((Value::TokenVec(order), _)) = attr(data, prim, "xformOpOrder") else {
-        return (DMat4::IDENTITY, false);
+fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<String>) -> Result<(DMat4, bool), ReadError> {
+    let Some((Value::TokenVec(order), _)) = attr(data, prim, "xformOpOrder")? else {
+        return Ok((DMat4::IDENTITY, false));
     };
     let mut m = DMat4::IDENTITY;
     let mut reset = false;
@@ -171,7 +179,7 @@ fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<Str
             Some(n) => (true, n),
             None => (false, op),
         };
-        let Some((v, _)) = attr(data, prim, name) else {
+        let Some((v, _)) = attr(data, prim, name)? else {
             warnings.push(format!("{prim}: xformOp '{name}' has no value; ignored"));
             continue;
         };
@@ -220,7 +228,7 @@ fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<Str
             None => warnings.push(format!("{prim}: xformOp '{name}' is not supported; ignored")),
         }
     }
-    (m, reset)
+    Ok((m, reset))
 }
 
 /// Samples of one cubic span per basis, in column-vector form: the point
@@ -319,7 +327,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
     // and the nearest scope-named ancestor.
     let mut stack: Vec<(sdf::Path, DMat4, Scope)> = Vec::new();
     let root = sdf::Path::abs_root();
-    push_children(data, &root, DMat4::IDENTITY, Scope::Head, &mut stack);
+    push_children(data, &root, DMat4::IDENTITY, Scope::Head, &mut stack)?;
     let mut visited = 0usize;
     while let Some((path, parent, scope)) = stack.pop() {
         visited += 1;
@@ -330,20 +338,20 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                 available: 1_000_000,
             });
         }
-        if matches!(field(data, &path, FieldKey::Specifier.as_str()), Some(Value::Specifier(Specifier::Class)))
-            || matches!(field(data, &path, FieldKey::Active.as_str()), Some(Value::Bool(false)))
+        if matches!(field(data, &path, FieldKey::Specifier.as_str())?, Some(Value::Specifier(Specifier::Class)))
+            || matches!(field(data, &path, FieldKey::Active.as_str())?, Some(Value::Bool(false)))
         {
             continue;
         }
         let name = path.name().unwrap_or_default().to_string();
         let scope = Scope::parse(&name.to_ascii_lowercase()).unwrap_or(scope);
-        let (local, reset) = local_xform(data, &path, &mut warnings);
+        let (local, reset) = local_xform(data, &path, &mut warnings)?;
         let world = if reset { local } else { parent * local };
-        let type_name = field(data, &path, FieldKey::TypeName.as_str())
+        let type_name = field(data, &path, FieldKey::TypeName.as_str())?
             .as_ref()
             .and_then(token)
             .unwrap_or_default();
-        let role_attr = attr(data, &path, "tuft:role").and_then(|(v, _)| token(&v));
+        let role_attr = attr(data, &path, "tuft:role")?.and_then(|(v, _)| token(&v));
         match type_name.as_str() {
             "Mesh" => {
                 if let Some(raw) = read_mesh_prim(data, &path, &world, &mut sampled)? {
@@ -362,14 +370,14 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                     })?,
                     None => Role::Sim,
                 };
-                let scope = match attr(data, &path, "tuft:scope").and_then(|(v, _)| token(&v)) {
+                let scope = match attr(data, &path, "tuft:scope")?.and_then(|(v, _)| token(&v)) {
                     Some(s) => Scope::parse(&s).ok_or_else(|| ReadError::Invalid {
                         what: format!("{path}: tuft:scope '{s}' is not head, eye, face or body"),
                     })?,
                     None => scope,
                 };
-                let sim_layer = attr(data, &path, "tuft:layer").and_then(|(v, _)| token(&v));
-                let source = match attr(data, &path, "primvars:tuft:source") {
+                let sim_layer = attr(data, &path, "tuft:layer")?.and_then(|(v, _)| token(&v));
+                let source = match attr(data, &path, "primvars:tuft:source")? {
                     Some((v, _)) => {
                         let s = ints(v).ok_or_else(|| ReadError::Invalid {
                             what: format!("{path}: primvars:tuft:source is not an int array"),
@@ -404,13 +412,13 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
             }
             _ => {}
         }
-        push_children(data, &path, world, scope, &mut stack);
+        push_children(data, &path, world, scope, &mut stack)?;
     }
     if sampled {
         warnings.push("time-sampled points: the first sample is used".into());
     }
     let scalp = pick_scalp(meshes, &layers, &mut warnings)?;
-    let meters_per_unit = match field(data, &root, "metersPerUnit") {
+    let meters_per_unit = match field(data, &root, "metersPerUnit")? {
         Some(Value::Double(m)) if m.is_finite() && m > 0.0 => Some(m),
         Some(Value::Float(m)) if m.is_finite() && m > 0.0 => Some(m as f64),
         _ => None,
@@ -430,8 +438,8 @@ fn push_children(
     world: DMat4,
     scope: Scope,
     stack: &mut Vec<(sdf::Path, DMat4, Scope)>,
-) {
-    if let Some(Value::TokenVec(children)) = field(data, path, ChildrenKey::PrimChildren.as_str()) {
+) -> Result<(), ReadError> {
+    if let Some(Value::TokenVec(children)) = field(data, path, ChildrenKey::PrimChildren.as_str())? {
         for c in children.iter().rev() {
             if let Ok(p) = path.append_path(c.as_str()) {
                 if data.has_spec(&p) {
@@ -440,6 +448,7 @@ fn push_children(
             }
         }
     }
+    Ok(())
 }
 
 fn transform_points(world: &DMat4, pts: &[DVec3], path: &sdf::Path) -> Result<Vec<f32>, ReadError> {
@@ -462,19 +471,19 @@ fn read_mesh_prim(
     world: &DMat4,
     sampled: &mut bool,
 ) -> Result<Option<RawMesh>, ReadError> {
-    let Some((pv, s)) = attr(data, path, "points") else {
+    let Some((pv, s)) = attr(data, path, "points")? else {
         return Ok(None);
     };
     *sampled |= s;
     let pts = points3(pv).ok_or_else(|| ReadError::Invalid {
         what: format!("{path}: points is not a point3f[] array"),
     })?;
-    let counts = attr(data, path, "faceVertexCounts")
+    let counts = attr(data, path, "faceVertexCounts")?
         .and_then(|(v, _)| ints(v))
         .ok_or_else(|| ReadError::Invalid {
             what: format!("{path}: Mesh without faceVertexCounts"),
         })?;
-    let indices = attr(data, path, "faceVertexIndices")
+    let indices = attr(data, path, "faceVertexIndices")?
         .and_then(|(v, _)| ints(v))
         .ok_or_else(|| ReadError::Invalid {
             what: format!("{path}: Mesh without faceVertexIndices"),
@@ -508,7 +517,7 @@ fn read_mesh_prim(
         raw.end_face();
     }
     // A left-handed mesh flips its winding so normals point the same way.
-    if let Some(Value::Token(o)) = attr(data, path, "orientation").map(|(v, _)| v) {
+    if let Some(Value::Token(o)) = attr(data, path, "orientation")?.map(|(v, _)| v) {
         if o.as_str() == "leftHanded" {
             for w in raw.face_offsets.windows(2) {
                 raw.face_vertices[w[0] as usize..w[1] as usize].reverse();
@@ -526,14 +535,14 @@ fn read_curves_prim(
     world: &DMat4,
     sampled: &mut bool,
 ) -> Result<(crate::CurveSet, usize), ReadError> {
-    let Some((pv, s)) = attr(data, path, "points") else {
+    let Some((pv, s)) = attr(data, path, "points")? else {
         return Ok((crate::CurveSet::empty(), 0));
     };
     *sampled |= s;
     let pts = points3(pv).ok_or_else(|| ReadError::Invalid {
         what: format!("{path}: points is not a point3f[] array"),
     })?;
-    let counts = attr(data, path, "curveVertexCounts")
+    let counts = attr(data, path, "curveVertexCounts")?
         .and_then(|(v, _)| ints(v))
         .ok_or_else(|| ReadError::Invalid {
             what: format!("{path}: BasisCurves without curveVertexCounts"),
@@ -547,14 +556,14 @@ fn read_curves_prim(
             ),
         });
     }
-    let get_token = |name: &str, default: &str| {
-        attr(data, path, name)
+    let get_token = |name: &str, default: &str| -> Result<String, ReadError> {
+        Ok(attr(data, path, name)?
             .and_then(|(v, _)| token(&v))
-            .unwrap_or_else(|| default.to_string())
+            .unwrap_or_else(|| default.to_string()))
     };
-    let ty = get_token("type", "cubic");
-    let basis = get_token("basis", "bezier");
-    let wrap = get_token("wrap", "nonperiodic");
+    let ty = get_token("type", "cubic")?;
+    let basis = get_token("basis", "bezier")?;
+    let wrap = get_token("wrap", "nonperiodic")?;
     if ty != "linear" && ty != "cubic" {
         return Err(ReadError::Unsupported {
             what: format!("{path}: curve type '{ty}'"),
