@@ -549,3 +549,16 @@ fn fuzz_tfx_no_strands_with_huge_points_per_strand() {
         assert!(d.layers.is_empty(), "{case}");
     }
 }
+
+#[test]
+fn fuzz_usda_deeply_nested_arrays_are_refused_quickly() {
+    // openusd's text parser is exponential in '[' depth (an OOM at 2 GB
+    // from a 432-byte file); deeper than any USD value is a syntax error.
+    let e = err(&fuzz_case("usda-nested-arrays.usda"), "x.usda");
+    assert!(e.contains("'[' nested more than 8 deep"), "{e}");
+    let deep = format!("#usda 1.0\n(\n x = {}{}\n)\n", "[".repeat(30), "]".repeat(30));
+    assert_eq!(err(deep.as_bytes(), "d.usda"), "line 3: '[' nested more than 8 deep: not a USD value");
+    // Brackets inside strings and comments do not count.
+    let ok = format!("#usda 1.0\n# {}\ndef Xform \"a\" (\n doc = \"{}\"\n)\n{{\n}}\n", "[".repeat(30), "[".repeat(30));
+    assert!(read(ok.as_bytes(), "ok.usda").is_ok());
+}

@@ -35,6 +35,7 @@ fn open(bytes: &[u8], format: Format) -> Result<Box<dyn AbstractData>, ReadError
             let text = std::str::from_utf8(bytes).map_err(|e| ReadError::Invalid {
                 what: format!("USD text is not UTF-8 (byte {})", e.valid_up_to()),
             })?;
+            check_array_nesting(text)?;
             Ok(Box::new(openusd::usda::parse(text).map_err(usd_error)?))
         }
         Format::Usdc => {
@@ -52,6 +53,61 @@ fn open(bytes: &[u8], format: Format) -> Result<Box<dyn AbstractData>, ReadError
             what: format!("{} is not a USD encoding", other.name()),
         }),
     }
+}
+
+/// Deepest `[` nesting accepted in USD text. USD values nest arrays at most
+/// once (`[(x, y, z), …]`); openusd 0.6's parser takes time and memory
+/// exponential in the depth (found by fuzzing: 30 levels took 5 s and 440 MB).
+const MAX_ARRAY_NESTING: usize = 8;
+
+/// Rejects USD text whose `[` brackets (outside strings and comments) nest
+/// deeper than [`MAX_ARRAY_NESTING`], before the parser sees it.
+fn check_array_nesting(text: &str) -> Result<(), ReadError> {
+    let b = text.as_bytes();
+    let (mut i, mut depth, mut line) = (0usize, 0usize, 1usize);
+    while i < b.len() {
+        match b[i] {
+            b'\n' => line += 1,
+            b'#' if i > 0 => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            q @ (b'"' | b'\'') => {
+                let triple = b.len() >= i + 3 && b[i + 1] == q && b[i + 2] == q;
+                i += if triple { 3 } else { 1 };
+                while i < b.len() {
+                    if b[i] == b'\\' {
+                        i += 2;
+                        continue;
+                    }
+                    if b[i] == b'\n' {
+                        line += 1;
+                    }
+                    if b[i] == q && (!triple || (b.len() >= i + 3 && b[i + 1] == q && b[i + 2] == q)) {
+                        i += if triple { 3 } else { 1 };
+                        break;
+                    }
+                    i += 1;
+                }
+                continue;
+            }
+            b'[' => {
+                depth += 1;
+                if depth > MAX_ARRAY_NESTING {
+                    return Err(ReadError::Syntax {
+                        line,
+                        message: format!("'[' nested more than {MAX_ARRAY_NESTING} deep: not a USD value"),
+                    });
+                }
+            }
+            b']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        i += 1;
+    }
+    Ok(())
 }
 
 /// Checks a `.usdc` bootstrap header before openusd reads it: the magic,
