@@ -1,4 +1,6 @@
 import { test, expect } from '@playwright/test';
+import { execFileSync } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
 import { ViewportPage } from './ViewportPage.mjs';
 import { FilesPage, FIXTURES, gridGlb, hairGrid } from './FilesPage.mjs';
 
@@ -69,6 +71,15 @@ test('exports the groom on show as USD with its style guides, and opens the expo
   expect(text.startsWith('#usda 1.0')).toBe(true);
   expect(text).toContain('custom string tuft:role = "scalp"');
   expect(text).toContain('primvars:tuft:source');
+  // Pixar's usd-core opens the browser's export: the scalp, every layer and its style layer.
+  mkdirSync('test-results', { recursive: true });
+  writeFileSync('test-results/export.usda', Buffer.from(usda));
+  const [seen] = JSON.parse(execFileSync('python3', ['tests/usd/inspect_usd.py', 'test-results/export.usda'], { encoding: 'utf8' }));
+  expect(seen.errors).toEqual([]);
+  const curves = seen.prims.filter((p) => p.type === 'BasisCurves');
+  expect(curves.filter((p) => p['tuft:role'] === 'sim').map((p) => p.curves)).toEqual(s.layers.map((l) => l.curves));
+  expect(curves.filter((p) => p['tuft:role'] === 'style').reduce((n, p) => n + p.curves, 0)).toBe(s.stats.styleGuidesDrawn);
+  expect(seen.prims.find((p) => p.type === 'Mesh').points).toBe(s.stats.scalpVertices);
   // The download button hands over a file named after the groom.
   const download = page.waitForEvent('download');
   await files.exportUsda.click();
