@@ -34,8 +34,8 @@ pub struct Document {
 }
 
 /// A groom ready for the numerics: the [`Groom`], its style guides per layer
-/// (sorted sim-guide indices), and for each style layer of the file, the
-/// file order of its curves as indices into those sorted lists.
+/// (sorted sim-guide indices, as the style mover takes them), and the
+/// warnings of binding it.
 #[derive(Clone, Debug)]
 pub struct LoadedGroom {
     pub groom: Groom,

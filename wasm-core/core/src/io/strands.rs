@@ -11,8 +11,6 @@ pub struct Strands {
     points: Vec<f32>,
     /// Strands skipped because they had 0 or 1 points.
     pub skipped_short: usize,
-    /// File index of each kept strand (for messages and per-strand data).
-    pub kept: Vec<u32>,
     read: u32,
 }
 
@@ -53,7 +51,6 @@ impl Strands {
             });
         }
         self.offsets.push(n as u32);
-        self.kept.push(index);
         Ok(())
     }
 

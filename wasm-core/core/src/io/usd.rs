@@ -521,38 +521,50 @@ fn transform_points(world: &DMat4, pts: &[DVec3], path: &sdf::Path) -> Result<Ve
     Ok(out)
 }
 
+/// A point-based prim's `points` (`None` when it has none); notes whether
+/// they came from a time sample.
+fn read_points(data: &dyn AbstractData, path: &sdf::Path, sampled: &mut bool) -> Result<Option<Vec<DVec3>>, ReadError> {
+    let Some((pv, s)) = attr(data, path, "points")? else {
+        return Ok(None);
+    };
+    *sampled |= s;
+    points3(pv).map(Some).ok_or_else(|| ReadError::Invalid {
+        what: format!("{path}: points is not a point3f[] array"),
+    })
+}
+
+/// A required int array attribute of a `schema` prim.
+fn int_array(data: &dyn AbstractData, path: &sdf::Path, name: &str, schema: &str) -> Result<Vec<i64>, ReadError> {
+    attr(data, path, name)?
+        .and_then(|(v, _)| ints(v))
+        .ok_or_else(|| ReadError::Invalid {
+            what: format!("{path}: {schema} without {name}"),
+        })
+}
+
+/// Per-element counts must be non-negative and add up to the `items` there are.
+fn check_counts(path: &sdf::Path, name: &str, counts: &[i64], items: usize, what: &str) -> Result<(), ReadError> {
+    let total: i64 = counts.iter().map(|&c| c.max(0)).sum();
+    if counts.iter().any(|&c| c < 0) || total != items as i64 {
+        return Err(ReadError::Invalid {
+            what: format!("{path}: {name} add up to {total}, but there are {items} {what}"),
+        });
+    }
+    Ok(())
+}
+
 fn read_mesh_prim(
     data: &dyn AbstractData,
     path: &sdf::Path,
     world: &DMat4,
     sampled: &mut bool,
 ) -> Result<Option<RawMesh>, ReadError> {
-    let Some((pv, s)) = attr(data, path, "points")? else {
+    let Some(pts) = read_points(data, path, sampled)? else {
         return Ok(None);
     };
-    *sampled |= s;
-    let pts = points3(pv).ok_or_else(|| ReadError::Invalid {
-        what: format!("{path}: points is not a point3f[] array"),
-    })?;
-    let counts = attr(data, path, "faceVertexCounts")?
-        .and_then(|(v, _)| ints(v))
-        .ok_or_else(|| ReadError::Invalid {
-            what: format!("{path}: Mesh without faceVertexCounts"),
-        })?;
-    let indices = attr(data, path, "faceVertexIndices")?
-        .and_then(|(v, _)| ints(v))
-        .ok_or_else(|| ReadError::Invalid {
-            what: format!("{path}: Mesh without faceVertexIndices"),
-        })?;
-    let total: i64 = counts.iter().map(|&c| c.max(0)).sum();
-    if counts.iter().any(|&c| c < 0) || total != indices.len() as i64 {
-        return Err(ReadError::Invalid {
-            what: format!(
-                "{path}: faceVertexCounts add up to {total}, but there are {} faceVertexIndices",
-                indices.len()
-            ),
-        });
-    }
+    let counts = int_array(data, path, "faceVertexCounts", "Mesh")?;
+    let indices = int_array(data, path, "faceVertexIndices", "Mesh")?;
+    check_counts(path, "faceVertexCounts", &counts, indices.len(), "faceVertexIndices")?;
     let mut raw = RawMesh {
         positions: transform_points(world, &pts, path)?,
         ..RawMesh::default()
@@ -591,27 +603,11 @@ fn read_curves_prim(
     world: &DMat4,
     sampled: &mut bool,
 ) -> Result<(crate::CurveSet, usize), ReadError> {
-    let Some((pv, s)) = attr(data, path, "points")? else {
+    let Some(pts) = read_points(data, path, sampled)? else {
         return Ok((crate::CurveSet::empty(), 0));
     };
-    *sampled |= s;
-    let pts = points3(pv).ok_or_else(|| ReadError::Invalid {
-        what: format!("{path}: points is not a point3f[] array"),
-    })?;
-    let counts = attr(data, path, "curveVertexCounts")?
-        .and_then(|(v, _)| ints(v))
-        .ok_or_else(|| ReadError::Invalid {
-            what: format!("{path}: BasisCurves without curveVertexCounts"),
-        })?;
-    let total: i64 = counts.iter().map(|&c| c.max(0)).sum();
-    if counts.iter().any(|&c| c < 0) || total != pts.len() as i64 {
-        return Err(ReadError::Invalid {
-            what: format!(
-                "{path}: curveVertexCounts add up to {total}, but there are {} points",
-                pts.len()
-            ),
-        });
-    }
+    let counts = int_array(data, path, "curveVertexCounts", "BasisCurves")?;
+    check_counts(path, "curveVertexCounts", &counts, pts.len(), "points")?;
     let get_token = |name: &str, default: &str| -> Result<String, ReadError> {
         Ok(attr(data, path, name)?
             .and_then(|(v, _)| token(&v))
