@@ -225,7 +225,7 @@ impl WasmGroom {
     #[wasm_bindgen(js_name = toDocument)]
     pub fn to_document(&self) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
-            inner: Document::from_groom(&self.inner, &self.style_guides, None, None).map_err(err)?,
+            inner: Document::from_groom(&self.inner, &self.style_guides, None).map_err(err)?,
         })
     }
 }
@@ -238,7 +238,7 @@ impl WasmStyleMover {
     #[wasm_bindgen(js_name = toDocument)]
     pub fn to_document(&self, groom: &WasmGroom) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
-            inner: Document::from_groom(&groom.inner, &groom.style_guides, Some(&self.out), None).map_err(err)?,
+            inner: Document::from_groom(&groom.inner, &groom.style_guides, Some(&self.out)).map_err(err)?,
         })
     }
 }

@@ -55,6 +55,16 @@ const PALETTE: [[f32; 3]; 8] = [
     [0.92, 0.88, 0.80],
 ];
 
+impl DocLayer {
+    /// The sim layer a style layer belongs to: its `tuft:layer`, else its
+    /// name without the `_style` suffix.
+    pub fn sim_layer_name(&self) -> String {
+        self.sim_layer
+            .clone()
+            .unwrap_or_else(|| self.name.strip_suffix("_style").unwrap_or(&self.name).to_string())
+    }
+}
+
 impl Document {
     /// A one-layer document (formats that hold one set of strands).
     pub fn single(format: Format, (curves, warnings): (CurveSet, Vec<String>), name: &str) -> Self {
@@ -141,12 +151,7 @@ impl Document {
         }
         let mut style_guides = vec![Vec::new(); groom_layers.len()];
         for s in style_layers {
-            let target = s.sim_layer.clone().unwrap_or_else(|| {
-                s.name
-                    .strip_suffix("_style")
-                    .unwrap_or(&s.name)
-                    .to_string()
-            });
+            let target = s.sim_layer_name();
             let Some(li) = groom_layers
                 .iter()
                 .position(|g| g.role == Role::Sim && g.name == target)
@@ -223,13 +228,12 @@ impl Document {
 
     /// The document of a groom: its scalp, each layer with `points` in place
     /// of its own where given (moved sim guides), and a style layer
-    /// `<layer>_style` for every layer with style guides, holding `style_points`
-    /// where given (sculpts) or the source sim guides' points.
+    /// `<layer>_style` for every layer with style guides, holding its source
+    /// sim guides' points (which equal the sculpts once moved: invariant I2).
     pub fn from_groom(
         groom: &Groom,
         style_guides: &[Vec<u32>],
         points: Option<&[Vec<f32>]>,
-        style_points: Option<&[Vec<f32>]>,
     ) -> Result<Self, ReadError> {
         let mut layers = Vec::new();
         for (li, l) in groom.layers.iter().enumerate() {
@@ -253,21 +257,6 @@ impl Document {
                     let n = curves.curve_len(s as usize);
                     pts.extend_from_slice(&curves.points()[3 * o..3 * (o + n)]);
                     offsets.push((pts.len() / 3) as u32);
-                }
-                if let Some(sp) = style_points.and_then(|p| p.get(li)) {
-                    if !sp.is_empty() {
-                        if sp.len() != pts.len() {
-                            return Err(ReadError::Invalid {
-                                what: format!(
-                                    "layer '{}': sculpt has {} values, the style guides {}",
-                                    l.name,
-                                    sp.len(),
-                                    pts.len()
-                                ),
-                            });
-                        }
-                        pts = sp.clone();
-                    }
                 }
                 Some(DocLayer {
                     name: format!("{}_style", l.name),

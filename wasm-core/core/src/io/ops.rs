@@ -20,7 +20,7 @@ pub fn select_style_guides(doc: Document, scalp: Option<PolyMesh>, percent: f64,
     let loaded = doc.into_groom(scalp)?;
     warnings.extend(loaded.warnings);
     let style = kmeans::select_style_guides(&loaded.groom, percent, seed)?;
-    let mut out = Document::from_groom(&loaded.groom, &style, None, None)?;
+    let mut out = Document::from_groom(&loaded.groom, &style, None)?;
     out.warnings = warnings;
     out.meters_per_unit = units;
     Ok(out)
@@ -97,7 +97,7 @@ pub fn move_groom(
                 ),
             });
         }
-        let target = l.sim_layer.clone().unwrap_or_else(|| l.name.trim_end_matches("_style").to_string());
+        let target = l.sim_layer_name();
         let li = groom
             .layers
             .iter()
