@@ -23,13 +23,19 @@ pub fn read_document(bytes: &[u8], name: &str) -> Result<WasmDocument, JsError> 
 impl WasmDocument {
     fn layer(&self, i: usize) -> Result<&io::DocLayer, JsError> {
         self.inner.layers.get(i).ok_or_else(|| {
-            JsError::new(&format!("layer index {i} does not exist (the document has {} layers)", self.inner.layers.len()))
+            JsError::new(&format!(
+                "layer index {i} does not exist (the document has {} layers)",
+                self.inner.layers.len()
+            ))
         })
     }
 }
 
 fn warnings_json(w: &[String]) -> String {
-    format!("[{}]", w.iter().map(|s| json_str(s)).collect::<Vec<_>>().join(","))
+    format!(
+        "[{}]",
+        w.iter().map(|s| json_str(s)).collect::<Vec<_>>().join(",")
+    )
 }
 
 #[wasm_bindgen]
@@ -40,7 +46,11 @@ impl WasmDocument {
     pub fn info_json(&self) -> String {
         let d = &self.inner;
         let scalp = match &d.scalp {
-            Some(m) => format!("{{\"vertices\":{},\"faces\":{}}}", m.vertex_count(), m.face_count()),
+            Some(m) => format!(
+                "{{\"vertices\":{},\"faces\":{}}}",
+                m.vertex_count(),
+                m.face_count()
+            ),
             None => "null".into(),
         };
         let layers: Vec<String> = d
@@ -94,7 +104,12 @@ impl WasmDocument {
     /// Replaces the scalp with a mesh given as flat arrays (a glTF mesh read
     /// by three.js in the browser).
     #[wasm_bindgen(js_name = setScalpMesh)]
-    pub fn set_scalp_mesh(&mut self, face_offsets: &[u32], face_vertices: &[u32], positions: &[f32]) -> Result<(), JsError> {
+    pub fn set_scalp_mesh(
+        &mut self,
+        face_offsets: &[u32],
+        face_vertices: &[u32],
+        positions: &[f32],
+    ) -> Result<(), JsError> {
         let raw = io::mesh_repair::RawMesh {
             face_offsets: face_offsets.to_vec(),
             face_vertices: face_vertices.to_vec(),
@@ -118,7 +133,13 @@ impl WasmDocument {
     #[wasm_bindgen(js_name = withStyleGuides)]
     pub fn with_style_guides(&self, percent: f64, seed: f64) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
-            inner: ops::select_style_guides(self.inner.clone(), None, percent, seed_from("seed", seed)?).map_err(err)?,
+            inner: ops::select_style_guides(
+                self.inner.clone(),
+                None,
+                percent,
+                seed_from("seed", seed)?,
+            )
+            .map_err(err)?,
         })
     }
 
@@ -149,7 +170,12 @@ impl WasmDocument {
 
     /// The groom plus explicit render-hair layers (about `count` hairs).
     #[wasm_bindgen(js_name = withRenderHairs)]
-    pub fn with_render_hairs(&self, count: f64, seed: f64, progress: Option<js_sys::Function>) -> Result<WasmDocument, JsError> {
+    pub fn with_render_hairs(
+        &self,
+        count: f64,
+        seed: f64,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
             inner: ops::render_hairs(
                 self.inner.clone(),
@@ -196,7 +222,9 @@ impl WasmMoveResult {
     /// Takes the moved document (once).
     #[wasm_bindgen(js_name = takeDocument)]
     pub fn take_document(&mut self) -> Result<WasmDocument, JsError> {
-        self.doc.take().ok_or_else(|| JsError::new("the moved document was already taken"))
+        self.doc
+            .take()
+            .ok_or_else(|| JsError::new("the moved document was already taken"))
     }
 }
 
@@ -215,7 +243,9 @@ impl WasmLoaded {
     }
     #[wasm_bindgen(js_name = takeGroom)]
     pub fn take_groom(&mut self) -> Result<WasmGroom, JsError> {
-        self.groom.take().ok_or_else(|| JsError::new("the groom was already taken"))
+        self.groom
+            .take()
+            .ok_or_else(|| JsError::new("the groom was already taken"))
     }
 }
 
@@ -238,7 +268,8 @@ impl WasmStyleMover {
     #[wasm_bindgen(js_name = toDocument)]
     pub fn to_document(&self, groom: &WasmGroom) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
-            inner: Document::from_groom(&groom.inner, &groom.style_guides, Some(&self.out)).map_err(err)?,
+            inner: Document::from_groom(&groom.inner, &groom.style_guides, Some(&self.out))
+                .map_err(err)?,
         })
     }
 }

@@ -7,6 +7,8 @@
 //! typed arrays (`&[f32]`), outputs are one copy out of wasm memory into a
 //! JS-owned typed array, which the worker then transfers without copying.
 
+use glam::{DMat4, DVec2};
+use tuft_core::brush::{self, Brush, BrushKind, ScreenView};
 use tuft_core::demo::{self, DemoParams};
 use tuft_core::groom::Groom;
 use tuft_core::interpolation::kernel::KernelVariant;
@@ -92,14 +94,21 @@ pub fn mesh_summary(
 #[wasm_bindgen(js_name = kmeans)]
 pub fn kmeans_points(points: &[f64], dim: usize, k: usize, seed: f64) -> Result<Vec<f64>, JsError> {
     if dim == 0 || points.len() % dim != 0 || points.is_empty() {
-        return Err(JsError::new(&format!("k-means points: {} values do not form rows of {dim}", points.len())));
+        return Err(JsError::new(&format!(
+            "k-means points: {} values do not form rows of {dim}",
+            points.len()
+        )));
     }
     if let Some(i) = points.iter().position(|x| !x.is_finite()) {
-        return Err(JsError::new(&format!("k-means points: value {i} is NaN or infinite")));
+        return Err(JsError::new(&format!(
+            "k-means points: value {i} is NaN or infinite"
+        )));
     }
     let n = points.len() / dim;
     if k == 0 || k > n {
-        return Err(JsError::new(&format!("k-means: k = {k} must be between 1 and the {n} points")));
+        return Err(JsError::new(&format!(
+            "k-means: k = {k} must be between 1 and the {n} points"
+        )));
     }
     let x = kmeans::Points::new(points.to_vec(), dim);
     let km = kmeans::kmeans(&x, k, seed_from("seed", seed)?);
@@ -317,14 +326,109 @@ impl WasmGroom {
         })
     }
 
+    /// Sets the style guides of one layer (sim-guide indices, sorted and
+    /// deduplicated) without a mover, e.g. to restore a saved session; build
+    /// the mover afterwards.
+    #[wasm_bindgen(js_name = setStyleGuides)]
+    pub fn set_style_guides(&mut self, layer: usize, indices: &[u32]) -> Result<Vec<u32>, JsError> {
+        let n = self.inner.layer(layer).map_err(err)?.curves.len();
+        if let Some(&s) = indices.iter().find(|&&s| s as usize >= n) {
+            return Err(JsError::new(&format!(
+                "style guide source {s} is not a sim guide of layer {layer} (it has {n})"
+            )));
+        }
+        let mut v = indices.to_vec();
+        v.sort_unstable();
+        v.dedup();
+        self.style_guides[layer] = v.clone();
+        Ok(v)
+    }
+
     /// Manual add/remove: sets the style guides of one layer (sim-guide
     /// indices) and updates `mover` for that layer only, keeping the sculpts
     /// of style guides that stay. Returns the layer's new style-guide list.
     #[wasm_bindgen(js_name = setLayerStyleGuides)]
-    pub fn set_layer_style_guides(&mut self, mover: &mut WasmStyleMover, layer: usize, indices: &[u32]) -> Result<Vec<u32>, JsError> {
-        let set = mover.mover.set_style_guides(&self.inner, layer, indices.to_vec()).map_err(err)?;
+    pub fn set_layer_style_guides(
+        &mut self,
+        mover: &mut WasmStyleMover,
+        layer: usize,
+        indices: &[u32],
+    ) -> Result<Vec<u32>, JsError> {
+        let set = mover
+            .mover
+            .set_style_guides(&self.inner, layer, indices.to_vec())
+            .map_err(err)?;
         self.style_guides[layer] = set.clone();
+        if mover.mover.layers[layer].is_none() {
+            // No style guides left: the layer's sim guides are their rest shape.
+            mover.out[layer].clone_from(&mover.current[layer]);
+        }
         Ok(set)
+    }
+
+    /// One sculpting brush step on style guides `guides` (indices into the
+    /// layer's style guides) of `layer`, seen through `view_proj` (world →
+    /// clip, 16 numbers column-major as three.js stores them). `params`:
+    /// `[width, height, centreX, centreY, deltaX, deltaY, radius, strength,
+    /// falloff, bend, ignoreRadius, symmetry]` (pixels; flags 0/1). Stores the
+    /// new sculpts in `mover` and moves the affected sim guides.
+    #[wasm_bindgen(js_name = brushStep)]
+    pub fn brush_step(
+        &self,
+        mover: &mut WasmStyleMover,
+        layer: usize,
+        guides: &[u32],
+        kind: &str,
+        view_proj: &[f64],
+        params: &[f64],
+    ) -> Result<WasmSculptStep, JsError> {
+        let kind = BrushKind::parse(kind).ok_or_else(|| {
+            JsError::new(&format!(
+                "brush '{kind}' is unknown; expected comb, grow, puff, smooth or rotate"
+            ))
+        })?;
+        let m: [f64; 16] = view_proj.try_into().map_err(|_| {
+            JsError::new(&format!(
+                "brush view matrix has {} numbers; expected 16",
+                view_proj.len()
+            ))
+        })?;
+        let p: [f64; 12] = params.try_into().map_err(|_| {
+            JsError::new(&format!(
+                "brush parameters have {} numbers; expected 12",
+                params.len()
+            ))
+        })?;
+        let view = ScreenView {
+            view_proj: DMat4::from_cols_array(&m),
+            width: p[0],
+            height: p[1],
+        };
+        let b = Brush {
+            kind,
+            center: DVec2::new(p[2], p[3]),
+            delta: DVec2::new(p[4], p[5]),
+            radius: p[6],
+            strength: p[7],
+            falloff: p[8],
+            bend: p[9],
+            ignore_radius: p[10] != 0.0,
+            symmetry: p[11] != 0.0,
+        };
+        let normals = render_hairs::guide_root_normals(&self.inner, layer).map_err(err)?;
+        let step = brush::sculpt(
+            mover.mover.layer_mut(layer).map_err(err)?,
+            guides,
+            &normals,
+            &view,
+            &b,
+        )
+        .map_err(err)?;
+        mover.apply_rows(layer, &step.rows)?;
+        Ok(WasmSculptStep {
+            style: step.style,
+            rows: step.rows,
+        })
     }
 
     /// Scatters about `count` render hairs and binds them to the sim guides.
@@ -378,6 +482,27 @@ impl WasmRenderHairs {
     }
     pub fn weights(&self) -> Vec<u16> {
         self.inner.weights.clone()
+    }
+}
+
+/// What one brush step changed.
+#[wasm_bindgen]
+pub struct WasmSculptStep {
+    style: Vec<u32>,
+    rows: Vec<u32>,
+}
+
+#[wasm_bindgen]
+impl WasmSculptStep {
+    /// Style guides whose sculpt changed (indices into the layer's style guides).
+    #[wasm_bindgen(getter)]
+    pub fn style(&self) -> Vec<u32> {
+        self.style.clone()
+    }
+    /// Sim guides that moved.
+    #[wasm_bindgen(getter)]
+    pub fn rows(&self) -> Vec<u32> {
+        self.rows.clone()
     }
 }
 
@@ -480,6 +605,64 @@ impl WasmStyleMover {
             .get(layer)
             .cloned()
             .ok_or_else(|| JsError::new(&format!("layer index {layer} does not exist")))
+    }
+    /// Sim-guide index of each style guide of `layer`.
+    #[wasm_bindgen(js_name = styleSources)]
+    pub fn style_sources(&self, layer: usize) -> Vec<u32> {
+        self.mover
+            .layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map_or_else(Vec::new, |l| l.style.clone())
+    }
+    /// Points per style guide of `layer` (0 without style guides).
+    #[wasm_bindgen(js_name = pointsPerStyleGuide)]
+    pub fn points_per_style_guide(&self, layer: usize) -> usize {
+        self.mover
+            .layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map_or(0, |l| l.points_per_style_guide())
+    }
+    /// Current sculpted points of style guides `guides` of `layer`, concatenated.
+    pub fn sculpts(&self, layer: usize, guides: &[u32]) -> Result<Vec<f32>, JsError> {
+        let l = self.mover.layer(layer).map_err(err)?;
+        let mut out = Vec::with_capacity(guides.len() * 3 * l.points_per_style_guide());
+        for &g in guides {
+            if g as usize >= l.style_count() {
+                return Err(JsError::new(&format!(
+                    "style guide {g} does not exist (layer {layer} has {})",
+                    l.style_count()
+                )));
+            }
+            out.extend(
+                l.sculpt(g as usize)
+                    .iter()
+                    .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
+            );
+        }
+        Ok(out)
+    }
+    /// Last moved points of sim guides `rows` of `layer`, concatenated in
+    /// row order (each with the layer's point count for that curve).
+    #[wasm_bindgen(js_name = movedRows)]
+    pub fn moved_rows(&self, layer: usize, rows: &[u32]) -> Result<Vec<f32>, JsError> {
+        let (off, out) = match (self.offsets.get(layer), self.out.get(layer)) {
+            (Some(o), Some(p)) => (o, p),
+            _ => return Err(JsError::new(&format!("layer index {layer} does not exist"))),
+        };
+        let n = off.len() - 1;
+        let mut v = Vec::new();
+        for &r in rows {
+            let r = r as usize;
+            if r >= n {
+                return Err(JsError::new(&format!(
+                    "sim guide {r} does not exist (layer {layer} has {n})"
+                )));
+            }
+            v.extend_from_slice(&out[3 * off[r] as usize..3 * off[r + 1] as usize]);
+        }
+        Ok(v)
     }
     /// Resets every sculpt of `layer` to the rest shape.
     #[wasm_bindgen(js_name = resetSculpt)]

@@ -819,9 +819,17 @@ mod size_tests {
 
     #[test]
     fn every_size_resolves_every_layer() {
-        for size in [1e-4, 0.001, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0] {
-            let g = generate(&DemoParams { size, ..DemoParams::default() }, &mut NoProgress)
-                .unwrap_or_else(|e| panic!("size {size}: {e}"));
+        for size in [
+            1e-4, 0.001, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0,
+        ] {
+            let g = generate(
+                &DemoParams {
+                    size,
+                    ..DemoParams::default()
+                },
+                &mut NoProgress,
+            )
+            .unwrap_or_else(|e| panic!("size {size}: {e}"));
             assert!(g.layers.iter().all(|l| l.curves.len() >= 3), "size {size}");
         }
     }

@@ -89,7 +89,11 @@ impl GuideIndex {
     /// Guides within distance `r` of `x` (any order).
     pub fn within(&self, x: DVec3, r: f64, out: &mut Vec<u32>) {
         out.clear();
-        out.extend(self.tree.locate_within_distance(x.to_array(), r * r).map(|g| g.data));
+        out.extend(
+            self.tree
+                .locate_within_distance(x.to_array(), r * r)
+                .map(|g| g.data),
+        );
     }
 
     /// Binds `x` using the guides listed in `candidates` (see [`Self::candidates`]),

@@ -39,7 +39,10 @@ impl Points {
         Self { data, dim }
     }
     pub fn from_vec3(p: &[DVec3]) -> Self {
-        Self { data: p.iter().flat_map(|x| x.to_array()).collect(), dim: 3 }
+        Self {
+            data: p.iter().flat_map(|x| x.to_array()).collect(),
+            dim: 3,
+        }
     }
     pub fn len(&self) -> usize {
         self.data.len() / self.dim
@@ -157,7 +160,10 @@ pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
             groups[j] = keep;
             radius[j] = rmax.sqrt();
         }
-        let r_new = moved.iter().fold(0.0f64, |m, &i| m.max(closest[i as usize])).sqrt();
+        let r_new = moved
+            .iter()
+            .fold(0.0f64, |m, &i| m.max(closest[i as usize]))
+            .sqrt();
         groups.push(moved);
         radius.push(r_new);
         chosen.push(c);
@@ -201,7 +207,11 @@ fn cluster_sums(x: &Points, labels: &[u32], sums: &mut [f64], counts: &mut [usiz
 
 /// `Σ_i |x_i − c_{label(i)}|²` (scikit-learn's `inertia_`).
 fn inertia(x: &Points, centers: &Points, labels: &[u32]) -> f64 {
-    labels.iter().enumerate().map(|(i, &l)| d2(x.row(i), centers.row(l as usize))).sum()
+    labels
+        .iter()
+        .enumerate()
+        .map(|(i, &l)| d2(x.row(i), centers.row(l as usize)))
+        .sum()
 }
 
 fn assign(x: &Points, centers: &Points, labels: &mut [u32]) -> bool {
@@ -237,8 +247,9 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
         // (and remove them from the cluster they leave), as scikit-learn does.
         let empty: Vec<usize> = (0..k).filter(|&c| counts[c] == 0).collect();
         if !empty.is_empty() {
-            let mut far: Vec<(f64, usize)> =
-                (0..n).map(|i| (d2(x.row(i), centers.row(labels[i] as usize)), i)).collect();
+            let mut far: Vec<(f64, usize)> = (0..n)
+                .map(|i| (d2(x.row(i), centers.row(labels[i] as usize)), i))
+                .collect();
             far.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
             for (&e, &(_, i)) in empty.iter().zip(&far) {
                 let old = labels[i] as usize;
@@ -270,7 +281,12 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
         }
     }
     let inertia = inertia(x, &centers, &labels);
-    KMeans { centers, labels, inertia, iterations }
+    KMeans {
+        centers,
+        labels,
+        inertia,
+        iterations,
+    }
 }
 
 /// Hamerly's accelerated Lloyd (Hamerly 2010, "Making k-means even faster"):
@@ -325,7 +341,9 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
                 new_centers.data[c * dim + d] = sums[c * dim + d] / counts[c] as f64;
             }
         }
-        let moved: Vec<f64> = (0..k).map(|c| d2(centers.row(c), new_centers.row(c)).sqrt()).collect();
+        let moved: Vec<f64> = (0..k)
+            .map(|c| d2(centers.row(c), new_centers.row(c)).sqrt())
+            .collect();
         let shift: f64 = moved.iter().map(|m| m * m).sum();
         centers = new_centers;
         // Bounds follow the centres.
@@ -378,7 +396,12 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
         }
     }
     let inertia = inertia(x, &centers, &labels);
-    KMeans { centers, labels, inertia, iterations }
+    KMeans {
+        centers,
+        labels,
+        inertia,
+        iterations,
+    }
 }
 
 /// k-means++ then Lloyd (accelerated by Hamerly's bounds).
@@ -402,7 +425,11 @@ pub fn representatives(x: &Points, km: &KMeans) -> Vec<u32> {
             best[c] = (d, i as u32);
         }
     }
-    let mut reps: Vec<u32> = best.into_iter().filter(|b| b.1 != u32::MAX).map(|b| b.1).collect();
+    let mut reps: Vec<u32> = best
+        .into_iter()
+        .filter(|b| b.1 != u32::MAX)
+        .map(|b| b.1)
+        .collect();
     reps.sort_unstable();
     reps
 }
@@ -414,16 +441,29 @@ pub fn split_count(k: usize, sizes: &[usize]) -> Vec<usize> {
     if n == 0 {
         return vec![0; sizes.len()];
     }
-    let exact: Vec<f64> = sizes.iter().map(|&s| k as f64 * s as f64 / n as f64).collect();
-    let mut out: Vec<usize> = exact.iter().zip(sizes).map(|(&e, &s)| (e.floor() as usize).max((s > 0) as usize).min(s)).collect();
+    let exact: Vec<f64> = sizes
+        .iter()
+        .map(|&s| k as f64 * s as f64 / n as f64)
+        .collect();
+    let mut out: Vec<usize> = exact
+        .iter()
+        .zip(sizes)
+        .map(|(&e, &s)| (e.floor() as usize).max((s > 0) as usize).min(s))
+        .collect();
     let mut order: Vec<usize> = (0..sizes.len()).collect();
-    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        (exact[b] - exact[b].floor())
+            .total_cmp(&(exact[a] - exact[a].floor()))
+            .then(a.cmp(&b))
+    });
     let mut total: usize = out.iter().sum();
     // Too many (the minimum of one per group): take back from the groups
     // furthest above their exact share, never below one.
     while total > k {
         let Some(g) = (0..sizes.len()).filter(|&g| out[g] > 1).max_by(|&a, &b| {
-            (out[a] as f64 - exact[a]).total_cmp(&(out[b] as f64 - exact[b])).then(b.cmp(&a))
+            (out[a] as f64 - exact[a])
+                .total_cmp(&(out[b] as f64 - exact[b]))
+                .then(b.cmp(&a))
         }) else {
             break;
         };
@@ -450,7 +490,10 @@ pub fn layer_regions(scalp: &PolyMesh, layer: &Layer) -> (Vec<u32>, usize) {
     let nf = scalp.face_count();
     let mut in_region = vec![false; nf];
     for f in 0..nf {
-        in_region[f] = topo.face(f).iter().any(|&v| layer.density.get(v as usize).is_some_and(|&d| d > 0.0));
+        in_region[f] = topo
+            .face(f)
+            .iter()
+            .any(|&v| layer.density.get(v as usize).is_some_and(|&d| d > 0.0));
     }
     for &t in &layer.roots.triangle {
         in_region[scalp.triangle_face(t as usize) as usize] = true;
@@ -493,7 +536,10 @@ pub fn covers_thin_part(roots: &[DVec3], normals: &[DVec3], spacing: f64) -> boo
     let mut near = Vec::new();
     for (i, &x) in roots.iter().enumerate() {
         index.within(x, spacing, &mut near);
-        if near.iter().any(|&g| normals[g as usize].dot(normals[i]) < -0.5) {
+        if near
+            .iter()
+            .any(|&g| normals[g as usize].dot(normals[i]) < -0.5)
+        {
             hits += 1;
         }
     }
@@ -512,7 +558,11 @@ pub enum Features {
 
 /// Style guides per layer at `percent` (0 < percent ≤ 100): the indices of
 /// the chosen sim guides of each sim layer (empty for other layers).
-pub fn select_style_guides(groom: &Groom, percent: f64, seed: u64) -> Result<Vec<Vec<u32>>, GroomError> {
+pub fn select_style_guides(
+    groom: &Groom,
+    percent: f64,
+    seed: u64,
+) -> Result<Vec<Vec<u32>>, GroomError> {
     select_style_guides_with(groom, percent, seed, Features::Auto)
 }
 
@@ -534,7 +584,13 @@ pub fn select_style_guides_with(
         let n = l.curves.len();
         let roots: Vec<DVec3> = (0..n).map(|c| l.curves.root(c)).collect();
         let normals: Vec<DVec3> = (0..n)
-            .map(|c| scalp.triangle_normal(l.roots.triangle[c] as usize, l.roots.uv[2 * c] as f64, l.roots.uv[2 * c + 1] as f64))
+            .map(|c| {
+                scalp.triangle_normal(
+                    l.roots.triangle[c] as usize,
+                    l.roots.uv[2 * c] as f64,
+                    l.roots.uv[2 * c + 1] as f64,
+                )
+            })
             .collect();
         let k = ((p * n as f64).round() as usize).clamp(1, n);
         let (region, regions) = layer_regions(scalp, l);
@@ -575,7 +631,11 @@ pub fn select_style_guides_with(
             }
             let x = Points::new(data, dim);
             let km = kmeans(&x, kr, hash3(seed, li as u64, r as u64));
-            chosen.extend(representatives(&x, &km).into_iter().map(|j| members[j as usize] as u32));
+            chosen.extend(
+                representatives(&x, &km)
+                    .into_iter()
+                    .map(|j| members[j as usize] as u32),
+            );
         }
         chosen.sort_unstable();
         out.push(chosen);

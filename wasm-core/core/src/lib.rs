@@ -8,6 +8,7 @@
 //! style guides ([`kmeans`]) → render-hair roots ([`scatter`]) bound to sim
 //! guides ([`kernel_interpolation`]) → GPU instance buffers ([`render_hairs`]).
 
+pub mod brush;
 pub mod curves;
 pub mod demo;
 pub mod error;

@@ -18,7 +18,11 @@ impl Stat {
         }
         v.sort_by(f64::total_cmp);
         let n = v.len();
-        Self { mean: v.iter().sum::<f64>() / n as f64, p95: v[((0.95 * (n - 1) as f64).round() as usize).min(n - 1)], max: v[n - 1] }
+        Self {
+            mean: v.iter().sum::<f64>() / n as f64,
+            p95: v[((0.95 * (n - 1) as f64).round() as usize).min(n - 1)],
+            max: v[n - 1],
+        }
     }
 }
 
@@ -43,10 +47,16 @@ pub struct Report {
 }
 
 /// Compares curves (`P` points each, xyz f32 or f64 as DVec3) over `guides`.
-pub fn compare(got: &[Vec<DVec3>], truth: &[Vec<DVec3>], guides: &[usize], below: Option<&dyn Fn(DVec3, f64) -> bool>) -> Report {
+pub fn compare(
+    got: &[Vec<DVec3>],
+    truth: &[Vec<DVec3>],
+    guides: &[usize],
+    below: Option<&dyn Fn(DVec3, f64) -> bool>,
+) -> Report {
     let mut shape = Vec::new();
     let mut len = Vec::new();
-    let (mut dir, mut ndir, mut det, mut ndet, mut tot, mut pen, mut npts) = (0.0, 0usize, 0.0, 0usize, 0.0, 0usize, 0usize);
+    let (mut dir, mut ndir, mut det, mut ndet, mut tot, mut pen, mut npts) =
+        (0.0, 0usize, 0.0, 0usize, 0.0, 0usize, 0usize);
     let turning = |c: &[DVec3], j: usize| {
         let (a, b) = (c[j] - c[j - 1], c[j + 1] - c[j]);
         a.angle_between(b)

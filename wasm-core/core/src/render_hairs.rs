@@ -16,9 +16,9 @@
 //! nothing) and, within a layer, ordered by a stable random key so that any
 //! prefix is a uniform subset: level of detail is a draw count.
 
+use crate::curves::CurveSet;
 use crate::error::GroomError;
 use crate::groom::Groom;
-use crate::curves::CurveSet;
 use crate::kernel_interpolation::{quantize_weights, rotate_min_arc, GuideIndex, K};
 use crate::progress::{Progress, SubProgress};
 use crate::scatter::scatter_in_triangle_order;
@@ -216,19 +216,34 @@ pub fn guide_root_normals(groom: &Groom, layer: usize) -> Result<Vec<f32>, Groom
 /// vertex shader evaluates: per layer, one curve of `points` points per
 /// hair (`points` ≥ 2; the layer's guide point count when 0). For renderers
 /// that want curves rather than guides plus bindings.
-pub fn expand(groom: &Groom, hairs: &RenderHairs, points: usize) -> Result<Vec<CurveSet>, GroomError> {
+pub fn expand(
+    groom: &Groom,
+    hairs: &RenderHairs,
+    points: usize,
+) -> Result<Vec<CurveSet>, GroomError> {
     let mut out = Vec::with_capacity(groom.layers.len());
     for (li, layer) in groom.layers.iter().enumerate() {
-        let (s, e) = (hairs.layer_start[li] as usize, hairs.layer_start[li + 1] as usize);
+        let (s, e) = (
+            hairs.layer_start[li] as usize,
+            hairs.layer_start[li + 1] as usize,
+        );
         if s == e {
             out.push(CurveSet::empty());
             continue;
         }
-        let p = if points == 0 { layer.curves.max_points().max(2) } else { points.max(2) };
+        let p = if points == 0 {
+            layer.curves.max_points().max(2)
+        } else {
+            points.max(2)
+        };
         let normals = guide_root_normals(groom, li)?;
         let normal = |g: u32| {
             let k = 3 * g as usize;
-            DVec3::new(normals[k] as f64, normals[k + 1] as f64, normals[k + 2] as f64)
+            DVec3::new(
+                normals[k] as f64,
+                normals[k + 1] as f64,
+                normals[k + 2] as f64,
+            )
         };
         let mut pts = Vec::with_capacity(3 * p * (e - s));
         for h in s..e {
@@ -251,16 +266,21 @@ pub fn expand(groom: &Groom, hairs: &RenderHairs, points: usize) -> Result<Vec<C
                     let fi = f * (len - 1) as f64;
                     let i0 = fi.floor() as usize;
                     let i1 = (i0 + 1).min(len - 1);
-                    let a = layer.curves.point(g, i0).lerp(layer.curves.point(g, i1), fi - i0 as f64);
+                    let a = layer
+                        .curves
+                        .point(g, i0)
+                        .lerp(layer.curves.point(g, i1), fi - i0 as f64);
                     q += w * rotate_min_arc(normal(g as u32), n, a - layer.curves.root(g));
                 }
                 pts.extend([q.x as f32, q.y as f32, q.z as f32]);
             }
         }
-        out.push(CurveSet::uniform(p as u32, pts).map_err(|error| GroomError::Curves {
-            layer: layer.name.clone(),
-            error,
-        })?);
+        out.push(
+            CurveSet::uniform(p as u32, pts).map_err(|error| GroomError::Curves {
+                layer: layer.name.clone(),
+                error,
+            })?,
+        );
     }
     Ok(out)
 }

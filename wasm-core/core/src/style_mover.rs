@@ -137,8 +137,17 @@ impl StyleMover {
         let frames = Frames::of_polymesh(&groom.scalp);
         let mut layers = Vec::with_capacity(groom.layers.len());
         for li in 0..groom.layers.len() {
-            progress.report("setting up the style mover", li as f32 / groom.layers.len() as f32);
-            layers.push(LayerMover::build(groom, li, &style_sets[li], &options, &frames)?);
+            progress.report(
+                "setting up the style mover",
+                li as f32 / groom.layers.len() as f32,
+            );
+            layers.push(LayerMover::build(
+                groom,
+                li,
+                &style_sets[li],
+                &options,
+                &frames,
+            )?);
         }
         progress.report("setting up the style mover", 1.0);
         Ok(Self { layers, options })
@@ -147,10 +156,19 @@ impl StyleMover {
     /// Replaces the style guides of one layer (manual add and remove): only
     /// that layer is refactored; style guides kept from the old set keep
     /// their sculpts. Returns the layer's new style-guide list.
-    pub fn set_style_guides(&mut self, groom: &Groom, layer: usize, mut style: Vec<u32>) -> Result<Vec<u32>, GroomError> {
+    pub fn set_style_guides(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
+        mut style: Vec<u32>,
+    ) -> Result<Vec<u32>, GroomError> {
         let l = groom.layer(layer)?;
         if let Some(&s) = style.iter().find(|&&s| s as usize >= l.curves.len()) {
-            return Err(GroomError::InvalidParameter { name: "style guide source", value: s as f64, expected: "an index of a sim guide of the layer" });
+            return Err(GroomError::InvalidParameter {
+                name: "style guide source",
+                value: s as f64,
+                expected: "an index of a sim guide of the layer",
+            });
         }
         style.sort_unstable();
         style.dedup();
@@ -163,7 +181,11 @@ impl StyleMover {
                 if let Ok(k) = old.style.binary_search(s) {
                     if old.sculpt(k) != old.rest(k) {
                         keep.push(g as u32);
-                        pts.extend(old.sculpt(k).iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]));
+                        pts.extend(
+                            old.sculpt(k)
+                                .iter()
+                                .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
+                        );
                     }
                 }
             }
@@ -176,15 +198,35 @@ impl StyleMover {
     }
 
     /// Adds sim guide `sim` of `layer` as a style guide.
-    pub fn add_style_guide(&mut self, groom: &Groom, layer: usize, sim: u32) -> Result<Vec<u32>, GroomError> {
-        let mut s = self.layers.get(layer).and_then(|l| l.as_ref()).map(|l| l.style.clone()).unwrap_or_default();
+    pub fn add_style_guide(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
+        sim: u32,
+    ) -> Result<Vec<u32>, GroomError> {
+        let mut s = self
+            .layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map(|l| l.style.clone())
+            .unwrap_or_default();
         s.push(sim);
         self.set_style_guides(groom, layer, s)
     }
 
     /// Removes the style guide made from sim guide `sim` of `layer`.
-    pub fn remove_style_guide(&mut self, groom: &Groom, layer: usize, sim: u32) -> Result<Vec<u32>, GroomError> {
-        let mut s = self.layers.get(layer).and_then(|l| l.as_ref()).map(|l| l.style.clone()).unwrap_or_default();
+    pub fn remove_style_guide(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
+        sim: u32,
+    ) -> Result<Vec<u32>, GroomError> {
+        let mut s = self
+            .layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map(|l| l.style.clone())
+            .unwrap_or_default();
         s.retain(|&x| x != sim);
         self.set_style_guides(groom, layer, s)
     }
@@ -211,11 +253,16 @@ impl StyleMover {
     }
 }
 
-
 impl LayerMover {
     /// Prefactors the mover of layer `li` for the style guides `style`
     /// (sim-guide indices); `None` for layers without sim guides or style guides.
-    fn build(groom: &Groom, li: usize, style: &[u32], options: &MoverOptions, frames: &Frames) -> Result<Option<Self>, GroomError> {
+    fn build(
+        groom: &Groom,
+        li: usize,
+        style: &[u32],
+        options: &MoverOptions,
+        frames: &Frames,
+    ) -> Result<Option<Self>, GroomError> {
         let layer = &groom.layers[li];
         if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
             return Ok(None);
@@ -358,7 +405,11 @@ enum SegXf {
     Identity,
     /// `R = F_b F_aᵀ` with `F_x = [x̂, û_x, x̂ × û_x]` (the UpRef rotation when
     /// the twist weight is 1): no trigonometry.
-    LookAt { a: [DVec3; 3], b: [DVec3; 3], s: f64 },
+    LookAt {
+        a: [DVec3; 3],
+        b: [DVec3; 3],
+        s: f64,
+    },
     /// The general UpRef rotation (twist faded near the normal).
     Matrix { r: DMat3, s: f64 },
 }
@@ -368,7 +419,9 @@ impl SegXf {
     fn apply(&self, e: DVec3) -> DVec3 {
         match self {
             SegXf::Identity => e,
-            SegXf::LookAt { a, b, s } => (b[0] * a[0].dot(e) + b[1] * a[1].dot(e) + b[2] * a[2].dot(e)) * *s,
+            SegXf::LookAt { a, b, s } => {
+                (b[0] * a[0].dot(e) + b[1] * a[1].dot(e) + b[2] * a[2].dot(e)) * *s
+            }
             SegXf::Matrix { r, s } => (*r * e) * *s,
         }
     }
@@ -390,7 +443,10 @@ fn look_at(x: DVec3) -> Option<[DVec3; 3]> {
 fn upref_xf(a: DVec3, b: DVec3, s: f64) -> SegXf {
     match (look_at(a), look_at(b)) {
         (Some(fa), Some(fb)) => SegXf::LookAt { a: fa, b: fb, s },
-        _ => SegXf::Matrix { r: upref_rotation(a, b), s },
+        _ => SegXf::Matrix {
+            r: upref_rotation(a, b),
+            s,
+        },
     }
 }
 
@@ -541,7 +597,11 @@ impl LayerMover {
         let mut hit = vec![false; self.sim_count()];
         for (k, &g) in guides.iter().enumerate() {
             if g as usize >= self.style.len() {
-                return Err(GroomError::InvalidParameter { name: "style guide", value: g as f64, expected: "an index of the layer's style guides" });
+                return Err(GroomError::InvalidParameter {
+                    name: "style guide",
+                    value: g as f64,
+                    expected: "an index of the layer's style guides",
+                });
             }
             self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
             for &r in &self.inverse[g as usize] {
@@ -691,8 +751,16 @@ impl LayerMover {
     /// `(fan triangle, u, v)` (surface mover only; `None` outside the layer's
     /// domain): per segment `d = Re ζ t1 + Im ζ t2 + η n`, rescaled to the
     /// interpolated length, accumulated from the point.
-    pub fn interpolated_at(&self, scalp: &crate::mesh::PolyMesh, triangle: usize, u: f64, v: f64) -> Option<(Vec<DVec3>, Vec<DVec3>)> {
-        let Weights::Surface(s) = &self.weights else { return None };
+    pub fn interpolated_at(
+        &self,
+        scalp: &crate::mesh::PolyMesh,
+        triangle: usize,
+        u: f64,
+        v: f64,
+    ) -> Option<(Vec<DVec3>, Vec<DVec3>)> {
+        let Weights::Surface(s) = &self.weights else {
+            return None;
+        };
         let (fr, w) = s.weights_at(scalp, triangle, u, v)?;
         let p0 = scalp.triangle_point(triangle, u, v);
         let decode = |enc: &[Enc]| {
@@ -770,13 +838,32 @@ impl LayerMover {
         out: &mut [f32],
     ) -> Result<(), GroomError> {
         if roots.len() != self.sim_count() {
-            return Err(GroomError::LengthMismatch { what: "root bindings of the posed layer", expected: self.sim_count(), got: roots.len() });
+            return Err(GroomError::LengthMismatch {
+                what: "root bindings of the posed layer",
+                expected: self.sim_count(),
+                got: roots.len(),
+            });
         }
-        if let Some(&t) = roots.triangle.iter().find(|&&t| t as usize >= posed.triangles().len()) {
-            return Err(GroomError::InvalidParameter { name: "root triangle", value: t as f64, expected: "a triangle of the posed scalp" });
+        if let Some(&t) = roots
+            .triangle
+            .iter()
+            .find(|&&t| t as usize >= posed.triangles().len())
+        {
+            return Err(GroomError::InvalidParameter {
+                name: "root triangle",
+                value: t as f64,
+                expected: "a triangle of the posed scalp",
+            });
         }
         let frames: Vec<Frame> = (0..roots.len())
-            .map(|i| crate::interpolation::root_frame(posed, roots.triangle[i] as usize, roots.uv[2 * i] as f64, roots.uv[2 * i + 1] as f64))
+            .map(|i| {
+                crate::interpolation::root_frame(
+                    posed,
+                    roots.triangle[i] as usize,
+                    roots.uv[2 * i] as f64,
+                    roots.uv[2 * i + 1] as f64,
+                )
+            })
             .collect();
         let rows: Vec<u32> = (0..self.sim_count() as u32).collect();
         self.apply_in_frames(offsets, current, out, &rows, Some(&frames))
@@ -879,7 +966,15 @@ impl LayerMover {
                     let mut w = b.weights;
                     if let KernelVariant::RotatedDelta { gate: true } = variant {
                         for k in 0..w.len() {
-                            w[k] *= nr.dot(posed.map_or(style_frames[b.guides[k] as usize], |fr| fr[self.style[b.guides[k] as usize] as usize]).n).max(0.0);
+                            w[k] *= nr
+                                .dot(
+                                    posed
+                                        .map_or(style_frames[b.guides[k] as usize], |fr| {
+                                            fr[self.style[b.guides[k] as usize] as usize]
+                                        })
+                                        .n,
+                                )
+                                .max(0.0);
                         }
                         let sum: f64 = w.iter().sum();
                         if sum > 0.0 {
@@ -898,7 +993,9 @@ impl LayerMover {
                             let g = b.guides[k] as usize;
                             let rest = self.rest(g);
                             let sc = self.sculpt(g);
-                            let ng = posed.map_or(style_frames[g], |fr| fr[self.style[g] as usize]).n;
+                            let ng = posed
+                                .map_or(style_frames[g], |fr| fr[self.style[g] as usize])
+                                .n;
                             acc += w[k]
                                 * match variant {
                                     KernelVariant::WorldDelta => {
@@ -939,7 +1036,8 @@ impl LayerMover {
     #[inline]
     fn segment_valid(&self, a: Enc, b: Enc) -> bool {
         let eps2 = (1e-6 * self.mean_seg).powi(2);
-        a[0] * a[0] + a[1] * a[1] + a[2] * a[2] >= eps2 && b[0] * b[0] + b[1] * b[1] + b[2] * b[2] >= eps2
+        a[0] * a[0] + a[1] * a[1] + a[2] * a[2] >= eps2
+            && b[0] * b[0] + b[1] * b[1] + b[2] * b[2] >= eps2
     }
 
     /// `e ↦ s R e` between interpolated rest `a` and sculpt `b` (both valid).
@@ -973,15 +1071,30 @@ pub fn warp_to_pose(
     curves: &crate::curves::CurveSet,
 ) -> Result<Vec<f32>, GroomError> {
     if rest.topology() != posed.topology() {
-        return Err(GroomError::InvalidParameter { name: "posed scalp", value: posed.face_count() as f64, expected: "the rest scalp's topology (same faces, same vertex count)" });
+        return Err(GroomError::InvalidParameter {
+            name: "posed scalp",
+            value: posed.face_count() as f64,
+            expected: "the rest scalp's topology (same faces, same vertex count)",
+        });
     }
     if roots.len() != curves.len() {
-        return Err(GroomError::LengthMismatch { what: "root bindings (one per curve)", expected: curves.len(), got: roots.len() });
+        return Err(GroomError::LengthMismatch {
+            what: "root bindings (one per curve)",
+            expected: curves.len(),
+            got: roots.len(),
+        });
     }
     let mut out = Vec::with_capacity(curves.points().len());
     for c in 0..curves.len() {
-        let (t, u, v) = (roots.triangle[c] as usize, roots.uv[2 * c] as f64, roots.uv[2 * c + 1] as f64);
-        let (fa, fb) = (crate::interpolation::root_frame(rest, t, u, v), crate::interpolation::root_frame(posed, t, u, v));
+        let (t, u, v) = (
+            roots.triangle[c] as usize,
+            roots.uv[2 * c] as f64,
+            roots.uv[2 * c + 1] as f64,
+        );
+        let (fa, fb) = (
+            crate::interpolation::root_frame(rest, t, u, v),
+            crate::interpolation::root_frame(posed, t, u, v),
+        );
         let (xa, xb) = (rest.triangle_point(t, u, v), posed.triangle_point(t, u, v));
         for i in 0..curves.curve_len(c) {
             let q = xb + fb.to_world(fa.to_local(curves.point(c, i) - xa));
@@ -1047,9 +1160,7 @@ fn segment_map(nseg: usize, segs: usize, out: &mut Vec<usize>, pts: impl Iterato
     }
 }
 
-
-
-#[cfg(test)]
-mod tests;
 #[cfg(test)]
 mod protocol;
+#[cfg(test)]
+mod tests;

@@ -1,1 +1,2 @@
 export * from './tuft.js';
+export * from './session.js';

@@ -3,6 +3,7 @@ import { readFileSync } from 'node:fs';
 import { initTuft } from './tuft.js';
 
 export * from './tuft.js';
+export * from './session.js';
 
 /** Loads the wasm core synchronously from the package. */
 export async function initTuftNode(): Promise<void> {

@@ -201,6 +201,11 @@ export class Groom {
     return this.#g.styleGuides(layer);
   }
 
+  /** Sets a layer's style guides (sim-guide indices) without a mover; build one afterwards. */
+  setStyleGuides(layer: number, simGuides: Uint32Array): Uint32Array {
+    return this.#g.setStyleGuides(layer, simGuides);
+  }
+
   /**
    * Prefactors the hair style mover for the current style guides
    * (`selectStyleGuides` first). `method` "mover" is the surface-aware mover;
@@ -218,6 +223,35 @@ export class Groom {
    */
   setLayerStyleGuides(mover: StyleMover, layer: number, simGuides: Uint32Array): Uint32Array {
     return this.#g.setLayerStyleGuides(mover.wasm, layer, simGuides);
+  }
+
+  /**
+   * One sculpting brush step on style guides `guides` (indices into the
+   * layer's style guides) of `layer`: the core reads their sculpts from
+   * `mover`, applies the brush seen through `view`, stores the new sculpts
+   * and moves the affected sim guides (read them with `mover.movedRows`).
+   */
+  brush(mover: StyleMover, layer: number, guides: Uint32Array, brush: BrushStep, view: BrushView): { style: Uint32Array; rows: Uint32Array } {
+    const p = Float64Array.of(
+      view.width,
+      view.height,
+      brush.center[0],
+      brush.center[1],
+      brush.delta?.[0] ?? 0,
+      brush.delta?.[1] ?? 0,
+      brush.radius,
+      brush.strength,
+      brush.falloff ?? 0.5,
+      brush.bend ?? 0,
+      brush.ignoreRadius ? 1 : 0,
+      brush.symmetry ? 1 : 0,
+    );
+    const r = this.#g.brushStep(mover.wasm, layer, guides, brush.kind, Float64Array.from(view.viewProj), p);
+    try {
+      return { style: r.style, rows: r.rows };
+    } finally {
+      r.free();
+    }
   }
 
   /** Scatters about `count` render hairs over the layers' density maps and binds them to sim guides. */
@@ -242,6 +276,34 @@ export class Groom {
     this.#inner?.free();
     this.#inner = null;
   }
+}
+
+export type BrushKind = 'comb' | 'grow' | 'puff' | 'smooth' | 'rotate';
+
+/** One screen-space brush step (pixels, y down, origin top left of the viewport). */
+export interface BrushStep {
+  kind: BrushKind;
+  center: [number, number];
+  /** Pointer movement of this step (comb, rotate). */
+  delta?: [number, number];
+  radius: number;
+  /** In [0, 1]; for grow, negative shrinks. */
+  strength: number;
+  /** 0 hard edge … 1 smooth bell (default 0.5). */
+  falloff?: number;
+  /** Rotate: 0 rigid … 1 bend. */
+  bend?: number;
+  /** Full strength on every guide given (acting on a selection). */
+  ignoreRadius?: boolean;
+  /** Mirror the stroke across the creature's mid-plane x = 0. */
+  symmetry?: boolean;
+}
+
+/** The camera a stroke is seen through: world → clip matrix (column-major, as three.js) and the viewport size. */
+export interface BrushView {
+  viewProj: ArrayLike<number>;
+  width: number;
+  height: number;
 }
 
 export type MoverMethod = 'mover' | 'kernel-world' | 'kernel-rotated' | 'kernel-gated' | 'kernel-shape';
@@ -292,6 +354,21 @@ export class StyleMover {
   }
   resetSculpt(layer: number): void {
     this.#m.resetSculpt(layer);
+  }
+  /** Sim-guide index of each style guide of `layer`. */
+  styleSources(layer: number): Uint32Array {
+    return this.#m.styleSources(layer);
+  }
+  pointsPerStyleGuide(layer: number): number {
+    return this.#m.pointsPerStyleGuide(layer);
+  }
+  /** Current sculpts of style guides `guides` of `layer` (xyz, concatenated). */
+  sculpts(layer: number, guides: Uint32Array): Float32Array {
+    return this.#m.sculpts(layer, guides);
+  }
+  /** Last moved points of sim guides `rows` of `layer`, concatenated. */
+  movedRows(layer: number, rows: Uint32Array): Float32Array {
+    return this.#m.movedRows(layer, rows);
   }
   dispose(): void {
     this.#inner?.free();

@@ -301,7 +301,11 @@ impl Domain {
     pub fn corners_of(&self, orig: u32, p: DVec3) -> Option<Vec<(u32, f64)>> {
         let loc = self.locate(orig, p)?;
         let f = &self.faces[loc.face as usize];
-        Some(vec![(f[0], 1.0 - loc.u - loc.v), (f[loc.a], loc.u), (f[loc.a + 1], loc.v)])
+        Some(vec![
+            (f[0], 1.0 - loc.u - loc.v),
+            (f[loc.a], loc.u),
+            (f[loc.a + 1], loc.v),
+        ])
     }
 
     fn new_vertex(&mut self, p: DVec3, frame: &Frame) -> u32 {

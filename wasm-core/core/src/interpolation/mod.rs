@@ -132,8 +132,6 @@ impl std::fmt::Debug for Query {
     }
 }
 
-
-
 impl SurfaceInterpolation {
     /// Builds the weights of one layer. `roots` are the layer's sim-root
     /// bindings, `style` the sim-guide index of each style guide.
@@ -261,7 +259,12 @@ impl SurfaceInterpolation {
             style_frames,
             identity,
             report,
-            query: Some(Query { domain: dom, solver, free_index, style_of_vertex }),
+            query: Some(Query {
+                domain: dom,
+                solver,
+                free_index,
+                style_of_vertex,
+            }),
         })
     }
 
@@ -269,7 +272,13 @@ impl SurfaceInterpolation {
     /// guide, W, Ω)` at the scalp point `(fan triangle, u, v)`, in that
     /// point's root frame ([`root_frame`]). `None` outside the layer's domain.
     /// Costs one real and one complex solve per free corner of the point.
-    pub fn weights_at(&self, scalp: &PolyMesh, triangle: usize, u: f64, v: f64) -> Option<(Frame, Vec<(u32, f64, c64)>)> {
+    pub fn weights_at(
+        &self,
+        scalp: &PolyMesh,
+        triangle: usize,
+        u: f64,
+        v: f64,
+    ) -> Option<(Frame, Vec<(u32, f64, c64)>)> {
         let q = self.query.as_ref()?;
         let fr = root_frame(scalp, triangle, u, v);
         let p = scalp.triangle_point(triangle, u, v);
@@ -281,7 +290,13 @@ impl SurfaceInterpolation {
             if beta == 0.0 {
                 continue;
             }
-            let rho = transport(q.domain.frames.normal[vtx as usize], q.domain.frames.t1[vtx as usize], fr.n, fr.t1, fr.t2);
+            let rho = transport(
+                q.domain.frames.normal[vtx as usize],
+                q.domain.frames.t1[vtx as usize],
+                fr.n,
+                fr.t1,
+                fr.t2,
+            );
             let s = q.style_of_vertex[vtx as usize];
             if s != u32::MAX {
                 w[s as usize] += beta;
@@ -294,7 +309,13 @@ impl SurfaceInterpolation {
                 }
             }
         }
-        Some((fr, (0..m).filter(|&g| w[g] != 0.0 || c[g].norm() != 0.0).map(|g| (g as u32, w[g], c[g])).collect()))
+        Some((
+            fr,
+            (0..m)
+                .filter(|&g| w[g] != 0.0 || c[g].norm() != 0.0)
+                .map(|g| (g as u32, w[g], c[g]))
+                .collect(),
+        ))
     }
 }
 
@@ -348,7 +369,18 @@ fn solve_responses(
         .map_err(|_| solver_error("connection Laplacian is not positive definite"))?;
     llt.solve_in_place(br.as_mut());
     lltc.solve_in_place(bc.as_mut());
-    Ok((br, bc, Some(Solver { llt, lltc, uc_r, uc_c, n_free, m })))
+    Ok((
+        br,
+        bc,
+        Some(Solver {
+            llt,
+            lltc,
+            uc_r,
+            uc_c,
+            n_free,
+            m,
+        }),
+    ))
 }
 
 /// The factorizations of one layer's free block, kept for queries at
@@ -365,7 +397,11 @@ pub struct Solver {
 
 impl std::fmt::Debug for Solver {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Solver {{ free: {}, style guides: {} }}", self.n_free, self.m)
+        write!(
+            f,
+            "Solver {{ free: {}, style guides: {} }}",
+            self.n_free, self.m
+        )
     }
 }
 

@@ -50,7 +50,11 @@ pub(crate) fn fixture_groom_spread(
         let nrm = scalp.triangle_normal(s.triangle as usize, s.u, s.v);
         let t = tangent_from(nrm, DVec3::new(1.0, 0.3, 0.0));
         let b = nrm.cross(t);
-        let az = if spread > 0.0 { rng.range(-spread, spread) } else { 0.0 };
+        let az = if spread > 0.0 {
+            rng.range(-spread, spread)
+        } else {
+            0.0
+        };
         let dir_t = t * az.cos() + b * az.sin();
         let el = 35f64.to_radians();
         let side = nrm.cross(dir_t);
@@ -59,7 +63,11 @@ pub(crate) fn fixture_groom_spread(
         for k in 0..points {
             if k > 0 {
                 let u = k as f64 / (points - 1) as f64;
-                let wave = if straight(gi) { 0.0 } else { 0.25 * (8.0 * u + phase).sin() };
+                let wave = if straight(gi) {
+                    0.0
+                } else {
+                    0.25 * (8.0 * u + phase).sin()
+                };
                 let d = dir_t * el.cos() + nrm * el.sin() + side * wave;
                 p += d.normalize() * 0.01;
             }
@@ -187,20 +195,52 @@ fn coincident_style_roots_are_merged_and_reported() {
 #[test]
 fn decoding_at_any_surface_point_matches_the_stored_weights() {
     for curved in [false, true] {
-        let g = fixture_groom(grid_mesh(12, |x, y| if curved { 0.15 * (2.0 * x).sin() * y } else { 0.0 }), 200, 6, 21);
+        let g = fixture_groom(
+            grid_mesh(12, |x, y| {
+                if curved {
+                    0.15 * (2.0 * x).sin() * y
+                } else {
+                    0.0
+                }
+            }),
+            200,
+            6,
+            21,
+        );
         let style: Vec<u32> = (0..200).step_by(9).collect();
         let s = interp(&g, &style, usize::MAX);
         let roots = &g.layers[0].roots;
         for r in (0..200).step_by(7) {
-            let (t, u, v) = (roots.triangle[r] as usize, roots.uv[2 * r] as f64, roots.uv[2 * r + 1] as f64);
+            let (t, u, v) = (
+                roots.triangle[r] as usize,
+                roots.uv[2 * r] as f64,
+                roots.uv[2 * r + 1] as f64,
+            );
             let (fr, w) = s.weights_at(&g.scalp, t, u, v).expect("inside the domain");
             assert_eq!(fr, s.sim_frames[r]);
-            let stored: Vec<(u32, f64, c64)> = s.influences.row(r).map(|k| (s.influences.style[k], s.influences.w[k], s.influences.omega[k])).collect();
+            let stored: Vec<(u32, f64, c64)> = s
+                .influences
+                .row(r)
+                .map(|k| {
+                    (
+                        s.influences.style[k],
+                        s.influences.w[k],
+                        s.influences.omega[k],
+                    )
+                })
+                .collect();
             for (g_, wv, cv) in &w {
-                let (_, sw, sc) = stored.iter().find(|x| x.0 == *g_).copied().unwrap_or((0, 0.0, c64::new(0.0, 0.0)));
+                let (_, sw, sc) = stored.iter().find(|x| x.0 == *g_).copied().unwrap_or((
+                    0,
+                    0.0,
+                    c64::new(0.0, 0.0),
+                ));
                 // Sources of style guides bind to their vertex exactly; a query locates
                 // them like any point, so allow rounding there.
-                assert!((wv - sw).abs() < 1e-9 && (cv - sc).norm() < 1e-9, "root {r} style {g_}: {wv} vs {sw}");
+                assert!(
+                    (wv - sw).abs() < 1e-9 && (cv - sc).norm() < 1e-9,
+                    "root {r} style {g_}: {wv} vs {sw}"
+                );
             }
             let sum: f64 = w.iter().map(|x| x.1).sum();
             assert!((sum - 1.0).abs() < 1e-9);

@@ -59,9 +59,12 @@ impl DocLayer {
     /// The sim layer a style layer belongs to: its `tuft:layer`, else its
     /// name without the `_style` suffix.
     pub fn sim_layer_name(&self) -> String {
-        self.sim_layer
-            .clone()
-            .unwrap_or_else(|| self.name.strip_suffix("_style").unwrap_or(&self.name).to_string())
+        self.sim_layer.clone().unwrap_or_else(|| {
+            self.name
+                .strip_suffix("_style")
+                .unwrap_or(&self.name)
+                .to_string()
+        })
     }
 }
 
@@ -238,12 +241,14 @@ impl Document {
         let mut layers = Vec::new();
         for (li, l) in groom.layers.iter().enumerate() {
             let curves = match points.and_then(|p| p.get(li)) {
-                Some(p) => CurveSet::new(l.curves.offsets().to_vec(), p.clone()).map_err(|error| {
-                    ReadError::Curves {
-                        layer: l.name.clone(),
-                        error,
-                    }
-                })?,
+                Some(p) => {
+                    CurveSet::new(l.curves.offsets().to_vec(), p.clone()).map_err(|error| {
+                        ReadError::Curves {
+                            layer: l.name.clone(),
+                            error,
+                        }
+                    })?
+                }
                 None => l.curves.clone(),
             };
             let style = style_guides.get(li).cloned().unwrap_or_default();

@@ -63,7 +63,10 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
         }
     }
     if r.remaining() > 0 {
-        warnings.push(format!("{} trailing bytes after the arrays ignored", r.remaining()));
+        warnings.push(format!(
+            "{} trailing bytes after the arrays ignored",
+            r.remaining()
+        ));
     }
     let mut out = Strands::with_capacity(strands as usize, total as usize);
     let mut start = 0usize;

@@ -36,12 +36,18 @@ pub fn build(raw: RawMesh, warnings: &mut Vec<String>) -> Result<PolyMesh, ReadE
         positions,
     } = raw;
     if positions.len() % 3 != 0 {
-        return Err(ReadError::Mesh(crate::MeshError::PositionsNotXyz { len: positions.len() }));
+        return Err(ReadError::Mesh(crate::MeshError::PositionsNotXyz {
+            len: positions.len(),
+        }));
     }
     let vc = positions.len() / 3;
     let pos = |v: u32| {
         let i = v as usize * 3;
-        DVec3::new(positions[i] as f64, positions[i + 1] as f64, positions[i + 2] as f64)
+        DVec3::new(
+            positions[i] as f64,
+            positions[i + 1] as f64,
+            positions[i + 2] as f64,
+        )
     };
     let mut offsets = Vec::with_capacity(face_offsets.len().max(1));
     offsets.push(0u32);
@@ -52,7 +58,10 @@ pub fn build(raw: RawMesh, warnings: &mut Vec<String>) -> Result<PolyMesh, ReadE
         let (a, b) = (w[0] as usize, w[1] as usize);
         if a > b || b > face_vertices.len() {
             return Err(ReadError::Invalid {
-                what: format!("face {f}: corner range {a}..{b} is outside the {} corners", face_vertices.len()),
+                what: format!(
+                    "face {f}: corner range {a}..{b} is outside the {} corners",
+                    face_vertices.len()
+                ),
             });
         }
         face.clear();

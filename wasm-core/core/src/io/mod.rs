@@ -12,6 +12,7 @@
 //! whose message names the field or line that is wrong. Each has a fuzz target
 //! (`wasm-core/fuzz`).
 
+pub mod alembic;
 mod binary;
 pub mod document;
 pub mod hair;
@@ -24,7 +25,6 @@ pub mod strands;
 pub mod tfx;
 pub mod tfxmesh;
 pub mod usd;
-pub mod alembic;
 
 #[cfg(test)]
 mod tests;
@@ -176,7 +176,9 @@ fn magic_text(bytes: &[u8]) -> String {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ReadError {
     /// The name and bytes match no format Tuft reads.
-    UnknownFormat { name: String },
+    UnknownFormat {
+        name: String,
+    },
     /// The leading bytes are not the format's magic number.
     BadMagic {
         format: &'static str,
@@ -197,20 +199,32 @@ pub enum ReadError {
         available: u64,
     },
     /// A point coordinate is NaN or infinite.
-    NonFinite { what: String },
+    NonFinite {
+        what: String,
+    },
     /// A text line could not be parsed.
-    Syntax { line: usize, message: String },
+    Syntax {
+        line: usize,
+        message: String,
+    },
     /// Well-formed, but not something Tuft can use (for example an unknown
     /// curve basis).
-    Unsupported { what: String },
+    Unsupported {
+        what: String,
+    },
     /// Structurally wrong content (inconsistent counts, bad indices).
-    Invalid { what: String },
+    Invalid {
+        what: String,
+    },
     /// The file holds no curves at all (and is not a mesh file).
     NoCurves,
     /// Work that needs a scalp mesh got none.
     NoScalp,
     Mesh(MeshError),
-    Curves { layer: String, error: CurveError },
+    Curves {
+        layer: String,
+        error: CurveError,
+    },
     Groom(GroomError),
 }
 

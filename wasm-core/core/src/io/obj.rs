@@ -17,12 +17,12 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
         match it.next() {
             Some("v") => {
                 for axis in ["x", "y", "z"] {
-                    let x = it
-                        .next()
-                        .ok_or_else(|| syntax(line_no, format!("vertex has no {axis} coordinate")))?;
-                    let v: f32 = x
-                        .parse()
-                        .map_err(|_| syntax(line_no, format!("vertex {axis} '{x}' is not a number")))?;
+                    let x = it.next().ok_or_else(|| {
+                        syntax(line_no, format!("vertex has no {axis} coordinate"))
+                    })?;
+                    let v: f32 = x.parse().map_err(|_| {
+                        syntax(line_no, format!("vertex {axis} '{x}' is not a number"))
+                    })?;
                     if !v.is_finite() {
                         return Err(ReadError::NonFinite {
                             what: format!("line {line_no}: vertex {axis}"),
@@ -35,15 +35,18 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
                 let vertex_count = m.positions.len() / 3;
                 for corner in it {
                     let idx = corner.split('/').next().unwrap_or("");
-                    let k: i64 = idx
-                        .parse()
-                        .map_err(|_| syntax(line_no, format!("face index '{corner}' is not an integer")))?;
+                    let k: i64 = idx.parse().map_err(|_| {
+                        syntax(line_no, format!("face index '{corner}' is not an integer"))
+                    })?;
                     let v = if k > 0 {
                         k - 1
                     } else if k < 0 {
                         vertex_count as i64 + k
                     } else {
-                        return Err(syntax(line_no, "face index 0 (OBJ indices start at 1)".into()));
+                        return Err(syntax(
+                            line_no,
+                            "face index 0 (OBJ indices start at 1)".into(),
+                        ));
                     };
                     if v < 0 || v >= vertex_count as i64 {
                         return Err(syntax(

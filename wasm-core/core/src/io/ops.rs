@@ -14,7 +14,12 @@ use glam::DVec3;
 
 /// Picks style guides at `percent` of each sim layer by k-means and returns
 /// the groom with a style layer per sim layer (replacing any it had).
-pub fn select_style_guides(doc: Document, scalp: Option<PolyMesh>, percent: f64, seed: u64) -> Result<Document, ReadError> {
+pub fn select_style_guides(
+    doc: Document,
+    scalp: Option<PolyMesh>,
+    percent: f64,
+    seed: u64,
+) -> Result<Document, ReadError> {
     let mut warnings = doc.warnings.clone();
     let units = doc.meters_per_unit;
     let loaded = doc.into_groom(scalp)?;
@@ -84,7 +89,10 @@ pub fn move_groom(
             continue;
         }
         let Some(s) = sculpt.layers.iter().find(|s| s.name == l.name) else {
-            warnings.push(format!("style layer '{}' is not in the sculpt; left at rest", l.name));
+            warnings.push(format!(
+                "style layer '{}' is not in the sculpt; left at rest",
+                l.name
+            ));
             continue;
         };
         if s.curves.len() != l.curves.len() {
@@ -103,7 +111,10 @@ pub fn move_groom(
             .iter()
             .position(|g| g.role == Role::Sim && g.name == target)
             .ok_or_else(|| ReadError::Invalid {
-                what: format!("style layer '{}' names sim layer '{target}', which the groom does not have", l.name),
+                what: format!(
+                    "style layer '{}' names sim layer '{target}', which the groom does not have",
+                    l.name
+                ),
             })?;
         let sorted = &loaded.style_guides[li];
         let source = l.source.clone().unwrap_or_default();
@@ -111,15 +122,27 @@ pub fn move_groom(
         let mut guides = Vec::new();
         let mut pts = Vec::new();
         for (c, src) in source.iter().enumerate() {
-            let Ok(g) = sorted.binary_search(src) else { continue };
+            let Ok(g) = sorted.binary_search(src) else {
+                continue;
+            };
             let rest_len = lm.rest(g).len();
-            let curve: Vec<DVec3> = (0..s.curves.curve_len(c)).map(|k| s.curves.point(c, k)).collect();
+            let curve: Vec<DVec3> = (0..s.curves.curve_len(c))
+                .map(|k| s.curves.point(c, k))
+                .collect();
             let curve = resample(&curve, rest_len);
-            if curve.iter().zip(lm.rest(g)).any(|(a, b)| a.distance(*b) > 1e-6) {
+            if curve
+                .iter()
+                .zip(lm.rest(g))
+                .any(|(a, b)| a.distance(*b) > 1e-6)
+            {
                 report.sculpted += 1;
             }
             guides.push(g as u32);
-            pts.extend(curve.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]));
+            pts.extend(
+                curve
+                    .iter()
+                    .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
+            );
         }
         lm.set_sculpts(&guides, &pts)?;
         out_layers[di].curves = s.curves.clone();
@@ -129,21 +152,30 @@ pub fn move_groom(
         if li == usize::MAX || groom.layers[li].role != Role::Sim {
             continue;
         }
-        progress.report("moving sim guides", 0.6 + 0.4 * di as f32 / original.layers.len() as f32);
+        progress.report(
+            "moving sim guides",
+            0.6 + 0.4 * di as f32 / original.layers.len() as f32,
+        );
         let Ok(lm) = mover.layer(li) else { continue };
         let current = l.curves.points();
         let mut moved = current.to_vec();
         lm.apply(l.curves.offsets(), current, &mut moved)?;
         report.moved += (0..l.curves.len())
             .filter(|&c| {
-                let (a, b) = (3 * l.curves.offsets()[c] as usize, 3 * l.curves.offsets()[c + 1] as usize);
+                let (a, b) = (
+                    3 * l.curves.offsets()[c] as usize,
+                    3 * l.curves.offsets()[c + 1] as usize,
+                );
                 current[a..b] != moved[a..b]
             })
             .count();
-        out_layers[di].curves = CurveSet::new(l.curves.offsets().to_vec(), moved).map_err(|error| ReadError::Curves {
-            layer: l.name.clone(),
-            error,
-        })?;
+        out_layers[di].curves =
+            CurveSet::new(l.curves.offsets().to_vec(), moved).map_err(|error| {
+                ReadError::Curves {
+                    layer: l.name.clone(),
+                    error,
+                }
+            })?;
     }
     progress.report("moving sim guides", 1.0);
     Ok((

@@ -185,10 +185,9 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
             vertex_count = e.count;
             m.positions.reserve(3 * e.count);
         }
-        let face_list = e
-            .props
-            .iter()
-            .position(|p| p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index"));
+        let face_list = e.props.iter().position(|p| {
+            p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index")
+        });
         if is_face && face_list.is_none() {
             return Err(ReadError::Invalid {
                 what: "PLY face element needs a vertex_indices list".into(),
@@ -201,7 +200,10 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
                     let n = src.scalar(ct, &e.name)?;
                     if !(n >= 0.0 && n.fract() == 0.0 && n <= src.remaining() as f64) {
                         return Err(ReadError::Invalid {
-                            what: format!("PLY {} {k}: list length {n} is not possible here", e.name),
+                            what: format!(
+                                "PLY {} {k}: list length {n} is not possible here",
+                                e.name
+                            ),
                         });
                     }
                     for _ in 0..n as usize {

@@ -32,7 +32,10 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
     }
     let (curves, mut warnings) = out.into_curves();
     if r.remaining() > 0 {
-        warnings.push(format!("{} trailing bytes after the last strand ignored", r.remaining()));
+        warnings.push(format!(
+            "{} trailing bytes after the last strand ignored",
+            r.remaining()
+        ));
     }
     Ok((curves, warnings))
 }

@@ -6,7 +6,10 @@ use crate::curves::CurveSet;
 use crate::groom::{Role, Scope};
 
 fn fixture(path: &str) -> Vec<u8> {
-    let p = format!("{}/../../tests/fixtures/grooms/{path}", env!("CARGO_MANIFEST_DIR"));
+    let p = format!(
+        "{}/../../tests/fixtures/grooms/{path}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     std::fs::read(&p).unwrap_or_else(|e| panic!("fixture {p}: {e}"))
 }
 
@@ -15,7 +18,11 @@ fn small_curves() -> CurveSet {
     let mut pts = Vec::new();
     for (c, n) in [2, 3, 4].iter().enumerate() {
         for i in 0..*n {
-            pts.extend([c as f32 * 0.1 + 0.01, i as f32 * 0.37, -(c as f32) * 1.25e-3]);
+            pts.extend([
+                c as f32 * 0.1 + 0.01,
+                i as f32 * 0.37,
+                -(c as f32) * 1.25e-3,
+            ]);
         }
     }
     CurveSet::new(vec![0, 2, 5, 9], pts).unwrap()
@@ -80,7 +87,11 @@ fn ratboy_tfx4_and_tfxmesh() {
     assert_eq!(doc.layers[0].curves.max_points(), 32);
     let first = doc.layers[0].curves.root(0);
     assert!((first.x - -0.055161941796541214).abs() < 1e-7);
-    let (body, _) = read_mesh(&fixture("ratboy/Ratboy_body.tfxmesh"), "Ratboy_body.tfxmesh").unwrap();
+    let (body, _) = read_mesh(
+        &fixture("ratboy/Ratboy_body.tfxmesh"),
+        "Ratboy_body.tfxmesh",
+    )
+    .unwrap();
     assert_eq!(body.vertex_count(), 12909);
     assert!(body.face_count() > 25000);
     let g = doc.into_groom(Some(body)).unwrap();
@@ -108,10 +119,18 @@ fn hair_salon_and_tfx_round_trips_are_exact() {
 #[test]
 fn obj_and_ply_keep_polygons_of_any_degree() {
     // A pentagon next to a quad and a triangle.
-    let pos = vec![0., 0., 0., 1., 0., 0., 1.5, 0., 0.8, 0.5, 0., 1.4, -0.5, 0., 0.8, 2., 0., 0., 2., 0., 1.];
-    let m = crate::PolyMesh::new(vec![0, 5, 9, 12], vec![0, 1, 2, 3, 4, 1, 5, 6, 2, 6, 5, 1], pos.clone());
+    let pos = vec![
+        0., 0., 0., 1., 0., 0., 1.5, 0., 0.8, 0.5, 0., 1.4, -0.5, 0., 0.8, 2., 0., 0., 2., 0., 1.,
+    ];
+    let m = crate::PolyMesh::new(
+        vec![0, 5, 9, 12],
+        vec![0, 1, 2, 3, 4, 1, 5, 6, 2, 6, 5, 1],
+        pos.clone(),
+    );
     // Orientation: make the triangle consistent by construction check.
-    let m = m.unwrap_or_else(|_| crate::PolyMesh::new(vec![0, 5, 9], vec![0, 1, 2, 3, 4, 1, 5, 6, 2], pos).unwrap());
+    let m = m.unwrap_or_else(|_| {
+        crate::PolyMesh::new(vec![0, 5, 9], vec![0, 1, 2, 3, 4, 1, 5, 6, 2], pos).unwrap()
+    });
     let (o, _) = read_mesh(obj::write(&m).as_bytes(), "m.obj").unwrap();
     assert_eq!(o.topology(), m.topology());
     assert_eq!(o.positions(), m.positions());
@@ -170,7 +189,10 @@ fn tuft_document() -> Document {
 }
 
 fn assert_same(a: &Document, b: &Document) {
-    assert_eq!(a.scalp.as_ref().map(|m| m.topology().clone()), b.scalp.as_ref().map(|m| m.topology().clone()));
+    assert_eq!(
+        a.scalp.as_ref().map(|m| m.topology().clone()),
+        b.scalp.as_ref().map(|m| m.topology().clone())
+    );
     assert_eq!(
         a.scalp.as_ref().map(|m| m.positions().to_vec()),
         b.scalp.as_ref().map(|m| m.positions().to_vec())
@@ -189,7 +211,10 @@ fn usd_round_trips_in_usda_and_usdz() {
     let doc = tuft_document();
     let text = usd::write_usda(&doc).unwrap();
     assert!(text.starts_with("#usda 1.0"), "{}", &text[..40]);
-    assert!(text.contains("custom string tuft:role = \"scalp\""), "{text}");
+    assert!(
+        text.contains("custom string tuft:role = \"scalp\""),
+        "{text}"
+    );
     let a = read(text.as_bytes(), "g.usda").unwrap();
     assert_eq!(a.format, Format::Usda);
     assert_same(&doc, &a);
@@ -250,17 +275,30 @@ def Xform "World" (
 }
 "#;
     let doc = read(text.as_bytes(), "foreign.usda").unwrap();
-    let names: Vec<_> = doc.layers.iter().map(|l| (l.name.as_str(), l.scope)).collect();
+    let names: Vec<_> = doc
+        .layers
+        .iter()
+        .map(|l| (l.name.as_str(), l.scope))
+        .collect();
     assert_eq!(names, vec![("beard", Scope::Face), ("fuzz", Scope::Head)]);
     let beard = &doc.layers[0].curves;
     // One point curve skipped with a warning; 2 cubic bezier curves evaluated.
     assert_eq!(beard.len(), 2);
-    assert!(doc.warnings.iter().any(|w| w.contains("fewer than 2 points")), "{:?}", doc.warnings);
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains("fewer than 2 points")),
+        "{:?}",
+        doc.warnings
+    );
     assert_eq!(beard.curve_len(0), usd::CUBIC_SAMPLES + 1);
     assert_eq!(beard.curve_len(1), 2 * usd::CUBIC_SAMPLES + 1);
     // Bezier passes through its end points, translated by the parent Xform.
     assert_eq!(beard.point(0, 0).to_array(), [10.5, 0.0, 0.5]);
-    assert_eq!(beard.point(0, usd::CUBIC_SAMPLES).to_array(), [10.5, 3.0, 0.5]);
+    assert_eq!(
+        beard.point(0, usd::CUBIC_SAMPLES).to_array(),
+        [10.5, 3.0, 0.5]
+    );
     assert!((beard.point(1, 2 * usd::CUBIC_SAMPLES).x - 10.7).abs() < 1e-5);
     // The scalp is the mesh the roots lie on (Skin), not the Hat above it.
     let scalp = doc.scalp.as_ref().unwrap();
@@ -304,7 +342,10 @@ fn bad_input_gets_named_errors() {
     let hair = hair::write(&c);
     // Truncated.
     let e = err(&hair[..hair.len() - 5], "a.hair");
-    assert_eq!(e, "points: the file declares 9, but its size allows at most 8");
+    assert_eq!(
+        e,
+        "points: the file declares 9, but its size allows at most 8"
+    );
     let e = err(&hair[..100], "a.hair");
     assert!(e.starts_with("truncated: strand data"), "{e}");
     // Wrong magic.
@@ -315,7 +356,8 @@ fn bad_input_gets_named_errors() {
     assert!(err(b"", "a.tfx").contains("truncated"));
     assert!(err(b"\0\0\0\0", "a.tfx").contains("version 3.0 or 4.0"));
     assert!(err(b"x", "a.xyz").contains("unknown file format"));
-    assert!(err(b"Ogawa\xff\x01\x00", "a.abc").starts_with("unsupported: Alembic .abc files are recognised but not read"));
+    assert!(err(b"Ogawa\xff\x01\x00", "a.abc")
+        .starts_with("unsupported: Alembic .abc files are recognised but not read"));
     // Counts larger than the file / absurd declared sizes.
     let mut big = hair.clone();
     big[4..8].copy_from_slice(&u32::MAX.to_le_bytes());
@@ -335,7 +377,11 @@ fn bad_input_gets_named_errors() {
     // Faces with out-of-range indices are errors; repeated ones are dropped.
     let e = err(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "a.obj");
     assert!(e.contains("line 4") && e.contains("out of range"), "{e}");
-    let (m, w) = read_mesh(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 2 3\n", "a.obj").unwrap();
+    let (m, w) = read_mesh(
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 2 3\n",
+        "a.obj",
+    )
+    .unwrap();
     assert_eq!(m.face_count(), 1);
     assert!(w[0].contains("listing a vertex twice"), "{w:?}");
     // Curves with 0 or 1 points: skipped and counted.
@@ -345,15 +391,24 @@ fn bad_input_gets_named_errors() {
     one[0..4].copy_from_slice(&4i32.to_le_bytes());
     let d = read(&one, "a.data").unwrap();
     assert_eq!(d.layers[0].curves.len(), 3);
-    assert_eq!(d.warnings, vec!["1 strand(s) with fewer than 2 points skipped".to_string()]);
+    assert_eq!(
+        d.warnings,
+        vec!["1 strand(s) with fewer than 2 points skipped".to_string()]
+    );
     // A file of only short strands: an empty layer, dropped with a warning.
     let d = read(&[1i32.to_le_bytes(), 0i32.to_le_bytes()].concat(), "e.data").unwrap();
     assert!(d.layers.is_empty());
     assert!(d.warnings.iter().any(|w| w.contains("no curves")));
-    assert_eq!(d.into_groom(Some(grid_mesh(2))).unwrap_err(), ReadError::NoCurves);
+    assert_eq!(
+        d.into_groom(Some(grid_mesh(2))).unwrap_err(),
+        ReadError::NoCurves
+    );
     // USD with inconsistent counts.
     let e = err(b"#usda 1.0\ndef BasisCurves \"c\"\n{\n int[] curveVertexCounts = [3]\n point3f[] points = [(0,0,0),(0,1,0)]\n}\n", "c.usda");
-    assert!(e.contains("curveVertexCounts add up to 3, but there are 2 points"), "{e}");
+    assert!(
+        e.contains("curveVertexCounts add up to 3, but there are 2 points"),
+        "{e}"
+    );
     // No scalp for work that needs one.
     let d = read(&hair, "a.hair").unwrap();
     assert_eq!(d.into_groom(None).unwrap_err(), ReadError::NoScalp);
@@ -371,10 +426,14 @@ fn sintel() -> (Document, crate::PolyMesh) {
 fn style_guides_then_move_on_sintel() {
     let (doc, scalp) = sintel();
     let styled = ops::select_style_guides(doc, Some(scalp), 10.0, 7).unwrap();
-    let style = styled.layers.iter().find(|l| l.role == Role::Style).unwrap();
+    let style = styled
+        .layers
+        .iter()
+        .find(|l| l.role == Role::Style)
+        .unwrap();
     assert_eq!(style.name, "sintel_hair_style");
     assert_eq!(style.curves.len(), 23); // round(0.1 × 228)
-    // Through USD and back, the style layer is intact.
+                                        // Through USD and back, the style layer is intact.
     let back = read(usd::write_usda(&styled).unwrap().as_bytes(), "s.usda").unwrap();
     let style_back = back.layers.iter().find(|l| l.role == Role::Style).unwrap();
     assert_eq!(style_back, style);
@@ -385,8 +444,21 @@ fn style_guides_then_move_on_sintel() {
         ..back.clone()
     };
     let opts = crate::style_mover::MoverOptions::default();
-    let (same, report) = ops::move_groom(back.clone(), &sculpt, None, opts.clone(), &mut crate::progress::NoProgress).unwrap();
-    assert_eq!(report, ops::MoveReport { sculpted: 0, moved: 0 });
+    let (same, report) = ops::move_groom(
+        back.clone(),
+        &sculpt,
+        None,
+        opts.clone(),
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
+    assert_eq!(
+        report,
+        ops::MoveReport {
+            sculpted: 0,
+            moved: 0
+        }
+    );
     assert_eq!(same.layers[0].curves, back.layers[0].curves);
     // Lift the tips of every style guide: the sim guides follow, and a
     // style guide's own source reproduces the sculpt (invariant I2).
@@ -401,8 +473,18 @@ fn style_guides_then_move_on_sintel() {
         }
     }
     lifted.curves = CurveSet::new(c.offsets().to_vec(), pts).unwrap();
-    let sculpt = Document { layers: vec![lifted.clone()], ..sculpt };
-    let (moved, report) = ops::move_groom(back.clone(), &sculpt, None, opts, &mut crate::progress::NoProgress).unwrap();
+    let sculpt = Document {
+        layers: vec![lifted.clone()],
+        ..sculpt
+    };
+    let (moved, report) = ops::move_groom(
+        back.clone(),
+        &sculpt,
+        None,
+        opts,
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
     assert_eq!(report.sculpted, 23);
     assert!(report.moved > 200, "{report:?}");
     let src = style_back.source.as_ref().unwrap();
@@ -415,20 +497,40 @@ fn style_guides_then_move_on_sintel() {
     }
     // The kernel baseline runs behind the same call.
     let kernel = crate::style_mover::MoverOptions {
-        method: crate::style_mover::Method::Kernel(crate::interpolation::kernel::KernelVariant::RotatedDelta { gate: false }),
+        method: crate::style_mover::Method::Kernel(
+            crate::interpolation::kernel::KernelVariant::RotatedDelta { gate: false },
+        ),
         ..Default::default()
     };
-    let (k, _) = ops::move_groom(back, &sculpt, None, kernel, &mut crate::progress::NoProgress).unwrap();
+    let (k, _) = ops::move_groom(
+        back,
+        &sculpt,
+        None,
+        kernel,
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
     assert_ne!(k.layers[0].curves, moved.layers[0].curves);
 }
 
 #[test]
 fn explicit_render_hairs_grow_from_the_scalp() {
     let (doc, scalp) = sintel();
-    let out = ops::render_hairs(doc, Some(scalp.clone()), 2000, 1, &mut crate::progress::NoProgress).unwrap();
+    let out = ops::render_hairs(
+        doc,
+        Some(scalp.clone()),
+        2000,
+        1,
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
     let r = out.layers.iter().find(|l| l.role == Role::Render).unwrap();
     assert_eq!(r.name, "sintel_hair_render");
-    assert!((1800..=2200).contains(&r.curves.len()), "{}", r.curves.len());
+    assert!(
+        (1800..=2200).contains(&r.curves.len()),
+        "{}",
+        r.curves.len()
+    );
     assert_eq!(r.curves.max_points(), 32);
     let cp = crate::mesh::closest::ClosestPoint::new(&scalp);
     for c in (0..r.curves.len()).step_by(50) {
@@ -436,12 +538,18 @@ fn explicit_render_hairs_grow_from_the_scalp() {
     }
     // Written as USD, the render layer reads back as role render.
     let back = read(&usd::write_usdz(&out).unwrap(), "r.usdz").unwrap();
-    assert!(back.layers.iter().any(|l| l.role == Role::Render && l.curves == r.curves));
+    assert!(back
+        .layers
+        .iter()
+        .any(|l| l.role == Role::Render && l.curves == r.curves));
 }
 
 // Files written by Pixar's usd-core (tests/usd/make_fixtures.py).
 fn usd_fixture(name: &str) -> Vec<u8> {
-    let p = format!("{}/../../tests/fixtures/usd/{name}", env!("CARGO_MANIFEST_DIR"));
+    let p = format!(
+        "{}/../../tests/fixtures/usd/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     std::fs::read(&p).unwrap_or_else(|e| panic!("fixture {p}: {e}"))
 }
 
@@ -451,8 +559,18 @@ fn reads_usdc_and_usda_written_by_pixar_usd() {
     let c = read(&usd_fixture("tuft_groom.usdc"), "tuft_groom.usdc").unwrap();
     assert_eq!(c.format, Format::Usdc);
     assert_same(&a, &c);
-    let names: Vec<_> = c.layers.iter().map(|l| (l.name.as_str(), l.scope, l.role)).collect();
-    assert_eq!(names, vec![("whiskers", Scope::Face, Role::Sim), ("whiskers_style", Scope::Face, Role::Style)]);
+    let names: Vec<_> = c
+        .layers
+        .iter()
+        .map(|l| (l.name.as_str(), l.scope, l.role))
+        .collect();
+    assert_eq!(
+        names,
+        vec![
+            ("whiskers", Scope::Face, Role::Sim),
+            ("whiskers_style", Scope::Face, Role::Style)
+        ]
+    );
     assert_eq!(c.layers[0].curves.len(), 12);
     assert_eq!(c.layers[1].source, Some(vec![1, 6, 10]));
     assert_eq!(c.layers[1].sim_layer.as_deref(), Some("whiskers"));
@@ -466,8 +584,15 @@ fn foreign_usdc_xforms_bspline_and_time_samples() {
     let d = read(&usd_fixture("foreign.usdc"), "foreign.usdc").unwrap();
     assert_eq!(d.layers.len(), 1);
     let fur = &d.layers[0];
-    assert_eq!((fur.name.as_str(), fur.scope, fur.role), ("fur", Scope::Body, Role::Sim));
-    assert!(d.warnings.iter().any(|w| w.contains("time-sampled")), "{:?}", d.warnings);
+    assert_eq!(
+        (fur.name.as_str(), fur.scope, fur.role),
+        ("fur", Scope::Body, Role::Sim)
+    );
+    assert!(
+        d.warnings.iter().any(|w| w.contains("time-sampled")),
+        "{:?}",
+        d.warnings
+    );
     // Pinned bspline: the curve starts at its first control point, which the
     // Xform maps (scale 2, rotate Y 90°, translate y+2) to world space.
     let p = fur.curves.root(0);
@@ -484,7 +609,10 @@ fn foreign_usdc_xforms_bspline_and_time_samples() {
 // never a panic. FUZZING.md lists them.
 
 fn fuzz_case(name: &str) -> Vec<u8> {
-    let p = format!("{}/../../tests/fixtures/fuzz/{name}", env!("CARGO_MANIFEST_DIR"));
+    let p = format!(
+        "{}/../../tests/fixtures/fuzz/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     std::fs::read(&p).unwrap_or_else(|e| panic!("fixture {p}: {e}"))
 }
 
@@ -492,8 +620,13 @@ fn fuzz_case(name: &str) -> Vec<u8> {
 fn fuzz_usdc_fields_count_mismatch_is_an_error() {
     // A crate file whose FIELDS section decodes fewer fields than it
     // declares (openusd debug-asserts on it).
-    let e = read(&fuzz_case("usdc-fields-count-mismatch.usdc"), "x.usdc").map(|_| ()).unwrap_err();
-    assert!(e.to_string().starts_with("USD:") || e.to_string().contains("crate"), "{e}");
+    let e = read(&fuzz_case("usdc-fields-count-mismatch.usdc"), "x.usdc")
+        .map(|_| ())
+        .unwrap_err();
+    assert!(
+        e.to_string().starts_with("USD:") || e.to_string().contains("crate"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -505,7 +638,11 @@ fn fuzz_tfx_zero_points_per_strand_is_quick() {
     b[8..12].copy_from_slice(&0u32.to_le_bytes());
     let d = read(&b, "z.tfx").unwrap();
     assert!(d.layers.is_empty());
-    assert!(d.warnings[0].starts_with("4000000000 strand(s) with fewer than 2 points skipped"), "{:?}", d.warnings);
+    assert!(
+        d.warnings[0].starts_with("4000000000 strand(s) with fewer than 2 points skipped"),
+        "{:?}",
+        d.warnings
+    );
 }
 
 #[test]
@@ -521,14 +658,18 @@ fn usdc_older_than_0_4_is_named() {
 fn fuzz_usdc_huge_declared_size_is_an_error() {
     // A crate section that declares a 2^61-byte block: openusd 0.6 allocated
     // it (an abort in wasm); the patched reader fails at the end of the data.
-    let e = read(&fuzz_case("usdc-huge-declared-size.usdc"), "x.usdc").map(|_| ()).unwrap_err();
+    let e = read(&fuzz_case("usdc-huge-declared-size.usdc"), "x.usdc")
+        .map(|_| ())
+        .unwrap_err();
     assert!(e.to_string().starts_with("USD:"), "{e}");
 }
 
 #[test]
 fn fuzz_usdc_path_index_out_of_range_is_an_error() {
     // A PATHS section whose indices point past its tables.
-    let e = read(&fuzz_case("usdc-path-index-out-of-range.usdc"), "x.usdc").map(|_| ()).unwrap_err();
+    let e = read(&fuzz_case("usdc-path-index-out-of-range.usdc"), "x.usdc")
+        .map(|_| ())
+        .unwrap_err();
     assert!(e.to_string().starts_with("USD:"), "{e}");
 }
 
@@ -544,7 +685,10 @@ fn fuzz_usdc_token_index_out_of_range_is_an_error() {
 #[test]
 fn fuzz_tfx_no_strands_with_huge_points_per_strand() {
     // 0 strands × 2.4e9 points per strand: nothing to read, nothing allocated.
-    for case in ["tfx-no-strands-huge-points.tfx", "tfx3-no-strands-huge-points.tfx"] {
+    for case in [
+        "tfx-no-strands-huge-points.tfx",
+        "tfx3-no-strands-huge-points.tfx",
+    ] {
         let d = read(&fuzz_case(case), "x.tfx").unwrap();
         assert!(d.layers.is_empty(), "{case}");
     }
@@ -556,9 +700,20 @@ fn fuzz_usda_deeply_nested_arrays_are_refused_quickly() {
     // from a 432-byte file); deeper than any USD value is a syntax error.
     let e = err(&fuzz_case("usda-nested-arrays.usda"), "x.usda");
     assert!(e.contains("'[' nested more than 8 deep"), "{e}");
-    let deep = format!("#usda 1.0\n(\n x = {}{}\n)\n", "[".repeat(30), "]".repeat(30));
-    assert_eq!(err(deep.as_bytes(), "d.usda"), "line 3: '[' nested more than 8 deep: not a USD value");
+    let deep = format!(
+        "#usda 1.0\n(\n x = {}{}\n)\n",
+        "[".repeat(30),
+        "]".repeat(30)
+    );
+    assert_eq!(
+        err(deep.as_bytes(), "d.usda"),
+        "line 3: '[' nested more than 8 deep: not a USD value"
+    );
     // Brackets inside strings and comments do not count.
-    let ok = format!("#usda 1.0\n# {}\ndef Xform \"a\" (\n doc = \"{}\"\n)\n{{\n}}\n", "[".repeat(30), "[".repeat(30));
+    let ok = format!(
+        "#usda 1.0\n# {}\ndef Xform \"a\" (\n doc = \"{}\"\n)\n{{\n}}\n",
+        "[".repeat(30),
+        "[".repeat(30)
+    );
     assert!(read(ok.as_bytes(), "ok.usda").is_ok());
 }

@@ -45,11 +45,13 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
             vec![format!("{strands} strand(s) with fewer than 2 points skipped (the header gives {per} points per strand)")],
         ));
     }
-    let total = strands.checked_mul(per).ok_or_else(|| ReadError::CountTooLarge {
-        what: "points (strands × points per strand)".into(),
-        count: u64::MAX,
-        available: r.remaining() as u64 / (4 * stride),
-    })?;
+    let total = strands
+        .checked_mul(per)
+        .ok_or_else(|| ReadError::CountTooLarge {
+            what: "points (strands × points per strand)".into(),
+            count: u64::MAX,
+            available: r.remaining() as u64 / (4 * stride),
+        })?;
     r.check_count("points (strands × points per strand)", total, 4 * stride)?;
     let raw = r.f32s(stride as usize * total as usize, "positions")?;
     let mut out = Strands::with_capacity(strands as usize, total as usize);
@@ -82,7 +84,15 @@ pub fn write_v4(curves: &CurveSet) -> Result<Vec<u8>, ReadError> {
     let per = equal_length(curves)?;
     let mut out = Vec::with_capacity(V4_HEADER + 16 * curves.point_count());
     out.extend_from_slice(&4.0f32.to_le_bytes());
-    for v in [curves.len() as u32, per as u32, V4_HEADER as u32, 0, 0, 0, 0] {
+    for v in [
+        curves.len() as u32,
+        per as u32,
+        V4_HEADER as u32,
+        0,
+        0,
+        0,
+        0,
+    ] {
         out.extend_from_slice(&v.to_le_bytes());
     }
     out.resize(V4_HEADER, 0);

@@ -84,7 +84,9 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
                         if v >= vc {
                             return Err(ReadError::Syntax {
                                 line: ln,
-                                message: format!("triangle {k} refers to vertex {v}, but there are {vc}"),
+                                message: format!(
+                                    "triangle {k} refers to vertex {v}, but there are {vc}"
+                                ),
                             });
                         }
                         m.face_vertices.push(v as u32);

@@ -12,7 +12,9 @@
 use std::io::Cursor;
 
 use glam::{DMat4, DQuat, DVec3};
-use openusd::sdf::{self, AbstractData, ChildrenKey, FieldKey, SpecType, Specifier, Value, Variability};
+use openusd::sdf::{
+    self, AbstractData, ChildrenKey, FieldKey, SpecType, Specifier, Value, Variability,
+};
 
 use super::document::{DocLayer, Document};
 use super::mesh_repair::{self, RawMesh};
@@ -41,12 +43,13 @@ fn open(bytes: &[u8], format: Format) -> Result<Box<dyn AbstractData>, ReadError
         Format::Usdc => {
             check_crate_header(bytes)?;
             Ok(Box::new(
-            openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true).map_err(usd_error)?,
-        ))
+                openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true)
+                    .map_err(usd_error)?,
+            ))
         }
         Format::Usdz => {
-            let mut archive =
-                openusd::usdz::Archive::from_reader(Cursor::new(bytes.to_vec())).map_err(usd_error)?;
+            let mut archive = openusd::usdz::Archive::from_reader(Cursor::new(bytes.to_vec()))
+                .map_err(usd_error)?;
             archive.read_first_layer().map_err(usd_error)
         }
         other => Err(ReadError::Unsupported {
@@ -85,7 +88,9 @@ fn check_array_nesting(text: &str) -> Result<(), ReadError> {
                     if b[i] == b'\n' {
                         line += 1;
                     }
-                    if b[i] == q && (!triple || (b.len() >= i + 3 && b[i + 1] == q && b[i + 2] == q)) {
+                    if b[i] == q
+                        && (!triple || (b.len() >= i + 3 && b[i + 1] == q && b[i + 2] == q))
+                    {
                         i += if triple { 3 } else { 1 };
                         break;
                     }
@@ -98,7 +103,9 @@ fn check_array_nesting(text: &str) -> Result<(), ReadError> {
                 if depth > MAX_ARRAY_NESTING {
                     return Err(ReadError::Syntax {
                         line,
-                        message: format!("'[' nested more than {MAX_ARRAY_NESTING} deep: not a USD value"),
+                        message: format!(
+                            "'[' nested more than {MAX_ARRAY_NESTING} deep: not a USD value"
+                        ),
                     });
                 }
             }
@@ -129,10 +136,14 @@ fn check_crate_header(bytes: &[u8]) -> Result<(), ReadError> {
             what: format!("USD crate version {}.{}.{} (Tuft reads 0.4.0 and newer; re-save the file with a current USD)", v[0], v[1], v[2]),
         });
     }
-    let toc = r.u32("USD crate table of contents offset")? as u64 | (r.u32("USD crate table of contents offset")? as u64) << 32;
+    let toc = r.u32("USD crate table of contents offset")? as u64
+        | (r.u32("USD crate table of contents offset")? as u64) << 32;
     if toc < 88 || toc.saturating_add(8) > bytes.len() as u64 {
         return Err(ReadError::Invalid {
-            what: format!("USD crate table of contents at byte {toc} is outside the {}-byte file", bytes.len()),
+            what: format!(
+                "USD crate table of contents at byte {toc} is outside the {}-byte file",
+                bytes.len()
+            ),
         });
     }
     Ok(())
@@ -140,7 +151,11 @@ fn check_crate_header(bytes: &[u8]) -> Result<(), ReadError> {
 
 /// A prim's field, `None` when absent; an error when the file's data for it
 /// cannot be decoded.
-fn field(data: &dyn AbstractData, path: &sdf::Path, name: &str) -> Result<Option<Value>, ReadError> {
+fn field(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    name: &str,
+) -> Result<Option<Value>, ReadError> {
     data.try_field(path, name)
         .map(|v| v.map(|v| v.into_owned()))
         .map_err(|e| ReadError::Invalid {
@@ -150,7 +165,11 @@ fn field(data: &dyn AbstractData, path: &sdf::Path, name: &str) -> Result<Option
 
 /// An attribute's value: its default, else its first time sample (the flag
 /// says which).
-fn attr(data: &dyn AbstractData, prim: &sdf::Path, name: &str) -> Result<Option<(Value, bool)>, ReadError> {
+fn attr(
+    data: &dyn AbstractData,
+    prim: &sdf::Path,
+    name: &str,
+) -> Result<Option<(Value, bool)>, ReadError> {
     let Ok(p) = prim.append_property(name) else {
         return Ok(None);
     };
@@ -187,7 +206,10 @@ fn ints(v: Value) -> Option<Vec<i64>> {
 
 fn points3(v: Value) -> Option<Vec<DVec3>> {
     Some(match v {
-        Value::Vec3fVec(v) => v.into_iter().map(|p| DVec3::new(p.x as f64, p.y as f64, p.z as f64)).collect(),
+        Value::Vec3fVec(v) => v
+            .into_iter()
+            .map(|p| DVec3::new(p.x as f64, p.y as f64, p.z as f64))
+            .collect(),
         Value::Vec3dVec(v) => v.into_iter().map(|p| DVec3::new(p.x, p.y, p.z)).collect(),
         Value::Vec3hVec(v) => v
             .into_iter()
@@ -218,7 +240,11 @@ fn scalar(v: &Value) -> Option<f64> {
 /// The local transform of a prim from its `xformOpOrder`, and whether it
 /// resets the parent's transform. Column-vector convention: the first op in
 /// the order is the outermost.
-fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<String>) -> Result<(DMat4, bool), ReadError> {
+fn local_xform(
+    data: &dyn AbstractData,
+    prim: &sdf::Path,
+    warnings: &mut Vec<String>,
+) -> Result<(DMat4, bool), ReadError> {
     let Some((Value::TokenVec(order), _)) = attr(data, prim, "xformOpOrder")? else {
         return Ok((DMat4::IDENTITY, false));
     };
@@ -268,7 +294,9 @@ fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<Str
                 Value::Quatf(q) => Some(DMat4::from_quat(
                     DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64).normalize(),
                 )),
-                Value::Quatd(q) => Some(DMat4::from_quat(DQuat::from_xyzw(q.x, q.y, q.z, q.w).normalize())),
+                Value::Quatd(q) => Some(DMat4::from_quat(
+                    DQuat::from_xyzw(q.x, q.y, q.z, q.w).normalize(),
+                )),
                 _ => None,
             },
             // USD matrices are row-major for row vectors: as a flat array
@@ -281,7 +309,9 @@ fn local_xform(data: &dyn AbstractData, prim: &sdf::Path, warnings: &mut Vec<Str
         };
         match op_m {
             Some(om) => m *= if invert { om.inverse() } else { om },
-            None => warnings.push(format!("{prim}: xformOp '{name}' is not supported; ignored")),
+            None => warnings.push(format!(
+                "{prim}: xformOp '{name}' is not supported; ignored"
+            )),
         }
     }
     Ok((m, reset))
@@ -394,9 +424,13 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                 available: 1_000_000,
             });
         }
-        if matches!(field(data, &path, FieldKey::Specifier.as_str())?, Some(Value::Specifier(Specifier::Class)))
-            || matches!(field(data, &path, FieldKey::Active.as_str())?, Some(Value::Bool(false)))
-        {
+        if matches!(
+            field(data, &path, FieldKey::Specifier.as_str())?,
+            Some(Value::Specifier(Specifier::Class))
+        ) || matches!(
+            field(data, &path, FieldKey::Active.as_str())?,
+            Some(Value::Bool(false))
+        ) {
             continue;
         }
         let name = path.name().unwrap_or_default().to_string();
@@ -448,7 +482,9 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                     None => None,
                 };
                 if skipped > 0 {
-                    warnings.push(format!("{path}: {skipped} curve(s) with fewer than 2 points skipped"));
+                    warnings.push(format!(
+                        "{path}: {skipped} curve(s) with fewer than 2 points skipped"
+                    ));
                 }
                 if let (Some(src), true) = (&source, skipped > 0) {
                     if src.len() != curves.len() {
@@ -495,7 +531,8 @@ fn push_children(
     scope: Scope,
     stack: &mut Vec<(sdf::Path, DMat4, Scope)>,
 ) -> Result<(), ReadError> {
-    if let Some(Value::TokenVec(children)) = field(data, path, ChildrenKey::PrimChildren.as_str())? {
+    if let Some(Value::TokenVec(children)) = field(data, path, ChildrenKey::PrimChildren.as_str())?
+    {
         for c in children.iter().rev() {
             if let Ok(p) = path.append_path(c.as_str()) {
                 if data.has_spec(&p) {
@@ -523,7 +560,11 @@ fn transform_points(world: &DMat4, pts: &[DVec3], path: &sdf::Path) -> Result<Ve
 
 /// A point-based prim's `points` (`None` when it has none); notes whether
 /// they came from a time sample.
-fn read_points(data: &dyn AbstractData, path: &sdf::Path, sampled: &mut bool) -> Result<Option<Vec<DVec3>>, ReadError> {
+fn read_points(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    sampled: &mut bool,
+) -> Result<Option<Vec<DVec3>>, ReadError> {
     let Some((pv, s)) = attr(data, path, "points")? else {
         return Ok(None);
     };
@@ -534,7 +575,12 @@ fn read_points(data: &dyn AbstractData, path: &sdf::Path, sampled: &mut bool) ->
 }
 
 /// A required int array attribute of a `schema` prim.
-fn int_array(data: &dyn AbstractData, path: &sdf::Path, name: &str, schema: &str) -> Result<Vec<i64>, ReadError> {
+fn int_array(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    name: &str,
+    schema: &str,
+) -> Result<Vec<i64>, ReadError> {
     attr(data, path, name)?
         .and_then(|(v, _)| ints(v))
         .ok_or_else(|| ReadError::Invalid {
@@ -543,7 +589,13 @@ fn int_array(data: &dyn AbstractData, path: &sdf::Path, name: &str, schema: &str
 }
 
 /// Per-element counts must be non-negative and add up to the `items` there are.
-fn check_counts(path: &sdf::Path, name: &str, counts: &[i64], items: usize, what: &str) -> Result<(), ReadError> {
+fn check_counts(
+    path: &sdf::Path,
+    name: &str,
+    counts: &[i64],
+    items: usize,
+    what: &str,
+) -> Result<(), ReadError> {
     let total: i64 = counts.iter().map(|&c| c.max(0)).sum();
     if counts.iter().any(|&c| c < 0) || total != items as i64 {
         return Err(ReadError::Invalid {
@@ -564,7 +616,13 @@ fn read_mesh_prim(
     };
     let counts = int_array(data, path, "faceVertexCounts", "Mesh")?;
     let indices = int_array(data, path, "faceVertexIndices", "Mesh")?;
-    check_counts(path, "faceVertexCounts", &counts, indices.len(), "faceVertexIndices")?;
+    check_counts(
+        path,
+        "faceVertexCounts",
+        &counts,
+        indices.len(),
+        "faceVertexIndices",
+    )?;
     let mut raw = RawMesh {
         positions: transform_points(world, &pts, path)?,
         ..RawMesh::default()
@@ -577,7 +635,10 @@ fn read_mesh_prim(
             k += 1;
             if v < 0 || v as usize >= pts.len() {
                 return Err(ReadError::Invalid {
-                    what: format!("{path}: face {f} refers to point {v}, but there are {}", pts.len()),
+                    what: format!(
+                        "{path}: face {f} refers to point {v}, but there are {}",
+                        pts.len()
+                    ),
                 });
             }
             raw.face_vertices.push(v as u32);
@@ -623,7 +684,9 @@ fn read_curves_prim(
     }
     if ty == "cubic" && !["bezier", "bspline", "catmullRom"].contains(&basis.as_str()) {
         return Err(ReadError::Unsupported {
-            what: format!("{path}: cubic basis '{basis}' (Tuft reads bezier, bspline and catmullRom)"),
+            what: format!(
+                "{path}: cubic basis '{basis}' (Tuft reads bezier, bspline and catmullRom)"
+            ),
         });
     }
     let world_pts = transform_points(world, &pts, path)?;
@@ -674,7 +737,10 @@ fn pick_scalp(
             if !many {
                 return Ok(Some(mesh_repair::build(m.raw, warnings)?));
             }
-            warnings.push(format!("{}: mesh is not usable as a scalp; skipped", m.path));
+            warnings.push(format!(
+                "{}: mesh is not usable as a scalp; skipped",
+                m.path
+            ));
             continue;
         };
         let cp = ClosestPoint::new(&mesh);
@@ -710,7 +776,13 @@ fn pick_scalp(
 pub fn identifier(name: &str) -> String {
     let mut s: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if s.is_empty() || s.as_bytes()[0].is_ascii_digit() {
         s.insert(0, '_');
@@ -723,7 +795,13 @@ struct Writer {
 }
 
 impl Writer {
-    fn prim(&mut self, path: &sdf::Path, type_name: &str, children: Vec<String>, props: Vec<String>) {
+    fn prim(
+        &mut self,
+        path: &sdf::Path,
+        type_name: &str,
+        children: Vec<String>,
+        props: Vec<String>,
+    ) {
         let spec = self.data.create_spec(path.clone(), SpecType::Prim);
         spec.add(FieldKey::Specifier, Value::Specifier(Specifier::Def));
         spec.add(FieldKey::TypeName, Value::Token(type_name.into()));
@@ -759,7 +837,10 @@ impl Writer {
             spec.add(FieldKey::Custom, Value::Bool(true));
         }
         if uniform {
-            spec.add(FieldKey::Variability, Value::Variability(Variability::Uniform));
+            spec.add(
+                FieldKey::Variability,
+                Value::Variability(Variability::Uniform),
+            );
         }
         if let Some(i) = interpolation {
             spec.add("interpolation", Value::Token(i.into()));
@@ -772,22 +853,34 @@ fn vec3f(points: &[f32]) -> Value {
     Value::Vec3fVec(
         points
             .chunks_exact(3)
-            .map(|p| openusd::gf::Vec3f { x: p[0], y: p[1], z: p[2] })
+            .map(|p| openusd::gf::Vec3f {
+                x: p[0],
+                y: p[1],
+                z: p[2],
+            })
             .collect(),
     )
 }
 
 /// Builds the layer data of a document in the Tuft convention.
 fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
-    let mut w = Writer { data: sdf::Data::new() };
+    let mut w = Writer {
+        data: sdf::Data::new(),
+    };
     let root = sdf::Path::abs_root();
     let groom = sdf::path("/Groom").map_err(usd_error)?;
     {
         let spec = w.data.create_spec(root.clone(), SpecType::PseudoRoot);
-        spec.add(ChildrenKey::PrimChildren, Value::TokenVec(vec!["Groom".into()]));
+        spec.add(
+            ChildrenKey::PrimChildren,
+            Value::TokenVec(vec!["Groom".into()]),
+        );
         spec.add(FieldKey::DefaultPrim, Value::Token("Groom".into()));
         spec.add("upAxis", Value::Token("Y".into()));
-        spec.add("metersPerUnit", Value::Double(doc.meters_per_unit.unwrap_or(0.01)));
+        spec.add(
+            "metersPerUnit",
+            Value::Double(doc.meters_per_unit.unwrap_or(0.01)),
+        );
     }
     let scopes: Vec<Scope> = Scope::ALL
         .into_iter()
@@ -805,18 +898,66 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
             &p,
             "Mesh",
             Vec::new(),
-            ["faceVertexCounts", "faceVertexIndices", "points", "subdivisionScheme", "tuft:role"]
-                .map(String::from)
-                .to_vec(),
+            [
+                "faceVertexCounts",
+                "faceVertexIndices",
+                "points",
+                "subdivisionScheme",
+                "tuft:role",
+            ]
+            .map(String::from)
+            .to_vec(),
         );
         let t = m.topology();
-        let counts = (0..t.face_count()).map(|f| t.face(f).len() as i32).collect();
-        w.attr(&p, "faceVertexCounts", "int[]", Value::IntVec(counts), false, false, None)?;
+        let counts = (0..t.face_count())
+            .map(|f| t.face(f).len() as i32)
+            .collect();
+        w.attr(
+            &p,
+            "faceVertexCounts",
+            "int[]",
+            Value::IntVec(counts),
+            false,
+            false,
+            None,
+        )?;
         let idx = t.face_vertices().iter().map(|&v| v as i32).collect();
-        w.attr(&p, "faceVertexIndices", "int[]", Value::IntVec(idx), false, false, None)?;
-        w.attr(&p, "points", "point3f[]", vec3f(m.positions()), false, false, None)?;
-        w.attr(&p, "subdivisionScheme", "token", Value::Token("none".into()), false, true, None)?;
-        w.attr(&p, "tuft:role", "string", Value::String("scalp".into()), true, false, None)?;
+        w.attr(
+            &p,
+            "faceVertexIndices",
+            "int[]",
+            Value::IntVec(idx),
+            false,
+            false,
+            None,
+        )?;
+        w.attr(
+            &p,
+            "points",
+            "point3f[]",
+            vec3f(m.positions()),
+            false,
+            false,
+            None,
+        )?;
+        w.attr(
+            &p,
+            "subdivisionScheme",
+            "token",
+            Value::Token("none".into()),
+            false,
+            true,
+            None,
+        )?;
+        w.attr(
+            &p,
+            "tuft:role",
+            "string",
+            Value::String("scalp".into()),
+            true,
+            false,
+            None,
+        )?;
     }
     let mut used: Vec<String> = Vec::new();
     for s in &scopes {
@@ -858,21 +999,101 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
             w.prim(&lp, "BasisCurves", Vec::new(), props);
             let c = &l.curves;
             let counts = (0..c.len()).map(|i| c.curve_len(i) as i32).collect();
-            w.attr(&lp, "curveVertexCounts", "int[]", Value::IntVec(counts), false, false, None)?;
-            w.attr(&lp, "points", "point3f[]", vec3f(c.points()), false, false, None)?;
-            w.attr(&lp, "type", "token", Value::Token("linear".into()), false, true, None)?;
-            w.attr(&lp, "basis", "token", Value::Token("bezier".into()), false, true, None)?;
-            w.attr(&lp, "wrap", "token", Value::Token("nonperiodic".into()), false, true, None)?;
+            w.attr(
+                &lp,
+                "curveVertexCounts",
+                "int[]",
+                Value::IntVec(counts),
+                false,
+                false,
+                None,
+            )?;
+            w.attr(
+                &lp,
+                "points",
+                "point3f[]",
+                vec3f(c.points()),
+                false,
+                false,
+                None,
+            )?;
+            w.attr(
+                &lp,
+                "type",
+                "token",
+                Value::Token("linear".into()),
+                false,
+                true,
+                None,
+            )?;
+            w.attr(
+                &lp,
+                "basis",
+                "token",
+                Value::Token("bezier".into()),
+                false,
+                true,
+                None,
+            )?;
+            w.attr(
+                &lp,
+                "wrap",
+                "token",
+                Value::Token("nonperiodic".into()),
+                false,
+                true,
+                None,
+            )?;
             let width = layer_width(c);
-            w.attr(&lp, "widths", "float[]", Value::FloatVec(vec![width]), false, false, Some("constant"))?;
-            w.attr(&lp, "tuft:role", "string", Value::String(l.role.name().into()), true, false, None)?;
-            w.attr(&lp, "tuft:scope", "string", Value::String(l.scope.name().into()), true, false, None)?;
+            w.attr(
+                &lp,
+                "widths",
+                "float[]",
+                Value::FloatVec(vec![width]),
+                false,
+                false,
+                Some("constant"),
+            )?;
+            w.attr(
+                &lp,
+                "tuft:role",
+                "string",
+                Value::String(l.role.name().into()),
+                true,
+                false,
+                None,
+            )?;
+            w.attr(
+                &lp,
+                "tuft:scope",
+                "string",
+                Value::String(l.scope.name().into()),
+                true,
+                false,
+                None,
+            )?;
             if let Some(sl) = &l.sim_layer {
-                w.attr(&lp, "tuft:layer", "string", Value::String(sl.clone()), true, false, None)?;
+                w.attr(
+                    &lp,
+                    "tuft:layer",
+                    "string",
+                    Value::String(sl.clone()),
+                    true,
+                    false,
+                    None,
+                )?;
             }
             if let Some(src) = &l.source {
                 let v = src.iter().map(|&i| i as i32).collect();
-                w.attr(&lp, "primvars:tuft:source", "int[]", Value::IntVec(v), false, true, Some("uniform"))?;
+                w.attr(
+                    &lp,
+                    "primvars:tuft:source",
+                    "int[]",
+                    Value::IntVec(v),
+                    false,
+                    true,
+                    Some("uniform"),
+                )?;
             }
         }
     }
@@ -901,6 +1122,7 @@ pub fn write_usda(doc: &Document) -> Result<String, ReadError> {
 pub fn write_usdz(doc: &Document) -> Result<Vec<u8>, ReadError> {
     let layer = write_usda(doc)?;
     let mut zip = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
-    zip.add_layer("groom.usda", layer.as_bytes()).map_err(usd_error)?;
+    zip.add_layer("groom.usda", layer.as_bytes())
+        .map_err(usd_error)?;
     Ok(zip.finish().map_err(usd_error)?.into_inner())
 }

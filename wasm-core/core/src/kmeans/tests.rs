@@ -5,8 +5,14 @@ use crate::progress::NoProgress;
 #[test]
 fn separated_blobs_are_found() {
     let mut r = Rng::new(1);
-    let centres = [DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0), DVec3::new(0.0, 10.0, 0.0)];
-    let pts: Vec<DVec3> = (0..300).map(|i| centres[i % 3] + DVec3::new(r.normal(), r.normal(), r.normal()) * 0.1).collect();
+    let centres = [
+        DVec3::ZERO,
+        DVec3::new(10.0, 0.0, 0.0),
+        DVec3::new(0.0, 10.0, 0.0),
+    ];
+    let pts: Vec<DVec3> = (0..300)
+        .map(|i| centres[i % 3] + DVec3::new(r.normal(), r.normal(), r.normal()) * 0.1)
+        .collect();
     let km = kmeans(&Points::from_vec3(&pts), 3, 5);
     for i in 0..300 {
         assert_eq!(km.labels[i], km.labels[i % 3], "point {i}");
@@ -24,17 +30,33 @@ fn split_count_gives_every_region_one_and_sums_to_k() {
 
 #[test]
 fn style_guides_are_distinct_per_layer_region_and_deterministic() {
-    let g = generate(&DemoParams { size: 0.05, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let g = generate(
+        &DemoParams {
+            size: 0.05,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
     let s = select_style_guides(&g, 5.0, 7).unwrap();
     assert_eq!(s, select_style_guides(&g, 5.0, 7).unwrap());
     for (l, sel) in g.layers.iter().zip(&s) {
         let k = ((0.05 * l.curves.len() as f64).round() as usize).max(1);
         let (region, regions) = layer_regions(&g.scalp, l);
-        assert!(sel.len() >= k && sel.len() <= k.max(regions), "{}: {} vs {k}", l.name, sel.len());
+        assert!(
+            sel.len() >= k && sel.len() <= k.max(regions),
+            "{}: {} vs {k}",
+            l.name,
+            sel.len()
+        );
         assert!(sel.windows(2).all(|w| w[0] < w[1]));
         // At least one style guide per connected region of the layer.
         for r in 0..regions as u32 {
-            assert!(sel.iter().any(|&i| region[i as usize] == r), "{} region {r}", l.name);
+            assert!(
+                sel.iter().any(|&i| region[i as usize] == r),
+                "{} region {r}",
+                l.name
+            );
         }
     }
     // The ears are separate scalp components: the ear layers have two regions each.
@@ -87,7 +109,9 @@ fn normal_augmented_features_never_mix_the_two_sheets_of_a_thin_fold() {
         let km = kmeans(&x, k, 9);
         (0..k)
             .filter(|&c| {
-                let m: Vec<usize> = (0..p.len()).filter(|&i| km.labels[i] as usize == c).collect();
+                let m: Vec<usize> = (0..p.len())
+                    .filter(|&i| km.labels[i] as usize == c)
+                    .collect();
                 // Members on both flat sheets (the bend joins them along the surface).
                 m.iter().any(|&i| n[i].z == 1.0) && m.iter().any(|&i| n[i].z == -1.0)
             })
@@ -107,7 +131,11 @@ fn sklearn_sets() -> Vec<serde_json::Value> {
 }
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+    v.as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
 }
 
 #[test]
@@ -116,11 +144,20 @@ fn same_initial_centres_as_scikit_learn_give_identical_labels_and_inertia() {
         let x = Points::new(floats(&set["points"]), 3);
         let init = Points::new(floats(&set["init"]), 3);
         let km = lloyd(&x, init);
-        let want: Vec<u32> = set["labels"].as_array().unwrap().iter().map(|l| l.as_u64().unwrap() as u32).collect();
+        let want: Vec<u32> = set["labels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l.as_u64().unwrap() as u32)
+            .collect();
         let name = set["name"].as_str().unwrap();
         assert_eq!(km.labels, want, "{name}: labels differ from scikit-learn");
         let inertia = set["inertia"].as_f64().unwrap();
-        assert!((km.inertia - inertia).abs() <= 1e-9 * inertia, "{name}: inertia {} vs {inertia}", km.inertia);
+        assert!(
+            (km.inertia - inertia).abs() <= 1e-9 * inertia,
+            "{name}: inertia {} vs {inertia}",
+            km.inertia
+        );
     }
 }
 
@@ -135,8 +172,14 @@ fn median_inertia_over_20_seeds_is_within_2_percent_of_scikit_learn() {
         theirs.sort_by(f64::total_cmp);
         let (a, b) = ((ours[9] + ours[10]) / 2.0, (theirs[9] + theirs[10]) / 2.0);
         let name = set["name"].as_str().unwrap();
-        println!("{name}: median inertia ours {a:.6} scikit-learn {b:.6} ratio {:.4}", a / b);
-        assert!((a - b).abs() <= 0.02 * b, "{name}: median inertia {a} vs scikit-learn {b}");
+        println!(
+            "{name}: median inertia ours {a:.6} scikit-learn {b:.6} ratio {:.4}",
+            a / b
+        );
+        assert!(
+            (a - b).abs() <= 0.02 * b,
+            "{name}: median inertia {a} vs scikit-learn {b}"
+        );
     }
 }
 
@@ -150,7 +193,14 @@ fn hamerly_gives_lloyds_labels_and_centres() {
         assert_eq!(a.labels, b.labels, "{}", set["name"]);
         assert!((a.inertia - b.inertia).abs() <= 1e-9 * a.inertia);
     }
-    let g = generate(&DemoParams { size: 0.1, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let g = generate(
+        &DemoParams {
+            size: 0.1,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
     let l = &g.layers[0];
     let pts: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
     let x = Points::from_vec3(&pts);
@@ -158,6 +208,10 @@ fn hamerly_gives_lloyds_labels_and_centres() {
         let mut rng = Rng::new(seed);
         let init = kmeans_plusplus(&x, 20, &mut rng);
         let c: Vec<f64> = init.iter().flat_map(|&i| x.row(i).to_vec()).collect();
-        assert_eq!(lloyd(&x, Points::new(c.clone(), 3)).labels, hamerly(&x, Points::new(c, 3)).labels, "seed {seed}");
+        assert_eq!(
+            lloyd(&x, Points::new(c.clone(), 3)).labels,
+            hamerly(&x, Points::new(c, 3)).labels,
+            "seed {seed}"
+        );
     }
 }

@@ -45,11 +45,16 @@ fn build(
         let t = crate::operators::frames::tangent_from(n, comb(s.point, n));
         let side = n.cross(t);
         let el = 40f64.to_radians();
-        let (amp, freq, ph) = (rng.range(0.1, 0.3), rng.range(2.0, 4.0), rng.range(0.0, 6.28));
+        let (amp, freq, ph) = (
+            rng.range(0.1, 0.3),
+            rng.range(2.0, 4.0),
+            rng.range(0.0, 6.28),
+        );
         let mut c = vec![s.point];
         for k in 1..points {
             let u = k as f64 / (points - 1) as f64;
-            let d = (t * el.cos() + n * el.sin() + side * (amp * (freq * 6.28 * u + ph).sin())).normalize();
+            let d = (t * el.cos() + n * el.sin() + side * (amp * (freq * 6.28 * u + ph).sin()))
+                .normalize();
             c.push(c[k - 1] + d * (0.3 / (points - 1) as f64));
         }
         // Ground truth: comb about n by θ, then lift by δ (towards n).
@@ -110,9 +115,14 @@ fn fold(r: f64) -> Fixture {
         }
     }
     let mesh = PolyMesh::new(off, idx, p).expect("fold mesh");
-    assert!(mesh.vertex_normal(id(ns / 8, ny / 2)).z > 0.9, "top sheet normal is +z");
+    assert!(
+        mesh.vertex_normal(id(ns / 8, ny / 2)).z > 0.9,
+        "top sheet normal is +z"
+    );
     let mut rng = Rng::new(31);
-    let roots: Vec<DVec3> = (0..1500).map(|_| at(rng.range(0.02, total - 0.02), rng.range(0.03, 0.97))).collect();
+    let roots: Vec<DVec3> = (0..1500)
+        .map(|_| at(rng.range(0.02, total - 0.02), rng.range(0.03, 0.97)))
+        .collect();
     let s_of = move |x: DVec3| {
         // Arc length along the fold of a surface point.
         if x.z >= r - 1e-6 && x.x >= 0.0 {
@@ -120,7 +130,11 @@ fn fold(r: f64) -> Fixture {
         } else if x.z <= -r + 1e-6 && x.x >= 0.0 {
             1.0 + half + x.x
         } else {
-            1.0 + r * (-x.x).atan2(x.z).rem_euclid(std::f64::consts::TAU).min(std::f64::consts::PI)
+            1.0 + r
+                * (-x.x)
+                    .atan2(x.z)
+                    .rem_euclid(std::f64::consts::TAU)
+                    .min(std::f64::consts::PI)
         }
     };
     let (groom, truth) = build(
@@ -131,7 +145,11 @@ fn fold(r: f64) -> Fixture {
         move |x| (25.0 * (std::f64::consts::PI * s_of(x) / total).sin()).to_radians(),
         5,
     );
-    Fixture { groom, truth, below: None }
+    Fixture {
+        groom,
+        truth,
+        below: None,
+    }
 }
 
 fn head() -> Fixture {
@@ -159,13 +177,26 @@ fn head() -> Fixture {
     );
     // Below the scalp = inside the polygon sphere, whose faces sit up to
     // 1 − cos(π/40) ≈ 0.003 inside the unit sphere: allow that sagitta.
-    Fixture { groom, truth, below: Some(Box::new(|p: DVec3, len: f64| p.length() < 1.0 - 0.0031 - 1e-3 * len)) }
+    Fixture {
+        groom,
+        truth,
+        below: Some(Box::new(|p: DVec3, len: f64| {
+            p.length() < 1.0 - 0.0031 - 1e-3 * len
+        })),
+    }
 }
 
 /// M6 seams: p99 over pairs of sim guides closer than `rho` of
 /// `|Δ_a − Δ_b| / d(a, b)` (Δ = mean point displacement of a guide).
 fn seam_p99(rest: &[Vec<DVec3>], moved: &[Vec<DVec3>], guides: &[usize], rho: f64) -> f64 {
-    let disp = |g: usize| moved[g].iter().zip(&rest[g]).map(|(a, b)| *a - *b).sum::<DVec3>() / rest[g].len() as f64;
+    let disp = |g: usize| {
+        moved[g]
+            .iter()
+            .zip(&rest[g])
+            .map(|(a, b)| *a - *b)
+            .sum::<DVec3>()
+            / rest[g].len() as f64
+    };
     let d: Vec<DVec3> = guides.iter().map(|&g| disp(g)).collect();
     let mut v = Vec::new();
     for a in 0..guides.len() {
@@ -177,33 +208,66 @@ fn seam_p99(rest: &[Vec<DVec3>], moved: &[Vec<DVec3>], guides: &[usize], rho: f6
         }
     }
     v.sort_by(f64::total_cmp);
-    v.get(((v.len() as f64 * 0.99) as usize).min(v.len().saturating_sub(1))).copied().unwrap_or(0.0)
+    v.get(((v.len() as f64 * 0.99) as usize).min(v.len().saturating_sub(1)))
+        .copied()
+        .unwrap_or(0.0)
 }
 
 fn run(f: &Fixture, pct: f64, method: Method) -> (Report, f64) {
     let g = &f.groom;
     let style = select_style_guides(g, pct, 1).expect("style guides");
-    let mut m = StyleMover::new(g, &style, MoverOptions { method, ..Default::default() }, &mut NoProgress).expect("mover");
+    let mut m = StyleMover::new(
+        g,
+        &style,
+        MoverOptions {
+            method,
+            ..Default::default()
+        },
+        &mut NoProgress,
+    )
+    .expect("mover");
     let c = &g.layers[0].curves;
     let lm = m.layer_mut(0).expect("layer");
     // Identity drift (M8) before sculpting.
     let mut out = vec![0.0; c.points().len()];
     lm.apply(c.offsets(), c.points(), &mut out).expect("apply");
-    let drift = out.iter().zip(c.points()).map(|(a, b)| (a - b).abs() as f64).fold(0.0, f64::max);
+    let drift = out
+        .iter()
+        .zip(c.points())
+        .map(|(a, b)| (a - b).abs() as f64)
+        .fold(0.0, f64::max);
     for (k, &src) in style[0].iter().enumerate() {
-        let pts: Vec<f32> = f.truth[src as usize].iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        let pts: Vec<f32> = f.truth[src as usize]
+            .iter()
+            .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+            .collect();
         lm.set_sculpt(k, &pts).expect("sculpt");
     }
     lm.apply(c.offsets(), c.points(), &mut out).expect("apply");
     let got: Vec<Vec<DVec3>> = (0..c.len())
-        .map(|r| (c.offsets()[r] as usize..c.offsets()[r + 1] as usize).map(|k| DVec3::new(out[3 * k] as f64, out[3 * k + 1] as f64, out[3 * k + 2] as f64)).collect())
+        .map(|r| {
+            (c.offsets()[r] as usize..c.offsets()[r + 1] as usize)
+                .map(|k| {
+                    DVec3::new(
+                        out[3 * k] as f64,
+                        out[3 * k + 1] as f64,
+                        out[3 * k + 2] as f64,
+                    )
+                })
+                .collect()
+        })
         .collect();
     let sources: std::collections::HashSet<u32> = style[0].iter().copied().collect();
-    let others: Vec<usize> = (0..c.len()).filter(|r| !sources.contains(&(*r as u32))).collect();
+    let others: Vec<usize> = (0..c.len())
+        .filter(|r| !sources.contains(&(*r as u32)))
+        .collect();
     let mut report = compare(&got, &f.truth, &others, f.below.as_deref());
-    let rest: Vec<Vec<DVec3>> = (0..c.len()).map(|r| (0..c.curve_len(r)).map(|i| c.point(r, i)).collect()).collect();
+    let rest: Vec<Vec<DVec3>> = (0..c.len())
+        .map(|r| (0..c.curve_len(r)).map(|i| c.point(r, i)).collect())
+        .collect();
     let rho = 0.06;
-    report.seam = seam_p99(&rest, &got, &others, rho) / seam_p99(&rest, &f.truth, &others, rho).max(1e-300);
+    report.seam =
+        seam_p99(&rest, &got, &others, rho) / seam_p99(&rest, &f.truth, &others, rho).max(1e-300);
     (report, drift)
 }
 
@@ -213,9 +277,24 @@ fn run(f: &Fixture, pct: f64, method: Method) -> (Report, f64) {
 fn leakage(f: &Fixture, method: Method) -> f64 {
     let g = &f.groom;
     let style = select_style_guides(g, 5.0, 1).expect("style guides");
-    let mut m = StyleMover::new(g, &style, MoverOptions { method, ..Default::default() }, &mut NoProgress).expect("mover");
+    let mut m = StyleMover::new(
+        g,
+        &style,
+        MoverOptions {
+            method,
+            ..Default::default()
+        },
+        &mut NoProgress,
+    )
+    .expect("mover");
     let c = &g.layers[0].curves;
-    let n = |r: usize| g.scalp.triangle_normal(g.layers[0].roots.triangle[r] as usize, g.layers[0].roots.uv[2 * r] as f64, g.layers[0].roots.uv[2 * r + 1] as f64);
+    let n = |r: usize| {
+        g.scalp.triangle_normal(
+            g.layers[0].roots.triangle[r] as usize,
+            g.layers[0].roots.uv[2 * r] as f64,
+            g.layers[0].roots.uv[2 * r + 1] as f64,
+        )
+    };
     let lm = m.layer_mut(0).expect("layer");
     let mut delta = 0.0;
     let mut count = 0;
@@ -224,9 +303,21 @@ fn leakage(f: &Fixture, method: Method) -> f64 {
             let rest = lm.rest(k).to_vec();
             let r = DMat3::from_axis_angle(DVec3::Z, 30f64.to_radians());
             let moved: Vec<DVec3> = rest.iter().map(|p| rest[0] + r * (*p - rest[0])).collect();
-            delta += moved.iter().zip(&rest).map(|(a, b)| a.distance(*b)).sum::<f64>() / rest.len() as f64;
+            delta += moved
+                .iter()
+                .zip(&rest)
+                .map(|(a, b)| a.distance(*b))
+                .sum::<f64>()
+                / rest.len() as f64;
             count += 1;
-            lm.set_sculpt(k, &moved.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect::<Vec<_>>()).expect("sculpt");
+            lm.set_sculpt(
+                k,
+                &moved
+                    .iter()
+                    .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+                    .collect::<Vec<_>>(),
+            )
+            .expect("sculpt");
         }
     }
     let mut out = vec![0.0; c.points().len()];
@@ -235,7 +326,16 @@ fn leakage(f: &Fixture, method: Method) -> f64 {
     for r in 0..c.len() {
         if n(r).z < -0.99 {
             let (s, e) = (c.offsets()[r] as usize, c.offsets()[r + 1] as usize);
-            moved += (s..e).map(|k| (0..3).map(|d| (out[3 * k + d] - c.points()[3 * k + d]) as f64).map(|x| x * x).sum::<f64>().sqrt()).sum::<f64>() / (e - s) as f64;
+            moved += (s..e)
+                .map(|k| {
+                    (0..3)
+                        .map(|d| (out[3 * k + d] - c.points()[3 * k + d]) as f64)
+                        .map(|x| x * x)
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .sum::<f64>()
+                / (e - s) as f64;
             nlow += 1;
         }
     }
@@ -244,9 +344,18 @@ fn leakage(f: &Fixture, method: Method) -> f64 {
 
 const METHODS: [(&str, Method); 5] = [
     ("mover", Method::Mover),
-    ("KB1 kernel Δ world", Method::Kernel(KernelVariant::WorldDelta)),
-    ("KB2 kernel Δ rotated", Method::Kernel(KernelVariant::RotatedDelta { gate: false })),
-    ("KB2 + normal gate", Method::Kernel(KernelVariant::RotatedDelta { gate: true })),
+    (
+        "KB1 kernel Δ world",
+        Method::Kernel(KernelVariant::WorldDelta),
+    ),
+    (
+        "KB2 kernel Δ rotated",
+        Method::Kernel(KernelVariant::RotatedDelta { gate: false }),
+    ),
+    (
+        "KB2 + normal gate",
+        Method::Kernel(KernelVariant::RotatedDelta { gate: true }),
+    ),
     ("KB3 shape", Method::Kernel(KernelVariant::Shape)),
 ];
 
@@ -264,14 +373,41 @@ fn protocol(name: &str, f: &Fixture) {
     }
     let mover = results[0].1;
     assert_eq!(results[0].2, 0.0, "{name}: M8 identity drift of the mover");
-    let best_kernel_m1 = results[1..].iter().map(|x| x.1.shape.mean).fold(f64::INFINITY, f64::min);
-    let best_kernel_m3 = results[1..].iter().map(|x| x.1.length.mean).fold(f64::INFINITY, f64::min);
-    assert!(mover.shape.mean < best_kernel_m1, "{name}: mover M1 {} vs best kernel {best_kernel_m1}", mover.shape.mean);
-    assert!(mover.length.mean < best_kernel_m3, "{name}: mover M3 {} vs best kernel {best_kernel_m3}", mover.length.mean);
+    let best_kernel_m1 = results[1..]
+        .iter()
+        .map(|x| x.1.shape.mean)
+        .fold(f64::INFINITY, f64::min);
+    let best_kernel_m3 = results[1..]
+        .iter()
+        .map(|x| x.1.length.mean)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        mover.shape.mean < best_kernel_m1,
+        "{name}: mover M1 {} vs best kernel {best_kernel_m1}",
+        mover.shape.mean
+    );
+    assert!(
+        mover.length.mean < best_kernel_m3,
+        "{name}: mover M3 {} vs best kernel {best_kernel_m3}",
+        mover.length.mean
+    );
     // M9: the mover improves with more style guides.
-    let m9: Vec<f64> = [1.0, 2.0, 5.0, 10.0].iter().map(|&p| run(f, p, Method::Mover).0.shape.mean).collect();
-    println!("{name} M9 mover M1 mean at 1/2/5/10%: {:?}", m9.iter().map(|x| format!("{:.2}%", 100.0 * x)).collect::<Vec<_>>());
-    assert!(m9[3] < m9[0], "{name}: M1 at 10% ({}) should beat 1% ({})", m9[3], m9[0]);
+    let m9: Vec<f64> = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|&p| run(f, p, Method::Mover).0.shape.mean)
+        .collect();
+    println!(
+        "{name} M9 mover M1 mean at 1/2/5/10%: {:?}",
+        m9.iter()
+            .map(|x| format!("{:.2}%", 100.0 * x))
+            .collect::<Vec<_>>()
+    );
+    assert!(
+        m9[3] < m9[0],
+        "{name}: M1 at 10% ({}) should beat 1% ({})",
+        m9[3],
+        m9[0]
+    );
 }
 
 #[test]
@@ -288,7 +424,12 @@ fn ground_truth_protocol_on_a_thin_fold() {
     // The mover's residual leakage travels along the surface, around the bend;
     // spatial kernels leak straight across the gap unless gated by normals.
     assert!(lk[0] < 0.05, "mover leaks across the fold: {}", lk[0]);
-    assert!(lk[0] < 0.25 * lk[1], "mover {} vs world-space kernel {}", lk[0], lk[1]);
+    assert!(
+        lk[0] < 0.25 * lk[1],
+        "mover {} vs world-space kernel {}",
+        lk[0],
+        lk[1]
+    );
 }
 
 #[test]

@@ -41,7 +41,11 @@ fn max_error_vs_rotated(c: &crate::curves::CurveSet, out: &[f32], axis: DVec3, a
         let want = rotate_about_root(&pts, axis, angle);
         for (i, w) in want.iter().enumerate() {
             let q = 3 * (c.offsets()[r] as usize + i);
-            err = err.max(w.distance(DVec3::new(out[q] as f64, out[q + 1] as f64, out[q + 2] as f64)));
+            err = err.max(w.distance(DVec3::new(
+                out[q] as f64,
+                out[q + 1] as f64,
+                out[q + 2] as f64,
+            )));
         }
     }
     err
@@ -329,32 +333,58 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
 
 #[test]
 fn manual_add_and_remove_rebuild_one_layer_and_keep_the_other_sculpts() {
-    let g = generate(&DemoParams { size: 0.03, ..DemoParams::default() }, &mut NoProgress).unwrap();
+    let g = generate(
+        &DemoParams {
+            size: 0.03,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
     let style = select_style_guides(&g, 5.0, 4).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
     let l = 9;
-    let other: Vec<Vec<f32>> = (0..g.layers.len()).map(|k| apply_layer(&m, &g, k)).collect();
+    let other: Vec<Vec<f32>> = (0..g.layers.len())
+        .map(|k| apply_layer(&m, &g, k))
+        .collect();
     // Sculpt style guide 1, then add a sim guide that is not a style guide yet.
     let rest1 = m.layer(l).unwrap().rest(1).to_vec();
     let bent = rotate_about_root(&rest1, DVec3::Y, 0.4);
     m.layer_mut(l).unwrap().set_sculpt(1, &flat(&bent)).unwrap();
     let kept_source = style[l][1];
-    let new_sim = (0..g.layers[l].curves.len() as u32).find(|s| !style[l].contains(s)).unwrap();
+    let new_sim = (0..g.layers[l].curves.len() as u32)
+        .find(|s| !style[l].contains(s))
+        .unwrap();
     let after = m.add_style_guide(&g, l, new_sim).unwrap();
     assert_eq!(after.len(), style[l].len() + 1);
     assert!(after.contains(&new_sim));
     let lm = m.layer(l).unwrap();
     let k = lm.style.iter().position(|&s| s == kept_source).unwrap();
-    let drift = lm.sculpt(k).iter().zip(&bent).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
-    assert!(drift < 1e-6, "the existing sculpt survives the rebuild (to f32): {drift}");
+    let drift = lm
+        .sculpt(k)
+        .iter()
+        .zip(&bent)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(
+        drift < 1e-6,
+        "the existing sculpt survives the rebuild (to f32): {drift}"
+    );
     // The new style guide's source is reproduced exactly (it is now constrained).
     let out = apply_layer(&m, &g, l);
     let c = &g.layers[l].curves;
     let o = c.offsets()[new_sim as usize] as usize;
     for i in 0..c.curve_len(new_sim as usize) {
         let p = c.point(new_sim as usize, i);
-        let q = DVec3::new(out[3 * (o + i)] as f64, out[3 * (o + i) + 1] as f64, out[3 * (o + i) + 2] as f64);
-        assert!(p.distance(q) < 1e-5, "unsculpted new style guide keeps its source in place");
+        let q = DVec3::new(
+            out[3 * (o + i)] as f64,
+            out[3 * (o + i) + 1] as f64,
+            out[3 * (o + i) + 2] as f64,
+        );
+        assert!(
+            p.distance(q) < 1e-5,
+            "unsculpted new style guide keeps its source in place"
+        );
     }
     for k in (0..g.layers.len()).filter(|&k| k != l) {
         assert_eq!(apply_layer(&m, &g, k), other[k], "layer {k} untouched");
@@ -368,9 +398,19 @@ fn manual_add_and_remove_rebuild_one_layer_and_keep_the_other_sculpts() {
 fn i3_segment_lengths_scale_by_the_interpolated_ratio_and_i5_scale_equivariance() {
     let build = |alpha: f64| {
         let mut g = fixture_groom(grid_mesh(10, |x, y| 0.2 * x * y), 200, 8, 12);
-        let s = |v: &[f32]| v.iter().map(|x| (*x as f64 * alpha) as f32).collect::<Vec<f32>>();
-        let mesh = crate::mesh::PolyMesh::new(g.scalp.topology().face_offsets().to_vec(), g.scalp.topology().face_vertices().to_vec(), s(g.scalp.positions())).unwrap();
-        g.layers[0].curves = crate::curves::CurveSet::uniform(8, s(g.layers[0].curves.points())).unwrap();
+        let s = |v: &[f32]| {
+            v.iter()
+                .map(|x| (*x as f64 * alpha) as f32)
+                .collect::<Vec<f32>>()
+        };
+        let mesh = crate::mesh::PolyMesh::new(
+            g.scalp.topology().face_offsets().to_vec(),
+            g.scalp.topology().face_vertices().to_vec(),
+            s(g.scalp.positions()),
+        )
+        .unwrap();
+        g.layers[0].curves =
+            crate::curves::CurveSet::uniform(8, s(g.layers[0].curves.points())).unwrap();
         g.scalp = mesh;
         g
     };
@@ -405,7 +445,10 @@ fn i3_segment_lengths_scale_by_the_interpolated_ratio_and_i5_scale_equivariance(
         let q = |k: usize| DVec3::new(a[3 * k] as f64, a[3 * k + 1] as f64, a[3 * k + 2] as f64);
         for i in 0..2 {
             let ratio = q(o + i + 1).distance(q(o + i)) / c.point(r, i + 1).distance(c.point(r, i));
-            assert!((ratio - 1.0).abs() < 1e-4, "guide {r} inner segment {i}: {ratio}");
+            assert!(
+                (ratio - 1.0).abs() < 1e-4,
+                "guide {r} inner segment {i}: {ratio}"
+            );
         }
     }
 }
@@ -421,12 +464,20 @@ fn i9_the_order_of_style_guides_does_not_matter() {
         let lm = m.layer_mut(0).unwrap();
         for (k, &s) in style.iter().enumerate() {
             let rest = lm.rest(k).to_vec();
-            lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, 0.2 + 0.001 * s as f64))).unwrap();
+            lm.set_sculpt(
+                k,
+                &flat(&rotate_about_root(&rest, DVec3::Z, 0.2 + 0.001 * s as f64)),
+            )
+            .unwrap();
         }
         apply_layer(&m, &g, 0)
     };
     let (a, b) = (run(fwd), run(rev));
-    let err = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
+    let err = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max);
     assert!(err < 1e-6, "{err}");
 }
 
@@ -445,7 +496,8 @@ fn i6b_a_lift_about_the_horizontal_axis_lifts_every_sim_guide_rigidly() {
     let lm = m.layer_mut(0).unwrap();
     for k in 0..lm.style_count() {
         let rest = lm.rest(k).to_vec();
-        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, axis, -lift))).unwrap();
+        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, axis, -lift)))
+            .unwrap();
     }
     let out = apply_layer(&m, &g, 0);
     let err = max_error_vs_rotated(c, &out, axis, -lift);
@@ -463,11 +515,26 @@ fn decoding_at_a_style_root_returns_the_style_guide() {
     lm.set_sculpt(2, &flat(&sc)).unwrap();
     let src = style[0][2] as usize;
     let roots = &g.layers[0].roots;
-    let (r, s) = lm.interpolated_at(&g.scalp, roots.triangle[src] as usize, roots.uv[2 * src] as f64, roots.uv[2 * src + 1] as f64).unwrap();
+    let (r, s) = lm
+        .interpolated_at(
+            &g.scalp,
+            roots.triangle[src] as usize,
+            roots.uv[2 * src] as f64,
+            roots.uv[2 * src + 1] as f64,
+        )
+        .unwrap();
     let len = g.layers[0].curves.length(src);
     for i in 0..rest.len() {
-        assert!(r[i].distance(rest[i]) < 1e-6 * len + 1e-7, "rest point {i}: {}", r[i].distance(rest[i]));
-        assert!(s[i].distance(sc[i]) < 1e-6 * len + 1e-7, "sculpt point {i}: {}", s[i].distance(sc[i]));
+        assert!(
+            r[i].distance(rest[i]) < 1e-6 * len + 1e-7,
+            "rest point {i}: {}",
+            r[i].distance(rest[i])
+        );
+        assert!(
+            s[i].distance(sc[i]) < 1e-6 * len + 1e-7,
+            "sculpt point {i}: {}",
+            s[i].distance(sc[i])
+        );
     }
 }
 
@@ -479,7 +546,11 @@ fn pre_simulation_on_a_posed_scalp_rides_the_pose() {
     let lm = m.layer_mut(0).unwrap();
     for k in 0..lm.style_count() {
         let rest = lm.rest(k).to_vec();
-        lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::new(0.1, 0.3, 1.0), 0.5))).unwrap();
+        lm.set_sculpt(
+            k,
+            &flat(&rotate_about_root(&rest, DVec3::new(0.1, 0.3, 1.0), 0.5)),
+        )
+        .unwrap();
     }
     let c = &g.layers[0].curves;
     let roots = &g.layers[0].roots;
@@ -496,25 +567,63 @@ fn pre_simulation_on_a_posed_scalp_rides_the_pose() {
             .collect()
     };
     let topo = g.scalp.topology();
-    let posed = crate::mesh::PolyMesh::new(topo.face_offsets().to_vec(), topo.face_vertices().to_vec(), moved(g.scalp.positions())).unwrap();
+    let posed = crate::mesh::PolyMesh::new(
+        topo.face_offsets().to_vec(),
+        topo.face_vertices().to_vec(),
+        moved(g.scalp.positions()),
+    )
+    .unwrap();
     let warped = warp_to_pose(&g.scalp, &posed, roots, c).unwrap();
     let want_warp = moved(c.points());
-    let werr = warped.iter().zip(&want_warp).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-    assert!(werr < 2e-6, "warp of a rigid pose is the rigid motion: {werr}");
+    let werr = warped
+        .iter()
+        .zip(&want_warp)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(
+        werr < 2e-6,
+        "warp of a rigid pose is the rigid motion: {werr}"
+    );
     let mut out = vec![0.0; warped.len()];
-    m.layer(0).unwrap().apply_posed(&posed, roots, c.offsets(), &warped, &mut out).unwrap();
+    m.layer(0)
+        .unwrap()
+        .apply_posed(&posed, roots, c.offsets(), &warped, &mut out)
+        .unwrap();
     let want = moved(&at_rest);
-    let err = out.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    let err = out
+        .iter()
+        .zip(&want)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
     assert!(err < 1e-5, "the sculpt rides the pose: {err}");
     // A non-rigid pose (a bend): roots stay on the posed scalp and the sculpt still applies.
-    let bent: Vec<f32> = g.scalp.positions().chunks_exact(3).flat_map(|p| [p[0], p[1], p[2] + 0.2 * p[0] * p[0]]).collect();
-    let bent = crate::mesh::PolyMesh::new(topo.face_offsets().to_vec(), topo.face_vertices().to_vec(), bent).unwrap();
+    let bent: Vec<f32> = g
+        .scalp
+        .positions()
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2] + 0.2 * p[0] * p[0]])
+        .collect();
+    let bent = crate::mesh::PolyMesh::new(
+        topo.face_offsets().to_vec(),
+        topo.face_vertices().to_vec(),
+        bent,
+    )
+    .unwrap();
     let warped = warp_to_pose(&g.scalp, &bent, roots, c).unwrap();
-    m.layer(0).unwrap().apply_posed(&bent, roots, c.offsets(), &warped, &mut out).unwrap();
+    m.layer(0)
+        .unwrap()
+        .apply_posed(&bent, roots, c.offsets(), &warped, &mut out)
+        .unwrap();
     for r in 0..c.len() {
         let k = 3 * c.offsets()[r] as usize;
-        let x = bent.triangle_point(roots.triangle[r] as usize, roots.uv[2 * r] as f64, roots.uv[2 * r + 1] as f64);
-        assert!((DVec3::new(out[k] as f64, out[k + 1] as f64, out[k + 2] as f64) - x).length() < 1e-6);
+        let x = bent.triangle_point(
+            roots.triangle[r] as usize,
+            roots.uv[2 * r] as f64,
+            roots.uv[2 * r + 1] as f64,
+        );
+        assert!(
+            (DVec3::new(out[k] as f64, out[k + 1] as f64, out[k + 2] as f64) - x).length() < 1e-6
+        );
     }
     let other = grid_mesh(4, |_, _| 0.0);
     assert!(warp_to_pose(&g.scalp, &other, roots, c).is_err());

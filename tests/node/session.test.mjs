@@ -1,0 +1,141 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { Groom, SculptSession } from './helpers.mjs';
+
+/** A three.js-style camera: perspective × view, column-major, looking at (0, 0.65, 0) from the front. */
+export function frontView(width = 800, height = 600, eye = [0, 0.65, 2.2]) {
+  const f = 1 / Math.tan((35 * Math.PI) / 360);
+  const [n, fa] = [0.01, 100];
+  const a = width / height;
+  // proj · translate(−eye), column-major.
+  const p = [f / a, 0, 0, 0, 0, f, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0, (2 * fa * n) / (n - fa), 0];
+  const t = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -eye[0], -eye[1], -eye[2], 1];
+  const m = new Array(16).fill(0);
+  for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) m[c * 4 + r] += p[k * 4 + r] * t[c * 4 + k];
+  return { viewProj: m, width, height };
+}
+
+function allStyle(s) {
+  return s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
+}
+
+function snapshot(s) {
+  return s.groom.layers.map((_, l) => ({ sim: s.simPoints(l), style: s.stylePoints(l), sources: s.styleSources(l) }));
+}
+
+function comb(s, x, y, dx, dy) {
+  return s.strokeStep(allStyle(s), { kind: 'comb', center: [x, y], delta: [dx, dy], radius: 150, strength: 0.8 }, frontView());
+}
+
+test('a comb stroke moves style guides and sim guides; undo restores the exact prior points, redo the result', () => {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(10, 1);
+  const s = new SculptSession(g);
+  const before = snapshot(s);
+  s.beginStroke('comb');
+  let moved = 0;
+  for (let i = 0; i < 5; i++) moved += comb(s, 400 + 10 * i, 260, 10, 0).layers.reduce((a, l) => a + l.rows.length, 0);
+  assert.ok(s.endStroke());
+  assert.ok(moved > 10, `sim guides moved: ${moved}`);
+  const after = snapshot(s);
+  assert.notDeepEqual(after, before);
+  assert.equal(s.historyLength, 1);
+  s.undo();
+  assert.deepEqual(snapshot(s), before, 'undo restores every bit');
+  s.redo();
+  assert.deepEqual(snapshot(s), after, 'redo restores every bit');
+  s.dispose();
+  g.dispose();
+});
+
+test('more than 1000 strokes undo back to the start and redo to the end, exactly', () => {
+  const g = Groom.demo({ size: 0.02 });
+  g.selectStyleGuides(10, 1);
+  const s = new SculptSession(g);
+  const start = snapshot(s);
+  let strokes = 0;
+  for (let i = 0; strokes < 1100; i++) {
+    s.beginStroke('comb');
+    comb(s, 300 + (i % 200), 200 + (i % 150), i % 2 ? 3 : -3, 1);
+    if (s.endStroke()) strokes++;
+  }
+  const end = snapshot(s);
+  assert.equal(s.historyLength, 1100);
+  while (s.canUndo) s.undo();
+  assert.deepEqual(snapshot(s), start);
+  while (s.canRedo) s.redo();
+  assert.deepEqual(snapshot(s), end);
+  s.dispose();
+  g.dispose();
+});
+
+test('adding, removing and regenerating style guides are undoable; sculpts of kept guides survive', () => {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(5, 1);
+  const s = new SculptSession(g);
+  comb(s, 400, 260, 30, 0);
+  const sculpted = snapshot(s);
+  const layer = sculpted.findIndex((l) => l.sources.length > 0);
+  const sources = Array.from(s.styleSources(layer));
+  const extra = [...Array(g.layers[layer].curves).keys()].find((i) => !sources.includes(i));
+  s.addStyleGuides(layer, [extra]);
+  assert.ok(s.styleSources(layer).includes(extra));
+  assert.equal(s.styleSources(layer).length, sources.length + 1);
+  // The sculpts of the guides that stayed are kept.
+  const st = s.state();
+  const before = sculpted[layer];
+  for (const src of st.sculpts[layer].sources) assert.ok(sources.includes(src));
+  s.removeStyleGuides(layer, [sources[0]]);
+  assert.ok(!s.styleSources(layer).includes(sources[0]));
+  s.undo();
+  s.undo();
+  assert.deepEqual(snapshot(s), sculpted, 'two undos restore the sculpted state exactly');
+  assert.deepEqual(Array.from(snapshot(s)[layer].sources), Array.from(before.sources));
+  s.regenerate(10, 7);
+  assert.ok(s.styleSources(layer).length > sources.length);
+  assert.deepEqual(s.state().sculpts.flatMap((l) => l.sources), [], 'regenerating starts a fresh sculpt');
+  s.undo();
+  assert.deepEqual(snapshot(s), sculpted);
+  s.dispose();
+  g.dispose();
+});
+
+test('a saved state loads into a fresh session with the same points; reset sculpt returns to the rest', () => {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(5, 1);
+  const s = new SculptSession(g);
+  const rest = snapshot(s);
+  comb(s, 380, 250, 40, 10);
+  s.strokeStep(allStyle(s), { kind: 'puff', center: [420, 240], radius: 200, strength: 0.5 }, frontView());
+  const state = JSON.parse(JSON.stringify(s.state(), (k, v) => (ArrayBuffer.isView(v) ? Array.from(v) : v)));
+  const want = snapshot(s);
+  const g2 = Groom.demo({ size: 0.05 });
+  g2.selectStyleGuides(1, 3);
+  const s2 = new SculptSession(g2);
+  s2.load({ styleGuides: state.styleGuides.map((a) => Uint32Array.from(a)), sculpts: state.sculpts.map((l) => ({ sources: l.sources, points: Float32Array.from(l.points) })) });
+  assert.deepEqual(snapshot(s2), want, 'a state through JSON restores every bit');
+  s.resetSculpt();
+  assert.deepEqual(snapshot(s), rest);
+  s.undo();
+  assert.deepEqual(snapshot(s), want);
+  // Method switch keeps the sculpt; switching back gives the same points.
+  s.setMethod('kernel-gated', 'pre');
+  assert.notDeepEqual(snapshot(s).map((l) => l.sim), want.map((l) => l.sim));
+  s.setMethod('mover', 'pre');
+  assert.deepEqual(snapshot(s), want);
+  for (const x of [s, s2, g, g2]) x.dispose();
+});
+
+test('bad strokes get named errors and change nothing', () => {
+  const g = Groom.demo({ size: 0.02 });
+  g.selectStyleGuides(10, 1);
+  const s = new SculptSession(g);
+  const before = snapshot(s);
+  assert.throws(() => s.strokeStep(allStyle(s), { kind: 'comb', center: [NaN, 0], radius: 10, strength: 0.5 }, frontView()), /brush centre x/);
+  assert.throws(() => s.strokeStep(allStyle(s), { kind: 'twirl', center: [0, 0], radius: 10, strength: 0.5 }, frontView()), /brush 'twirl' is unknown/);
+  assert.throws(() => s.strokeStep([{ layer: 0, sources: [99999] }], { kind: 'comb', center: [0, 0], radius: 10, strength: 0.5 }, frontView()), /not a style guide/);
+  assert.deepEqual(snapshot(s), before);
+  assert.equal(s.historyLength, 0);
+  s.dispose();
+  g.dispose();
+});

@@ -1,0 +1,387 @@
+/**
+ * A sculpting session over one groom: its style guides, the style mover
+ * carrying their sculpts to the sim guides, and the undo history. Plain
+ * TypeScript over the facade (no DOM), so the app's worker and the Node
+ * tests drive the same code.
+ *
+ * Style guides are named by their source sim guide (a layer's style-guide
+ * indices shift when guides are added or removed); every edit is an undo
+ * entry holding exactly the sculpt points it replaced, so undo restores the
+ * prior bits.
+ */
+import type { BrushStep, BrushView, Groom, MoverMethod, ProgressFn, StyleMover } from './tuft.js';
+
+/** Sculpted style guides of one layer: source sim guides and their points (xyz, concatenated). */
+export interface LayerSculpt {
+  sources: number[];
+  points: Float32Array;
+}
+
+/** Style guides and sculpts: what a session file and the autosave hold. */
+export interface StyleState {
+  /** Per layer, the sim guides that are style guides (sorted). */
+  styleGuides: Uint32Array[];
+  /** Per layer, only the style guides whose sculpt differs from the rest. */
+  sculpts: LayerSculpt[];
+}
+
+/** What an edit changed in one layer: the moved sim guides and every style guide of the layer. */
+export interface LayerChange {
+  layer: number;
+  /** Sim guides whose points changed, and their points (concatenated, the layer's layout). */
+  rows: Uint32Array;
+  points: Float32Array;
+  /** The layer's style guides (source sim guides) and their current sculpts. */
+  styleSources: Uint32Array;
+  stylePoints: Float32Array;
+}
+
+export interface Change {
+  /** Set when the style-guide sets changed (the UI rebuilds its style-guide drawing). */
+  styleSetsChanged: boolean;
+  layers: LayerChange[];
+}
+
+type Entry =
+  | { kind: 'sculpt'; label: string; layers: Map<number, { sources: number[]; before: Float32Array; after: Float32Array }> }
+  | { kind: 'state'; label: string; before: StyleState; after: StyleState };
+
+export interface SessionOptions {
+  method?: MoverMethod;
+  mode?: 'pre' | 'post';
+  /** Undo steps kept (oldest dropped first); default 2000. */
+  historyLimit?: number;
+  onProgress?: ProgressFn;
+}
+
+export class SculptSession {
+  #mover: StyleMover;
+  #method: MoverMethod;
+  #mode: 'pre' | 'post';
+  readonly #undo: Entry[] = [];
+  readonly #redo: Entry[] = [];
+  readonly #limit: number;
+  #stroke: Map<number, Map<number, Float32Array>> | null = null;
+  #strokeLabel = '';
+  /** Increases with every edit, undo and redo (for autosave and "unsaved changes"). */
+  revision = 0;
+
+  constructor(readonly groom: Groom, options: SessionOptions = {}) {
+    this.#method = options.method ?? 'mover';
+    this.#mode = options.mode ?? 'pre';
+    this.#limit = Math.max(1, options.historyLimit ?? 2000);
+    this.#mover = groom.styleMover({ method: this.#method, mode: this.#mode, onProgress: options.onProgress });
+    this.#applyAll();
+  }
+
+  get mover(): StyleMover {
+    return this.#mover;
+  }
+  get method(): MoverMethod {
+    return this.#method;
+  }
+  get mode(): 'pre' | 'post' {
+    return this.#mode;
+  }
+  get canUndo(): boolean {
+    return this.#undo.length > 0;
+  }
+  get canRedo(): boolean {
+    return this.#redo.length > 0;
+  }
+  get undoLabel(): string | null {
+    return this.#undo.at(-1)?.label ?? null;
+  }
+  get redoLabel(): string | null {
+    return this.#redo.at(-1)?.label ?? null;
+  }
+  get historyLength(): number {
+    return this.#undo.length;
+  }
+
+  #layerCount(): number {
+    return this.groom.layers.length;
+  }
+
+  #sources(layer: number): Uint32Array {
+    return this.#mover.styleSources(layer);
+  }
+
+  /** Style-guide indices of `sources` in `layer` (throws if one is not a style guide). */
+  #indices(layer: number, sources: ArrayLike<number>): Uint32Array {
+    const all = this.#sources(layer);
+    const at = new Map<number, number>();
+    all.forEach((s, i) => at.set(s, i));
+    return Uint32Array.from(Array.from(sources), (s) => {
+      const i = at.get(s);
+      if (i === undefined) throw new Error(`sim guide ${s} of layer ${layer} is not a style guide`);
+      return i;
+    });
+  }
+
+  /** The moved sim guides of a layer (all points). */
+  simPoints(layer: number): Float32Array {
+    return this.#mover.moved(layer);
+  }
+
+  /** Current sculpts of a layer's style guides (concatenated, in `styleSources` order). */
+  stylePoints(layer: number): Float32Array {
+    const n = this.#mover.styleCount(layer);
+    return n === 0 ? new Float32Array(0) : this.#mover.sculpts(layer, Uint32Array.from({ length: n }, (_, i) => i));
+  }
+
+  styleSources(layer: number): Uint32Array {
+    return this.#sources(layer);
+  }
+
+  #change(layer: number, rows: Uint32Array): LayerChange {
+    return {
+      layer,
+      rows,
+      points: this.#mover.movedRows(layer, rows),
+      styleSources: this.#sources(layer),
+      stylePoints: this.stylePoints(layer),
+    };
+  }
+
+  #fullChange(styleSetsChanged: boolean): Change {
+    const layers: LayerChange[] = [];
+    for (let l = 0; l < this.#layerCount(); l++) {
+      const n = this.groom.layers[l].curves;
+      layers.push(this.#change(l, Uint32Array.from({ length: n }, (_, i) => i)));
+    }
+    return { styleSetsChanged, layers };
+  }
+
+  #applyAll(): void {
+    for (let l = 0; l < this.#layerCount(); l++) if (this.#mover.styleCount(l) > 0) this.#mover.apply(l);
+  }
+
+  #push(e: Entry): void {
+    this.#undo.push(e);
+    if (this.#undo.length > this.#limit) this.#undo.shift();
+    this.#redo.length = 0;
+    this.revision++;
+  }
+
+  // ---- strokes -------------------------------------------------------------
+
+  /** Starts a stroke: its steps become one undo entry at `endStroke`. */
+  beginStroke(label: string): void {
+    this.#stroke = new Map();
+    this.#strokeLabel = label;
+  }
+
+  /**
+   * One brush step on the given style guides (source sim guides per layer;
+   * pass the pickable ones, the core weighs them by screen distance).
+   */
+  strokeStep(targets: { layer: number; sources: ArrayLike<number> }[], brush: BrushStep, view: BrushView): Change {
+    const implicit = this.#stroke === null;
+    if (implicit) this.beginStroke(brush.kind);
+    const stroke = this.#stroke!;
+    const layers: LayerChange[] = [];
+    for (const t of targets) {
+      if (t.sources.length === 0 || this.#mover.styleCount(t.layer) === 0) continue;
+      const guides = this.#indices(t.layer, t.sources);
+      let before = stroke.get(t.layer);
+      if (!before) stroke.set(t.layer, (before = new Map()));
+      const fresh = guides.filter((_, k) => !before!.has(t.sources[k]));
+      if (fresh.length) {
+        const pts = this.#mover.sculpts(t.layer, fresh);
+        const per = pts.length / fresh.length;
+        fresh.forEach((g, k) => before!.set(this.#sources(t.layer)[g], pts.slice(k * per, (k + 1) * per)));
+      }
+      const r = this.groom.brush(this.#mover, t.layer, guides, brush, view);
+      if (r.rows.length || r.style.length) layers.push(this.#change(t.layer, r.rows));
+    }
+    if (implicit) this.endStroke();
+    return { styleSetsChanged: false, layers };
+  }
+
+  /** Ends the stroke; returns whether it changed anything (and so became an undo entry). */
+  endStroke(): boolean {
+    const stroke = this.#stroke;
+    this.#stroke = null;
+    if (!stroke) return false;
+    const layers = new Map<number, { sources: number[]; before: Float32Array; after: Float32Array }>();
+    for (const [layer, before] of stroke) {
+      const sources: number[] = [];
+      const b: Float32Array[] = [];
+      for (const [s, pts] of before) {
+        sources.push(s);
+        b.push(pts);
+      }
+      if (!sources.length) continue;
+      const after = this.#mover.sculpts(layer, this.#indices(layer, sources));
+      const beforeFlat = concat(b);
+      if (!equal(beforeFlat, after)) layers.set(layer, { sources, before: beforeFlat, after });
+    }
+    if (layers.size === 0) return false;
+    this.#push({ kind: 'sculpt', label: this.#strokeLabel, layers });
+    return true;
+  }
+
+  // ---- whole-state edits ---------------------------------------------------
+
+  /** The style guides and the sculpted ones' points. */
+  state(): StyleState {
+    const styleGuides: Uint32Array[] = [];
+    const sculpts: LayerSculpt[] = [];
+    for (let l = 0; l < this.#layerCount(); l++) {
+      const sources = this.#sources(l);
+      styleGuides.push(Uint32Array.from(sources));
+      const keep: number[] = [];
+      const pts: Float32Array[] = [];
+      if (sources.length) {
+        const all = this.stylePoints(l);
+        const per = all.length / sources.length;
+        sources.forEach((s, g) => {
+          const sc = all.subarray(g * per, (g + 1) * per);
+          const rest = this.#mover.styleRest(l, g);
+          if (!equal(sc, rest)) {
+            keep.push(s);
+            pts.push(sc.slice());
+          }
+        });
+      }
+      sculpts.push({ sources: keep, points: concat(pts) });
+    }
+    return { styleGuides, sculpts };
+  }
+
+  /** Makes `s` the current state (style-guide sets, then sculpts) without recording it. */
+  #setState(s: StyleState): Change {
+    if (s.styleGuides.length !== this.#layerCount() || s.sculpts.length !== this.#layerCount()) {
+      throw new Error(`the session has ${s.styleGuides.length} layers; this groom has ${this.#layerCount()}`);
+    }
+    let setsChanged = false;
+    for (let l = 0; l < this.#layerCount(); l++) {
+      if (!equal(this.#sources(l), s.styleGuides[l])) {
+        this.groom.setLayerStyleGuides(this.#mover, l, s.styleGuides[l]);
+        setsChanged = true;
+      }
+      if (this.#mover.styleCount(l) === 0) continue;
+      this.#mover.resetSculpt(l);
+      const sc = s.sculpts[l];
+      if (sc.sources.length) this.#mover.setSculpts(l, this.#indices(l, sc.sources), sc.points);
+      this.#mover.apply(l);
+    }
+    return this.#fullChange(setsChanged);
+  }
+
+  #record(label: string, edit: () => void): Change {
+    const before = this.state();
+    edit();
+    const after = this.state();
+    this.#push({ kind: 'state', label, before, after });
+    return this.#setState(after);
+  }
+
+  /** Re-picks style guides by k-means at `percent` % per layer (sculpts are reset). */
+  regenerate(percent: number, seed: number, onProgress?: ProgressFn): Change {
+    const before = this.state();
+    const sets = this.groom.selectStyleGuides(percent, seed);
+    this.#mover.dispose();
+    this.#mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress });
+    this.#applyAll();
+    const after: StyleState = { styleGuides: sets.map((s) => Uint32Array.from(s)), sculpts: sets.map(() => ({ sources: [], points: new Float32Array(0) })) };
+    this.#push({ kind: 'state', label: `regenerate style guides (${percent} %, seed ${seed})`, before, after });
+    return this.#fullChange(true);
+  }
+
+  /** Adds sim guides of a layer as style guides. */
+  addStyleGuides(layer: number, sims: ArrayLike<number>): Change {
+    const set = new Set(this.#sources(layer));
+    Array.from(sims).forEach((s) => set.add(s));
+    return this.#record(`add ${sims.length} style guide${sims.length === 1 ? '' : 's'}`, () => {
+      this.groom.setLayerStyleGuides(this.#mover, layer, Uint32Array.from([...set].sort((a, b) => a - b)));
+    });
+  }
+
+  /** Removes style guides (by source sim guide) from a layer. */
+  removeStyleGuides(layer: number, sims: ArrayLike<number>): Change {
+    const drop = new Set(Array.from(sims));
+    const keep = Array.from(this.#sources(layer)).filter((s) => !drop.has(s));
+    return this.#record(`remove ${drop.size} style guide${drop.size === 1 ? '' : 's'}`, () => {
+      this.groom.setLayerStyleGuides(this.#mover, layer, Uint32Array.from(keep));
+    });
+  }
+
+  /** Resets the sculpt of the given layers (default: all). */
+  resetSculpt(layers?: number[]): Change {
+    const which = layers ?? Array.from({ length: this.#layerCount() }, (_, i) => i);
+    return this.#record('reset sculpt', () => {
+      for (const l of which) if (this.#mover.styleCount(l) > 0) this.#mover.resetSculpt(l);
+    });
+  }
+
+  /** Replaces style guides and sculpts (import a session file); undoable. */
+  load(s: StyleState, label = 'import session'): Change {
+    const before = this.state();
+    const change = this.#setState(s);
+    this.#push({ kind: 'state', label, before, after: this.state() });
+    return change;
+  }
+
+  /** Switches the method (mover or a kernel baseline) or mode; sculpts are kept. Not an edit. */
+  setMethod(method: MoverMethod, mode: 'pre' | 'post', onProgress?: ProgressFn): Change {
+    if (method === this.#method && mode === this.#mode) return { styleSetsChanged: false, layers: [] };
+    const s = this.state();
+    const next = this.groom.styleMover({ method, mode, onProgress });
+    this.#mover.dispose();
+    this.#mover = next;
+    this.#method = method;
+    this.#mode = mode;
+    return this.#setState(s);
+  }
+
+  // ---- history ---------------------------------------------------------------
+
+  undo(): Change | null {
+    const e = this.#undo.pop();
+    if (!e) return null;
+    this.#redo.push(e);
+    this.revision++;
+    return this.#replay(e, 'before');
+  }
+
+  redo(): Change | null {
+    const e = this.#redo.pop();
+    if (!e) return null;
+    this.#undo.push(e);
+    this.revision++;
+    return this.#replay(e, 'after');
+  }
+
+  #replay(e: Entry, side: 'before' | 'after'): Change {
+    if (e.kind === 'state') return this.#setState(e[side]);
+    const layers: LayerChange[] = [];
+    for (const [layer, d] of e.layers) {
+      const rows = this.#mover.setSculpts(layer, this.#indices(layer, d.sources), d[side]);
+      this.#mover.applyRows(layer, rows);
+      layers.push(this.#change(layer, rows));
+    }
+    return { styleSetsChanged: false, layers };
+  }
+
+  dispose(): void {
+    this.#mover.dispose();
+  }
+}
+
+function concat(parts: Float32Array[]): Float32Array {
+  const out = new Float32Array(parts.reduce((s, p) => s + p.length, 0));
+  let o = 0;
+  for (const p of parts) {
+    out.set(p, o);
+    o += p.length;
+  }
+  return out;
+}
+
+function equal(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
