@@ -1,16 +1,25 @@
 /**
- * Tuft's main screen: the viewport, the display and level-of-detail panel,
- * the stats readout and a progress bar; plus a typed automation API on
- * `window.tuft` used by the Playwright tests and by embedders.
+ * Tuft's main screen: the viewport, the hair picker, the tools and brushes,
+ * the action panel, the stats readout and a progress bar; plus a typed
+ * automation API on `window.tuft` used by the Playwright tests and by
+ * embedders (see `TuftApi`).
  */
 import GUI from 'lil-gui';
-import type { LayerInfo } from './core/tuft';
+import * as THREE from 'three';
+import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope } from './core/tuft';
+import type { Change, StyleState } from './core/session';
 import { CoreClient } from './worker/CoreClient';
-import type { FileBytes, GroomPayload, OpenRequest } from './worker/protocol';
+import type { EditOp, EditReply, FileBytes, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol';
 import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp';
 import { ProgressBar } from './ui/ProgressBar';
 import { StatsReadout, type StatsValues } from './ui/StatsReadout';
 import { Viewport } from './viewport/Viewport';
+import type { CurveKind, PickHit } from './viewport/GpuPicker';
+import { PickerModel, type CurveRef, type SelectMode, type Toggle } from './picker/PickerModel';
+import { PickerPanel } from './picker/PickerPanel';
+import { PointerTool, TOOL_LABELS, type Tool } from './sculpt/PointerTool';
+import { Autosave, type AutosaveRecord } from './persist/Autosave';
+import { describeGroom, fromJson, groomKey, hashBytes, toJson, type GroomRef, type SessionFile } from './persist/sessionFile';
 
 export interface AppOptions {
   /** Fraction of the production-size demo (1 = 12,000 sim guides). */
@@ -22,6 +31,8 @@ export interface AppOptions {
   lod: number;
   pointsPerHair: number;
   stylePercent: number;
+  /** Restore the autosave on start (`?restore=0` turns it off). */
+  restore: boolean;
 }
 
 export function readOptions(q: URLSearchParams): AppOptions {
@@ -39,10 +50,23 @@ export function readOptions(q: URLSearchParams): AppOptions {
     lod: Math.min(1, Math.max(0, num('lod', Math.min(1, 500_000 / Math.max(1, renderHairs))))),
     pointsPerHair: Math.min(64, Math.max(2, Math.round(num('points', 16)))),
     stylePercent: Math.min(100, Math.max(0.01, num('style', 5))),
+    restore: q.get('restore') !== '0',
   };
 }
 
 export type DrawableKind = 'scalp' | 'renderHairs' | 'simGuides' | 'styleGuides';
+
+export interface BrushSettings {
+  /** Pixels. */
+  radius: number;
+  strength: number;
+  falloff: number;
+  /** Rotate/bend: 0 rigid … 1 bend. */
+  bend: number;
+  /** Grow/shrink: shrink instead of grow (ctrl inverts while stroking). */
+  shrink: boolean;
+  symmetry: boolean;
+}
 
 export interface AppState {
   loaded: boolean;
@@ -51,13 +75,40 @@ export interface AppState {
   /** Warnings from reading and binding the groom. */
   warnings: string[];
   layers: LayerInfo[];
+  /** Per kind, whether it is shown in every scope (the Display panel's master switches). */
   visible: Record<DrawableKind, boolean>;
+  picker: { scopes: Record<Scope, Record<CurveKind, Toggle>>; layers: Record<CurveKind, Toggle>[]; isolated: Scope | null };
+  selection: CurveRef[];
+  /** Per layer, the style guides (source sim guides). */
+  styleGuides: number[][];
+  tool: Tool;
+  brush: BrushSettings;
+  history: HistoryInfo | null;
+  /** Edits not yet exported (as a session file or USD). */
+  unsaved: boolean;
   lod: { fraction: number; pointsPerHair: number };
   stats: StatsValues;
-  timings: { generateMs: number; renderHairsMs: number } | null;
+  timings: {
+    generateMs: number;
+    renderHairsMs: number;
+    /** The last pick: GPU id pass and readback. */
+    pickMs?: number;
+    /** The last brush step: core time in the worker, and pointer-to-frame time. */
+    brushCoreMs?: number;
+    brushFrameMs?: number;
+  } | null;
   error: string | null;
   /** Every progress report shown while loading, in order. */
   progress: { stage: string; fraction: number }[];
+  /** A notice such as "restored the autosave". */
+  notice: string | null;
+}
+
+/** One recorded brush step, as sent to the core (to replay it elsewhere). */
+export interface StrokeRecord {
+  targets: { layer: number; sources: number[] }[];
+  brush: BrushStep;
+  view: { viewProj: number[]; width: number; height: number };
 }
 
 /** The automation API on `window.tuft`. */
@@ -65,12 +116,48 @@ export interface TuftApi {
   /** Resolves when the groom is shown (rejects if loading failed). */
   ready: Promise<void>;
   state(): AppState;
+  /** Shows or hides a kind in every scope (or the scalp). */
   setVisible(kind: DrawableKind, visible: boolean): Promise<void>;
+  setScopeToggle(scope: Scope, kind: CurveKind, what: keyof Toggle, on: boolean): Promise<void>;
+  setLayerToggle(layer: number, kind: CurveKind, what: keyof Toggle, on: boolean): Promise<void>;
+  /** Shows only one scope (null restores). */
+  isolate(scope: Scope | null): Promise<void>;
   setLod(lod: { fraction?: number; pointsPerHair?: number }): Promise<void>;
   /** Orbits the camera: azimuth 0 looks at the creature's front; degrees. */
   setView(view: { azimuth: number; elevation: number }): Promise<void>;
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
+  /** Draw calls and line segments of the last frame (three.js renderer.info). */
+  renderInfo(): { calls: number; lines: number; points: number; triangles: number };
+  /** Picks the curve under a viewport pixel (CSS px) and applies it to the selection like a click. */
+  pickAt(x: number, y: number, mode?: SelectMode): Promise<CurveRef | null>;
+  boxSelect(x0: number, y0: number, x1: number, y1: number, mode?: SelectMode): Promise<CurveRef[]>;
+  select(refs: CurveRef[], mode?: SelectMode): void;
+  selectAll(layer: number): void;
+  selectNone(layer?: number): void;
+  invertSelection(layer: number): void;
+  /** Where a curve's point is on screen (CSS px of the viewport), for scripted clicks. */
+  screenPoint(ref: CurveRef, point: number): { x: number; y: number } | null;
+  setTool(tool: Tool): void;
+  setBrush(b: Partial<BrushSettings>): void;
+  /** Runs a stroke of the tool along viewport points (CSS px), one brush step per point after the first. */
+  stroke(tool: BrushKind, points: [number, number][], brush?: Partial<BrushSettings>): Promise<StrokeRecord[]>;
+  /** Sim-guide points of a layer as drawn. */
+  simGuidePoints(layer: number): Float32Array;
+  /** A layer's style guides and their sculpts as drawn. */
+  styleGuidePoints(layer: number): { sources: number[]; points: Float32Array };
+  undo(): Promise<void>;
+  redo(): Promise<void>;
+  regenerateStyleGuides(percent: number, seed: number): Promise<void>;
+  addSelectedAsStyleGuides(): Promise<void>;
+  removeSelectedStyleGuides(): Promise<void>;
+  resetSculpt(): Promise<void>;
+  setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void>;
+  /** The session (groom reference, style guides, sculpt) as JSON text. */
+  exportSession(): Promise<string>;
+  importSession(json: string): Promise<void>;
+  /** Resolves when the autosave has written the latest edit. */
+  autosaved(): Promise<void>;
   /**
    * Opens a groom file, optionally with a separate scalp mesh (.obj, .ply,
    * .tfxmesh, .gltf/.glb or a USD groom). Which file is the scalp is decided
@@ -78,65 +165,115 @@ export interface TuftApi {
    * show stays if a file is bad.
    */
   open(files: (File | FileBytes)[]): Promise<void>;
-  /** The groom on show, with its style guides, as USD bytes. */
+  /** The groom on show, with its style guides and moved sim guides, as USD bytes. */
   exportUsd(encoding?: 'usda' | 'usdz'): Promise<Uint8Array>;
 }
 
 /** Extensions of files that can only be a scalp. */
 const MESH_EXTENSIONS = ['obj', 'ply', 'tfxmesh', ...GLTF_EXTENSIONS];
 const OPEN_ACCEPT = '.usda,.usdc,.usdz,.usd,.hair,.data,.tfx,.obj,.ply,.tfxmesh,.gltf,.glb';
+const BRUSHES: BrushKind[] = ['comb', 'grow', 'puff', 'smooth', 'rotate'];
 
 const extension = (name: string) => (name.includes('.') ? name.slice(name.lastIndexOf('.') + 1).toLowerCase() : '');
+const message = (e: unknown) => (e instanceof Error ? e.message : String(e));
+
+function download(name: string, bytes: BlobPart, type: string): void {
+  const url = URL.createObjectURL(new Blob([bytes], { type }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+interface StrokeState {
+  kind: BrushKind;
+  invert: boolean;
+  last: [number, number];
+  pending: [number, number] | null;
+  inflight: Promise<void> | null;
+  ended: boolean;
+  record: StrokeRecord[];
+  /** Pointer time of the oldest event in the step being sent. */
+  t0: number;
+}
 
 export class App {
   readonly viewport: Viewport;
   readonly api: TuftApi;
   readonly #core = new CoreClient();
+  readonly #root: HTMLElement;
   readonly #progress: ProgressBar;
   readonly #stats: StatsReadout;
   readonly #gui: GUI;
+  readonly #tool: PointerTool;
+  readonly #autosave = new Autosave();
   #payload: GroomPayload | null = null;
+  #groomRef: GroomRef | null = null;
+  #groomFiles: FileBytes[] | null = null;
+  #model: PickerModel | null = null;
+  #panel: PickerPanel | null = null;
+  #styleSources: Uint32Array[] = [];
+  #history: HistoryInfo | null = null;
+  #savedRevision = 0;
   #error: string | null = null;
+  #notice: string | null = null;
+  #stroke: StrokeState | null = null;
+  #editChain: Promise<unknown> = Promise.resolve();
+  #timings: { pickMs?: number; brushCoreMs?: number; brushFrameMs?: number } = {};
   readonly #progressLog: { stage: string; fraction: number }[] = [];
-  readonly #visible: Record<DrawableKind, boolean> = { scalp: true, renderHairs: true, simGuides: false, styleGuides: true };
+  #showScalp = true;
   readonly #lod: { fraction: number; pointsPerHair: number };
+  readonly #brush: BrushSettings = { radius: 60, strength: 0.5, falloff: 0.5, bend: 0, shrink: false, symmetry: false };
+  readonly #styleUi = { percent: 5, seed: 1, method: 'mover' as 'mover' | 'kernel', mode: 'pre' as 'pre' | 'post' };
+  readonly #toolButtons = new Map<Tool, HTMLButtonElement>();
+  #undoButton!: HTMLButtonElement;
+  #redoButton!: HTMLButtonElement;
 
   constructor(root: HTMLElement, readonly options: AppOptions) {
+    this.#root = root;
     this.viewport = new Viewport(root.querySelector('#viewport') as HTMLElement);
     this.#progress = new ProgressBar(root);
     this.#stats = new StatsReadout(root);
     this.#lod = { fraction: options.lod, pointsPerHair: options.pointsPerHair };
+    this.#styleUi.percent = options.stylePercent;
+    this.#styleUi.seed = options.seed;
+    this.#tool = new PointerTool(this.viewport.renderer.domElement, this.viewport.controls as never, {
+      pick: (x, y, mode) => void this.pickAt(x, y, mode),
+      box: (x0, y0, x1, y1, mode) => void this.boxSelect(x0, y0, x1, y1, mode),
+      strokeBegin: (kind, x, y, invert) => this.#strokeBegin(kind, x, y, invert),
+      strokeMove: (x, y) => this.#strokeMove(x, y),
+      strokeEnd: () => void this.#strokeEnd(),
+      brushRadius: () => this.#brush.radius,
+    });
+    this.#buildToolbar(root);
     this.#gui = this.#buildPanel();
     this.viewport.onFrame = () => this.#updateStats();
-    const ready = this.#load();
-    this.api = {
-      ready,
-      state: () => this.state(),
-      setVisible: (k, v) => {
-        this.setVisible(k, v);
-        return this.viewport.nextFrame();
-      },
-      setLod: (l) => {
-        this.setLod(l);
-        return this.viewport.nextFrame();
-      },
-      setView: (v) => {
-        this.viewport.setView(v.azimuth, v.elevation);
-        return this.viewport.nextFrame();
-      },
-      frame: () => this.viewport.nextFrame(),
-      open: (files) => this.open(files),
-      exportUsd: async (encoding = 'usda') => (await this.#core.exportUsd(encoding)).bytes,
-    };
-    this.#installFileInput(root);
+    this.#installKeys();
+    window.addEventListener('beforeunload', (e) => {
+      if (this.unsaved) {
+        e.preventDefault();
+        e.returnValue = '';
+      }
+    });
+    const ready = this.#start();
+    this.api = this.#makeApi(ready);
+    this.#installFileInputs(root);
   }
 
+  get unsaved(): boolean {
+    return (this.#history?.revision ?? 0) !== this.#savedRevision;
+  }
+
+  // ---- loading ---------------------------------------------------------------
+
   #fileInput!: HTMLInputElement;
+  #sessionInput!: HTMLInputElement;
   #source = 'demo creature';
   #warnings: string[] = [];
   #errorBox: HTMLElement | null = null;
 
-  #installFileInput(root: HTMLElement): void {
+  #installFileInputs(root: HTMLElement): void {
     const input = document.createElement('input');
     input.type = 'file';
     input.multiple = true;
@@ -150,6 +287,18 @@ export class App {
     });
     root.appendChild(input);
     this.#fileInput = input;
+    const session = document.createElement('input');
+    session.type = 'file';
+    session.accept = '.json,application/json';
+    session.hidden = true;
+    session.setAttribute('aria-label', 'Import session file');
+    session.addEventListener('change', async () => {
+      const f = session.files?.[0];
+      session.value = '';
+      if (f) await this.importSession(await f.text(), f.name).catch(() => {});
+    });
+    root.appendChild(session);
+    this.#sessionInput = session;
     // Drag and drop anywhere on the page.
     const overlay = document.createElement('div');
     overlay.className = 'tuft-drop';
@@ -177,7 +326,7 @@ export class App {
   }
 
   /** Opens a groom (and optionally its scalp); see TuftApi.open. */
-  async open(files: (File | FileBytes)[]): Promise<void> {
+  async open(files: (File | FileBytes)[], restoring = false): Promise<void> {
     const read = async (f: File | FileBytes): Promise<FileBytes> =>
       f instanceof File ? { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) } : { name: f.name, bytes: f.bytes.slice() };
     const show = (stage: string, fraction: number) => this.#report(stage, fraction);
@@ -185,6 +334,7 @@ export class App {
     this.#progressLog.length = 0;
     try {
       if (files.length === 0 || files.length > 2) throw new Error('open one groom file, and optionally one scalp mesh');
+      if (!restoring && this.unsaved && !window.confirm('Open another groom? The sculpt on this one is autosaved but not exported.')) return;
       const all = await Promise.all(files.map(read));
       const meshes = all.filter((f) => MESH_EXTENSIONS.includes(extension(f.name)));
       const grooms = all.filter((f) => !MESH_EXTENSIONS.includes(extension(f.name)));
@@ -192,6 +342,15 @@ export class App {
       const groom = grooms[0] ?? null;
       const scalpFile = meshes[0] ?? grooms[1] ?? null;
       if (!groom) throw new Error(`${all.map((f) => f.name).join(', ')}: a scalp mesh alone is not a groom; open it together with a groom file`);
+      // Kept for the autosave (the worker receives transferred copies).
+      const keep = [groom, ...(scalpFile ? [scalpFile] : [])].map((f) => ({ name: f.name, bytes: f.bytes.slice() }));
+      const ref: GroomRef = {
+        kind: 'file',
+        name: groom.name,
+        bytes: groom.bytes.length,
+        hash: hashBytes(groom.bytes),
+        ...(scalpFile ? { scalp: { name: scalpFile.name, bytes: scalpFile.bytes.length, hash: hashBytes(scalpFile.bytes) } } : {}),
+      };
       show(`reading ${groom.name}`, 0);
       let scalp: OpenRequest['scalp'];
       if (scalpFile && GLTF_EXTENSIONS.includes(extension(scalpFile.name))) {
@@ -201,35 +360,126 @@ export class App {
       }
       const o = this.options;
       const g = await this.#core.open({ groom, scalp, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent }, show);
-      await this.#show(g);
+      this.#groomFiles = keep;
+      await this.#show(g, ref);
     } catch (e) {
       this.#progress.hide();
-      this.#showError(`Could not open: ${e instanceof Error ? e.message : String(e)}`);
+      this.#showError(`Could not open: ${message(e)}`);
       throw e;
     }
   }
 
-  /** Asks for a file download of the groom as USD. */
-  async download(encoding: 'usda' | 'usdz'): Promise<void> {
+  async #start(): Promise<void> {
+    // Reopen the groom edited last when it was a file (its bytes are in the autosave).
+    if (this.options.restore) {
+      const last = await this.#autosave.last().catch(() => undefined);
+      if (last?.files?.length && last.session.groom.kind === 'file') {
+        try {
+          await this.open(last.files, true);
+          return;
+        } catch {
+          // Fall back to the demo; the error is on screen.
+        }
+      }
+    }
+    await this.#loadDemo();
+  }
+
+  async #loadDemo(): Promise<void> {
+    const o = this.options;
+    const show = (stage: string, fraction: number) => this.#report(stage, fraction);
+    show('generating demo creature', 0);
     try {
-      const f = await this.#core.exportUsd(encoding);
-      const url = URL.createObjectURL(new Blob([f.bytes as BlobPart], { type: encoding === 'usda' ? 'text/plain' : 'model/vnd.usdz+zip' }));
-      const a = document.createElement('a');
-      a.href = url;
-      a.download = f.name;
-      a.click();
-      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+      const g = await this.#core.demo({ size: o.size, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent }, show);
+      this.#groomFiles = null;
+      await this.#show(g, { kind: 'demo', size: o.size, seed: o.seed, stylePercent: o.stylePercent });
     } catch (e) {
-      this.#showError(`Could not export: ${e instanceof Error ? e.message : String(e)}`);
+      this.#progress.hide();
+      this.#error = message(e);
+      this.#showError(`Could not load the groom: ${this.#error}`);
+      throw e;
     }
   }
 
-  #showError(message: string): void {
+  /** Puts a loaded groom on screen, with a fresh picker, and restores its autosave. */
+  async #show(g: GroomPayload, ref: GroomRef): Promise<void> {
+    this.#report('uploading to the GPU', 0.97);
+    this.#payload = g;
+    this.#groomRef = ref;
+    this.#source = g.source;
+    this.#warnings = g.warnings;
+    this.#history = g.history;
+    this.#savedRevision = g.history.revision;
+    this.#styleSources = g.styleGuides.map((s) => Uint32Array.from(s));
+    const name = document.getElementById('groom-name');
+    if (name) name.textContent = g.source;
+    const d = this.viewport.setGroom(g);
+    d.renderHairs.setFraction(this.#lod.fraction);
+    d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
+    this.#buildPicker(g);
+    this.#applyVisibility();
+    this.#refreshHistory();
+    await this.viewport.nextFrame();
+    this.#progress.hide();
+    if (this.options.restore) await this.#restoreAutosave();
+  }
+
+  async #restoreAutosave(): Promise<void> {
+    if (!this.#groomRef || !this.#payload) return;
+    const rec = await this.#autosave.load(groomKey(this.#groomRef)).catch(() => undefined);
+    if (!rec) return;
+    try {
+      this.#checkSession(rec.session);
+      await this.#edit({ op: 'setMethod', method: rec.session.method, mode: rec.session.mode });
+      await this.#edit({ op: 'load', state: rec.session.state, label: 'restore autosave' });
+      this.#styleUi.method = rec.session.method === 'mover' ? 'mover' : 'kernel';
+      this.#styleUi.mode = rec.session.mode;
+      this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      // Restored work is still not exported.
+      this.#savedRevision = -1;
+      this.#notice = `Restored the autosaved sculpt from ${rec.session.savedAt || 'the last session'}`;
+      this.#showNotice(this.#notice);
+    } catch (e) {
+      this.#showError(`Could not restore the autosave: ${message(e)}`);
+    }
+  }
+
+  #buildPicker(g: GroomPayload): void {
+    this.#panel?.root.remove();
+    const rhCounts = g.layers.map((_, l) => g.renderHairs.layerStart[l + 1] - g.renderHairs.layerStart[l]);
+    const model = new PickerModel(g.layers, (kind, l) =>
+      kind === 'renderHairs' ? rhCounts[l] : kind === 'simGuides' ? g.curves[l].offsets.length - 1 : this.#styleSources[l].length,
+    );
+    // Keep what the user had toggled when the same layers come back (undo of an open is not a thing, but a reload is).
+    this.#model = model;
+    model.onChange((what) => {
+      if (what === 'toggles') this.#applyVisibility();
+      else this.#applySelection();
+      this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      this.viewport.requestRender();
+    });
+    this.#panel = new PickerPanel(this.#root, model, {
+      styleSources: (l) => this.#styleSources[l],
+      counts: (l) => ({ renderHairs: rhCounts[l], simGuides: g.curves[l].offsets.length - 1, styleGuides: this.#styleSources[l].length }),
+      hoverScope: (s) => {
+        this.viewport.groom?.scalp.setHighlight(s);
+        this.viewport.requestRender();
+      },
+      selectScope: (s) => {
+        for (const l of model.layersOf(s)) model.selectAll(l, this.#styleSources[l]);
+      },
+    });
+    this.#panel.silhouette.draw(this.viewport.renderer, g);
+  }
+
+  // ---- errors and notices ------------------------------------------------------
+
+  #showError(text: string): void {
     this.#clearError();
     const box = document.createElement('div');
     box.className = 'tuft-error';
     box.setAttribute('role', 'alert');
-    box.textContent = message;
+    box.textContent = text;
     const close = document.createElement('button');
     close.textContent = 'Dismiss';
     close.addEventListener('click', () => this.#clearError());
@@ -243,39 +493,84 @@ export class App {
     this.#errorBox = null;
   }
 
+  #showNotice(text: string): void {
+    const n = document.createElement('div');
+    n.className = 'tuft-notice';
+    n.setAttribute('role', 'status');
+    n.textContent = text;
+    document.body.appendChild(n);
+    setTimeout(() => n.remove(), 6000);
+  }
+
   /** Shows a progress report and records it for `state().progress`. */
   #report(stage: string, fraction: number): void {
     this.#progressLog.push({ stage, fraction });
     this.#progress.show(stage, fraction);
   }
 
-  /** Puts a loaded groom on screen. */
-  async #show(g: GroomPayload): Promise<void> {
-    this.#report('uploading to the GPU', 0.97);
-    this.#payload = g;
-    this.#source = g.source;
-    this.#warnings = g.warnings;
-    const name = document.getElementById('groom-name');
-    if (name) name.textContent = g.source;
-    const d = this.viewport.setGroom(g);
-    d.renderHairs.setFraction(this.#lod.fraction);
-    d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
-    this.#applyVisibility();
-    await this.viewport.nextFrame();
-    this.#progress.hide();
+  // ---- panels --------------------------------------------------------------------
+
+  #buildToolbar(root: HTMLElement): void {
+    const bar = document.createElement('div');
+    bar.className = 'tuft-toolbar';
+    bar.setAttribute('role', 'toolbar');
+    bar.setAttribute('aria-label', 'Tools');
+    for (const t of Object.keys(TOOL_LABELS) as Tool[]) {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.textContent = TOOL_LABELS[t];
+      b.setAttribute('aria-pressed', String(t === 'orbit'));
+      b.addEventListener('click', () => this.setTool(t));
+      this.#toolButtons.set(t, b);
+      bar.append(b);
+    }
+    const sep = document.createElement('span');
+    sep.className = 'tuft-sep';
+    bar.append(sep);
+    this.#undoButton = Object.assign(document.createElement('button'), { type: 'button', textContent: 'Undo', disabled: true });
+    this.#redoButton = Object.assign(document.createElement('button'), { type: 'button', textContent: 'Redo', disabled: true });
+    this.#undoButton.addEventListener('click', () => void this.undo());
+    this.#redoButton.addEventListener('click', () => void this.redo());
+    bar.append(this.#undoButton, this.#redoButton);
+    root.append(bar);
+  }
+
+  #installKeys(): void {
+    window.addEventListener('keydown', (e) => {
+      const t = e.target as HTMLElement | null;
+      if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA') && (t as HTMLInputElement).type !== 'checkbox') return;
+      const mod = e.ctrlKey || e.metaKey;
+      if (mod && e.key.toLowerCase() === 'z') {
+        e.preventDefault();
+        void (e.shiftKey ? this.redo() : this.undo());
+      } else if (mod && e.key.toLowerCase() === 'y') {
+        e.preventDefault();
+        void this.redo();
+      } else if (e.key === 'Escape') {
+        this.#model?.selectNone();
+      }
+    });
   }
 
   #buildPanel(): GUI {
     const gui = new GUI({ title: 'Tuft' });
     const display = gui.addFolder('Display');
-    const labels: Record<DrawableKind, string> = {
-      scalp: 'Scalp mesh',
-      renderHairs: 'Render hairs',
-      simGuides: 'Sim guides',
-      styleGuides: 'Style guides',
+    const master = {
+      scalp: true,
+      renderHairs: true,
+      simGuides: false,
+      styleGuides: true,
     };
+    const labels: Record<DrawableKind, string> = { scalp: 'Scalp mesh', renderHairs: 'Render hairs', simGuides: 'Sim guides', styleGuides: 'Style guides' };
     for (const k of Object.keys(labels) as DrawableKind[]) {
-      display.add(this.#visible, k).name(labels[k]).onChange((v: boolean) => this.setVisible(k, v));
+      const c = display.add(master, k).name(labels[k]).onChange((v: boolean) => this.setVisible(k, v));
+      // Reflect the picker: checked when the kind is shown in every scope.
+      c.updateDisplay = () => {
+        const on = this.#visibleEverywhere(k);
+        (c.domElement.querySelector('input') as HTMLInputElement).checked = on;
+        (master as Record<string, boolean>)[k] = on;
+        return c;
+      };
     }
     const lod = gui.addFolder('Level of detail');
     lod
@@ -286,52 +581,99 @@ export class App {
       .add(this.#lod, 'pointsPerHair', 2, 32, 1)
       .name('Points per hair')
       .onChange((v: number) => this.setLod({ pointsPerHair: v }));
-    const file = gui.addFolder('File');
+    const brush = gui.addFolder('Brush');
+    brush.add(this.#brush, 'radius', 5, 300, 1).name('Radius (px)');
+    brush.add(this.#brush, 'strength', 0, 1, 0.01).name('Strength');
+    brush.add(this.#brush, 'falloff', 0, 1, 0.01).name('Falloff');
+    brush.add(this.#brush, 'bend', 0, 1, 0.01).name('Bend (rotate)');
+    brush.add(this.#brush, 'shrink').name('Shrink (grow tool)');
+    brush.add(this.#brush, 'symmetry').name('Mirror symmetry');
+    const style = gui.addFolder('Style guides');
     const actions = {
+      regenerate: () => void this.regenerateStyleGuides(this.#styleUi.percent, this.#styleUi.seed),
+      add: () => void this.addSelectedAsStyleGuides(),
+      remove: () => void this.removeSelectedStyleGuides(),
+      reset: () => void this.resetSculpt(),
       open: () => this.#fileInput.click(),
-      usda: () => this.download('usda'),
-      usdz: () => this.download('usdz'),
+      usda: () => void this.download('usda'),
+      usdz: () => void this.download('usdz'),
+      exportSession: () => void this.downloadSession(),
+      importSession: () => this.#sessionInput.click(),
     };
+    style.add(this.#styleUi, 'percent', 0.5, 50, 0.5).name('Style guides (%)');
+    style.add(this.#styleUi, 'seed', 0, 9999, 1).name('Seed');
+    style.add(actions, 'regenerate').name('Regenerate style guides');
+    style.add(actions, 'add').name('Add selected sim guides as style guides');
+    style.add(actions, 'remove').name('Remove selected style guides');
+    style
+      .add(this.#styleUi, 'method', { 'Hair style mover': 'mover', 'Kernel interpolation': 'kernel' })
+      .name('Interpolation')
+      .onChange(() => void this.setMethod(this.#styleUi.method, this.#styleUi.mode));
+    style
+      .add(this.#styleUi, 'mode', { 'Pre-simulation': 'pre', 'Post-simulation': 'post' })
+      .name('Mode')
+      .onChange(() => void this.setMethod(this.#styleUi.method, this.#styleUi.mode));
+    style.add(actions, 'reset').name('Reset sculpt');
+    const file = gui.addFolder('File');
     file.add(actions, 'open').name('Open groom…');
     file.add(actions, 'usda').name('Export USD (.usda)');
     file.add(actions, 'usdz').name('Export USD (.usdz)');
+    file.add(actions, 'exportSession').name('Export session…');
+    file.add(actions, 'importSession').name('Import session…');
     // Give every input the accessible name it shows.
     for (const c of gui.controllersRecursive()) {
-      const input = c.domElement.querySelector('input');
-      input?.setAttribute('aria-label', c._name);
+      for (const input of c.domElement.querySelectorAll('input, select')) input.setAttribute('aria-label', c._name);
     }
     return gui;
   }
 
-  async #load(): Promise<void> {
-    const o = this.options;
-    const show = (stage: string, fraction: number) => this.#report(stage, fraction);
-    show('generating demo creature', 0);
-    try {
-      const g = await this.#core.demo(
-        { size: o.size, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent },
-        show,
-      );
-      await this.#show(g);
-    } catch (e) {
-      this.#progress.hide();
-      this.#error = e instanceof Error ? e.message : String(e);
-      this.#showError(`Could not load the groom: ${this.#error}`);
-      throw e;
-    }
+  setTool(t: Tool): void {
+    this.#tool.setTool(t);
+    for (const [k, b] of this.#toolButtons) b.setAttribute('aria-pressed', String(k === t));
+  }
+
+  #refreshHistory(): void {
+    const h = this.#history;
+    this.#undoButton.disabled = !h?.canUndo;
+    this.#redoButton.disabled = !h?.canRedo;
+    this.#undoButton.title = h?.undoLabel ? `Undo ${h.undoLabel} (Ctrl+Z)` : 'Nothing to undo';
+    this.#redoButton.title = h?.redoLabel ? `Redo ${h.redoLabel} (Ctrl+Shift+Z)` : 'Nothing to redo';
+  }
+
+  // ---- visibility and selection ------------------------------------------------------
+
+  #visibleEverywhere(k: DrawableKind): boolean {
+    if (k === 'scalp') return this.#showScalp;
+    const m = this.#model;
+    return m ? SCOPES.every((s) => m.scopes[s][k].visible) : true;
   }
 
   #applyVisibility(): void {
     const d = this.viewport.groom;
-    if (!d) return;
-    d.scalp.mesh.visible = this.#visible.scalp;
-    d.renderHairs.group.visible = this.#visible.renderHairs;
-    d.simGuides.group.visible = this.#visible.simGuides;
-    d.styleGuides.group.visible = this.#visible.styleGuides;
+    const m = this.#model;
+    if (!d || !m) return;
+    d.scalp.mesh.visible = this.#showScalp;
+    m.layerInfo.forEach((_, l) => {
+      d.renderHairs.layers[l].visible = m.isVisible('renderHairs', l) && d.renderHairs.layerCounts[l] > 0;
+      d.simGuides.layers[l].visible = m.isVisible('simGuides', l);
+      d.styleGuides.layers[l].group.visible = m.isVisible('styleGuides', l);
+    });
+  }
+
+  #applySelection(): void {
+    const d = this.viewport.groom;
+    const m = this.#model;
+    if (!d || !m) return;
+    m.layerInfo.forEach((_, l) => {
+      d.simGuides.setSelection(l, m.selected('simGuides', l));
+      d.styleGuides.setSelection(l, m.selected('styleGuides', l));
+      d.renderHairs.setSelection(l, m.selected('renderHairs', l));
+    });
   }
 
   setVisible(kind: DrawableKind, visible: boolean): void {
-    this.#visible[kind] = visible;
+    if (kind === 'scalp') this.#showScalp = visible;
+    else for (const s of SCOPES) this.#model?.setScope(s, kind, 'visible', visible);
     this.#applyVisibility();
     this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
     this.viewport.requestRender();
@@ -346,6 +688,321 @@ export class App {
     this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
     this.viewport.requestRender();
   }
+
+  #hitRef(h: PickHit): CurveRef {
+    return { kind: h.kind, layer: h.layer, index: h.kind === 'styleGuides' ? this.#styleSources[h.layer][h.index] : h.index };
+  }
+
+  async pickAt(x: number, y: number, mode: SelectMode = 'replace'): Promise<CurveRef | null> {
+    const p = this.viewport.picker;
+    const m = this.#model;
+    if (!p || !m) return null;
+    const hit = await p.pick(x, y, 8, this.viewport.cssSize(), (k, l) => m.isPickable(k, l), this.#showScalp);
+    this.#timings.pickMs = p.lastMs;
+    const ref = hit ? this.#hitRef(hit) : null;
+    if (ref) m.select([ref], mode);
+    else if (mode === 'replace') m.selectNone();
+    await this.viewport.nextFrame();
+    return ref;
+  }
+
+  async boxSelect(x0: number, y0: number, x1: number, y1: number, mode: SelectMode = 'replace'): Promise<CurveRef[]> {
+    const p = this.viewport.picker;
+    const m = this.#model;
+    if (!p || !m) return [];
+    const hits = await p.pickBox(x0, y0, x1, y1, this.viewport.cssSize(), (k, l) => m.isPickable(k, l), this.#showScalp);
+    this.#timings.pickMs = p.lastMs;
+    const refs = hits.map((h) => this.#hitRef(h));
+    m.select(refs, mode);
+    await this.viewport.nextFrame();
+    return refs;
+  }
+
+  // ---- edits -------------------------------------------------------------------------
+
+  /** Runs an edit in the worker (in order with every other edit) and shows what changed. */
+  #edit(op: EditOp): Promise<EditReply> {
+    const run = async () => {
+      const showProgress = op.op === 'regenerate' || op.op === 'setMethod';
+      const r = await this.#core.edit(op, showProgress ? (s, f) => this.#progress.show(s, f) : undefined);
+      if (showProgress) this.#progress.hide();
+      this.#history = r.history;
+      this.#applyChange(r.change);
+      this.#refreshHistory();
+      if (r.change.layers.length || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo') this.#scheduleAutosave();
+      return r;
+    };
+    const p = this.#editChain.then(run, run);
+    this.#editChain = p.catch(() => {});
+    return p.catch((e) => {
+      this.#progress.hide();
+      this.#showError(`Could not ${op.op.replace(/([A-Z])/g, ' $1').toLowerCase()}: ${message(e)}`);
+      throw e;
+    });
+  }
+
+  #applyChange(c: Change): void {
+    const d = this.viewport.groom;
+    const g = this.#payload;
+    if (!d || !g) return;
+    for (const lc of c.layers) {
+      d.simGuides.updateRows(lc.layer, lc.rows, lc.points);
+      d.textures.updateGuides(lc.layer, lc.rows, lc.points, g.curves[lc.layer].offsets);
+      this.#styleSources[lc.layer] = lc.styleSources;
+      if (c.styleSetsChanged) this.#model?.pruneStyle(lc.layer, lc.styleSources);
+      d.styleGuides.setLayer(lc.layer, lc.styleSources, lc.stylePoints, this.#model?.selected('styleGuides', lc.layer) ?? []);
+    }
+    if (c.styleSetsChanged) this.#panel?.refreshCounts();
+    this.viewport.requestRender();
+  }
+
+  #scheduleAutosave(): void {
+    this.#autosave.schedule(async () => {
+      const s = await this.#sessionFile();
+      if (!s) return null;
+      const rec: AutosaveRecord = { key: groomKey(s.groom), session: s };
+      if (this.#groomFiles) rec.files = this.#groomFiles;
+      return rec;
+    });
+  }
+
+  async #sessionFile(): Promise<SessionFile | null> {
+    if (!this.#groomRef || !this.#payload) return null;
+    const r = await this.#edit({ op: 'state' });
+    return {
+      format: 'tuft-session',
+      version: 1,
+      groom: this.#groomRef,
+      layers: this.#payload.layers.map((l) => l.name),
+      method: r.history.method,
+      mode: r.history.mode,
+      state: r.state as StyleState,
+      savedAt: new Date().toISOString(),
+    };
+  }
+
+  #checkSession(s: SessionFile): void {
+    const ref = this.#groomRef;
+    if (!ref || !this.#payload) throw new Error('no groom is loaded');
+    if (groomKey(s.groom) !== groomKey(ref))
+      throw new Error(`the session is for ${describeGroom(s.groom)}, but ${describeGroom(ref)} is open; open that groom first`);
+    const names = this.#payload.layers.map((l) => l.name);
+    if (s.layers.join('\n') !== names.join('\n')) throw new Error(`the session's layers (${s.layers.join(', ')}) are not this groom's (${names.join(', ')})`);
+  }
+
+  async exportSession(): Promise<string> {
+    const s = await this.#sessionFile();
+    if (!s) throw new Error('no groom is loaded');
+    this.#savedRevision = this.#history?.revision ?? 0;
+    return toJson(s);
+  }
+
+  async downloadSession(): Promise<void> {
+    try {
+      const json = await this.exportSession();
+      const base = this.#source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';
+      download(`${base.replace(/\s+/g, '-')}.tuft-session.json`, json, 'application/json');
+    } catch (e) {
+      this.#showError(`Could not export the session: ${message(e)}`);
+    }
+  }
+
+  async importSession(json: string, name = 'session file'): Promise<void> {
+    try {
+      const s = fromJson(json, name);
+      this.#checkSession(s);
+      await this.setMethod(s.method === 'mover' ? 'mover' : 'kernel', s.mode);
+      await this.#edit({ op: 'load', state: s.state, label: `import ${name}` });
+    } catch (e) {
+      this.#showError(`Could not import: ${message(e)}`);
+      throw e;
+    }
+  }
+
+  async undo(): Promise<void> {
+    await this.#edit({ op: 'undo' });
+    await this.viewport.nextFrame();
+  }
+
+  async redo(): Promise<void> {
+    await this.#edit({ op: 'redo' });
+    await this.viewport.nextFrame();
+  }
+
+  async regenerateStyleGuides(percent: number, seed: number): Promise<void> {
+    this.#styleUi.percent = percent;
+    this.#styleUi.seed = seed;
+    this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    await this.#edit({ op: 'regenerate', percent, seed });
+    await this.viewport.nextFrame();
+  }
+
+  async addSelectedAsStyleGuides(): Promise<void> {
+    const m = this.#model;
+    if (!m) return;
+    let any = false;
+    for (let l = 0; l < m.layerInfo.length; l++) {
+      const sims = [...m.selected('simGuides', l)];
+      if (!sims.length) continue;
+      any = true;
+      await this.#edit({ op: 'addStyleGuides', layer: l, sims });
+    }
+    if (!any) this.#showError('Select sim guides first (make sim guides visible and pickable, then click or box-select them)');
+    await this.viewport.nextFrame();
+  }
+
+  async removeSelectedStyleGuides(): Promise<void> {
+    const m = this.#model;
+    if (!m) return;
+    let any = false;
+    for (let l = 0; l < m.layerInfo.length; l++) {
+      const styles = new Set(this.#styleSources[l]);
+      const sims = [...m.selected('styleGuides', l), ...[...m.selected('simGuides', l)].filter((s) => styles.has(s))];
+      if (!sims.length) continue;
+      any = true;
+      await this.#edit({ op: 'removeStyleGuides', layer: l, sims });
+    }
+    if (!any) this.#showError('Select style guides (or the sim guides they come from) first');
+    await this.viewport.nextFrame();
+  }
+
+  async resetSculpt(): Promise<void> {
+    await this.#edit({ op: 'resetSculpt' });
+    await this.viewport.nextFrame();
+  }
+
+  async setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void> {
+    this.#styleUi.method = method;
+    this.#styleUi.mode = mode;
+    this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    // The kernel baseline is KB2 with the normal gate (the strongest kernel variant, algorithms.md).
+    const m: MoverMethod = method === 'mover' ? 'mover' : 'kernel-gated';
+    await this.#edit({ op: 'setMethod', method: m, mode });
+    await this.viewport.nextFrame();
+  }
+
+  // ---- strokes -----------------------------------------------------------------------
+
+  /** Style guides a brush acts on: the selected ones if any are selected, else every pickable one. */
+  #targets(): StrokeTargets[] {
+    const m = this.#model;
+    if (!m) return [];
+    const anySelected = m.layerInfo.some((_, l) => m.selected('styleGuides', l).size > 0);
+    const out: StrokeTargets[] = [];
+    m.layerInfo.forEach((_, l) => {
+      if (!m.isPickable('styleGuides', l) || !this.#styleSources[l].length) return;
+      const sources = anySelected ? Uint32Array.from(this.#styleSources[l].filter((s) => m.selected('styleGuides', l).has(s))) : this.#styleSources[l];
+      if (sources.length) out.push({ layer: l, sources });
+    });
+    return out;
+  }
+
+  #view(): BrushView & { viewProj: number[] } {
+    const cam = this.viewport.camera;
+    cam.updateMatrixWorld();
+    const m = new THREE.Matrix4().multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
+    const s = this.viewport.cssSize();
+    return { viewProj: m.elements.slice(), width: s.x, height: s.y };
+  }
+
+  #strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean): void {
+    this.#stroke = { kind, invert, last: [x, y], pending: null, inflight: null, ended: false, record: [], t0: performance.now() };
+    void this.#edit({ op: 'strokeBegin', label: TOOL_LABELS[kind].toLowerCase() }).catch(() => {});
+    // Brushes that act where they are (not by dragging) act on the press too.
+    if (kind !== 'comb' && kind !== 'rotate') this.#sendStep([x, y], [x, y]);
+  }
+
+  #strokeMove(x: number, y: number): void {
+    const s = this.#stroke;
+    if (!s) return;
+    if (!s.pending) s.t0 = performance.now();
+    s.pending = [x, y];
+    this.#pump();
+  }
+
+  #pump(): void {
+    const s = this.#stroke;
+    if (!s || s.inflight || !s.pending) return;
+    const to = s.pending;
+    s.pending = null;
+    this.#sendStep(s.last, to);
+  }
+
+  #sendStep(from: [number, number], to: [number, number]): void {
+    const s = this.#stroke!;
+    const b = this.#brush;
+    const targets = this.#targets();
+    const rotateSelection = s.kind === 'rotate' && this.#model!.layerInfo.some((_, l) => this.#model!.selected('styleGuides', l).size > 0);
+    const sign = s.kind === 'grow' && b.shrink !== s.invert ? -1 : 1;
+    const drag = s.kind === 'comb' || s.kind === 'rotate';
+    const brush: BrushStep = {
+      kind: s.kind,
+      // Dragging brushes act from where the pointer was; the others where it is.
+      center: drag ? from : to,
+      delta: [to[0] - from[0], to[1] - from[1]],
+      radius: b.radius,
+      strength: sign * b.strength * (s.kind === 'grow' ? 0.1 : 1),
+      falloff: b.falloff,
+      bend: b.bend,
+      ignoreRadius: rotateSelection,
+      symmetry: b.symmetry,
+    };
+    s.last = to;
+    const view = this.#view();
+    s.record.push({ targets: targets.map((t) => ({ layer: t.layer, sources: Array.from(t.sources) })), brush: { ...brush }, view });
+    const t0 = s.t0;
+    s.inflight = this.#edit({ op: 'strokeStep', targets, brush, view })
+      .then(async (r) => {
+        this.#timings.brushCoreMs = r.ms;
+        await this.viewport.nextFrame();
+        this.#timings.brushFrameMs = performance.now() - t0;
+      })
+      .catch(() => {})
+      .finally(() => {
+        s.inflight = null;
+        s.t0 = performance.now();
+        this.#pump();
+      });
+  }
+
+  async #strokeEnd(): Promise<StrokeRecord[]> {
+    const s = this.#stroke;
+    if (!s) return [];
+    while (s.inflight || s.pending) {
+      if (s.inflight) await s.inflight;
+      else this.#pump();
+    }
+    this.#stroke = null;
+    await this.#edit({ op: 'strokeEnd' });
+    await this.viewport.nextFrame();
+    return s.record;
+  }
+
+  async stroke(tool: BrushKind, points: [number, number][], brush: Partial<BrushSettings> = {}): Promise<StrokeRecord[]> {
+    if (!BRUSHES.includes(tool)) throw new Error(`'${tool}' is not a brush; expected ${BRUSHES.join(', ')}`);
+    if (points.length < 1) throw new Error('a stroke needs at least one point');
+    Object.assign(this.#brush, brush);
+    this.#strokeBegin(tool, points[0][0], points[0][1], false);
+    for (const p of points.slice(1)) {
+      this.#strokeMove(p[0], p[1]);
+      // One step per point: wait for it before the next.
+      while (this.#stroke?.inflight) await this.#stroke.inflight;
+    }
+    return this.#strokeEnd();
+  }
+
+  /** Asks for a file download of the groom as USD. */
+  async download(encoding: 'usda' | 'usdz'): Promise<void> {
+    try {
+      const f = await this.#core.exportUsd(encoding);
+      download(f.name, f.bytes as BlobPart, encoding === 'usda' ? 'text/plain' : 'model/vnd.usdz+zip');
+      this.#savedRevision = this.#history?.revision ?? 0;
+    } catch (e) {
+      this.#showError(`Could not export: ${message(e)}`);
+    }
+  }
+
+  // ---- state and API -------------------------------------------------------------------
 
   #statsValues(): StatsValues {
     const d = this.viewport.groom;
@@ -368,17 +1025,130 @@ export class App {
   }
 
   state(): AppState {
+    const m = this.#model;
+    const clone = <T>(x: T): T => JSON.parse(JSON.stringify(x)) as T;
     return {
       loaded: this.viewport.groom !== null,
       source: this.#source,
       warnings: [...this.#warnings],
       layers: this.#payload?.layers ?? [],
-      visible: { ...this.#visible },
+      visible: {
+        scalp: this.#showScalp,
+        renderHairs: this.#visibleEverywhere('renderHairs'),
+        simGuides: this.#visibleEverywhere('simGuides'),
+        styleGuides: this.#visibleEverywhere('styleGuides'),
+      },
+      picker: m ? { scopes: clone(m.scopes), layers: clone(m.layers), isolated: m.isolated } : { scopes: {} as never, layers: [], isolated: null },
+      selection: m?.selection() ?? [],
+      styleGuides: this.#styleSources.map((s) => Array.from(s)),
+      tool: this.#tool.tool,
+      brush: { ...this.#brush },
+      history: this.#history,
+      unsaved: this.unsaved,
       lod: { ...this.#lod },
       stats: this.#statsValues(),
-      timings: this.#payload?.timings ?? null,
+      timings: this.#payload ? { ...this.#payload.timings, ...this.#timings } : null,
       error: this.#error,
       progress: [...this.#progressLog],
+      notice: this.#notice,
     };
+  }
+
+  #makeApi(ready: Promise<void>): TuftApi {
+    const frame = () => this.viewport.nextFrame();
+    const model = () => {
+      if (!this.#model) throw new Error('no groom is loaded');
+      return this.#model;
+    };
+    return {
+      ready,
+      state: () => this.state(),
+      setVisible: (k, v) => {
+        this.setVisible(k, v);
+        return frame();
+      },
+      setScopeToggle: (s, k, w, on) => {
+        model().setScope(s, k, w, on);
+        return frame();
+      },
+      setLayerToggle: (l, k, w, on) => {
+        model().setLayer(l, k, w, on);
+        return frame();
+      },
+      isolate: (s) => {
+        model().isolate(s);
+        return frame();
+      },
+      setLod: (l) => {
+        this.setLod(l);
+        return frame();
+      },
+      setView: (v) => {
+        this.viewport.setView(v.azimuth, v.elevation);
+        return frame();
+      },
+      frame,
+      renderInfo: () => ({ ...this.viewport.lastInfo }),
+      pickAt: (x, y, mode) => this.pickAt(x, y, mode),
+      boxSelect: (x0, y0, x1, y1, mode) => this.boxSelect(x0, y0, x1, y1, mode),
+      select: (refs, mode) => model().select(refs, mode),
+      selectAll: (l) => model().selectAll(l, this.#styleSources[l]),
+      selectNone: (l) => model().selectNone(l),
+      invertSelection: (l) => model().invert(l, this.#styleSources[l]),
+      screenPoint: (ref, point) => this.#screenPoint(ref, point),
+      setTool: (t) => this.setTool(t),
+      setBrush: (b) => {
+        Object.assign(this.#brush, b);
+        this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      },
+      stroke: (tool, points, brush) => this.stroke(tool, points, brush),
+      simGuidePoints: (l) => this.viewport.groom!.simGuides.curvePointsAll(l),
+      styleGuidePoints: (l) => {
+        const s = this.viewport.groom!.styleGuides.layers[l];
+        return { sources: Array.from(s.sources), points: s.points.slice() };
+      },
+      undo: () => this.undo(),
+      redo: () => this.redo(),
+      regenerateStyleGuides: (p, s) => this.regenerateStyleGuides(p, s),
+      addSelectedAsStyleGuides: () => this.addSelectedAsStyleGuides(),
+      removeSelectedStyleGuides: () => this.removeSelectedStyleGuides(),
+      resetSculpt: () => this.resetSculpt(),
+      setMethod: (m, mode) => this.setMethod(m, mode),
+      exportSession: () => this.exportSession(),
+      importSession: (j) => this.importSession(j),
+      autosaved: async () => {
+        await this.#editChain;
+        await this.#autosave.idle;
+      },
+      open: (files) => this.open(files, true),
+      exportUsd: async (encoding = 'usda') => {
+        const f = await this.#core.exportUsd(encoding);
+        this.#savedRevision = this.#history?.revision ?? 0;
+        return f.bytes;
+      },
+    };
+  }
+
+  #screenPoint(ref: CurveRef, point: number): { x: number; y: number } | null {
+    const d = this.viewport.groom;
+    if (!d) return null;
+    let p: THREE.Vector3;
+    if (ref.kind === 'simGuides') {
+      const pts = d.simGuides.curvePoints(ref.layer, ref.index);
+      const i = Math.min(point, pts.length / 3 - 1);
+      p = new THREE.Vector3(pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]);
+    } else if (ref.kind === 'styleGuides') {
+      const s = d.styleGuides.layers[ref.layer];
+      const g = Array.from(s.sources).indexOf(ref.index);
+      if (g < 0) return null;
+      const i = Math.min(point, s.per - 1);
+      const k = 3 * (g * s.per + i);
+      p = new THREE.Vector3(s.points[k], s.points[k + 1], s.points[k + 2]);
+    } else {
+      return null;
+    }
+    p.project(this.viewport.camera);
+    const s = this.viewport.cssSize();
+    return { x: ((p.x + 1) / 2) * s.x, y: ((1 - p.y) / 2) * s.y };
   }
 }

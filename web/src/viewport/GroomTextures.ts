@@ -87,6 +87,31 @@ export class GroomTextures {
     this.scalpTriangles = linearTexture(tris, 3, tris.length / 3);
   }
 
+  /**
+   * Writes moved sim guides of one layer (`points`: the rows' points
+   * concatenated) into the guide texture; the render hairs follow on the
+   * next frame.
+   */
+  updateGuides(layer: number, rows: Uint32Array, points: Float32Array, offsets: Uint32Array): void {
+    const data = this.guidePoints.image.data as Float32Array;
+    let src = 0;
+    for (const r of rows) {
+      const gi = this.layerBase[layer] + r;
+      const count = offsets[r + 1] - offsets[r];
+      const row = Math.floor(gi / this.guidesPerRow);
+      const col = (gi % this.guidesPerRow) * this.stride;
+      for (let i = 0; i < this.stride; i++) {
+        const k = src + 3 * Math.min(i, count - 1);
+        const dst = (row * LINEAR_WIDTH + col + i) * 4;
+        data[dst] = points[k];
+        data[dst + 1] = points[k + 1];
+        data[dst + 2] = points[k + 2];
+      }
+      src += 3 * count;
+    }
+    if (rows.length) this.guidePoints.needsUpdate = true;
+  }
+
   /** GPU bytes of the shared textures. */
   get bytes(): number {
     return [this.guidePoints, this.guideInfo, this.scalpPositions, this.scalpNormals, this.scalpTriangles].reduce(

@@ -31,6 +31,9 @@ in uvec4 aGuides;
 in vec4 aWeights;
 
 out vec3 vColor;
+#ifdef PICK
+flat out uint vId;
+#endif
 
 const int W = ${LINEAR_WIDTH};
 
@@ -84,6 +87,9 @@ void main() {
   float shade = 0.45 + 0.55 * max(dot(n, normalize(uLightDir)), 0.0);
   float vary = 0.82 + 0.36 * hash(uint(gl_InstanceID) * 2654435761u + uint(uGuideBase));
   vColor = uColor * shade * vary * (0.55 + 0.6 * t);
+#ifdef PICK
+  vId = uint(gl_InstanceID);
+#endif
 }
 `;
 
@@ -94,11 +100,26 @@ layout(location = 0) out highp vec4 outColor;
 void main() { outColor = linearToOutputTexel(vec4(vColor, 1.0)); }
 `;
 
-export function createRenderHairMaterial(tex: GroomTextures, guideBase: number, color: THREE.Color): THREE.ShaderMaterial {
+/** Writes a curve id (24 bits) and a kind/layer code (8 bits) as RGBA8; see GpuPicker. */
+export const pickFragmentShader = /* glsl */ `
+precision highp float;
+precision highp int;
+flat in uint vId;
+uniform float uPickCode;
+layout(location = 0) out highp vec4 outColor;
+void main() {
+  outColor = vec4(float(vId & 255u), float((vId >> 8) & 255u), float((vId >> 16) & 255u), uPickCode) / 255.0;
+}
+`;
+
+/** The render-hair material; with `pickCode` the id-buffer variant used for picking. */
+export function createRenderHairMaterial(tex: GroomTextures, guideBase: number, color: THREE.Color, pickCode?: number): THREE.ShaderMaterial {
+  const pick = pickCode !== undefined;
   return new THREE.ShaderMaterial({
     glslVersion: THREE.GLSL3,
     vertexShader,
-    fragmentShader,
+    fragmentShader: pick ? pickFragmentShader : fragmentShader,
+    defines: pick ? { PICK: 1 } : {},
     uniforms: {
       uGuidePoints: { value: tex.guidePoints },
       uGuideInfo: { value: tex.guideInfo },
@@ -110,6 +131,7 @@ export function createRenderHairMaterial(tex: GroomTextures, guideBase: number, 
       uGuidesPerRow: { value: tex.guidesPerRow },
       uColor: { value: color },
       uLightDir: { value: new THREE.Vector3(0.4, 1.0, 0.8) },
+      uPickCode: { value: pickCode ?? 0 },
     },
   });
 }

@@ -23,6 +23,10 @@ export class RenderHairs {
   readonly group = new THREE.Group();
   readonly layers: THREE.LineSegments<THREE.InstancedBufferGeometry, THREE.ShaderMaterial>[] = [];
   readonly layerCounts: number[] = [];
+  /** Selected hairs of each layer, drawn again in the highlight colour over the rest. */
+  readonly selected: (THREE.LineSegments<THREE.InstancedBufferGeometry, THREE.ShaderMaterial> | null)[] = [];
+  readonly #tex: GroomTextures;
+  readonly #arrays: GroomPayload['renderHairs'];
   #fraction = 1;
   #points = 16;
   /** Bytes of per-hair instance attributes uploaded to the GPU. */
@@ -30,7 +34,9 @@ export class RenderHairs {
 
   constructor(g: GroomPayload, tex: GroomTextures) {
     this.group.name = 'render-hairs';
+    this.#tex = tex;
     const r = g.renderHairs;
+    this.#arrays = r;
     let bytes = 0;
     const t = strandTemplate(this.#points);
     g.layers.forEach((info, l) => {
@@ -57,10 +63,56 @@ export class RenderHairs {
       mesh.frustumCulled = false;
       mesh.visible = e > s;
       this.layers.push(mesh);
+      this.selected.push(null);
       this.layerCounts.push(e - s);
       this.group.add(mesh);
     });
     this.instanceBytes = bytes;
+  }
+
+  /** Highlights the given hairs (indices within the layer), whatever the level of detail. */
+  setSelection(layer: number, hairs: ReadonlySet<number>): void {
+    const old = this.selected[layer];
+    if (old) {
+      this.layers[layer].remove(old);
+      old.geometry.dispose();
+      old.material.dispose();
+      this.selected[layer] = null;
+    }
+    if (!hairs.size) return;
+    const r = this.#arrays;
+    const base = r.layerStart[layer];
+    const list = [...hairs].sort((a, b) => a - b);
+    const n = list.length;
+    const tri = new Uint32Array(n);
+    const uv = new Uint16Array(2 * n);
+    const guides = new Uint16Array(4 * n);
+    const weights = new Uint16Array(4 * n);
+    list.forEach((h, i) => {
+      const k = base + h;
+      tri[i] = r.triangle[k];
+      uv.set(r.uv.subarray(2 * k, 2 * k + 2), 2 * i);
+      guides.set(r.guides.subarray(4 * k, 4 * k + 4), 4 * i);
+      weights.set(r.weights.subarray(4 * k, 4 * k + 4), 4 * i);
+    });
+    const src = this.layers[layer].geometry;
+    const geo = new THREE.InstancedBufferGeometry();
+    geo.setAttribute('position', src.getAttribute('position'));
+    geo.setIndex(src.getIndex());
+    const a = new THREE.InstancedBufferAttribute(tri, 1);
+    a.gpuType = THREE.IntType;
+    const gd = new THREE.InstancedBufferAttribute(guides, 4);
+    gd.gpuType = THREE.IntType;
+    geo.setAttribute('aTri', a);
+    geo.setAttribute('aUv', new THREE.InstancedBufferAttribute(uv, 2, true));
+    geo.setAttribute('aGuides', gd);
+    geo.setAttribute('aWeights', new THREE.InstancedBufferAttribute(weights, 4, true));
+    geo.instanceCount = n;
+    const m = new THREE.LineSegments(geo, createRenderHairMaterial(this.#tex, this.#tex.layerBase[layer], new THREE.Color(1, 0.25, 0.8)));
+    m.frustumCulled = false;
+    m.renderOrder = 2;
+    this.selected[layer] = m;
+    this.layers[layer].add(m);
   }
 
   get fraction(): number {
@@ -82,7 +134,8 @@ export class RenderHairs {
     if (p === this.#points) return;
     this.#points = p;
     const t = strandTemplate(p);
-    for (const m of this.layers) {
+    for (const m of [...this.layers, ...this.selected]) {
+      if (!m) continue;
       m.geometry.setAttribute('position', t.position);
       m.geometry.setIndex(t.index);
     }
@@ -98,7 +151,8 @@ export class RenderHairs {
   }
 
   dispose(): void {
-    for (const m of this.layers) {
+    for (const m of [...this.layers, ...this.selected]) {
+      if (!m) continue;
       m.geometry.dispose();
       m.material.dispose();
     }

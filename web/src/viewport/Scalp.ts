@@ -1,9 +1,25 @@
-/** The scalp mesh, tinted by the layer growing on each vertex (dark skin under fur; bare regions near-black). */
+/**
+ * The scalp mesh, tinted by the layer growing on each vertex (dark skin under
+ * fur; bare regions near-black), with an overlay that highlights one scope's
+ * region (hovering the picker's silhouette).
+ */
 import * as THREE from 'three';
+import { SCOPES, type Scope } from '../core/tuft';
 import type { GroomPayload } from '../worker/protocol';
+
+/** Scope index of each scalp vertex (-1 where nothing grows). */
+export function vertexScopes(g: GroomPayload): Int8Array {
+  const out = new Int8Array(g.scalp.regions.length);
+  g.scalp.regions.forEach((l, v) => (out[v] = l === 65535 ? -1 : SCOPES.indexOf(g.layers[l].scope)));
+  return out;
+}
 
 export class Scalp {
   readonly mesh: THREE.Mesh<THREE.BufferGeometry, THREE.MeshStandardMaterial>;
+  readonly highlight: THREE.Mesh<THREE.BufferGeometry, THREE.MeshBasicMaterial>;
+  /** Triangle indices of each scope's region. */
+  readonly #scopeTriangles: Uint32Array[];
+  #highlighted: Scope | null = null;
 
   constructor(g: GroomPayload) {
     const s = g.scalp;
@@ -19,15 +35,49 @@ export class Scalp {
     }
     geo.setAttribute('color', new THREE.BufferAttribute(colors, 3));
     geo.computeBoundingSphere();
-    this.mesh = new THREE.Mesh(
-      geo,
-      new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.55, metalness: 0.0 }),
-    );
+    this.mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.55, metalness: 0.0 }));
     this.mesh.name = 'scalp';
+    const scopes = vertexScopes(g);
+    const lists: number[][] = SCOPES.map(() => []);
+    for (let t = 0; t < s.triangles.length; t += 3) {
+      const sc = scopes[s.triangles[t]];
+      if (sc >= 0) lists[sc].push(s.triangles[t], s.triangles[t + 1], s.triangles[t + 2]);
+    }
+    this.#scopeTriangles = lists.map((l) => Uint32Array.from(l));
+    const hg = new THREE.BufferGeometry();
+    hg.setAttribute('position', geo.getAttribute('position'));
+    hg.setIndex(new THREE.BufferAttribute(new Uint32Array(0), 1));
+    this.highlight = new THREE.Mesh(
+      hg,
+      new THREE.MeshBasicMaterial({ color: 0x7fd0ff, transparent: true, opacity: 0.45, depthWrite: false, polygonOffset: true, polygonOffsetFactor: -2 }),
+    );
+    this.highlight.name = 'scope-highlight';
+    this.highlight.visible = false;
+    this.highlight.renderOrder = 1;
+
+  }
+
+  /** Triangles of each scope (for the silhouette). */
+  get scopeTriangles(): readonly Uint32Array[] {
+    return this.#scopeTriangles;
+  }
+
+  get highlighted(): Scope | null {
+    return this.#highlighted;
+  }
+
+  /** Highlights one scope's region of the scalp (null: none). */
+  setHighlight(scope: Scope | null): void {
+    this.#highlighted = scope;
+    const tris = scope ? this.#scopeTriangles[SCOPES.indexOf(scope)] : new Uint32Array(0);
+    this.highlight.geometry.setIndex(new THREE.BufferAttribute(tris, 1));
+    this.highlight.visible = tris.length > 0;
   }
 
   dispose(): void {
     this.mesh.geometry.dispose();
     this.mesh.material.dispose();
+    this.highlight.geometry.dispose();
+    this.highlight.material.dispose();
   }
 }

@@ -10,6 +10,7 @@ import { GroomTextures } from './GroomTextures';
 import { RenderHairs } from './RenderHairs';
 import { Scalp } from './Scalp';
 import { SimGuides, StyleGuides } from './Guides';
+import { GpuPicker } from './GpuPicker';
 
 export interface GroomDrawables {
   textures: GroomTextures;
@@ -25,6 +26,9 @@ export class Viewport {
   readonly camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
   readonly controls: OrbitControls;
   groom: GroomDrawables | null = null;
+  picker: GpuPicker | null = null;
+  /** renderer.info of the last frame. */
+  lastInfo = { calls: 0, lines: 0, points: 0, triangles: 0 };
   /** CPU time of the last frame's render call, and an exponential average. */
   lastFrameMs = 0;
   avgFrameMs = 0;
@@ -77,11 +81,17 @@ export class Viewport {
       simGuides: new SimGuides(g),
       styleGuides: new StyleGuides(g, this.#resolution),
     };
-    this.scene.add(d.scalp.mesh, d.renderHairs.group, d.simGuides.group, d.styleGuides.group);
+    this.scene.add(d.scalp.mesh, d.scalp.highlight, d.renderHairs.group, d.simGuides.group, d.styleGuides.group);
     this.groom = d;
+    this.picker = new GpuPicker(this.renderer, this.camera, d);
     this.frame(d.scalp.mesh.geometry.boundingSphere!);
     this.requestRender();
     return d;
+  }
+
+  /** The viewport's size in CSS pixels. */
+  cssSize(): THREE.Vector2 {
+    return new THREE.Vector2(Math.max(1, this.container.clientWidth), Math.max(1, this.container.clientHeight));
   }
 
   /** Points the camera at a bounding sphere, keeping the view direction. */
@@ -110,7 +120,9 @@ export class Viewport {
   clearGroom(): void {
     const g = this.groom;
     if (!g) return;
-    this.scene.remove(g.scalp.mesh, g.renderHairs.group, g.simGuides.group, g.styleGuides.group);
+    this.scene.remove(g.scalp.mesh, g.scalp.highlight, g.renderHairs.group, g.simGuides.group, g.styleGuides.group);
+    this.picker?.dispose();
+    this.picker = null;
     g.scalp.dispose();
     g.renderHairs.dispose();
     g.simGuides.dispose();
@@ -137,6 +149,8 @@ export class Viewport {
     this.#pending = false;
     const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
+    const i = this.renderer.info.render;
+    this.lastInfo = { calls: i.calls, lines: i.lines, points: i.points, triangles: i.triangles };
     this.lastFrameMs = performance.now() - t0;
     this.avgFrameMs = this.frames === 0 ? this.lastFrameMs : 0.8 * this.avgFrameMs + 0.2 * this.lastFrameMs;
     this.frames++;

@@ -1,9 +1,9 @@
 /** UI-side handle on the core worker: requests with ids, progress, and replies. */
-import type { ExportRequest, FileBytes, GroomPayload, OpenRequest, WorkerRequest, WorkerResponse } from './protocol';
+import type { EditOp, EditReply, ExportRequest, FileBytes, GroomPayload, OpenRequest, WorkerRequest, WorkerResponse } from './protocol';
 
 export type Progress = (stage: string, fraction: number) => void;
 
-type Reply = GroomPayload | FileBytes;
+type Reply = GroomPayload | FileBytes | EditReply;
 type Omit2<T> = T extends unknown ? Omit<T, 'type' | 'id'> : never;
 
 export class CoreClient {
@@ -22,6 +22,7 @@ export class CoreClient {
         this.#pending.delete(m.id);
         if (m.type === 'groom') p.resolve(m.groom);
         else if (m.type === 'file') p.resolve(m.file);
+        else if (m.type === 'edit') p.resolve(m.reply);
         else p.reject(new Error(m.message));
       }
     };
@@ -54,6 +55,11 @@ export class CoreClient {
 
   exportUsd(encoding: ExportRequest['encoding']): Promise<FileBytes> {
     return this.#request<FileBytes>({ type: 'export', encoding }, () => {});
+  }
+
+  /** A sculpting-session edit (stroke step, undo, style-guide change…); resolves with what changed. */
+  edit(op: EditOp, progress: Progress = () => {}): Promise<EditReply> {
+    return this.#request<EditReply>({ type: 'edit', ...op } as Omit2<WorkerRequest> & { type: 'edit' }, progress);
   }
 
   dispose(): void {

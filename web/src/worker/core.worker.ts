@@ -5,12 +5,86 @@
  * rendering or input. It keeps the groom on show, for export.
  */
 import { Groom, GroomDocument, initTuft } from '../core/tuft';
-import { transferables, type GroomPayload, type OpenRequest, type WorkerRequest, type WorkerResponse } from './protocol';
+import { SculptSession, type Change } from '../core/session';
+import {
+  changeTransferables,
+  transferables,
+  type EditOp,
+  type EditReply,
+  type GroomPayload,
+  type HistoryInfo,
+  type OpenRequest,
+  type WorkerRequest,
+  type WorkerResponse,
+} from './protocol';
 
 const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as DedicatedWorkerGlobalScope).postMessage(m, transfer);
 
-/** The groom on show and the name it came from. */
-let current: { groom: Groom; source: string } | null = null;
+/** The groom on show, the name it came from, and its sculpting session. */
+let current: { groom: Groom; source: string; session: SculptSession } | null = null;
+
+function history(s: SculptSession): HistoryInfo {
+  return {
+    canUndo: s.canUndo,
+    canRedo: s.canRedo,
+    undoLabel: s.undoLabel,
+    redoLabel: s.redoLabel,
+    length: s.historyLength,
+    revision: s.revision,
+    method: s.method,
+    mode: s.mode,
+  };
+}
+
+function edit(id: number, op: EditOp): void {
+  if (!current) throw new Error('no groom is loaded');
+  const s = current.session;
+  const t0 = performance.now();
+  const progress = (stage: string, f: number) => post({ type: 'progress', id, stage, fraction: f });
+  const none: Change = { styleSetsChanged: false, layers: [] };
+  let change: Change = none;
+  let state;
+  switch (op.op) {
+    case 'strokeBegin':
+      s.beginStroke(op.label);
+      break;
+    case 'strokeStep':
+      change = s.strokeStep(op.targets, op.brush, op.view);
+      break;
+    case 'strokeEnd':
+      s.endStroke();
+      break;
+    case 'undo':
+      change = s.undo() ?? none;
+      break;
+    case 'redo':
+      change = s.redo() ?? none;
+      break;
+    case 'regenerate':
+      change = s.regenerate(op.percent, op.seed, progress);
+      break;
+    case 'addStyleGuides':
+      change = s.addStyleGuides(op.layer, op.sims);
+      break;
+    case 'removeStyleGuides':
+      change = s.removeStyleGuides(op.layer, op.sims);
+      break;
+    case 'resetSculpt':
+      change = s.resetSculpt(op.layers);
+      break;
+    case 'setMethod':
+      change = s.setMethod(op.method, op.mode, progress);
+      break;
+    case 'load':
+      change = s.load(op.state, op.label);
+      break;
+    case 'state':
+      state = s.state();
+      break;
+  }
+  const reply: EditReply = { change, history: history(s), state, ms: performance.now() - t0 };
+  post({ type: 'edit', id, reply }, changeTransferables(change));
+}
 
 function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }) {
   const progress = (stage: string, f: number, lo: number, hi: number) => post({ type: 'progress', id, stage, fraction: lo + (hi - lo) * f });
@@ -20,7 +94,8 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     post({ type: 'progress', id, stage: 'choosing style guides', fraction: 0.5 });
     styleGuides = groom.selectStyleGuides(req.stylePercent, req.seed);
   }
-  const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.95));
+  const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.85));
+  const session = new SculptSession(groom, { onProgress: (s, f) => progress(s, f, 0.85, 0.95) });
   const t2 = performance.now();
   const payload: GroomPayload = {
     source,
@@ -28,14 +103,17 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     scalp: groom.scalp(),
     curves: groom.layers.map((_, i) => groom.curves(i)),
     styleGuides,
+    stylePoints: groom.layers.map((_, i) => session.stylePoints(i)),
     renderHairs,
+    history: history(session),
     warnings,
     timings: { generateMs, renderHairsMs: t2 - t1 },
   };
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
+  current?.session.dispose();
   current?.groom.dispose();
-  current = { groom, source };
+  current = { groom, source, session };
   post({ type: 'groom', id, groom: payload }, transferables(payload));
 }
 
@@ -83,9 +161,11 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
         const m = e instanceof Error ? e.message : String(e);
         throw new Error(req.scalp && m.startsWith(`${req.scalp.name}: `) ? m : `${req.groom.name}: ${m}`);
       }
+    } else if (req.type === 'edit') {
+      edit(req.id, req);
     } else if (req.type === 'export') {
       if (!current) throw new Error('no groom is loaded');
-      const doc = current.groom.toDocument();
+      const doc = current.groom.toDocument(current.session.mover);
       try {
         const bytes = doc.toUsd(req.encoding);
         const base = current.source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';

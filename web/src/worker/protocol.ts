@@ -1,5 +1,6 @@
 /** Messages between the UI thread and the core worker. */
-import type { CurveArrays, LayerInfo, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MoverMethod, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft';
+import type { Change, StyleState } from '../core/session';
 
 export interface DemoRequest {
   type: 'demo';
@@ -41,7 +42,51 @@ export interface ExportRequest {
   encoding: UsdEncoding;
 }
 
-export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest;
+/** Style guides to brush: source sim guides per layer. */
+export interface StrokeTargets {
+  layer: number;
+  sources: Uint32Array;
+}
+
+/** Edits of the sculpting session; each answers with a `change`. */
+export type EditOp =
+  | { op: 'strokeBegin'; label: string }
+  | { op: 'strokeStep'; targets: StrokeTargets[]; brush: BrushStep; view: BrushView }
+  | { op: 'strokeEnd' }
+  | { op: 'undo' }
+  | { op: 'redo' }
+  | { op: 'regenerate'; percent: number; seed: number }
+  | { op: 'addStyleGuides'; layer: number; sims: number[] }
+  | { op: 'removeStyleGuides'; layer: number; sims: number[] }
+  | { op: 'resetSculpt'; layers?: number[] }
+  | { op: 'setMethod'; method: MoverMethod; mode: 'pre' | 'post' }
+  | { op: 'load'; state: StyleState; label?: string }
+  | { op: 'state' };
+
+export type EditRequest = EditOp & { type: 'edit'; id: number };
+
+export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest | EditRequest;
+
+/** The undo history as the UI shows it. */
+export interface HistoryInfo {
+  canUndo: boolean;
+  canRedo: boolean;
+  undoLabel: string | null;
+  redoLabel: string | null;
+  length: number;
+  revision: number;
+  method: MoverMethod;
+  mode: 'pre' | 'post';
+}
+
+export interface EditReply {
+  change: Change;
+  history: HistoryInfo;
+  /** Only for `state`. */
+  state?: StyleState;
+  /** Core time of the edit in ms. */
+  ms: number;
+}
 
 export interface GroomPayload {
   /** What was loaded: "demo creature" or the file names. */
@@ -50,7 +95,10 @@ export interface GroomPayload {
   scalp: ScalpArrays;
   curves: CurveArrays[];
   styleGuides: Uint32Array[];
+  /** Per layer, the current sculpt of each style guide (concatenated, `styleGuides` order). */
+  stylePoints: Float32Array[];
   renderHairs: RenderHairArrays;
+  history: HistoryInfo;
   warnings: string[];
   timings: { generateMs: number; renderHairsMs: number };
 }
@@ -59,6 +107,7 @@ export type WorkerResponse =
   | { type: 'progress'; id: number; stage: string; fraction: number }
   | { type: 'groom'; id: number; groom: GroomPayload }
   | { type: 'file'; id: number; file: FileBytes }
+  | { type: 'edit'; id: number; reply: EditReply }
   | { type: 'error'; id: number; message: string };
 
 /** Every typed-array buffer in a payload, for a zero-copy transfer. */
@@ -68,7 +117,15 @@ export function transferables(g: GroomPayload): ArrayBuffer[] {
   Object.values(g.scalp).forEach(add);
   g.curves.forEach((c) => Object.values(c).forEach(add));
   g.styleGuides.forEach(add);
+  g.stylePoints.forEach(add);
   const r = g.renderHairs;
   [r.layerStart, r.triangle, r.uv, r.guides, r.weights].forEach(add);
   return out;
+}
+
+/** Every typed-array buffer of a change, for a zero-copy transfer. */
+export function changeTransferables(c: Change): ArrayBuffer[] {
+  const set = new Set<ArrayBuffer>();
+  for (const l of c.layers) for (const a of [l.rows, l.points, l.styleSources, l.stylePoints]) set.add(a.buffer as ArrayBuffer);
+  return [...set];
 }

@@ -1,0 +1,103 @@
+/**
+ * The autosave: the session (and, for an opened file, the file's bytes) in
+ * IndexedDB, keyed by the groom, written shortly after every edit. On
+ * reload the app reopens the last groom and restores its sculpt.
+ */
+import type { FileBytes } from '../worker/protocol';
+import type { SessionFile } from './sessionFile';
+
+const DB = 'tuft';
+const STORE = 'autosave';
+const LAST = 'last';
+
+export interface AutosaveRecord {
+  key: string;
+  session: SessionFile;
+  /** The groom's files, for a groom opened from files. */
+  files?: FileBytes[];
+}
+
+function open(): Promise<IDBDatabase> {
+  return new Promise((resolve, reject) => {
+    const r = indexedDB.open(DB, 1);
+    r.onupgradeneeded = () => r.result.createObjectStore(STORE);
+    r.onsuccess = () => resolve(r.result);
+    r.onerror = () => reject(r.error ?? new Error('IndexedDB could not be opened'));
+  });
+}
+
+async function tx<T>(mode: IDBTransactionMode, f: (s: IDBObjectStore) => IDBRequest<T> | void): Promise<T | undefined> {
+  const db = await open();
+  try {
+    return await new Promise<T | undefined>((resolve, reject) => {
+      const t = db.transaction(STORE, mode);
+      const req = f(t.objectStore(STORE));
+      t.oncomplete = () => resolve(req ? req.result : undefined);
+      t.onerror = () => reject(t.error ?? new Error('IndexedDB transaction failed'));
+      t.onabort = () => reject(t.error ?? new Error('IndexedDB transaction aborted (is the disk full?)'));
+    });
+  } finally {
+    db.close();
+  }
+}
+
+export class Autosave {
+  #timer: ReturnType<typeof setTimeout> | null = null;
+  #pending: (() => Promise<AutosaveRecord | null>) | null = null;
+  /** Resolves when the last scheduled save has been written. */
+  idle: Promise<void> = Promise.resolve();
+  lastError: string | null = null;
+  onSaved: (r: AutosaveRecord) => void = () => {};
+
+  constructor(readonly delayMs = 400) {}
+
+  /** Schedules a save; `make` is called when it runs (it may fetch the state from the worker). */
+  schedule(make: () => Promise<AutosaveRecord | null>): void {
+    this.#pending = make;
+    if (this.#timer) clearTimeout(this.#timer);
+    let done!: () => void;
+    this.idle = new Promise((r) => (done = r));
+    this.#timer = setTimeout(async () => {
+      this.#timer = null;
+      const m = this.#pending;
+      this.#pending = null;
+      try {
+        const rec = m ? await m() : null;
+        if (rec) {
+          await this.save(rec);
+          this.onSaved(rec);
+        }
+        this.lastError = null;
+      } catch (e) {
+        this.lastError = e instanceof Error ? e.message : String(e);
+      }
+      done();
+    }, this.delayMs);
+  }
+
+  async save(r: AutosaveRecord): Promise<void> {
+    // File bytes are written once per groom; a record without them keeps the stored ones.
+    const old = r.files ? undefined : await this.load(r.key);
+    const rec = { ...r, files: r.files ?? old?.files };
+    await tx('readwrite', (s) => {
+      s.put(rec, r.key);
+      s.put(r.key, LAST);
+    });
+  }
+
+  async load(key: string): Promise<AutosaveRecord | undefined> {
+    return (await tx<AutosaveRecord>('readonly', (s) => s.get(key))) ?? undefined;
+  }
+
+  /** The record of the groom edited last. */
+  async last(): Promise<AutosaveRecord | undefined> {
+    const key = await tx<string>('readonly', (s) => s.get(LAST));
+    return key ? this.load(key) : undefined;
+  }
+
+  async remove(key: string): Promise<void> {
+    await tx('readwrite', (s) => {
+      s.delete(key);
+    });
+  }
+}

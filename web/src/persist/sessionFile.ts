@@ -1,0 +1,97 @@
+/**
+ * The session file: which groom, the style-guide sets and the sculpt, as
+ * JSON. Float32 sculpt points survive the trip exactly (a float32 widened to
+ * a double prints and parses back to the same double).
+ */
+import type { MoverMethod } from '../core/tuft';
+import type { StyleState } from '../core/session';
+
+/** Which groom a session belongs to. */
+export type GroomRef =
+  | { kind: 'demo'; size: number; seed: number; stylePercent: number }
+  | { kind: 'file'; name: string; bytes: number; hash: string; scalp?: { name: string; bytes: number; hash: string } };
+
+export interface SessionFile {
+  format: 'tuft-session';
+  version: 1;
+  groom: GroomRef;
+  /** Layer names, to check the session against the groom it is loaded into. */
+  layers: string[];
+  method: MoverMethod;
+  mode: 'pre' | 'post';
+  state: StyleState;
+  savedAt: string;
+}
+
+export function groomKey(g: GroomRef): string {
+  return g.kind === 'demo'
+    ? `demo size=${g.size} seed=${g.seed} style=${g.stylePercent}`
+    : `file ${g.name} ${g.bytes} ${g.hash}${g.scalp ? ` + ${g.scalp.name} ${g.scalp.bytes} ${g.scalp.hash}` : ''}`;
+}
+
+export function describeGroom(g: GroomRef): string {
+  return g.kind === 'demo' ? `the demo creature (size ${g.size}, seed ${g.seed})` : g.scalp ? `${g.name} + ${g.scalp.name}` : g.name;
+}
+
+/** FNV-1a 32 over the bytes, hex (identifies a file; not cryptographic). */
+export function hashBytes(b: Uint8Array): string {
+  let h = 0x811c9dc5;
+  for (let i = 0; i < b.length; i++) h = Math.imul(h ^ b[i], 0x01000193);
+  return (h >>> 0).toString(16).padStart(8, '0');
+}
+
+export function toJson(s: SessionFile): string {
+  return JSON.stringify(
+    {
+      ...s,
+      state: {
+        styleGuides: s.state.styleGuides.map((a) => Array.from(a)),
+        sculpts: s.state.sculpts.map((l) => ({ sources: l.sources, points: Array.from(l.points) })),
+      },
+    },
+    null,
+    1,
+  );
+}
+
+/** Parses and checks a session file; throws an Error naming what is wrong. */
+export function fromJson(text: string, name = 'session file'): SessionFile {
+  let o: unknown;
+  try {
+    o = JSON.parse(text);
+  } catch (e) {
+    throw new Error(`${name}: not JSON (${e instanceof Error ? e.message : String(e)})`);
+  }
+  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown } };
+  if (!f || typeof f !== 'object' || f.format !== 'tuft-session') throw new Error(`${name}: not a Tuft session file (no "format": "tuft-session")`);
+  if (f.version !== 1) throw new Error(`${name}: session version ${String(f.version)} is not supported (expected 1)`);
+  if (!f.groom || (f.groom.kind !== 'demo' && f.groom.kind !== 'file')) throw new Error(`${name}: "groom" is missing or unknown`);
+  if (!Array.isArray(f.layers)) throw new Error(`${name}: "layers" is missing`);
+  const st = f.state;
+  if (!st || !Array.isArray(st.styleGuides) || !Array.isArray(st.sculpts) || st.styleGuides.length !== f.layers.length || st.sculpts.length !== f.layers.length)
+    throw new Error(`${name}: "state" must hold styleGuides and sculpts for each of the ${f.layers.length} layers`);
+  const ints = (a: unknown, what: string) => {
+    if (!Array.isArray(a) || a.some((x) => !Number.isInteger(x) || x < 0)) throw new Error(`${name}: ${what} must be a list of non-negative integers`);
+    return a as number[];
+  };
+  const styleGuides = (st.styleGuides as unknown[]).map((a, l) => Uint32Array.from(ints(a, `styleGuides of layer ${l}`)));
+  const sculpts = (st.sculpts as { sources?: unknown; points?: unknown }[]).map((s, l) => {
+    const sources = ints(s?.sources, `sculpt sources of layer ${l}`);
+    const pts = s?.points;
+    if (!Array.isArray(pts) || pts.some((x) => typeof x !== 'number' || !Number.isFinite(x)))
+      throw new Error(`${name}: sculpt points of layer ${l} must be finite numbers`);
+    if (sources.length ? pts.length % (3 * sources.length) !== 0 : pts.length !== 0)
+      throw new Error(`${name}: layer ${l} has ${pts.length} sculpt numbers for ${sources.length} style guides`);
+    return { sources, points: Float32Array.from(pts as number[]) };
+  });
+  return {
+    format: 'tuft-session',
+    version: 1,
+    groom: f.groom,
+    layers: f.layers,
+    method: f.method ?? 'mover',
+    mode: f.mode ?? 'pre',
+    state: { styleGuides, sculpts },
+    savedAt: f.savedAt ?? '',
+  };
+}

@@ -1,0 +1,193 @@
+/**
+ * The hair picker panel: the scope silhouette, the scope × kind grid of
+ * visibility and pickability toggles, the layer list with the same toggles
+ * and per-layer select all / none / invert, and the selection list.
+ *
+ * Toggles are checkboxes named by the visible headers of their row and
+ * columns (aria-labelledby), e.g. "Head Render hairs Show", so the panel can
+ * be driven by role and name; every button is named by its own text plus
+ * its row header, e.g. "Isolate Head", "All hair_head".
+ */
+import { SCOPES, type Scope } from '../core/tuft';
+import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker';
+import { KIND_LABELS, SCOPE_LABELS, type PickerModel, type Toggle } from './PickerModel';
+import { Silhouette, SCOPE_COLORS } from './Silhouette';
+
+let uid = 0;
+const id = (p: string) => `tuft-${p}-${++uid}`;
+
+function el<K extends keyof HTMLElementTagNameMap>(tag: K, props: Partial<HTMLElementTagNameMap[K]> = {}, children: (Node | string)[] = []): HTMLElementTagNameMap[K] {
+  const e = Object.assign(document.createElement(tag), props);
+  e.append(...children);
+  return e;
+}
+
+const WHAT: [keyof Toggle, string][] = [
+  ['visible', 'Show'],
+  ['pickable', 'Pick'],
+];
+
+export interface PickerPanelHooks {
+  /** Style-guide sources of a layer (for select all / invert). */
+  styleSources(layer: number): ArrayLike<number>;
+  /** Render hairs, sim guides and style guides of a layer. */
+  counts(layer: number): Record<CurveKind, number>;
+  hoverScope(scope: Scope | null): void;
+  selectScope(scope: Scope): void;
+}
+
+export class PickerPanel {
+  readonly root: HTMLElement;
+  readonly silhouette = new Silhouette();
+  readonly #boxes: { input: HTMLInputElement; get: () => boolean }[] = [];
+  readonly #isolateButtons = new Map<Scope, HTMLButtonElement>();
+  readonly #selectionList: HTMLElement;
+  readonly #selectionTitle: HTMLElement;
+  readonly #layerCounts: HTMLElement[] = [];
+
+  constructor(parent: HTMLElement, readonly model: PickerModel, readonly hooks: PickerPanelHooks) {
+    this.root = el('section', { className: 'tuft-picker' });
+    this.root.setAttribute('aria-label', 'Hair picker');
+    const title = el('h2', { textContent: 'Hair picker' });
+    this.root.append(title);
+    this.silhouette.onHover = (s) => hooks.hoverScope(s);
+    this.silhouette.onClick = (s, e) => (e.shiftKey ? hooks.selectScope(s) : model.isolate(s));
+    this.root.append(el('div', { className: 'tuft-silhouette-wrap' }, [this.silhouette.canvas]));
+    this.root.append(this.#scopeGrid());
+    this.root.append(this.#layerTable());
+    this.#selectionTitle = el('h3', { textContent: 'Selection' });
+    const clear = el('button', { textContent: 'Clear selection', type: 'button' });
+    clear.addEventListener('click', () => model.selectNone());
+    this.#selectionList = el('ul', { className: 'tuft-selection' });
+    this.#selectionList.setAttribute('aria-label', 'Selected curves');
+    this.root.append(el('div', { className: 'tuft-selection-head' }, [this.#selectionTitle, clear]), this.#selectionList);
+    parent.append(this.root);
+    model.onChange((what) => (what === 'toggles' ? this.refreshToggles() : this.refreshSelection()));
+    this.refreshSelection();
+  }
+
+  #checkbox(labelledBy: string[], get: () => boolean, set: (v: boolean) => void): HTMLElement {
+    const input = el('input', { type: 'checkbox', checked: get() });
+    input.setAttribute('aria-labelledby', labelledBy.join(' '));
+    input.addEventListener('change', () => set(input.checked));
+    this.#boxes.push({ input, get });
+    return el('td', {}, [input]);
+  }
+
+  /** The 4 × 3 × 2 grid: scopes by kind by show/pick. */
+  #scopeGrid(): HTMLElement {
+    const m = this.model;
+    const table = el('table', { className: 'tuft-grid' });
+    table.setAttribute('aria-label', 'Scopes');
+    const kindIds = Object.fromEntries(CURVE_KINDS.map((k) => [k, id('kind')])) as Record<CurveKind, string>;
+    const whatIds = CURVE_KINDS.map(() => WHAT.map(() => id('what')));
+    const head1 = el('tr', {}, [el('th', { textContent: 'Scope' })]);
+    const head2 = el('tr', {}, [el('th')]);
+    CURVE_KINDS.forEach((k, ki) => {
+      const th = el('th', { textContent: KIND_LABELS[k], colSpan: 2, id: kindIds[k] });
+      head1.append(th);
+      WHAT.forEach(([, label], wi) => head2.append(el('th', { textContent: label, id: whatIds[ki][wi], className: 'tuft-sub' })));
+    });
+    head1.append(el('th'));
+    head2.append(el('th'));
+    table.append(el('thead', {}, [head1, head2]));
+    const body = el('tbody');
+    for (const s of SCOPES) {
+      const rowId = id('scope');
+      const swatch = el('span', { className: 'tuft-swatch' });
+      swatch.style.background = `rgb(${SCOPE_COLORS[s].join(',')})`;
+      const th = el('th', { scope: 'row' }, [swatch, el('span', { id: rowId, textContent: SCOPE_LABELS[s] })]);
+      const tr = el('tr', {}, [th]);
+      tr.addEventListener('pointerenter', () => this.hooks.hoverScope(s));
+      tr.addEventListener('pointerleave', () => this.hooks.hoverScope(null));
+      CURVE_KINDS.forEach((k, ki) =>
+        WHAT.forEach(([what], wi) => tr.append(this.#checkbox([rowId, kindIds[k], whatIds[ki][wi]], () => m.scopes[s][k][what], (v) => m.setScope(s, k, what, v)))),
+      );
+      const bid = id('isolate');
+      const iso = el('button', { type: 'button', textContent: 'Isolate', id: bid });
+      iso.setAttribute('aria-labelledby', `${bid} ${rowId}`);
+      iso.setAttribute('aria-pressed', 'false');
+      iso.addEventListener('click', () => m.isolate(s));
+      this.#isolateButtons.set(s, iso);
+      tr.append(el('td', {}, [iso]));
+      body.append(tr);
+    }
+    table.append(body);
+    return table;
+  }
+
+  /** Every layer: name, scope, counts, the same toggles, and select all / none / invert. */
+  #layerTable(): HTMLElement {
+    const m = this.model;
+    const wrap = el('div', { className: 'tuft-layers' });
+    const table = el('table', { className: 'tuft-grid' });
+    table.setAttribute('aria-label', 'Layers');
+    const kindIds = Object.fromEntries(CURVE_KINDS.map((k) => [k, id('lkind')])) as Record<CurveKind, string>;
+    const whatIds = CURVE_KINDS.map(() => WHAT.map(() => id('lwhat')));
+    const head1 = el('tr', {}, [el('th', { textContent: 'Layer' }), el('th', { textContent: 'Curves' })]);
+    const head2 = el('tr', {}, [el('th'), el('th', { textContent: 'render / sim / style', className: 'tuft-sub' })]);
+    CURVE_KINDS.forEach((k, ki) => {
+      head1.append(el('th', { textContent: KIND_LABELS[k], colSpan: 2, id: kindIds[k] }));
+      WHAT.forEach(([, label], wi) => head2.append(el('th', { textContent: label, id: whatIds[ki][wi], className: 'tuft-sub' })));
+    });
+    head1.append(el('th', { textContent: 'Select' }));
+    head2.append(el('th'));
+    table.append(el('thead', {}, [head1, head2]));
+    const body = el('tbody');
+    m.layerInfo.forEach((info, l) => {
+      const rowId = id('layer');
+      const swatch = el('span', { className: 'tuft-swatch' });
+      swatch.style.background = `rgb(${SCOPE_COLORS[info.scope].join(',')})`;
+      swatch.title = info.scope;
+      const name = el('th', { scope: 'row' }, [swatch, el('span', { id: rowId, textContent: info.name })]);
+      name.append(el('small', { textContent: ` ${info.scope}` }));
+      const counts = el('td', { className: 'tuft-counts' });
+      this.#layerCounts.push(counts);
+      const tr = el('tr', {}, [name, counts]);
+      CURVE_KINDS.forEach((k, ki) =>
+        WHAT.forEach(([what], wi) => tr.append(this.#checkbox([rowId, kindIds[k], whatIds[ki][wi]], () => m.layers[l][k][what], (v) => m.setLayer(l, k, what, v)))),
+      );
+      const buttons = el('td', { className: 'tuft-select-buttons' });
+      for (const [label, f] of [
+        ['All', () => m.selectAll(l, this.hooks.styleSources(l))],
+        ['None', () => m.selectNone(l)],
+        ['Invert', () => m.invert(l, this.hooks.styleSources(l))],
+      ] as [string, () => void][]) {
+        const bid = id('sel');
+        const b = el('button', { type: 'button', textContent: label, id: bid });
+        b.setAttribute('aria-labelledby', `${bid} ${rowId}`);
+        b.addEventListener('click', f);
+        buttons.append(b);
+      }
+      tr.append(buttons);
+      body.append(tr);
+    });
+    table.append(body);
+    wrap.append(table);
+    this.refreshCounts();
+    return wrap;
+  }
+
+  refreshCounts(): void {
+    this.#layerCounts.forEach((td, l) => {
+      const c = this.hooks.counts(l);
+      td.textContent = `${c.renderHairs.toLocaleString('en-US')} / ${c.simGuides.toLocaleString('en-US')} / ${c.styleGuides.toLocaleString('en-US')}`;
+    });
+  }
+
+  refreshToggles(): void {
+    for (const b of this.#boxes) b.input.checked = b.get();
+    for (const [s, b] of this.#isolateButtons) b.setAttribute('aria-pressed', String(this.model.isolated === s));
+  }
+
+  refreshSelection(): void {
+    const refs = this.model.selection();
+    this.#selectionTitle.textContent = `Selection (${refs.length.toLocaleString('en-US')})`;
+    const shown = refs.slice(0, 200);
+    const names: Record<CurveKind, string> = { renderHairs: 'render hair', simGuides: 'sim guide', styleGuides: 'style guide' };
+    this.#selectionList.replaceChildren(
+      ...shown.map((r) => el('li', { textContent: `${this.model.layerInfo[r.layer].name} · ${names[r.kind]} ${r.index}` })),
+      ...(refs.length > shown.length ? [el('li', { textContent: `… and ${(refs.length - shown.length).toLocaleString('en-US')} more` })] : []),
+    );
+  }
+}

@@ -1,0 +1,124 @@
+/**
+ * Pointer handling in the viewport for the active tool: orbit (the camera
+ * controls own the left button), select (click picks, drag draws a box;
+ * shift adds, ctrl/cmd removes) and the sculpting brushes (drag strokes,
+ * with a circle showing the radius). The right button orbits and the middle
+ * button pans in every tool.
+ */
+import * as THREE from 'three';
+import type { BrushKind } from '../core/tuft';
+import type { SelectMode } from '../picker/PickerModel';
+
+export type Tool = 'orbit' | 'select' | BrushKind;
+
+export const TOOL_LABELS: Record<Tool, string> = {
+  orbit: 'Orbit',
+  select: 'Select',
+  comb: 'Comb',
+  grow: 'Grow/shrink',
+  puff: 'Puff',
+  smooth: 'Smooth',
+  rotate: 'Rotate/bend',
+};
+
+export interface PointerToolHooks {
+  pick(x: number, y: number, mode: SelectMode): void;
+  box(x0: number, y0: number, x1: number, y1: number, mode: SelectMode): void;
+  strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean): void;
+  strokeMove(x: number, y: number): void;
+  strokeEnd(): void;
+  brushRadius(): number;
+}
+
+export const selectMode = (e: { shiftKey: boolean; ctrlKey: boolean; metaKey: boolean }): SelectMode =>
+  e.shiftKey ? 'add' : e.ctrlKey || e.metaKey ? 'remove' : 'replace';
+
+export class PointerTool {
+  tool: Tool = 'orbit';
+  readonly cursor: HTMLElement;
+  readonly boxEl: HTMLElement;
+  #down: { x: number; y: number; id: number; mode: SelectMode } | null = null;
+  #stroking = false;
+
+  constructor(readonly canvas: HTMLCanvasElement, readonly controls: { mouseButtons: Record<string, number | null> }, readonly hooks: PointerToolHooks) {
+    const parent = canvas.parentElement!;
+    this.cursor = Object.assign(document.createElement('div'), { className: 'tuft-brush-cursor', hidden: true });
+    this.boxEl = Object.assign(document.createElement('div'), { className: 'tuft-box', hidden: true });
+    parent.append(this.cursor, this.boxEl);
+    canvas.addEventListener('pointerdown', (e) => this.#onDown(e));
+    canvas.addEventListener('pointermove', (e) => this.#onMove(e));
+    canvas.addEventListener('pointerup', (e) => this.#onUp(e));
+    canvas.addEventListener('pointercancel', (e) => this.#onUp(e));
+    canvas.addEventListener('pointerleave', () => {
+      if (!this.#stroking) this.cursor.hidden = true;
+    });
+    this.setTool('orbit');
+  }
+
+  setTool(t: Tool): void {
+    this.tool = t;
+    this.controls.mouseButtons.LEFT = t === 'orbit' ? THREE.MOUSE.ROTATE : -1;
+    this.controls.mouseButtons.MIDDLE = THREE.MOUSE.PAN;
+    this.controls.mouseButtons.RIGHT = t === 'orbit' ? THREE.MOUSE.PAN : THREE.MOUSE.ROTATE;
+    this.canvas.style.cursor = t === 'orbit' ? 'grab' : t === 'select' ? 'crosshair' : 'none';
+    this.cursor.hidden = true;
+  }
+
+  #local(e: PointerEvent): { x: number; y: number } {
+    const r = this.canvas.getBoundingClientRect();
+    return { x: e.clientX - r.left, y: e.clientY - r.top };
+  }
+
+  #showCursor(x: number, y: number): void {
+    const r = this.hooks.brushRadius();
+    Object.assign(this.cursor.style, { left: `${x - r}px`, top: `${y - r}px`, width: `${2 * r}px`, height: `${2 * r}px` });
+    this.cursor.hidden = false;
+  }
+
+  #onDown(e: PointerEvent): void {
+    if (e.button !== 0 || this.tool === 'orbit') return;
+    const p = this.#local(e);
+    this.canvas.setPointerCapture(e.pointerId);
+    if (this.tool === 'select') {
+      this.#down = { ...p, id: e.pointerId, mode: selectMode(e) };
+      return;
+    }
+    this.#stroking = true;
+    this.hooks.strokeBegin(this.tool, p.x, p.y, e.ctrlKey || e.metaKey);
+    this.#showCursor(p.x, p.y);
+  }
+
+  #onMove(e: PointerEvent): void {
+    const p = this.#local(e);
+    if (this.tool !== 'orbit' && this.tool !== 'select') this.#showCursor(p.x, p.y);
+    if (this.#stroking) {
+      this.hooks.strokeMove(p.x, p.y);
+      return;
+    }
+    const d = this.#down;
+    if (d && Math.hypot(p.x - d.x, p.y - d.y) > 4) {
+      Object.assign(this.boxEl.style, {
+        left: `${Math.min(p.x, d.x)}px`,
+        top: `${Math.min(p.y, d.y)}px`,
+        width: `${Math.abs(p.x - d.x)}px`,
+        height: `${Math.abs(p.y - d.y)}px`,
+      });
+      this.boxEl.hidden = false;
+    }
+  }
+
+  #onUp(e: PointerEvent): void {
+    if (this.#stroking) {
+      this.#stroking = false;
+      this.hooks.strokeEnd();
+      return;
+    }
+    const d = this.#down;
+    this.#down = null;
+    if (!d) return;
+    const p = this.#local(e);
+    this.boxEl.hidden = true;
+    if (Math.hypot(p.x - d.x, p.y - d.y) > 4) this.hooks.box(d.x, d.y, p.x, p.y, d.mode);
+    else this.hooks.pick(p.x, p.y, d.mode);
+  }
+}
