@@ -17,7 +17,7 @@ export class ViewportPage {
   }
 
   toggle(name) {
-    return this.page.getByRole('checkbox', { name });
+    return this.page.getByRole('checkbox', { name, exact: true });
   }
 
   slider(name) {

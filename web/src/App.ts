@@ -102,6 +102,8 @@ export interface AppState {
   progress: { stage: string; fraction: number }[];
   /** A notice such as "restored the autosave". */
   notice: string | null;
+  /** The scope highlighted in the viewport (hovering the silhouette or a scope row). */
+  highlightedScope: Scope | null;
 }
 
 /** One recorded brush step, as sent to the core (to replay it elsewhere). */
@@ -136,6 +138,8 @@ export interface TuftApi {
   selectAll(layer: number): void;
   selectNone(layer?: number): void;
   invertSelection(layer: number): void;
+  /** The middle of a scope's region in the picker's silhouette (CSS px of the canvas). */
+  silhouettePoint(scope: Scope): { x: number; y: number } | null;
   /** Where a curve's point is on screen (CSS px of the viewport), for scripted clicks. */
   screenPoint(ref: CurveRef, point: number): { x: number; y: number } | null;
   setTool(tool: Tool): void;
@@ -1051,6 +1055,7 @@ export class App {
       error: this.#error,
       progress: [...this.#progressLog],
       notice: this.#notice,
+      highlightedScope: this.viewport.groom?.scalp.highlighted ?? null,
     };
   }
 
@@ -1096,6 +1101,12 @@ export class App {
       selectNone: (l) => model().selectNone(l),
       invertSelection: (l) => model().invert(l, this.#styleSources[l]),
       screenPoint: (ref, point) => this.#screenPoint(ref, point),
+      silhouettePoint: (scope) => {
+        const s = this.#panel?.silhouette;
+        const c = s?.centerOf(scope);
+        if (!s || !c) return null;
+        return { x: (c.x / s.width) * s.canvas.clientWidth, y: (c.y / s.height) * s.canvas.clientHeight };
+      },
       setTool: (t) => this.setTool(t),
       setBrush: (b) => {
         Object.assign(this.#brush, b);

@@ -275,7 +275,9 @@ export class SculptSession {
     edit();
     const after = this.state();
     this.#push({ kind: 'state', label, before, after });
-    return this.#setState(after);
+    const change = this.#setState(after);
+    change.styleSetsChanged = before.styleGuides.some((b, l) => !equal(b, after.styleGuides[l]));
+    return change;
   }
 
   /** Re-picks style guides by k-means at `percent` % per layer (sculpts are reset). */

@@ -35,7 +35,8 @@ export interface CurveRef {
   index: number;
 }
 
-const defaults = (): Toggles => ({
+/** Scopes start with render hairs and style guides shown, sim guides hidden, render hairs not pickable. */
+const scopeDefaults = (): Toggles => ({
   renderHairs: { visible: true, pickable: false },
   simGuides: { visible: false, pickable: true },
   styleGuides: { visible: true, pickable: true },
@@ -54,8 +55,13 @@ export class PickerModel {
   #beforeIsolate: Record<Scope, boolean[]> | null = null;
 
   constructor(readonly layerInfo: LayerInfo[], readonly counts: (kind: CurveKind, layer: number) => number) {
-    this.scopes = Object.fromEntries(SCOPES.map((s) => [s, defaults()])) as Record<Scope, Toggles>;
-    this.layers = layerInfo.map(() => defaults());
+    this.scopes = Object.fromEntries(SCOPES.map((s) => [s, scopeDefaults()])) as Record<Scope, Toggles>;
+    // Layers start all on, so the scope toggles decide until a layer is turned off.
+    this.layers = layerInfo.map(() => ({
+      renderHairs: { visible: true, pickable: true },
+      simGuides: { visible: true, pickable: true },
+      styleGuides: { visible: true, pickable: true },
+    }));
     this.#selection = Object.fromEntries(CURVE_KINDS.map((k) => [k, layerInfo.map(() => new Set<number>())])) as Record<CurveKind, Set<number>[]>;
   }
 

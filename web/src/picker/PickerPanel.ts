@@ -96,6 +96,7 @@ export class PickerPanel {
       const rowId = id('scope');
       const swatch = el('span', { className: 'tuft-swatch' });
       swatch.style.background = `rgb(${SCOPE_COLORS[s].join(',')})`;
+      swatch.setAttribute('aria-hidden', 'true');
       const th = el('th', { scope: 'row' }, [swatch, el('span', { id: rowId, textContent: SCOPE_LABELS[s] })]);
       const tr = el('tr', {}, [th]);
       tr.addEventListener('pointerenter', () => this.hooks.hoverScope(s));
@@ -138,7 +139,7 @@ export class PickerPanel {
       const rowId = id('layer');
       const swatch = el('span', { className: 'tuft-swatch' });
       swatch.style.background = `rgb(${SCOPE_COLORS[info.scope].join(',')})`;
-      swatch.title = info.scope;
+      swatch.setAttribute('aria-hidden', 'true');
       const name = el('th', { scope: 'row' }, [swatch, el('span', { id: rowId, textContent: info.name })]);
       name.append(el('small', { textContent: ` ${info.scope}` }));
       const counts = el('td', { className: 'tuft-counts' });

@@ -1,0 +1,210 @@
+import { test, expect } from '@playwright/test';
+import { ViewportPage } from './ViewportPage.mjs';
+import { PickerPage } from './PickerPage.mjs';
+
+const QUERY = 'size=0.02&hairs=20000&lod=1&points=8&restore=0';
+
+async function open(page) {
+  const vp = new ViewportPage(page);
+  await vp.open(QUERY);
+  return { vp, picker: new PickerPage(page) };
+}
+
+test('the scope grid has a visible and a pickable toggle per scope and kind, and each changes what is drawn', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  const s0 = await vp.state();
+  for (const scope of ['head', 'eye', 'face', 'body'])
+    for (const kind of ['renderHairs', 'simGuides', 'styleGuides'])
+      for (const what of ['visible', 'pickable']) await expect(picker.scopeToggle(scope, kind, what)).toHaveCount(1);
+  const before = await vp.foregroundPixels();
+  const drawnBefore = s0.stats.renderHairsDrawn;
+  const linesBefore = (await page.evaluate(() => window.tuft.renderInfo())).lines;
+  await picker.scopeToggle('head', 'renderHairs', 'visible').uncheck();
+  await page.evaluate(() => window.tuft.frame());
+  const s1 = await vp.state();
+  expect(s1.picker.scopes.head.renderHairs.visible).toBe(false);
+  expect(s1.stats.renderHairsDrawn).toBeLessThan(drawnBefore);
+  expect((await page.evaluate(() => window.tuft.renderInfo())).lines).toBeLessThan(linesBefore);
+  const after = await vp.foregroundPixels();
+  expect(after.warm).toBeLessThan(before.warm);
+  // The other scopes still draw theirs.
+  expect(s1.stats.renderHairsDrawn).toBeGreaterThan(0);
+
+  // Sim guides of one scope: drawn count is exactly that scope's sim guides.
+  await picker.scopeToggle('body', 'simGuides', 'visible').check();
+  const s2 = await vp.state();
+  const bodySims = s2.layers.filter((l) => l.scope === 'body').reduce((a, l) => a + l.curves, 0);
+  expect(s2.stats.simGuidesDrawn).toBe(bodySims);
+
+  // Style guides: hiding the face scope drops exactly the face style guides.
+  const faceStyle = s2.layers.reduce((a, l, i) => a + (l.scope === 'face' ? s2.styleGuides[i].length : 0), 0);
+  expect(faceStyle).toBeGreaterThan(0);
+  await picker.scopeToggle('face', 'styleGuides', 'visible').uncheck();
+  const s3 = await vp.state();
+  expect(s3.stats.styleGuidesDrawn).toBe(s2.stats.styleGuidesDrawn - faceStyle);
+});
+
+test('the layer list shows every layer with counts and per-layer toggles', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  const s = await vp.state();
+  const rows = picker.layers.getByRole('row');
+  await expect(rows).toHaveCount(s.layers.length + 2);
+  const l = s.layers.findIndex((x) => x.scope === 'head');
+  const name = s.layers[l].name;
+  const row = picker.layers.getByRole('row').filter({ has: page.getByRole('rowheader', { name: new RegExp(`^${name}\\b`) }) });
+  await expect(row).toContainText(`/ ${s.layers[l].curves} /`);
+  await picker.scopeToggle('head', 'simGuides', 'visible').check();
+  const headSims = s.layers.filter((x) => x.scope === 'head').reduce((a, x) => a + x.curves, 0);
+  expect((await vp.state()).stats.simGuidesDrawn).toBe(headSims);
+  const px1 = await vp.foregroundPixels();
+  // A layer's own toggle hides just that layer.
+  await picker.layerToggle(name, 'simGuides', 'visible').uncheck();
+  expect((await vp.state()).stats.simGuidesDrawn).toBe(headSims - s.layers[l].curves);
+  const px0 = await vp.foregroundPixels();
+  expect(px1.foreground).not.toBe(px0.foreground);
+  // And pickability per layer: with the layer's style-guide "Pick" off, a box over everything picks none of its style guides.
+  await picker.layerToggle(name, 'styleGuides', 'pickable').uncheck();
+  const size = await page.getByLabel('Groom viewport').boundingBox();
+  const refs = await page.evaluate((b) => window.tuft.boxSelect(0, 0, b.width, b.height), size);
+  expect(refs.length).toBeGreaterThan(0);
+  expect(refs.filter((r) => r.layer === l)).toEqual([]);
+});
+
+test('hovering the silhouette highlights a scope; clicking isolates it; the Isolate buttons do the same by keyboard', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  const head = await picker.silhouettePoint('head');
+  const before = await vp.foregroundPixels();
+  await page.mouse.move(head.x, head.y);
+  await expect.poll(async () => (await vp.state()).highlightedScope).toBe('head');
+  const lit = await vp.foregroundPixels();
+  expect(lit).not.toEqual(before);
+  await page.mouse.click(head.x, head.y);
+  let s = await vp.state();
+  expect(s.picker.isolated).toBe('head');
+  for (const sc of ['eye', 'face', 'body']) expect(s.picker.scopes[sc].renderHairs.visible).toBe(false);
+  expect(s.picker.scopes.head.renderHairs.visible).toBe(true);
+  await expect(picker.isolate('head')).toHaveAttribute('aria-pressed', 'true');
+  await page.mouse.click(head.x, head.y);
+  s = await vp.state();
+  expect(s.picker.isolated).toBe(null);
+  expect(s.picker.scopes.body.renderHairs.visible).toBe(true);
+  // Keyboard: focus the body's Isolate button and press Enter.
+  await picker.isolate('body').focus();
+  await page.keyboard.press('Enter');
+  s = await vp.state();
+  expect(s.picker.isolated).toBe('body');
+  await page.mouse.move(0, 0);
+  await expect.poll(async () => (await vp.state()).highlightedScope).toBe(null);
+});
+
+/** A style guide of the given layer whose 10th point is on screen and pickable. */
+async function styleGuideOnScreen(page) {
+  return page.evaluate(async () => {
+    const t = window.tuft;
+    const s = t.state();
+    for (let layer = 0; layer < s.styleGuides.length; layer++)
+      for (const index of s.styleGuides[layer]) {
+        const ref = { kind: 'styleGuides', layer, index };
+        const p = t.screenPoint(ref, 10);
+        if (!p || p.x < 10 || p.y < 10) continue;
+        const hit = await t.pickAt(p.x, p.y);
+        if (hit && hit.kind === ref.kind && hit.layer === layer && hit.index === index) return { ref, p };
+      }
+    return null;
+  });
+}
+
+test('clicking picks the curve under the cursor; shift adds, ctrl removes; only pickable curves are picked', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  await page.evaluate(() => window.tuft.setTool('select'));
+  const a = await styleGuideOnScreen(page);
+  expect(a).not.toBeNull();
+  await page.evaluate(() => window.tuft.selectNone());
+  const canvas = await page.getByLabel('Groom viewport').boundingBox();
+  await page.mouse.click(canvas.x + a.p.x, canvas.y + a.p.y);
+  await expect.poll(async () => (await vp.state()).selection).toEqual([a.ref]);
+  await expect(picker.selectionList).toContainText(`style guide ${a.ref.index}`);
+  // Ctrl-click removes it.
+  await page.keyboard.down('Control');
+  await page.mouse.click(canvas.x + a.p.x, canvas.y + a.p.y);
+  await page.keyboard.up('Control');
+  await expect.poll(async () => (await vp.state()).selection).toEqual([]);
+  // Shift-click adds.
+  await page.keyboard.down('Shift');
+  await page.mouse.click(canvas.x + a.p.x, canvas.y + a.p.y);
+  await page.keyboard.up('Shift');
+  await expect.poll(async () => (await vp.state()).selection.length).toBe(1);
+  // Not pickable: the same click selects nothing (and a plain click on nothing clears).
+  const scope = (await vp.state()).layers[a.ref.layer].scope;
+  await page.evaluate((s) => window.tuft.setScopeToggle(s, 'styleGuides', 'pickable', false), scope);
+  const miss = await page.evaluate((p) => window.tuft.pickAt(p.x, p.y), a.p);
+  expect(miss === null || miss.kind !== 'styleGuides' || miss.layer !== a.ref.layer || miss.index !== a.ref.index).toBe(true);
+  // Render hairs become pickable when asked to be: a click on the fur picks a render hair.
+  await page.evaluate(() => {
+    for (const s of ['head', 'eye', 'face', 'body']) window.tuft.setScopeToggle(s, 'renderHairs', 'pickable', true);
+  });
+  // The middle of the body, seen from the front.
+  const c = await page.evaluate(() => {
+    const v = document.querySelector('#viewport');
+    return window.tuft.pickAt(v.clientWidth / 2, v.clientHeight * 0.7);
+  });
+  expect(c?.kind).toBe('renderHairs');
+});
+
+test('box select, and select all / none / invert within a layer', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  const size = await page.getByLabel('Groom viewport').boundingBox();
+  const refs = await page.evaluate((s) => window.tuft.boxSelect(0, 0, s.width, s.height), size);
+  const s = await vp.state();
+  const visibleStyle = s.styleGuides.reduce((a, x) => a + x.length, 0);
+  expect(refs.length).toBeGreaterThan(visibleStyle / 3);
+  expect(refs.every((r) => r.kind === 'styleGuides')).toBe(true);
+  expect(s.selection.length).toBe(refs.length);
+  // Through the toolbar and a mouse drag.
+  await page.getByRole('toolbar', { name: 'Tools' }).getByRole('button', { name: 'Select', exact: true }).click();
+  await page.mouse.move(size.x + 2, size.y + 2);
+  await page.mouse.down();
+  await page.mouse.move(size.x + size.width / 2, size.y + size.height / 2, { steps: 4 });
+  await page.mouse.move(size.x + size.width - 2, size.y + size.height - 2, { steps: 4 });
+  await page.mouse.up();
+  await expect.poll(async () => (await vp.state()).selection.length).toBe(refs.length);
+
+  const l = s.styleGuides.findIndex((x) => x.length >= 2);
+  const name = s.layers[l].name;
+  await picker.layerButton('None', name).click();
+  let t = await vp.state();
+  expect(t.selection.filter((r) => r.layer === l)).toEqual([]);
+  await picker.layerButton('All', name).click();
+  t = await vp.state();
+  expect(t.selection.filter((r) => r.layer === l).map((r) => r.index)).toEqual(s.styleGuides[l]);
+  await page.evaluate((x) => window.tuft.select([{ kind: 'styleGuides', layer: x.l, index: x.i }], 'remove'), { l, i: s.styleGuides[l][0] });
+  await picker.layerButton('Invert', name).click();
+  t = await vp.state();
+  expect(t.selection.filter((r) => r.layer === l).map((r) => r.index)).toEqual([s.styleGuides[l][0]]);
+  await picker.clearSelection.click();
+  expect((await vp.state()).selection).toEqual([]);
+});
+
+test('every control has an accessible name equal to the text it shows', async ({ page }) => {
+  await open(page);
+  const bad = await page.evaluate(() => {
+    const text = (e) => (e?.textContent ?? '').replace(/\s+/g, ' ').trim();
+    const out = [];
+    for (const c of document.querySelectorAll('button, input:not([type=file]), select')) {
+      if (c.closest('[hidden]')) continue;
+      let name = c.getAttribute('aria-label');
+      const by = c.getAttribute('aria-labelledby');
+      if (by) name = by.split(' ').map((id) => text(document.getElementById(id))).join(' ');
+      if (!name) name = text(c);
+      // The text shown: a button's own text; for inputs the label or headers beside them.
+      const shown = by
+        ? by.split(' ').every((id) => document.getElementById(id)?.offsetParent !== null)
+        : c.tagName === 'BUTTON'
+          ? text(c) === name
+          : text(c.closest('.lil-controller')?.querySelector('.name')) === name;
+      if (!name || !shown) out.push(`${c.tagName} ${c.outerHTML.slice(0, 80)} → "${name}"`);
+    }
+    return out;
+  });
+  expect(bad).toEqual([]);
+});

@@ -1,0 +1,189 @@
+import { test, expect } from '@playwright/test';
+import { ViewportPage } from './ViewportPage.mjs';
+import { ToolsPage } from './ToolsPage.mjs';
+import { Groom, SculptSession, initTuftNode } from '../../build/lib/node.js';
+
+const SIZE = 0.02;
+const SEED = 2022;
+const STYLE = 5;
+const QUERY = `size=${SIZE}&seed=${SEED}&style=${STYLE}&hairs=20000&lod=1&points=8`;
+
+async function open(page, restore = false) {
+  const vp = new ViewportPage(page);
+  await vp.open(`${QUERY}${restore ? '' : '&restore=0'}`);
+  return { vp, tools: new ToolsPage(page) };
+}
+
+/** A comb stroke across the middle of the head, from the front. */
+async function combStroke(page) {
+  return page.evaluate(async () => {
+    const t = window.tuft;
+    const s = t.state();
+    const layer = s.layers.findIndex((l) => l.name === 'crown');
+    const p = t.screenPoint({ kind: 'styleGuides', layer, index: s.styleGuides[layer][0] }, 12);
+    const pts = [0, 1, 2, 3, 4, 5].map((i) => [p.x + 6 * i, p.y + 2 * i]);
+    return t.stroke('comb', pts, { radius: 120, strength: 0.8, falloff: 0.5 });
+  });
+}
+
+const allSim = (page) => page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.simGuidePoints(l))));
+
+test('a scripted comb stroke moves the sim guides exactly as the core predicts, and undo restores the prior points', async ({ page }) => {
+  const { vp, tools } = await open(page);
+  const before = await allSim(page);
+  const steps = await combStroke(page);
+  expect(steps.length).toBe(5);
+  const after = await allSim(page);
+  const moved = after.reduce((n, l, i) => n + l.filter((x, k) => x !== before[i][k]).length, 0);
+  expect(moved).toBeGreaterThan(10);
+  // The same steps through the core in Node, on the same groom.
+  await initTuftNode();
+  const g = Groom.demo({ size: SIZE, seed: SEED });
+  g.selectStyleGuides(STYLE, SEED);
+  const session = new SculptSession(g);
+  for (const st of steps) session.strokeStep(st.targets.map((t) => ({ layer: t.layer, sources: Uint32Array.from(t.sources) })), st.brush, st.view);
+  const predicted = g.layers.map((_, l) => Array.from(session.simPoints(l)));
+  expect(after).toEqual(predicted);
+  session.dispose();
+  g.dispose();
+  // Undo by the toolbar button: the exact prior points.
+  await expect(tools.undo).toBeEnabled();
+  await tools.undo.click();
+  await expect.poll(async () => (await vp.state()).history.canRedo).toBe(true);
+  expect(await allSim(page)).toEqual(before);
+  // Redo by the keyboard.
+  await page.keyboard.press('Control+Shift+Z');
+  await expect.poll(async () => (await vp.state()).history.canUndo).toBe(true);
+  expect(await allSim(page)).toEqual(after);
+});
+
+test('every brush changes style guides from the viewport by mouse, with symmetry on both sides', async ({ page }) => {
+  const { vp, tools } = await open(page);
+  const styleOf = () => page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.styleGuidePoints(l).points)));
+  const target = await page.evaluate(() => {
+    const t = window.tuft;
+    const s = t.state();
+    const layer = s.layers.findIndex((l) => l.name === 'back');
+    return t.screenPoint({ kind: 'styleGuides', layer, index: s.styleGuides[layer][0] }, 16);
+  });
+  for (const [label, kind] of [['Comb', 'comb'], ['Grow/shrink', 'grow'], ['Puff', 'puff'], ['Smooth', 'smooth'], ['Rotate/bend', 'rotate']]) {
+    await tools.tool(label).click();
+    await expect(tools.tool(label)).toHaveAttribute('aria-pressed', 'true');
+    expect((await vp.state()).tool).toBe(kind);
+    const before = await styleOf();
+    const n0 = (await vp.state()).history.length;
+    await tools.drag([0, 1, 2, 3, 4, 5, 6].map((i) => ({ x: target.x + 8 * i, y: target.y })));
+    await expect.poll(async () => (await vp.state()).history.length, { message: label }).toBe(n0 + 1);
+    expect(await styleOf(), label).not.toEqual(before);
+  }
+  // Mirror symmetry: a comb on one side moves style guides on both sides of x = 0.
+  await page.evaluate(() => window.tuft.setBrush({ symmetry: true, radius: 150 }));
+  const sides = () =>
+    page.evaluate(() => {
+      const t = window.tuft;
+      return t.state().layers.map((_, l) => {
+        const s = t.styleGuidePoints(l);
+        return { per: s.sources.length ? s.points.length / 3 / s.sources.length : 0, points: Array.from(s.points) };
+      });
+    });
+  const b = await sides();
+  await tools.tool('Comb').click();
+  await tools.drag([0, 1, 2, 3, 4].map((i) => ({ x: target.x + 10 * i, y: target.y - 4 * i })));
+  await expect.poll(async () => (await vp.state()).history.length).toBeGreaterThan(5);
+  const a = await sides();
+  let left = 0;
+  let right = 0;
+  a.forEach((l, li) => {
+    for (let g = 0; l.per && g < l.points.length / 3 / l.per; g++) {
+      const k = 3 * g * l.per;
+      const changed = l.points.slice(k, k + 3 * l.per).some((x, i) => x !== b[li].points[k + i]);
+      if (changed) l.points[k] < 0 ? left++ : right++;
+    }
+  });
+  expect(left).toBeGreaterThan(0);
+  expect(right).toBeGreaterThan(0);
+});
+
+test('style-guide actions: add and remove selected, regenerate, reset sculpt and the kernel baseline, all undoable', async ({ page }) => {
+  const { vp, tools } = await open(page);
+  const s0 = await vp.state();
+  const layer = s0.layers.findIndex((l) => l.name === 'back');
+  const sim = [...Array(s0.layers[layer].curves).keys()].find((i) => !s0.styleGuides[layer].includes(i));
+  await page.evaluate((x) => window.tuft.select([{ kind: 'simGuides', layer: x.layer, index: x.sim }]), { layer, sim });
+  await tools.action('Add selected sim guides as style guides').click();
+  await expect.poll(async () => (await vp.state()).styleGuides[layer]).toContain(sim);
+  await page.evaluate((x) => window.tuft.select([{ kind: 'styleGuides', layer: x.layer, index: x.sim }]), { layer, sim });
+  await tools.action('Remove selected style guides').click();
+  await expect.poll(async () => (await vp.state()).styleGuides[layer]).not.toContain(sim);
+  await tools.undo.click();
+  await expect.poll(async () => (await vp.state()).styleGuides[layer]).toContain(sim);
+
+  const pct = tools.setting('Style guides (%)');
+  await pct.fill('20');
+  await pct.press('Enter');
+  await tools.action('Regenerate style guides').click();
+  await expect.poll(async () => (await vp.state()).styleGuides[layer].length).toBeGreaterThan(s0.styleGuides[layer].length * 2);
+
+  const rest = await allSim(page);
+  await combStroke(page);
+  const combed = await allSim(page);
+  expect(combed).not.toEqual(rest);
+  await page.getByLabel('Interpolation', { exact: true }).selectOption('Kernel interpolation');
+  await expect.poll(async () => (await vp.state()).history.method).toBe('kernel-gated');
+  const kernel = await allSim(page);
+  expect(kernel).not.toEqual(combed);
+  await page.getByLabel('Interpolation', { exact: true }).selectOption('Hair style mover');
+  await expect.poll(async () => (await vp.state()).history.method).toBe('mover');
+  expect(await allSim(page)).toEqual(combed);
+  await page.getByLabel('Mode', { exact: true }).selectOption('Post-simulation');
+  await expect.poll(async () => (await vp.state()).history.mode).toBe('post');
+  await tools.action('Reset sculpt').click();
+  await expect.poll(async () => JSON.stringify(await allSim(page)) === JSON.stringify(rest)).toBe(true);
+  await tools.undo.click();
+  await expect.poll(async () => (await vp.state()).history.canRedo).toBe(true);
+  const back = await allSim(page);
+  const flatRest = rest.flat();
+  const diff = back.flat().reduce((m, x, i) => Math.max(m, Math.abs(x - flatRest[i])), 0);
+  expect(diff).toBeGreaterThan(1e-4);
+});
+
+test('a reload restores the autosaved sculpt; a session file exports and imports; leaving with unsaved changes warns', async ({ page }) => {
+  const { vp } = await open(page, true);
+  await combStroke(page);
+  const combed = await allSim(page);
+  expect((await vp.state()).unsaved).toBe(true);
+  await page.evaluate(() => window.tuft.autosaved());
+  await page.reload();
+  await page.evaluate(() => window.tuft.ready);
+  await expect.poll(async () => (await vp.state()).notice ?? '').toMatch(/Restored the autosaved sculpt/);
+  expect(await allSim(page)).toEqual(combed);
+  await expect(page.getByRole('status').filter({ hasText: 'Restored' })).toBeVisible();
+
+  const json = await page.evaluate(() => window.tuft.exportSession());
+  expect((await vp.state()).unsaved).toBe(false);
+  const f = JSON.parse(json);
+  expect(f.format).toBe('tuft-session');
+  expect(f.groom).toEqual({ kind: 'demo', size: SIZE, seed: SEED, stylePercent: STYLE });
+  await page.evaluate(() => window.tuft.resetSculpt());
+  expect(await allSim(page)).not.toEqual(combed);
+  await page.evaluate((j) => window.tuft.importSession(j), json);
+  expect(await allSim(page)).toEqual(combed);
+  // A session for another groom is refused by name, and nothing changes.
+  const other = JSON.stringify({ ...f, groom: { ...f.groom, seed: 7 } });
+  const err = await page.evaluate((j) => window.tuft.importSession(j).then(() => null, (e) => e.message), other);
+  expect(err).toMatch(/the session is for the demo creature \(size 0.02, seed 7\)/);
+  await expect(page.getByRole('alert')).toContainText('Could not import');
+  expect(await allSim(page)).toEqual(combed);
+  const broken = await page.evaluate(() => window.tuft.importSession('{"format":"tuft-session","version":1').then(() => null, (e) => e.message));
+  expect(broken).toMatch(/not JSON/);
+
+  // Unsaved edits: leaving asks first.
+  await combStroke(page);
+  let asked = null;
+  page.on('dialog', async (d) => {
+    asked = d.type();
+    await d.dismiss();
+  });
+  await page.close({ runBeforeUnload: true });
+  await expect.poll(() => asked).toBe('beforeunload');
+});
