@@ -111,6 +111,9 @@ export interface StrokeRecord {
   targets: { layer: number; sources: number[] }[];
   brush: BrushStep;
   view: { viewProj: number[]; width: number; height: number };
+  /** Core time of the step in the worker, and pointer-to-frame time (filled in when it lands). */
+  coreMs?: number;
+  frameMs?: number;
 }
 
 /** The automation API on `window.tuft`. */
@@ -130,7 +133,7 @@ export interface TuftApi {
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
   /** Draw calls and line segments of the last frame (three.js renderer.info). */
-  renderInfo(): { calls: number; lines: number; points: number; triangles: number };
+  renderInfo(): { calls: number; lines: number; points: number; triangles: number; frame: number };
   /** Picks the curve under a viewport pixel (CSS px) and applies it to the selection like a click. */
   pickAt(x: number, y: number, mode?: SelectMode): Promise<CurveRef | null>;
   boxSelect(x0: number, y0: number, x1: number, y1: number, mode?: SelectMode): Promise<CurveRef[]>;
@@ -138,6 +141,8 @@ export interface TuftApi {
   selectAll(layer: number): void;
   selectNone(layer?: number): void;
   invertSelection(layer: number): void;
+  /** The camera as brushes see it: world → clip (column-major) and the viewport size in CSS px. */
+  camera(): { viewProj: number[]; width: number; height: number };
   /** The middle of a scope's region in the picker's silhouette (CSS px of the canvas). */
   silhouettePoint(scope: Scope): { x: number; y: number } | null;
   /** Where a curve's point is on screen (CSS px of the viewport), for scripted clicks. */
@@ -955,11 +960,12 @@ export class App {
     const view = this.#view();
     s.record.push({ targets: targets.map((t) => ({ layer: t.layer, sources: Array.from(t.sources) })), brush: { ...brush }, view });
     const t0 = s.t0;
+    const record = s.record[s.record.length - 1];
     s.inflight = this.#edit({ op: 'strokeStep', targets, brush, view })
       .then(async (r) => {
-        this.#timings.brushCoreMs = r.ms;
+        this.#timings.brushCoreMs = record.coreMs = r.ms;
         await this.viewport.nextFrame();
-        this.#timings.brushFrameMs = performance.now() - t0;
+        this.#timings.brushFrameMs = record.frameMs = performance.now() - t0;
       })
       .catch(() => {})
       .finally(() => {
@@ -1093,7 +1099,7 @@ export class App {
         return frame();
       },
       frame,
-      renderInfo: () => ({ ...this.viewport.lastInfo }),
+      renderInfo: () => ({ ...this.viewport.lastInfo, frame: this.viewport.frames }),
       pickAt: (x, y, mode) => this.pickAt(x, y, mode),
       boxSelect: (x0, y0, x1, y1, mode) => this.boxSelect(x0, y0, x1, y1, mode),
       select: (refs, mode) => model().select(refs, mode),
@@ -1101,6 +1107,7 @@ export class App {
       selectNone: (l) => model().selectNone(l),
       invertSelection: (l) => model().invert(l, this.#styleSources[l]),
       screenPoint: (ref, point) => this.#screenPoint(ref, point),
+      camera: () => this.#view(),
       silhouettePoint: (scope) => {
         const s = this.#panel?.silhouette;
         const c = s?.centerOf(scope);

@@ -81,13 +81,19 @@ export class GpuPicker {
   }
 
   /** Fills the pick scene with what is pickable. */
+  #heavy = false;
+
   #populate(pickable: (kind: CurveKind, layer: number) => boolean, scalpOccludes: boolean): void {
     const d = this.drawables;
     this.#scene.clear();
+    this.#heavy = false;
     if (scalpOccludes) this.#scene.add(new THREE.Mesh(d.scalp.mesh.geometry, this.#occluder));
     const layers = d.simGuides.layers.length;
     for (let l = 0; l < Math.min(layers, MAX_LAYERS); l++) {
-      if (pickable('renderHairs', l) && d.renderHairs.layers[l].geometry.instanceCount > 0) this.#scene.add(this.#hairMesh(l));
+      if (pickable('renderHairs', l) && d.renderHairs.layers[l].geometry.instanceCount > 0) {
+        this.#scene.add(this.#hairMesh(l));
+        this.#heavy = true;
+      }
       if (pickable('simGuides', l)) {
         const m = d.simGuides.pickLines[l];
         m.material = this.#lineMaterial(code('simGuides', l));
@@ -134,9 +140,15 @@ export class GpuPicker {
     r.setClearColor(clear, alpha);
     cam.clearViewOffset();
     const buf = new Uint8Array(tw * th * 4);
-    // Asynchronous: the UI thread does not wait while the GPU finishes
-    // (the frames queued before the pick, then the pick pass).
-    await r.readRenderTargetPixelsAsync(this.#target, 0, 0, tw, th, buf);
+    if (this.#heavy) {
+      // Render hairs in the pass: read asynchronously, so the UI thread does
+      // not wait while the GPU shades every hair's vertices.
+      await r.readRenderTargetPixelsAsync(this.#target, 0, 0, tw, th, buf);
+    } else {
+      // Guides only: the pass is small, and a synchronous read avoids the
+      // fence polling of the async path (tens of ms in Chromium).
+      r.readRenderTargetPixels(this.#target, 0, 0, tw, th, buf);
+    }
     this.#scene.clear();
     return buf;
   }

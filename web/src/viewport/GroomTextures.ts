@@ -100,6 +100,8 @@ export class GroomTextures {
       const count = offsets[r + 1] - offsets[r];
       const row = Math.floor(gi / this.guidesPerRow);
       const col = (gi % this.guidesPerRow) * this.stride;
+      // Only the moved guides' texels are uploaded (three merges adjacent ranges).
+      this.guidePoints.addUpdateRange((row * LINEAR_WIDTH + col) * 4, this.stride * 4);
       for (let i = 0; i < this.stride; i++) {
         const k = src + 3 * Math.min(i, count - 1);
         const dst = (row * LINEAR_WIDTH + col + i) * 4;

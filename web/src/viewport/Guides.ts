@@ -91,6 +91,7 @@ export class SimGuides {
     for (const r of rows) {
       const n = 3 * (off[r + 1] - off[r]);
       dst.set(points.subarray(src, src + n), 3 * off[r]);
+      attr.addUpdateRange(3 * off[r], n);
       src += n;
     }
     if (rows.length) {

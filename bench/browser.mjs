@@ -1,0 +1,175 @@
+// Browser benchmark of the hair picker and sculpting on the full-size demo
+// (12,000 sim guides, 2,000,000 render hairs) in headless Chromium.
+//
+//   node bench/browser.mjs [--size 1] [--repeat 5]
+//
+// Needs the built app (npm run build) and Debian's chromium. WebGL runs on
+// SwiftShader (the CPU) here, so GPU-bound figures are the CPU renderer's;
+// the GPU work is drained (a 1-pixel synchronous read) before each timing.
+import { chromium } from '@playwright/test';
+import { spawn } from 'node:child_process';
+import { chromiumArgs } from '../tests/browser/chromium.mjs';
+import { arg, median } from './util.mjs';
+
+const size = arg('size', 1);
+const repeat = arg('repeat', 5);
+/** Fraction of render hairs drawn (and pickable) for the render-hair pick. */
+const hairLod = arg('hair-lod', 0.25);
+const port = 4180;
+const server = spawn(process.execPath, ['node_modules/vite/bin/vite.js', 'preview', '--host', '127.0.0.1', '--port', String(port), '--strictPort', '--bypass-lock'], { stdio: 'ignore' });
+const base = `http://127.0.0.1:${port}/`;
+for (let i = 0; i < 100; i++) {
+  try {
+    if ((await fetch(base)).ok) break;
+  } catch {}
+  await new Promise((r) => setTimeout(r, 100));
+}
+
+const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page.on('pageerror', (e) => console.error('pageerror:', e.message));
+  page.on('console', (m) => console.error(`[page] ${m.text()}`));
+  await page.addInitScript(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((l) => l.getEntries().forEach((e) => window.__longTasks.push({ start: e.startTime, ms: e.duration }))).observe({ type: 'longtask', buffered: true });
+  });
+  const t0 = Date.now();
+  await page.goto(`${base}?size=${size}&restore=0`);
+  await page.evaluate(() => window.tuft.ready);
+  const readyMs = Date.now() - t0;
+  console.error(`ready after ${readyMs} ms`);
+  const r = await page.evaluate(async ([repeat, hairLod]) => {
+    const t = window.tuft;
+    const canvas = document.querySelector('#viewport canvas');
+    const gl = canvas.getContext('webgl2');
+    const px = new Uint8Array(4);
+    /** Waits for every queued GPU command (a synchronous 1-pixel read). */
+    const drain = () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const med = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+    const w = canvas.clientWidth;
+    const h = canvas.clientHeight;
+    const s0 = t.state();
+    const simGuides = s0.layers.reduce((a, l) => a + l.curves, 0);
+    const phase = performance.now();
+
+    // Scope toggle: synchronous cost, and frames until it is on screen.
+    const toggle = [];
+    let framesToShow = 0;
+    for (let i = 0; i < repeat; i++) {
+      drain();
+      const f0 = t.renderInfo().frame;
+      const a = performance.now();
+      const p = t.setScopeToggle('head', 'renderHairs', 'visible', i % 2 === 1);
+      toggle.push(performance.now() - a);
+      await p;
+      framesToShow = Math.max(framesToShow, t.renderInfo().frame - f0);
+    }
+    await t.setScopeToggle('head', 'renderHairs', 'visible', true);
+
+    console.log('picking guides');
+    // Picking among the sim guides and style guides (render hairs not pickable;
+    // hidden while guides are measured, so SwiftShader's raster of the fur
+    // does not sit in front of every measurement).
+    await t.setVisible('renderHairs', false);
+    for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'simGuides', 'visible', true);
+    const pts = [0.3, 0.4, 0.5, 0.6, 0.7].map((f, i) => [w * (0.35 + 0.07 * i), h * f]);
+    const guidePick = [];
+    let guideHits = 0;
+    for (let i = 0; i < repeat; i++) {
+      await t.frame();
+      drain();
+      const ref = await t.pickAt(...pts[i % pts.length]);
+      if (ref) guideHits++;
+      guidePick.push(t.state().timings.pickMs);
+    }
+    // Reference: a linear scan of every sim-guide point on the main thread (what the issue rules out).
+    const scan = [];
+    const layersPts = s0.layers.map((_, l) => t.simGuidePoints(l));
+    for (let i = 0; i < repeat; i++) {
+      const a = performance.now();
+      const { viewProj: m, width, height } = t.camera();
+      const [x, y] = pts[i % pts.length];
+      let best = Infinity;
+      for (const p of layersPts) {
+        for (let k = 0; k < p.length; k += 3) {
+          const cw = m[3] * p[k] + m[7] * p[k + 1] + m[11] * p[k + 2] + m[15];
+          const sx = ((m[0] * p[k] + m[4] * p[k + 1] + m[8] * p[k + 2] + m[12]) / cw + 1) * 0.5 * width;
+          const sy = (1 - (m[1] * p[k] + m[5] * p[k + 1] + m[9] * p[k + 2] + m[13]) / cw) * 0.5 * height;
+          best = Math.min(best, (sx - x) ** 2 + (sy - y) ** 2);
+        }
+      }
+      scan.push(performance.now() - a);
+    }
+
+    // Picking with every render hair pickable, all of them drawn.
+    await t.setVisible('renderHairs', true);
+    console.log('picking render hairs');
+    await t.setLod({ fraction: hairLod });
+    for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'renderHairs', 'pickable', true);
+    const hairPick = [];
+    let hairHits = 0;
+    for (let i = 0; i < 1; i++) {
+      await t.frame();
+      drain();
+      const ref = await t.pickAt(...pts[i % pts.length]);
+      if (ref?.kind === 'renderHairs') hairHits++;
+      hairPick.push(t.state().timings.pickMs);
+    }
+    for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'renderHairs', 'pickable', false);
+    await t.setLod({ fraction: 0.25 });
+    await t.setVisible('renderHairs', false);
+    await t.selectNone();
+
+    // Brush steps: a comb stroke across the back (no drains from here on, so
+    // long tasks below are the app's own).
+    drain();
+    const strokePhase = performance.now();
+    console.log('stroke');
+    const layer = s0.layers.findIndex((l) => l.name === 'back');
+    const sp = t.screenPoint({ kind: 'styleGuides', layer, index: s0.styleGuides[layer][0] }, 16) ?? { x: w / 2, y: h / 2 };
+    const steps = await t.stroke('comb', Array.from({ length: repeat * 4 + 1 }, (_, i) => [sp.x + 4 * i, sp.y + i]), { radius: 80, strength: 0.6 });
+    const moved = steps.length;
+    const longTasks = window.__longTasks.filter((e) => e.start >= strokePhase).map((e) => e.ms);
+    void phase;
+    return {
+      simGuides,
+      renderHairs: s0.stats.renderHairsTotal,
+      toggleMs: med(toggle),
+      framesToShow,
+      guidePickMs: med(guidePick),
+      guidePickAll: guidePick,
+      guideHits,
+      linearScanMs: med(scan),
+      hairPickMs: med(hairPick),
+      hairsPickable: Math.round(s0.stats.renderHairsTotal * hairLod),
+      hairHits,
+      brushCoreMs: med(steps.map((s) => s.coreMs)),
+      brushFrameMs: med(steps.map((s) => s.frameMs)),
+      brushSteps: moved,
+      longTasks: longTasks.length,
+      longestTaskMs: longTasks.length ? Math.max(...longTasks) : 0,
+    };
+  }, [repeat, hairLod]);
+  const ua = await page.evaluate(() => {
+    const gl = document.createElement('canvas').getContext('webgl2');
+    const e = gl.getExtension('WEBGL_debug_renderer_info');
+    return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+  });
+  console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
+  console.log(`
+| measure (size ${size}: ${r.simGuides.toLocaleString('en-US')} sim guides, ${r.renderHairs.toLocaleString('en-US')} render hairs) | result |
+|---|---|
+| load to first frame | ${(readyMs / 1000).toFixed(1)} s |
+| scope toggle, main-thread time | ${r.toggleMs.toFixed(2)} ms; on screen after ${r.framesToShow} frame |
+| pick among sim + style guides (GPU id pass + readback) | ${r.guidePickMs.toFixed(1)} ms (${r.guideHits}/${repeat} hits) |
+| reference: linear scan of every sim-guide point on the main thread | ${r.linearScanMs.toFixed(1)} ms (ratio ${(r.guidePickMs / r.linearScanMs).toFixed(2)}) |
+| pick with ${r.hairsPickable.toLocaleString('en-US')} render hairs pickable and drawn (once) | ${r.hairPickMs.toFixed(0)} ms (${r.hairHits} render-hair hit) |
+| brush step, core time in the worker (median of ${r.brushSteps}) | ${r.brushCoreMs.toFixed(1)} ms |
+| brush step, pointer to the frame that shows it (render hairs hidden) | ${r.brushFrameMs.toFixed(0)} ms |
+| main-thread long tasks (> 50 ms) during the stroke | ${r.longTasks} (longest ${r.longestTaskMs.toFixed(0)} ms) |
+`);
+} finally {
+  await browser.close();
+  server.kill();
+}
