@@ -609,11 +609,7 @@ impl WasmStyleMover {
     /// Sim-guide index of each style guide of `layer`.
     #[wasm_bindgen(js_name = styleSources)]
     pub fn style_sources(&self, layer: usize) -> Vec<u32> {
-        self.mover
-            .layers
-            .get(layer)
-            .and_then(|l| l.as_ref())
-            .map_or_else(Vec::new, |l| l.style.clone())
+        self.mover.style_set(layer)
     }
     /// Points per style guide of `layer` (0 without style guides).
     #[wasm_bindgen(js_name = pointsPerStyleGuide)]

@@ -197,6 +197,15 @@ impl StyleMover {
         Ok(style)
     }
 
+    /// The style guides (source sim guides) of `layer`; empty without any.
+    pub fn style_set(&self, layer: usize) -> Vec<u32> {
+        self.layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map(|l| l.style.clone())
+            .unwrap_or_default()
+    }
+
     /// Adds sim guide `sim` of `layer` as a style guide.
     pub fn add_style_guide(
         &mut self,
@@ -204,12 +213,7 @@ impl StyleMover {
         layer: usize,
         sim: u32,
     ) -> Result<Vec<u32>, GroomError> {
-        let mut s = self
-            .layers
-            .get(layer)
-            .and_then(|l| l.as_ref())
-            .map(|l| l.style.clone())
-            .unwrap_or_default();
+        let mut s = self.style_set(layer);
         s.push(sim);
         self.set_style_guides(groom, layer, s)
     }
@@ -221,12 +225,7 @@ impl StyleMover {
         layer: usize,
         sim: u32,
     ) -> Result<Vec<u32>, GroomError> {
-        let mut s = self
-            .layers
-            .get(layer)
-            .and_then(|l| l.as_ref())
-            .map(|l| l.style.clone())
-            .unwrap_or_default();
+        let mut s = self.style_set(layer);
         s.retain(|&x| x != sim);
         self.set_style_guides(groom, layer, s)
     }

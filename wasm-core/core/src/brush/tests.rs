@@ -324,57 +324,42 @@ fn symmetry_keeps_a_mirrored_pair_mirrored() {
     }
 }
 
+/// The error message of a brush step that must fail.
+fn error_of(
+    p: &mut [DVec3],
+    normals: &[DVec3],
+    per: usize,
+    view: &ScreenView,
+    b: &Brush,
+) -> String {
+    apply(
+        &mut BrushCurves {
+            points: p,
+            per_curve: per,
+            root_normals: normals,
+        },
+        view,
+        b,
+    )
+    .unwrap_err()
+    .to_string()
+}
+
 #[test]
 fn bad_brushes_get_named_errors() {
     let view = front_view();
     let (mut p, n) = two_curves();
     let mut b = brush(BrushKind::Comb, DVec2::new(f64::NAN, 0.0), DVec2::ZERO);
-    let e = apply(
-        &mut BrushCurves {
-            points: &mut p,
-            per_curve: 12,
-            root_normals: &n,
-        },
-        &view,
-        &b,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("brush centre x"), "{e}");
+    let e = error_of(&mut p, &n, 12, &view, &b);
+    assert!(e.contains("brush centre x"), "{e}");
     b.center = DVec2::ZERO;
     b.radius = 0.0;
-    let e = apply(
-        &mut BrushCurves {
-            points: &mut p,
-            per_curve: 12,
-            root_normals: &n,
-        },
-        &view,
-        &b,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("brush radius"), "{e}");
+    let e = error_of(&mut p, &n, 12, &view, &b);
+    assert!(e.contains("brush radius"), "{e}");
     b.radius = 10.0;
-    let e = apply(
-        &mut BrushCurves {
-            points: &mut p,
-            per_curve: 7,
-            root_normals: &n,
-        },
-        &view,
-        &b,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("brush curves"), "{e}");
+    let e = error_of(&mut p, &n, 7, &view, &b);
+    assert!(e.contains("brush curves"), "{e}");
     let bad_view = ScreenView { width: 0.0, ..view };
-    let e = apply(
-        &mut BrushCurves {
-            points: &mut p,
-            per_curve: 12,
-            root_normals: &n,
-        },
-        &bad_view,
-        &b,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("brush view"), "{e}");
+    let e = error_of(&mut p, &n, 12, &bad_view, &b);
+    assert!(e.contains("brush view"), "{e}");
 }
