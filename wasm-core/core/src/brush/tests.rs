@@ -1,6 +1,13 @@
 use super::*;
 
 const W: f64 = 800.0;
+const ALL: [BrushKind; 5] = [
+    BrushKind::Comb,
+    BrushKind::Grow,
+    BrushKind::Puff,
+    BrushKind::Smooth,
+    BrushKind::Rotate,
+];
 const H: f64 = 600.0;
 
 /// A camera at (0, 0.5, 4) looking down −z (OpenGL clip conventions, as three.js).
@@ -86,13 +93,7 @@ fn center_px(view: &ScreenView, p: DVec3) -> DVec2 {
 fn zero_strength_and_far_brushes_change_nothing() {
     let view = front_view();
     let (p0, n) = two_curves();
-    for kind in [
-        BrushKind::Comb,
-        BrushKind::Grow,
-        BrushKind::Puff,
-        BrushKind::Smooth,
-        BrushKind::Rotate,
-    ] {
+    for kind in ALL {
         let mut p = p0.clone();
         let mut b = brush(kind, DVec2::new(W / 2.0, H / 2.0), DVec2::new(30.0, -10.0));
         b.strength = 0.0;
@@ -266,13 +267,7 @@ fn strokes_are_equivariant_under_rigid_motions_of_scene_and_camera() {
         view_proj: view.view_proj * t.inverse(),
         ..view
     };
-    for kind in [
-        BrushKind::Comb,
-        BrushKind::Grow,
-        BrushKind::Puff,
-        BrushKind::Smooth,
-        BrushKind::Rotate,
-    ] {
+    for kind in ALL {
         let b = brush(
             kind,
             center_px(&view, DVec3::new(0.0, 0.6, 0.0)),
@@ -296,13 +291,7 @@ fn symmetry_keeps_a_mirrored_pair_mirrored() {
     let left: Vec<DVec3> = right.iter().map(|p| *p * MIRROR).collect();
     let nr = DVec3::new(0.4, 0.9, 0.1).normalize();
     let normals = vec![nr, nr * MIRROR];
-    for kind in [
-        BrushKind::Comb,
-        BrushKind::Grow,
-        BrushKind::Puff,
-        BrushKind::Smooth,
-        BrushKind::Rotate,
-    ] {
+    for kind in ALL {
         let mut p = right.clone();
         p.extend(&left);
         let mut b = brush(kind, center_px(&view, right[5]), DVec2::new(50.0, 30.0));
