@@ -51,7 +51,6 @@ try {
     const h = canvas.clientHeight;
     const s0 = t.state();
     const simGuides = s0.layers.reduce((a, l) => a + l.curves, 0);
-    const phase = performance.now();
 
     // Scope toggle: synchronous cost, and frames until it is on screen.
     const toggle = [];
@@ -129,9 +128,7 @@ try {
     const layer = s0.layers.findIndex((l) => l.name === 'back');
     const sp = t.screenPoint({ kind: 'styleGuides', layer, index: s0.styleGuides[layer][0] }, 16) ?? { x: w / 2, y: h / 2 };
     const steps = await t.stroke('comb', Array.from({ length: repeat * 4 + 1 }, (_, i) => [sp.x + 4 * i, sp.y + i]), { radius: 80, strength: 0.6 });
-    const moved = steps.length;
     const longTasks = window.__longTasks.filter((e) => e.start >= strokePhase).map((e) => e.ms);
-    void phase;
     return {
       simGuides,
       renderHairs: s0.stats.renderHairsTotal,
@@ -146,7 +143,7 @@ try {
       hairHits,
       brushCoreMs: med(steps.map((s) => s.coreMs)),
       brushFrameMs: med(steps.map((s) => s.frameMs)),
-      brushSteps: moved,
+      brushSteps: steps.length,
       longTasks: longTasks.length,
       longestTaskMs: longTasks.length ? Math.max(...longTasks) : 0,
     };

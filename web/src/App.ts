@@ -201,7 +201,6 @@ interface StrokeState {
   last: [number, number];
   pending: [number, number] | null;
   inflight: Promise<void> | null;
-  ended: boolean;
   record: StrokeRecord[];
   /** Pointer time of the oldest event in the step being sent. */
   t0: number;
@@ -220,6 +219,8 @@ export class App {
   #payload: GroomPayload | null = null;
   #groomRef: GroomRef | null = null;
   #groomFiles: FileBytes[] | null = null;
+  /** The groom key whose file bytes are already in the autosave. */
+  #filesSavedFor: string | null = null;
   #model: PickerModel | null = null;
   #panel: PickerPanel | null = null;
   #styleSources: Uint32Array[] = [];
@@ -259,6 +260,9 @@ export class App {
     this.#gui = this.#buildPanel();
     this.viewport.onFrame = () => this.#updateStats();
     this.#installKeys();
+    this.#autosave.onSaved = (r) => {
+      if (r.files) this.#filesSavedFor = r.key;
+    };
     window.addEventListener('beforeunload', (e) => {
       if (this.unsaved) {
         e.preventDefault();
@@ -335,7 +339,7 @@ export class App {
   }
 
   /** Opens a groom (and optionally its scalp); see TuftApi.open. */
-  async open(files: (File | FileBytes)[], restoring = false): Promise<void> {
+  async open(files: (File | FileBytes)[], askIfUnsaved = true): Promise<void> {
     const read = async (f: File | FileBytes): Promise<FileBytes> =>
       f instanceof File ? { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) } : { name: f.name, bytes: f.bytes.slice() };
     const show = (stage: string, fraction: number) => this.#report(stage, fraction);
@@ -343,7 +347,7 @@ export class App {
     this.#progressLog.length = 0;
     try {
       if (files.length === 0 || files.length > 2) throw new Error('open one groom file, and optionally one scalp mesh');
-      if (!restoring && this.unsaved && !window.confirm('Open another groom? The sculpt on this one is autosaved but not exported.')) return;
+      if (askIfUnsaved && this.unsaved && !window.confirm('Open another groom? The sculpt on this one is autosaved but not exported.')) return;
       const all = await Promise.all(files.map(read));
       const meshes = all.filter((f) => MESH_EXTENSIONS.includes(extension(f.name)));
       const grooms = all.filter((f) => !MESH_EXTENSIONS.includes(extension(f.name)));
@@ -384,7 +388,7 @@ export class App {
       const last = await this.#autosave.last().catch(() => undefined);
       if (last?.files?.length && last.session.groom.kind === 'file') {
         try {
-          await this.open(last.files, true);
+          await this.open(last.files, false);
           return;
         } catch {
           // Fall back to the demo; the error is on screen.
@@ -459,7 +463,6 @@ export class App {
     const model = new PickerModel(g.layers, (kind, l) =>
       kind === 'renderHairs' ? rhCounts[l] : kind === 'simGuides' ? g.curves[l].offsets.length - 1 : this.#styleSources[l].length,
     );
-    // Keep what the user had toggled when the same layers come back (undo of an open is not a thing, but a reload is).
     this.#model = model;
     model.onChange((what) => {
       if (what === 'toggles') this.#applyVisibility();
@@ -770,7 +773,8 @@ export class App {
       const s = await this.#sessionFile();
       if (!s) return null;
       const rec: AutosaveRecord = { key: groomKey(s.groom), session: s };
-      if (this.#groomFiles) rec.files = this.#groomFiles;
+      // A groom's file bytes are written with its first autosave only, not on every edit.
+      if (this.#groomFiles && this.#filesSavedFor !== rec.key) rec.files = this.#groomFiles;
       return rec;
     });
   }
@@ -915,7 +919,7 @@ export class App {
   }
 
   #strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean): void {
-    this.#stroke = { kind, invert, last: [x, y], pending: null, inflight: null, ended: false, record: [], t0: performance.now() };
+    this.#stroke = { kind, invert, last: [x, y], pending: null, inflight: null, record: [], t0: performance.now() };
     void this.#edit({ op: 'strokeBegin', label: TOOL_LABELS[kind].toLowerCase() }).catch(() => {});
     // Brushes that act where they are (not by dragging) act on the press too.
     if (kind !== 'comb' && kind !== 'rotate') this.#sendStep([x, y], [x, y]);
@@ -1138,7 +1142,7 @@ export class App {
         await this.#editChain;
         await this.#autosave.idle;
       },
-      open: (files) => this.open(files, true),
+      open: (files) => this.open(files, false),
       exportUsd: async (encoding = 'usda') => {
         const f = await this.#core.exportUsd(encoding);
         this.#savedRevision = this.#history?.revision ?? 0;

@@ -415,11 +415,11 @@ impl WasmGroom {
             ignore_radius: p[10] != 0.0,
             symmetry: p[11] != 0.0,
         };
-        let normals = render_hairs::guide_root_normals(&self.inner, layer).map_err(err)?;
         let step = brush::sculpt(
+            &self.inner,
+            layer,
             mover.mover.layer_mut(layer).map_err(err)?,
             guides,
-            &normals,
             &view,
             &b,
         )

@@ -396,15 +396,17 @@ pub struct SculptStep {
 
 /// One brush step on style guides `guides` of a layer's mover: reads their
 /// sculpts, applies the brush and stores the new sculpts (refreshing the
-/// interpolation at the sim roots they influence). `sim_root_normals` are the
-/// layer's sim-guide root normals (xyz per sim guide).
+/// interpolation at the sim roots they influence). `groom` gives the scalp
+/// normal at each brushed style guide's root (layer `layer_index`).
 pub fn sculpt(
+    groom: &crate::groom::Groom,
+    layer_index: usize,
     layer: &mut crate::style_mover::LayerMover,
     guides: &[u32],
-    sim_root_normals: &[f32],
     view: &ScreenView,
     brush: &Brush,
 ) -> Result<SculptStep, GroomError> {
+    let roots = &groom.layer(layer_index)?.roots;
     let per = layer.points_per_style_guide();
     let count = layer.style_count();
     let mut points = Vec::with_capacity(guides.len() * per);
@@ -418,15 +420,13 @@ pub fn sculpt(
             });
         }
         points.extend_from_slice(layer.sculpt(g as usize));
+        // Only the brushed guides' root normals, not the whole layer's.
         let s = layer.style[g as usize] as usize;
-        let n = sim_root_normals
-            .get(3 * s..3 * s + 3)
-            .ok_or(GroomError::LengthMismatch {
-                what: "sim-guide root normals",
-                expected: 3 * (s + 1),
-                got: sim_root_normals.len(),
-            })?;
-        normals.push(DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64));
+        normals.push(groom.scalp.triangle_normal(
+            roots.triangle[s] as usize,
+            roots.uv[2 * s] as f64,
+            roots.uv[2 * s + 1] as f64,
+        ));
     }
     let changed = apply(
         &mut BrushCurves {

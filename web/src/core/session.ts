@@ -186,11 +186,13 @@ export class SculptSession {
       const guides = this.#indices(t.layer, t.sources);
       let before = stroke.get(t.layer);
       if (!before) stroke.set(t.layer, (before = new Map()));
+      // First touch in this stroke: keep the guide's sculpt for undo.
       const fresh = guides.filter((_, k) => !before!.has(t.sources[k]));
       if (fresh.length) {
+        const sources = this.#sources(t.layer);
         const pts = this.#mover.sculpts(t.layer, fresh);
         const per = pts.length / fresh.length;
-        fresh.forEach((g, k) => before!.set(this.#sources(t.layer)[g], pts.slice(k * per, (k + 1) * per)));
+        fresh.forEach((g, k) => before!.set(sources[g], pts.slice(k * per, (k + 1) * per)));
       }
       const r = this.groom.brush(this.#mover, t.layer, guides, brush, view);
       if (r.rows.length || r.style.length) layers.push(this.#change(t.layer, r.rows));

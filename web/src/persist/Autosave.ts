@@ -9,11 +9,12 @@ import type { SessionFile } from './sessionFile';
 const DB = 'tuft';
 const STORE = 'autosave';
 const LAST = 'last';
+const FILES = 'files:';
 
 export interface AutosaveRecord {
   key: string;
   session: SessionFile;
-  /** The groom's files, for a groom opened from files. */
+  /** The groom's files, for a groom opened from files (written only when given). */
   files?: FileBytes[];
 }
 
@@ -75,18 +76,29 @@ export class Autosave {
     }, this.delayMs);
   }
 
+  /** Writes the session; a groom's file bytes, when given, are stored under their own key (once per groom). */
   async save(r: AutosaveRecord): Promise<void> {
-    // File bytes are written once per groom; a record without them keeps the stored ones.
-    const old = r.files ? undefined : await this.load(r.key);
-    const rec = { ...r, files: r.files ?? old?.files };
     await tx('readwrite', (s) => {
-      s.put(rec, r.key);
+      s.put(r.session, r.key);
+      if (r.files) s.put(r.files, FILES + r.key);
       s.put(r.key, LAST);
     });
   }
 
   async load(key: string): Promise<AutosaveRecord | undefined> {
-    return (await tx<AutosaveRecord>('readonly', (s) => s.get(key))) ?? undefined;
+    const db = await open();
+    try {
+      return await new Promise<AutosaveRecord | undefined>((resolve, reject) => {
+        const st = db.transaction(STORE, 'readonly').objectStore(STORE);
+        const session = st.get(key);
+        const files = st.get(FILES + key);
+        files.onsuccess = () =>
+          resolve(session.result ? { key, session: session.result as SessionFile, files: (files.result as FileBytes[] | undefined) ?? undefined } : undefined);
+        files.onerror = session.onerror = () => reject(files.error ?? session.error ?? new Error('IndexedDB read failed'));
+      });
+    } finally {
+      db.close();
+    }
   }
 
   /** The record of the groom edited last. */
@@ -98,6 +110,7 @@ export class Autosave {
   async remove(key: string): Promise<void> {
     await tx('readwrite', (s) => {
       s.delete(key);
+      s.delete(FILES + key);
     });
   }
 }

@@ -51,7 +51,6 @@ export class GpuPicker {
   ) {
     this.#target.texture.generateMipmaps = false;
     this.#target.texture.minFilter = this.#target.texture.magFilter = THREE.NearestFilter;
-    this.#occluder.colorWrite = true;
   }
 
   #lineMaterial(c: number): THREE.ShaderMaterial {

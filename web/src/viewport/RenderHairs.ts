@@ -19,6 +19,30 @@ function strandTemplate(points: number): { position: THREE.BufferAttribute; inde
   return { position: new THREE.BufferAttribute(pos, 3), index: new THREE.BufferAttribute(idx, 1) };
 }
 
+/** An instanced draw of render hairs: the strand template and the 24 bytes per hair (see render_hairs.rs). */
+function hairGeometry(
+  position: THREE.BufferAttribute,
+  index: THREE.BufferAttribute,
+  triangle: Uint32Array,
+  uv: Uint16Array,
+  guides: Uint16Array,
+  weights: Uint16Array,
+): THREE.InstancedBufferGeometry {
+  const geo = new THREE.InstancedBufferGeometry();
+  geo.setAttribute('position', position);
+  geo.setIndex(index);
+  const tri = new THREE.InstancedBufferAttribute(triangle, 1);
+  tri.gpuType = THREE.IntType;
+  const g = new THREE.InstancedBufferAttribute(guides, 4);
+  g.gpuType = THREE.IntType;
+  geo.setAttribute('aTri', tri);
+  geo.setAttribute('aUv', new THREE.InstancedBufferAttribute(uv, 2, true));
+  geo.setAttribute('aGuides', g);
+  geo.setAttribute('aWeights', new THREE.InstancedBufferAttribute(weights, 4, true));
+  geo.instanceCount = triangle.length;
+  return geo;
+}
+
 export class RenderHairs {
   readonly group = new THREE.Group();
   readonly layers: THREE.LineSegments<THREE.InstancedBufferGeometry, THREE.ShaderMaterial>[] = [];
@@ -42,21 +66,8 @@ export class RenderHairs {
     g.layers.forEach((info, l) => {
       const s = r.layerStart[l];
       const e = r.layerStart[l + 1];
-      const geo = new THREE.InstancedBufferGeometry();
-      geo.setAttribute('position', t.position);
-      geo.setIndex(t.index);
-      const tri = new THREE.InstancedBufferAttribute(r.triangle.subarray(s, e), 1);
-      tri.gpuType = THREE.IntType;
-      const uv = new THREE.InstancedBufferAttribute(r.uv.subarray(2 * s, 2 * e), 2, true);
-      const guides = new THREE.InstancedBufferAttribute(r.guides.subarray(4 * s, 4 * e), 4);
-      guides.gpuType = THREE.IntType;
-      const weights = new THREE.InstancedBufferAttribute(r.weights.subarray(4 * s, 4 * e), 4, true);
-      geo.setAttribute('aTri', tri);
-      geo.setAttribute('aUv', uv);
-      geo.setAttribute('aGuides', guides);
-      geo.setAttribute('aWeights', weights);
-      bytes += tri.array.byteLength + uv.array.byteLength + guides.array.byteLength + weights.array.byteLength;
-      geo.instanceCount = e - s;
+      const geo = hairGeometry(t.position, t.index, r.triangle.subarray(s, e), r.uv.subarray(2 * s, 2 * e), r.guides.subarray(4 * s, 4 * e), r.weights.subarray(4 * s, 4 * e));
+      bytes += ['aTri', 'aUv', 'aGuides', 'aWeights'].reduce((a, k) => a + (geo.getAttribute(k).array as ArrayBufferView).byteLength, 0);
       const color = new THREE.Color().setRGB(info.color[0], info.color[1], info.color[2], THREE.LinearSRGBColorSpace);
       const mesh = new THREE.LineSegments(geo, createRenderHairMaterial(tex, tex.layerBase[l], color));
       mesh.name = `render:${info.name}`;
@@ -96,18 +107,7 @@ export class RenderHairs {
       weights.set(r.weights.subarray(4 * k, 4 * k + 4), 4 * i);
     });
     const src = this.layers[layer].geometry;
-    const geo = new THREE.InstancedBufferGeometry();
-    geo.setAttribute('position', src.getAttribute('position'));
-    geo.setIndex(src.getIndex());
-    const a = new THREE.InstancedBufferAttribute(tri, 1);
-    a.gpuType = THREE.IntType;
-    const gd = new THREE.InstancedBufferAttribute(guides, 4);
-    gd.gpuType = THREE.IntType;
-    geo.setAttribute('aTri', a);
-    geo.setAttribute('aUv', new THREE.InstancedBufferAttribute(uv, 2, true));
-    geo.setAttribute('aGuides', gd);
-    geo.setAttribute('aWeights', new THREE.InstancedBufferAttribute(weights, 4, true));
-    geo.instanceCount = n;
+    const geo = hairGeometry(src.getAttribute('position') as THREE.BufferAttribute, src.getIndex()!, tri, uv, guides, weights);
     const m = new THREE.LineSegments(geo, createRenderHairMaterial(this.#tex, this.#tex.layerBase[layer], new THREE.Color(1, 0.25, 0.8)));
     m.frustumCulled = false;
     m.renderOrder = 2;
