@@ -41,7 +41,7 @@ try {
   console.error(`ready after ${readyMs} ms`);
   const r = await page.evaluate(async ([repeat, hairLod]) => {
     const t = window.tuft;
-    const canvas = document.querySelector('#viewport canvas');
+    const canvas = document.querySelector('.tuft-viewport canvas');
     const gl = canvas.getContext('webgl2');
     const px = new Uint8Array(4);
     /** Waits for every queued GPU command (a synchronous 1-pixel read). */

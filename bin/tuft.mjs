@@ -163,7 +163,7 @@ async function main(argv) {
   if (!['pre', 'post'].includes(mode)) throw usageError(`--mode '${mode}' must be pre or post`);
   if (command === 'move' && !v.sculpt) throw usageError("'move' needs --sculpt SCULPT.usda");
 
-  const { initTuftNode, GroomDocument } = await import('../build/lib/node.js');
+  const { initTuftNode, GroomDocument } = await import('../build/lib/core/node.js');
   await initTuftNode();
   const bytes = readBytes(input);
   const doc = blame(input, () => GroomDocument.read(bytes, basename(input)));

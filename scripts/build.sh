@@ -13,11 +13,20 @@ pkg=web/src/core/pkg
 if [ ! -f "$pkg/tuft_wasm_bg.wasm" ] || [ "$wasm" -nt "$pkg/tuft_wasm_bg.wasm" ]; then
   say "wasm-bindgen glue"
   wasm-bindgen --target web --out-dir "$pkg" "$wasm"
+  # Binaryen from npm (Debian's 108 miscompiles this module; see ../shared/docs/toolchain.md).
+  say "wasm-opt -O3"
+  node_modules/.bin/wasm-opt -O3 "$pkg/tuft_wasm_bg.wasm" -o "$pkg/tuft_wasm_bg.wasm"
 fi
 
-say "TypeScript library (build/lib) for Node and the command line"
+say "stylesheet module"
+node scripts/gen-styles.mjs
+
+say "TypeScript library (build/lib): the package's Node and browser entries, the CLI's core and <tuft-picker>"
 node node_modules/typescript/bin/tsc -p tsconfig.lib.json
-rm -rf build/lib/pkg && cp -r "$pkg" build/lib/pkg
+rm -rf build/lib/core/pkg && mkdir -p build/lib/core/pkg
+cp "$pkg"/tuft_wasm.js "$pkg"/tuft_wasm.d.ts "$pkg"/tuft_wasm_bg.wasm "$pkg"/tuft_wasm_bg.wasm.d.ts build/lib/core/pkg/
+# The worker is referenced by URL (new Worker(new URL(...))), which tsc leaves alone.
+sed -i 's#core\.worker\.ts#core.worker.js#' build/lib/worker/CoreClient.js
 
 say "type-check and bundle the web app (dist/)"
 node node_modules/typescript/bin/tsc -p tsconfig.json --noEmit

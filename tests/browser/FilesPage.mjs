@@ -11,7 +11,7 @@ export class FilesPage {
     this.exportUsda = page.getByRole('button', { name: 'Export USD (.usda)' });
     this.input = page.getByLabel('Open groom files');
     this.alert = page.getByRole('alert');
-    this.title = page.locator('#groom-name');
+    this.title = page.locator('.tuft-groom-name');
   }
 
   /** Opens files through the file picker (as a user clicking "Open groom…"). */
@@ -29,8 +29,8 @@ export class FilesPage {
       for (const f of fs) d.items.add(new File([new Uint8Array(f.bytes)], f.name));
       return d;
     }, payload);
-    await this.page.dispatchEvent('#viewport', 'dragenter', { dataTransfer: dt });
-    await this.page.dispatchEvent('#viewport', 'drop', { dataTransfer: dt });
+    await this.page.dispatchEvent('.tuft-viewport', 'dragenter', { dataTransfer: dt });
+    await this.page.dispatchEvent('.tuft-viewport', 'drop', { dataTransfer: dt });
   }
 
   fixture(rel) {

@@ -28,7 +28,7 @@ export class ViewportPage {
   async foregroundPixels() {
     await this.page.evaluate(() => window.tuft.frame());
     return this.page.evaluate(() => {
-      const c = document.querySelector('#viewport canvas');
+      const c = document.querySelector('.tuft-viewport canvas');
       const gl = c.getContext('webgl2');
       const w = gl.drawingBufferWidth;
       const h = gl.drawingBufferHeight;

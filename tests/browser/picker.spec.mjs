@@ -145,7 +145,7 @@ test('clicking picks the curve under the cursor; shift adds, ctrl removes; only 
   });
   // The middle of the body, seen from the front.
   const c = await page.evaluate(() => {
-    const v = document.querySelector('#viewport');
+    const v = document.querySelector('.tuft-viewport');
     return window.tuft.pickAt(v.clientWidth / 2, v.clientHeight * 0.7);
   });
   expect(c?.kind).toBe('renderHairs');

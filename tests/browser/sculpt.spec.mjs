@@ -1,7 +1,7 @@
 import { test, expect } from '@playwright/test';
 import { ViewportPage } from './ViewportPage.mjs';
 import { ToolsPage } from './ToolsPage.mjs';
-import { Groom, SculptSession, initTuftNode } from '../../build/lib/node.js';
+import { Groom, SculptSession, initTuftNode } from '../../build/lib/core/node.js';
 
 const SIZE = 0.02;
 const SEED = 2022;

@@ -1,4 +1,4 @@
 // Loads the built TypeScript facade (build/lib) with the wasm core, once.
-import { initTuftNode } from '../../build/lib/node.js';
-export * from '../../build/lib/node.js';
+import { initTuftNode } from '../../build/lib/core/node.js';
+export * from '../../build/lib/core/node.js';
 await initTuftNode();

@@ -6,20 +6,20 @@
  */
 import GUI from 'lil-gui';
 import * as THREE from 'three';
-import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope } from './core/tuft';
-import type { Change, StyleState } from './core/session';
-import { CoreClient } from './worker/CoreClient';
-import type { EditOp, EditReply, FileBytes, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol';
-import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp';
-import { ProgressBar } from './ui/ProgressBar';
-import { StatsReadout, type StatsValues } from './ui/StatsReadout';
-import { Viewport } from './viewport/Viewport';
-import type { CurveKind, PickHit } from './viewport/GpuPicker';
-import { PickerModel, type CurveRef, type SelectMode, type Toggle } from './picker/PickerModel';
-import { PickerPanel } from './picker/PickerPanel';
-import { PointerTool, TOOL_LABELS, type Tool } from './sculpt/PointerTool';
-import { Autosave, type AutosaveRecord } from './persist/Autosave';
-import { describeGroom, fromJson, groomKey, hashBytes, toJson, type GroomRef, type SessionFile } from './persist/sessionFile';
+import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope } from './core/tuft.js';
+import type { Change, StyleState } from './core/session.js';
+import { CoreClient } from './worker/CoreClient.js';
+import type { EditOp, EditReply, FileBytes, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
+import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp.js';
+import { ProgressBar } from './ui/ProgressBar.js';
+import { StatsReadout, type StatsValues } from './ui/StatsReadout.js';
+import { Viewport } from './viewport/Viewport.js';
+import type { CurveKind, PickHit } from './viewport/GpuPicker.js';
+import { PickerModel, type CurveRef, type SelectMode, type Toggle } from './picker/PickerModel.js';
+import { PickerPanel } from './picker/PickerPanel.js';
+import { PointerTool, TOOL_LABELS, type Tool } from './sculpt/PointerTool.js';
+import { Autosave, type AutosaveRecord } from './persist/Autosave.js';
+import { describeGroom, fromJson, groomKey, hashBytes, toJson, type GroomRef, type SessionFile } from './persist/sessionFile.js';
 
 export interface AppOptions {
   /** Fraction of the production-size demo (1 = 12,000 sim guides). */
@@ -33,6 +33,35 @@ export interface AppOptions {
   stylePercent: number;
   /** Restore the autosave on start (`?restore=0` turns it off). */
   restore: boolean;
+  /** Write an autosave after every edit (IndexedDB). */
+  autosave: boolean;
+  /** Ask before the page is left with edits not exported. */
+  confirmLeave: boolean;
+  /** Open this groom (and scalp) URL instead of the demo creature. */
+  groomUrl?: string;
+  scalpUrl?: string;
+  /** Initial visibility per kind (the rest keep their defaults). */
+  visible?: Partial<Record<DrawableKind, boolean>>;
+  /** Which panels show (all by default); a viewport-only embed turns them off. */
+  panels?: Partial<Record<PanelName, boolean>>;
+}
+
+export type PanelName = 'picker' | 'tools' | 'settings' | 'stats';
+
+/** Where the app sends its DOM events and listens for keyboard shortcuts. */
+export interface AppEnvironment {
+  /** Receives `tuft-ready`, `tuft-selection-change`, `tuft-sculpt-change` and `tuft-error` (CustomEvents). */
+  events?: EventTarget;
+  /** Where Ctrl+Z and friends listen: the page for the standalone app, the element when embedded. */
+  keys?: EventTarget;
+}
+
+/** The events an app dispatches, with their `detail`. */
+export interface TuftEventMap {
+  'tuft-ready': { source: string; layers: LayerInfo[] };
+  'tuft-selection-change': { selection: CurveRef[] };
+  'tuft-sculpt-change': { label: string; revision: number; layers: number[]; canUndo: boolean; canRedo: boolean };
+  'tuft-error': { message: string };
 }
 
 export function readOptions(q: URLSearchParams): AppOptions {
@@ -51,6 +80,8 @@ export function readOptions(q: URLSearchParams): AppOptions {
     pointsPerHair: Math.min(64, Math.max(2, Math.round(num('points', 16)))),
     stylePercent: Math.min(100, Math.max(0.01, num('style', 5))),
     restore: q.get('restore') !== '0',
+    autosave: true,
+    confirmLeave: true,
   };
 }
 
@@ -133,7 +164,7 @@ export interface TuftApi {
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
   /** Draw calls and line segments of the last frame (three.js renderer.info). */
-  renderInfo(): { calls: number; lines: number; points: number; triangles: number; frame: number };
+  renderInfo(): { calls: number; lines: number; points: number; triangles: number; frame: number; geometries: number; textures: number };
   /** Picks the curve under a viewport pixel (CSS px) and applies it to the selection like a click. */
   pickAt(x: number, y: number, mode?: SelectMode): Promise<CurveRef | null>;
   boxSelect(x0: number, y0: number, x1: number, y1: number, mode?: SelectMode): Promise<CurveRef[]>;
@@ -185,6 +216,15 @@ const BRUSHES: BrushKind[] = ['comb', 'grow', 'puff', 'smooth', 'rotate'];
 
 const extension = (name: string) => (name.includes('.') ? name.slice(name.lastIndexOf('.') + 1).toLowerCase() : '');
 const message = (e: unknown) => (e instanceof Error ? e.message : String(e));
+
+/** Fetches a groom or scalp file by URL, named by the URL's last path part. */
+async function fetchFile(url: string): Promise<FileBytes> {
+  const u = new URL(url, document.baseURI);
+  const r = await fetch(u);
+  if (!r.ok) throw new Error(`${url}: HTTP ${r.status} ${r.statusText}`.trim());
+  const name = decodeURIComponent(u.pathname.split('/').pop() || 'groom');
+  return { name, bytes: new Uint8Array(await r.arrayBuffer()) };
+}
 
 function download(name: string, bytes: BlobPart, type: string): void {
   const url = URL.createObjectURL(new Blob([bytes], { type }));
@@ -240,9 +280,28 @@ export class App {
   #undoButton!: HTMLButtonElement;
   #redoButton!: HTMLButtonElement;
 
-  constructor(root: HTMLElement, readonly options: AppOptions) {
+  readonly #events: EventTarget;
+  /** Undoes every listener on the page or the host (dispose). */
+  readonly #cleanup: (() => void)[] = [];
+  #disposed = false;
+
+  /**
+   * Builds the screen inside `host` (an element of the page, or a shadow
+   * root): the viewport, the picker, the tools and the settings panel.
+   */
+  constructor(host: HTMLElement | ShadowRoot, readonly options: AppOptions, env: AppEnvironment = {}) {
+    const root = document.createElement('div');
+    root.className = 'tuft-app';
+    const viewportEl = Object.assign(document.createElement('div'), { className: 'tuft-viewport' });
+    const title = Object.assign(document.createElement('header'), { className: 'tuft-title' });
+    title.append(Object.assign(document.createElement('b'), { textContent: 'Tuft' }), ' ');
+    title.append(Object.assign(document.createElement('span'), { className: 'tuft-groom-name', textContent: 'loading…' }));
+    root.append(viewportEl, title);
+    for (const [p, on] of Object.entries(options.panels ?? {})) root.classList.toggle(`tuft-no-${p}`, on === false);
+    host.append(root);
     this.#root = root;
-    this.viewport = new Viewport(root.querySelector('#viewport') as HTMLElement);
+    this.#events = env.events ?? root;
+    this.viewport = new Viewport(viewportEl);
     this.#progress = new ProgressBar(root);
     this.#stats = new StatsReadout(root);
     this.#lod = { fraction: options.lod, pointsPerHair: options.pointsPerHair };
@@ -259,19 +318,49 @@ export class App {
     this.#buildToolbar(root);
     this.#gui = this.#buildPanel();
     this.viewport.onFrame = () => this.#updateStats();
-    this.#installKeys();
+    this.#installKeys(env.keys ?? root);
     this.#autosave.onSaved = (r) => {
       if (r.files) this.#filesSavedFor = r.key;
     };
-    window.addEventListener('beforeunload', (e) => {
-      if (this.unsaved) {
-        e.preventDefault();
-        e.returnValue = '';
-      }
-    });
+    if (options.confirmLeave)
+      this.#listen(window, 'beforeunload', (e) => {
+        if (this.unsaved) {
+          e.preventDefault();
+          (e as BeforeUnloadEvent).returnValue = '';
+        }
+      });
     const ready = this.#start();
     this.api = this.#makeApi(ready);
     this.#installFileInputs(root);
+  }
+
+  #listen(target: EventTarget, type: string, f: (e: Event) => void): void {
+    target.addEventListener(type, f);
+    this.#cleanup.push(() => target.removeEventListener(type, f));
+  }
+
+  #emit<K extends keyof TuftEventMap>(type: K, detail: TuftEventMap[K]): void {
+    if (!this.#disposed) this.#events.dispatchEvent(new CustomEvent(type, { detail, bubbles: true }));
+  }
+
+  /**
+   * Frees everything: GPU buffers, textures and the WebGL context, the core
+   * worker, the panels and every listener on the page. The app is unusable
+   * after; API calls reject.
+   */
+  dispose(): void {
+    if (this.#disposed) return;
+    this.#disposed = true;
+    for (const f of this.#cleanup.splice(0)) f();
+    this.#gui.destroy();
+    this.#panel?.root.remove();
+    this.viewport.dispose();
+    this.#core.dispose();
+    this.#root.remove();
+  }
+
+  get disposed(): boolean {
+    return this.#disposed;
   }
 
   get unsaved(): boolean {
@@ -319,17 +408,17 @@ export class App {
     overlay.hidden = true;
     root.appendChild(overlay);
     let depth = 0;
-    window.addEventListener('dragenter', (e) => {
+    root.addEventListener('dragenter', (e) => {
       if (!e.dataTransfer?.types.includes('Files')) return;
       depth++;
       overlay.hidden = false;
     });
-    window.addEventListener('dragleave', () => {
+    root.addEventListener('dragleave', () => {
       depth = Math.max(0, depth - 1);
       if (depth === 0) overlay.hidden = true;
     });
-    window.addEventListener('dragover', (e) => e.preventDefault());
-    window.addEventListener('drop', (e) => {
+    root.addEventListener('dragover', (e) => e.preventDefault());
+    root.addEventListener('drop', (e) => {
       e.preventDefault();
       depth = 0;
       overlay.hidden = true;
@@ -383,6 +472,20 @@ export class App {
   }
 
   async #start(): Promise<void> {
+    const o = this.options;
+    if (o.groomUrl) {
+      const urls = [o.groomUrl, ...(o.scalpUrl ? [o.scalpUrl] : [])];
+      let files: FileBytes[];
+      try {
+        files = await Promise.all(urls.map(fetchFile));
+      } catch (e) {
+        this.#error = message(e);
+        this.#showError(`Could not open: ${this.#error}`);
+        throw e;
+      }
+      await this.open(files, false);
+      return;
+    }
     // Reopen the groom edited last when it was a file (its bytes are in the autosave).
     if (this.options.restore) {
       const last = await this.#autosave.last().catch(() => undefined);
@@ -424,17 +527,19 @@ export class App {
     this.#history = g.history;
     this.#savedRevision = g.history.revision;
     this.#styleSources = g.styleGuides.map((s) => Uint32Array.from(s));
-    const name = document.getElementById('groom-name');
+    const name = this.#root.querySelector('.tuft-groom-name');
     if (name) name.textContent = g.source;
     const d = this.viewport.setGroom(g);
     d.renderHairs.setFraction(this.#lod.fraction);
     d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
     this.#buildPicker(g);
+    for (const [k, on] of Object.entries(this.options.visible ?? {})) if (on !== undefined) this.setVisible(k as DrawableKind, on);
     this.#applyVisibility();
     this.#refreshHistory();
     await this.viewport.nextFrame();
     this.#progress.hide();
     if (this.options.restore) await this.#restoreAutosave();
+    this.#emit('tuft-ready', { source: g.source, layers: g.layers });
   }
 
   async #restoreAutosave(): Promise<void> {
@@ -466,7 +571,10 @@ export class App {
     this.#model = model;
     model.onChange((what) => {
       if (what === 'toggles') this.#applyVisibility();
-      else this.#applySelection();
+      else {
+        this.#applySelection();
+        this.#emit('tuft-selection-change', { selection: model.selection() });
+      }
       this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
       this.viewport.requestRender();
     });
@@ -496,8 +604,9 @@ export class App {
     close.textContent = 'Dismiss';
     close.addEventListener('click', () => this.#clearError());
     box.appendChild(close);
-    document.body.appendChild(box);
+    this.#root.appendChild(box);
     this.#errorBox = box;
+    this.#emit('tuft-error', { message: text });
   }
 
   #clearError(): void {
@@ -510,7 +619,7 @@ export class App {
     n.className = 'tuft-notice';
     n.setAttribute('role', 'status');
     n.textContent = text;
-    document.body.appendChild(n);
+    this.#root.appendChild(n);
     setTimeout(() => n.remove(), 6000);
   }
 
@@ -547,9 +656,11 @@ export class App {
     root.append(bar);
   }
 
-  #installKeys(): void {
-    window.addEventListener('keydown', (e) => {
-      const t = e.target as HTMLElement | null;
+  #installKeys(target: EventTarget): void {
+    this.#listen(target, 'keydown', (ev) => {
+      const e = ev as KeyboardEvent;
+      // Inside a shadow root the event's target is the host; the real one is first in the path.
+      const t = (e.composedPath()[0] ?? e.target) as HTMLElement | null;
       if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA') && (t as HTMLInputElement).type !== 'checkbox') return;
       const mod = e.ctrlKey || e.metaKey;
       if (mod && e.key.toLowerCase() === 'z') {
@@ -565,7 +676,8 @@ export class App {
   }
 
   #buildPanel(): GUI {
-    const gui = new GUI({ title: 'Tuft' });
+    // Styles come with Tuft's own stylesheet (injected into the page or the shadow root), never into <head>.
+    const gui = new GUI({ title: 'Tuft', container: this.#root, injectStyles: false });
     const display = gui.addFolder('Display');
     const master = {
       scalp: true,
@@ -736,11 +848,21 @@ export class App {
   #edit(op: EditOp): Promise<EditReply> {
     const run = async () => {
       const showProgress = op.op === 'regenerate' || op.op === 'setMethod';
+      if (this.#disposed) throw new Error('this Tuft view was removed (disposed)');
       const r = await this.#core.edit(op, showProgress ? (s, f) => this.#progress.show(s, f) : undefined);
       if (showProgress) this.#progress.hide();
+      const revised = r.history.revision !== this.#history?.revision;
       this.#history = r.history;
       this.#applyChange(r.change);
       this.#refreshHistory();
+      if (revised && op.op !== 'strokeBegin' && op.op !== 'state')
+        this.#emit('tuft-sculpt-change', {
+          label: op.op,
+          revision: r.history.revision,
+          layers: r.change.layers.map((c) => c.layer),
+          canUndo: r.history.canUndo,
+          canRedo: r.history.canRedo,
+        });
       if (r.change.layers.length || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo') this.#scheduleAutosave();
       return r;
     };
@@ -769,6 +891,7 @@ export class App {
   }
 
   #scheduleAutosave(): void {
+    if (!this.options.autosave) return;
     this.#autosave.schedule(async () => {
       const s = await this.#sessionFile();
       if (!s) return null;
@@ -1103,7 +1226,7 @@ export class App {
         return frame();
       },
       frame,
-      renderInfo: () => ({ ...this.viewport.lastInfo, frame: this.viewport.frames }),
+      renderInfo: () => ({ ...this.viewport.lastInfo, frame: this.viewport.frames, ...this.viewport.memory() }),
       pickAt: (x, y, mode) => this.pickAt(x, y, mode),
       boxSelect: (x0, y0, x1, y1, mode) => this.boxSelect(x0, y0, x1, y1, mode),
       select: (refs, mode) => model().select(refs, mode),

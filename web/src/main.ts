@@ -1,5 +1,7 @@
-import './style.css';
-import { App, readOptions } from './App';
+/** The standalone app: the whole page, options from the URL, `window.tuft` for automation. */
+import { App, readOptions } from './App.js';
+import { adoptTuftStyles } from './ui/styles.js';
 
-const app = new App(document.getElementById('app')!, readOptions(new URLSearchParams(location.search)));
+adoptTuftStyles(document);
+const app = new App(document.getElementById('app')!, readOptions(new URLSearchParams(location.search)), { keys: window });
 (window as unknown as { tuft: unknown }).tuft = app.api;

@@ -312,6 +312,7 @@ export type MoverMethod = 'mover' | 'kernel-world' | 'kernel-rotated' | 'kernel-
 export class StyleMover {
   #inner: WasmStyleMover | null;
 
+  /** @internal Made by the core (Groom.styleMover, GroomDocument.read), not by hand. */
   constructor(inner: WasmStyleMover) {
     this.#inner = inner;
   }
@@ -395,6 +396,7 @@ export class GroomDocument {
   #inner: WasmDocument | null;
 
   /** @internal */
+  /** @internal Made by the core (Groom.styleMover, GroomDocument.read), not by hand. */
   constructor(inner: WasmDocument) {
     this.#inner = inner;
   }

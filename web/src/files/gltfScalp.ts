@@ -5,7 +5,7 @@
  */
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import type { MeshArrays } from '../worker/protocol';
+import type { MeshArrays } from '../worker/protocol.js';
 
 export const GLTF_EXTENSIONS = ['gltf', 'glb'];
 

@@ -3,8 +3,8 @@
  * IndexedDB, keyed by the groom, written shortly after every edit. On
  * reload the app reopens the last groom and restores its sculpt.
  */
-import type { FileBytes } from '../worker/protocol';
-import type { SessionFile } from './sessionFile';
+import type { FileBytes } from '../worker/protocol.js';
+import type { SessionFile } from './sessionFile.js';
 
 const DB = 'tuft';
 const STORE = 'autosave';

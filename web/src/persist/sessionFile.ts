@@ -3,8 +3,8 @@
  * JSON. Float32 sculpt points survive the trip exactly (a float32 widened to
  * a double prints and parses back to the same double).
  */
-import type { MoverMethod } from '../core/tuft';
-import type { StyleState } from '../core/session';
+import type { MoverMethod } from '../core/tuft.js';
+import type { StyleState } from '../core/session.js';
 
 /** Which groom a session belongs to. */
 export type GroomRef =

@@ -9,8 +9,8 @@
  * both "pickable" are on. Style guides in the selection are named by their
  * source sim guide, which stays stable when style guides are added or removed.
  */
-import { SCOPES, type LayerInfo, type Scope } from '../core/tuft';
-import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker';
+import { SCOPES, type LayerInfo, type Scope } from '../core/tuft.js';
+import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker.js';
 
 export interface Toggle {
   visible: boolean;

@@ -8,10 +8,10 @@
  * be driven by role and name; every button is named by its own text plus
  * its row header, e.g. "Isolate Head", "All hair_head".
  */
-import { SCOPES, type Scope } from '../core/tuft';
-import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker';
-import { KIND_LABELS, SCOPE_LABELS, type PickerModel, type Toggle } from './PickerModel';
-import { Silhouette, SCOPE_COLORS } from './Silhouette';
+import { SCOPES, type Scope } from '../core/tuft.js';
+import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker.js';
+import { KIND_LABELS, SCOPE_LABELS, type PickerModel, type Toggle } from './PickerModel.js';
+import { Silhouette, SCOPE_COLORS } from './Silhouette.js';
 
 let uid = 0;
 const id = (p: string) => `tuft-${p}-${++uid}`;

@@ -5,9 +5,9 @@
  * isolates the scope (shift-click selects its pickable curves).
  */
 import * as THREE from 'three';
-import { SCOPES, type Scope } from '../core/tuft';
-import type { GroomPayload } from '../worker/protocol';
-import { vertexScopes } from '../viewport/Scalp';
+import { SCOPES, type Scope } from '../core/tuft.js';
+import type { GroomPayload } from '../worker/protocol.js';
+import { vertexScopes } from '../viewport/Scalp.js';
 
 export const SCOPE_COLORS: Record<Scope, [number, number, number]> = {
   head: [226, 138, 74],

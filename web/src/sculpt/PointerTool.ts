@@ -6,8 +6,8 @@
  * button pans in every tool.
  */
 import * as THREE from 'three';
-import type { BrushKind } from '../core/tuft';
-import type { SelectMode } from '../picker/PickerModel';
+import type { BrushKind } from '../core/tuft.js';
+import type { SelectMode } from '../picker/PickerModel.js';
 
 export type Tool = 'orbit' | 'select' | BrushKind;
 

@@ -8,8 +8,8 @@
  * and the readback is asynchronous so the UI thread does not wait on the GPU.
  */
 import * as THREE from 'three';
-import type { GroomDrawables } from './Viewport';
-import { createRenderHairMaterial, pickFragmentShader } from './RenderHairMaterial';
+import type { GroomDrawables } from './Viewport.js';
+import { createRenderHairMaterial, pickFragmentShader } from './RenderHairMaterial.js';
 
 export type CurveKind = 'renderHairs' | 'simGuides' | 'styleGuides';
 export const CURVE_KINDS: readonly CurveKind[] = ['renderHairs', 'simGuides', 'styleGuides'];

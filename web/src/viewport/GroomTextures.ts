@@ -10,7 +10,7 @@
  *   fewer points repeat their last point.
  */
 import * as THREE from 'three';
-import type { GroomPayload } from '../worker/protocol';
+import type { GroomPayload } from '../worker/protocol.js';
 
 export const LINEAR_WIDTH = 2048;
 

@@ -8,7 +8,7 @@ import * as THREE from 'three';
 import { LineSegments2 } from 'three/examples/jsm/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/examples/jsm/lines/LineSegmentsGeometry.js';
 import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
-import type { GroomPayload } from '../worker/protocol';
+import type { GroomPayload } from '../worker/protocol.js';
 
 /** Segment indices of the given curves (all when omitted). */
 function segmentIndices(offsets: Uint32Array, curves?: ArrayLike<number>): Uint32Array {

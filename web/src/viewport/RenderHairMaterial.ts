@@ -7,7 +7,7 @@
  * "points per hair" is a free level-of-detail choice.
  */
 import * as THREE from 'three';
-import { LINEAR_WIDTH, type GroomTextures } from './GroomTextures';
+import { LINEAR_WIDTH, type GroomTextures } from './GroomTextures.js';
 
 const vertexShader = /* glsl */ `
 precision highp float;

@@ -4,9 +4,9 @@
  * every prefix is a uniform subset) and template points per hair.
  */
 import * as THREE from 'three';
-import type { GroomPayload } from '../worker/protocol';
-import type { GroomTextures } from './GroomTextures';
-import { createRenderHairMaterial } from './RenderHairMaterial';
+import type { GroomPayload } from '../worker/protocol.js';
+import type { GroomTextures } from './GroomTextures.js';
+import { createRenderHairMaterial } from './RenderHairMaterial.js';
 
 function strandTemplate(points: number): { position: THREE.BufferAttribute; index: THREE.BufferAttribute } {
   const pos = new Float32Array(points * 3);

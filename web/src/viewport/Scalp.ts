@@ -4,8 +4,8 @@
  * region (hovering the picker's silhouette).
  */
 import * as THREE from 'three';
-import { SCOPES, type Scope } from '../core/tuft';
-import type { GroomPayload } from '../worker/protocol';
+import { SCOPES, type Scope } from '../core/tuft.js';
+import type { GroomPayload } from '../worker/protocol.js';
 
 /** Scope index of each scalp vertex (-1 where nothing grows). */
 export function vertexScopes(g: GroomPayload): Int8Array {

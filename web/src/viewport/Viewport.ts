@@ -5,12 +5,12 @@
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { GroomPayload } from '../worker/protocol';
-import { GroomTextures } from './GroomTextures';
-import { RenderHairs } from './RenderHairs';
-import { Scalp } from './Scalp';
-import { SimGuides, StyleGuides } from './Guides';
-import { GpuPicker } from './GpuPicker';
+import type { GroomPayload } from '../worker/protocol.js';
+import { GroomTextures } from './GroomTextures.js';
+import { RenderHairs } from './RenderHairs.js';
+import { Scalp } from './Scalp.js';
+import { SimGuides, StyleGuides } from './Guides.js';
+import { GpuPicker } from './GpuPicker.js';
 
 export interface GroomDrawables {
   textures: GroomTextures;
@@ -37,6 +37,9 @@ export class Viewport {
   #pending = false;
   #resolution = new THREE.Vector2(1, 1);
   #frameWaiters: (() => void)[] = [];
+  #raf = 0;
+  #resizeObserver: ResizeObserver;
+  #disposed = false;
 
   constructor(readonly container: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -56,7 +59,8 @@ export class Viewport {
     const key = new THREE.DirectionalLight(0xffffff, 2.2);
     key.position.set(2, 3, 2.5);
     this.scene.add(key);
-    new ResizeObserver(() => this.resize()).observe(container);
+    this.#resizeObserver = new ResizeObserver(() => this.resize());
+    this.#resizeObserver.observe(container);
     this.resize();
   }
 
@@ -132,13 +136,14 @@ export class Viewport {
   }
 
   requestRender(): void {
-    if (this.#pending) return;
+    if (this.#pending || this.#disposed) return;
     this.#pending = true;
-    requestAnimationFrame(() => this.renderNow());
+    this.#raf = requestAnimationFrame(() => this.renderNow());
   }
 
   /** Resolves after the next frame has been rendered. */
   nextFrame(): Promise<void> {
+    if (this.#disposed) return Promise.resolve();
     return new Promise((r) => {
       this.#frameWaiters.push(r);
       this.requestRender();
@@ -147,6 +152,7 @@ export class Viewport {
 
   renderNow(): void {
     this.#pending = false;
+    if (this.#disposed) return;
     const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
     const i = this.renderer.info.render;
@@ -159,10 +165,24 @@ export class Viewport {
     w.forEach((f) => f());
   }
 
+  /** Geometries and textures alive on the GPU (three.js renderer.info.memory). */
+  memory(): { geometries: number; textures: number } {
+    const m = this.renderer.info.memory;
+    return { geometries: m.geometries, textures: m.textures };
+  }
+
+  /** Frees the groom's GPU resources and the WebGL context; the viewport is unusable after. */
   dispose(): void {
+    if (this.#disposed) return;
+    this.#disposed = true;
+    cancelAnimationFrame(this.#raf);
+    this.#pending = false;
+    this.#resizeObserver.disconnect();
     this.clearGroom();
     this.controls.dispose();
     this.renderer.dispose();
+    this.renderer.forceContextLoss();
     this.renderer.domElement.remove();
+    this.#frameWaiters.splice(0).forEach((f) => f());
   }
 }

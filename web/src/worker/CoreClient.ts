@@ -1,5 +1,5 @@
 /** UI-side handle on the core worker: requests with ids, progress, and replies. */
-import type { EditOp, EditReply, ExportRequest, FileBytes, GroomPayload, OpenRequest, WorkerRequest, WorkerResponse } from './protocol';
+import type { EditOp, EditReply, ExportRequest, FileBytes, GroomPayload, OpenRequest, WorkerRequest, WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 

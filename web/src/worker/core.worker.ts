@@ -4,8 +4,8 @@
  * receives typed arrays (transferred, not copied), so the core never blocks
  * rendering or input. It keeps the groom on show, for export.
  */
-import { Groom, GroomDocument, initTuft } from '../core/tuft';
-import { SculptSession, type Change } from '../core/session';
+import { Groom, GroomDocument, initTuft } from '../core/tuft.js';
+import { SculptSession, type Change } from '../core/session.js';
 import {
   changeTransferables,
   transferables,
@@ -16,7 +16,7 @@ import {
   type OpenRequest,
   type WorkerRequest,
   type WorkerResponse,
-} from './protocol';
+} from './protocol.js';
 
 const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as DedicatedWorkerGlobalScope).postMessage(m, transfer);
 

@@ -1,6 +1,6 @@
 /** Messages between the UI thread and the core worker. */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MoverMethod, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft';
-import type { Change, StyleState } from '../core/session';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MoverMethod, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft.js';
+import type { Change, StyleState } from '../core/session.js';
 
 export interface DemoRequest {
   type: 'demo';

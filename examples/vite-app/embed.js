@@ -1,0 +1,3 @@
+import { defineTuftPicker } from 'tuft/picker';
+
+defineTuftPicker();
