@@ -33,6 +33,8 @@ test.beforeAll(async () => {
   // The examples as a user copies them; one node_modules above them all.
   cpSync(join(repo, 'examples'), join(dir, 'examples'), { recursive: true });
   symlinkSync(join(dir, 'node_modules'), join(dir, 'examples/html-embed/node_modules'));
+  // Grooms served next to the pages, for src= and scalp-src=.
+  cpSync(sintel, join(dir, 'grooms'), { recursive: true });
   const app = join(dir, 'examples/vite-app');
   await build({ root: app, configFile: join(app, 'vite.config.js'), logLevel: 'warn' });
   // Deploying the embed: list the tracker's origin (the example lists localhost:5173).
@@ -258,4 +260,32 @@ test('a plain HTML page with an import map and no bundler runs <tuft-picker> fro
   expect(r.loaded).toBe(true);
   expect(r.calls).toBeGreaterThan(0);
   expect(r.layers).toBeGreaterThan(1);
+});
+
+test('src and scalp-src open a groom by URL; a bad URL is a named error event and a rejected ready', async ({ page }) => {
+  await page.goto(url(APP, 'examples/html-embed/index.html'));
+  const r = await page.evaluate(async () => {
+    await customElements.whenDefined('tuft-picker');
+    const make = (attrs) => {
+      const el = document.createElement('tuft-picker');
+      for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
+      el.style.cssText = 'position: static; height: 300px';
+      document.body.append(el);
+      return el;
+    };
+    const good = make({ src: '../../grooms/sintel_hair.tfx', 'scalp-src': '../../grooms/sintel.obj', hairs: '2000' });
+    await good.ready;
+    const s = good.state();
+    const bad = make({ src: '../../grooms/missing.tfx' });
+    const error = new Promise((res) => bad.addEventListener('tuft-error', (e) => res(e.detail.message)));
+    const rejected = await bad.ready.then(() => null, (e) => e.message);
+    const badAttr = make({ visible: 'scalp fur' });
+    const attrError = await badAttr.ready.then(() => null, (e) => e.message);
+    return { source: s.source, layers: s.layers.map((l) => [l.name, l.curves]), error: await error, rejected, attrError };
+  });
+  expect(r.source).toBe('sintel_hair.tfx + sintel.obj');
+  expect(r.layers).toEqual([['sintel_hair', 228]]);
+  expect(r.error).toMatch(/missing\.tfx: HTTP 404/);
+  expect(r.rejected).toMatch(/missing\.tfx: HTTP 404/);
+  expect(r.attrError).toBe("visible: 'fur' is not a kind (expected scalp, render-hairs, sim-guides, style-guides)");
 });

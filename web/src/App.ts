@@ -317,6 +317,8 @@ export class App {
     });
     this.#buildToolbar(root);
     this.#gui = this.#buildPanel();
+    // A narrow embed starts with the settings folded, so the groom is visible.
+    if (root.clientWidth > 0 && root.clientWidth <= 960) this.#gui.close();
     this.viewport.onFrame = () => this.#updateStats();
     this.#installKeys(env.keys ?? root);
     this.#autosave.onSaved = (r) => {
