@@ -19,11 +19,14 @@ pub mod kernel_interpolation;
 pub mod kmeans;
 pub mod mesh;
 pub mod metrics;
+pub mod motion;
 pub mod operators;
 pub mod progress;
 pub mod render_hairs;
 pub mod rng;
 pub mod scatter;
+pub mod sim;
+pub mod simulation;
 pub mod style_mover;
 
 pub use curves::CurveSet;
