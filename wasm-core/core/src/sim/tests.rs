@@ -220,43 +220,27 @@ fn rigid_motion_of_the_whole_scene_moves_the_result_the_same_way() {
     };
     let col2 = col.transformed(r, [0.0; 3], t.into());
     let g = Vec3A::from(SimParams::default().gravity);
-    let mut a = StrandSim::new(&c, &n, SimParams::default()).unwrap();
-    let mut b = StrandSim::new(
-        &c2,
-        &moved_n,
-        SimParams {
+    // The scene and its moved copy, run side by side; the worst distance between them.
+    let run = |steps: usize, cols: &[Collider], cols2: &[Collider]| {
+        let mut a = StrandSim::new(&c, &n, SimParams::default()).unwrap();
+        let moved = SimParams {
             gravity: (r * g).into(),
             ..SimParams::default()
-        },
-    )
-    .unwrap();
+        };
+        let mut b = StrandSim::new(&c2, &moved_n, moved).unwrap();
+        for _ in 0..steps {
+            a.step(1.0 / 60.0, &[], cols).unwrap();
+            b.step(1.0 / 60.0, &[], cols2).unwrap();
+        }
+        (0..48)
+            .map(|i| (xf(a.point(i)) - b.point(i)).length())
+            .fold(0.0f32, f32::max)
+    };
     // Contact makes the motion chaotic (f32 rounding differences grow), so compare over the
     // first 20 steps with the collider, and over a second without contact.
-    for _ in 0..20 {
-        a.step(1.0 / 60.0, &[], &[col]).unwrap();
-        b.step(1.0 / 60.0, &[], &[col2]).unwrap();
-    }
-    let err = (0..48)
-        .map(|i| (xf(a.point(i)) - b.point(i)).length())
-        .fold(0.0f32, f32::max);
+    let err = run(20, &[col], &[col2]);
     assert!(err < 1e-4, "equivariance error {err} m with contact");
-    let mut a = StrandSim::new(&c, &n, SimParams::default()).unwrap();
-    let mut b = StrandSim::new(
-        &c2,
-        &moved_n,
-        SimParams {
-            gravity: (r * g).into(),
-            ..SimParams::default()
-        },
-    )
-    .unwrap();
-    for _ in 0..60 {
-        a.step(1.0 / 60.0, &[], &[]).unwrap();
-        b.step(1.0 / 60.0, &[], &[]).unwrap();
-    }
-    let err = (0..48)
-        .map(|i| (xf(a.point(i)) - b.point(i)).length())
-        .fold(0.0f32, f32::max);
+    let err = run(60, &[], &[]);
     // f32 rounding of the rotated inputs, grown over 60 swinging steps: below 0.5 mm on 15 cm strands.
     assert!(err < 5e-4, "equivariance error {err} m after a second");
 }
