@@ -260,6 +260,22 @@ test('a plain HTML page with an import map and no bundler runs <tuft-picker> fro
   expect(r.loaded).toBe(true);
   expect(r.calls).toBeGreaterThan(0);
   expect(r.layers).toBeGreaterThan(1);
+  // The library entry itself in the browser (the same wasm file as Node): the demo and k-means.
+  const lib = await page.evaluate(async () => {
+    const t = await import('tuft');
+    await t.initTuft();
+    const g = t.Groom.demo({ size: 0.01 });
+    const picked = g.selectStyleGuides(10, 1).map((s) => s.length);
+    const km = t.kmeans(new Float64Array([0, 0, 0.1, 0, 5, 5, 5.1, 5]), 2, 2, 1);
+    const out = { layers: g.layers.length, sims: g.simGuideCount, picked, clusters: [...km.labels] };
+    g.dispose();
+    return out;
+  });
+  expect(lib.layers).toBe(r.layers);
+  expect(lib.picked.every((n) => n >= 1)).toBe(true);
+  expect(lib.clusters[0]).toBe(lib.clusters[1]);
+  expect(lib.clusters[2]).toBe(lib.clusters[3]);
+  expect(lib.clusters[0]).not.toBe(lib.clusters[2]);
 });
 
 test('src and scalp-src open a groom by URL; a bad URL is a named error event and a rejected ready', async ({ page }) => {
