@@ -23,6 +23,7 @@
 
 use glam::{Quat, Vec3A};
 use std::fmt;
+use wide::{f32x4, CmpGt, CmpLt};
 
 use crate::curves::CurveSet;
 
@@ -204,28 +205,142 @@ impl SimParams {
 }
 
 /// The strands of one layer and their state.
+///
+/// Stored four strands to a SIMD lane set (structure of arrays): slot
+/// `group.start + j` holds point `j` of the group's four strands, one per
+/// lane, so one step runs four strands' dependent chains at once.
 #[derive(Clone, Debug)]
 pub struct StrandSim {
     pub params: SimParams,
     offsets: Vec<u32>,
-    /// Rest points relative to their root (root-frame coordinates).
-    rest_local: Vec<Vec3A>,
-    /// Rest length of the segment ending at each point (0 at roots).
-    rest_len: Vec<f32>,
-    /// Bending reference (root frame): for a root's first segment its rest
-    /// direction; further out, the change of rest direction from the parent
-    /// segment (the rest turn, as a difference of unit vectors).
-    bend_ref: Vec<Vec3A>,
-    /// 1 / rest_len (0 at roots).
-    inv_len: Vec<f32>,
-    /// Root normals at rest.
+    /// Root normals at rest, per curve.
     normals: Vec<Vec3A>,
-    /// Rest root positions.
+    /// Rest root positions, per curve.
     roots: Vec<Vec3A>,
-    x: Vec<Vec3A>,
-    prev: Vec<Vec3A>,
-    /// Follow-the-leader correction of each point this step (scratch).
-    corr: Vec<Vec3A>,
+    groups: Vec<Group>,
+    /// Per slot: rest point relative to its root (root frame).
+    rest_local: Vec<V3>,
+    /// Per slot: bending reference (root frame): the first segment's rest
+    /// direction, further out the change of rest direction from the parent.
+    bend_ref: Vec<V3>,
+    /// Per slot: rest length of the segment ending there, and its inverse (0 where unused).
+    rest_len: Vec<f32x4>,
+    inv_len: Vec<f32x4>,
+    /// Per slot: lanes holding a point (all bits set) or padding (zero).
+    active: Vec<f32x4>,
+    x: Vec<V3>,
+    prev: Vec<V3>,
+}
+
+/// Four strands stepped together.
+#[derive(Clone, Copy, Debug)]
+struct Group {
+    /// First slot.
+    start: usize,
+    /// Points of the longest of its strands.
+    len: usize,
+    /// Its curves (`usize::MAX` in unused lanes).
+    curves: [usize; 4],
+    /// All four lanes hold a strand of `len` points (no padding to mask).
+    full: bool,
+}
+
+/// Three coordinates of four points.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct V3 {
+    x: f32x4,
+    y: f32x4,
+    z: f32x4,
+}
+
+impl V3 {
+    const ZERO: V3 = V3 {
+        x: f32x4::ZERO,
+        y: f32x4::ZERO,
+        z: f32x4::ZERO,
+    };
+
+    #[inline(always)]
+    fn splat(v: Vec3A) -> V3 {
+        V3 {
+            x: f32x4::splat(v.x),
+            y: f32x4::splat(v.y),
+            z: f32x4::splat(v.z),
+        }
+    }
+    #[inline(always)]
+    fn lane(&self, l: usize) -> Vec3A {
+        Vec3A::new(
+            self.x.as_array()[l],
+            self.y.as_array()[l],
+            self.z.as_array()[l],
+        )
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, v: Vec3A) {
+        let (mut x, mut y, mut z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        x[l] = v.x;
+        y[l] = v.y;
+        z[l] = v.z;
+        *self = V3 {
+            x: x.into(),
+            y: y.into(),
+            z: z.into(),
+        };
+    }
+    #[inline(always)]
+    fn add(self, o: V3) -> V3 {
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+    #[inline(always)]
+    fn sub(self, o: V3) -> V3 {
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+    #[inline(always)]
+    fn scale(self, k: f32x4) -> V3 {
+        V3 {
+            x: self.x * k,
+            y: self.y * k,
+            z: self.z * k,
+        }
+    }
+    #[inline(always)]
+    fn dot(self, o: V3) -> f32x4 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Lanes of `a` where `mask` is set, else of `b`.
+    #[inline(always)]
+    fn select(mask: f32x4, a: V3, b: V3) -> V3 {
+        V3 {
+            x: mask.blend(a.x, b.x),
+            y: mask.blend(a.y, b.y),
+            z: mask.blend(a.z, b.z),
+        }
+    }
+}
+
+/// Four 3 × 3 rotations, column by column.
+#[derive(Clone, Copy)]
+struct M3 {
+    c: [V3; 3],
+}
+
+impl M3 {
+    #[inline(always)]
+    fn apply(&self, v: V3) -> V3 {
+        self.c[0]
+            .scale(v.x)
+            .add(self.c[1].scale(v.y))
+            .add(self.c[2].scale(v.z))
+    }
 }
 
 fn vec(p: &[f32], i: usize) -> Vec3A {
@@ -241,36 +356,17 @@ fn per_step(k: f32, dt: f32) -> f32 {
     }
 }
 
-/// Per-step constants.
-struct StepConsts {
-    g: Vec3A,
-    keep: f32,
-    bend: f32,
-    shape: f32,
-    margin: f32,
-}
-
-/// A strand's frame this step, and its last segment's direction.
-#[derive(Clone, Copy, Default)]
-struct Strand {
-    start: usize,
-    len: usize,
-    root: Vec3A,
-    m: glam::Mat3A,
-    normal: Vec3A,
-    parent_dir: Vec3A,
-}
-
 /// A collider with what its distance test needs precomputed.
 struct Prepared {
-    a: Vec3A,
-    ab: Vec3A,
-    inv_ab2: f32,
-    reach: f32,
+    sphere: bool,
+    a: V3,
+    ab: V3,
+    inv_ab2: f32x4,
+    reach: f32x4,
 }
 
 impl Prepared {
-    fn new(c: &Collider) -> Self {
+    fn new(c: &Collider, margin: f32) -> Self {
         let (a, b, r) = match *c {
             Collider::Sphere { center, radius } => {
                 (Vec3A::from(center), Vec3A::from(center), radius)
@@ -280,27 +376,63 @@ impl Prepared {
         let ab = b - a;
         let l2 = ab.length_squared();
         Prepared {
-            a,
-            ab,
-            inv_ab2: if l2 > 0.0 { 1.0 / l2 } else { 0.0 },
-            reach: r,
+            sphere: l2 == 0.0,
+            a: V3::splat(a),
+            ab: V3::splat(ab),
+            inv_ab2: f32x4::splat(if l2 > 0.0 { 1.0 / l2 } else { 0.0 }),
+            reach: f32x4::splat(r + margin),
         }
     }
 
-    /// How far to move `p` to be `margin` outside; None when it already is (no square root then).
+    /// Moves the lanes of `p` that are closer than `margin` to the surface out to it; returns
+    /// the mask of lanes moved (no square root when none is).
     #[inline(always)]
-    fn push_out(&self, p: Vec3A, margin: f32) -> Option<Vec3A> {
-        let t = ((p - self.a).dot(self.ab) * self.inv_ab2).clamp(0.0, 1.0);
-        let d = p - (self.a + self.ab * t);
-        let reach = self.reach + margin;
-        let l2 = d.length_squared();
-        if l2 >= reach * reach {
-            return None;
+    fn push_out(&self, p: &mut V3) -> f32x4 {
+        let d = if self.sphere {
+            p.sub(self.a)
+        } else {
+            let t = (p.sub(self.a).dot(self.ab) * self.inv_ab2)
+                .max(f32x4::ZERO)
+                .min(f32x4::ONE);
+            p.sub(self.a.add(self.ab.scale(t)))
+        };
+        let l2 = d.dot(d);
+        let inside = l2.simd_lt(self.reach * self.reach);
+        if !inside.any() {
+            return inside;
         }
         let l = l2.sqrt();
-        let n = if l > 0.0 { d / l } else { Vec3A::Y };
-        Some(n * (reach - l))
+        // A point exactly on the axis goes out along +y.
+        let safe = l.simd_gt(f32x4::ZERO);
+        let inv = safe.blend(f32x4::ONE / l, f32x4::ZERO);
+        let n = V3 {
+            x: d.x * inv,
+            y: safe.blend(d.y * inv, f32x4::ONE),
+            z: d.z * inv,
+        };
+        *p = V3::select(inside, p.add(n.scale(self.reach - l)), *p);
+        inside
     }
+}
+
+/// Per-step constants.
+struct StepConsts {
+    g: V3,
+    keep: f32x4,
+    bend: f32x4,
+    shape: f32x4,
+    margin: f32x4,
+    ftl_damping: f32x4,
+}
+
+/// The four strands' frames at this point of the step.
+struct Frame {
+    first: bool,
+    full: bool,
+    root: V3,
+    m: M3,
+    normal: V3,
+    parent_dir: V3,
 }
 
 impl StrandSim {
@@ -318,21 +450,41 @@ impl StrandSim {
                 got: root_normals.len(),
             });
         }
-        let n = curves.point_count();
+        let mut groups = Vec::new();
+        let mut slots = 0;
+        for g0 in (0..curves.len()).step_by(4) {
+            let mut cs = [usize::MAX; 4];
+            let mut len = 0;
+            let mut lens = [0; 4];
+            for (l, c) in (g0..(g0 + 4).min(curves.len())).enumerate() {
+                cs[l] = c;
+                lens[l] = curves.curve_len(c);
+                len = len.max(lens[l]);
+            }
+            let full = lens.iter().all(|&n| n == len);
+            groups.push(Group {
+                start: slots,
+                len,
+                curves: cs,
+                full,
+            });
+            slots += len;
+        }
         let mut s = StrandSim {
             params,
             offsets: curves.offsets().to_vec(),
-            rest_local: vec![Vec3A::ZERO; n],
-            rest_len: vec![0.0; n],
-            bend_ref: vec![Vec3A::ZERO; n],
-            inv_len: vec![0.0; n],
             normals: (0..curves.len())
                 .map(|c| vec(root_normals, c).normalize_or(Vec3A::Y))
                 .collect(),
             roots: vec![Vec3A::ZERO; curves.len()],
-            x: (0..n).map(|i| vec(curves.points(), i)).collect(),
-            prev: Vec::new(),
-            corr: vec![Vec3A::ZERO; n],
+            groups,
+            rest_local: vec![V3::ZERO; slots],
+            bend_ref: vec![V3::ZERO; slots],
+            rest_len: vec![f32x4::ZERO; slots],
+            inv_len: vec![f32x4::ZERO; slots],
+            active: vec![f32x4::ZERO; slots],
+            x: vec![V3::ZERO; slots],
+            prev: vec![V3::ZERO; slots],
         };
         s.set_rest(curves.points())?;
         Ok(s)
@@ -342,72 +494,98 @@ impl StrandSim {
         self.offsets.len() - 1
     }
 
+    pub fn point_count(&self) -> usize {
+        *self.offsets.last().unwrap_or(&0) as usize
+    }
+
     pub fn offsets(&self) -> &[u32] {
         &self.offsets
+    }
+
+    /// Slot and lane of point `j` of curve `c`.
+    fn at(&self, c: usize, j: usize) -> (usize, usize) {
+        (self.groups[c / 4].start + j, c % 4)
+    }
+
+    /// Curve and index within it of point `i` of the layout.
+    fn curve_of(&self, i: usize) -> (usize, usize) {
+        let c = self.offsets.partition_point(|&o| o as usize <= i) - 1;
+        (c, i - self.offsets[c] as usize)
     }
 
     /// Makes `points` (the strands' layout) the rest shape and puts the
     /// strands there at rest: the pre-simulation styling sets the state the
     /// simulation runs from.
     pub fn set_rest(&mut self, points: &[f32]) -> Result<(), SimError> {
-        let n = self.x.len();
+        let n = self.point_count();
         if points.len() != 3 * n {
             return Err(SimError::RestLength {
                 expected: 3 * n,
                 got: points.len(),
             });
         }
+        if let Some(i) = points.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite {
+                what: "rest point",
+                index: i / 3,
+            });
+        }
         for c in 0..self.curve_count() {
-            let (a, b) = (self.offsets[c] as usize, self.offsets[c + 1] as usize);
-            let root = vec(points, a);
-            if !root.is_finite() {
-                return Err(SimError::NonFinite {
-                    what: "rest point",
-                    index: a,
-                });
-            }
-            self.roots[c] = root;
-            for i in a..b {
-                let p = vec(points, i);
-                if !p.is_finite() {
-                    return Err(SimError::NonFinite {
-                        what: "rest point",
-                        index: i,
-                    });
+            let a = self.offsets[c] as usize;
+            let len = self.offsets[c + 1] as usize - a;
+            for j in 1..len {
+                if vec(points, a + j) == vec(points, a + j - 1) {
+                    return Err(SimError::ZeroSegment { curve: c, point: j });
                 }
-                self.rest_local[i] = p - root;
-                self.rest_len[i] = if i == a {
-                    0.0
-                } else {
-                    p.distance(vec(points, i - 1))
-                };
-                if i > a && self.rest_len[i] <= 0.0 {
-                    return Err(SimError::ZeroSegment {
-                        curve: c,
-                        point: i - a,
-                    });
-                }
-                self.x[i] = p;
-            }
-            for i in a + 1..b {
-                self.inv_len[i] = 1.0 / self.rest_len[i];
-                let dir = (self.rest_local[i] - self.rest_local[i - 1]) / self.rest_len[i];
-                self.bend_ref[i] = if i == a + 1 {
-                    dir
-                } else {
-                    dir - (self.rest_local[i - 1] - self.rest_local[i - 2]) / self.rest_len[i - 1]
-                };
             }
         }
-        self.prev = self.x.clone();
+        for c in 0..self.curve_count() {
+            let a = self.offsets[c] as usize;
+            let len = self.offsets[c + 1] as usize - a;
+            let root = vec(points, a);
+            self.roots[c] = root;
+            let mut prev_dir = Vec3A::ZERO;
+            for j in 0..len {
+                let (slot, l) = self.at(c, j);
+                let p = vec(points, a + j);
+                let local = p - root;
+                self.rest_local[slot].set_lane(l, local);
+                self.x[slot].set_lane(l, p);
+                let mut active = self.active[slot].to_array();
+                active[l] = f32::from_bits(u32::MAX);
+                self.active[slot] = active.into();
+                if j > 0 {
+                    let seg = p - vec(points, a + j - 1);
+                    let rl = seg.length();
+                    let dir = seg / rl;
+                    let mut lens = (
+                        self.rest_len[slot].to_array(),
+                        self.inv_len[slot].to_array(),
+                    );
+                    lens.0[l] = rl;
+                    lens.1[l] = 1.0 / rl;
+                    self.rest_len[slot] = lens.0.into();
+                    self.inv_len[slot] = lens.1.into();
+                    self.bend_ref[slot].set_lane(l, if j == 1 { dir } else { dir - prev_dir });
+                    prev_dir = dir;
+                }
+            }
+        }
+        self.prev.clone_from(&self.x);
         Ok(())
     }
 
     /// Back to the rest shape, at rest.
     pub fn reset(&mut self) {
-        for c in 0..self.curve_count() {
-            for i in self.offsets[c] as usize..self.offsets[c + 1] as usize {
-                self.x[i] = self.roots[c] + self.rest_local[i];
+        for g in &self.groups {
+            let roots = V3 {
+                x: std::array::from_fn(|l| self.roots.get(g.curves[l]).map_or(0.0, |r| r.x)).into(),
+                y: std::array::from_fn(|l| self.roots.get(g.curves[l]).map_or(0.0, |r| r.y)).into(),
+                z: std::array::from_fn(|l| self.roots.get(g.curves[l]).map_or(0.0, |r| r.z)).into(),
+            };
+            for j in 0..g.len {
+                let s = g.start + j;
+                self.x[s] = V3::select(self.active[s], roots.add(self.rest_local[s]), V3::ZERO);
             }
         }
         self.prev.clone_from(&self.x);
@@ -415,20 +593,42 @@ impl StrandSim {
 
     /// Current points, xyz interleaved, in the strands' layout.
     pub fn points(&self) -> Vec<f32> {
-        let mut out = vec![0.0; 3 * self.x.len()];
+        let mut out = vec![0.0; 3 * self.point_count()];
         self.write_points(&mut out);
         out
     }
 
     pub fn write_points(&self, out: &mut [f32]) {
-        for (i, p) in self.x.iter().enumerate() {
-            out[3 * i..3 * i + 3].copy_from_slice(&p.to_array());
+        for c in 0..self.curve_count() {
+            let a = self.offsets[c] as usize;
+            for j in 0..self.offsets[c + 1] as usize - a {
+                let (s, l) = self.at(c, j);
+                out[3 * (a + j)..3 * (a + j) + 3].copy_from_slice(&self.x[s].lane(l).to_array());
+            }
         }
     }
 
-    /// Point `i` now.
+    /// Point `i` of the layout now.
     pub fn point(&self, i: usize) -> Vec3A {
-        self.x[i]
+        let (c, j) = self.curve_of(i);
+        let (s, l) = self.at(c, j);
+        self.x[s].lane(l)
+    }
+
+    /// Speed of point `i` over the last step of `dt`, m/s.
+    pub fn speed(&self, i: usize, dt: f32) -> f32 {
+        let (c, j) = self.curve_of(i);
+        let (s, l) = self.at(c, j);
+        (self.x[s].lane(l) - self.prev[s].lane(l)).length() / dt
+    }
+
+    /// Displaces point `i` (for tests and interactive tugs); its velocity is kept.
+    pub fn nudge(&mut self, i: usize, by: Vec3A) {
+        let (c, j) = self.curve_of(i);
+        let (s, l) = self.at(c, j);
+        let (x, p) = (self.x[s].lane(l), self.prev[s].lane(l));
+        self.x[s].set_lane(l, x + by);
+        self.prev[s].set_lane(l, p + by);
     }
 
     /// Advances by `dt` seconds. `roots` gives each curve's root frame this
@@ -475,147 +675,159 @@ impl StrandSim {
         }
         let p = self.params;
         let k = StepConsts {
-            g: Vec3A::from(p.gravity) * (dt * dt),
-            keep: (1.0 - p.damping * dt).max(0.0),
-            bend: per_step(p.bend, dt),
-            shape: per_step(p.shape, dt),
-            margin: p.margin,
+            g: V3::splat(Vec3A::from(p.gravity) * (dt * dt)),
+            keep: f32x4::splat((1.0 - p.damping * dt).max(0.0)),
+            bend: f32x4::splat(per_step(p.bend, dt)),
+            shape: f32x4::splat(per_step(p.shape, dt)),
+            margin: f32x4::splat(p.margin),
+            ftl_damping: f32x4::splat(p.ftl_damping),
         };
-        let colliders: Vec<Prepared> = colliders.iter().map(Prepared::new).collect();
-        // Strands advance in groups, point by point across the group: each strand is one long
-        // chain of dependent operations (a point needs its parent's final position), and
-        // interleaving several keeps the processor busy while each chain waits.
-        const GROUP: usize = 8;
-        let mut c0 = 0;
-        while c0 < curves {
-            let c1 = (c0 + GROUP).min(curves);
-            let mut st = [Strand::default(); GROUP];
-            let mut longest = 0;
-            for c in c0..c1 {
-                let (a, b) = (self.offsets[c] as usize, self.offsets[c + 1] as usize);
-                let (root, q) = match roots.get(c) {
+        let colliders: Vec<Prepared> = colliders
+            .iter()
+            .map(|c| Prepared::new(c, p.margin))
+            .collect();
+        for gi in 0..self.groups.len() {
+            let g = self.groups[gi];
+            // The four root frames, as lanes (gathered as plain arrays, then loaded once).
+            let mut lanes = [[0.0f32; 4]; 15];
+            for (l, &c) in g.curves.iter().enumerate() {
+                if c == usize::MAX {
+                    continue;
+                }
+                let (r, q) = match roots.get(c) {
                     Some(r) => (Vec3A::from(r.position), r.rotation),
                     None => (self.roots[c], Quat::IDENTITY),
                 };
-                let m = glam::Mat3A::from_quat(q);
-                st[c - c0] = Strand {
-                    start: a,
-                    len: b - a,
+                let mat = glam::Mat3A::from_quat(q);
+                let n = mat * self.normals[c];
+                let vals = [r, n, mat.x_axis, mat.y_axis, mat.z_axis];
+                for (v, val) in vals.iter().enumerate() {
+                    lanes[3 * v][l] = val.x;
+                    lanes[3 * v + 1][l] = val.y;
+                    lanes[3 * v + 2][l] = val.z;
+                }
+            }
+            let v3 = |v: usize| V3 {
+                x: lanes[3 * v].into(),
+                y: lanes[3 * v + 1].into(),
+                z: lanes[3 * v + 2].into(),
+            };
+            let (root, normal) = (v3(0), v3(1));
+            let m = M3 {
+                c: [v3(2), v3(3), v3(4)],
+            };
+            let s0 = g.start;
+            self.x[s0] = V3::select(self.active[s0], root, V3::ZERO);
+            self.prev[s0] = self.x[s0];
+            let mut parent_dir = V3::ZERO;
+            for j in 1..g.len {
+                let f = Frame {
+                    first: j == 1,
+                    full: g.full,
                     root,
                     m,
-                    normal: m * self.normals[c],
-                    parent_dir: Vec3A::ZERO,
+                    normal,
+                    parent_dir,
                 };
-                self.x[a] = root;
-                self.prev[a] = root;
-                self.corr[a] = Vec3A::ZERO;
-                longest = longest.max(b - a);
+                parent_dir = self.point_step(s0 + j, &f, &k, &colliders);
             }
-            for j in 1..longest {
-                for s in st[..c1 - c0].iter_mut() {
-                    if j < s.len {
-                        self.point_step(s.start + j, j == 1, s, &k, &colliders);
-                    }
-                }
-            }
-            // Dynamic follow-the-leader: each point's velocity takes back part of its child's correction.
-            for s in &st[..c1 - c0] {
-                for i in s.start + 1..(s.start + s.len).saturating_sub(1) {
-                    self.prev[i] += self.corr[i + 1] * p.ftl_damping;
-                }
-            }
-            c0 = c1;
         }
         Ok(())
     }
 
+    /// One point of four strands; returns the new direction of the segment ending there.
     #[inline(always)]
-    fn point_step(
-        &mut self,
-        i: usize,
-        first: bool,
-        s: &mut Strand,
-        k: &StepConsts,
-        colliders: &[Prepared],
-    ) {
-        let (root, m, normal, parent_dir) = (s.root, s.m, s.normal, s.parent_dir);
-        let (g, keep, bend, shape) = (k.g, k.keep, k.bend, k.shape);
+    fn point_step(&mut self, s: usize, f: &Frame, k: &StepConsts, colliders: &[Prepared]) -> V3 {
+        let (first, root, m, normal, parent_dir) = (f.first, f.root, &f.m, f.normal, f.parent_dir);
         // 1. Prediction.
-        let xo = self.x[i];
-        let mut xi = xo + (xo - self.prev[i]) * keep + g;
-        self.prev[i] = xo;
-        let parent = self.x[i - 1];
-        let len = self.rest_len[i];
-        // 2. Bending: the parent's current direction turned by the rest turn.
-        let reference = m * self.bend_ref[i];
-        // Not normalised: the length projection below restores the length, and the pull only
-        // needs the direction to first order (saves a square root and a division per point).
+        let xo = self.x[s];
+        let mut xi = xo.add(xo.sub(self.prev[s]).scale(k.keep)).add(k.g);
+        let parent = self.x[s - 1];
+        let len = self.rest_len[s];
+        // 2. Bending: the parent's current direction turned by the rest turn. Not normalised: the
+        // length projection below restores the length, and the pull only needs the direction to
+        // first order.
+        let reference = m.apply(self.bend_ref[s]);
         let goal_dir = if first {
             reference
         } else {
-            parent_dir + reference
+            parent_dir.add(reference)
         };
-        xi += (parent + goal_dir * len - xi) * bend;
+        xi = xi.add(parent.add(goal_dir.scale(len)).sub(xi).scale(k.bend));
         // 3. Shape and twist: the rest pose in the root's frame.
-        xi += (root + m * self.rest_local[i] - xi) * shape;
-        // 4 and 5: the exact segment length, then collisions. Where a collider moves the
-        // point: the length once more and the collider again, which has the last word (a
-        // point never stays inside; its segment is off by the second-order remainder, only
-        // where it touches). The scalp's tangent plane is met exactly, at the right length.
+        xi = xi.add(root.add(m.apply(self.rest_local[s])).sub(xi).scale(k.shape));
+        // 4 and 5: the exact segment length, then collisions. Where a collider moves a point:
+        // the length once more and the collider again, which has the last word (a point never
+        // stays inside; its segment is off by the second-order remainder, only where it
+        // touches). The scalp's tangent plane is met exactly, at the right length.
         let predicted = xi;
-        let ftl = |x: Vec3A| {
-            let d = x - parent;
-            let l2 = d.length_squared();
-            if l2 > 0.0 {
-                parent + d * (len / l2.sqrt())
-            } else {
-                parent + goal_dir * len
-            }
+        // (A point exactly on its parent, which the pulls never produce, stays there a step.)
+        let ftl = |x: V3| {
+            let d = x.sub(parent);
+            parent.add(d.scale(len / d.dot(d).sqrt().max(f32x4::splat(f32::MIN_POSITIVE))))
         };
         xi = ftl(xi);
         const PASSES: usize = 4;
         for pass in 0..PASSES {
-            let mut pushed = false;
+            let mut pushed = f32x4::ZERO;
             for col in colliders {
-                if let Some(push) = col.push_out(xi, k.margin) {
-                    xi += push;
-                    pushed = true;
-                }
+                pushed = pushed | col.push_out(&mut xi);
             }
-            if !pushed {
+            if !pushed.any() {
                 break;
             }
             if pass + 1 < PASSES {
-                xi = ftl(xi);
+                xi = V3::select(pushed, ftl(xi), xi);
             }
         }
-        if (xi - root).dot(normal) < k.margin {
+        let below = xi.sub(root).dot(normal).simd_lt(k.margin);
+        if below.any() {
             // On the plane at height `margin` (or as low as the segment reaches), length kept.
-            let d = xi - parent;
-            let hp = ((parent - root).dot(normal) - k.margin).max(0.0);
+            let d = xi.sub(parent);
+            let hp = (parent.sub(root).dot(normal) - k.margin).max(f32x4::ZERO);
             let down = hp.min(len);
-            let tang = d - normal * d.dot(normal);
-            let tl = tang.length();
-            let tdir = if tl > 1e-12 {
-                tang / tl
-            } else {
-                (goal_dir - normal * goal_dir.dot(normal))
-                    .normalize_or(normal.any_orthonormal_vector())
-            };
-            xi = parent - normal * down + tdir * (len * len - down * down).max(0.0).sqrt();
+            let tang = d.sub(normal.scale(d.dot(normal)));
+            let tl = tang.dot(tang).sqrt();
+            let ok = tl.simd_gt(f32x4::splat(1e-12));
+            let gt = goal_dir.sub(normal.scale(goal_dir.dot(normal)));
+            let gl = gt.dot(gt).sqrt().max(f32x4::splat(1e-20));
+            let tdir = V3::select(ok, tang.scale(f32x4::ONE / tl), gt.scale(f32x4::ONE / gl));
+            let up = (len * len - down * down).max(f32x4::ZERO).sqrt();
+            xi = V3::select(
+                below,
+                parent.sub(normal.scale(down)).add(tdir.scale(up)),
+                xi,
+            );
         }
-        s.parent_dir = (xi - parent) * self.inv_len[i];
-        self.corr[i] = xi - predicted;
-        self.x[i] = xi;
+        let new_dir = xi.sub(parent).scale(self.inv_len[s]);
+        // Dynamic follow-the-leader: the parent's velocity takes back part of this correction
+        // (the parent's own update is done, so this equals a second pass).
+        let mut corr = xi.sub(predicted).scale(k.ftl_damping);
+        if f.full {
+            self.prev[s] = xo;
+            self.x[s] = xi;
+        } else {
+            let active = self.active[s];
+            corr = V3::select(active, corr, V3::ZERO);
+            self.prev[s] = V3::select(active, xo, self.prev[s]);
+            self.x[s] = V3::select(active, xi, xo);
+        }
+        if !first {
+            self.prev[s - 1] = self.prev[s - 1].add(corr);
+        }
+        new_dir
     }
 
     /// Largest |segment length − rest length| / rest length over all segments.
     pub fn max_length_error(&self) -> f32 {
         let mut e = 0.0f32;
         for c in 0..self.curve_count() {
-            for i in self.offsets[c] as usize + 1..self.offsets[c + 1] as usize {
-                let l = self.x[i].distance(self.x[i - 1]);
-                e = e.max((l - self.rest_len[i]).abs() / self.rest_len[i]);
+            let n = self.offsets[c + 1] as usize - self.offsets[c] as usize;
+            for j in 1..n {
+                let (s, l) = self.at(c, j);
+                let len = self.x[s].lane(l).distance(self.x[s - 1].lane(l));
+                let rest = self.rest_len[s].as_array()[l];
+                e = e.max((len - rest).abs() / rest);
             }
         }
         e
@@ -626,9 +838,14 @@ impl StrandSim {
     pub fn energy(&self, dt: f32) -> f64 {
         let g = Vec3A::from(self.params.gravity);
         let mut e = 0.0f64;
-        for (x, pv) in self.x.iter().zip(&self.prev) {
-            let v = (*x - *pv) / dt;
-            e += 0.5 * v.length_squared() as f64 - g.dot(*x) as f64;
+        for c in 0..self.curve_count() {
+            let n = self.offsets[c + 1] as usize - self.offsets[c] as usize;
+            for j in 0..n {
+                let (s, l) = self.at(c, j);
+                let (x, pv) = (self.x[s].lane(l), self.prev[s].lane(l));
+                let v = (x - pv) / dt;
+                e += 0.5 * v.length_squared() as f64 - g.dot(x) as f64;
+            }
         }
         e
     }

@@ -12,6 +12,7 @@ import init, {
   WasmDocument,
   WasmGroom,
   WasmStyleMover,
+  WasmGroomSim,
 } from './pkg/tuft_wasm.js';
 
 export type Scope = 'head' | 'eye' | 'face' | 'body';
@@ -270,6 +271,82 @@ export class Groom {
     } finally {
       r.free();
     }
+  }
+
+  /** The strand simulation of every sim layer, at rest (see {@link SimParams}; defaults without). */
+  simulation(params?: SimParams): GroomSimulation {
+    return new GroomSimulation(this.#g.simulation(params ? simParamsArray(params) : new Float32Array(0)));
+  }
+
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
+
+/** The demo's scalp motions. */
+export type MotionName = 'still' | 'head-turn' | 'nod' | 'shake' | 'jump';
+export const MOTIONS: readonly MotionName[] = ['still', 'head-turn', 'nod', 'shake', 'jump'];
+
+/** Strand solver settings of a layer (see sim.rs). */
+export interface SimParams {
+  /** m/s². */
+  gravity: [number, number, number];
+  /** Velocity damping, 1/s. */
+  damping: number;
+  /** Pull towards the rest turn between segments, per 1/60 s, [0, 1]. */
+  bend: number;
+  /** Pull towards the rest shape in the root's frame (shape and twist), per 1/60 s, [0, 1]. */
+  shape: number;
+  /** Follow-the-leader velocity correction, [0, 1]. */
+  ftlDamping: number;
+  /** Distance kept from colliders and the scalp, metres. */
+  margin: number;
+}
+
+function simParamsArray(p: SimParams): Float32Array {
+  return Float32Array.from([...p.gravity, p.damping, p.bend, p.shape, p.ftlDamping, p.margin]);
+}
+
+/** The sim guides of a groom under a scalp motion. Call `dispose()` when done. */
+export class GroomSimulation {
+  #inner: WasmGroomSim | null;
+  /** Groom layer index of each simulated layer. */
+  readonly layers: Uint32Array;
+
+  /** @internal Made by {@link Groom.simulation}. */
+  constructor(inner: WasmGroomSim) {
+    this.#inner = inner;
+    this.layers = inner.layerIndices();
+  }
+
+  get #s(): WasmGroomSim {
+    if (!this.#inner) throw new Error('tuft: this simulation has been disposed');
+    return this.#inner;
+  }
+
+  /** One step of `dt` seconds to time `t` of `motion`. */
+  step(motion: MotionName, t: number, dt: number): void {
+    this.#s.step(motion, t, dt);
+  }
+
+  /** Back to rest. */
+  reset(): void {
+    this.#s.reset();
+  }
+
+  /** Points (xyz) of simulated layer `i` (groom layer `layers[i]`). */
+  points(i: number): Float32Array {
+    return this.#s.points(i);
+  }
+
+  setParams(i: number, p: SimParams): void {
+    this.#s.setParams(i, simParamsArray(p));
+  }
+
+  /** Largest relative segment-length error over every layer. */
+  maxLengthError(): number {
+    return this.#s.maxLengthError();
   }
 
   dispose(): void {

@@ -118,7 +118,7 @@ fn energy_never_grows_and_damping_brings_a_released_strand_to_rest() {
         (tip.x.abs()) < 0.02 && (tip.y - (1.0 - 0.23)).abs() < 0.01,
         "tip at {tip:?}"
     );
-    let speed = (d.x[23] - d.prev[23]).length() / dt;
+    let speed = d.speed(23, dt);
     assert!(speed < 1e-3, "still moving at {speed} m/s");
 }
 
@@ -273,8 +273,8 @@ fn stable_at_24_and_60_steps_per_second_through_every_motion() {
                 kind.name(),
                 s.max_length_error()
             );
-            let v = (0..s.x.len())
-                .map(|i| (s.x[i] - s.prev[i]).length() * fps)
+            let v = (0..s.point_count())
+                .map(|i| s.speed(i, 1.0 / fps))
                 .fold(0.0f32, f32::max);
             assert!(v < 20.0, "{} at {fps} fps: {v} m/s", kind.name());
         }
@@ -357,7 +357,7 @@ fn set_rest_makes_a_sculpt_the_shape_the_simulation_returns_to() {
     s.set_rest(&sculpt).unwrap();
     // Push it and let it come back.
     for i in 1..16 {
-        s.x[i] += Vec3A::new(-0.01, 0.0, 0.0) * i as f32 * 0.1;
+        s.nudge(i, Vec3A::new(-0.01, 0.0, 0.0) * i as f32 * 0.1);
     }
     for _ in 0..600 {
         s.step(1.0 / 60.0, &[], &[]).unwrap();
