@@ -23,7 +23,7 @@
 
 use glam::{Quat, Vec3A};
 use std::fmt;
-use wide::{f32x4, CmpGt, CmpLt};
+use wide::f32x4;
 
 use crate::curves::CurveSet;
 
@@ -320,9 +320,9 @@ impl V3 {
     #[inline(always)]
     fn select(mask: f32x4, a: V3, b: V3) -> V3 {
         V3 {
-            x: mask.blend(a.x, b.x),
-            y: mask.blend(a.y, b.y),
-            z: mask.blend(a.z, b.z),
+            x: mask.bitselect(a.x, b.x),
+            y: mask.bitselect(a.y, b.y),
+            z: mask.bitselect(a.z, b.z),
         }
     }
 }
@@ -404,10 +404,10 @@ impl Prepared {
         let l = l2.sqrt();
         // A point exactly on the axis goes out along +y.
         let safe = l.simd_gt(f32x4::ZERO);
-        let inv = safe.blend(f32x4::ONE / l, f32x4::ZERO);
+        let inv = safe.bitselect(f32x4::ONE / l, f32x4::ZERO);
         let n = V3 {
             x: d.x * inv,
-            y: safe.blend(d.y * inv, f32x4::ONE),
+            y: safe.bitselect(d.y * inv, f32x4::ONE),
             z: d.z * inv,
         };
         *p = V3::select(inside, p.add(n.scale(self.reach - l)), *p);
@@ -771,7 +771,7 @@ impl StrandSim {
         for pass in 0..PASSES {
             let mut pushed = f32x4::ZERO;
             for col in colliders {
-                pushed = pushed | col.push_out(&mut xi);
+                pushed |= col.push_out(&mut xi);
             }
             if !pushed.any() {
                 break;
