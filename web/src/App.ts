@@ -361,10 +361,6 @@ export class App {
     this.#root.remove();
   }
 
-  get disposed(): boolean {
-    return this.#disposed;
-  }
-
   get unsaved(): boolean {
     return (this.#history?.revision ?? 0) !== this.#savedRevision;
   }
