@@ -68,6 +68,11 @@ impl Rigid {
         translation: Vec3A::ZERO,
     };
 
+    /// Exactly no motion.
+    pub fn is_identity(&self) -> bool {
+        self.rotation == Quat::IDENTITY && self.translation == Vec3A::ZERO
+    }
+
     pub fn apply(&self, p: Vec3A) -> Vec3A {
         self.rotation * (p - self.pivot) + self.pivot + self.translation
     }

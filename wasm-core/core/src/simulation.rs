@@ -3,11 +3,15 @@
 //! fitted to the roots, and the demo motions applied per scope (head, eye
 //! and face follow the head; body follows the body).
 
-use glam::{DVec3, Vec3A};
+use glam::{DQuat, DVec3, Quat, Vec3A};
 
+use crate::error::GroomError;
 use crate::groom::{Groom, Role, Scope};
+use crate::interpolation::Frame;
+use crate::mesh::PolyMesh;
 use crate::motion::{self, MotionKind, Rigid};
 use crate::sim::{fit_capsule, fit_sphere, Collider, SimError, SimParams, StrandSim};
+use crate::style_mover::StyleMover;
 
 /// One simulated layer.
 #[derive(Clone, Debug)]
@@ -29,6 +33,8 @@ pub struct GroomSim {
     pub body: Option<Collider>,
     /// The pivot of head motions.
     pub neck: Vec3A,
+    /// Per scalp vertex: whether it follows the head (else the body).
+    pub vertex_follows_head: Vec<bool>,
 }
 
 fn v(p: DVec3) -> Vec3A {
@@ -84,12 +90,54 @@ impl GroomSim {
             }
             _ => Vec3A::ZERO,
         };
+        let vertex_follows_head = vertex_follows(groom, head, body);
         Ok(GroomSim {
             layers,
             head,
             body,
             neck,
+            vertex_follows_head,
         })
+    }
+
+    /// Pre-simulation: makes `points` (per groom layer, the layer's curve
+    /// layout; e.g. the style mover's output) the rest shape every sim layer
+    /// runs from, and puts the strands there.
+    pub fn set_rest_points(&mut self, points: &[Vec<f32>]) -> Result<(), SimError> {
+        for l in &mut self.layers {
+            if let Some(p) = points.get(l.layer) {
+                l.sim.set_rest(p)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The transform a layer's roots follow.
+    pub fn layer_transform<'a>(&self, i: usize, head: &'a Rigid, body: &'a Rigid) -> &'a Rigid {
+        if motion::follows_head(self.layers[i].scope) {
+            head
+        } else {
+            body
+        }
+    }
+
+    /// The scalp's vertex positions under `head` and `body` (xyz).
+    pub fn pose_scalp(&self, scalp: &PolyMesh, head: &Rigid, body: &Rigid) -> Vec<f32> {
+        let mut out = Vec::with_capacity(scalp.positions().len());
+        for (v, p) in scalp.positions().chunks_exact(3).enumerate() {
+            let r = if self.vertex_follows_head.get(v).copied().unwrap_or(true) {
+                head
+            } else {
+                body
+            };
+            if r.is_identity() {
+                out.extend_from_slice(p);
+                continue;
+            }
+            let q = r.apply(Vec3A::new(p[0], p[1], p[2]));
+            out.extend([q.x, q.y, q.z]);
+        }
+        out
     }
 
     /// Puts every layer back at rest.
@@ -135,3 +183,190 @@ impl GroomSim {
         Ok(())
     }
 }
+
+/// Which scalp vertices follow the head: those of faces holding roots of
+/// head, eye or face layers (a vote against body roots), else whichever
+/// fitted shape is nearer.
+fn vertex_follows(groom: &Groom, head: Option<Collider>, body: Option<Collider>) -> Vec<bool> {
+    let scalp = &groom.scalp;
+    let mut votes = vec![0i64; scalp.vertex_count()];
+    for l in &groom.layers {
+        let w = if motion::follows_head(l.scope) { 1 } else { -1 };
+        for &t in &l.roots.triangle {
+            let f = scalp.triangle_face(t as usize) as usize;
+            for &v in scalp.topology().face(f) {
+                votes[v as usize] += w;
+            }
+        }
+    }
+    votes
+        .iter()
+        .enumerate()
+        .map(|(v, &n)| {
+            if n != 0 {
+                return n > 0;
+            }
+            let p = scalp.position(v as u32);
+            let p = Vec3A::new(p.x as f32, p.y as f32, p.z as f32);
+            match (head, body) {
+                (Some(h), Some(b)) => h.distance(p).0 <= b.distance(p).0,
+                (None, Some(_)) => false,
+                _ => true,
+            }
+        })
+        .collect()
+}
+
+/// `frames` turned by `rotation` (bitwise the same frames for the identity).
+pub fn rotate_frames(frames: &[Frame], rotation: Quat) -> Option<Vec<Frame>> {
+    if rotation == Quat::IDENTITY {
+        return None;
+    }
+    let q = DQuat::from_xyzw(
+        rotation.x as f64,
+        rotation.y as f64,
+        rotation.z as f64,
+        rotation.w as f64,
+    )
+    .normalize();
+    Some(
+        frames
+            .iter()
+            .map(|f| Frame {
+                t1: q * f.t1,
+                t2: q * f.t2,
+                n: q * f.n,
+            })
+            .collect(),
+    )
+}
+
+/// Post-simulation styling of the current simulated frame (talk §3): each
+/// sim layer with style guides is tracked (the style guides follow their
+/// sim guides) and the sculpt is reapplied on top, in the posed root frames.
+/// `out[layer]` gets every groom layer's result (the simulation where no
+/// sculpt reaches). Returns the number of sim guides the sculpt moved.
+pub fn post_sim_frame(
+    sim: &GroomSim,
+    mover: &mut StyleMover,
+    groom: &Groom,
+    head: &Rigid,
+    body: &Rigid,
+    out: &mut [Vec<f32>],
+) -> Result<usize, GroomError> {
+    let mut moved = 0;
+    for (i, l) in sim.layers.iter().enumerate() {
+        let pts = l.sim.points();
+        let dst = out.get_mut(l.layer).ok_or(GroomError::NoSuchLayer {
+            index: l.layer,
+            layers: groom.layers.len(),
+        })?;
+        match mover.layers.get_mut(l.layer).and_then(|m| m.as_mut()) {
+            Some(lm) => {
+                let r = sim.layer_transform(i, head, body);
+                let frames = rotate_frames(lm.rest_frames(), r.rotation);
+                dst.resize(pts.len(), 0.0);
+                moved += lm
+                    .post_frame(
+                        &pts,
+                        groom.layers[l.layer].curves.offsets(),
+                        frames.as_deref(),
+                        dst,
+                    )?
+                    .len();
+            }
+            None => *dst = pts,
+        }
+    }
+    Ok(moved)
+}
+
+/// A simulation laid out on frames `0..frames` of one motion at `fps`, with
+/// snapshots every `every` frames so that scrubbing back costs at most
+/// `every` steps and playing on costs one. Deterministic: a frame reached by
+/// seeking is bitwise the frame reached by playing.
+#[derive(Clone, Debug)]
+pub struct SimTimeline {
+    pub kind: MotionKind,
+    pub fps: f32,
+    pub frames: usize,
+    pub every: usize,
+    sim: GroomSim,
+    frame: usize,
+    snapshots: Vec<(usize, GroomSim)>,
+}
+
+impl SimTimeline {
+    /// `sim` at rest is frame 0.
+    pub fn new(sim: GroomSim, kind: MotionKind, fps: f32, frames: usize) -> Result<Self, SimError> {
+        if !(fps.is_finite() && (10.0..=480.0).contains(&fps)) {
+            return Err(SimError::BadParam {
+                name: "frame rate",
+                value: fps,
+                range: "[10, 480] frames per second",
+            });
+        }
+        if frames == 0 || frames > 100_000 {
+            return Err(SimError::BadParam {
+                name: "frame count",
+                value: frames as f32,
+                range: "[1, 100000] frames",
+            });
+        }
+        Ok(Self {
+            kind,
+            fps,
+            frames,
+            every: 8,
+            snapshots: vec![(0, sim.clone())],
+            sim,
+            frame: 0,
+        })
+    }
+
+    pub fn frame(&self) -> usize {
+        self.frame
+    }
+    pub fn sim(&self) -> &GroomSim {
+        &self.sim
+    }
+    /// Time of frame `f` in seconds.
+    pub fn time(&self, f: usize) -> f32 {
+        f as f32 / self.fps
+    }
+    /// Head and body transforms at the current frame.
+    pub fn transforms(&self) -> (Rigid, Rigid) {
+        self.sim.transforms(self.kind, self.time(self.frame))
+    }
+
+    /// Goes to frame `f` (clamped to the range); returns the steps it took.
+    pub fn seek(&mut self, f: usize) -> Result<usize, SimError> {
+        let f = f.min(self.frames - 1);
+        if f < self.frame || f - self.frame > self.every {
+            let (k, s) = self
+                .snapshots
+                .iter()
+                .rev()
+                .find(|(k, _)| *k <= f)
+                .expect("frame 0 is always kept");
+            self.frame = *k;
+            self.sim = s.clone();
+        }
+        let mut steps = 0;
+        let dt = 1.0 / self.fps;
+        while self.frame < f {
+            let next = self.frame + 1;
+            self.sim.step(self.kind, self.time(next), dt)?;
+            self.frame = next;
+            steps += 1;
+            if next % self.every == 0 && self.snapshots.iter().all(|(k, _)| *k != next) {
+                let at = self.snapshots.partition_point(|(k, _)| *k < next);
+                self.snapshots.insert(at, (next, self.sim.clone()));
+            }
+        }
+        Ok(steps)
+    }
+}
+
+#[cfg(test)]
+mod tests;

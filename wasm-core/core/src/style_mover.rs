@@ -110,6 +110,13 @@ pub struct LayerMover {
     transforms: Vec<SegTransform>,
     /// Degenerate segments met by the last `apply`.
     pub degenerate_segments: std::cell::Cell<usize>,
+    /// Post-simulation: the sim roots' frames on the posed scalp of the last
+    /// tracked frame (`None`: the rest scalp).
+    pose: Option<Vec<Frame>>,
+    /// Post-simulation: sim roots whose interpolated rest and sculpt were not
+    /// refreshed by the last tracked frame because no sculpted style guide
+    /// influences them (so they are the identity); refreshed on demand.
+    stale: Vec<bool>,
 }
 
 /// The mover for every layer of a groom.
@@ -337,6 +344,8 @@ impl LayerMover {
                 m * segs
             ],
             degenerate_segments: std::cell::Cell::new(0),
+            pose: None,
+            stale: vec![false; n],
         };
         lm.build_inverse(n);
         lm.rest_enc = lm.encode_all(&lm.rest_pts);
@@ -505,15 +514,26 @@ impl LayerMover {
         }
     }
     fn style_frame(&self, g: usize) -> Frame {
+        if let Some(p) = &self.pose {
+            return p[self.style[g] as usize];
+        }
         match &self.weights {
             Weights::Surface(s) => s.style_frames[g],
             Weights::Kernel { style_frames, .. } => style_frames[g],
         }
     }
     fn sim_frame(&self, r: usize) -> Frame {
+        if let Some(p) = &self.pose {
+            return p[r];
+        }
+        self.rest_frames()[r]
+    }
+
+    /// The sim roots' frames on the rest scalp.
+    pub fn rest_frames(&self) -> &[Frame] {
         match &self.weights {
-            Weights::Surface(s) => s.sim_frames[r],
-            Weights::Kernel { sim_frames, .. } => sim_frames[r],
+            Weights::Surface(s) => &s.sim_frames,
+            Weights::Kernel { sim_frames, .. } => sim_frames,
         }
     }
 
@@ -659,8 +679,13 @@ impl LayerMover {
     fn refresh_rows(&mut self, rows: &[u32]) {
         let mut buf = vec![[0.0; 4]; self.segs];
         for &r in rows {
-            self.interpolate_row(&self.sculpt_enc, r as usize, &mut buf);
             let r = r as usize;
+            if self.stale[r] {
+                self.interpolate_row(&self.rest_enc, r, &mut buf);
+                self.rest_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
+                self.stale[r] = false;
+            }
+            self.interpolate_row(&self.sculpt_enc, r, &mut buf);
             self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
         }
     }
@@ -692,45 +717,131 @@ impl LayerMover {
         }
     }
 
-    /// Post-simulation tracking deformer: the style guides' rest follows
-    /// their source sim guides in `sim_points` (exact copy), each sculpt is
-    /// re-derived by applying its stored transforms, and both interpolations
-    /// are recomputed.
-    pub fn track(&mut self, sim_points: &[f32], offsets: &[u32]) {
-        for g in 0..self.style.len() {
-            let s = self.style[g] as usize;
-            let src: Vec<DVec3> = (offsets[s] as usize..offsets[s + 1] as usize)
-                .map(|k| {
-                    DVec3::new(
-                        sim_points[3 * k] as f64,
-                        sim_points[3 * k + 1] as f64,
-                        sim_points[3 * k + 2] as f64,
-                    )
-                })
-                .collect();
-            let rest = resample(&src, self.points);
-            let f = self.style_frame(g);
-            let mut sc = Vec::with_capacity(self.points);
-            sc.push(rest[0]);
-            let mut disp = DVec3::ZERO;
-            for j in 0..self.segs {
-                let t = self.transforms[g * self.segs + j];
-                let e = f.to_local(rest[j + 1] - rest[j]);
-                let d = f.to_world((t.r * e) * t.s - e);
-                disp += d;
-                sc.push(if disp == DVec3::ZERO {
-                    rest[j + 1]
-                } else {
-                    rest[j + 1] + disp
+    /// Whether style guide `g` carries a post-simulation sculpt (a stored
+    /// transform other than the identity).
+    fn is_sculpted(&self, g: usize) -> bool {
+        self.transforms[g * self.segs..(g + 1) * self.segs]
+            .iter()
+            .any(|t| t.s != 1.0 || t.r != DMat3::IDENTITY)
+    }
+
+    /// Post-simulation tracking deformer, one frame (algorithms.md §5.6): each
+    /// style guide's rest becomes an exact copy of its source sim guide in
+    /// `sim_points` (the layer's curve layout), its sculpt is re-derived by
+    /// applying its stored per-segment transforms in its root frame, and the
+    /// interpolations are recomputed at the sim roots a sculpted style guide
+    /// influences. `frames`: the sim roots' frames on the posed scalp of this
+    /// frame (`None`: the rest scalp). Returns the sim roots whose result can
+    /// differ from the simulation (sorted); every other sim guide is the
+    /// simulation exactly. Only a per-style-guide encoding is redone for the
+    /// rest, so the cost follows the sculpted area, not the layer.
+    pub fn track(
+        &mut self,
+        sim_points: &[f32],
+        offsets: &[u32],
+        frames: Option<&[Frame]>,
+    ) -> Result<Vec<u32>, GroomError> {
+        let n = self.sim_count();
+        if offsets.len() != n + 1 || sim_points.len() < 3 * *offsets.last().unwrap_or(&0) as usize {
+            return Err(GroomError::LengthMismatch {
+                what: "simulated sim-guide points of the layer",
+                expected: 3 * *offsets.last().unwrap_or(&0) as usize,
+                got: sim_points.len(),
+            });
+        }
+        if let Some(f) = frames {
+            if f.len() != n {
+                return Err(GroomError::LengthMismatch {
+                    what: "posed root frames of the layer (one per sim guide)",
+                    expected: n,
+                    got: f.len(),
                 });
             }
-            self.rest_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&rest);
-            self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&sc);
         }
-        self.rest_enc = self.encode_all(&self.rest_pts);
-        self.sculpt_enc = self.encode_all(&self.sculpt_pts);
-        self.rest_at_sim = self.interpolate_all(&self.rest_enc);
-        self.sculpt_at_sim = self.interpolate_all(&self.sculpt_enc);
+        if let Some(k) = sim_points.iter().position(|x| !x.is_finite()) {
+            return Err(GroomError::InvalidParameter {
+                name: "simulated point",
+                value: k as f64 / 3.0,
+                expected: "finite coordinates",
+            });
+        }
+        self.pose = frames.map(|f| f.to_vec());
+        let mut rest = Vec::with_capacity(self.points);
+        let mut hit = vec![false; n];
+        for g in 0..self.style.len() {
+            let s = self.style[g] as usize;
+            rest.clear();
+            rest.extend((offsets[s] as usize..offsets[s + 1] as usize).map(|k| {
+                DVec3::new(
+                    sim_points[3 * k] as f64,
+                    sim_points[3 * k + 1] as f64,
+                    sim_points[3 * k + 2] as f64,
+                )
+            }));
+            let rest = resample(&rest, self.points);
+            let f = self.style_frame(g);
+            let base = g * self.points;
+            let sculpted = self.is_sculpted(g);
+            self.sculpt_pts[base] = rest[0];
+            let mut disp = DVec3::ZERO;
+            for j in 0..self.segs {
+                let q = if sculpted {
+                    let t = self.transforms[g * self.segs + j];
+                    let e = f.to_local(rest[j + 1] - rest[j]);
+                    disp += f.to_world((t.r * e) * t.s - e);
+                    if disp == DVec3::ZERO {
+                        rest[j + 1]
+                    } else {
+                        rest[j + 1] + disp
+                    }
+                } else {
+                    rest[j + 1]
+                };
+                self.sculpt_pts[base + j + 1] = q;
+            }
+            self.rest_pts[base..base + self.points].copy_from_slice(&rest);
+            let (a, b) = (g * self.segs, (g + 1) * self.segs);
+            let mut enc = vec![[0.0; 4]; self.segs];
+            self.encode_curve(g, &rest, &mut enc);
+            self.rest_enc[a..b].copy_from_slice(&enc);
+            if sculpted {
+                let sc = self.sculpt_pts[base..base + self.points].to_vec();
+                self.encode_curve(g, &sc, &mut enc);
+                for &r in &self.inverse[g] {
+                    hit[r as usize] = true;
+                }
+            }
+            self.sculpt_enc[a..b].copy_from_slice(&enc);
+        }
+        let rows: Vec<u32> = (0..n as u32).filter(|&r| hit[r as usize]).collect();
+        // Every row is out of date; refreshing the hit rows brings their rest
+        // and sculpt up to date (the others are the identity).
+        self.stale.iter_mut().for_each(|s| *s = true);
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
+    /// One post-simulation frame: [`Self::track`] then the mover on the
+    /// tracked rows; `out` (the layer's curve layout) gets the simulation
+    /// with the sculpt ridden on it. Returns the rows that the sculpt moved.
+    pub fn post_frame(
+        &mut self,
+        sim_points: &[f32],
+        offsets: &[u32],
+        frames: Option<&[Frame]>,
+        out: &mut [f32],
+    ) -> Result<Vec<u32>, GroomError> {
+        let rows = self.track(sim_points, offsets, frames)?;
+        if out.len() != sim_points.len() {
+            return Err(GroomError::LengthMismatch {
+                what: "post-simulation output buffer",
+                expected: sim_points.len(),
+                got: out.len(),
+            });
+        }
+        out.copy_from_slice(sim_points);
+        self.apply_in_frames(offsets, sim_points, out, &rows, self.pose.as_deref())?;
+        Ok(rows)
     }
 
     /// Resets every sculpt to the rest shape.
@@ -905,7 +1016,7 @@ impl LayerMover {
             segment_map(nseg, self.segs, &mut seg_map, (s..e).map(p));
             match &self.weights {
                 Weights::Surface(_) => {
-                    if self.sim_rows_identity(r) {
+                    if self.sim_rows_identity(r) || self.stale[r] {
                         continue;
                     }
                     let f = posed.map_or_else(|| self.sim_frame(r), |fr| fr[r]);

@@ -313,18 +313,18 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
         .collect();
     let lm = m.layer_mut(0).unwrap();
     // No sculpt: the output equals the simulation exactly.
-    lm.track(&sim, c.offsets());
+    lm.track(&sim, c.offsets(), None).unwrap();
     let mut out = vec![0.0; sim.len()];
     lm.apply(c.offsets(), &sim, &mut out).unwrap();
     assert_eq!(out, sim);
     // Sculpt at the rest frame: comb by 0.5; then track the simulated frame.
-    lm.track(c.points(), c.offsets());
+    lm.track(c.points(), c.offsets(), None).unwrap();
     for k in 0..lm.style_count() {
         let rest = lm.rest(k).to_vec();
         lm.set_sculpt(k, &flat(&rotate_about_root(&rest, DVec3::Z, 0.5)))
             .unwrap();
     }
-    lm.track(&sim, c.offsets());
+    lm.track(&sim, c.offsets(), None).unwrap();
     lm.apply(c.offsets(), &sim, &mut out).unwrap();
     // The edit rides on the motion: total comb 0.8 from the rest shape.
     let err = max_error_vs_rotated(c, &out, DVec3::Z, 0.8);
