@@ -85,9 +85,48 @@ def foreign(path):
     stage.GetRootLayer().Save()
 
 
+def animated(path):
+    """The Tuft groom with a simulation cache from another tool: the scalp
+    turns about y (time-sampled points) and the whiskers follow it with a
+    swing of their own (a tilt about z through the root), 6 frames at 24 fps."""
+    import math
+
+    tuft_groom(path)
+    stage = Usd.Stage.Open(path)
+    stage.SetTimeCodesPerSecond(24)
+    stage.SetStartTimeCode(1)
+    stage.SetEndTimeCode(6)
+    scalp = UsdGeom.Mesh(stage.GetPrimAtPath("/Groom/Scalp"))
+    sim = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/face/whiskers"))
+    rest_scalp = scalp.GetPointsAttr().Get()
+    rest_sim = sim.GetPointsAttr().Get()
+
+    def turn(p, a, pivot):
+        c, s = math.cos(a), math.sin(a)
+        x, z = p[0] - pivot[0], p[2] - pivot[2]
+        return Gf.Vec3f(pivot[0] + c * x + s * z, p[1], pivot[2] - s * x + c * z)
+
+    def tilt(p, a, root):
+        c, s = math.cos(a), math.sin(a)
+        x, y = p[0] - root[0], p[1] - root[1]
+        return Gf.Vec3f(root[0] + c * x - s * y, root[1] + s * x + c * y, p[2])
+
+    for f in range(1, 7):
+        a = 0.05 * (f - 1)
+        scalp.GetPointsAttr().Set([turn(p, a, (0.5, 0, 0.5)) for p in rest_scalp], f)
+        pts = []
+        for k in range(12):
+            root = rest_sim[5 * k]
+            swung = [tilt(rest_sim[5 * k + i], 0.1 * (f - 1), root) for i in range(5)]
+            pts += [turn(p, a, (0.5, 0, 0.5)) for p in swung]
+        sim.GetPointsAttr().Set(pts, f)
+    stage.GetRootLayer().Save()
+
+
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
     tuft_groom(os.path.join(OUT, "tuft_groom.usdc"))
     tuft_groom(os.path.join(OUT, "tuft_groom.usda"))
     foreign(os.path.join(OUT, "foreign.usdc"))
+    animated(os.path.join(OUT, "animated.usda"))
     print("wrote", OUT)

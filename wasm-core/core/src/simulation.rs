@@ -217,6 +217,38 @@ fn vertex_follows(groom: &Groom, head: Option<Collider>, body: Option<Collider>)
         .collect()
 }
 
+/// The scalp with its vertices at `positions` (same topology).
+pub fn posed_scalp(scalp: &PolyMesh, positions: &[f32]) -> Result<PolyMesh, GroomError> {
+    let t = scalp.topology();
+    if positions.len() != scalp.positions().len() {
+        return Err(GroomError::LengthMismatch {
+            what: "posed scalp positions (xyz per vertex)",
+            expected: scalp.positions().len(),
+            got: positions.len(),
+        });
+    }
+    Ok(PolyMesh::new(
+        t.face_offsets().to_vec(),
+        t.face_vertices().to_vec(),
+        positions.to_vec(),
+    )?)
+}
+
+/// Root frames of `roots` on a posed scalp (the rule every root's frame
+/// follows, [`crate::interpolation::root_frame`]).
+pub fn posed_root_frames(posed: &PolyMesh, roots: &crate::groom::RootBindings) -> Vec<Frame> {
+    (0..roots.len())
+        .map(|i| {
+            crate::interpolation::root_frame(
+                posed,
+                roots.triangle[i] as usize,
+                roots.uv[2 * i] as f64,
+                roots.uv[2 * i + 1] as f64,
+            )
+        })
+        .collect()
+}
+
 /// `frames` turned by `rotation` (bitwise the same frames for the identity).
 pub fn rotate_frames(frames: &[Frame], rotation: Quat) -> Option<Vec<Frame>> {
     if rotation == Quat::IDENTITY {

@@ -19,6 +19,9 @@ pub struct DocLayer {
     pub sim_layer: Option<String>,
     /// Style layers: per curve, the index of its source sim guide.
     pub source: Option<Vec<u32>>,
+    /// Animated layers: the points at each of the document's `times` (the
+    /// layer's layout, world space); empty for a layer that does not move.
+    pub samples: Vec<Vec<f32>>,
 }
 
 /// A scalp (if the file has one), layers and warnings.
@@ -31,6 +34,14 @@ pub struct Document {
     /// Length unit in metres (USD `metersPerUnit`); `None` where the file
     /// does not say (written as USD's own fallback, centimetres).
     pub meters_per_unit: Option<f64>,
+    /// Time codes of the animation (USD time samples), ascending; empty for
+    /// a still groom.
+    pub times: Vec<f64>,
+    /// The scalp's positions at each of `times` (its vertex order); empty
+    /// when the scalp does not move.
+    pub scalp_samples: Vec<Vec<f32>>,
+    /// Frame rate of the time codes (USD `timeCodesPerSecond`, 24 where unsaid).
+    pub time_codes_per_second: Option<f64>,
 }
 
 /// A groom ready for the numerics: the [`Groom`], its style guides per layer
@@ -41,6 +52,38 @@ pub struct LoadedGroom {
     pub groom: Groom,
     pub style_guides: Vec<Vec<u32>>,
     pub warnings: Vec<String>,
+    /// The file's animation (time-sampled scalp and curves), empty when still.
+    pub animation: GroomAnimation,
+}
+
+/// A groom's animation as a file holds it (e.g. a simulation cache from
+/// another tool): time codes, the posed scalp and the curves at each.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GroomAnimation {
+    /// Time codes, ascending.
+    pub times: Vec<f64>,
+    /// Time codes per second.
+    pub fps: f64,
+    /// Scalp positions at each time code (empty: the scalp is still).
+    pub scalp: Vec<Vec<f32>>,
+    /// Per groom layer, its points at each time code (empty: the layer is still).
+    pub layers: Vec<Vec<Vec<f32>>>,
+}
+
+impl GroomAnimation {
+    pub fn frames(&self) -> usize {
+        self.times.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+    /// Points of groom layer `l` at frame `k`: its sample, else `rest`.
+    pub fn layer_points<'a>(&'a self, l: usize, k: usize, rest: &'a [f32]) -> &'a [f32] {
+        self.layers
+            .get(l)
+            .and_then(|s| s.get(k))
+            .map_or(rest, |p| p.as_slice())
+    }
 }
 
 /// Viewport colours for layers read from files (linear RGB).
@@ -81,9 +124,13 @@ impl Document {
                 curves,
                 sim_layer: None,
                 source: None,
+                samples: Vec::new(),
             }],
             warnings,
             meters_per_unit: None,
+            times: Vec::new(),
+            scalp_samples: Vec::new(),
+            time_codes_per_second: None,
         }
     }
 
@@ -113,9 +160,18 @@ impl Document {
             scalp: own,
             layers,
             mut warnings,
+            times,
+            mut scalp_samples,
+            time_codes_per_second,
             ..
         } = self;
+        if scalp.is_some() && !scalp_samples.is_empty() {
+            warnings
+                .push("the file's scalp animation was left out: another scalp was given".into());
+            scalp_samples.clear();
+        }
         let scalp = scalp.or(own).ok_or(ReadError::NoScalp)?;
+        let mut layer_samples = Vec::new();
         if !layers.iter().any(|l| l.role == Role::Sim) {
             return Err(ReadError::NoCurves);
         }
@@ -141,6 +197,7 @@ impl Document {
             }
             let density = density_from_roots(&scalp, &roots);
             let color = PALETTE[groom_layers.len() % PALETTE.len()];
+            layer_samples.push(l.samples);
             groom_layers.push(Layer {
                 name: l.name,
                 scope: l.scope,
@@ -222,10 +279,21 @@ impl Document {
             style_guides[li] = sorted;
         }
         let groom = Groom::new(scalp, groom_layers)?;
+        let animation = if times.is_empty() {
+            GroomAnimation::default()
+        } else {
+            GroomAnimation {
+                times,
+                fps: time_codes_per_second.unwrap_or(24.0),
+                scalp: scalp_samples,
+                layers: layer_samples,
+            }
+        };
         Ok(LoadedGroom {
             groom,
             style_guides,
             warnings,
+            animation,
         })
     }
 
@@ -273,6 +341,7 @@ impl Document {
                     })?,
                     sim_layer: Some(l.name.clone()),
                     source: Some(style),
+                    samples: Vec::new(),
                 })
             };
             layers.push(DocLayer {
@@ -282,6 +351,7 @@ impl Document {
                 curves,
                 sim_layer: None,
                 source: None,
+                samples: Vec::new(),
             });
             layers.extend(style_layer);
         }
@@ -291,7 +361,53 @@ impl Document {
             layers,
             warnings: Vec::new(),
             meters_per_unit: None,
+            times: Vec::new(),
+            scalp_samples: Vec::new(),
+            time_codes_per_second: None,
         })
+    }
+}
+
+impl Document {
+    /// Carries `anim` into a document made by [`Document::from_groom`]: its
+    /// time codes, the scalp's samples, each groom layer's samples (`points`
+    /// in their place where given, per groom layer and frame) and each style
+    /// layer's, which are its source sim guides' points at every frame.
+    pub fn set_animation(&mut self, anim: &GroomAnimation, points: Option<&[Vec<Vec<f32>>]>) {
+        if anim.is_empty() {
+            return;
+        }
+        self.times = anim.times.clone();
+        self.time_codes_per_second = Some(anim.fps);
+        self.scalp_samples = anim.scalp.clone();
+        let layers = points.unwrap_or(&anim.layers);
+        let mut gi = 0usize;
+        // The last sim layer seen: style layers follow theirs (from_groom's order).
+        let mut sim: (Vec<u32>, Vec<Vec<f32>>) = (Vec::new(), Vec::new());
+        for l in &mut self.layers {
+            if l.role == Role::Style {
+                let src = l.source.clone().unwrap_or_default();
+                let offs = &sim.0;
+                l.samples = sim
+                    .1
+                    .iter()
+                    .map(|frame| {
+                        let mut out = Vec::new();
+                        for &s in &src {
+                            let (a, b) = (offs[s as usize] as usize, offs[s as usize + 1] as usize);
+                            out.extend_from_slice(&frame[3 * a..3 * b]);
+                        }
+                        out
+                    })
+                    .collect();
+                continue;
+            }
+            l.samples = layers.get(gi).cloned().unwrap_or_default();
+            if l.role == Role::Sim {
+                sim = (l.curves.offsets().to_vec(), l.samples.clone());
+            }
+            gi += 1;
+        }
     }
 }
 

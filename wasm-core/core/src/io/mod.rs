@@ -311,6 +311,9 @@ pub fn read(bytes: &[u8], name: &str) -> Result<Document, ReadError> {
                 layers: Vec::new(),
                 warnings,
                 meters_per_unit: None,
+                times: Vec::new(),
+                scalp_samples: Vec::new(),
+                time_codes_per_second: None,
             }
         }
     };

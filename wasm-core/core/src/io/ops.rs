@@ -8,7 +8,7 @@ use crate::curves::CurveSet;
 use crate::groom::Role;
 use crate::kmeans;
 use crate::progress::{Progress, SubProgress};
-use crate::style_mover::{resample, MoverOptions, StyleMover};
+use crate::style_mover::{resample, Mode, MoverOptions, StyleMover};
 use crate::{render_hairs, PolyMesh};
 use glam::DVec3;
 
@@ -26,6 +26,7 @@ pub fn select_style_guides(
     warnings.extend(loaded.warnings);
     let style = kmeans::select_style_guides(&loaded.groom, percent, seed)?;
     let mut out = Document::from_groom(&loaded.groom, &style, None)?;
+    out.set_animation(&loaded.animation, None);
     out.warnings = warnings;
     out.meters_per_unit = units;
     Ok(out)
@@ -38,6 +39,8 @@ pub struct MoveReport {
     pub sculpted: usize,
     /// Sim guides whose points changed.
     pub moved: usize,
+    /// Time samples written (post-simulation mode on an animated groom).
+    pub frames: usize,
 }
 
 /// Applies the sculpt in `sculpt` (the style layers of `doc`, same names and
@@ -52,6 +55,7 @@ pub fn move_groom(
     progress: &mut dyn Progress,
 ) -> Result<(Document, MoveReport), ReadError> {
     let original = doc.clone();
+    let mode = options.mode;
     if !original.layers.iter().any(|l| l.role == Role::Style) {
         return Err(ReadError::Invalid {
             what: "the groom has no style layers (run `tuft style-guides` first)".into(),
@@ -178,16 +182,33 @@ pub fn move_groom(
             })?;
     }
     progress.report("moving sim guides", 1.0);
-    Ok((
-        Document {
-            format: original.format,
-            scalp: Some(groom.scalp.clone()),
-            layers: out_layers,
-            warnings,
-            meters_per_unit: original.meters_per_unit,
-        },
-        report,
-    ))
+    let anim = &loaded.animation;
+    let mut out = Document {
+        format: original.format,
+        scalp: Some(groom.scalp.clone()),
+        layers: out_layers,
+        warnings,
+        meters_per_unit: original.meters_per_unit,
+        times: Vec::new(),
+        scalp_samples: Vec::new(),
+        time_codes_per_second: None,
+    };
+    if !anim.is_empty() {
+        let points = match mode {
+            Mode::Post => Some(post_sim_frames(groom, &mut mover, anim, progress)?),
+            Mode::Pre => {
+                if anim.layers.iter().any(|l| !l.is_empty()) {
+                    out.warnings.push(
+                        "pre-simulation mode sets the rest state: the file's time-sampled curves (simulated from the unsculpted rest) were left out; simulate again from the result, or use --mode post".into(),
+                    );
+                }
+                Some(anim.layers.iter().map(|_| Vec::new()).collect())
+            }
+        };
+        out.set_animation(anim, points.as_deref());
+        report.frames = anim.frames();
+    }
+    Ok((out, report))
 }
 
 /// Scatters about `count` render hairs, blends each from its sim guides and
@@ -227,7 +248,62 @@ pub fn render_hairs(
             curves: c,
             sim_layer: Some(l.name.clone()),
             source: None,
+            samples: Vec::new(),
         });
     }
+    Ok(out)
+}
+
+/// Post-simulation styling of an animation (talk §3): on every frame the
+/// style guides track the file's sim guides and the sculpt is reapplied in
+/// the posed root frames. Returns, per groom layer, its points per frame
+/// (empty for still layers without style guides).
+fn post_sim_frames(
+    groom: &crate::Groom,
+    mover: &mut StyleMover,
+    anim: &super::document::GroomAnimation,
+    progress: &mut dyn Progress,
+) -> Result<Vec<Vec<Vec<f32>>>, ReadError> {
+    let mut out: Vec<Vec<Vec<f32>>> = vec![Vec::new(); groom.layers.len()];
+    for k in 0..anim.frames() {
+        progress.report("post-simulation frames", k as f32 / anim.frames() as f32);
+        let posed = match anim.scalp.get(k) {
+            Some(p) => Some(crate::simulation::posed_scalp(&groom.scalp, p)?),
+            None => None,
+        };
+        for (li, layer) in groom.layers.iter().enumerate() {
+            let animated = anim.layers.get(li).is_some_and(|s| !s.is_empty());
+            let current = anim.layer_points(li, k, layer.curves.points());
+            let Ok(lm) = mover.layer_mut(li) else {
+                if animated {
+                    out[li].push(current.to_vec());
+                }
+                continue;
+            };
+            if current.len() != layer.curves.points().len() {
+                return Err(ReadError::Invalid {
+                    what: format!(
+                        "layer '{}' at time {}: {} coordinates, the rest {}",
+                        layer.name,
+                        anim.times[k],
+                        current.len(),
+                        layer.curves.points().len()
+                    ),
+                });
+            }
+            let frames = posed
+                .as_ref()
+                .map(|m| crate::simulation::posed_root_frames(m, &layer.roots));
+            let mut moved = vec![0.0; current.len()];
+            lm.post_frame(
+                current,
+                layer.curves.offsets(),
+                frames.as_deref(),
+                &mut moved,
+            )?;
+            out[li].push(moved);
+        }
+    }
+    progress.report("post-simulation frames", 1.0);
     Ok(out)
 }

@@ -165,6 +165,7 @@ fn tuft_document() -> Document {
                 curves: sim.clone(),
                 sim_layer: None,
                 source: None,
+                samples: Vec::new(),
             },
             DocLayer {
                 name: "mane_style".into(),
@@ -173,6 +174,7 @@ fn tuft_document() -> Document {
                 curves: CurveSet::new(off, style_pts).unwrap(),
                 sim_layer: Some("mane".into()),
                 source: Some(style_src),
+                samples: Vec::new(),
             },
             DocLayer {
                 name: "brows".into(),
@@ -181,10 +183,14 @@ fn tuft_document() -> Document {
                 curves: small_curves(),
                 sim_layer: None,
                 source: None,
+                samples: Vec::new(),
             },
         ],
         warnings: Vec::new(),
         meters_per_unit: Some(1.0),
+        times: Vec::new(),
+        scalp_samples: Vec::new(),
+        time_codes_per_second: None,
     }
 }
 
@@ -456,7 +462,8 @@ fn style_guides_then_move_on_sintel() {
         report,
         ops::MoveReport {
             sculpted: 0,
-            moved: 0
+            moved: 0,
+            frames: 0
         }
     );
     assert_eq!(same.layers[0].curves, back.layers[0].curves);
@@ -588,8 +595,12 @@ fn foreign_usdc_xforms_bspline_and_time_samples() {
         (fur.name.as_str(), fur.scope, fur.role),
         ("fur", Scope::Body, Role::Sim)
     );
+    // Two time samples and no default: the first is the rest, both the animation.
+    assert_eq!(d.times, vec![1.0, 2.0]);
+    assert_eq!(fur.samples.len(), 2);
+    assert_eq!(fur.samples[0], fur.curves.points());
     assert!(
-        d.warnings.iter().any(|w| w.contains("time-sampled")),
+        d.warnings.iter().any(|w| w.contains("2 time samples")),
         "{:?}",
         d.warnings
     );
@@ -601,6 +612,176 @@ fn foreign_usdc_xforms_bspline_and_time_samples() {
     // The scalp is the skin the roots lie on, not the hat.
     let scalp = d.scalp.as_ref().unwrap();
     assert_eq!(scalp.face_count(), 9);
+}
+
+fn post_options() -> crate::style_mover::MoverOptions {
+    crate::style_mover::MoverOptions {
+        mode: crate::style_mover::Mode::Post,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn an_animation_from_pixar_usd_reads_and_writes_back_with_its_time_samples() {
+    let d = read(&usd_fixture("animated.usda"), "animated.usda").unwrap();
+    assert_eq!(d.times, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    assert_eq!(d.time_codes_per_second, Some(24.0));
+    assert_eq!(d.scalp_samples.len(), 6);
+    let sim = &d.layers[0];
+    assert_eq!(sim.samples.len(), 6);
+    assert!(d.layers[1].samples.is_empty(), "the style layer is still");
+    assert_ne!(sim.samples[5], sim.samples[0]);
+    // Written back and read again: the same animation, bit for bit.
+    let back = read(usd::write_usda(&d).unwrap().as_bytes(), "a.usda").unwrap();
+    assert_eq!(back.times, d.times);
+    assert_eq!(back.scalp_samples, d.scalp_samples);
+    assert_eq!(back.layers[0].samples, sim.samples);
+    let g = back.into_groom(None).unwrap();
+    assert_eq!(g.animation.frames(), 6);
+    assert_eq!(g.animation.layers[0], sim.samples);
+    // Frames of another length are a named error.
+    let text = String::from_utf8(usd_fixture("animated.usda")).unwrap();
+    let broken = text.replacen("3: [(", "3: [(0, 0, 0), (", 1);
+    let e = read(broken.as_bytes(), "b.usda").unwrap_err().to_string();
+    assert!(e.contains("at time 3") && e.contains("points"), "{e}");
+}
+
+#[test]
+fn post_simulation_move_on_a_time_sampled_groom_writes_a_time_sampled_result() {
+    let doc = read(&usd_fixture("animated.usda"), "animated.usda").unwrap();
+    let style = doc.layers[1].clone();
+    let sculpt = Document {
+        layers: vec![style.clone()],
+        scalp: None,
+        ..doc.clone()
+    };
+    // No sculpt: every frame is the file's simulation, exactly.
+    let (same, report) = ops::move_groom(
+        doc.clone(),
+        &sculpt,
+        None,
+        post_options(),
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
+    assert_eq!(report.frames, 6);
+    assert_eq!(same.times, doc.times);
+    assert_eq!(same.layers[0].samples, doc.layers[0].samples);
+    assert_eq!(same.scalp_samples, doc.scalp_samples);
+    // A sculpt: bend every style guide's upper half sideways.
+    let mut bent = style.clone();
+    let c = bent.curves.clone();
+    let mut pts = c.points().to_vec();
+    for g in 0..c.len() {
+        let o = c.offsets()[g] as usize;
+        for i in 2..c.curve_len(g) {
+            pts[3 * (o + i) + 2] += 0.03 * (i - 1) as f32;
+        }
+    }
+    bent.curves = CurveSet::new(c.offsets().to_vec(), pts).unwrap();
+    let sculpt = Document {
+        layers: vec![bent.clone()],
+        ..sculpt
+    };
+    let (moved, report) = ops::move_groom(
+        doc.clone(),
+        &sculpt,
+        None,
+        post_options(),
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
+    assert_eq!((report.sculpted, report.frames), (3, 6));
+    let src = style.source.clone().unwrap();
+    let (sim_in, sim_out, style_out) = (&doc.layers[0], &moved.layers[0], &moved.layers[1]);
+    assert_eq!(style_out.samples.len(), 6);
+    let offs = sim_in.curves.offsets();
+    for f in 0..6 {
+        let (a, b) = (&sim_in.samples[f], &sim_out.samples[f]);
+        for (k, &s) in src.iter().enumerate() {
+            let (lo, hi) = (
+                3 * offs[s as usize] as usize,
+                3 * offs[s as usize + 1] as usize,
+            );
+            // The sculpt rides on the simulation: the source moved away from it…
+            let d = (lo..hi).map(|i| (a[i] - b[i]).abs()).fold(0.0f32, f32::max);
+            assert!(d > 0.02, "frame {f}, style guide {k}: {d}");
+            // …scaling each segment as the sculpt scaled it at rest…
+            for (j, i) in (lo + 3..hi).step_by(3).enumerate() {
+                let len = |p: &[f32], i: usize| {
+                    glam::Vec3::from_slice(&p[i..i + 3])
+                        .distance(glam::Vec3::from_slice(&p[i - 3..i]))
+                };
+                let want = bent
+                    .curves
+                    .point(k, j + 1)
+                    .distance(bent.curves.point(k, j))
+                    / style
+                        .curves
+                        .point(k, j + 1)
+                        .distance(style.curves.point(k, j));
+                let got = (len(b, i) / len(a, i)) as f64;
+                assert!(
+                    (got - want).abs() < 1e-4,
+                    "frame {f}, segment {j}: scale {got} vs {want}"
+                );
+            }
+            // …and the style layer holds the sources' moved points.
+            assert_eq!(&style_out.samples[f][15 * k..15 * (k + 1)], &b[lo..hi]);
+        }
+        // Roots stay on the animated scalp's roots (the file's).
+        for c in 0..sim_in.curves.len() {
+            let r = 3 * offs[c] as usize;
+            assert_eq!(&a[r..r + 3], &b[r..r + 3]);
+        }
+    }
+    // The first frame (the rest pose) is what the still move gives.
+    let (still, _) = ops::move_groom(
+        Document {
+            times: Vec::new(),
+            scalp_samples: Vec::new(),
+            layers: doc
+                .layers
+                .iter()
+                .map(|l| DocLayer {
+                    samples: Vec::new(),
+                    ..l.clone()
+                })
+                .collect(),
+            ..doc.clone()
+        },
+        &sculpt,
+        None,
+        post_options(),
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
+    let f0 = &sim_out.samples[0];
+    let d = f0
+        .iter()
+        .zip(still.layers[0].curves.points())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(d < 1e-5, "frame 1 vs the still move: {d}");
+    // And it writes back as time samples.
+    let back = read(usd::write_usda(&moved).unwrap().as_bytes(), "m.usda").unwrap();
+    assert_eq!(back.layers[0].samples, sim_out.samples);
+    // Pre-simulation mode writes the moved rest and leaves the cache out, saying so.
+    let (pre, _) = ops::move_groom(
+        doc,
+        &sculpt,
+        None,
+        crate::style_mover::MoverOptions::default(),
+        &mut crate::progress::NoProgress,
+    )
+    .unwrap();
+    assert!(pre.layers[0].samples.is_empty());
+    assert_eq!(pre.scalp_samples.len(), 6);
+    assert!(
+        pre.warnings.iter().any(|w| w.contains("--mode post")),
+        "{:?}",
+        pre.warnings
+    );
 }
 
 // ------------------------------------------------------------ fuzz regressions

@@ -400,6 +400,8 @@ struct FoundMesh {
     path: String,
     raw: RawMesh,
     marked: bool,
+    /// Positions at each time code (empty: not animated).
+    samples: Vec<Vec<f32>>,
 }
 
 pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
@@ -408,7 +410,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
     let mut warnings = Vec::new();
     let mut meshes: Vec<FoundMesh> = Vec::new();
     let mut layers: Vec<DocLayer> = Vec::new();
-    let mut sampled = false;
+    let mut times = Times::default();
     // Depth-first in authored order, carrying the parent's world transform
     // and the nearest scope-named ancestor.
     let mut stack: Vec<(sdf::Path, DMat4, Scope)> = Vec::new();
@@ -444,16 +446,17 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         let role_attr = attr(data, &path, "tuft:role")?.and_then(|(v, _)| token(&v));
         match type_name.as_str() {
             "Mesh" => {
-                if let Some(raw) = read_mesh_prim(data, &path, &world, &mut sampled)? {
+                if let Some((raw, samples)) = read_mesh_prim(data, &path, &world, &mut times)? {
                     meshes.push(FoundMesh {
                         path: path.as_str().to_string(),
                         raw,
                         marked: role_attr.as_deref() == Some("scalp"),
+                        samples,
                     });
                 }
             }
             "BasisCurves" => {
-                let (curves, skipped) = read_curves_prim(data, &path, &world, &mut sampled)?;
+                let (curves, skipped, samples) = read_curves_prim(data, &path, &world, &mut times)?;
                 let role = match role_attr.as_deref() {
                     Some(r) => Role::parse(r).ok_or_else(|| ReadError::Invalid {
                         what: format!("{path}: tuft:role '{r}' is not sim, style or render"),
@@ -500,16 +503,42 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                     curves,
                     sim_layer,
                     source,
+                    samples,
                 });
             }
             _ => {}
         }
         push_children(data, &path, world, scope, &mut stack)?;
     }
-    if sampled {
-        warnings.push("time-sampled points: the first sample is used".into());
+    let (scalp, mut scalp_samples) = match pick_scalp(meshes, &layers, &mut warnings)? {
+        Some((m, s)) => (Some(m), s),
+        None => (None, Vec::new()),
+    };
+    if let Some(m) = &scalp {
+        if scalp_samples
+            .first()
+            .is_some_and(|s| s.len() != m.positions().len())
+        {
+            warnings.push(
+                "the scalp's time samples were left out: repairing the mesh changed its vertices"
+                    .into(),
+            );
+            scalp_samples.clear();
+        }
     }
-    let scalp = pick_scalp(meshes, &layers, &mut warnings)?;
+    let time_codes_per_second = match field(data, &root, "timeCodesPerSecond")? {
+        Some(Value::Double(f)) if f.is_finite() && f > 0.0 => Some(f),
+        Some(Value::Float(f)) if f.is_finite() && f > 0.0 => Some(f as f64),
+        _ => None,
+    };
+    if !times.times.is_empty() {
+        warnings.push(format!(
+            "animation: {} time samples from {} to {}",
+            times.times.len(),
+            times.times[0],
+            times.times[times.times.len() - 1]
+        ));
+    }
     let meters_per_unit = match field(data, &root, "metersPerUnit")? {
         Some(Value::Double(m)) if m.is_finite() && m > 0.0 => Some(m),
         Some(Value::Float(m)) if m.is_finite() && m > 0.0 => Some(m as f64),
@@ -521,6 +550,9 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         layers,
         warnings,
         meters_per_unit,
+        times: times.times,
+        scalp_samples,
+        time_codes_per_second,
     })
 }
 
@@ -558,20 +590,101 @@ fn transform_points(world: &DMat4, pts: &[DVec3], path: &sdf::Path) -> Result<Ve
     Ok(out)
 }
 
-/// A point-based prim's `points` (`None` when it has none); notes whether
-/// they came from a time sample.
-fn read_points(
-    data: &dyn AbstractData,
-    path: &sdf::Path,
-    sampled: &mut bool,
-) -> Result<Option<Vec<DVec3>>, ReadError> {
-    let Some((pv, s)) = attr(data, path, "points")? else {
+/// A prim's points at rest and over time.
+struct PointsAttr {
+    /// The default value, else the first time sample.
+    rest: Vec<DVec3>,
+    /// Every time sample, when the points are animated (a default and
+    /// samples, or two samples or more).
+    samples: Vec<(f64, Vec<DVec3>)>,
+}
+
+/// A point-based prim's `points` (`None` when it has none).
+fn read_points(data: &dyn AbstractData, path: &sdf::Path) -> Result<Option<PointsAttr>, ReadError> {
+    let bad = || ReadError::Invalid {
+        what: format!("{path}: points is not a point3f[] array"),
+    };
+    let Ok(p) = path.append_property("points") else {
         return Ok(None);
     };
-    *sampled |= s;
-    points3(pv).map(Some).ok_or_else(|| ReadError::Invalid {
-        what: format!("{path}: points is not a point3f[] array"),
-    })
+    if !data.has_spec(&p) {
+        return Ok(None);
+    }
+    let default = match field(data, &p, FieldKey::Default.as_str())? {
+        Some(Value::ValueBlock | Value::None) | None => None,
+        Some(v) => Some(points3(v).ok_or_else(bad)?),
+    };
+    let mut samples = Vec::new();
+    if let Some(Value::TimeSamples(ts)) = field(data, &p, FieldKey::TimeSamples.as_str())? {
+        for (t, v) in ts {
+            if !t.is_finite() {
+                return Err(ReadError::Invalid {
+                    what: format!("{path}: points has a time sample at time {t}"),
+                });
+            }
+            samples.push((t, points3(v).ok_or_else(bad)?));
+        }
+    }
+    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let rest = match default {
+        Some(d) => d,
+        None => match samples.first() {
+            Some((_, p)) => p.clone(),
+            None => return Ok(None),
+        },
+    };
+    if samples.len() == 1 && default_is_sample(&rest, &samples[0].1) {
+        samples.clear();
+    }
+    if let Some((t, s)) = samples.iter().find(|(_, s)| s.len() != rest.len()) {
+        return Err(ReadError::Invalid {
+            what: format!(
+                "{path}: points at time {t} has {} points, the rest {} (Tuft reads animations of a fixed topology)",
+                s.len(),
+                rest.len()
+            ),
+        });
+    }
+    Ok(Some(PointsAttr { rest, samples }))
+}
+
+fn default_is_sample(a: &[DVec3], b: &[DVec3]) -> bool {
+    a == b
+}
+
+/// The animation of a document being read: its time codes (the first
+/// animated prim's) and checks that every other animated prim agrees.
+#[derive(Default)]
+struct Times {
+    times: Vec<f64>,
+    first: String,
+}
+
+impl Times {
+    fn take(&mut self, path: &sdf::Path, samples: &[(f64, Vec<DVec3>)]) -> Result<(), ReadError> {
+        if samples.is_empty() {
+            return Ok(());
+        }
+        let t: Vec<f64> = samples.iter().map(|(t, _)| *t).collect();
+        if self.times.is_empty() {
+            self.times = t;
+            self.first = path.as_str().to_string();
+        } else if self.times != t {
+            return Err(ReadError::Invalid {
+                what: format!(
+                    "{path}: time samples at {} times from {} to {}, but {} has {} from {} to {} (Tuft reads animations on one set of time codes)",
+                    t.len(),
+                    t[0],
+                    t[t.len() - 1],
+                    self.first,
+                    self.times.len(),
+                    self.times[0],
+                    self.times[self.times.len() - 1]
+                ),
+            });
+        }
+        Ok(())
+    }
 }
 
 /// A required int array attribute of a `schema` prim.
@@ -609,11 +722,16 @@ fn read_mesh_prim(
     data: &dyn AbstractData,
     path: &sdf::Path,
     world: &DMat4,
-    sampled: &mut bool,
-) -> Result<Option<RawMesh>, ReadError> {
-    let Some(pts) = read_points(data, path, sampled)? else {
+    times: &mut Times,
+) -> Result<Option<(RawMesh, Vec<Vec<f32>>)>, ReadError> {
+    let Some(PointsAttr { rest: pts, samples }) = read_points(data, path)? else {
         return Ok(None);
     };
+    times.take(path, &samples)?;
+    let samples = samples
+        .iter()
+        .map(|(_, p)| transform_points(world, p, path))
+        .collect::<Result<Vec<_>, _>>()?;
     let counts = int_array(data, path, "faceVertexCounts", "Mesh")?;
     let indices = int_array(data, path, "faceVertexIndices", "Mesh")?;
     check_counts(
@@ -653,7 +771,7 @@ fn read_mesh_prim(
             }
         }
     }
-    Ok(Some(raw))
+    Ok(Some((raw, samples)))
 }
 
 /// Reads one BasisCurves prim; returns its curves and how many were skipped
@@ -662,11 +780,12 @@ fn read_curves_prim(
     data: &dyn AbstractData,
     path: &sdf::Path,
     world: &DMat4,
-    sampled: &mut bool,
-) -> Result<(crate::CurveSet, usize), ReadError> {
-    let Some(pts) = read_points(data, path, sampled)? else {
-        return Ok((crate::CurveSet::empty(), 0));
+    times: &mut Times,
+) -> Result<(crate::CurveSet, usize, Vec<Vec<f32>>), ReadError> {
+    let Some(PointsAttr { rest: pts, samples }) = read_points(data, path)? else {
+        return Ok((crate::CurveSet::empty(), 0, Vec::new()));
     };
+    times.take(path, &samples)?;
     let counts = int_array(data, path, "curveVertexCounts", "BasisCurves")?;
     check_counts(path, "curveVertexCounts", &counts, pts.len(), "points")?;
     let get_token = |name: &str, default: &str| -> Result<String, ReadError> {
@@ -689,30 +808,44 @@ fn read_curves_prim(
             ),
         });
     }
-    let world_pts = transform_points(world, &pts, path)?;
-    let mut out = Strands::with_capacity(counts.len(), pts.len());
-    let mut start = 0usize;
-    for &c in &counts {
-        let c = c as usize;
-        let range = &world_pts[3 * start..3 * (start + c)];
-        if ty == "linear" || c < 2 {
-            out.push(range)?;
-        } else {
-            let cv: Vec<DVec3> = range
-                .chunks_exact(3)
-                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
-                .collect();
-            let ev: Vec<f32> = evaluate_cubic(&basis, &wrap, &cv)
-                .iter()
-                .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
-                .collect();
-            out.push(&ev)?;
+    let evaluate = |pts: &[DVec3]| -> Result<(crate::CurveSet, usize), ReadError> {
+        let world_pts = transform_points(world, pts, path)?;
+        let mut out = Strands::with_capacity(counts.len(), pts.len());
+        let mut start = 0usize;
+        for &c in &counts {
+            let c = c as usize;
+            let range = &world_pts[3 * start..3 * (start + c)];
+            if ty == "linear" || c < 2 {
+                out.push(range)?;
+            } else {
+                let cv: Vec<DVec3> = range
+                    .chunks_exact(3)
+                    .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+                    .collect();
+                let ev: Vec<f32> = evaluate_cubic(&basis, &wrap, &cv)
+                    .iter()
+                    .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+                    .collect();
+                out.push(&ev)?;
+            }
+            start += c;
         }
-        start += c;
+        let skipped = out.skipped_short;
+        let (curves, _) = out.into_curves();
+        Ok((curves, skipped))
+    };
+    let (curves, skipped) = evaluate(&pts)?;
+    let mut frames = Vec::with_capacity(samples.len());
+    for (t, p) in &samples {
+        let (c, _) = evaluate(p)?;
+        if c.offsets() != curves.offsets() {
+            return Err(ReadError::Invalid {
+                what: format!("{path}: the curves at time {t} have another layout than at rest"),
+            });
+        }
+        frames.push(c.points().to_vec());
     }
-    let skipped = out.skipped_short;
-    let (curves, _) = out.into_curves();
-    Ok((curves, skipped))
+    Ok((curves, skipped, frames))
 }
 
 /// The scalp: the mesh marked `tuft:role = "scalp"`, else the mesh closest to
@@ -721,21 +854,23 @@ fn pick_scalp(
     meshes: Vec<FoundMesh>,
     layers: &[DocLayer],
     warnings: &mut Vec<String>,
-) -> Result<Option<crate::PolyMesh>, ReadError> {
+) -> Result<Option<(crate::PolyMesh, Vec<Vec<f32>>)>, ReadError> {
     if meshes.is_empty() {
         return Ok(None);
     }
     if let Some(i) = meshes.iter().position(|m| m.marked) {
-        let m = meshes.into_iter().nth(i).map(|m| m.raw).unwrap_or_default();
-        return Ok(Some(mesh_repair::build(m, warnings)?));
+        let Some(m) = meshes.into_iter().nth(i) else {
+            return Ok(None);
+        };
+        return Ok(Some((mesh_repair::build(m.raw, warnings)?, m.samples)));
     }
-    let mut best: Option<(f64, crate::PolyMesh, String)> = None;
+    let mut best: Option<(f64, crate::PolyMesh, String, Vec<Vec<f32>>)> = None;
     let many = meshes.len() > 1;
     for m in meshes {
         let mut w = Vec::new();
         let Ok(mesh) = mesh_repair::build(m.raw.clone(), &mut w) else {
             if !many {
-                return Ok(Some(mesh_repair::build(m.raw, warnings)?));
+                return Ok(Some((mesh_repair::build(m.raw, warnings)?, m.samples)));
             }
             warnings.push(format!(
                 "{}: mesh is not usable as a scalp; skipped",
@@ -757,14 +892,14 @@ fn pick_scalp(
         let d = if n == 0 { 0.0 } else { sum / n as f64 };
         if best.as_ref().is_none_or(|b| d < b.0) {
             warnings.extend(w);
-            best = Some((d, mesh, m.path));
+            best = Some((d, mesh, m.path, m.samples));
         }
     }
-    if let Some((_, mesh, path)) = best {
+    if let Some((_, mesh, path, samples)) = best {
         if many {
             warnings.push(format!("scalp: {path} (the mesh the roots lie closest to)"));
         }
-        return Ok(Some(mesh));
+        return Ok(Some((mesh, samples)));
     }
     Ok(None)
 }
@@ -849,6 +984,41 @@ impl Writer {
     }
 }
 
+impl Writer {
+    /// Time samples of a point attribute written by [`Writer::attr`] (none
+    /// when `samples` is empty).
+    fn samples(
+        &mut self,
+        prim: &sdf::Path,
+        name: &str,
+        times: &[f64],
+        samples: &[Vec<f32>],
+    ) -> Result<(), ReadError> {
+        if samples.is_empty() {
+            return Ok(());
+        }
+        if samples.len() != times.len() {
+            return Err(ReadError::Invalid {
+                what: format!(
+                    "{prim}.{name}: {} time samples for {} time codes",
+                    samples.len(),
+                    times.len()
+                ),
+            });
+        }
+        let p = prim.append_property(name).map_err(usd_error)?;
+        let map = times
+            .iter()
+            .zip(samples)
+            .map(|(&t, s)| (t, vec3f(s)))
+            .collect();
+        if let Some(spec) = self.data.spec_mut(&p) {
+            spec.add(FieldKey::TimeSamples, Value::TimeSamples(map));
+        }
+        Ok(())
+    }
+}
+
 fn vec3f(points: &[f32]) -> Value {
     Value::Vec3fVec(
         points
@@ -881,6 +1051,14 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
             "metersPerUnit",
             Value::Double(doc.meters_per_unit.unwrap_or(0.01)),
         );
+        if let (Some(&a), Some(&b)) = (doc.times.first(), doc.times.last()) {
+            spec.add("startTimeCode", Value::Double(a));
+            spec.add("endTimeCode", Value::Double(b));
+            spec.add(
+                "timeCodesPerSecond",
+                Value::Double(doc.time_codes_per_second.unwrap_or(24.0)),
+            );
+        }
     }
     let scopes: Vec<Scope> = Scope::ALL
         .into_iter()
@@ -940,6 +1118,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
             false,
             None,
         )?;
+        w.samples(&p, "points", &doc.times, &doc.scalp_samples)?;
         w.attr(
             &p,
             "subdivisionScheme",
@@ -1017,6 +1196,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
                 false,
                 None,
             )?;
+            w.samples(&lp, "points", &doc.times, &l.samples)?;
             w.attr(
                 &lp,
                 "type",
