@@ -203,7 +203,7 @@ async function main(argv) {
       const sculpt = blame(v.sculpt, () => GroomDocument.read(sb, basename(v.sculpt)));
       const r = blame(input, () => doc.moved(sculpt, { method, mode, onProgress: bar }));
       out = r.document;
-      summary = `${r.sculpted} sculpted style guide(s) moved ${r.moved} sim guide(s)`;
+      summary = `${r.sculpted} sculpted style guide(s) moved ${r.moved} sim guide(s)${r.frames ? ` on ${r.frames} frames` : ''}`;
     } else if (command === 'render-hairs') {
       out = blame(input, () => doc.withRenderHairs(count, seed, bar));
       const renders = out.info().layers.filter((l) => l.role === 'render');

@@ -292,3 +292,56 @@ test('usage: --help on every command; bad options exit 2 with one line', () => {
     assert.match(r.err, /^tuft: error: .*\(see tuft --help\)\n$/);
   }
 });
+
+test('tuft move --mode post on a time-sampled USD (a cache written by usd-core) writes a time-sampled result', () => {
+  const input = new URL('../fixtures/usd/animated.usda', import.meta.url).pathname;
+  const info = JSON.parse(tuft('info', input, '--json').out);
+  assert.ok(info.warnings.some((w) => /animation: 6 time samples from 1 to 6/.test(w)), info.warnings.join('; '));
+  // The sculpt: the style layer with its tips bent sideways (written by usd-core).
+  const sculpt = join(dir, 'anim-sculpt.usda');
+  execFileSync('python3', ['-c', `
+import sys
+from pxr import Usd, Gf
+stage = Usd.Stage.Open(sys.argv[1])
+attr = stage.GetPrimAtPath('/Groom/face/whiskers_style').GetAttribute('points')
+pts = attr.Get()
+attr.Set([Gf.Vec3f(p[0], p[1], p[2] + (0.04 * (i % 5 - 1) if i % 5 > 1 else 0)) for i, p in enumerate(pts)])
+stage.GetRootLayer().Export(sys.argv[2])
+`, input, sculpt]);
+  const out = join(dir, 'anim-post.usda');
+  const m = tuft('move', input, '--sculpt', sculpt, '--mode', 'post', '-o', out);
+  assert.equal(m.code, 0, m.err);
+  assert.match(m.out, /3 sculpted style guide\(s\) moved \d+ sim guide\(s\) on 6 frames/);
+  const [seen] = usdCore(out);
+  assert.deepEqual(seen.errors, []);
+  assert.deepEqual(seen.timeCodes, [1, 6, 24]);
+  const byPath = Object.fromEntries(seen.prims.map((p) => [p.path, p]));
+  for (const p of ['/Groom/Scalp', '/Groom/face/whiskers', '/Groom/face/whiskers_style']) {
+    assert.equal(byPath[p].timeSamples, 6, p);
+    assert.deepEqual(byPath[p].sampleTimes, [1, 2, 3, 4, 5, 6]);
+  }
+  // The sculpt rides on the cache: the last frame differs from the input's.
+  const [orig] = usdCore(input);
+  const inSim = orig.prims.find((p) => p.path === '/Groom/face/whiskers');
+  assert.ok(Math.abs(byPath['/Groom/face/whiskers'].lastSampleSum - inSim.lastSampleSum) > 0.01);
+  // With no sculpt the result is the cache, exactly.
+  const same = join(dir, 'anim-same.usda');
+  assert.equal(tuft('move', input, '--sculpt', input, '--mode', 'post', '-o', same).code, 0);
+  const [s] = usdCore(same);
+  assert.equal(s.prims.find((p) => p.path === '/Groom/face/whiskers').lastSampleSum, inSim.lastSampleSum);
+  // Pre-simulation mode says why the cache is left out.
+  const pre = tuft('move', input, '--sculpt', sculpt, '--mode', 'pre', '-o', join(dir, 'anim-pre.usda'));
+  assert.equal(pre.code, 0, pre.err);
+  assert.match(pre.out, /warning: pre-simulation mode sets the rest state/);
+  // In the viewer's core: a cache playback of the same file.
+  const doc = GroomDocument.read(readFileSync(input), 'animated.usda');
+  const { groom } = Groom.fromDocument(doc);
+  assert.deepEqual(Array.from(groom.animation.times), [1, 2, 3, 4, 5, 6]);
+  const pb = groom.cachePlayback();
+  assert.equal(pb.isCache, true);
+  assert.equal(pb.frameCount, 6);
+  pb.seek(5);
+  assert.notDeepEqual(pb.points(0), groom.curves(0).points);
+  assert.throws(() => pb.setRest(groom.styleMover()), /simulated elsewhere/);
+  for (const x of [pb, groom, doc]) x.dispose();
+});

@@ -45,3 +45,62 @@ test('bad simulation input is a named Error, not a crash', () => {
   sim.dispose();
   groom.dispose();
 });
+
+test('a playback seeks to the frames that playing gives; post-simulation with no sculpt is the simulation exactly', () => {
+  const groom = Groom.demo({ size: 0.02 });
+  const style = groom.selectStyleGuides(5, 1);
+  assert.ok(style.some((s) => s.length > 0));
+  const mover = groom.styleMover({ mode: 'post' });
+  const pb = groom.playback({ motion: 'head-turn', fps: 24, frames: 30 });
+  assert.equal(pb.frameCount, 30);
+  const played = [];
+  for (let f = 0; f < 30; f++) {
+    pb.seek(f);
+    played.push(pb.points(0));
+    assert.equal(pb.applyTo(mover), 0, `frame ${f}: nothing sculpted`);
+    for (let l = 0; l < groom.layers.length; l++) {
+      if (groom.layers[l].role !== 'sim' || mover.styleCount(l) === 0) continue;
+      assert.deepEqual(mover.moved(l), pb.points(l), `frame ${f}, layer ${l}: the simulation exactly`);
+    }
+  }
+  for (const f of [20, 3, 29, 0, 11]) {
+    pb.seek(f);
+    assert.deepEqual(pb.points(0), played[f], `seek to ${f}`);
+  }
+  // The scalp moves with the head; frame 0 is the rest.
+  pb.seek(0);
+  const rest = groom.scalp().positions;
+  assert.deepEqual(pb.scalp(), rest);
+  pb.seek(15);
+  assert.ok(pb.scalp().some((v, i) => v !== rest[i]));
+  // A sculpt made at a frame (the mover holds frame 29, as last applied)
+  // rides on the motion: the sculpted layer differs from the simulation.
+  const l = groom.layers.findIndex((x, i) => x.role === 'sim' && mover.styleCount(i) > 0);
+  pb.seek(29);
+  const rest0 = mover.styleRest(l, 0);
+  const lifted = rest0.map((v, i) => (i % 3 === 1 && i > 2 ? v + 0.01 * Math.floor(i / 3) : v));
+  mover.setSculpt(l, 0, lifted);
+  assert.ok(pb.applyTo(mover) > 0);
+  const sim = pb.points(l);
+  assert.ok(mover.moved(l).some((v, i) => Math.abs(v - sim[i]) > 1e-3));
+  // Tracking the frame it was made on gives the sculpt back; at rest it is carried along.
+  const back = mover.sculpts(l, Uint32Array.of(0));
+  assert.ok(back.every((v, i) => Math.abs(v - lifted[i]) < 1e-5));
+  mover.atRest(groom);
+  const atRest = mover.sculpts(l, Uint32Array.of(0));
+  const restNow = mover.styleRest(l, 0);
+  assert.ok(atRest.some((v, i) => Math.abs(v - restNow[i]) > 1e-3));
+  assert.deepEqual(restNow, groom.curves(l).points.slice(3 * groom.curves(l).offsets[mover.styleSources(l)[0]], 3 * groom.curves(l).offsets[mover.styleSources(l)[0] + 1]));
+  // Pre-simulation: the mover's output is the rest the solver starts from.
+  const pre = groom.styleMover({ mode: 'pre' });
+  pre.setSculpt(l, 0, lifted);
+  pre.apply(l);
+  pb.setRest(pre);
+  assert.equal(pb.frame, 0);
+  assert.deepEqual(pb.points(l), pre.moved(l));
+  assert.equal(pb.applyTo(pre), 0, 'a pre-simulation mover is left as it is');
+  assert.throws(() => pb.seek(-1), /frame -1 is not a whole number/);
+  assert.throws(() => groom.cachePlayback(), /no animation/);
+  assert.throws(() => groom.playback({ motion: 'head-turn', fps: 5 }), /frame rate = 5 is outside \[10, 480\]/);
+  for (const x of [pb, mover, pre, groom]) x.dispose();
+});

@@ -26,6 +26,14 @@ def inspect(path):
             if a and a.HasAuthoredValue():
                 entry[name] = a.Get()
         points = None
+        pa = prim.GetAttribute("points")
+        if pa and pa.GetNumTimeSamples():
+            times = pa.GetTimeSamples()
+            entry["timeSamples"] = len(times)
+            entry["sampleTimes"] = list(times)
+            # The last sample's points, as the checksum below.
+            last = pa.Get(times[-1])
+            entry["lastSampleSum"] = float(sum(p[0] + 2 * p[1] + 3 * p[2] for p in last))
         if prim.IsA(UsdGeom.Mesh):
             mesh = UsdGeom.Mesh(prim)
             entry["faces"] = len(mesh.GetFaceVertexCountsAttr().Get())
@@ -53,6 +61,7 @@ def inspect(path):
         "file": path,
         "defaultPrim": str(default.GetPath()) if default else None,
         "upAxis": UsdGeom.GetStageUpAxis(stage),
+        "timeCodes": [stage.GetStartTimeCode(), stage.GetEndTimeCode(), stage.GetTimeCodesPerSecond()],
         "errors": errors,
         "prims": prims,
     }

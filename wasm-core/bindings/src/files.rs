@@ -165,6 +165,7 @@ impl WasmDocument {
             doc: Some(WasmDocument { inner: doc }),
             sculpted: report.sculpted,
             moved: report.moved,
+            frames: report.frames,
         })
     }
 
@@ -199,6 +200,7 @@ impl WasmDocument {
             groom: Some(WasmGroom {
                 inner: loaded.groom,
                 style_guides: loaded.style_guides,
+                animation: loaded.animation,
             }),
             warnings: warnings_json(&warnings),
         })
@@ -215,6 +217,9 @@ pub struct WasmMoveResult {
     /// Sim guides whose points changed.
     #[wasm_bindgen(readonly)]
     pub moved: usize,
+    /// Time samples written (post-simulation mode on an animated groom).
+    #[wasm_bindgen(readonly)]
+    pub frames: usize,
 }
 
 #[wasm_bindgen]

@@ -155,6 +155,8 @@ pub(crate) fn mover_options(method: &str, mode: &str) -> Result<MoverOptions, Js
 pub struct WasmGroom {
     pub(crate) inner: Groom,
     pub(crate) style_guides: Vec<Vec<u32>>,
+    /// A file's animation (time-sampled scalp and curves); empty when still.
+    pub(crate) animation: tuft_core::io::document::GroomAnimation,
 }
 
 /// Generates the built-in demo creature at `size` ∈ (0, 1] of production scale.
@@ -174,6 +176,7 @@ pub fn demo_groom(
     Ok(WasmGroom {
         inner,
         style_guides,
+        animation: Default::default(),
     })
 }
 
@@ -511,8 +514,9 @@ impl WasmSculptStep {
 #[wasm_bindgen]
 pub struct WasmStyleMover {
     pub(crate) mover: StyleMover,
-    offsets: Vec<Vec<u32>>,
-    current: Vec<Vec<f32>>,
+    pub(crate) offsets: Vec<Vec<u32>>,
+    /// The sim guides the sculpt applies to: the rest, or a simulated frame.
+    pub(crate) current: Vec<Vec<f32>>,
     pub(crate) out: Vec<Vec<f32>>,
 }
 
@@ -582,6 +586,32 @@ impl WasmStyleMover {
         .map_err(err)?;
         Ok(self.out[layer].clone())
     }
+    /// Back to the rest pose after a playback: the sim guides are the
+    /// groom's again (post-simulation: the style guides track them) and
+    /// every layer is moved.
+    #[wasm_bindgen(js_name = atRest)]
+    pub fn at_rest(&mut self, groom: &WasmGroom) -> Result<(), JsError> {
+        for (li, layer) in groom.inner.layers.iter().enumerate() {
+            let Some(cur) = self.current.get_mut(li) else {
+                continue;
+            };
+            cur.clear();
+            cur.extend_from_slice(layer.curves.points());
+            match self.mover.layers[li].as_mut() {
+                Some(lm) => {
+                    if self.mover.options.mode == tuft_core::style_mover::Mode::Post {
+                        lm.track(&self.current[li], &self.offsets[li], None)
+                            .map_err(err)?;
+                    }
+                    lm.apply(&self.offsets[li], &self.current[li], &mut self.out[li])
+                        .map_err(err)?;
+                }
+                None => self.out[li].clone_from(&self.current[li]),
+            }
+        }
+        Ok(())
+    }
+
     /// Moves only the given sim guides of `layer` (the rest keep their last result).
     #[wasm_bindgen(js_name = applyRows)]
     pub fn apply_rows(&mut self, layer: usize, rows: &[u32]) -> Result<(), JsError> {

@@ -1,10 +1,13 @@
 //! Bindings for the strand simulation: a groom's sim layers under a named
 //! scalp motion. Thin: argument checks and conversions, then the core.
 
-use crate::{err, WasmGroom};
+use crate::{err, WasmGroom, WasmStyleMover};
+use tuft_core::groom::Role;
+use tuft_core::io::document::GroomAnimation;
 use tuft_core::motion::MotionKind;
 use tuft_core::sim::SimParams;
-use tuft_core::simulation::GroomSim;
+use tuft_core::simulation::{self, GroomSim, SimTimeline};
+use tuft_core::style_mover::Mode;
 use wasm_bindgen::prelude::*;
 
 /// The simulation of a groom's sim guides (see `tuft_core::simulation`).
@@ -103,5 +106,236 @@ impl WasmGroomSim {
             .iter()
             .map(|l| l.sim.max_length_error())
             .fold(0.0, f32::max)
+    }
+}
+
+/// Where a playback's frames come from.
+enum Source {
+    /// Tuft's own solver under a named motion.
+    Sim(Box<SimTimeline>),
+    /// The file's time samples (a simulation cache from another tool).
+    Cache { frame: usize },
+}
+
+/// Frames of a groom's sim guides over time, from the solver or from the
+/// file's animation, and the styling of each frame (post-simulation mode).
+#[wasm_bindgen]
+pub struct WasmPlayback {
+    source: Source,
+    frames: usize,
+    fps: f32,
+}
+
+#[wasm_bindgen]
+impl WasmGroom {
+    /// A playback of the solver: `frames` frames of the motion named
+    /// `motion` at `fps`, with `params` as for `simulation`.
+    pub fn playback(
+        &self,
+        motion_name: &str,
+        fps: f32,
+        frames: usize,
+        params: &[f32],
+    ) -> Result<WasmPlayback, JsError> {
+        let p = params_from(params)?;
+        let sim = GroomSim::new(&self.inner, p).map_err(err)?;
+        let t = SimTimeline::new(sim, motion(motion_name)?, fps, frames).map_err(err)?;
+        Ok(WasmPlayback {
+            source: Source::Sim(Box::new(t)),
+            frames,
+            fps,
+        })
+    }
+
+    /// A playback of the file's time samples (error when it has none).
+    #[wasm_bindgen(js_name = cachePlayback)]
+    pub fn cache_playback(&self) -> Result<WasmPlayback, JsError> {
+        if self.animation.is_empty() {
+            return Err(JsError::new(
+                "this groom has no animation (a USD file with time-sampled points plays back)",
+            ));
+        }
+        Ok(WasmPlayback {
+            source: Source::Cache { frame: 0 },
+            frames: self.animation.frames(),
+            fps: self.animation.fps as f32,
+        })
+    }
+
+    /// Frames of the file's animation (0 when still).
+    #[wasm_bindgen(getter, js_name = animationFrames)]
+    pub fn animation_frames(&self) -> usize {
+        self.animation.frames()
+    }
+    /// Time codes per second of the file's animation.
+    #[wasm_bindgen(getter, js_name = animationFps)]
+    pub fn animation_fps(&self) -> f64 {
+        self.animation.fps
+    }
+    /// Time codes of the file's animation.
+    #[wasm_bindgen(js_name = animationTimes)]
+    pub fn animation_times(&self) -> Vec<f64> {
+        self.animation.times.clone()
+    }
+}
+
+fn anim(g: &WasmGroom) -> &GroomAnimation {
+    &g.animation
+}
+
+#[wasm_bindgen]
+impl WasmPlayback {
+    #[wasm_bindgen(getter)]
+    pub fn frame(&self) -> usize {
+        match &self.source {
+            Source::Sim(t) => t.frame(),
+            Source::Cache { frame } => *frame,
+        }
+    }
+    #[wasm_bindgen(getter, js_name = frameCount)]
+    pub fn frame_count(&self) -> usize {
+        self.frames
+    }
+    #[wasm_bindgen(getter)]
+    pub fn fps(&self) -> f32 {
+        self.fps
+    }
+    /// Whether the frames come from the file rather than the solver.
+    #[wasm_bindgen(getter, js_name = isCache)]
+    pub fn is_cache(&self) -> bool {
+        matches!(self.source, Source::Cache { .. })
+    }
+
+    /// Goes to `frame` (clamped); returns the solver steps it took.
+    pub fn seek(&mut self, frame: usize) -> Result<usize, JsError> {
+        match &mut self.source {
+            Source::Sim(t) => t.seek(frame).map_err(err),
+            Source::Cache { frame: f } => {
+                *f = frame.min(self.frames - 1);
+                Ok(0)
+            }
+        }
+    }
+
+    /// The sim guides of groom layer `layer` at the current frame (the
+    /// rest for layers that do not move).
+    pub fn points(&self, groom: &WasmGroom, layer: usize) -> Result<Vec<f32>, JsError> {
+        let l = groom.inner.layer(layer).map_err(err)?;
+        Ok(match &self.source {
+            Source::Sim(t) => match t.sim().layers.iter().find(|s| s.layer == layer) {
+                Some(s) => s.sim.points(),
+                None => l.curves.points().to_vec(),
+            },
+            Source::Cache { frame } => anim(groom)
+                .layer_points(layer, *frame, l.curves.points())
+                .to_vec(),
+        })
+    }
+
+    /// The scalp's positions at the current frame.
+    pub fn scalp(&self, groom: &WasmGroom) -> Vec<f32> {
+        match &self.source {
+            Source::Sim(t) => {
+                let (h, b) = t.transforms();
+                t.sim().pose_scalp(&groom.inner.scalp, &h, &b)
+            }
+            Source::Cache { frame } => anim(groom)
+                .scalp
+                .get(*frame)
+                .cloned()
+                .unwrap_or_else(|| groom.inner.scalp.positions().to_vec()),
+        }
+    }
+
+    /// Pre-simulation mode: the mover's current output (the sculpted sim
+    /// guides at rest) becomes the rest the solver runs from; back to frame 0.
+    #[wasm_bindgen(js_name = setRest)]
+    pub fn set_rest(&mut self, mover: &WasmStyleMover) -> Result<(), JsError> {
+        match &mut self.source {
+            Source::Sim(t) => t.set_rest_points(&mover.out).map_err(err),
+            Source::Cache { .. } => Err(JsError::new(
+                "a file's animation was simulated elsewhere: pre-simulation styling needs Tuft's solver",
+            )),
+        }
+    }
+
+    /// Sets the solver parameters of simulated layer `i` (8 values as for
+    /// `simulation`) and starts over at frame 0.
+    #[wasm_bindgen(js_name = setParams)]
+    pub fn set_params(&mut self, i: usize, params: &[f32]) -> Result<(), JsError> {
+        let p = params_from(params)?;
+        match &mut self.source {
+            Source::Sim(t) => t.set_params(i, p).map_err(err),
+            Source::Cache { .. } => {
+                Err(JsError::new("a file's animation has no solver parameters"))
+            }
+        }
+    }
+
+    /// Post-simulation mode: puts the current frame into `mover`: its sim
+    /// guides become this frame's, the style guides track them and the
+    /// sculpt is reapplied on top. Read the result with `mover.moved(layer)`;
+    /// brushing afterwards edits this frame. Returns the sim guides the
+    /// sculpt moved. (A pre-simulation mover is left as it is: its output is
+    /// the rest the solver runs from, and the frames are `points`.)
+    #[wasm_bindgen(js_name = applyTo)]
+    pub fn apply_to(
+        &self,
+        groom: &WasmGroom,
+        mover: &mut WasmStyleMover,
+    ) -> Result<usize, JsError> {
+        let posed = match &self.source {
+            Source::Cache { frame } => match anim(groom).scalp.get(*frame) {
+                Some(p) => Some(simulation::posed_scalp(&groom.inner.scalp, p).map_err(err)?),
+                None => None,
+            },
+            Source::Sim(_) => None,
+        };
+        let transforms = match &self.source {
+            Source::Sim(t) => Some(t.transforms()),
+            Source::Cache { .. } => None,
+        };
+        if mover.mover.options.mode != Mode::Post {
+            return Ok(0);
+        }
+        let mut moved = 0;
+        for (li, layer) in groom.inner.layers.iter().enumerate() {
+            if layer.role != Role::Sim {
+                continue;
+            }
+            let current = self.points(groom, li)?;
+            match mover.mover.layers[li].as_mut() {
+                Some(lm) => {
+                    let frames = match (&self.source, &transforms) {
+                        (Source::Sim(t), Some((h, b))) => {
+                            let i = t.sim().layers.iter().position(|s| s.layer == li);
+                            i.and_then(|i| {
+                                simulation::rotate_frames(
+                                    lm.rest_frames(),
+                                    t.sim().layer_transform(i, h, b).rotation,
+                                )
+                            })
+                        }
+                        _ => posed
+                            .as_ref()
+                            .map(|m| simulation::posed_root_frames(m, &layer.roots)),
+                    };
+                    let mut out = vec![0.0; current.len()];
+                    moved += lm
+                        .post_frame(
+                            &current,
+                            layer.curves.offsets(),
+                            frames.as_deref(),
+                            &mut out,
+                        )
+                        .map_err(err)?
+                        .len();
+                    mover.out[li] = out;
+                }
+                None => mover.out[li].clone_from(&current),
+            }
+            mover.current[li] = current;
+        }
+        Ok(moved)
     }
 }

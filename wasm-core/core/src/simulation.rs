@@ -371,6 +371,30 @@ impl SimTimeline {
         self.sim.transforms(self.kind, self.time(self.frame))
     }
 
+    /// Pre-simulation: makes `points` (per groom layer) the rest every sim
+    /// layer runs from, and starts over at frame 0.
+    pub fn set_rest_points(&mut self, points: &[Vec<f32>]) -> Result<(), SimError> {
+        let mut start = self.snapshots[0].1.clone();
+        start.set_rest_points(points)?;
+        self.sim = start.clone();
+        self.snapshots = vec![(0, start)];
+        self.frame = 0;
+        Ok(())
+    }
+
+    /// Sets a layer's solver parameters and starts over at frame 0.
+    pub fn set_params(&mut self, layer: usize, params: SimParams) -> Result<(), SimError> {
+        params.validate()?;
+        let mut start = self.snapshots[0].1.clone();
+        if let Some(l) = start.layers.get_mut(layer) {
+            l.sim.params = params;
+        }
+        self.sim = start.clone();
+        self.snapshots = vec![(0, start)];
+        self.frame = 0;
+        Ok(())
+    }
+
     /// Goes to frame `f` (clamped to the range); returns the steps it took.
     pub fn seek(&mut self, f: usize) -> Result<usize, SimError> {
         let f = f.min(self.frames - 1);

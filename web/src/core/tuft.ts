@@ -13,6 +13,7 @@ import init, {
   WasmGroom,
   WasmStyleMover,
   WasmGroomSim,
+  WasmPlayback,
 } from './pkg/tuft_wasm.js';
 
 export type Scope = 'head' | 'eye' | 'face' | 'body';
@@ -155,6 +156,11 @@ export class Groom {
     return new Groom(demoGroom(options.size ?? 1, options.seed ?? 2022, options.onProgress));
   }
 
+  /** @internal The wasm handle (for playbacks). */
+  get wasm(): WasmGroom {
+    return this.#g;
+  }
+
   get #g(): WasmGroom {
     if (!this.#inner) throw new Error('tuft: this groom has been disposed');
     return this.#inner;
@@ -278,6 +284,26 @@ export class Groom {
     return new GroomSimulation(this.#g.simulation(params ? simParamsArray(params) : new Float32Array(0)));
   }
 
+  /**
+   * A playback of Tuft's solver: `frames` frames of `motion` at `fps`
+   * (frame 0 is the rest), seekable in any order with the same result.
+   */
+  playback(options: { motion: MotionName; fps?: number; frames?: number; params?: SimParams }): Playback {
+    const fps = options.fps ?? 24;
+    const frames = options.frames ?? Math.round(fps * 2);
+    return new Playback(this, this.#g.playback(options.motion, fps, frames, options.params ? simParamsArray(options.params) : new Float32Array(0)));
+  }
+
+  /** A playback of the file's time samples (a simulation cache from another tool); throws when it has none. */
+  cachePlayback(): Playback {
+    return new Playback(this, this.#g.cachePlayback());
+  }
+
+  /** The file's animation: its time codes and their rate (no times when still). */
+  get animation(): { times: Float64Array; fps: number } {
+    return { times: Float64Array.from(this.#g.animationTimes()), fps: this.#g.animationFps };
+  }
+
   dispose(): void {
     this.#inner?.free();
     this.#inner = null;
@@ -355,6 +381,74 @@ export class GroomSimulation {
   }
 }
 
+/**
+ * Frames of a groom's sim guides over time, from the solver or from the
+ * file's time samples. Call `dispose()` when done.
+ */
+export class Playback {
+  #inner: WasmPlayback | null;
+
+  /** @internal Made by {@link Groom.playback} and {@link Groom.cachePlayback}. */
+  constructor(
+    readonly groom: Groom,
+    inner: WasmPlayback,
+  ) {
+    this.#inner = inner;
+  }
+
+  get #p(): WasmPlayback {
+    if (!this.#inner) throw new Error('tuft: this playback has been disposed');
+    return this.#inner;
+  }
+
+  get frame(): number {
+    return this.#p.frame;
+  }
+  get frameCount(): number {
+    return this.#p.frameCount;
+  }
+  get fps(): number {
+    return this.#p.fps;
+  }
+  /** Whether the frames are the file's (not Tuft's solver). */
+  get isCache(): boolean {
+    return this.#p.isCache;
+  }
+  /** Goes to `frame` (clamped to the range); returns the solver steps it took. */
+  seek(frame: number): number {
+    if (!Number.isInteger(frame) || frame < 0) throw new Error(`frame ${frame} is not a whole number ≥ 0`);
+    return this.#p.seek(frame);
+  }
+  /** Sim guides of groom layer `layer` at this frame (xyz, the layer's layout). */
+  points(layer: number): Float32Array {
+    return this.#p.points(this.groom.wasm, layer);
+  }
+  /** The scalp's positions at this frame. */
+  scalp(): Float32Array {
+    return this.#p.scalp(this.groom.wasm);
+  }
+  /** Pre-simulation: the mover's output becomes the rest the solver runs from (back to frame 0). */
+  setRest(mover: StyleMover): void {
+    this.#p.setRest(mover.wasm);
+  }
+  /** Solver parameters of simulated layer `i`; back to frame 0. */
+  setParams(i: number, p: SimParams): void {
+    this.#p.setParams(i, simParamsArray(p));
+  }
+  /**
+   * Post-simulation: the style guides track this frame's sim guides and the
+   * sculpt rides on them; read the result with `mover.moved(layer)`.
+   * Returns the sim guides the sculpt moved (0 for a pre-simulation mover).
+   */
+  applyTo(mover: StyleMover): number {
+    return this.#p.applyTo(this.groom.wasm, mover.wasm);
+  }
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
+
 export type BrushKind = 'comb' | 'grow' | 'puff' | 'smooth' | 'rotate';
 
 /** One screen-space brush step (pixels, y down, origin top left of the viewport). */
@@ -422,6 +516,10 @@ export class StyleMover {
   /** Moves every sim guide of `layer`; returns their points (xyz, the layer's curve layout). */
   apply(layer: number): Float32Array {
     return this.#m.apply(layer);
+  }
+  /** Back to the rest pose after a playback (every layer moved again). */
+  atRest(groom: Groom): void {
+    this.#m.atRest(groom.wasm);
   }
   /** Moves only `rows` of `layer` (for a brush step); read the result with `moved`. */
   applyRows(layer: number, rows: Uint32Array): void {
@@ -527,10 +625,10 @@ export class GroomDocument {
   moved(
     sculpt: GroomDocument,
     options: { method?: MoverMethod | 'kernel'; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {},
-  ): { document: GroomDocument; sculpted: number; moved: number } {
+  ): { document: GroomDocument; sculpted: number; moved: number; frames: number } {
     const r = this.wasm.moved(sculpt.wasm, options.method ?? 'mover', options.mode ?? 'pre', options.onProgress);
     try {
-      return { document: new GroomDocument(r.takeDocument()), sculpted: r.sculpted, moved: r.moved };
+      return { document: new GroomDocument(r.takeDocument()), sculpted: r.sculpted, moved: r.moved, frames: r.frames };
     } finally {
       r.free();
     }
