@@ -9,7 +9,8 @@ import * as THREE from 'three';
 import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope } from './core/tuft.js';
 import type { Change, StyleState } from './core/session.js';
 import { CoreClient } from './worker/CoreClient.js';
-import type { EditOp, EditReply, FileBytes, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
+import type { EditOp, EditReply, FileBytes, FrameReply, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
+import { Timeline, type TimelineSource, type TimelineState } from './ui/Timeline.js';
 import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp.js';
 import { ProgressBar } from './ui/ProgressBar.js';
 import { StatsReadout, type StatsValues } from './ui/StatsReadout.js';
@@ -46,7 +47,7 @@ export interface AppOptions {
   panels?: Partial<Record<PanelName, boolean>>;
 }
 
-export type PanelName = 'picker' | 'tools' | 'settings' | 'stats';
+export type PanelName = 'picker' | 'tools' | 'settings' | 'stats' | 'timeline';
 
 /** Where the app sends its DOM events and listens for keyboard shortcuts. */
 export interface AppEnvironment {
@@ -207,7 +208,31 @@ export interface TuftApi {
   open(files: (File | FileBytes)[]): Promise<void>;
   /** The groom on show, with its style guides and moved sim guides, as USD bytes. */
   exportUsd(encoding?: 'usda' | 'usdz'): Promise<Uint8Array>;
+  /**
+   * The timeline: choose what plays (a demo motion run by the solver in the
+   * worker, or "file" for the groom's own time samples), go to a frame
+   * (drawn when it resolves), play, pause, set the frame range, and go back
+   * to the rest pose. In post-simulation mode each frame carries the sculpt.
+   */
+  timeline: {
+    state(): TimelineState;
+    setSource(source: TimelineSource): Promise<FrameInfo>;
+    seek(frame: number): Promise<FrameInfo>;
+    play(): Promise<void>;
+    pause(): void;
+    rest(): Promise<void>;
+  };
 }
+
+/** A frame the timeline drew: its index, the solver steps and core time it took. */
+export interface FrameInfo {
+  frame: number;
+  frameCount: number;
+  steps: number;
+  ms: number;
+}
+
+const frameInfo = (f: FrameReply): FrameInfo => ({ frame: f.frame, frameCount: f.frameCount, steps: f.steps, ms: f.ms });
 
 /** Extensions of files that can only be a scalp. */
 const MESH_EXTENSIONS = ['obj', 'ply', 'tfxmesh', ...GLTF_EXTENSIONS];
@@ -279,6 +304,10 @@ export class App {
   readonly #toolButtons = new Map<Tool, HTMLButtonElement>();
   #undoButton!: HTMLButtonElement;
   #redoButton!: HTMLButtonElement;
+  readonly #timeline: Timeline;
+  /** The scalp's rest positions and normals (restored after a playback). */
+  #scalpRest: { positions: Float32Array; normals: Float32Array } | null = null;
+  #allRows: Uint32Array[] = [];
 
   readonly #events: EventTarget;
   /** Undoes every listener on the page or the host (dispose). */
@@ -316,6 +345,19 @@ export class App {
       brushRadius: () => this.#brush.radius,
     });
     this.#buildToolbar(root);
+    this.#timeline = new Timeline(
+      root,
+      {
+        start: async (source) => this.#drawFrame(await this.#playback(() => this.#core.playback({ op: 'start', source }))),
+        seek: async (frame) => this.#drawFrame(await this.#playback(() => this.#core.playback({ op: 'seek', frame }))),
+        stop: async () => {
+          const r = await this.#playback(() => this.#core.stopPlayback());
+          this.#restoreScalp();
+          this.#applyChange(r.change);
+        },
+      },
+      (e) => this.#showError(`Playback failed: ${message(e)}`),
+    );
     this.#gui = this.#buildPanel();
     // A narrow embed starts with the settings folded, so the groom is visible.
     if (root.clientWidth > 0 && root.clientWidth <= 960) this.#gui.close();
@@ -355,6 +397,7 @@ export class App {
     this.#disposed = true;
     for (const f of this.#cleanup.splice(0)) f();
     this.#gui.destroy();
+    this.#timeline.dispose();
     this.#panel?.root.remove();
     this.viewport.dispose();
     this.#core.dispose();
@@ -527,6 +570,9 @@ export class App {
     this.#styleSources = g.styleGuides.map((s) => Uint32Array.from(s));
     const name = this.#root.querySelector('.tuft-groom-name');
     if (name) name.textContent = g.source;
+    this.#timeline.reset(g.animation.frames, g.animation.fps);
+    this.#scalpRest = { positions: g.scalp.positions.slice(), normals: g.scalp.normals.slice() };
+    this.#allRows = g.curves.map((c) => Uint32Array.from({ length: c.offsets.length - 1 }, (_, i) => i));
     const d = this.viewport.setGroom(g);
     d.renderHairs.setFraction(this.#lod.fraction);
     d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
@@ -864,6 +910,10 @@ export class App {
       if (r.change.layers.length || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo') this.#scheduleAutosave();
       return r;
     };
+    // Pre-simulation sculpts set the rest the simulation runs from, so they
+    // are made at rest; a new mover (method, mode, style guides) starts at rest too.
+    const atRestOnly = op.op === 'setMethod' || op.op === 'regenerate' || (this.#history?.mode === 'pre' && op.op !== 'state');
+    if (atRestOnly && this.#timeline.posed) void this.#timeline.rest();
     const p = this.#editChain.then(run, run);
     this.#editChain = p.catch(() => {});
     return p.catch((e) => {
@@ -871,6 +921,39 @@ export class App {
       this.#showError(`Could not ${op.op.replace(/([A-Z])/g, ' $1').toLowerCase()}: ${message(e)}`);
       throw e;
     });
+  }
+
+  /** Runs a playback request in order with the edits. */
+  #playback<T>(f: () => Promise<T>): Promise<T> {
+    if (this.#disposed) return Promise.reject(new Error('this Tuft view was removed (disposed)'));
+    const p = this.#editChain.then(f, f);
+    this.#editChain = p.catch(() => {});
+    return p;
+  }
+
+  /** Draws a playback frame: every sim layer's guides (render hairs follow), its style guides, the posed scalp. */
+  #drawFrame(f: FrameReply): FrameReply {
+    const d = this.viewport.groom;
+    const g = this.#payload;
+    if (!d || !g) return f;
+    for (const l of f.layers) {
+      d.simGuides.updateRows(l.layer, this.#allRows[l.layer], l.points);
+      d.textures.updateGuides(l.layer, this.#allRows[l.layer], l.points, g.curves[l.layer].offsets);
+      d.textures.updateRootNormals(l.layer, l.rootNormals);
+      d.styleGuides.setLayer(l.layer, l.styleSources, l.stylePoints, this.#model?.selected('styleGuides', l.layer) ?? []);
+    }
+    d.scalp.setPositions(f.scalp, f.scalpNormals);
+    d.textures.updateScalp(f.scalp, f.scalpNormals);
+    this.viewport.requestRender();
+    return f;
+  }
+
+  #restoreScalp(): void {
+    const d = this.viewport.groom;
+    if (!d || !this.#scalpRest) return;
+    d.scalp.setPositions(this.#scalpRest.positions, this.#scalpRest.normals);
+    d.textures.updateScalp(this.#scalpRest.positions, this.#scalpRest.normals);
+    this.#payload?.curves.forEach((c, l) => d.textures.updateRootNormals(l, c.rootNormals));
   }
 
   #applyChange(c: Change): void {
@@ -1268,6 +1351,14 @@ export class App {
         const f = await this.#core.exportUsd(encoding);
         this.#savedRevision = this.#history?.revision ?? 0;
         return f.bytes;
+      },
+      timeline: {
+        state: () => this.#timeline.state,
+        setSource: async (s) => frameInfo(await this.#timeline.setSource(s)),
+        seek: async (f) => frameInfo(await this.#timeline.seek(f)),
+        play: () => this.#timeline.play(),
+        pause: () => this.#timeline.pause(),
+        rest: () => this.#timeline.rest(),
       },
     };
   }

@@ -232,6 +232,60 @@ impl WasmPlayback {
         })
     }
 
+    /// Root normals (xyz per curve) of groom layer `layer` at the current
+    /// frame: the rest normals turned with the layer's transform (solver),
+    /// or the posed scalp's (a file's animation).
+    #[wasm_bindgen(js_name = rootNormals)]
+    pub fn root_normals(&self, groom: &WasmGroom, layer: usize) -> Result<Vec<f32>, JsError> {
+        let l = groom.inner.layer(layer).map_err(err)?;
+        let scalp = &groom.inner.scalp;
+        let posed = match &self.source {
+            Source::Cache { frame } => match anim(groom).scalp.get(*frame) {
+                Some(p) => Some(simulation::posed_scalp(scalp, p).map_err(err)?),
+                None => None,
+            },
+            Source::Sim(_) => None,
+        };
+        let rotation = match &self.source {
+            Source::Sim(t) => {
+                let (h, b) = t.transforms();
+                let r = if tuft_core::motion::follows_head(l.scope) {
+                    h
+                } else {
+                    b
+                };
+                Some(glam::DQuat::from_xyzw(
+                    r.rotation.x as f64,
+                    r.rotation.y as f64,
+                    r.rotation.z as f64,
+                    r.rotation.w as f64,
+                ))
+            }
+            Source::Cache { .. } => None,
+        };
+        let mut out = tuft_core::render_hairs::root_normals_on(posed.as_ref().unwrap_or(scalp), l);
+        if let Some(q) = rotation {
+            let q = q.normalize();
+            for n in out.chunks_exact_mut(3) {
+                let r = q * glam::DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+                n.copy_from_slice(&[r.x as f32, r.y as f32, r.z as f32]);
+            }
+        }
+        Ok(out)
+    }
+
+    /// The scalp's vertex normals at the current frame (as the core computes them).
+    #[wasm_bindgen(js_name = scalpNormals)]
+    pub fn scalp_normals(&self, groom: &WasmGroom) -> Result<Vec<f32>, JsError> {
+        if self.frame() == 0 && !self.is_cache() {
+            return Ok(groom.inner.scalp.vertex_normals_f32());
+        }
+        let p = self.scalp(groom);
+        Ok(simulation::posed_scalp(&groom.inner.scalp, &p)
+            .map_err(err)?
+            .vertex_normals_f32())
+    }
+
     /// The scalp's positions at the current frame.
     pub fn scalp(&self, groom: &WasmGroom) -> Vec<f32> {
         match &self.source {

@@ -199,17 +199,22 @@ pub fn build(
 /// Per-guide root normals (interpolated vertex normals at the root binding),
 /// xyz interleaved, for the shader's `Q(n_guide → n_hair)`.
 pub fn guide_root_normals(groom: &Groom, layer: usize) -> Result<Vec<f32>, GroomError> {
-    let l = groom.layer(layer)?;
+    Ok(root_normals_on(&groom.scalp, groom.layer(layer)?))
+}
+
+/// Root normals (xyz per curve) of a layer on `scalp` (the groom's, or a
+/// posed copy of it).
+pub fn root_normals_on(scalp: &crate::PolyMesh, l: &crate::groom::Layer) -> Vec<f32> {
     let mut out = Vec::with_capacity(3 * l.roots.len());
     for c in 0..l.roots.len() {
-        let n = groom.scalp.triangle_normal(
+        let n = scalp.triangle_normal(
             l.roots.triangle[c] as usize,
             l.roots.uv[2 * c] as f64,
             l.roots.uv[2 * c + 1] as f64,
         );
         out.extend([n.x as f32, n.y as f32, n.z as f32]);
     }
-    Ok(out)
+    out
 }
 
 /// Explicit render-hair curves on the CPU, the same blend the viewport's

@@ -398,13 +398,14 @@ impl SimTimeline {
     /// Goes to frame `f` (clamped to the range); returns the steps it took.
     pub fn seek(&mut self, f: usize) -> Result<usize, SimError> {
         let f = f.min(self.frames - 1);
-        if f < self.frame || f - self.frame > self.every {
-            let (k, s) = self
-                .snapshots
-                .iter()
-                .rev()
-                .find(|(k, _)| *k <= f)
-                .expect("frame 0 is always kept");
+        // The nearest kept state at or before `f`: a snapshot, or where we are.
+        let (k, s) = self
+            .snapshots
+            .iter()
+            .rev()
+            .find(|(k, _)| *k <= f)
+            .expect("frame 0 is always kept");
+        if f < self.frame || *k > self.frame {
             self.frame = *k;
             self.sim = s.clone();
         }

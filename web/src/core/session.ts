@@ -144,6 +144,11 @@ export class SculptSession {
     };
   }
 
+  /** Every layer's moved sim guides and style guides (to redraw all). */
+  fullChange(styleSetsChanged = false): Change {
+    return this.#fullChange(styleSetsChanged);
+  }
+
   #fullChange(styleSetsChanged: boolean): Change {
     const layers: LayerChange[] = [];
     for (let l = 0; l < this.#layerCount(); l++) {

@@ -427,6 +427,14 @@ export class Playback {
   scalp(): Float32Array {
     return this.#p.scalp(this.groom.wasm);
   }
+  /** The scalp's vertex normals at this frame. */
+  scalpNormals(): Float32Array {
+    return this.#p.scalpNormals(this.groom.wasm);
+  }
+  /** Root normals (xyz per curve) of groom layer `layer` at this frame. */
+  rootNormals(layer: number): Float32Array {
+    return this.#p.rootNormals(this.groom.wasm, layer);
+  }
   /** Pre-simulation: the mover's output becomes the rest the solver runs from (back to frame 0). */
   setRest(mover: StyleMover): void {
     this.#p.setRest(mover.wasm);

@@ -9,7 +9,7 @@ const KIND_TOKENS: Record<string, DrawableKind> = {
   'sim-guides': 'simGuides',
   'style-guides': 'styleGuides',
 };
-const PANELS: PanelName[] = ['picker', 'tools', 'settings', 'stats'];
+const PANELS: PanelName[] = ['picker', 'tools', 'settings', 'stats', 'timeline'];
 /** Attributes that need a fresh groom when they change. */
 const RELOAD = ['src', 'scalp-src', 'size', 'seed', 'hairs', 'style-percent', 'autosave', 'panels'];
 
@@ -40,7 +40,7 @@ const Base = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement) as ty
  * Attributes: `src` and `scalp-src` (groom and scalp URLs; the demo creature
  * without `src`), `visible` (the kinds shown: `scalp render-hairs sim-guides
  * style-guides`), `lod` (fraction of render hairs drawn), `points-per-hair`,
- * `panels` (`picker tools settings stats`, or `none`), `size`, `seed`,
+ * `panels` (`picker tools settings stats timeline`, or `none`), `size`, `seed`,
  * `hairs`, `style-percent` (the demo), `autosave` (restore and keep an
  * IndexedDB autosave), `confirm-leave` (warn before leaving with unexported
  * edits), `allowed-origins` (turns on the postMessage API for these exact

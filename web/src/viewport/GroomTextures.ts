@@ -114,6 +114,35 @@ export class GroomTextures {
     if (rows.length) this.guidePoints.needsUpdate = true;
   }
 
+  /** Root normals of a layer's guides (a playback frame turns them; the blend rotates offsets by them). */
+  updateRootNormals(layer: number, normals: Float32Array): void {
+    const data = this.guideInfo.image.data as Float32Array;
+    const base = this.layerBase[layer];
+    for (let k = 0; k < normals.length / 3; k++) {
+      const i = 4 * (base + k);
+      data[i] = normals[3 * k];
+      data[i + 1] = normals[3 * k + 1];
+      data[i + 2] = normals[3 * k + 2];
+    }
+    this.guideInfo.needsUpdate = true;
+  }
+
+  /** Moves the scalp the render-hair roots grow from (a playback frame). */
+  updateScalp(positions: Float32Array, normals: Float32Array): void {
+    for (const [t, v] of [
+      [this.scalpPositions, positions],
+      [this.scalpNormals, normals],
+    ] as const) {
+      const data = t.image.data as Float32Array;
+      for (let i = 0; i < v.length / 3; i++) {
+        data[4 * i] = v[3 * i];
+        data[4 * i + 1] = v[3 * i + 1];
+        data[4 * i + 2] = v[3 * i + 2];
+      }
+      t.needsUpdate = true;
+    }
+  }
+
   /** GPU bytes of the shared textures. */
   get bytes(): number {
     return [this.guidePoints, this.guideInfo, this.scalpPositions, this.scalpNormals, this.scalpTriangles].reduce(

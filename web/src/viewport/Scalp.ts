@@ -57,6 +57,20 @@ export class Scalp {
 
   }
 
+  /** Moves the scalp's vertices (a playback frame, or back to rest), with the core's normals. */
+  setPositions(positions: Float32Array, normals: Float32Array): void {
+    const geo = this.mesh.geometry;
+    for (const [name, v] of [
+      ['position', positions],
+      ['normal', normals],
+    ] as const) {
+      const a = geo.getAttribute(name) as THREE.BufferAttribute;
+      (a.array as Float32Array).set(v);
+      a.needsUpdate = true;
+    }
+    geo.computeBoundingSphere();
+  }
+
   /** Triangles of each scope (for the silhouette). */
   get scopeTriangles(): readonly Uint32Array[] {
     return this.#scopeTriangles;

@@ -1,9 +1,9 @@
 /** UI-side handle on the core worker: requests with ids, progress, and replies. */
-import type { EditOp, EditReply, ExportRequest, FileBytes, GroomPayload, OpenRequest, WorkerRequest, WorkerResponse } from './protocol.js';
+import type { EditOp, EditReply, ExportRequest, FileBytes, FrameReply, GroomPayload, OpenRequest, PlaybackOp, WorkerRequest, WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
-type Reply = GroomPayload | FileBytes | EditReply;
+type Reply = GroomPayload | FileBytes | EditReply | FrameReply;
 type Omit2<T> = T extends unknown ? Omit<T, 'type' | 'id'> : never;
 
 export class CoreClient {
@@ -22,7 +22,7 @@ export class CoreClient {
         this.#pending.delete(m.id);
         if (m.type === 'groom') p.resolve(m.groom);
         else if (m.type === 'file') p.resolve(m.file);
-        else if (m.type === 'edit') p.resolve(m.reply);
+        else if (m.type === 'edit' || m.type === 'frame') p.resolve(m.reply);
         else p.reject(new Error(m.message));
       }
     };
@@ -60,6 +60,16 @@ export class CoreClient {
   /** A sculpting-session edit (stroke step, undo, style-guide change…); resolves with what changed. */
   edit(op: EditOp, progress: Progress = () => {}): Promise<EditReply> {
     return this.#request<EditReply>({ type: 'edit', ...op } as Omit2<WorkerRequest> & { type: 'edit' }, progress);
+  }
+
+  /** Starts a playback or goes to a frame (resolves with the frame to draw). */
+  playback(op: Exclude<PlaybackOp, { op: 'stop' }>): Promise<FrameReply> {
+    return this.#request<FrameReply>({ type: 'playback', ...op } as Omit2<WorkerRequest> & { type: 'playback' }, () => {});
+  }
+
+  /** Ends the playback: back to the rest pose (resolves with every layer to redraw). */
+  stopPlayback(): Promise<EditReply> {
+    return this.#request<EditReply>({ type: 'playback', op: 'stop' } as Omit2<WorkerRequest> & { type: 'playback' }, () => {});
   }
 
   dispose(): void {

@@ -4,11 +4,14 @@
  * receives typed arrays (transferred, not copied), so the core never blocks
  * rendering or input. It keeps the groom on show, for export.
  */
-import { Groom, GroomDocument, initTuft } from '../core/tuft.js';
+import { Groom, GroomDocument, initTuft, type Playback } from '../core/tuft.js';
 import { SculptSession, type Change } from '../core/session.js';
 import {
   changeTransferables,
+  frameTransferables,
   transferables,
+  type FrameReply,
+  type PlaybackRequest,
   type EditOp,
   type EditReply,
   type GroomPayload,
@@ -22,6 +25,64 @@ const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as Dedi
 
 /** The groom on show, the name it came from, and its sculpting session. */
 let current: { groom: Groom; source: string; session: SculptSession } | null = null;
+
+/**
+ * The playback on show (timeline), and for pre-simulation mode the session
+ * revision and mover whose output it runs from (a new sculpt restarts it).
+ */
+let playback: { pb: Playback; restRevision: number; restMover: unknown } | null = null;
+
+function stopPlayback(): void {
+  playback?.pb.dispose();
+  playback = null;
+}
+
+function frameReply(pb: Playback, steps: number, t0: number): FrameReply {
+  const { groom, session } = current!;
+  if (session.mode === 'post') pb.applyTo(session.mover);
+  const layers: FrameReply['layers'] = [];
+  groom.layers.forEach((l, i) => {
+    if (l.role !== 'sim') return;
+    const styled = session.mode === 'post' && session.mover.styleCount(i) > 0;
+    layers.push({
+      layer: i,
+      points: styled ? session.mover.moved(i) : pb.points(i),
+      rootNormals: pb.rootNormals(i),
+      styleSources: session.styleSources(i),
+      stylePoints: session.stylePoints(i),
+    });
+  });
+  return { frame: pb.frame, frameCount: pb.frameCount, fps: pb.fps, isCache: pb.isCache, steps, ms: performance.now() - t0, scalp: pb.scalp(), scalpNormals: pb.scalpNormals(), layers };
+}
+
+function playbackOp(req: PlaybackRequest): void {
+  if (!current) throw new Error('no groom is loaded');
+  const t0 = performance.now();
+  const { groom, session } = current;
+  if (req.op === 'stop') {
+    stopPlayback();
+    session.mover.atRest(groom);
+    const change = session.fullChange();
+    post({ type: 'edit', id: req.id, reply: { change, history: history(session), ms: performance.now() - t0 } }, changeTransferables(change));
+    return;
+  }
+  if (req.op === 'start') {
+    stopPlayback();
+    const pb = req.source.kind === 'cache' ? groom.cachePlayback() : groom.playback({ motion: req.source.motion, fps: req.source.fps, frames: req.source.frames });
+    playback = { pb, restRevision: -1, restMover: null };
+  }
+  if (!playback) throw new Error('no playback: start one first');
+  const p = playback;
+  // Pre-simulation: the sculpted sim guides at rest are what the solver runs from.
+  if (session.mode === 'pre' && !p.pb.isCache && (p.restRevision !== session.revision || p.restMover !== session.mover)) {
+    p.pb.setRest(session.mover);
+    p.restRevision = session.revision;
+    p.restMover = session.mover;
+  }
+  const steps = req.op === 'seek' ? p.pb.seek(req.frame) : 0;
+  const reply = frameReply(p.pb, steps, t0);
+  post({ type: 'frame', id: req.id, reply }, frameTransferables(reply));
+}
 
 function history(s: SculptSession): HistoryInfo {
   return {
@@ -108,9 +169,11 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     history: history(session),
     warnings,
     timings: { generateMs, renderHairsMs: t2 - t1 },
+    animation: { frames: groom.animation.times.length, fps: groom.animation.fps },
   };
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
+  stopPlayback();
   current?.session.dispose();
   current?.groom.dispose();
   current = { groom, source, session };
@@ -163,6 +226,8 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
       }
     } else if (req.type === 'edit') {
       edit(req.id, req);
+    } else if (req.type === 'playback') {
+      playbackOp(req);
     } else if (req.type === 'export') {
       if (!current) throw new Error('no groom is loaded');
       const doc = current.groom.toDocument(current.session.mover);

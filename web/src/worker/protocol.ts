@@ -1,5 +1,5 @@
 /** Messages between the UI thread and the core worker. */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MoverMethod, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft.js';
 import type { Change, StyleState } from '../core/session.js';
 
 export interface DemoRequest {
@@ -65,7 +65,32 @@ export type EditOp =
 
 export type EditRequest = EditOp & { type: 'edit'; id: number };
 
-export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest | EditRequest;
+/** Where playback frames come from: Tuft's solver under a named motion, or the file's time samples. */
+export type PlaybackSource = { kind: 'sim'; motion: MotionName; fps: number; frames: number } | { kind: 'cache' };
+
+/** Playback of the sim guides over time (timeline): start, go to a frame, or back to the rest pose. */
+export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek'; frame: number } | { op: 'stop' };
+
+export type PlaybackRequest = PlaybackOp & { type: 'playback'; id: number };
+
+export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest | EditRequest | PlaybackRequest;
+
+/** One frame of a playback as the viewport draws it. */
+export interface FrameReply {
+  frame: number;
+  frameCount: number;
+  fps: number;
+  isCache: boolean;
+  /** Solver steps this request took (0 for a cache). */
+  steps: number;
+  /** Core time in ms (solver + styling). */
+  ms: number;
+  /** The scalp's positions and vertex normals at this frame. */
+  scalp: Float32Array;
+  scalpNormals: Float32Array;
+  /** Every sim layer's guides as drawn (the simulation; post-simulation: with the sculpt on it), their root normals, and its style guides. */
+  layers: { layer: number; points: Float32Array; rootNormals: Float32Array; styleSources: Uint32Array; stylePoints: Float32Array }[];
+}
 
 /** The undo history as the UI shows it. */
 export interface HistoryInfo {
@@ -101,6 +126,8 @@ export interface GroomPayload {
   history: HistoryInfo;
   warnings: string[];
   timings: { generateMs: number; renderHairsMs: number };
+  /** The file's animation: frames and rate (0 frames when still). */
+  animation: { frames: number; fps: number };
 }
 
 export type WorkerResponse =
@@ -108,6 +135,7 @@ export type WorkerResponse =
   | { type: 'groom'; id: number; groom: GroomPayload }
   | { type: 'file'; id: number; file: FileBytes }
   | { type: 'edit'; id: number; reply: EditReply }
+  | { type: 'frame'; id: number; reply: FrameReply }
   | { type: 'error'; id: number; message: string };
 
 /** Every typed-array buffer in a payload, for a zero-copy transfer. */
@@ -127,5 +155,12 @@ export function transferables(g: GroomPayload): ArrayBuffer[] {
 export function changeTransferables(c: Change): ArrayBuffer[] {
   const set = new Set<ArrayBuffer>();
   for (const l of c.layers) for (const a of [l.rows, l.points, l.styleSources, l.stylePoints]) set.add(a.buffer as ArrayBuffer);
+  return [...set];
+}
+
+/** Every typed-array buffer of a frame, for a zero-copy transfer. */
+export function frameTransferables(f: FrameReply): ArrayBuffer[] {
+  const set = new Set<ArrayBuffer>([f.scalp.buffer as ArrayBuffer, f.scalpNormals.buffer as ArrayBuffer]);
+  for (const l of f.layers) for (const a of [l.points, l.rootNormals, l.styleSources, l.stylePoints]) set.add(a.buffer as ArrayBuffer);
   return [...set];
 }

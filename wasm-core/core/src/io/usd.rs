@@ -590,6 +590,9 @@ fn transform_points(world: &DMat4, pts: &[DVec3], path: &sdf::Path) -> Result<Ve
     Ok(out)
 }
 
+/// Points (xyz, world) at each time code.
+type Samples = Vec<Vec<f32>>;
+
 /// A prim's points at rest and over time.
 struct PointsAttr {
     /// The default value, else the first time sample.
@@ -723,7 +726,7 @@ fn read_mesh_prim(
     path: &sdf::Path,
     world: &DMat4,
     times: &mut Times,
-) -> Result<Option<(RawMesh, Vec<Vec<f32>>)>, ReadError> {
+) -> Result<Option<(RawMesh, Samples)>, ReadError> {
     let Some(PointsAttr { rest: pts, samples }) = read_points(data, path)? else {
         return Ok(None);
     };
@@ -854,7 +857,7 @@ fn pick_scalp(
     meshes: Vec<FoundMesh>,
     layers: &[DocLayer],
     warnings: &mut Vec<String>,
-) -> Result<Option<(crate::PolyMesh, Vec<Vec<f32>>)>, ReadError> {
+) -> Result<Option<(crate::PolyMesh, Samples)>, ReadError> {
     if meshes.is_empty() {
         return Ok(None);
     }

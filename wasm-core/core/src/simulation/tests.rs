@@ -77,7 +77,15 @@ fn seeking_gives_the_bits_that_playing_gives() {
     }
     let mut t = SimTimeline::new(sim, MotionKind::Shake, 24.0, 40).unwrap();
     // Forward jump, back to a snapshot, back to the start, and past the end (clamped).
-    for (f, most_steps) in [(30, 30), (5, 5), (17, 8), (0, 0), (39, 39), (100, 0)] {
+    for (f, most_steps) in [
+        (30, 30),
+        (5, 5),
+        (17, 8),
+        (20, 3),
+        (0, 0),
+        (39, 39),
+        (100, 0),
+    ] {
         let steps = t.seek(f).unwrap();
         let f = f.min(39);
         assert_eq!(t.frame(), f);
