@@ -185,6 +185,8 @@ export interface TuftApi {
   stroke(tool: BrushKind, points: [number, number][], brush?: Partial<BrushSettings>): Promise<StrokeRecord[]>;
   /** Sim-guide points of a layer as drawn. */
   simGuidePoints(layer: number): Float32Array;
+  /** The scalp's vertex positions as drawn (posed during a playback). */
+  scalpPoints(): Float32Array;
   /** A layer's style guides and their sculpts as drawn. */
   styleGuidePoints(layer: number): { sources: number[]; points: Float32Array };
   undo(): Promise<void>;
@@ -1329,6 +1331,7 @@ export class App {
       },
       stroke: (tool, points, brush) => this.stroke(tool, points, brush),
       simGuidePoints: (l) => this.viewport.groom!.simGuides.curvePointsAll(l),
+      scalpPoints: () => ((this.viewport.groom!.scalp.mesh.geometry.getAttribute('position') as THREE.BufferAttribute).array as Float32Array).slice(),
       styleGuidePoints: (l) => {
         const s = this.viewport.groom!.styleGuides.layers[l];
         return { sources: Array.from(s.sources), points: s.points.slice() };

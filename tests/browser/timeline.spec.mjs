@@ -1,0 +1,119 @@
+import { test, expect } from '@playwright/test';
+import { ViewportPage } from './ViewportPage.mjs';
+import { TimelinePage } from './TimelinePage.mjs';
+import { Groom, SculptSession, initTuftNode } from '../../build/lib/core/node.js';
+
+const SIZE = 0.02;
+const SEED = 2022;
+const STYLE = 5;
+const QUERY = `size=${SIZE}&seed=${SEED}&style=${STYLE}&hairs=5000&lod=1&points=8&restore=0`;
+
+const allSim = (page) => page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.simGuidePoints(l))));
+
+/** The core's frames in Node for the same groom: the simulation of each sim layer at `frame`. */
+async function predicted(frame, motion = 'head-turn') {
+  await initTuftNode();
+  const g = Groom.demo({ size: SIZE, seed: SEED });
+  g.selectStyleGuides(STYLE, SEED);
+  const session = new SculptSession(g);
+  const pb = g.playback({ motion, fps: 24, frames: 48 });
+  pb.setRest(session.mover);
+  pb.seek(frame);
+  const out = g.layers.map((l, i) => (l.role === 'sim' ? Array.from(pb.points(i)) : null));
+  const scalp = Array.from(pb.scalp());
+  for (const x of [pb, session, g]) x.dispose();
+  return { out, scalp };
+}
+
+test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s simulation and the render hairs and scalp follow', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  await vp.open(QUERY);
+  const tl = new TimelinePage(page);
+  const rest = await allSim(page);
+  const restScalp = await page.evaluate(() => Array.from(window.tuft.scalpPoints()));
+  await expect(tl.label).toHaveText('rest');
+  await expect(tl.rest).toBeDisabled();
+  await tl.motion.selectOption({ label: 'Head turn' });
+  await expect.poll(async () => (await tl.state()).active).toBe(true);
+  // Play: frames advance; pause stops them.
+  await tl.play.click();
+  await expect.poll(async () => (await tl.state()).frame, { timeout: 30_000 }).toBeGreaterThan(2);
+  await tl.pause.click();
+  await expect(tl.play).toBeVisible();
+  const paused = (await tl.state()).frame;
+  await page.waitForTimeout(300);
+  expect((await tl.state()).frame).toBe(paused);
+  // Scrub to frame 20: what is drawn is the simulation the core gives in Node.
+  await tl.scrub(20);
+  await expect(tl.label).toHaveText('20 / 47');
+  const want = await predicted(20);
+  const drawn = await allSim(page);
+  const state = await vp.state();
+  state.layers.forEach((l, i) => {
+    if (l.role === 'sim') expect(drawn[i], `layer ${l.name}`).toEqual(want.out[i]);
+  });
+  expect(drawn.some((l, i) => l.some((v, k) => v !== rest[i][k]))).toBe(true);
+  // The posed scalp is drawn, and the render hairs are drawn from it.
+  expect(await page.evaluate(() => Array.from(window.tuft.scalpPoints()))).toEqual(want.scalp);
+  const info = await page.evaluate(async () => (await window.tuft.frame(), window.tuft.renderInfo()));
+  expect(info.lines).toBeGreaterThan(0);
+  // Back and forth gives the same bits (snapshots replay exactly).
+  await tl.scrub(5);
+  await tl.scrub(20);
+  await expect(tl.label).toHaveText('20 / 47');
+  expect(await allSim(page)).toEqual(drawn);
+  // The frame range: playing loops within it.
+  await tl.start.fill('10');
+  await tl.start.press('Enter');
+  await tl.end.fill('14');
+  await tl.end.press('Enter');
+  await tl.play.click();
+  const seen = new Set();
+  await expect
+    .poll(async () => {
+      seen.add((await tl.state()).frame);
+      return seen.size;
+    }, { timeout: 30_000 })
+    .toBeGreaterThan(3);
+  await tl.pause.click();
+  for (const f of seen) if (f !== 20) expect(f >= 10 && f <= 14, `frame ${f}`).toBe(true);
+  // Rest: the groom as sculpted, exactly, on the rest scalp.
+  await tl.rest.click();
+  await expect(tl.label).toHaveText('rest');
+  expect(await allSim(page)).toEqual(rest);
+  expect(await page.evaluate(() => Array.from(window.tuft.scalpPoints()))).toEqual(restScalp);
+});
+
+test('post-simulation: with no sculpt a frame is the simulation exactly; a sculpt made on a frame rides on it and undoes exactly', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  await vp.open(QUERY);
+  await page.evaluate(() => window.tuft.setMethod('mover', 'post'));
+  await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
+  await page.evaluate(() => window.tuft.timeline.seek(20));
+  const frame20 = await allSim(page);
+  const { out } = await predicted(20);
+  const state = await vp.state();
+  state.layers.forEach((l, i) => {
+    if (l.role === 'sim') expect(frame20[i], `layer ${l.name}`).toEqual(out[i]);
+  });
+  // Comb at frame 20: the sim guides near the stroke move with it.
+  await page.evaluate(async () => {
+    const t = window.tuft;
+    const s = t.state();
+    const layer = s.layers.findIndex((l) => l.name === 'crown');
+    const p = t.screenPoint({ kind: 'styleGuides', layer, index: s.styleGuides[layer][0] }, 12);
+    return t.stroke('comb', [0, 1, 2, 3, 4].map((i) => [p.x + 8 * i, p.y]), { radius: 120, strength: 0.8 });
+  });
+  const combed = await allSim(page);
+  expect(combed.some((l, i) => l.some((v, k) => v !== frame20[i][k]))).toBe(true);
+  // The sculpt rides along to another frame (it is not the plain simulation there).
+  await page.evaluate(() => window.tuft.timeline.seek(30));
+  const at30 = await allSim(page);
+  const plain30 = (await predicted(30)).out;
+  const crown = state.layers.findIndex((l) => l.name === 'crown');
+  expect(at30[crown]).not.toEqual(plain30[crown]);
+  // Undo at frame 20 gives the simulation back exactly.
+  await page.evaluate(() => window.tuft.timeline.seek(20));
+  await page.evaluate(() => window.tuft.undo());
+  expect(await allSim(page)).toEqual(frame20);
+});
