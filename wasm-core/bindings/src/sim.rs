@@ -353,12 +353,39 @@ impl WasmPlayback {
             return Ok(0);
         }
         let mut moved = 0;
+        let WasmStyleMover {
+            mover: m,
+            current,
+            out,
+            ..
+        } = mover;
         for (li, layer) in groom.inner.layers.iter().enumerate() {
             if layer.role != Role::Sim {
                 continue;
             }
-            let current = self.points(groom, li)?;
-            match mover.mover.layers[li].as_mut() {
+            // This frame's sim guides, written in place (no new buffers per frame).
+            let cur = &mut current[li];
+            match &self.source {
+                Source::Sim(t) => match t.sim().layers.iter().find(|s| s.layer == li) {
+                    Some(s) => {
+                        cur.resize(3 * s.sim.point_count(), 0.0);
+                        s.sim.write_points(cur);
+                    }
+                    None => {
+                        cur.clear();
+                        cur.extend_from_slice(layer.curves.points());
+                    }
+                },
+                Source::Cache { frame } => {
+                    cur.clear();
+                    cur.extend_from_slice(anim(groom).layer_points(
+                        li,
+                        *frame,
+                        layer.curves.points(),
+                    ));
+                }
+            }
+            match m.layers[li].as_mut() {
                 Some(lm) => {
                     let frames = match (&self.source, &transforms) {
                         (Source::Sim(t), Some((h, b))) => {
@@ -374,21 +401,14 @@ impl WasmPlayback {
                             .as_ref()
                             .map(|m| simulation::posed_root_frames(m, &layer.roots)),
                     };
-                    let mut out = vec![0.0; current.len()];
+                    out[li].resize(cur.len(), 0.0);
                     moved += lm
-                        .post_frame(
-                            &current,
-                            layer.curves.offsets(),
-                            frames.as_deref(),
-                            &mut out,
-                        )
+                        .post_frame(cur, layer.curves.offsets(), frames, &mut out[li])
                         .map_err(err)?
                         .len();
-                    mover.out[li] = out;
                 }
-                None => mover.out[li].clone_from(&current),
+                None => out[li].clone_from(cur),
             }
-            mover.current[li] = current;
         }
         Ok(moved)
     }

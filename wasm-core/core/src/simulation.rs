@@ -299,12 +299,7 @@ pub fn post_sim_frame(
                 let frames = rotate_frames(lm.rest_frames(), r.rotation);
                 dst.resize(pts.len(), 0.0);
                 moved += lm
-                    .post_frame(
-                        &pts,
-                        groom.layers[l.layer].curves.offsets(),
-                        frames.as_deref(),
-                        dst,
-                    )?
+                    .post_frame(&pts, groom.layers[l.layer].curves.offsets(), frames, dst)?
                     .len();
             }
             None => *dst = pts,

@@ -739,7 +739,7 @@ impl LayerMover {
         &mut self,
         sim_points: &[f32],
         offsets: &[u32],
-        frames: Option<&[Frame]>,
+        frames: Option<Vec<Frame>>,
     ) -> Result<Vec<u32>, GroomError> {
         let n = self.sim_count();
         if offsets.len() != n + 1 || sim_points.len() < 3 * *offsets.last().unwrap_or(&0) as usize {
@@ -749,7 +749,7 @@ impl LayerMover {
                 got: sim_points.len(),
             });
         }
-        if let Some(f) = frames {
+        if let Some(f) = &frames {
             if f.len() != n {
                 return Err(GroomError::LengthMismatch {
                     what: "posed root frames of the layer (one per sim guide)",
@@ -765,7 +765,7 @@ impl LayerMover {
                 expected: "finite coordinates",
             });
         }
-        self.pose = frames.map(|f| f.to_vec());
+        self.pose = frames;
         let mut rest = Vec::with_capacity(self.points);
         let mut hit = vec![false; n];
         for g in 0..self.style.len() {
@@ -814,11 +814,65 @@ impl LayerMover {
             self.sculpt_enc[a..b].copy_from_slice(&enc);
         }
         let rows: Vec<u32> = (0..n as u32).filter(|&r| hit[r as usize]).collect();
-        // Every row is out of date; refreshing the hit rows brings their rest
-        // and sculpt up to date (the others are the identity).
+        // Every row is out of date; the hit rows are brought up to date (the
+        // others are the identity, and refresh on demand).
         self.stale.iter_mut().for_each(|s| *s = true);
-        self.refresh_rows(&rows);
+        self.refresh_tracked(&rows);
         Ok(rows)
+    }
+
+    /// The interpolated rest and sculpt at tracked sim roots: the rest in
+    /// full, the sculpt as the rest plus the sculpted style guides' part
+    /// (`Σ Ω (sculpt − rest)` over sculpted influences only), so a local
+    /// sculpt costs one interpolation, not two.
+    fn refresh_tracked(&mut self, rows: &[u32]) {
+        let Weights::Surface(s) = &self.weights else {
+            // Kernel weights read the style guides' points directly.
+            for &r in rows {
+                self.stale[r as usize] = false;
+            }
+            return;
+        };
+        let segs = self.segs;
+        // Sculpt − rest of each sculpted style guide.
+        let mut delta_at = vec![u32::MAX; self.style.len()];
+        let mut delta: Vec<Enc> = Vec::new();
+        for g in 0..self.style.len() {
+            let (a, b) = (
+                &self.rest_enc[g * segs..(g + 1) * segs],
+                &self.sculpt_enc[g * segs..(g + 1) * segs],
+            );
+            if a != b {
+                delta_at[g] = (delta.len() / segs) as u32;
+                delta.extend(
+                    a.iter()
+                        .zip(b)
+                        .map(|(x, y)| [y[0] - x[0], y[1] - x[1], y[2] - x[2], y[3] - x[3]]),
+                );
+            }
+        }
+        let inf = &s.influences;
+        let mut ra = vec![[0.0; 4]; segs];
+        for &r in rows {
+            let r = r as usize;
+            ra.iter_mut().for_each(|x| *x = [0.0; 4]);
+            for k in inf.row(r) {
+                let g = inf.style[k] as usize;
+                let src = &self.rest_enc[g * segs..(g + 1) * segs];
+                accumulate(&mut ra, src, inf.omega[k].re, inf.omega[k].im, inf.w[k]);
+            }
+            let rb = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
+            rb.copy_from_slice(&ra);
+            for k in inf.row(r) {
+                let d = delta_at[inf.style[k] as usize];
+                if d != u32::MAX {
+                    let src = &delta[d as usize * segs..(d as usize + 1) * segs];
+                    accumulate(rb, src, inf.omega[k].re, inf.omega[k].im, inf.w[k]);
+                }
+            }
+            self.rest_at_sim[r * segs..(r + 1) * segs].copy_from_slice(&ra);
+            self.stale[r] = false;
+        }
     }
 
     /// One post-simulation frame: [`Self::track`] then the mover on the
@@ -828,7 +882,7 @@ impl LayerMover {
         &mut self,
         sim_points: &[f32],
         offsets: &[u32],
-        frames: Option<&[Frame]>,
+        frames: Option<Vec<Frame>>,
         out: &mut [f32],
     ) -> Result<Vec<u32>, GroomError> {
         let rows = self.track(sim_points, offsets, frames)?;

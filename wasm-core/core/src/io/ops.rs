@@ -295,12 +295,7 @@ fn post_sim_frames(
                 .as_ref()
                 .map(|m| crate::simulation::posed_root_frames(m, &layer.roots));
             let mut moved = vec![0.0; current.len()];
-            lm.post_frame(
-                current,
-                layer.curves.offsets(),
-                frames.as_deref(),
-                &mut moved,
-            )?;
+            lm.post_frame(current, layer.curves.offsets(), frames, &mut moved)?;
             out[li].push(moved);
         }
     }

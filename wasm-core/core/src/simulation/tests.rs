@@ -258,9 +258,7 @@ fn post_sim_sculpt_rides_on_the_motion_on_every_frame() {
                 )
             })
             .collect();
-        let rows = lm
-            .post_frame(&sim_pts, offs, frames.as_deref(), &mut out)
-            .unwrap();
+        let rows = lm.post_frame(&sim_pts, offs, frames, &mut out).unwrap();
         assert!(!rows.is_empty());
         for k in 0..lm.style_count() {
             let s = lm.style[k] as usize;
