@@ -3,13 +3,13 @@ export class TimelinePage {
   constructor(page) {
     this.page = page;
     this.group = page.getByRole('group', { name: 'Timeline' });
-    this.motion = this.group.getByLabel('Motion');
+    this.motion = this.group.getByLabel('Motion', { exact: true });
     this.play = this.group.getByRole('button', { name: 'Play', exact: true });
     this.pause = this.group.getByRole('button', { name: 'Pause', exact: true });
     this.rest = this.group.getByRole('button', { name: 'Rest', exact: true });
-    this.frame = this.group.getByLabel('Frame');
-    this.start = this.group.getByLabel('Start');
-    this.end = this.group.getByLabel('End');
+    this.frame = this.group.getByLabel('Frame', { exact: true });
+    this.start = this.group.getByLabel('Start', { exact: true });
+    this.end = this.group.getByLabel('End', { exact: true });
     /** "rest", or "frame / last frame". */
     this.label = this.group.locator('.tuft-frame-label');
   }

@@ -1,7 +1,8 @@
 import { test, expect } from '@playwright/test';
 import { ViewportPage } from './ViewportPage.mjs';
 import { TimelinePage } from './TimelinePage.mjs';
-import { Groom, SculptSession, initTuftNode } from '../../build/lib/core/node.js';
+import { readFileSync } from 'node:fs';
+import { Groom, GroomDocument, SculptSession, initTuftNode } from '../../build/lib/core/node.js';
 
 const SIZE = 0.02;
 const SEED = 2022;
@@ -116,4 +117,33 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
   await page.evaluate(() => window.tuft.timeline.seek(20));
   await page.evaluate(() => window.tuft.undo());
   expect(await allSim(page)).toEqual(frame20);
+});
+
+test('a USD groom with time samples (a cache written by usd-core) plays back its own animation', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  await vp.open(QUERY);
+  const tl = new TimelinePage(page);
+  const path = new URL('../fixtures/usd/animated.usda', import.meta.url).pathname;
+  const bytes = Array.from(readFileSync(path));
+  await page.evaluate((b) => window.tuft.open([{ name: 'animated.usda', bytes: new Uint8Array(b) }]), bytes);
+  await expect(tl.motion).toHaveValue('file');
+  await expect(tl.motion.locator('option:checked')).toHaveText('File animation (6 frames)');
+  // Frame 4 as drawn: the file's sim guides and scalp at that time code, as the core reads them in Node.
+  await tl.scrub(4);
+  await expect(tl.label).toHaveText('4 / 5');
+  await initTuftNode();
+  const doc = GroomDocument.read(readFileSync(path), 'animated.usda');
+  const { groom } = Groom.fromDocument(doc);
+  const pb = groom.cachePlayback();
+  pb.seek(4);
+  const want = { sim: Array.from(pb.points(0)), scalp: Array.from(pb.scalp()) };
+  const rest = Array.from(groom.curves(0).points);
+  for (const x of [pb, groom, doc]) x.dispose();
+  const drawn = await page.evaluate(() => Array.from(window.tuft.simGuidePoints(0)));
+  expect(drawn).toEqual(want.sim);
+  expect(drawn).not.toEqual(rest);
+  expect(await page.evaluate(() => Array.from(window.tuft.scalpPoints()))).toEqual(want.scalp);
+  await tl.rest.click();
+  await expect(tl.label).toHaveText('rest');
+  expect(await page.evaluate(() => Array.from(window.tuft.simGuidePoints(0)))).toEqual(rest);
 });

@@ -45,6 +45,8 @@ export interface TimelineState {
   lastMs: number;
 }
 
+let instances = 0;
+
 export class Timeline {
   readonly el: HTMLElement;
   readonly #host: TimelineHost;
@@ -70,9 +72,14 @@ export class Timeline {
     el.className = 'tuft-timeline';
     el.setAttribute('role', 'group');
     el.setAttribute('aria-label', 'Timeline');
+    // Each field is named by the word shown beside it (aria-labelledby, so
+    // the accessible name is exactly the visible text).
+    const id = `tuft-timeline-${++instances}`;
     const labelled = (text: string, input: HTMLElement) => {
       const l = document.createElement('label');
-      l.append(text, input);
+      const span = Object.assign(document.createElement('span'), { id: `${id}-${text.toLowerCase()}`, textContent: text });
+      input.setAttribute('aria-labelledby', span.id);
+      l.append(span, input);
       return l;
     };
     this.#source = document.createElement('select');
@@ -98,13 +105,13 @@ export class Timeline {
     this.#start = numberInput(() => this.#setRange(Number(this.#start.value), this.#state.end));
     this.#end = numberInput(() => this.#setRange(this.#state.start, Number(this.#end.value)));
     el.append(
-      labelled('Motion ', this.#source),
+      labelled('Motion', this.#source),
       this.#play,
       this.#rest,
-      labelled('Frame ', this.#slider),
+      labelled('Frame', this.#slider),
       this.#label,
-      labelled('Start ', this.#start),
-      labelled('End ', this.#end),
+      labelled('Start', this.#start),
+      labelled('End', this.#end),
     );
     parent.appendChild(el);
     this.#render();
