@@ -108,8 +108,9 @@ export class Timeline {
       labelled('Motion', this.#source),
       this.#play,
       this.#rest,
-      labelled('Frame', this.#slider),
       this.#label,
+      Object.assign(document.createElement('span'), { className: 'tuft-break' }),
+      labelled('Frame', this.#slider),
       labelled('Start', this.#start),
       labelled('End', this.#end),
     );
