@@ -237,16 +237,7 @@ pub fn posed_scalp(scalp: &PolyMesh, positions: &[f32]) -> Result<PolyMesh, Groo
 /// Root frames of `roots` on a posed scalp (the rule every root's frame
 /// follows, [`crate::interpolation::root_frame`]).
 pub fn posed_root_frames(posed: &PolyMesh, roots: &crate::groom::RootBindings) -> Vec<Frame> {
-    (0..roots.len())
-        .map(|i| {
-            crate::interpolation::root_frame(
-                posed,
-                roots.triangle[i] as usize,
-                roots.uv[2 * i] as f64,
-                roots.uv[2 * i + 1] as f64,
-            )
-        })
-        .collect()
+    crate::interpolation::root_frames(posed, roots)
 }
 
 /// `frames` turned by `rotation` (bitwise the same frames for the identity).

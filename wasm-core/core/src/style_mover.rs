@@ -837,13 +837,13 @@ impl LayerMover {
         // Sculpt − rest of each sculpted style guide.
         let mut delta_at = vec![u32::MAX; self.style.len()];
         let mut delta: Vec<Enc> = Vec::new();
-        for g in 0..self.style.len() {
+        for (g, at) in delta_at.iter_mut().enumerate() {
             let (a, b) = (
                 &self.rest_enc[g * segs..(g + 1) * segs],
                 &self.sculpt_enc[g * segs..(g + 1) * segs],
             );
             if a != b {
-                delta_at[g] = (delta.len() / segs) as u32;
+                *at = (delta.len() / segs) as u32;
                 delta.extend(
                     a.iter()
                         .zip(b)
@@ -1019,16 +1019,7 @@ impl LayerMover {
                 expected: "a triangle of the posed scalp",
             });
         }
-        let frames: Vec<Frame> = (0..roots.len())
-            .map(|i| {
-                crate::interpolation::root_frame(
-                    posed,
-                    roots.triangle[i] as usize,
-                    roots.uv[2 * i] as f64,
-                    roots.uv[2 * i + 1] as f64,
-                )
-            })
-            .collect();
+        let frames = crate::interpolation::root_frames(posed, roots);
         let rows: Vec<u32> = (0..self.sim_count() as u32).collect();
         self.apply_in_frames(offsets, current, out, &rows, Some(&frames))
     }
@@ -1327,4 +1318,4 @@ fn segment_map(nseg: usize, segs: usize, out: &mut Vec<usize>, pts: impl Iterato
 #[cfg(test)]
 mod protocol;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

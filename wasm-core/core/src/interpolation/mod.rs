@@ -71,6 +71,21 @@ pub fn root_frame(scalp: &PolyMesh, triangle: usize, u: f64, v: f64) -> Frame {
     }
 }
 
+/// The frames of every root of `roots` on `scalp` (the rest scalp or a
+/// posed copy of it), by [`root_frame`].
+pub fn root_frames(scalp: &PolyMesh, roots: &crate::groom::RootBindings) -> Vec<Frame> {
+    (0..roots.len())
+        .map(|i| {
+            root_frame(
+                scalp,
+                roots.triangle[i] as usize,
+                roots.uv[2 * i] as f64,
+                roots.uv[2 * i + 1] as f64,
+            )
+        })
+        .collect()
+}
+
 /// Linear interpolation weights from a layer's style guides to its sim roots,
 /// as a CSR matrix over sim roots.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -4,8 +4,8 @@ use super::*;
 use crate::demo::{generate, DemoParams};
 use crate::kmeans::select_style_guides;
 use crate::progress::NoProgress;
+use crate::style_mover::tests::{flat, rotate_about_root};
 use crate::style_mover::{Mode, MoverOptions};
-use glam::DMat3;
 
 fn small_groom() -> Groom {
     generate(
@@ -40,21 +40,6 @@ fn curve(points: &[f32], offsets: &[u32], c: usize) -> Vec<DVec3> {
                 points[3 * k + 2] as f64,
             )
         })
-        .collect()
-}
-
-fn flat(points: &[DVec3]) -> Vec<f32> {
-    points
-        .iter()
-        .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
-        .collect()
-}
-
-fn rotate_about_root(points: &[DVec3], axis: DVec3, angle: f64) -> Vec<DVec3> {
-    let r = DMat3::from_axis_angle(axis.normalize(), angle);
-    points
-        .iter()
-        .map(|p| points[0] + r * (*p - points[0]))
         .collect()
 }
 

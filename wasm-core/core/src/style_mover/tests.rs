@@ -16,7 +16,7 @@ fn every_nth(g: &Groom, n: usize) -> Vec<Vec<u32>> {
         .collect()
 }
 
-fn flat(points: &[DVec3]) -> Vec<f32> {
+pub(crate) fn flat(points: &[DVec3]) -> Vec<f32> {
     points
         .iter()
         .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
@@ -24,7 +24,7 @@ fn flat(points: &[DVec3]) -> Vec<f32> {
 }
 
 /// Rotates each point of a curve about the curve's root and axis `axis` by `angle`.
-fn rotate_about_root(points: &[DVec3], axis: DVec3, angle: f64) -> Vec<DVec3> {
+pub(crate) fn rotate_about_root(points: &[DVec3], axis: DVec3, angle: f64) -> Vec<DVec3> {
     let r = DMat3::from_axis_angle(axis.normalize(), angle);
     points
         .iter()
