@@ -46,7 +46,7 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
   expect((await tl.state()).frame).toBe(paused);
   // Scrub to frame 20: what is drawn is the simulation the core gives in Node.
   await tl.scrub(20);
-  await expect(tl.label).toHaveText('20 / 47');
+  await expect(tl.label).toHaveText('20 / 84');
   const want = await predicted(20);
   const drawn = await allSim(page);
   const state = await vp.state();
@@ -61,7 +61,7 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
   // Back and forth gives the same bits (snapshots replay exactly).
   await tl.scrub(5);
   await tl.scrub(20);
-  await expect(tl.label).toHaveText('20 / 47');
+  await expect(tl.label).toHaveText('20 / 84');
   expect(await allSim(page)).toEqual(drawn);
   // The frame range: playing loops within it.
   await tl.start.fill('10');

@@ -2,7 +2,7 @@
 // deterministic across runs, lengths kept, and named errors across the boundary.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, MOTIONS } from './helpers.mjs';
+import { Groom, MOTIONS, motionDuration } from './helpers.mjs';
 
 test('every demo motion steps the sim guides; the same run gives the same bits; lengths hold', () => {
   const groom = Groom.demo({ size: 0.02 });
@@ -100,6 +100,13 @@ test('a playback seeks to the frames that playing gives; post-simulation with no
   assert.deepEqual(pb.points(l), pre.moved(l));
   assert.equal(pb.applyTo(pre), 0, 'a pre-simulation mover is left as it is');
   assert.throws(() => pb.seek(-1), /frame -1 is not a whole number/);
+  // By default a playback is the motion's keys and half a second of settling.
+  assert.equal(motionDuration('head-turn'), 3);
+  const whole = groom.playback({ motion: 'head-turn' });
+  assert.equal(whole.frameCount, 85);
+  assert.equal(whole.fps, 24);
+  whole.dispose();
+  assert.throws(() => motionDuration('dance'), /'dance' is not a motion/);
   assert.throws(() => groom.cachePlayback(), /no animation/);
   assert.throws(() => groom.playback({ motion: 'head-turn', fps: 5 }), /frame rate = 5 is outside \[10, 480\]/);
   for (const x of [pb, mover, pre, groom]) x.dispose();

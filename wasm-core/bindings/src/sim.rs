@@ -109,6 +109,12 @@ impl WasmGroomSim {
     }
 }
 
+/// Length in seconds of the demo motion named `name`.
+#[wasm_bindgen(js_name = motionDuration)]
+pub fn motion_duration(name: &str) -> Result<f32, JsError> {
+    Ok(motion(name)?.duration())
+}
+
 /// Where a playback's frames come from.
 enum Source {
     /// Tuft's own solver under a named motion.

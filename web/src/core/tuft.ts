@@ -8,6 +8,7 @@ import init, {
   demoGroom,
   kmeans as wasmKmeans,
   meshSummary as wasmMeshSummary,
+  motionDuration as wasmMotionDuration,
   readDocument,
   WasmDocument,
   WasmGroom,
@@ -290,7 +291,8 @@ export class Groom {
    */
   playback(options: { motion: MotionName; fps?: number; frames?: number; params?: SimParams }): Playback {
     const fps = options.fps ?? 24;
-    const frames = options.frames ?? Math.round(fps * 2);
+    // Default: the motion and half a second for the hair to settle.
+    const frames = options.frames ?? Math.round(fps * (motionDuration(options.motion) + 0.5)) + 1;
     return new Playback(this, this.#g.playback(options.motion, fps, frames, options.params ? simParamsArray(options.params) : new Float32Array(0)));
   }
 
@@ -313,6 +315,12 @@ export class Groom {
 /** The demo's scalp motions. */
 export type MotionName = 'still' | 'head-turn' | 'nod' | 'shake' | 'jump';
 export const MOTIONS: readonly MotionName[] = ['still', 'head-turn', 'nod', 'shake', 'jump'];
+
+/** Length of a demo motion in seconds (its keys; the hair settles after). */
+export function motionDuration(motion: MotionName): number {
+  requireReady();
+  return wasmMotionDuration(motion);
+}
 
 /** Strand solver settings of a layer (see sim.rs). */
 export interface SimParams {

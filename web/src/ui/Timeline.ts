@@ -145,7 +145,8 @@ export class Timeline {
 
   async #begin(): Promise<FrameReply> {
     const s = this.#state;
-    const src: PlaybackSource = s.source === 'file' ? { kind: 'cache' } : { kind: 'sim', motion: s.source, fps: 24, frames: 48 };
+    // A demo motion plays its keys and half a second of settling (the core knows its length).
+    const src: PlaybackSource = s.source === 'file' ? { kind: 'cache' } : { kind: 'sim', motion: s.source, fps: 24 };
     const r = await this.#run(() => this.#host.start(src));
     const keepRange = s.active && s.frameCount === r.frameCount;
     this.#state = { ...s, active: true, frame: r.frame, frameCount: r.frameCount, fps: r.fps, lastMs: r.ms, start: keepRange ? s.start : 0, end: keepRange ? s.end : r.frameCount - 1 };

@@ -66,7 +66,7 @@ export type EditOp =
 export type EditRequest = EditOp & { type: 'edit'; id: number };
 
 /** Where playback frames come from: Tuft's solver under a named motion, or the file's time samples. */
-export type PlaybackSource = { kind: 'sim'; motion: MotionName; fps: number; frames: number } | { kind: 'cache' };
+export type PlaybackSource = { kind: 'sim'; motion: MotionName; fps: number; frames?: number } | { kind: 'cache' };
 
 /** Playback of the sim guides over time (timeline): start, go to a frame, or back to the rest pose. */
 export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek'; frame: number } | { op: 'stop' };
