@@ -2,8 +2,11 @@
 //! scalp motion. Thin: argument checks and conversions, then the core.
 
 use crate::{err, WasmGroom, WasmStyleMover};
+use std::cell::RefCell;
+use std::rc::Rc;
 use tuft_core::groom::Role;
 use tuft_core::io::document::GroomAnimation;
+use tuft_core::mesh::PolyMesh;
 use tuft_core::motion::MotionKind;
 use tuft_core::sim::SimParams;
 use tuft_core::simulation::{self, GroomSim, SimTimeline};
@@ -130,6 +133,9 @@ pub struct WasmPlayback {
     source: Source,
     frames: usize,
     fps: f32,
+    /// A file's posed scalp at the frame it was built for (one build per
+    /// frame, shared by the root normals, the scalp normals and the styling).
+    posed: RefCell<Option<(usize, Rc<PolyMesh>)>>,
 }
 
 #[wasm_bindgen]
@@ -150,6 +156,7 @@ impl WasmGroom {
             source: Source::Sim(Box::new(t)),
             frames,
             fps,
+            posed: RefCell::new(None),
         })
     }
 
@@ -165,6 +172,7 @@ impl WasmGroom {
             source: Source::Cache { frame: 0 },
             frames: self.animation.frames(),
             fps: self.animation.fps as f32,
+            posed: RefCell::new(None),
         })
     }
 
@@ -187,6 +195,27 @@ impl WasmGroom {
 
 fn anim(g: &WasmGroom) -> &GroomAnimation {
     &g.animation
+}
+
+impl WasmPlayback {
+    /// A file's scalp at the current frame (`None`: the scalp is still, or
+    /// the frames come from the solver).
+    fn posed_mesh(&self, groom: &WasmGroom) -> Result<Option<Rc<PolyMesh>>, JsError> {
+        let Source::Cache { frame } = &self.source else {
+            return Ok(None);
+        };
+        let Some(p) = anim(groom).scalp.get(*frame) else {
+            return Ok(None);
+        };
+        if let Some((f, m)) = self.posed.borrow().as_ref() {
+            if f == frame {
+                return Ok(Some(m.clone()));
+            }
+        }
+        let m = Rc::new(simulation::posed_scalp(&groom.inner.scalp, p).map_err(err)?);
+        *self.posed.borrow_mut() = Some((*frame, m.clone()));
+        Ok(Some(m))
+    }
 }
 
 #[wasm_bindgen]
@@ -245,13 +274,7 @@ impl WasmPlayback {
     pub fn root_normals(&self, groom: &WasmGroom, layer: usize) -> Result<Vec<f32>, JsError> {
         let l = groom.inner.layer(layer).map_err(err)?;
         let scalp = &groom.inner.scalp;
-        let posed = match &self.source {
-            Source::Cache { frame } => match anim(groom).scalp.get(*frame) {
-                Some(p) => Some(simulation::posed_scalp(scalp, p).map_err(err)?),
-                None => None,
-            },
-            Source::Sim(_) => None,
-        };
+        let posed = self.posed_mesh(groom)?;
         let rotation = match &self.source {
             Source::Sim(t) => {
                 let (h, b) = t.transforms();
@@ -269,7 +292,8 @@ impl WasmPlayback {
             }
             Source::Cache { .. } => None,
         };
-        let mut out = tuft_core::render_hairs::root_normals_on(posed.as_ref().unwrap_or(scalp), l);
+        let mut out =
+            tuft_core::render_hairs::root_normals_on(posed.as_deref().unwrap_or(scalp), l);
         if let Some(q) = rotation {
             let q = q.normalize();
             for n in out.chunks_exact_mut(3) {
@@ -280,16 +304,21 @@ impl WasmPlayback {
         Ok(out)
     }
 
-    /// The scalp's vertex normals at the current frame (as the core computes them).
+    /// The scalp's vertex normals at the current frame: the rest normals
+    /// turned with each vertex's transform (solver), or the posed scalp's
+    /// (a file's animation).
     #[wasm_bindgen(js_name = scalpNormals)]
     pub fn scalp_normals(&self, groom: &WasmGroom) -> Result<Vec<f32>, JsError> {
-        if self.frame() == 0 && !self.is_cache() {
-            return Ok(groom.inner.scalp.vertex_normals_f32());
-        }
-        let p = self.scalp(groom);
-        Ok(simulation::posed_scalp(&groom.inner.scalp, &p)
-            .map_err(err)?
-            .vertex_normals_f32())
+        Ok(match &self.source {
+            Source::Sim(t) => {
+                let (h, b) = t.transforms();
+                t.sim().pose_scalp_normals(&groom.inner.scalp, &h, &b)
+            }
+            Source::Cache { .. } => match self.posed_mesh(groom)? {
+                Some(m) => m.vertex_normals_f32(),
+                None => groom.inner.scalp.vertex_normals_f32(),
+            },
+        })
     }
 
     /// The scalp's positions at the current frame.
@@ -344,13 +373,7 @@ impl WasmPlayback {
         groom: &WasmGroom,
         mover: &mut WasmStyleMover,
     ) -> Result<usize, JsError> {
-        let posed = match &self.source {
-            Source::Cache { frame } => match anim(groom).scalp.get(*frame) {
-                Some(p) => Some(simulation::posed_scalp(&groom.inner.scalp, p).map_err(err)?),
-                None => None,
-            },
-            Source::Sim(_) => None,
-        };
+        let posed = self.posed_mesh(groom)?;
         let transforms = match &self.source {
             Source::Sim(t) => Some(t.transforms()),
             Source::Cache { .. } => None,
@@ -404,7 +427,7 @@ impl WasmPlayback {
                             })
                         }
                         _ => posed
-                            .as_ref()
+                            .as_deref()
                             .map(|m| simulation::posed_root_frames(m, &layer.roots)),
                     };
                     out[li].resize(cur.len(), 0.0);

@@ -121,6 +121,24 @@ impl GroomSim {
         }
     }
 
+    /// The scalp's rest vertex normals turned with each vertex's transform
+    /// (exactly the rest normals where it does not move).
+    pub fn pose_scalp_normals(&self, scalp: &PolyMesh, head: &Rigid, body: &Rigid) -> Vec<f32> {
+        let mut out = scalp.vertex_normals_f32();
+        for (v, n) in out.chunks_exact_mut(3).enumerate() {
+            let r = if self.vertex_follows_head.get(v).copied().unwrap_or(true) {
+                head
+            } else {
+                body
+            };
+            if r.rotation != Quat::IDENTITY {
+                let q = r.rotation * glam::Vec3::new(n[0], n[1], n[2]);
+                n.copy_from_slice(&[q.x, q.y, q.z]);
+            }
+        }
+        out
+    }
+
     /// The scalp's vertex positions under `head` and `body` (xyz).
     pub fn pose_scalp(&self, scalp: &PolyMesh, head: &Rigid, body: &Rigid) -> Vec<f32> {
         let mut out = Vec::with_capacity(scalp.positions().len());

@@ -90,6 +90,11 @@ fn the_scalp_follows_the_head_and_body_transforms() {
         sim.pose_scalp(&g.scalp, &head, &body) == g.scalp.positions(),
         "still: the rest scalp"
     );
+    assert_eq!(
+        sim.pose_scalp_normals(&g.scalp, &head, &body),
+        g.scalp.vertex_normals_f32(),
+        "still: the rest normals"
+    );
     assert!(sim.vertex_follows_head.iter().any(|&h| h));
     assert!(sim.vertex_follows_head.iter().any(|&h| !h));
     // Mid head turn: head vertices moved, and each root on a head triangle
@@ -108,6 +113,26 @@ fn the_scalp_follows_the_head_and_body_transforms() {
         posed,
     )
     .unwrap();
+    // The turned rest normals agree with the posed mesh's own where the motion is rigid.
+    let normals = sim.pose_scalp_normals(&g.scalp, &head, &body);
+    let own = mesh.vertex_normals_f32();
+    let rigid = (0..g.scalp.vertex_count())
+        .filter(|&v| {
+            g.scalp.topology().face_offsets().windows(2).all(|w| {
+                let f = &g.scalp.topology().face_vertices()[w[0] as usize..w[1] as usize];
+                !f.contains(&(v as u32))
+                    || f.iter()
+                        .all(|&u| sim.vertex_follows_head[u as usize] == sim.vertex_follows_head[v])
+            })
+        })
+        .collect::<Vec<_>>();
+    assert!(rigid.len() > 100);
+    for &v in &rigid {
+        let d = (0..3)
+            .map(|c| (normals[3 * v + c] - own[3 * v + c]).abs())
+            .fold(0.0f32, f32::max);
+        assert!(d < 1e-4, "vertex {v}: {d}");
+    }
     let l = &sim.layers[0];
     let layer = &g.layers[l.layer];
     let mut checked = 0;
