@@ -21,6 +21,7 @@ pub mod mesh;
 pub mod metrics;
 pub mod motion;
 pub mod operators;
+pub mod pick;
 pub mod progress;
 pub mod render_hairs;
 pub mod rng;
