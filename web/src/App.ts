@@ -123,8 +123,9 @@ export interface AppState {
   timings: {
     generateMs: number;
     renderHairsMs: number;
-    /** The last pick: GPU id pass and readback. */
+    /** The last pick (click): round trip to the core worker; and the core's own time in it. */
     pickMs?: number;
+    pickCoreMs?: number;
     /** The last brush step: core time in the worker, and pointer-to-frame time. */
     brushCoreMs?: number;
     brushFrameMs?: number;
@@ -297,7 +298,7 @@ export class App {
   #notice: string | null = null;
   #stroke: StrokeState | null = null;
   #editChain: Promise<unknown> = Promise.resolve();
-  #timings: { pickMs?: number; brushCoreMs?: number; brushFrameMs?: number } = {};
+  #timings: { pickMs?: number; pickCoreMs?: number; brushCoreMs?: number; brushFrameMs?: number } = {};
   readonly #progressLog: { stage: string; fraction: number }[] = [];
   #showScalp = true;
   readonly #lod: { fraction: number; pointsPerHair: number };
@@ -859,17 +860,34 @@ export class App {
     this.viewport.requestRender();
   }
 
-  #hitRef(h: PickHit): CurveRef {
+  #hitRef(h: Pick<PickHit, 'kind' | 'layer' | 'index'>): CurveRef {
     return { kind: h.kind, layer: h.layer, index: h.kind === 'styleGuides' ? this.#styleSources[h.layer][h.index] : h.index };
   }
 
   async pickAt(x: number, y: number, mode: SelectMode = 'replace'): Promise<CurveRef | null> {
-    const p = this.viewport.picker;
+    const d = this.viewport.groom;
     const m = this.#model;
-    if (!p || !m) return null;
-    const hit = await p.pick(x, y, 8, this.viewport.cssSize(), (k, l) => m.isPickable(k, l), this.#showScalp);
-    this.#timings.pickMs = p.lastMs;
-    const ref = hit ? this.#hitRef(hit) : null;
+    if (!d || !m) return null;
+    // Picked on the CPU in the core worker, from its BVHs of what is drawn.
+    const cam = this.viewport.camera;
+    cam.updateMatrixWorld();
+    const viewProj = new THREE.Matrix4().multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
+    const size = this.viewport.cssSize();
+    const layers = d.simGuides.layers.length;
+    const pickable = Array.from({ length: layers }, (_, l) => ({
+      renderHairs: m.isPickable('renderHairs', l),
+      simGuides: m.isPickable('simGuides', l),
+      styleGuides: m.isPickable('styleGuides', l),
+    }));
+    const hairsDrawn = d.renderHairs.layers.map((h) => h.geometry.instanceCount);
+    const t0 = performance.now();
+    const r = await this.#core.pick(
+      { viewProj: viewProj.elements, width: size.x, height: size.y },
+      { x, y, radius: 8, scalpOccludes: this.#showScalp, pickable, hairsDrawn, pointsPerHair: d.renderHairs.pointsPerHair },
+    );
+    this.#timings.pickMs = performance.now() - t0;
+    this.#timings.pickCoreMs = r.ms;
+    const ref = r.hit ? this.#hitRef(r.hit) : null;
     if (ref) m.select([ref], mode);
     else if (mode === 'replace') m.selectNone();
     await this.viewport.nextFrame();

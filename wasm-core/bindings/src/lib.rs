@@ -17,6 +17,7 @@ use tuft_core::{kmeans, render_hairs, PolyMesh};
 use wasm_bindgen::prelude::*;
 
 mod files;
+mod pick;
 mod sim;
 
 pub(crate) fn err(e: impl std::fmt::Display) -> JsError {

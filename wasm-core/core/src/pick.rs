@@ -37,7 +37,7 @@ use crate::error::GroomError;
 use crate::groom::Groom;
 use crate::render_hairs::RenderHairs;
 use bvh::{Aabb, Bvh};
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 /// Segments per guide chunk (a BVH primitive).
 pub const SEGMENTS_PER_CHUNK: usize = 4;
@@ -45,6 +45,8 @@ pub const SEGMENTS_PER_CHUNK: usize = 4;
 pub const HAIR_CHUNKS: usize = 4;
 /// Render hairs blend this many guides (see `render_hairs.rs`).
 const K: usize = crate::kernel_interpolation::K;
+/// A hair's guide slot of weight 0 (grouping key only).
+const NO_GUIDE: u16 = u16::MAX;
 
 /// What a picked curve is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -66,6 +68,31 @@ pub struct PickView {
     /// Viewport size in the units of the cursor (CSS pixels).
     pub width: f32,
     pub height: f32,
+}
+
+impl PickView {
+    /// OpenGL perspective (vertical field of view in radians) × a
+    /// right-handed look-at with +y up: the matrix three.js makes for a
+    /// `PerspectiveCamera` looking from `eye` at `target`.
+    pub fn look_at(eye: Vec3, target: Vec3, fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
+        let f = 1.0 / (fov_y / 2.0).tan();
+        let proj = Mat4::from_cols(
+            Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, f, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, (far + near) / (near - far), -1.0),
+            Vec4::new(0.0, 0.0, 2.0 * far * near / (near - far), 0.0),
+        );
+        let fw = (target - eye).normalize();
+        let s = fw.cross(Vec3::Y).normalize();
+        let u = s.cross(fw);
+        let view = Mat4::from_cols(
+            Vec4::new(s.x, u.x, -fw.x, 0.0),
+            Vec4::new(s.y, u.y, -fw.y, 0.0),
+            Vec4::new(s.z, u.z, -fw.z, 0.0),
+            Vec4::new(-s.dot(eye), -u.dot(eye), fw.dot(eye), 1.0),
+        );
+        proj * view
+    }
 }
 
 /// One pick: where, how far, and what may be picked.
@@ -110,6 +137,8 @@ pub struct PickStats {
     pub candidates: u64,
     /// Occlusion rays cast.
     pub rays: u64,
+    /// Nothing covered the cursor: the nearest-curve search over the radius ran.
+    pub searched_radius: bool,
 }
 
 /// Guide curves of one layer (sim guides, or style guides) with their BVH.
@@ -234,10 +263,14 @@ struct Hairs {
     /// Layer-local hair ids by (triangle, id).
     order: Vec<u32>,
     clusters: Vec<Cluster>,
+    /// K guide slots per cluster (weight range [0, 0] where no hair uses the slot).
     cluster_guides: Vec<u16>,
-    /// Per cluster: the largest angle between one of its guides' root
-    /// normals and one of its triangle's vertex normals.
-    cluster_angle: Vec<f32>,
+    /// Per slot: the least and greatest weight among the cluster's hairs.
+    cluster_weights: Vec<[f32; 2]>,
+    /// Per entry of `cluster_guides`: the minimal rotation of the guide's
+    /// root normal onto the triangle's middle normal, and a bound on how far
+    /// any hair's own rotation (onto its normal) is from it, per unit length.
+    cluster_rot: Vec<(Mat3, Mat3, f32)>,
     /// Per (guide, chunk): the box of `G(t) − G(0)` over the chunk's
     /// parameter range, and the largest `|G(t) − G(0)|` there.
     guide_chunks: Vec<(Aabb, f32)>,
@@ -246,6 +279,8 @@ struct Hairs {
     /// Points per hair the boxes were made for (0: not yet).
     bounds_points: u32,
     dirty: bool,
+    /// The scalp or the root normals changed: `cluster_rot` is stale.
+    normals_dirty: bool,
 }
 
 /// The parameter range a hair chunk's segments span with `points` points
@@ -586,6 +621,7 @@ impl PickScene {
         check_finite(normals, "root normals")?;
         l.root_normals = to_vec3(normals);
         l.hairs.dirty = true;
+        l.hairs.normals_dirty = true;
         Ok(())
     }
 
@@ -632,6 +668,7 @@ impl PickScene {
         self.scalp.dirty = true;
         for l in &mut self.layers {
             l.hairs.dirty = true;
+            l.hairs.normals_dirty = true;
         }
         Ok(())
     }
@@ -702,27 +739,135 @@ impl PickScene {
         }
     }
 
-    /// The pickable curve nearest the cursor within the radius, or None.
+    /// The pickable curve under the cursor, or None: the front-most curve
+    /// passing within [`ON_CURSOR`] pixels of the cursor, else the curve
+    /// nearest the cursor within the radius (among those within half a
+    /// pixel of the nearest, the one in front). What the scalp hides (when it
+    /// occludes) does not count. This is what the GPU id pass gave: the
+    /// front-most curve at the nearest covered pixel.
     pub fn pick(&mut self, view: &PickView, req: &PickRequest) -> Result<(Option<PickHit>, PickStats), GroomError> {
         self.check(req, view)?;
         self.refit(req);
-        let probe = Probe::new(view, req.x, req.y, req.radius.max(0.0));
         let mut stats = PickStats::default();
+        let core = Probe::new(view, req.x, req.y, ON_CURSOR.min(req.radius.max(0.0)));
+        if let Some(hit) = self.front_most(&core, req, &mut stats) {
+            return Ok((Some(hit), stats));
+        }
+        stats.searched_radius = true;
+        let probe = Probe::new(view, req.x, req.y, req.radius.max(0.0));
         let mut cands = Vec::new();
-        for (li, l) in self.layers.iter().enumerate() {
-            let [hair, sim, style] = req.pickable[li];
-            if sim {
-                l.sim.collect(&probe, CurveKind::SimGuide, li as u32, &mut cands, &mut stats);
-            }
-            if style {
-                l.style.collect(&probe, CurveKind::StyleGuide, li as u32, &mut cands, &mut stats);
-            }
-            let drawn = req.hairs_drawn[li].min(l.hairs.triangle.len() as u32);
-            if hair && drawn > 0 {
-                l.hairs.collect(&probe, l, &self.scalp, li as u32, drawn, req.points_per_hair, &mut cands, &mut stats);
-            }
+        let mut slot = std::collections::HashMap::new();
+        let mut pts = Vec::with_capacity(req.points_per_hair as usize);
+        for tree in self.trees(req) {
+            self.tree_bvh(tree).query(
+                |b| b.meets_planes(&probe.planes),
+                |prim| {
+                    self.prim_segments(&probe, req, tree, prim, &mut pts, &mut stats, &mut |c| push_candidate(&mut cands, &mut slot, c));
+                    true
+                },
+            );
         }
         Ok(self.choose(&probe, req, cands, stats))
+    }
+
+    /// The BVHs a request reads: (layer, kind).
+    fn trees(&self, req: &PickRequest) -> Vec<(u32, CurveKind)> {
+        let mut out = Vec::new();
+        for (li, l) in self.layers.iter().enumerate() {
+            for kind in CurveKind::ALL {
+                let on = req.pickable[li][kind as usize]
+                    && match kind {
+                        CurveKind::RenderHair => req.hairs_drawn[li].min(l.hairs.triangle.len() as u32) > 0,
+                        CurveKind::SimGuide => !l.sim.chunks.is_empty(),
+                        CurveKind::StyleGuide => !l.style.chunks.is_empty(),
+                    };
+                if on {
+                    out.push((li as u32, kind));
+                }
+            }
+        }
+        out
+    }
+
+    fn tree_bvh(&self, (li, kind): (u32, CurveKind)) -> &Bvh {
+        let l = &self.layers[li as usize];
+        match kind {
+            CurveKind::RenderHair => &l.hairs.bvh,
+            CurveKind::SimGuide => &l.sim.bvh,
+            CurveKind::StyleGuide => &l.style.bvh,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn prim_segments(&self, probe: &Probe, req: &PickRequest, (li, kind): (u32, CurveKind), prim: u32, pts: &mut Vec<Vec3>, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+        let l = &self.layers[li as usize];
+        match kind {
+            CurveKind::SimGuide => l.sim.prim_segments(probe, prim, kind, li, stats, f),
+            CurveKind::StyleGuide => l.style.prim_segments(probe, prim, kind, li, stats, f),
+            CurveKind::RenderHair => {
+                let drawn = req.hairs_drawn[li as usize].min(l.hairs.triangle.len() as u32);
+                l.hairs.prim_segments(probe, prim, l, &self.scalp, li, drawn, req.points_per_hair, pts, stats, f)
+            }
+        }
+    }
+
+    fn hidden(&self, probe: &Probe, req: &PickRequest, c: &Candidate, stats: &mut PickStats) -> bool {
+        if !req.scalp_occludes || self.scalp.triangles.is_empty() {
+            return false;
+        }
+        stats.rays += 1;
+        self.scalp.hides(probe.near_point(c.point), c.point)
+    }
+
+    /// The front-most visible segment within the probe's radius: best-first
+    /// over every BVH by the boxes' nearest depth, stopping at the first box
+    /// behind the best so far.
+    fn front_most(&self, probe: &Probe, req: &PickRequest, stats: &mut PickStats) -> Option<PickHit> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let w_row = probe.m.row(3);
+        let trees = self.trees(req);
+        let mut heap: BinaryHeap<Reverse<(OrdF32, u32, u32)>> = BinaryHeap::new();
+        let push = |heap: &mut BinaryHeap<_>, t: u32, node: u32, b: &Aabb| {
+            if b.meets_planes(&probe.planes) {
+                heap.push(Reverse((OrdF32(b.min_linear(w_row)), t, node)));
+            }
+        };
+        for (t, &tree) in trees.iter().enumerate() {
+            let bvh = self.tree_bvh(tree);
+            if !bvh.is_empty() {
+                push(&mut heap, t as u32, 0, &bvh.bounds());
+            }
+        }
+        let mut best: Option<Candidate> = None;
+        let mut pts = Vec::with_capacity(req.points_per_hair as usize);
+        let mut found: Vec<Candidate> = Vec::new();
+        while let Some(Reverse((OrdF32(near), t, node))) = heap.pop() {
+            if best.is_some_and(|b| near > b.depth) {
+                break;
+            }
+            let tree = trees[t as usize];
+            let bvh = self.tree_bvh(tree);
+            match bvh.node(node).1 {
+                bvh::NodeKind::Inner(a, b) => {
+                    push(&mut heap, t, a, &bvh.node(a).0);
+                    push(&mut heap, t, b, &bvh.node(b).0);
+                }
+                bvh::NodeKind::Leaf(prims) => {
+                    for &prim in prims {
+                        found.clear();
+                        self.prim_segments(probe, req, tree, prim, &mut pts, stats, &mut |c| found.push(c));
+                        for c in &found {
+                            stats.candidates += 1;
+                            if best.is_none_or(|b| in_front(c, &b)) && !self.hidden(probe, req, c, stats) {
+                                best = Some(*c);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        best.map(hit)
     }
 
     /// The same pick by a linear scan of every drawn segment: the reference
@@ -730,9 +875,28 @@ impl PickScene {
     pub fn pick_scan(&mut self, view: &PickView, req: &PickRequest) -> Result<(Option<PickHit>, PickStats), GroomError> {
         self.check(req, view)?;
         self.scalp.refit();
-        let probe = Probe::new(view, req.x, req.y, req.radius.max(0.0));
         let mut stats = PickStats::default();
+        let core = Probe::new(view, req.x, req.y, ON_CURSOR.min(req.radius.max(0.0)));
+        let mut best: Option<Candidate> = None;
+        let mut on_cursor = Vec::new();
+        self.scan(&core, req, &mut stats, &mut |c| on_cursor.push(c));
+        for c in &on_cursor {
+            if best.is_none_or(|b| in_front(c, &b)) && !self.hidden(&core, req, c, &mut stats) {
+                best = Some(*c);
+            }
+        }
+        if let Some(b) = best {
+            return Ok((Some(hit(b)), stats));
+        }
+        let probe = Probe::new(view, req.x, req.y, req.radius.max(0.0));
         let mut cands = Vec::new();
+        let mut slot = std::collections::HashMap::new();
+        self.scan(&probe, req, &mut stats, &mut |c| push_candidate(&mut cands, &mut slot, c));
+        Ok(self.choose(&probe, req, cands, stats))
+    }
+
+    /// Every drawn segment within the probe's radius, by brute force.
+    fn scan(&self, probe: &Probe, req: &PickRequest, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
         for (li, l) in self.layers.iter().enumerate() {
             let [hair, sim, style] = req.pickable[li];
             for (on, kind, c) in [(sim, CurveKind::SimGuide, &l.sim), (style, CurveKind::StyleGuide, &l.style)] {
@@ -741,79 +905,93 @@ impl PickScene {
                 }
                 for i in 0..c.curve_count() {
                     let (a, b) = (c.offsets[i] as usize, c.offsets[i + 1] as usize);
-                    let mut best: Option<Candidate> = None;
                     for s in a..b.saturating_sub(1) {
                         stats.segments += 1;
                         if let Some((d, depth, point)) = probe.segment(c.points[s], c.points[s + 1]) {
-                            keep_nearer(&mut best, Candidate { kind, layer: li as u32, index: i as u32, distance: d, depth, point });
+                            f(Candidate { kind, layer: li as u32, index: i as u32, distance: d, depth, point });
                         }
                     }
-                    cands.extend(best);
                 }
             }
-            let drawn = req.hairs_drawn[li].min(l.hairs.triangle.len() as u32);
             if hair {
+                let drawn = req.hairs_drawn[li].min(l.hairs.triangle.len() as u32);
                 let p = req.points_per_hair;
                 let mut pts = Vec::with_capacity(p as usize);
                 for h in 0..drawn {
                     pts.clear();
                     l.hairs.points(h, 0, p - 1, p, l, &self.scalp, &mut pts);
-                    let mut best: Option<Candidate> = None;
                     for s in 0..pts.len() - 1 {
                         stats.segments += 1;
                         if let Some((d, depth, point)) = probe.segment(pts[s], pts[s + 1]) {
-                            keep_nearer(&mut best, Candidate { kind: CurveKind::RenderHair, layer: li as u32, index: h, distance: d, depth, point });
+                            f(Candidate { kind: CurveKind::RenderHair, layer: li as u32, index: h, distance: d, depth, point });
                         }
                     }
-                    cands.extend(best);
                 }
             }
         }
-        Ok(self.choose(&probe, req, cands, stats))
     }
 
-    /// The pick rule over the curves within the radius (each at its nearest point).
+    /// The nearest-curve rule over the curves within the radius (each at its nearest point).
     fn choose(&self, probe: &Probe, req: &PickRequest, mut cands: Vec<Candidate>, mut stats: PickStats) -> (Option<PickHit>, PickStats) {
-        stats.candidates = cands.len() as u64;
-        let mut rays = 0u64;
-        let mut hidden = |c: &Candidate| {
-            if !req.scalp_occludes || self.scalp.triangles.is_empty() {
-                return false;
-            }
-            rays += 1;
-            self.scalp.hides(probe.near_point(c.point), c.point)
-        };
+        stats.candidates += cands.len() as u64;
         // Nearest on screen first; ties in a fixed order so the result does
         // not depend on how the candidates were found.
-        let key = |c: &Candidate| (c.kind, c.layer, c.index);
         cands.sort_by(|a, b| a.distance.total_cmp(&b.distance).then_with(|| key(a).cmp(&key(b))));
-        let Some(first) = cands.iter().position(|c| !hidden(c)) else {
-            stats.rays = rays;
+        let Some(first) = cands.iter().position(|c| !self.hidden(probe, req, c, &mut stats)) else {
             return (None, stats);
         };
         let near = cands[first].distance + 0.5;
         let end = cands.partition_point(|c| c.distance <= near);
         let mut close: Vec<Candidate> = cands[first..end].to_vec();
-        // In front first; at equal depth the kind drawn last on the GPU
-        // (style over sim over render hairs) wins, as the id pass did.
-        close.sort_by(|a, b| {
-            a.depth
-                .total_cmp(&b.depth)
-                .then_with(|| b.kind.cmp(&a.kind))
-                .then_with(|| key(a).cmp(&key(b)))
-        });
-        let best = close.iter().find(|c| !hidden(c)).copied();
-        stats.rays = rays;
-        (
-            best.map(|c| PickHit {
-                kind: c.kind,
-                layer: c.layer,
-                index: c.index,
-                distance: c.distance,
-                depth: c.depth,
-            }),
-            stats,
-        )
+        close.sort_by(front_order);
+        let best = close.iter().find(|c| !self.hidden(probe, req, c, &mut stats)).copied();
+        (best.map(hit), stats)
+    }
+}
+
+/// Curves this close to the cursor (pixels) cover its pixel.
+pub const ON_CURSOR: f32 = 0.5;
+
+/// A totally ordered f32 (for the best-first heap).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct OrdF32(f32);
+impl Eq for OrdF32 {}
+impl PartialOrd for OrdF32 {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for OrdF32 {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
+}
+
+fn key(c: &Candidate) -> (CurveKind, u32, u32) {
+    (c.kind, c.layer, c.index)
+}
+
+/// In front first; at equal depth the kind the GPU drew last (style over
+/// sim over render hairs) wins, as the id pass did; then a fixed order.
+fn front_order(a: &Candidate, b: &Candidate) -> std::cmp::Ordering {
+    a.depth
+        .total_cmp(&b.depth)
+        .then_with(|| b.kind.cmp(&a.kind))
+        .then_with(|| key(a).cmp(&key(b)))
+        .then_with(|| a.distance.total_cmp(&b.distance))
+}
+
+fn in_front(a: &Candidate, b: &Candidate) -> bool {
+    front_order(a, b) == std::cmp::Ordering::Less
+}
+
+fn hit(c: Candidate) -> PickHit {
+    PickHit {
+        kind: c.kind,
+        layer: c.layer,
+        index: c.index,
+        distance: c.distance,
+        depth: c.depth,
     }
 }
 
@@ -824,38 +1002,32 @@ fn keep_nearer(best: &mut Option<Candidate>, c: Candidate) {
     }
 }
 
-/// Keeps the nearest candidate per curve in `found` (curve → slot in `cands`).
-fn push_candidate(cands: &mut Vec<Candidate>, slot: &mut std::collections::HashMap<u32, usize>, c: Candidate) {
-    match slot.get(&c.index) {
+/// Keeps the nearest candidate per curve (curve → its slot in `cands`).
+fn push_candidate(cands: &mut Vec<Candidate>, slot: &mut std::collections::HashMap<(CurveKind, u32, u32), usize>, c: Candidate) {
+    match slot.get(&key(&c)) {
         Some(&i) => {
             let mut b = Some(cands[i]);
             keep_nearer(&mut b, c);
             cands[i] = b.unwrap();
         }
         None => {
-            slot.insert(c.index, cands.len());
+            slot.insert(key(&c), cands.len());
             cands.push(c);
         }
     }
 }
 
 impl Curves {
-    fn collect(&self, probe: &Probe, kind: CurveKind, layer: u32, cands: &mut Vec<Candidate>, stats: &mut PickStats) {
-        let mut slot = std::collections::HashMap::new();
-        self.bvh.query(
-            |b| b.meets_planes(&probe.planes),
-            |i| {
-                let (a, b) = self.chunk_range(i);
-                let curve = self.chunks[i as usize].0;
-                for s in a..b {
-                    stats.segments += 1;
-                    if let Some((d, depth, point)) = probe.segment(self.points[s], self.points[s + 1]) {
-                        push_candidate(cands, &mut slot, Candidate { kind, layer, index: curve, distance: d, depth, point });
-                    }
-                }
-                true
-            },
-        );
+    /// Every segment of chunk `i` within the probe's radius.
+    fn prim_segments(&self, probe: &Probe, i: u32, kind: CurveKind, layer: u32, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+        let (a, b) = self.chunk_range(i);
+        let curve = self.chunks[i as usize].0;
+        for s in a..b {
+            stats.segments += 1;
+            if let Some((d, depth, point)) = probe.segment(self.points[s], self.points[s + 1]) {
+                f(Candidate { kind, layer, index: curve, distance: d, depth, point });
+            }
+        }
     }
 }
 
@@ -868,6 +1040,7 @@ fn build_hairs(rh: &RenderHairs, s: usize, e: usize, scalp: &Scalp, guides: usiz
         guides: (s..e).map(|i| std::array::from_fn(|k| rh.guides[K * i + k])).collect(),
         weights: (s..e).map(|i| std::array::from_fn(|k| rh.weights[K * i + k])).collect(),
         dirty: true,
+        normals_dirty: true,
         ..Hairs::default()
     };
     if n == 0 {
@@ -901,33 +1074,46 @@ fn build_hairs(rh: &RenderHairs, s: usize, e: usize, scalp: &Scalp, guides: usiz
         h.order[next[t as usize] as usize] = i as u32;
         next[t as usize] += 1;
     }
-    let mut set: Vec<u16> = Vec::new();
+    // Within a triangle, hairs bound to the same guides (slot by slot) form
+    // a cluster, ids ascending; its box uses each slot's weight range.
+    let slots = |i: u32| -> [u16; K] {
+        std::array::from_fn(|k| if h.weights[i as usize][k] > 0 { h.guides[i as usize][k] } else { NO_GUIDE })
+    };
     for t in 0..tris {
-        let (a, b) = (count[t], count[t + 1]);
+        let (a, b) = (count[t] as usize, count[t + 1] as usize);
         if a == b {
             continue;
         }
-        set.clear();
-        for &i in &h.order[a as usize..b as usize] {
-            for k in 0..K {
-                if h.weights[i as usize][k] > 0 {
-                    set.push(h.guides[i as usize][k]);
+        let mut run: Vec<u32> = h.order[a..b].to_vec();
+        run.sort_unstable_by_key(|&i| (slots(i), i));
+        h.order[a..b].copy_from_slice(&run);
+        let mut i = a;
+        while i < b {
+            let key = slots(h.order[i]);
+            let mut j = i;
+            let mut w = [[f32::INFINITY, f32::NEG_INFINITY]; K];
+            while j < b && slots(h.order[j]) == key {
+                for (k, r) in w.iter_mut().enumerate() {
+                    let x = h.weights[h.order[j] as usize][k] as f32 / 65535.0;
+                    r[0] = r[0].min(x);
+                    r[1] = r[1].max(x);
                 }
+                j += 1;
             }
+            let gs = h.cluster_guides.len() as u32;
+            h.cluster_guides.extend(key.map(|g| if g == NO_GUIDE { 0 } else { g }));
+            h.cluster_weights.extend_from_slice(&w);
+            h.clusters.push(Cluster {
+                start: i as u32,
+                end: j as u32,
+                triangle: t as u32,
+                guides_start: gs,
+                guides_end: h.cluster_guides.len() as u32,
+            });
+            i = j;
         }
-        set.sort_unstable();
-        set.dedup();
-        let gs = h.cluster_guides.len() as u32;
-        h.cluster_guides.extend_from_slice(&set);
-        h.clusters.push(Cluster {
-            start: a,
-            end: b,
-            triangle: t as u32,
-            guides_start: gs,
-            guides_end: h.cluster_guides.len() as u32,
-        });
     }
-    h.cluster_angle = vec![0.0; h.clusters.len()];
+    h.cluster_rot = vec![(Mat3::IDENTITY, Mat3::IDENTITY, 0.0); h.cluster_guides.len()];
     // Topology only: the boxes are made at the first refit.
     let placeholder: Vec<Aabb> = h
         .clusters
@@ -969,18 +1155,38 @@ impl Hairs {
                 self.guide_chunks.push((bx, rho));
             }
         }
-        for (ci, c) in self.clusters.iter().enumerate() {
+        for c in self.clusters.iter().filter(|_| self.normals_dirty) {
             let [va, vb, vc] = scalp.triangles[c.triangle as usize];
             let vn = [va, vb, vc].map(|v| scalp.normals[v as usize].normalize_or_zero());
-            let mut min_cos = 1.0f32;
-            for &g in &self.cluster_guides[c.guides_start as usize..c.guides_end as usize] {
-                let ng = normals[g as usize];
-                for v in &vn {
-                    min_cos = min_cos.min(ng.dot(*v));
+            let mid = (vn[0] + vn[1] + vn[2]).normalize_or_zero();
+            // Every hair normal of the triangle is in the spherical triangle
+            // of its vertex normals: within δ of the middle one.
+            let delta = vn.iter().map(|v| v.distance(mid)).fold(0.0f32, f32::max) + 1e-4;
+            for e in c.guides_start as usize..c.guides_end as usize {
+                if self.cluster_weights[e][1] <= 0.0 {
+                    continue;
                 }
+                let ng = normals[self.cluster_guides[e] as usize];
+                let cmin = vn.iter().map(|v| ng.dot(*v)).fold(1.0f32, f32::min).min(ng.dot(mid));
+                self.cluster_rot[e] = if cmin > 0.05 && mid != Vec3::ZERO {
+                    // Q(a→b) = I + [v]× + [v]×²/(1+c), v = a×b, c = a·b; over
+                    // b with a·b ≥ cmin it moves by at most
+                    // (1 + 2s/(1+cmin) + s²/(1+cmin)²)·|b − b'|, s = sin θmax.
+                    let sn = (1.0 - cmin * cmin).max(0.0).sqrt();
+                    let k = 1.0 + 2.0 * sn / (1.0 + cmin) + (sn / (1.0 + cmin)).powi(2);
+                    let r = Mat3::from_cols(
+                        rot_min_arc(ng, mid, Vec3::X),
+                        rot_min_arc(ng, mid, Vec3::Y),
+                        rot_min_arc(ng, mid, Vec3::Z),
+                    );
+                    let abs = Mat3::from_cols(r.x_axis.abs(), r.y_axis.abs(), r.z_axis.abs());
+                    (r, abs, k * delta * 1.01 + 1e-4)
+                } else {
+                    // Normals a right angle apart or more: no rotation in the
+                    // box, and |Qd − d| ≤ 2|d| for any rotation.
+                    (Mat3::IDENTITY, Mat3::IDENTITY, 2.0)
+                };
             }
-            // Slack for the normalisation and the quantised barycentrics.
-            self.cluster_angle[ci] = min_cos.clamp(-1.0, 1.0).acos() + 2e-3;
         }
         let mut bvh = std::mem::take(&mut self.bvh);
         let me = &*self;
@@ -988,6 +1194,7 @@ impl Hairs {
         self.bvh = bvh;
         self.bounds_points = points;
         self.dirty = false;
+        self.normals_dirty = false;
     }
 
     /// The box of every hair of a cluster over one parameter chunk.
@@ -995,11 +1202,22 @@ impl Hairs {
         let ci = prim as usize / HAIR_CHUNKS;
         let chunk = prim as usize % HAIR_CHUNKS;
         let c = &self.clusters[ci];
-        let theta = self.cluster_angle[ci];
-        let mut off = Aabb::EMPTY;
-        for &g in &self.cluster_guides[c.guides_start as usize..c.guides_end as usize] {
+        // x + Σ w_k Q_k d_k with w_k ∈ [lo_k, hi_k]: each term is linear in
+        // w_k, so it lies between its values at the two ends of the range.
+        let mut off = Aabb { min: Vec3::ZERO, max: Vec3::ZERO };
+        for e in c.guides_start as usize..c.guides_end as usize {
+            let g = self.cluster_guides[e];
+            let [w0, w1] = self.cluster_weights[e];
+            if w1 <= 0.0 {
+                continue;
+            }
             let (b, rho) = self.guide_chunks[g as usize * HAIR_CHUNKS + chunk];
-            off.union(&b.inflated(rho * theta));
+            let (r, abs, eps) = &self.cluster_rot[e];
+            let centre = *r * b.centre();
+            let ext = *abs * (0.5 * (b.max - b.min)) + Vec3::splat(eps * rho);
+            let (lo, hi) = (centre - ext, centre + ext);
+            off.min += (lo * w0).min(lo * w1);
+            off.max += (hi * w0).max(hi * w1);
         }
         let tri = scalp.tri_box(c.triangle);
         let bx = Aabb {
@@ -1046,35 +1264,35 @@ impl Hairs {
         }
     }
 
+    /// Every drawn hair segment of prim (cluster chunk) `prim` within the probe's radius.
     #[allow(clippy::too_many_arguments)]
-    fn collect(&self, probe: &Probe, layer: &PickLayer, scalp: &Scalp, li: u32, drawn: u32, p: u32, cands: &mut Vec<Candidate>, stats: &mut PickStats) {
-        let mut slot = std::collections::HashMap::new();
-        let mut pts = Vec::with_capacity(p as usize);
-        self.bvh.query(
-            |b| b.meets_planes(&probe.planes),
-            |prim| {
-                let c = &self.clusters[prim as usize / HAIR_CHUNKS];
-                let (j0, j1) = chunk_segments(prim as usize % HAIR_CHUNKS, p);
-                if j0 >= j1 {
-                    return true;
+    fn prim_segments(&self, probe: &Probe, prim: u32, layer: &PickLayer, scalp: &Scalp, li: u32, drawn: u32, p: u32, pts: &mut Vec<Vec3>, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+        let c = &self.clusters[prim as usize / HAIR_CHUNKS];
+        let (j0, j1) = chunk_segments(prim as usize % HAIR_CHUNKS, p);
+        if j0 >= j1 {
+            return;
+        }
+        for &h in &self.order[c.start as usize..c.end as usize] {
+            // Ids ascend within a cluster: the rest are not drawn.
+            if h >= drawn {
+                break;
+            }
+            stats.hair_chunks += 1;
+            pts.clear();
+            self.points(h, j0, j1, p, layer, scalp, pts);
+            for s in 0..pts.len() - 1 {
+                stats.segments += 1;
+                if let Some((d, depth, point)) = probe.segment(pts[s], pts[s + 1]) {
+                    f(Candidate { kind: CurveKind::RenderHair, layer: li, index: h, distance: d, depth, point });
                 }
-                for &h in &self.order[c.start as usize..c.end as usize] {
-                    // Ids ascend within a cluster: the rest are not drawn.
-                    if h >= drawn {
-                        break;
-                    }
-                    stats.hair_chunks += 1;
-                    pts.clear();
-                    self.points(h, j0, j1, p, layer, scalp, &mut pts);
-                    for s in 0..pts.len() - 1 {
-                        stats.segments += 1;
-                        if let Some((d, depth, point)) = probe.segment(pts[s], pts[s + 1]) {
-                            push_candidate(cands, &mut slot, Candidate { kind: CurveKind::RenderHair, layer: li, index: h, distance: d, depth, point });
-                        }
-                    }
-                }
-                true
-            },
-        );
+            }
+        }
+    }
+}
+
+impl PickScene {
+    /// (clusters, hairs, guide entries) over every layer: for benchmarks.
+    pub fn cluster_stats(&self) -> (usize, usize, usize) {
+        self.layers.iter().fold((0, 0, 0), |(a, b, c), l| (a + l.hairs.clusters.len(), b + l.hairs.order.len(), c + l.hairs.cluster_guides.len()))
     }
 }

@@ -15,6 +15,7 @@ import init, {
   WasmStyleMover,
   WasmGroomSim,
   WasmPlayback,
+  WasmPickScene,
 } from './pkg/tuft_wasm.js';
 
 export type Scope = 'head' | 'eye' | 'face' | 'body';
@@ -301,6 +302,16 @@ export class Groom {
     return new Playback(this, this.#g.cachePlayback());
   }
 
+  /**
+   * What the viewport draws, for picking the curve under the cursor on the
+   * CPU: this groom at rest with the render hairs {@link Groom.renderHairs}
+   * made. Keep it in step with what is drawn (`setPoints`, `setRows`,
+   * `setStyle`, `setScalp`, `setRootNormals`), then `pick`.
+   */
+  pickScene(hairs: RenderHairArrays): PickScene {
+    return new PickScene(this.#g.pickScene(hairs.layerStart, hairs.triangle, hairs.uv, hairs.guides, hairs.weights));
+  }
+
   /** The file's animation: its time codes and their rate (no times when still). */
   get animation(): { times: Float64Array; fps: number } {
     return { times: Float64Array.from(this.#g.animationTimes()), fps: this.#g.animationFps };
@@ -458,6 +469,119 @@ export class Playback {
    */
   applyTo(mover: StyleMover): number {
     return this.#p.applyTo(this.groom.wasm, mover.wasm);
+  }
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
+
+export type CurveKind = 'renderHairs' | 'simGuides' | 'styleGuides';
+const CURVE_KINDS: readonly CurveKind[] = ['renderHairs', 'simGuides', 'styleGuides'];
+
+/** The camera and viewport of a pick. */
+export interface PickView {
+  /** World to clip space, column-major (three.js: `projectionMatrix × matrixWorldInverse`). */
+  viewProj: ArrayLike<number>;
+  /** Viewport size in the cursor's units (CSS pixels). */
+  width: number;
+  height: number;
+}
+
+/** Where to pick and what may be picked. */
+export interface PickRequest {
+  /** Cursor from the viewport's top-left corner. */
+  x: number;
+  y: number;
+  /** Greatest distance from the cursor to a picked curve (default 8). */
+  radius?: number;
+  /** Whether the scalp hides what is behind it (default true). */
+  scalpOccludes?: boolean;
+  /** Per layer: whether each kind may be picked. */
+  pickable: Record<CurveKind, boolean>[];
+  /** Per layer: render hairs drawn (the level of detail's prefix). */
+  hairsDrawn: ArrayLike<number>;
+  /** Points per drawn render hair, 2..64 (default 16). */
+  pointsPerHair?: number;
+}
+
+/** A picked curve: `index` is the style guide's place in its layer's list, or the render hair's index in its layer. */
+export interface PickResult {
+  kind: CurveKind;
+  layer: number;
+  index: number;
+  /** Distance from the cursor, in the cursor's units. */
+  distance: number;
+  /** View depth at the picked point. */
+  depth: number;
+}
+
+/** Work one pick did. */
+export interface PickStats {
+  segments: number;
+  hairChunks: number;
+  candidates: number;
+  rays: number;
+  /** Nothing covered the cursor, so the nearest curve within the radius was searched for. */
+  searchedRadius: boolean;
+}
+
+/** The groom as drawn, for CPU picking (BVHs refitted after edits; see `pick.rs`). */
+export class PickScene {
+  #inner: WasmPickScene | null;
+
+  /** @internal Made by {@link Groom.pickScene}. */
+  constructor(inner: WasmPickScene) {
+    this.#inner = inner;
+  }
+
+  get #s(): WasmPickScene {
+    if (!this.#inner) throw new Error('tuft: this pick scene has been disposed');
+    return this.#inner;
+  }
+
+  /** Every sim-guide point of a layer, as drawn. */
+  setPoints(layer: number, points: Float32Array): void {
+    this.#s.setPoints(layer, points);
+  }
+  /** Some sim guides of a layer: their rows and points (concatenated). */
+  setRows(layer: number, rows: Uint32Array, points: Float32Array): void {
+    this.#s.setRows(layer, rows, points);
+  }
+  /** Root normals of a layer's sim guides, as the render-hair shader reads them. */
+  setRootNormals(layer: number, normals: Float32Array): void {
+    this.#s.setRootNormals(layer, normals);
+  }
+  /** A layer's style guides as drawn: `count` curves, points in list order. */
+  setStyle(layer: number, count: number, points: Float32Array): void {
+    this.#s.setStyle(layer, count, points);
+  }
+  /** The scalp as drawn: positions and vertex normals. */
+  setScalp(positions: Float32Array, normals: Float32Array): void {
+    this.#s.setScalp(positions, normals);
+  }
+
+  #run(scan: boolean, view: PickView, req: PickRequest): { hit: PickResult | null; stats: PickStats } {
+    const flags = new Uint8Array(req.pickable.length * 3);
+    req.pickable.forEach((p, l) => CURVE_KINDS.forEach((k, i) => (flags[3 * l + i] = p[k] ? 1 : 0)));
+    const args = [Float32Array.from(view.viewProj), view.width, view.height, req.x, req.y, req.radius ?? 8, req.scalpOccludes ?? true, flags, Uint32Array.from(req.hairsDrawn), req.pointsPerHair ?? 16] as const;
+    const r = scan ? this.#s.pickScan(...args) : this.#s.pick(...args);
+    const stats: PickStats = { segments: r[5], hairChunks: r[6], candidates: r[7], rays: r[8], searchedRadius: r[9] === 1 };
+    const hit = r[0] < 0 ? null : { kind: CURVE_KINDS[r[0]], layer: r[1], index: r[2], distance: r[3], depth: r[4] };
+    return { hit, stats };
+  }
+
+  /**
+   * The curve under the cursor: the front-most pickable curve covering the
+   * cursor's pixel, else the nearest within the radius; what the scalp
+   * hides does not count.
+   */
+  pick(view: PickView, req: PickRequest): { hit: PickResult | null; stats: PickStats } {
+    return this.#run(false, view, req);
+  }
+  /** The same pick by a scan of every drawn segment (the reference, for tests and benchmarks). */
+  pickScan(view: PickView, req: PickRequest): { hit: PickResult | null; stats: PickStats } {
+    return this.#run(true, view, req);
   }
   dispose(): void {
     this.#inner?.free();

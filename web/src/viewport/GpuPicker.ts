@@ -1,6 +1,6 @@
 /**
- * Picking by a GPU id buffer: the pickable curves are drawn, over only the
- * pixels around the cursor (or inside a selection box, through
+ * Box selection by a GPU id buffer: the pickable curves are drawn, over only
+ * the pixels inside a selection box (through
  * `camera.setViewOffset`), into an RGBA8 target that stores a curve id
  * (24 bits) and a kind/layer code (8 bits); the scalp is drawn as an
  * occluder. Render hairs are picked exactly as the shader draws them, so no
@@ -11,7 +11,9 @@ import * as THREE from 'three';
 import type { GroomDrawables } from './Viewport.js';
 import { createRenderHairMaterial, pickFragmentShader } from './RenderHairMaterial.js';
 
-export type CurveKind = 'renderHairs' | 'simGuides' | 'styleGuides';
+import type { CurveKind } from '../core/tuft.js';
+
+export type { CurveKind };
 export const CURVE_KINDS: readonly CurveKind[] = ['renderHairs', 'simGuides', 'styleGuides'];
 
 /** A picked curve: for style guides `index` is the style guide's position in its layer's list. */
@@ -159,33 +161,6 @@ export class GpuPicker {
     const kind = CURVE_KINDS[Math.floor(c / MAX_LAYERS)];
     if (!kind) return null;
     return { kind, layer: c % MAX_LAYERS, index: buf[i] | (buf[i + 1] << 8) | (buf[i + 2] << 16) };
-  }
-
-  /** The pickable curve nearest the cursor within `radius` CSS pixels, or null. */
-  async pick(
-    x: number,
-    y: number,
-    radius: number,
-    size: THREE.Vector2,
-    pickable: (kind: CurveKind, layer: number) => boolean,
-    scalpOccludes: boolean,
-  ): Promise<PickHit | null> {
-    const t0 = performance.now();
-    const r = Math.max(1, Math.round(radius));
-    const side = 2 * r + 1;
-    const buf = await this.#render(Math.round(x) - r, Math.round(y) - r, side, side, size, () => this.#populate(pickable, scalpOccludes));
-    let best: PickHit | null = null;
-    for (let row = 0; row < side; row++) {
-      for (let col = 0; col < side; col++) {
-        const hit = this.#decode(buf, (row * side + col) * 4);
-        if (!hit) continue;
-        // Rows of the target run bottom-up.
-        const dist = Math.hypot(col - r, side - 1 - row - r);
-        if (dist <= r && (!best || dist < best.distance)) best = { ...hit, distance: dist };
-      }
-    }
-    this.lastMs = performance.now() - t0;
-    return best;
   }
 
   /** Every pickable curve visible inside a CSS-pixel box. */

@@ -1,9 +1,9 @@
 /** UI-side handle on the core worker: requests with ids, progress, and replies. */
-import type { EditOp, EditReply, ExportRequest, FileBytes, FrameReply, GroomPayload, OpenRequest, PlaybackOp, WorkerRequest, WorkerResponse } from './protocol.js';
+import type { EditOp, EditReply, ExportRequest, FileBytes, FrameReply, GroomPayload, OpenRequest, PickCurveRequest, PickReply, PlaybackOp, WorkerRequest, WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
-type Reply = GroomPayload | FileBytes | EditReply | FrameReply;
+type Reply = GroomPayload | FileBytes | EditReply | FrameReply | PickReply;
 type Omit2<T> = T extends unknown ? Omit<T, 'type' | 'id'> : never;
 
 export class CoreClient {
@@ -22,7 +22,7 @@ export class CoreClient {
         this.#pending.delete(m.id);
         if (m.type === 'groom') p.resolve(m.groom);
         else if (m.type === 'file') p.resolve(m.file);
-        else if (m.type === 'edit' || m.type === 'frame') p.resolve(m.reply);
+        else if (m.type === 'edit' || m.type === 'frame' || m.type === 'pick') p.resolve(m.reply);
         else p.reject(new Error(m.message));
       }
     };
@@ -70,6 +70,11 @@ export class CoreClient {
   /** Ends the playback: back to the rest pose (resolves with every layer to redraw). */
   stopPlayback(): Promise<EditReply> {
     return this.#request<EditReply>({ type: 'playback', op: 'stop' } as Omit2<WorkerRequest> & { type: 'playback' }, () => {});
+  }
+
+  /** Picks the curve under the cursor in the worker (the core's BVHs of what is drawn). */
+  pick(view: PickCurveRequest['view'], request: PickCurveRequest['request']): Promise<PickReply> {
+    return this.#request<PickReply>({ type: 'pick', view, request }, () => {});
   }
 
   dispose(): void {

@@ -4,7 +4,7 @@
  * receives typed arrays (transferred, not copied), so the core never blocks
  * rendering or input. It keeps the groom on show, for export.
  */
-import { Groom, GroomDocument, initTuft, type Playback } from '../core/tuft.js';
+import { Groom, GroomDocument, initTuft, type PickScene, type Playback } from '../core/tuft.js';
 import { SculptSession, type Change } from '../core/session.js';
 import {
   changeTransferables,
@@ -23,8 +23,40 @@ import {
 
 const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as DedicatedWorkerGlobalScope).postMessage(m, transfer);
 
-/** The groom on show, the name it came from, and its sculpting session. */
-let current: { groom: Groom; source: string; session: SculptSession } | null = null;
+/**
+ * The groom on show, the name it came from, its sculpting session, and what
+ * the viewport draws of it for picking (kept in step with every reply).
+ */
+let current: { groom: Groom; source: string; session: SculptSession; pick: PickScene } | null = null;
+
+/** Tells the pick scene what a change redraws (before its arrays are transferred). */
+function pickChange(change: Change): void {
+  const p = current?.pick;
+  if (!p) return;
+  for (const l of change.layers) {
+    p.setRows(l.layer, l.rows, l.points);
+    p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
+  }
+}
+
+/** Tells the pick scene what a frame draws. */
+function pickFrame(f: FrameReply): void {
+  const p = current!.pick;
+  p.setScalp(f.scalp, f.scalpNormals);
+  for (const l of f.layers) {
+    p.setPoints(l.layer, l.points);
+    p.setRootNormals(l.layer, l.rootNormals);
+    p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
+  }
+}
+
+/** Back to the rest scalp and root normals (the playback stopped). */
+function pickRest(): void {
+  const { groom, pick } = current!;
+  const s = groom.scalp();
+  pick.setScalp(s.positions, s.normals);
+  groom.layers.forEach((_, i) => pick.setRootNormals(i, groom.curves(i).rootNormals));
+}
 
 /**
  * The playback on show (timeline), and for pre-simulation mode the session
@@ -63,6 +95,8 @@ function playbackOp(req: PlaybackRequest): void {
     stopPlayback();
     session.mover.atRest(groom);
     const change = session.fullChange();
+    pickRest();
+    pickChange(change);
     post({ type: 'edit', id: req.id, reply: { change, history: history(session), ms: performance.now() - t0 } }, changeTransferables(change));
     return;
   }
@@ -81,6 +115,7 @@ function playbackOp(req: PlaybackRequest): void {
   }
   const steps = req.op === 'seek' ? p.pb.seek(req.frame) : 0;
   const reply = frameReply(p.pb, steps, t0);
+  pickFrame(reply);
   post({ type: 'frame', id: req.id, reply }, frameTransferables(reply));
 }
 
@@ -143,6 +178,7 @@ function edit(id: number, op: EditOp): void {
       state = s.state();
       break;
   }
+  pickChange(change);
   const reply: EditReply = { change, history: history(s), state, ms: performance.now() - t0 };
   post({ type: 'edit', id, reply }, changeTransferables(change));
 }
@@ -157,6 +193,9 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   }
   const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.85));
   const session = new SculptSession(groom, { onProgress: (s, f) => progress(s, f, 0.85, 0.95) });
+  post({ type: 'progress', id, stage: 'indexing curves for picking', fraction: 0.95 });
+  const pick = groom.pickScene(renderHairs);
+  groom.layers.forEach((_, i) => pick.setStyle(i, session.styleSources(i).length, session.stylePoints(i)));
   const t2 = performance.now();
   const payload: GroomPayload = {
     source,
@@ -175,8 +214,9 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   // leaves what the user had.
   stopPlayback();
   current?.session.dispose();
+  current?.pick.dispose();
   current?.groom.dispose();
-  current = { groom, source, session };
+  current = { groom, source, session, pick };
   post({ type: 'groom', id, groom: payload }, transferables(payload));
 }
 
@@ -228,6 +268,11 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
       edit(req.id, req);
     } else if (req.type === 'playback') {
       playbackOp(req);
+    } else if (req.type === 'pick') {
+      if (!current) throw new Error('no groom is loaded');
+      const t0 = performance.now();
+      const r = current.pick.pick(req.view, req.request);
+      post({ type: 'pick', id: req.id, reply: { ...r, ms: performance.now() - t0 } });
     } else if (req.type === 'export') {
       if (!current) throw new Error('no groom is loaded');
       const doc = current.groom.toDocument(current.session.mover);

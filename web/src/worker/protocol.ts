@@ -1,5 +1,5 @@
 /** Messages between the UI thread and the core worker. */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft.js';
 import type { Change, StyleState } from '../core/session.js';
 
 export interface DemoRequest {
@@ -73,7 +73,22 @@ export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek';
 
 export type PlaybackRequest = PlaybackOp & { type: 'playback'; id: number };
 
-export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest | EditRequest | PlaybackRequest;
+/** The curve under the cursor, picked on the CPU by the core (BVHs of what is drawn). */
+export interface PickCurveRequest {
+  type: 'pick';
+  id: number;
+  view: PickView;
+  request: PickRequest;
+}
+
+export interface PickReply {
+  hit: PickResult | null;
+  stats: PickStats;
+  /** Core time in the worker, ms (refit + pick). */
+  ms: number;
+}
+
+export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest | EditRequest | PlaybackRequest | PickCurveRequest;
 
 /** One frame of a playback as the viewport draws it. */
 export interface FrameReply {
@@ -136,6 +151,7 @@ export type WorkerResponse =
   | { type: 'file'; id: number; file: FileBytes }
   | { type: 'edit'; id: number; reply: EditReply }
   | { type: 'frame'; id: number; reply: FrameReply }
+  | { type: 'pick'; id: number; reply: PickReply }
   | { type: 'error'; id: number; message: string };
 
 /** Every typed-array buffer in a payload, for a zero-copy transfer. */

@@ -55,6 +55,11 @@ impl Aabb {
             n.dot(v) + p.w >= 0.0
         })
     }
+    /// The least value of the linear function `r · (x, 1)` over the box.
+    pub fn min_linear(&self, r: Vec4) -> f32 {
+        let n = r.truncate();
+        n.dot(Vec3::select(n.cmpge(Vec3::ZERO), self.min, self.max)) + r.w
+    }
     /// Whether the segment `a + s (b − a)`, s ∈ [0, 1], meets the box (slabs).
     pub fn meets_segment(&self, a: Vec3, b: Vec3) -> bool {
         let d = b - a;
@@ -80,6 +85,12 @@ impl Aabb {
         }
         near <= far
     }
+}
+
+/// What a node holds (see [`Bvh::node`]); the root is node 0.
+pub enum NodeKind<'a> {
+    Inner(u32, u32),
+    Leaf(&'a [u32]),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -172,6 +183,17 @@ impl Bvh {
     /// The root's box (empty for an empty tree).
     pub fn bounds(&self) -> Aabb {
         self.nodes.first().map_or(Aabb::EMPTY, |n| n.bounds)
+    }
+
+    /// A node's box, and either its children or its primitives.
+    pub fn node(&self, i: u32) -> (Aabb, NodeKind<'_>) {
+        let n = &self.nodes[i as usize];
+        let kind = if n.count > 0 {
+            NodeKind::Leaf(&self.prims[n.start as usize..(n.start + n.count) as usize])
+        } else {
+            NodeKind::Inner(n.start, n.start + 1)
+        };
+        (n.bounds, kind)
     }
 
     /// Recomputes every box from `prim_box`, children before parents.

@@ -31,27 +31,6 @@ fn groom_box(g: &Groom) -> Aabb {
     b
 }
 
-/// OpenGL perspective × a right-handed look-at (as three.js builds them).
-fn camera(eye: Vec3, target: Vec3, fov: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
-    let f = 1.0 / (fov / 2.0).tan();
-    let proj = Mat4::from_cols(
-        Vec4::new(f / aspect, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, f, 0.0, 0.0),
-        Vec4::new(0.0, 0.0, (far + near) / (near - far), -1.0),
-        Vec4::new(0.0, 0.0, 2.0 * far * near / (near - far), 0.0),
-    );
-    let fw = (target - eye).normalize();
-    let s = fw.cross(Vec3::Y).normalize();
-    let u = s.cross(fw);
-    let view = Mat4::from_cols(
-        Vec4::new(s.x, u.x, -fw.x, 0.0),
-        Vec4::new(s.y, u.y, -fw.y, 0.0),
-        Vec4::new(s.z, u.z, -fw.z, 0.0),
-        Vec4::new(-s.dot(eye), -u.dot(eye), fw.dot(eye), 1.0),
-    );
-    proj * view
-}
-
 fn view_around(b: &Aabb, yaw: f32, pitch: f32, zoom: f32) -> PickView {
     let c = b.centre();
     let r = (b.max - b.min).length() * 0.5;
@@ -59,7 +38,7 @@ fn view_around(b: &Aabb, yaw: f32, pitch: f32, zoom: f32) -> PickView {
     let eye = c + dir * r * 2.2 * zoom;
     let (w, h) = (640.0, 480.0);
     PickView {
-        view_proj: camera(eye, c, 0.8, w / h, 0.01 * r, 20.0 * r),
+        view_proj: PickView::look_at(eye, c, 0.8, w / h, 0.01 * r, 20.0 * r),
         width: w,
         height: h,
     }
@@ -136,7 +115,7 @@ fn assert_bvh_equals_scan(s: &mut PickScene, g: &Groom, req: &PickRequest, views
             let (fast, stats) = s.pick(view, &r).unwrap();
             let (slow, scan) = s.pick_scan(view, &r).unwrap();
             assert!(same(fast, slow), "view {vi} at ({x}, {y}): BVH {fast:?} vs scan {slow:?}");
-            assert_eq!(stats.candidates, scan.candidates, "view {vi} at ({x}, {y}): the same curves are within the radius");
+            assert!(stats.segments <= scan.segments, "view {vi} at ({x}, {y}): the BVH measured more segments than the scan");
             if let Some(h) = fast {
                 kinds[h.kind as usize] += 1;
                 assert!(h.distance <= r.radius);
