@@ -74,6 +74,7 @@ try {
     for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'simGuides', 'visible', true);
     const pts = [0.3, 0.4, 0.5, 0.6, 0.7].map((f, i) => [w * (0.35 + 0.07 * i), h * f]);
     const guidePick = [];
+    const guideCore = [];
     let guideHits = 0;
     for (let i = 0; i < repeat; i++) {
       await t.frame();
@@ -81,6 +82,7 @@ try {
       const ref = await t.pickAt(...pts[i % pts.length]);
       if (ref) guideHits++;
       guidePick.push(t.state().timings.pickMs);
+      guideCore.push(t.state().timings.pickCoreMs);
     }
     // Reference: a linear scan of every sim-guide point on the main thread (what the issue rules out).
     const scan = [];
@@ -107,13 +109,15 @@ try {
     await t.setLod({ fraction: hairLod });
     for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'renderHairs', 'pickable', true);
     const hairPick = [];
+    const hairCore = [];
     let hairHits = 0;
-    for (let i = 0; i < 1; i++) {
+    for (let i = 0; i < repeat; i++) {
       await t.frame();
       drain();
       const ref = await t.pickAt(...pts[i % pts.length]);
       if (ref?.kind === 'renderHairs') hairHits++;
       hairPick.push(t.state().timings.pickMs);
+      hairCore.push(t.state().timings.pickCoreMs);
     }
     for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'renderHairs', 'pickable', false);
     await t.setLod({ fraction: 0.25 });
@@ -136,6 +140,9 @@ try {
       framesToShow,
       guidePickMs: med(guidePick),
       guidePickAll: guidePick,
+      guideCoreMs: med(guideCore),
+      hairCoreMs: med(hairCore),
+      hairPickAll: hairPick,
       guideHits,
       linearScanMs: med(scan),
       hairPickMs: med(hairPick),
@@ -159,9 +166,9 @@ try {
 |---|---|
 | load to first frame | ${(readyMs / 1000).toFixed(1)} s |
 | scope toggle, main-thread time | ${r.toggleMs.toFixed(2)} ms; on screen after ${r.framesToShow} frame |
-| pick among sim + style guides (GPU id pass + readback) | ${r.guidePickMs.toFixed(1)} ms (${r.guideHits}/${repeat} hits) |
+| pick among sim + style guides: click to reply (core BVH pick in the worker) | ${r.guidePickMs.toFixed(2)} ms (core ${r.guideCoreMs.toFixed(2)} ms; ${r.guideHits}/${repeat} hits) |
 | reference: linear scan of every sim-guide point on the main thread | ${r.linearScanMs.toFixed(1)} ms (ratio ${(r.guidePickMs / r.linearScanMs).toFixed(2)}) |
-| pick with ${r.hairsPickable.toLocaleString('en-US')} render hairs pickable and drawn (once) | ${r.hairPickMs.toFixed(0)} ms (${r.hairHits} render-hair hit) |
+| pick with ${r.hairsPickable.toLocaleString('en-US')} render hairs pickable and drawn: click to reply | ${r.hairPickMs.toFixed(2)} ms (core ${r.hairCoreMs.toFixed(2)} ms; ${r.hairHits}/${repeat} render-hair hits) |
 | brush step, core time in the worker (median of ${r.brushSteps}) | ${r.brushCoreMs.toFixed(1)} ms |
 | brush step, pointer to the frame that shows it (render hairs hidden) | ${r.brushFrameMs.toFixed(0)} ms |
 | main-thread long tasks (> 50 ms) during the stroke | ${r.longTasks} (longest ${r.longestTaskMs.toFixed(0)} ms) |

@@ -208,3 +208,57 @@ test('every control has an accessible name equal to the text it shows', async ({
   });
   expect(bad).toEqual([]);
 });
+
+test('picks are the core\'s (CPU, in the worker) and follow what is drawn: the rest pose, a playback frame, and back', async ({ page }) => {
+  test.setTimeout(120_000);
+  await open(page);
+  // Sim guides only and no scalp, so a guide's own point is what lies under the cursor.
+  await page.evaluate(async () => {
+    await window.tuft.setVisible('scalp', false);
+    await window.tuft.setVisible('renderHairs', false);
+    for (const s of ['head', 'eye', 'face', 'body']) {
+      window.tuft.setScopeToggle(s, 'simGuides', 'visible', true);
+      window.tuft.setScopeToggle(s, 'simGuides', 'pickable', true);
+      window.tuft.setScopeToggle(s, 'styleGuides', 'pickable', false);
+      window.tuft.setScopeToggle(s, 'renderHairs', 'pickable', false);
+    }
+  });
+  /** Of sim guides 0, 7, 14… of every layer: how many a click on their 6th point picks. */
+  const selfPicks = () =>
+    page.evaluate(async () => {
+      const t = window.tuft;
+      let tried = 0;
+      let picked = 0;
+      const points = [];
+      for (const [layer, l] of t.state().layers.entries()) {
+        if (l.role !== 'sim') continue;
+        for (let index = 0; index < l.curves && tried < 30; index += 7) {
+          const ref = { kind: 'simGuides', layer, index };
+          const p = t.screenPoint(ref, 6);
+          if (!p || p.x < 10 || p.y < 10) continue;
+          tried++;
+          const hit = await t.pickAt(p.x, p.y);
+          if (hit && hit.kind === 'simGuides' && hit.layer === layer && hit.index === index) picked++;
+          points.push(p);
+        }
+      }
+      return { tried, picked, points, timings: t.state().timings };
+    });
+  const rest = await selfPicks();
+  expect(rest.tried).toBeGreaterThan(20);
+  // A guide in front of another can take its click; most are picked themselves.
+  expect(rest.picked / rest.tried).toBeGreaterThan(0.8);
+  expect(rest.timings.pickCoreMs).toBeGreaterThanOrEqual(0);
+  // Mid head turn every guide has moved on screen; the picks follow.
+  await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
+  await page.evaluate(() => window.tuft.timeline.seek(30));
+  const turned = await selfPicks();
+  const moved = turned.points.filter((p, i) => Math.hypot(p.x - rest.points[i].x, p.y - rest.points[i].y) > 10).length;
+  expect(moved / turned.points.length).toBeGreaterThan(0.5);
+  expect(turned.picked / turned.tried).toBeGreaterThan(0.8);
+  // Back at rest, the rest points pick again.
+  await page.evaluate(() => window.tuft.timeline.rest());
+  const back = await selfPicks();
+  expect(back.picked / back.tried).toBeGreaterThan(0.8);
+  expect(back.points).toEqual(rest.points);
+});

@@ -120,6 +120,11 @@ impl WasmPickScene {
     pub fn set_scalp(&mut self, positions: &[f32], normals: &[f32]) -> Result<(), JsError> {
         self.inner.set_scalp(positions, normals).map_err(err)
     }
+    /// Refits every box now (for render hairs of `points_per_hair` points),
+    /// so the next pick does not.
+    pub fn prepare(&mut self, points_per_hair: u32) -> Result<(), JsError> {
+        self.inner.prepare(points_per_hair).map_err(err)
+    }
     /// The curve under the cursor (see `reply` for the layout).
     #[allow(clippy::too_many_arguments)]
     pub fn pick(&mut self, view_proj: &[f32], width: f32, height: f32, x: f32, y: f32, radius: f32, scalp_occludes: bool, pickable: &[u8], hairs_drawn: &[u32], points_per_hair: u32) -> Result<Vec<f64>, JsError> {

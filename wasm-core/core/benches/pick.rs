@@ -67,14 +67,19 @@ fn bench(c: &mut Criterion) {
             tot.hair_chunks += s.hair_chunks;
             tot.candidates += s.candidates;
             tot.rays += s.rays;
+            tot.nodes += s.nodes;
         }
-        eprintln!("{name}, per pick: {} segments measured, {} hair chunks evaluated, {} curves within the radius, {} occlusion rays", tot.segments / 20, tot.hair_chunks / 20, tot.candidates / 20, tot.rays / 20);
+        eprintln!("{name}, per pick: {} segments measured, {} hair chunks evaluated, {} curves within the radius, {} occlusion rays, {} nodes", tot.segments / 20, tot.hair_chunks / 20, tot.candidates / 20, tot.rays / 20, tot.nodes / 20);
     }
     for (name, req) in [("all_2M_hairs", &everything), ("quarter", &quarter)] {
         let mut t: Vec<(f64, bool)> = cursors.iter().take(60).map(|&(x, y)| {
             let t0 = Instant::now();
             let (_, s) = scene.pick(&view, &PickRequest { x, y, ..req.clone() }).expect("pick");
-            (t0.elapsed().as_secs_f64() * 1e3, s.searched_radius)
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            if ms > 10.0 && std::env::var("PICK_SLOW").is_ok() {
+                eprintln!("  slow pick at ({x:.0}, {y:.0}): {ms:.1} ms, {s:?}");
+            }
+            (ms, s.searched_radius)
         }).collect();
         t.sort_by(|a, b| a.0.total_cmp(&b.0));
         let fell: Vec<f64> = t.iter().filter(|x| x.1).map(|x| x.0).collect();

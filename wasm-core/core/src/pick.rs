@@ -137,6 +137,8 @@ pub struct PickStats {
     pub candidates: u64,
     /// Occlusion rays cast.
     pub rays: u64,
+    /// BVH nodes visited by the front-most search.
+    pub nodes: u64,
     /// Nothing covered the cursor: the nearest-curve search over the radius ran.
     pub searched_radius: bool,
 }
@@ -260,7 +262,8 @@ struct Hairs {
     uv: Vec<[u16; 2]>,
     guides: Vec<[u16; K]>,
     weights: Vec<[u16; K]>,
-    /// Layer-local hair ids by (triangle, id).
+    /// The layer-local hair id at each position (the per-hair arrays are in
+    /// cluster order: by triangle, then guides, then id).
     order: Vec<u32>,
     clusters: Vec<Cluster>,
     /// K guide slots per cluster (weight range [0, 0] where no hair uses the slot).
@@ -307,6 +310,12 @@ fn rot_min_arc(a: Vec3, b: Vec3, x: Vec3) -> Vec3 {
         return x;
     }
     x * c + v.cross(x) + v * (v.dot(x) / (1.0 + c))
+}
+
+/// [`rot_min_arc`] as a matrix (its columns are the turned axes).
+#[inline]
+fn min_arc_matrix(a: Vec3, b: Vec3) -> Mat3 {
+    Mat3::from_cols(rot_min_arc(a, b, Vec3::X), rot_min_arc(a, b, Vec3::Y), rot_min_arc(a, b, Vec3::Z))
 }
 
 /// The scalp as drawn, for occlusion.
@@ -448,8 +457,19 @@ impl Probe {
     /// (distance, depth, world point).
     #[inline]
     fn segment(&self, a: Vec3, b: Vec3) -> Option<(f32, f32, Vec3)> {
-        let mut ca = self.m * a.extend(1.0);
-        let mut cb = self.m * b.extend(1.0);
+        self.segment_clip(a, b, self.clip(a), self.clip(b))
+    }
+
+    #[inline]
+    fn clip(&self, p: Vec3) -> Vec4 {
+        self.m * p.extend(1.0)
+    }
+
+    /// [`Probe::segment`] with the endpoints' clip coordinates already made
+    /// (consecutive segments share them).
+    #[inline]
+    fn segment_clip(&self, a: Vec3, b: Vec3, ca: Vec4, cb: Vec4) -> Option<(f32, f32, Vec3)> {
+        let (mut ca, mut cb) = (ca, cb);
         let (mut wa, mut wb) = (a, b);
         let da = ca.z + ca.w;
         let db = cb.z + cb.w;
@@ -720,6 +740,30 @@ impl PickScene {
         Ok(())
     }
 
+    /// Brings every box up to date for picks of render hairs with
+    /// `points_per_hair` points: what an idle worker does after an edit, so
+    /// that the next pick pays no refit.
+    pub fn prepare(&mut self, points_per_hair: u32) -> Result<(), GroomError> {
+        if !(2..=64).contains(&points_per_hair) {
+            return Err(GroomError::InvalidParameter {
+                name: "points per hair",
+                value: points_per_hair as f64,
+                expected: "2 to 64",
+            });
+        }
+        let n = self.layers.len();
+        self.refit(&PickRequest {
+            x: 0.0,
+            y: 0.0,
+            radius: 0.0,
+            scalp_occludes: true,
+            pickable: vec![[true; 3]; n],
+            hairs_drawn: vec![u32::MAX; n],
+            points_per_hair,
+        });
+        Ok(())
+    }
+
     /// Brings every box the request can read up to date.
     fn refit(&mut self, req: &PickRequest) {
         self.scalp.refit();
@@ -762,6 +806,9 @@ impl PickScene {
             self.tree_bvh(tree).query(
                 |b| b.meets_planes(&probe.planes),
                 |prim| {
+                    if tree.1 == CurveKind::RenderHair && !self.layers[tree.0 as usize].hairs.chunk_box(prim, &self.scalp).meets_planes(&probe.planes) {
+                        return true;
+                    }
                     self.prim_segments(&probe, req, tree, prim, &mut pts, &mut stats, &mut |c| push_candidate(&mut cands, &mut slot, c));
                     true
                 },
@@ -848,6 +895,7 @@ impl PickScene {
             }
             let tree = trees[t as usize];
             let bvh = self.tree_bvh(tree);
+            stats.nodes += 1;
             match bvh.node(node).1 {
                 bvh::NodeKind::Inner(a, b) => {
                     push(&mut heap, t, a, &bvh.node(a).0);
@@ -855,6 +903,15 @@ impl PickScene {
                 }
                 bvh::NodeKind::Leaf(prims) => {
                     for &prim in prims {
+                        // A render-hair leaf's prims are tested one by one
+                        // (their boxes are made here, not stored): most of a
+                        // leaf is off the probe or behind the best.
+                        if tree.1 == CurveKind::RenderHair {
+                            let b = self.layers[tree.0 as usize].hairs.chunk_box(prim, &self.scalp);
+                            if !b.meets_planes(&probe.planes) || best.is_some_and(|c| b.min_linear(w_row) > c.depth) {
+                                continue;
+                            }
+                        }
                         found.clear();
                         self.prim_segments(probe, req, tree, prim, &mut pts, stats, &mut |c| found.push(c));
                         for c in &found {
@@ -917,9 +974,12 @@ impl PickScene {
                 let drawn = req.hairs_drawn[li].min(l.hairs.triangle.len() as u32);
                 let p = req.points_per_hair;
                 let mut pts = Vec::with_capacity(p as usize);
-                for h in 0..drawn {
+                for (pos, &h) in l.hairs.order.iter().enumerate() {
+                    if h >= drawn {
+                        continue;
+                    }
                     pts.clear();
-                    l.hairs.points(h, 0, p - 1, p, l, &self.scalp, &mut pts);
+                    l.hairs.points(pos as u32, 0, p - 1, p, l, &self.scalp, &mut pts);
                     for s in 0..pts.len() - 1 {
                         stats.segments += 1;
                         if let Some((d, depth, point)) = probe.segment(pts[s], pts[s + 1]) {
@@ -1022,11 +1082,14 @@ impl Curves {
     fn prim_segments(&self, probe: &Probe, i: u32, kind: CurveKind, layer: u32, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
         let (a, b) = self.chunk_range(i);
         let curve = self.chunks[i as usize].0;
+        let mut ca = probe.clip(self.points[a]);
         for s in a..b {
             stats.segments += 1;
-            if let Some((d, depth, point)) = probe.segment(self.points[s], self.points[s + 1]) {
+            let cb = probe.clip(self.points[s + 1]);
+            if let Some((d, depth, point)) = probe.segment_clip(self.points[s], self.points[s + 1], ca, cb) {
                 f(Candidate { kind, layer, index: curve, distance: d, depth, point });
             }
+            ca = cb;
         }
     }
 }
@@ -1114,6 +1177,12 @@ fn build_hairs(rh: &RenderHairs, s: usize, e: usize, scalp: &Scalp, guides: usiz
         }
     }
     h.cluster_rot = vec![(Mat3::IDENTITY, Mat3::IDENTITY, 0.0); h.cluster_guides.len()];
+    // The per-hair arrays in cluster order: a cluster's hairs are adjacent
+    // in memory (picks visit them together); `order` maps back to ids.
+    h.triangle = h.order.iter().map(|&i| h.triangle[i as usize]).collect();
+    h.uv = h.order.iter().map(|&i| h.uv[i as usize]).collect();
+    h.guides = h.order.iter().map(|&i| h.guides[i as usize]).collect();
+    h.weights = h.order.iter().map(|&i| h.weights[i as usize]).collect();
     // Topology only: the boxes are made at the first refit.
     let placeholder: Vec<Aabb> = h
         .clusters
@@ -1174,11 +1243,7 @@ impl Hairs {
                     // (1 + 2s/(1+cmin) + s²/(1+cmin)²)·|b − b'|, s = sin θmax.
                     let sn = (1.0 - cmin * cmin).max(0.0).sqrt();
                     let k = 1.0 + 2.0 * sn / (1.0 + cmin) + (sn / (1.0 + cmin)).powi(2);
-                    let r = Mat3::from_cols(
-                        rot_min_arc(ng, mid, Vec3::X),
-                        rot_min_arc(ng, mid, Vec3::Y),
-                        rot_min_arc(ng, mid, Vec3::Z),
-                    );
+                    let r = min_arc_matrix(ng, mid);
                     let abs = Mat3::from_cols(r.x_axis.abs(), r.y_axis.abs(), r.z_axis.abs());
                     (r, abs, k * delta * 1.01 + 1e-4)
                 } else {
@@ -1229,8 +1294,8 @@ impl Hairs {
         bx.inflated(1e-5 * scale + 1e-7)
     }
 
-    /// Points `j0..=j1` of hair `h` with `p` points per hair, exactly as the
-    /// shader evaluates them.
+    /// Points `j0..=j1` of the hair at position `h` (see `order`) with `p`
+    /// points per hair, as the shader evaluates them.
     #[allow(clippy::too_many_arguments)]
     fn points(&self, h: u32, j0: u32, j1: u32, p: u32, layer: &PickLayer, scalp: &Scalp, out: &mut Vec<Vec3>) {
         let h = h as usize;
@@ -1242,23 +1307,33 @@ impl Hairs {
         let x = w0 * pa + u * pb + v * pc;
         let n = (w0 * scalp.normals[va as usize] + u * scalp.normals[vb as usize] + v * scalp.normals[vc as usize]).normalize();
         let sim = &layer.sim;
+        // Per guide: weight, first point, point count, and the minimal
+        // rotation of its root normal onto the hair's (the shader's
+        // `rotMinArc`, as a matrix), made once per hair.
+        let mut gs: [(f32, usize, usize, Mat3); K] = [(0.0, 0, 0, Mat3::IDENTITY); K];
+        let mut used = 0;
+        for k in 0..K {
+            let w = self.weights[h][k] as f32 / 65535.0;
+            if w <= 0.0 {
+                continue;
+            }
+            let g = self.guides[h][k] as usize;
+            let a = sim.offsets[g] as usize;
+            let len = sim.offsets[g + 1] as usize - a;
+            gs[used] = (w, a, len, min_arc_matrix(layer.root_normals[g], n));
+            used += 1;
+        }
         for j in j0..=j1 {
             let t = j as f32 / (p - 1) as f32;
             let mut q = x;
-            for k in 0..K {
-                let w = self.weights[h][k] as f32 / 65535.0;
-                if w <= 0.0 {
-                    continue;
-                }
-                let g = self.guides[h][k] as usize;
-                let a = sim.offsets[g] as usize;
-                let len = sim.offsets[g + 1] as usize - a;
+            for &(w, a, len, r) in &gs[..used] {
                 let f = t * (len - 1) as f32;
-                let i0 = f.floor() as usize;
+                // f ≥ 0: truncation is the shader's floor.
+                let i0 = f as usize;
                 let i1 = (i0 + 1).min(len - 1);
                 let root = sim.points[a];
                 let gp = sim.points[a + i0].lerp(sim.points[a + i1], f - i0 as f32);
-                q += w * rot_min_arc(layer.root_normals[g], n, gp - root);
+                q += w * (r * (gp - root));
             }
             out.push(q);
         }
@@ -1272,19 +1347,23 @@ impl Hairs {
         if j0 >= j1 {
             return;
         }
-        for &h in &self.order[c.start as usize..c.end as usize] {
+        for pos in c.start..c.end {
+            let h = self.order[pos as usize];
             // Ids ascend within a cluster: the rest are not drawn.
             if h >= drawn {
                 break;
             }
             stats.hair_chunks += 1;
             pts.clear();
-            self.points(h, j0, j1, p, layer, scalp, pts);
+            self.points(pos, j0, j1, p, layer, scalp, pts);
+            let mut ca = probe.clip(pts[0]);
             for s in 0..pts.len() - 1 {
                 stats.segments += 1;
-                if let Some((d, depth, point)) = probe.segment(pts[s], pts[s + 1]) {
+                let cb = probe.clip(pts[s + 1]);
+                if let Some((d, depth, point)) = probe.segment_clip(pts[s], pts[s + 1], ca, cb) {
                     f(Candidate { kind: CurveKind::RenderHair, layer: li, index: h, distance: d, depth, point });
                 }
+                ca = cb;
             }
         }
     }

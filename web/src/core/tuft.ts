@@ -561,6 +561,11 @@ export class PickScene {
     this.#s.setScalp(positions, normals);
   }
 
+  /** Refits every BVH now (render hairs of `pointsPerHair` points), so the next pick pays no refit. */
+  prepare(pointsPerHair = 16): void {
+    this.#s.prepare(pointsPerHair);
+  }
+
   #run(scan: boolean, view: PickView, req: PickRequest): { hit: PickResult | null; stats: PickStats } {
     const flags = new Uint8Array(req.pickable.length * 3);
     req.pickable.forEach((p, l) => CURVE_KINDS.forEach((k, i) => (flags[3 * l + i] = p[k] ? 1 : 0)));

@@ -29,6 +29,28 @@ const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as Dedi
  */
 let current: { groom: Groom; source: string; session: SculptSession; pick: PickScene } | null = null;
 
+/**
+ * After an edit or a frame the pick scene's boxes are refitted once the
+ * worker has been idle a while, so a click then pays no refit; a message
+ * arriving first puts it off again (brush steps and playback never wait
+ * behind it).
+ */
+let idleRefit: ReturnType<typeof setTimeout> | undefined;
+let needsRefit = false;
+let pickPoints = 16;
+const REFIT_IDLE_MS = 300;
+function refitWhenIdle(): void {
+  needsRefit = true;
+}
+function scheduleRefit(): void {
+  clearTimeout(idleRefit);
+  if (!needsRefit) return;
+  idleRefit = setTimeout(() => {
+    needsRefit = false;
+    current?.pick.prepare(pickPoints);
+  }, REFIT_IDLE_MS);
+}
+
 /** Tells the pick scene what a change redraws (before its arrays are transferred). */
 function pickChange(change: Change): void {
   const p = current?.pick;
@@ -37,6 +59,7 @@ function pickChange(change: Change): void {
     p.setRows(l.layer, l.rows, l.points);
     p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
   }
+  if (change.layers.length) refitWhenIdle();
 }
 
 /** Tells the pick scene what a frame draws. */
@@ -48,6 +71,7 @@ function pickFrame(f: FrameReply): void {
     p.setRootNormals(l.layer, l.rootNormals);
     p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
   }
+  refitWhenIdle();
 }
 
 /** Back to the rest scalp and root normals (the playback stopped). */
@@ -217,6 +241,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   current?.pick.dispose();
   current?.groom.dispose();
   current = { groom, source, session, pick };
+  refitWhenIdle();
   post({ type: 'groom', id, groom: payload }, transferables(payload));
 }
 
@@ -246,6 +271,7 @@ function open(req: OpenRequest): void {
 
 self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
   const req = ev.data;
+  clearTimeout(idleRefit);
   try {
     await initTuft();
     if (req.type === 'demo') {
@@ -271,6 +297,7 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
     } else if (req.type === 'pick') {
       if (!current) throw new Error('no groom is loaded');
       const t0 = performance.now();
+      pickPoints = req.request.pointsPerHair ?? 16;
       const r = current.pick.pick(req.view, req.request);
       post({ type: 'pick', id: req.id, reply: { ...r, ms: performance.now() - t0 } });
     } else if (req.type === 'export') {
@@ -286,5 +313,7 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
     }
   } catch (e) {
     post({ type: 'error', id: req.id, message: e instanceof Error ? e.message : String(e) });
+  } finally {
+    scheduleRefit();
   }
 };

@@ -204,9 +204,10 @@ fn every_render_hair_chunk_lies_in_its_cluster_box_and_matches_the_cpu_expansion
             for chunk in 0..HAIR_CHUNKS {
                 let bx = hairs.chunk_box((ci * HAIR_CHUNKS + chunk) as u32, &s.scalp);
                 let (j0, j1) = chunk_segments(chunk, p);
-                for &h in &hairs.order[c.start as usize..c.end as usize] {
+                for pos in c.start..c.end {
+                    let h = hairs.order[pos as usize];
                     pts.clear();
-                    hairs.points(h, j0, j1, p, l, &s.scalp, &mut pts);
+                    hairs.points(pos, j0, j1, p, l, &s.scalp, &mut pts);
                     for (j, q) in (j0..=j1).zip(&pts) {
                         assert!(bx.contains(*q), "layer {li} hair {h} point {j}: {q} outside {bx:?}");
                         let e = &expanded[li];
