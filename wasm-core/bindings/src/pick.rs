@@ -26,7 +26,11 @@ impl WasmGroom {
         weights: Vec<u16>,
     ) -> Result<WasmPickScene, JsError> {
         let n = triangle.len();
-        for (what, len, per) in [("uv", uv.len(), 2), ("guides", guides.len(), 4), ("weights", weights.len(), 4)] {
+        for (what, len, per) in [
+            ("uv", uv.len(), 2),
+            ("guides", guides.len(), 4),
+            ("weights", weights.len(), 4),
+        ] {
             if len != per * n {
                 return Err(JsError::new(&format!(
                     "render hairs: {what} has {len} values; expected {} ({per} per hair)",
@@ -34,7 +38,13 @@ impl WasmGroom {
                 )));
             }
         }
-        let hairs = RenderHairs { layer_start, triangle, uv, guides, weights };
+        let hairs = RenderHairs {
+            layer_start,
+            triangle,
+            uv,
+            guides,
+            weights,
+        };
         Ok(WasmPickScene {
             inner: PickScene::new(&self.inner, &hairs).map_err(err)?,
         })
@@ -61,7 +71,10 @@ fn request(
         y,
         radius,
         scalp_occludes,
-        pickable: pickable.chunks_exact(3).map(|f| [f[0] != 0, f[1] != 0, f[2] != 0]).collect(),
+        pickable: pickable
+            .chunks_exact(3)
+            .map(|f| [f[0] != 0, f[1] != 0, f[2] != 0])
+            .collect(),
         hairs_drawn: hairs_drawn.to_vec(),
         points_per_hair,
     })
@@ -86,10 +99,22 @@ fn view(view_proj: &[f32], width: f32, height: f32) -> Result<PickView, JsError>
 fn reply(r: (Option<tuft_core::pick::PickHit>, tuft_core::pick::PickStats)) -> Vec<f64> {
     let (hit, s) = r;
     let mut out = match hit {
-        Some(h) => vec![h.kind as u8 as f64, h.layer as f64, h.index as f64, h.distance as f64, h.depth as f64],
+        Some(h) => vec![
+            h.kind as u8 as f64,
+            h.layer as f64,
+            h.index as f64,
+            h.distance as f64,
+            h.depth as f64,
+        ],
         None => vec![-1.0, 0.0, 0.0, 0.0, 0.0],
     };
-    out.extend([s.segments as f64, s.hair_chunks as f64, s.candidates as f64, s.rays as f64, s.searched_radius as u8 as f64]);
+    out.extend([
+        s.segments as f64,
+        s.hair_chunks as f64,
+        s.candidates as f64,
+        s.rays as f64,
+        s.searched_radius as u8 as f64,
+    ]);
     out
 }
 
@@ -127,17 +152,57 @@ impl WasmPickScene {
     }
     /// The curve under the cursor (see `reply` for the layout).
     #[allow(clippy::too_many_arguments)]
-    pub fn pick(&mut self, view_proj: &[f32], width: f32, height: f32, x: f32, y: f32, radius: f32, scalp_occludes: bool, pickable: &[u8], hairs_drawn: &[u32], points_per_hair: u32) -> Result<Vec<f64>, JsError> {
+    pub fn pick(
+        &mut self,
+        view_proj: &[f32],
+        width: f32,
+        height: f32,
+        x: f32,
+        y: f32,
+        radius: f32,
+        scalp_occludes: bool,
+        pickable: &[u8],
+        hairs_drawn: &[u32],
+        points_per_hair: u32,
+    ) -> Result<Vec<f64>, JsError> {
         let v = view(view_proj, width, height)?;
-        let r = request(x, y, radius, scalp_occludes, pickable, hairs_drawn, points_per_hair)?;
+        let r = request(
+            x,
+            y,
+            radius,
+            scalp_occludes,
+            pickable,
+            hairs_drawn,
+            points_per_hair,
+        )?;
         Ok(reply(self.inner.pick(&v, &r).map_err(err)?))
     }
     /// The same pick by a scan of every drawn segment (the reference).
     #[allow(clippy::too_many_arguments)]
     #[wasm_bindgen(js_name = pickScan)]
-    pub fn pick_scan(&mut self, view_proj: &[f32], width: f32, height: f32, x: f32, y: f32, radius: f32, scalp_occludes: bool, pickable: &[u8], hairs_drawn: &[u32], points_per_hair: u32) -> Result<Vec<f64>, JsError> {
+    pub fn pick_scan(
+        &mut self,
+        view_proj: &[f32],
+        width: f32,
+        height: f32,
+        x: f32,
+        y: f32,
+        radius: f32,
+        scalp_occludes: bool,
+        pickable: &[u8],
+        hairs_drawn: &[u32],
+        points_per_hair: u32,
+    ) -> Result<Vec<f64>, JsError> {
         let v = view(view_proj, width, height)?;
-        let r = request(x, y, radius, scalp_occludes, pickable, hairs_drawn, points_per_hair)?;
+        let r = request(
+            x,
+            y,
+            radius,
+            scalp_occludes,
+            pickable,
+            hairs_drawn,
+            points_per_hair,
+        )?;
         Ok(reply(self.inner.pick_scan(&v, &r).map_err(err)?))
     }
 }

@@ -315,7 +315,11 @@ fn rot_min_arc(a: Vec3, b: Vec3, x: Vec3) -> Vec3 {
 /// [`rot_min_arc`] as a matrix (its columns are the turned axes).
 #[inline]
 fn min_arc_matrix(a: Vec3, b: Vec3) -> Mat3 {
-    Mat3::from_cols(rot_min_arc(a, b, Vec3::X), rot_min_arc(a, b, Vec3::Y), rot_min_arc(a, b, Vec3::Z))
+    Mat3::from_cols(
+        rot_min_arc(a, b, Vec3::X),
+        rot_min_arc(a, b, Vec3::Y),
+        rot_min_arc(a, b, Vec3::Z),
+    )
 }
 
 /// The scalp as drawn, for occlusion.
@@ -546,8 +550,7 @@ impl PickScene {
         let mut layers = Vec::with_capacity(groom.layers.len());
         for (li, l) in groom.layers.iter().enumerate() {
             let sim = Curves::new(l.curves.offsets().to_vec(), to_vec3(l.curves.points()));
-            let root_normals =
-                to_vec3(&crate::render_hairs::root_normals_on(mesh, l));
+            let root_normals = to_vec3(&crate::render_hairs::root_normals_on(mesh, l));
             let (s, e) = (
                 hairs.layer_start[li] as usize,
                 hairs.layer_start[li + 1] as usize,
@@ -576,21 +579,28 @@ impl PickScene {
 
     fn layer_mut(&mut self, layer: usize) -> Result<&mut PickLayer, GroomError> {
         let layers = self.layers.len();
-        self.layers
-            .get_mut(layer)
-            .ok_or(GroomError::NoSuchLayer { index: layer, layers })
+        self.layers.get_mut(layer).ok_or(GroomError::NoSuchLayer {
+            index: layer,
+            layers,
+        })
     }
 
     /// Every sim-guide point of a layer, as drawn.
     pub fn set_points(&mut self, layer: usize, points: &[f32]) -> Result<(), GroomError> {
         let l = self.layer_mut(layer)?;
-        l.sim.set_points(points, "sim-guide points (xyz per point of the layer)")?;
+        l.sim
+            .set_points(points, "sim-guide points (xyz per point of the layer)")?;
         l.hairs.dirty = true;
         Ok(())
     }
 
     /// Some sim guides' points: `rows` in any order, their points concatenated.
-    pub fn set_rows(&mut self, layer: usize, rows: &[u32], points: &[f32]) -> Result<(), GroomError> {
+    pub fn set_rows(
+        &mut self,
+        layer: usize,
+        rows: &[u32],
+        points: &[f32],
+    ) -> Result<(), GroomError> {
         let l = self.layer_mut(layer)?;
         let n = l.sim.curve_count();
         let mut need = 0usize;
@@ -647,7 +657,12 @@ impl PickScene {
 
     /// A layer's style guides as drawn: `count` curves of equal point count,
     /// points concatenated in list order.
-    pub fn set_style(&mut self, layer: usize, count: usize, points: &[f32]) -> Result<(), GroomError> {
+    pub fn set_style(
+        &mut self,
+        layer: usize,
+        count: usize,
+        points: &[f32],
+    ) -> Result<(), GroomError> {
         let l = self.layer_mut(layer)?;
         if count == 0 {
             l.style = Curves::new(vec![0], Vec::new());
@@ -673,7 +688,10 @@ impl PickScene {
     /// The scalp as drawn: positions and vertex normals, xyz per vertex.
     pub fn set_scalp(&mut self, positions: &[f32], normals: &[f32]) -> Result<(), GroomError> {
         let n = 3 * self.scalp.positions.len();
-        for (v, what) in [(positions, "scalp positions (xyz per vertex)"), (normals, "scalp normals (xyz per vertex)")] {
+        for (v, what) in [
+            (positions, "scalp positions (xyz per vertex)"),
+            (normals, "scalp normals (xyz per vertex)"),
+        ] {
             if v.len() != n {
                 return Err(GroomError::LengthMismatch {
                     what,
@@ -697,7 +715,10 @@ impl PickScene {
         let n = self.layers.len();
         for (what, got) in [
             ("pickable flags (one set per layer)", req.pickable.len()),
-            ("drawn render-hair counts (one per layer)", req.hairs_drawn.len()),
+            (
+                "drawn render-hair counts (one per layer)",
+                req.hairs_drawn.len(),
+            ),
         ] {
             if got != n {
                 return Err(GroomError::LengthMismatch {
@@ -714,7 +735,11 @@ impl PickScene {
                 expected: "2 to 64",
             });
         }
-        for (name, v) in [("cursor x", req.x), ("cursor y", req.y), ("pick radius", req.radius)] {
+        for (name, v) in [
+            ("cursor x", req.x),
+            ("cursor y", req.y),
+            ("pick radius", req.radius),
+        ] {
             if !v.is_finite() {
                 return Err(GroomError::InvalidParameter {
                     name,
@@ -778,7 +803,8 @@ impl PickScene {
             }
             if hair && req.hairs_drawn[li] > 0 {
                 l.sim.refit();
-                l.hairs.refit(&l.sim, &l.root_normals, scalp, req.points_per_hair);
+                l.hairs
+                    .refit(&l.sim, &l.root_normals, scalp, req.points_per_hair);
             }
         }
     }
@@ -789,7 +815,11 @@ impl PickScene {
     /// pixel of the nearest, the one in front). What the scalp hides (when it
     /// occludes) does not count. This is what the GPU id pass gave: the
     /// front-most curve at the nearest covered pixel.
-    pub fn pick(&mut self, view: &PickView, req: &PickRequest) -> Result<(Option<PickHit>, PickStats), GroomError> {
+    pub fn pick(
+        &mut self,
+        view: &PickView,
+        req: &PickRequest,
+    ) -> Result<(Option<PickHit>, PickStats), GroomError> {
         self.check(req, view)?;
         self.refit(req);
         let mut stats = PickStats::default();
@@ -806,10 +836,17 @@ impl PickScene {
             self.tree_bvh(tree).query(
                 |b| b.meets_planes(&probe.planes),
                 |prim| {
-                    if tree.1 == CurveKind::RenderHair && !self.layers[tree.0 as usize].hairs.chunk_box(prim, &self.scalp).meets_planes(&probe.planes) {
+                    if tree.1 == CurveKind::RenderHair
+                        && !self.layers[tree.0 as usize]
+                            .hairs
+                            .chunk_box(prim, &self.scalp)
+                            .meets_planes(&probe.planes)
+                    {
                         return true;
                     }
-                    self.prim_segments(&probe, req, tree, prim, &mut pts, &mut stats, &mut |c| push_candidate(&mut cands, &mut slot, c));
+                    self.prim_segments(&probe, req, tree, prim, &mut pts, &mut stats, &mut |c| {
+                        push_candidate(&mut cands, &mut slot, c)
+                    });
                     true
                 },
             );
@@ -824,7 +861,9 @@ impl PickScene {
             for kind in CurveKind::ALL {
                 let on = req.pickable[li][kind as usize]
                     && match kind {
-                        CurveKind::RenderHair => req.hairs_drawn[li].min(l.hairs.triangle.len() as u32) > 0,
+                        CurveKind::RenderHair => {
+                            req.hairs_drawn[li].min(l.hairs.triangle.len() as u32) > 0
+                        }
                         CurveKind::SimGuide => !l.sim.chunks.is_empty(),
                         CurveKind::StyleGuide => !l.style.chunks.is_empty(),
                     };
@@ -846,19 +885,45 @@ impl PickScene {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn prim_segments(&self, probe: &Probe, req: &PickRequest, (li, kind): (u32, CurveKind), prim: u32, pts: &mut Vec<Vec3>, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+    fn prim_segments(
+        &self,
+        probe: &Probe,
+        req: &PickRequest,
+        (li, kind): (u32, CurveKind),
+        prim: u32,
+        pts: &mut Vec<Vec3>,
+        stats: &mut PickStats,
+        f: &mut impl FnMut(Candidate),
+    ) {
         let l = &self.layers[li as usize];
         match kind {
             CurveKind::SimGuide => l.sim.prim_segments(probe, prim, kind, li, stats, f),
             CurveKind::StyleGuide => l.style.prim_segments(probe, prim, kind, li, stats, f),
             CurveKind::RenderHair => {
                 let drawn = req.hairs_drawn[li as usize].min(l.hairs.triangle.len() as u32);
-                l.hairs.prim_segments(probe, prim, l, &self.scalp, li, drawn, req.points_per_hair, pts, stats, f)
+                l.hairs.prim_segments(
+                    probe,
+                    prim,
+                    l,
+                    &self.scalp,
+                    li,
+                    drawn,
+                    req.points_per_hair,
+                    pts,
+                    stats,
+                    f,
+                )
             }
         }
     }
 
-    fn hidden(&self, probe: &Probe, req: &PickRequest, c: &Candidate, stats: &mut PickStats) -> bool {
+    fn hidden(
+        &self,
+        probe: &Probe,
+        req: &PickRequest,
+        c: &Candidate,
+        stats: &mut PickStats,
+    ) -> bool {
         if !req.scalp_occludes || self.scalp.triangles.is_empty() {
             return false;
         }
@@ -869,7 +934,12 @@ impl PickScene {
     /// The front-most visible segment within the probe's radius: best-first
     /// over every BVH by the boxes' nearest depth, stopping at the first box
     /// behind the best so far.
-    fn front_most(&self, probe: &Probe, req: &PickRequest, stats: &mut PickStats) -> Option<PickHit> {
+    fn front_most(
+        &self,
+        probe: &Probe,
+        req: &PickRequest,
+        stats: &mut PickStats,
+    ) -> Option<PickHit> {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
         let w_row = probe.m.row(3);
@@ -907,16 +977,24 @@ impl PickScene {
                         // (their boxes are made here, not stored): most of a
                         // leaf is off the probe or behind the best.
                         if tree.1 == CurveKind::RenderHair {
-                            let b = self.layers[tree.0 as usize].hairs.chunk_box(prim, &self.scalp);
-                            if !b.meets_planes(&probe.planes) || best.is_some_and(|c| b.min_linear(w_row) > c.depth) {
+                            let b = self.layers[tree.0 as usize]
+                                .hairs
+                                .chunk_box(prim, &self.scalp);
+                            if !b.meets_planes(&probe.planes)
+                                || best.is_some_and(|c| b.min_linear(w_row) > c.depth)
+                            {
                                 continue;
                             }
                         }
                         found.clear();
-                        self.prim_segments(probe, req, tree, prim, &mut pts, stats, &mut |c| found.push(c));
+                        self.prim_segments(probe, req, tree, prim, &mut pts, stats, &mut |c| {
+                            found.push(c)
+                        });
                         for c in &found {
                             stats.candidates += 1;
-                            if best.is_none_or(|b| in_front(c, &b)) && !self.hidden(probe, req, c, stats) {
+                            if best.is_none_or(|b| in_front(c, &b))
+                                && !self.hidden(probe, req, c, stats)
+                            {
                                 best = Some(*c);
                             }
                         }
@@ -929,7 +1007,11 @@ impl PickScene {
 
     /// The same pick by a linear scan of every drawn segment: the reference
     /// the BVH pick is tested against (and timed against in benchmarks).
-    pub fn pick_scan(&mut self, view: &PickView, req: &PickRequest) -> Result<(Option<PickHit>, PickStats), GroomError> {
+    pub fn pick_scan(
+        &mut self,
+        view: &PickView,
+        req: &PickRequest,
+    ) -> Result<(Option<PickHit>, PickStats), GroomError> {
         self.check(req, view)?;
         self.scalp.refit();
         let mut stats = PickStats::default();
@@ -948,15 +1030,26 @@ impl PickScene {
         let probe = Probe::new(view, req.x, req.y, req.radius.max(0.0));
         let mut cands = Vec::new();
         let mut slot = std::collections::HashMap::new();
-        self.scan(&probe, req, &mut stats, &mut |c| push_candidate(&mut cands, &mut slot, c));
+        self.scan(&probe, req, &mut stats, &mut |c| {
+            push_candidate(&mut cands, &mut slot, c)
+        });
         Ok(self.choose(&probe, req, cands, stats))
     }
 
     /// Every drawn segment within the probe's radius, by brute force.
-    fn scan(&self, probe: &Probe, req: &PickRequest, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+    fn scan(
+        &self,
+        probe: &Probe,
+        req: &PickRequest,
+        stats: &mut PickStats,
+        f: &mut impl FnMut(Candidate),
+    ) {
         for (li, l) in self.layers.iter().enumerate() {
             let [hair, sim, style] = req.pickable[li];
-            for (on, kind, c) in [(sim, CurveKind::SimGuide, &l.sim), (style, CurveKind::StyleGuide, &l.style)] {
+            for (on, kind, c) in [
+                (sim, CurveKind::SimGuide, &l.sim),
+                (style, CurveKind::StyleGuide, &l.style),
+            ] {
                 if !on {
                     continue;
                 }
@@ -964,8 +1057,16 @@ impl PickScene {
                     let (a, b) = (c.offsets[i] as usize, c.offsets[i + 1] as usize);
                     for s in a..b.saturating_sub(1) {
                         stats.segments += 1;
-                        if let Some((d, depth, point)) = probe.segment(c.points[s], c.points[s + 1]) {
-                            f(Candidate { kind, layer: li as u32, index: i as u32, distance: d, depth, point });
+                        if let Some((d, depth, point)) = probe.segment(c.points[s], c.points[s + 1])
+                        {
+                            f(Candidate {
+                                kind,
+                                layer: li as u32,
+                                index: i as u32,
+                                distance: d,
+                                depth,
+                                point,
+                            });
                         }
                     }
                 }
@@ -979,11 +1080,19 @@ impl PickScene {
                         continue;
                     }
                     pts.clear();
-                    l.hairs.points(pos as u32, 0, p - 1, p, l, &self.scalp, &mut pts);
+                    l.hairs
+                        .points(pos as u32, 0, p - 1, p, l, &self.scalp, &mut pts);
                     for s in 0..pts.len() - 1 {
                         stats.segments += 1;
                         if let Some((d, depth, point)) = probe.segment(pts[s], pts[s + 1]) {
-                            f(Candidate { kind: CurveKind::RenderHair, layer: li as u32, index: h, distance: d, depth, point });
+                            f(Candidate {
+                                kind: CurveKind::RenderHair,
+                                layer: li as u32,
+                                index: h,
+                                distance: d,
+                                depth,
+                                point,
+                            });
                         }
                     }
                 }
@@ -992,19 +1101,35 @@ impl PickScene {
     }
 
     /// The nearest-curve rule over the curves within the radius (each at its nearest point).
-    fn choose(&self, probe: &Probe, req: &PickRequest, mut cands: Vec<Candidate>, mut stats: PickStats) -> (Option<PickHit>, PickStats) {
+    fn choose(
+        &self,
+        probe: &Probe,
+        req: &PickRequest,
+        mut cands: Vec<Candidate>,
+        mut stats: PickStats,
+    ) -> (Option<PickHit>, PickStats) {
         stats.candidates += cands.len() as u64;
         // Nearest on screen first; ties in a fixed order so the result does
         // not depend on how the candidates were found.
-        cands.sort_by(|a, b| a.distance.total_cmp(&b.distance).then_with(|| key(a).cmp(&key(b))));
-        let Some(first) = cands.iter().position(|c| !self.hidden(probe, req, c, &mut stats)) else {
+        cands.sort_by(|a, b| {
+            a.distance
+                .total_cmp(&b.distance)
+                .then_with(|| key(a).cmp(&key(b)))
+        });
+        let Some(first) = cands
+            .iter()
+            .position(|c| !self.hidden(probe, req, c, &mut stats))
+        else {
             return (None, stats);
         };
         let near = cands[first].distance + 0.5;
         let end = cands.partition_point(|c| c.distance <= near);
         let mut close: Vec<Candidate> = cands[first..end].to_vec();
         close.sort_by(front_order);
-        let best = close.iter().find(|c| !self.hidden(probe, req, c, &mut stats)).copied();
+        let best = close
+            .iter()
+            .find(|c| !self.hidden(probe, req, c, &mut stats))
+            .copied();
         (best.map(hit), stats)
     }
 }
@@ -1063,7 +1188,11 @@ fn keep_nearer(best: &mut Option<Candidate>, c: Candidate) {
 }
 
 /// Keeps the nearest candidate per curve (curve → its slot in `cands`).
-fn push_candidate(cands: &mut Vec<Candidate>, slot: &mut std::collections::HashMap<(CurveKind, u32, u32), usize>, c: Candidate) {
+fn push_candidate(
+    cands: &mut Vec<Candidate>,
+    slot: &mut std::collections::HashMap<(CurveKind, u32, u32), usize>,
+    c: Candidate,
+) {
     match slot.get(&key(&c)) {
         Some(&i) => {
             let mut b = Some(cands[i]);
@@ -1079,29 +1208,56 @@ fn push_candidate(cands: &mut Vec<Candidate>, slot: &mut std::collections::HashM
 
 impl Curves {
     /// Every segment of chunk `i` within the probe's radius.
-    fn prim_segments(&self, probe: &Probe, i: u32, kind: CurveKind, layer: u32, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+    fn prim_segments(
+        &self,
+        probe: &Probe,
+        i: u32,
+        kind: CurveKind,
+        layer: u32,
+        stats: &mut PickStats,
+        f: &mut impl FnMut(Candidate),
+    ) {
         let (a, b) = self.chunk_range(i);
         let curve = self.chunks[i as usize].0;
         let mut ca = probe.clip(self.points[a]);
         for s in a..b {
             stats.segments += 1;
             let cb = probe.clip(self.points[s + 1]);
-            if let Some((d, depth, point)) = probe.segment_clip(self.points[s], self.points[s + 1], ca, cb) {
-                f(Candidate { kind, layer, index: curve, distance: d, depth, point });
+            if let Some((d, depth, point)) =
+                probe.segment_clip(self.points[s], self.points[s + 1], ca, cb)
+            {
+                f(Candidate {
+                    kind,
+                    layer,
+                    index: curve,
+                    distance: d,
+                    depth,
+                    point,
+                });
             }
             ca = cb;
         }
     }
 }
 
-fn build_hairs(rh: &RenderHairs, s: usize, e: usize, scalp: &Scalp, guides: usize) -> Result<Hairs, GroomError> {
+fn build_hairs(
+    rh: &RenderHairs,
+    s: usize,
+    e: usize,
+    scalp: &Scalp,
+    guides: usize,
+) -> Result<Hairs, GroomError> {
     let n = e - s;
     let tris = scalp.triangles.len();
     let mut h = Hairs {
         triangle: rh.triangle[s..e].to_vec(),
         uv: (s..e).map(|i| [rh.uv[2 * i], rh.uv[2 * i + 1]]).collect(),
-        guides: (s..e).map(|i| std::array::from_fn(|k| rh.guides[K * i + k])).collect(),
-        weights: (s..e).map(|i| std::array::from_fn(|k| rh.weights[K * i + k])).collect(),
+        guides: (s..e)
+            .map(|i| std::array::from_fn(|k| rh.guides[K * i + k]))
+            .collect(),
+        weights: (s..e)
+            .map(|i| std::array::from_fn(|k| rh.weights[K * i + k]))
+            .collect(),
         dirty: true,
         normals_dirty: true,
         ..Hairs::default()
@@ -1140,7 +1296,13 @@ fn build_hairs(rh: &RenderHairs, s: usize, e: usize, scalp: &Scalp, guides: usiz
     // Within a triangle, hairs bound to the same guides (slot by slot) form
     // a cluster, ids ascending; its box uses each slot's weight range.
     let slots = |i: u32| -> [u16; K] {
-        std::array::from_fn(|k| if h.weights[i as usize][k] > 0 { h.guides[i as usize][k] } else { NO_GUIDE })
+        std::array::from_fn(|k| {
+            if h.weights[i as usize][k] > 0 {
+                h.guides[i as usize][k]
+            } else {
+                NO_GUIDE
+            }
+        })
     };
     for t in 0..tris {
         let (a, b) = (count[t] as usize, count[t + 1] as usize);
@@ -1164,7 +1326,8 @@ fn build_hairs(rh: &RenderHairs, s: usize, e: usize, scalp: &Scalp, guides: usiz
                 j += 1;
             }
             let gs = h.cluster_guides.len() as u32;
-            h.cluster_guides.extend(key.map(|g| if g == NO_GUIDE { 0 } else { g }));
+            h.cluster_guides
+                .extend(key.map(|g| if g == NO_GUIDE { 0 } else { g }));
             h.cluster_weights.extend_from_slice(&w);
             h.clusters.push(Cluster {
                 start: i as u32,
@@ -1236,7 +1399,11 @@ impl Hairs {
                     continue;
                 }
                 let ng = normals[self.cluster_guides[e] as usize];
-                let cmin = vn.iter().map(|v| ng.dot(*v)).fold(1.0f32, f32::min).min(ng.dot(mid));
+                let cmin = vn
+                    .iter()
+                    .map(|v| ng.dot(*v))
+                    .fold(1.0f32, f32::min)
+                    .min(ng.dot(mid));
                 self.cluster_rot[e] = if cmin > 0.05 && mid != Vec3::ZERO {
                     // Q(a→b) = I + [v]× + [v]×²/(1+c), v = a×b, c = a·b; over
                     // b with a·b ≥ cmin it moves by at most
@@ -1269,7 +1436,10 @@ impl Hairs {
         let c = &self.clusters[ci];
         // x + Σ w_k Q_k d_k with w_k ∈ [lo_k, hi_k]: each term is linear in
         // w_k, so it lies between its values at the two ends of the range.
-        let mut off = Aabb { min: Vec3::ZERO, max: Vec3::ZERO };
+        let mut off = Aabb {
+            min: Vec3::ZERO,
+            max: Vec3::ZERO,
+        };
         for e in c.guides_start as usize..c.guides_end as usize {
             let g = self.cluster_guides[e];
             let [w0, w1] = self.cluster_weights[e];
@@ -1297,15 +1467,31 @@ impl Hairs {
     /// Points `j0..=j1` of the hair at position `h` (see `order`) with `p`
     /// points per hair, as the shader evaluates them.
     #[allow(clippy::too_many_arguments)]
-    fn points(&self, h: u32, j0: u32, j1: u32, p: u32, layer: &PickLayer, scalp: &Scalp, out: &mut Vec<Vec3>) {
+    fn points(
+        &self,
+        h: u32,
+        j0: u32,
+        j1: u32,
+        p: u32,
+        layer: &PickLayer,
+        scalp: &Scalp,
+        out: &mut Vec<Vec3>,
+    ) {
         let h = h as usize;
         let [va, vb, vc] = scalp.triangles[self.triangle[h] as usize];
         let u = self.uv[h][0] as f32 / 65535.0;
         let v = self.uv[h][1] as f32 / 65535.0;
         let w0 = 1.0 - u - v;
-        let (pa, pb, pc) = (scalp.positions[va as usize], scalp.positions[vb as usize], scalp.positions[vc as usize]);
+        let (pa, pb, pc) = (
+            scalp.positions[va as usize],
+            scalp.positions[vb as usize],
+            scalp.positions[vc as usize],
+        );
         let x = w0 * pa + u * pb + v * pc;
-        let n = (w0 * scalp.normals[va as usize] + u * scalp.normals[vb as usize] + v * scalp.normals[vc as usize]).normalize();
+        let n = (w0 * scalp.normals[va as usize]
+            + u * scalp.normals[vb as usize]
+            + v * scalp.normals[vc as usize])
+            .normalize();
         let sim = &layer.sim;
         // Per guide: weight, first point, point count, and the minimal
         // rotation of its root normal onto the hair's (the shader's
@@ -1341,7 +1527,19 @@ impl Hairs {
 
     /// Every drawn hair segment of prim (cluster chunk) `prim` within the probe's radius.
     #[allow(clippy::too_many_arguments)]
-    fn prim_segments(&self, probe: &Probe, prim: u32, layer: &PickLayer, scalp: &Scalp, li: u32, drawn: u32, p: u32, pts: &mut Vec<Vec3>, stats: &mut PickStats, f: &mut impl FnMut(Candidate)) {
+    fn prim_segments(
+        &self,
+        probe: &Probe,
+        prim: u32,
+        layer: &PickLayer,
+        scalp: &Scalp,
+        li: u32,
+        drawn: u32,
+        p: u32,
+        pts: &mut Vec<Vec3>,
+        stats: &mut PickStats,
+        f: &mut impl FnMut(Candidate),
+    ) {
         let c = &self.clusters[prim as usize / HAIR_CHUNKS];
         let (j0, j1) = chunk_segments(prim as usize % HAIR_CHUNKS, p);
         if j0 >= j1 {
@@ -1361,7 +1559,14 @@ impl Hairs {
                 stats.segments += 1;
                 let cb = probe.clip(pts[s + 1]);
                 if let Some((d, depth, point)) = probe.segment_clip(pts[s], pts[s + 1], ca, cb) {
-                    f(Candidate { kind: CurveKind::RenderHair, layer: li, index: h, distance: d, depth, point });
+                    f(Candidate {
+                        kind: CurveKind::RenderHair,
+                        layer: li,
+                        index: h,
+                        distance: d,
+                        depth,
+                        point,
+                    });
                 }
                 ca = cb;
             }
@@ -1372,6 +1577,12 @@ impl Hairs {
 impl PickScene {
     /// (clusters, hairs, guide entries) over every layer: for benchmarks.
     pub fn cluster_stats(&self) -> (usize, usize, usize) {
-        self.layers.iter().fold((0, 0, 0), |(a, b, c), l| (a + l.hairs.clusters.len(), b + l.hairs.order.len(), c + l.hairs.cluster_guides.len()))
+        self.layers.iter().fold((0, 0, 0), |(a, b, c), l| {
+            (
+                a + l.hairs.clusters.len(),
+                b + l.hairs.order.len(),
+                c + l.hairs.cluster_guides.len(),
+            )
+        })
     }
 }

@@ -310,7 +310,10 @@ mod tests {
         assert!(!b.meets_segment(Vec3::new(-1.0, 2.0, 0.5), Vec3::new(2.0, 2.0, 0.5)));
         assert!(!b.meets_segment(Vec3::new(-1.0, 0.0, 0.0), Vec3::new(0.0, -1.0, 0.0)));
         // x ≥ 0.5 and y ≤ 0.25 meet the unit box; x ≥ 1.5 does not.
-        let planes = [Vec4::new(1.0, 0.0, 0.0, -0.5), Vec4::new(0.0, -1.0, 0.0, 0.25)];
+        let planes = [
+            Vec4::new(1.0, 0.0, 0.0, -0.5),
+            Vec4::new(0.0, -1.0, 0.0, 0.25),
+        ];
         assert!(b.meets_planes(&planes));
         assert!(!b.meets_planes(&[Vec4::new(1.0, 0.0, 0.0, -1.5)]));
         assert!(Bvh::build(&[]).is_empty());

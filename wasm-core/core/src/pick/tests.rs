@@ -34,7 +34,11 @@ fn groom_box(g: &Groom) -> Aabb {
 fn view_around(b: &Aabb, yaw: f32, pitch: f32, zoom: f32) -> PickView {
     let c = b.centre();
     let r = (b.max - b.min).length() * 0.5;
-    let dir = Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos());
+    let dir = Vec3::new(
+        yaw.sin() * pitch.cos(),
+        pitch.sin(),
+        yaw.cos() * pitch.cos(),
+    );
     let eye = c + dir * r * 2.2 * zoom;
     let (w, h) = (640.0, 480.0);
     PickView {
@@ -52,7 +56,9 @@ fn everything(s: &PickScene, rh: &RenderHairs) -> PickRequest {
         radius: 8.0,
         scalp_occludes: true,
         pickable: vec![[true; 3]; n],
-        hairs_drawn: (0..n).map(|l| rh.layer_start[l + 1] - rh.layer_start[l]).collect(),
+        hairs_drawn: (0..n)
+            .map(|l| rh.layer_start[l + 1] - rh.layer_start[l])
+            .collect(),
         points_per_hair: 16,
     }
 }
@@ -61,7 +67,10 @@ fn everything(s: &PickScene, rh: &RenderHairs) -> PickRequest {
 fn add_style(s: &mut PickScene, g: &Groom) {
     for (li, l) in g.layers.iter().enumerate() {
         let per = l.curves.curve_len(0);
-        let picks: Vec<usize> = (0..l.curves.len()).step_by(20).filter(|&c| l.curves.curve_len(c) == per).collect();
+        let picks: Vec<usize> = (0..l.curves.len())
+            .step_by(20)
+            .filter(|&c| l.curves.curve_len(c) == per)
+            .collect();
         let mut pts = Vec::new();
         for &c in &picks {
             let o = l.curves.offsets()[c] as usize;
@@ -78,7 +87,10 @@ fn cursors(view: &PickView, g: &Groom, n: usize, seed: u64) -> Vec<(f32, f32)> {
     let mut out = Vec::new();
     while out.len() < n {
         if out.len() % 3 == 2 {
-            out.push(((r.uniform() * view.width as f64) as f32, (r.uniform() * view.height as f64) as f32));
+            out.push((
+                (r.uniform() * view.width as f64) as f32,
+                (r.uniform() * view.height as f64) as f32,
+            ));
             continue;
         }
         let l = &g.layers[(r.uniform() * g.layers.len() as f64) as usize % g.layers.len()];
@@ -102,20 +114,38 @@ fn cursors(view: &PickView, g: &Groom, n: usize, seed: u64) -> Vec<(f32, f32)> {
 fn same(a: Option<PickHit>, b: Option<PickHit>) -> bool {
     match (a, b) {
         (None, None) => true,
-        (Some(a), Some(b)) => a.kind == b.kind && a.layer == b.layer && a.index == b.index && a.distance == b.distance,
+        (Some(a), Some(b)) => {
+            a.kind == b.kind && a.layer == b.layer && a.index == b.index && a.distance == b.distance
+        }
         _ => false,
     }
 }
 
-fn assert_bvh_equals_scan(s: &mut PickScene, g: &Groom, req: &PickRequest, views: &[PickView], per_view: usize) -> [usize; 3] {
+fn assert_bvh_equals_scan(
+    s: &mut PickScene,
+    g: &Groom,
+    req: &PickRequest,
+    views: &[PickView],
+    per_view: usize,
+) -> [usize; 3] {
     let mut kinds = [0usize; 3];
     for (vi, view) in views.iter().enumerate() {
         for (x, y) in cursors(view, g, per_view, 11 + vi as u64) {
-            let r = PickRequest { x, y, ..req.clone() };
+            let r = PickRequest {
+                x,
+                y,
+                ..req.clone()
+            };
             let (fast, stats) = s.pick(view, &r).unwrap();
             let (slow, scan) = s.pick_scan(view, &r).unwrap();
-            assert!(same(fast, slow), "view {vi} at ({x}, {y}): BVH {fast:?} vs scan {slow:?}");
-            assert!(stats.segments <= scan.segments, "view {vi} at ({x}, {y}): the BVH measured more segments than the scan");
+            assert!(
+                same(fast, slow),
+                "view {vi} at ({x}, {y}): BVH {fast:?} vs scan {slow:?}"
+            );
+            assert!(
+                stats.segments <= scan.segments,
+                "view {vi} at ({x}, {y}): the BVH measured more segments than the scan"
+            );
             if let Some(h) = fast {
                 kinds[h.kind as usize] += 1;
                 assert!(h.distance <= r.radius);
@@ -131,10 +161,16 @@ fn the_bvh_picks_exactly_what_a_scan_of_every_segment_picks() {
     let mut s = PickScene::new(&g, &rh).unwrap();
     add_style(&mut s, &g);
     let b = groom_box(&g);
-    let views: Vec<PickView> = [(0.0, 0.1, 1.0), (1.7, 0.3, 0.8), (3.1, -0.2, 1.2), (4.4, 0.9, 0.5), (0.6, 0.0, 0.3)]
-        .iter()
-        .map(|&(y, p, z)| view_around(&b, y, p, z))
-        .collect();
+    let views: Vec<PickView> = [
+        (0.0, 0.1, 1.0),
+        (1.7, 0.3, 0.8),
+        (3.1, -0.2, 1.2),
+        (4.4, 0.9, 0.5),
+        (0.6, 0.0, 0.3),
+    ]
+    .iter()
+    .map(|&(y, p, z)| view_around(&b, y, p, z))
+    .collect();
     let req = everything(&s, &rh);
     let kinds = assert_bvh_equals_scan(&mut s, &g, &req, &views, 40);
     // All three kinds were picked somewhere (the test is not vacuous).
@@ -156,7 +192,10 @@ fn after_edits_and_a_posed_scalp_the_refitted_bvh_still_equals_the_scan() {
     add_style(&mut s, &g);
     let b = groom_box(&g);
     let req = everything(&s, &rh);
-    let views = [view_around(&b, 0.4, 0.2, 0.9), view_around(&b, 2.5, 0.5, 0.7)];
+    let views = [
+        view_around(&b, 0.4, 0.2, 0.9),
+        view_around(&b, 2.5, 0.5, 0.7),
+    ];
     // Warm the boxes, then move things.
     s.pick(&views[0], &req).unwrap();
     let mut g2 = g.clone();
@@ -176,12 +215,28 @@ fn after_edits_and_a_posed_scalp_the_refitted_bvh_still_equals_the_scan() {
     s.set_rows(0, &rows, &pts).unwrap();
     // Shift a whole layer's points (a post-simulation frame).
     let li = g.layers.len() - 1;
-    let moved: Vec<f32> = g.layers[li].curves.points().iter().enumerate().map(|(i, &v)| if i % 3 == 1 { v + 0.01 } else { v }).collect();
+    let moved: Vec<f32> = g.layers[li]
+        .curves
+        .points()
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| if i % 3 == 1 { v + 0.01 } else { v })
+        .collect();
     s.set_points(li, &moved).unwrap();
     // Pose the scalp: a small rotation of every vertex (and its normal).
     let q = Quat::from_axis_angle(Vec3::Y, 0.05);
-    let pos: Vec<f32> = g.scalp.positions().chunks_exact(3).flat_map(|p| (q * Vec3::from_slice(p)).to_array()).collect();
-    let nor: Vec<f32> = g.scalp.vertex_normals_f32().chunks_exact(3).flat_map(|p| (q * Vec3::from_slice(p)).to_array()).collect();
+    let pos: Vec<f32> = g
+        .scalp
+        .positions()
+        .chunks_exact(3)
+        .flat_map(|p| (q * Vec3::from_slice(p)).to_array())
+        .collect();
+    let nor: Vec<f32> = g
+        .scalp
+        .vertex_normals_f32()
+        .chunks_exact(3)
+        .flat_map(|p| (q * Vec3::from_slice(p)).to_array())
+        .collect();
     s.set_scalp(&pos, &nor).unwrap();
     assert_bvh_equals_scan(&mut s, &g2, &req, &views, 40);
 }
@@ -209,7 +264,10 @@ fn every_render_hair_chunk_lies_in_its_cluster_box_and_matches_the_cpu_expansion
                     pts.clear();
                     hairs.points(pos, j0, j1, p, l, &s.scalp, &mut pts);
                     for (j, q) in (j0..=j1).zip(&pts) {
-                        assert!(bx.contains(*q), "layer {li} hair {h} point {j}: {q} outside {bx:?}");
+                        assert!(
+                            bx.contains(*q),
+                            "layer {li} hair {h} point {j}: {q} outside {bx:?}"
+                        );
                         let e = &expanded[li];
                         let o = 3 * (h as usize * p as usize + j as usize);
                         let r = Vec3::from_slice(&e.points()[o..o + 3]);
@@ -219,7 +277,10 @@ fn every_render_hair_chunk_lies_in_its_cluster_box_and_matches_the_cpu_expansion
             }
         }
     }
-    assert!(worst < 1e-4, "f32 hair points vs the f64 expansion: {worst}");
+    assert!(
+        worst < 1e-4,
+        "f32 hair points vs the f64 expansion: {worst}"
+    );
 }
 
 #[test]
@@ -233,26 +294,63 @@ fn only_pickable_kinds_are_picked_and_the_scalp_hides_what_is_behind_it() {
     let mut occlusion_mattered = 0;
     for (x, y) in cursors(&view, &g, 60, 3) {
         for kind in CurveKind::ALL {
-            let mut only = PickRequest { x, y, ..all.clone() };
-            only.pickable.iter_mut().for_each(|f| *f = std::array::from_fn(|k| k == kind as usize));
+            let mut only = PickRequest {
+                x,
+                y,
+                ..all.clone()
+            };
+            only.pickable
+                .iter_mut()
+                .for_each(|f| *f = std::array::from_fn(|k| k == kind as usize));
             if let (Some(h), _) = s.pick(&view, &only).unwrap() {
                 assert_eq!(h.kind, kind);
             }
         }
-        let mut none = PickRequest { x, y, ..all.clone() };
+        let mut none = PickRequest {
+            x,
+            y,
+            ..all.clone()
+        };
         none.pickable.iter_mut().for_each(|f| *f = [false; 3]);
         assert_eq!(s.pick(&view, &none).unwrap().0, None);
-        let shown = s.pick(&view, &PickRequest { x, y, ..all.clone() }).unwrap().0;
-        let through = s.pick(&view, &PickRequest { x, y, scalp_occludes: false, ..all.clone() }).unwrap().0;
+        let shown = s
+            .pick(
+                &view,
+                &PickRequest {
+                    x,
+                    y,
+                    ..all.clone()
+                },
+            )
+            .unwrap()
+            .0;
+        let through = s
+            .pick(
+                &view,
+                &PickRequest {
+                    x,
+                    y,
+                    scalp_occludes: false,
+                    ..all.clone()
+                },
+            )
+            .unwrap()
+            .0;
         if !same(shown, through) {
             occlusion_mattered += 1;
             // Seen through the scalp, the pick was further away than what is in front.
             if let (Some(a), Some(b)) = (shown, through) {
-                assert!(b.depth > a.depth || b.distance < a.distance, "{a:?} vs {b:?}");
+                assert!(
+                    b.depth > a.depth || b.distance < a.distance,
+                    "{a:?} vs {b:?}"
+                );
             }
         }
     }
-    assert!(occlusion_mattered > 0, "no cursor where the scalp hid a curve");
+    assert!(
+        occlusion_mattered > 0,
+        "no cursor where the scalp hid a curve"
+    );
 }
 
 #[test]
@@ -264,31 +362,82 @@ fn a_pick_is_unchanged_by_moving_the_groom_and_the_camera_together() {
     let view = view_around(&b, 1.0, 0.3, 0.8);
     let req = everything(&s, &rh);
     let cur = cursors(&view, &g, 30, 9);
-    let before: Vec<Option<PickHit>> = cur.iter().map(|&(x, y)| s.pick(&view, &PickRequest { x, y, ..req.clone() }).unwrap().0).collect();
+    let before: Vec<Option<PickHit>> = cur
+        .iter()
+        .map(|&(x, y)| {
+            s.pick(
+                &view,
+                &PickRequest {
+                    x,
+                    y,
+                    ..req.clone()
+                },
+            )
+            .unwrap()
+            .0
+        })
+        .collect();
     // A rigid motion of everything, and the camera moved with it. The motion
     // is exact in binary (a quarter turn and a power-of-two shift) so that no
     // rounding separates the two scenes.
-    let t = Mat4::from_translation(Vec3::new(0.5, -0.25, 2.0)) * Mat4::from_rotation_y(std::f32::consts::FRAC_PI_2);
+    let t = Mat4::from_translation(Vec3::new(0.5, -0.25, 2.0))
+        * Mat4::from_rotation_y(std::f32::consts::FRAC_PI_2);
     let tr = |p: &[f32]| t.transform_point3(Vec3::from_slice(p)).to_array();
     let rot = |p: &[f32]| t.transform_vector3(Vec3::from_slice(p)).to_array();
     let pos: Vec<f32> = g.scalp.positions().chunks_exact(3).flat_map(tr).collect();
-    let nor: Vec<f32> = g.scalp.vertex_normals_f32().chunks_exact(3).flat_map(rot).collect();
+    let nor: Vec<f32> = g
+        .scalp
+        .vertex_normals_f32()
+        .chunks_exact(3)
+        .flat_map(rot)
+        .collect();
     s.set_scalp(&pos, &nor).unwrap();
     for (li, l) in g.layers.iter().enumerate() {
-        s.set_points(li, &l.curves.points().chunks_exact(3).flat_map(tr).collect::<Vec<_>>()).unwrap();
+        s.set_points(
+            li,
+            &l.curves
+                .points()
+                .chunks_exact(3)
+                .flat_map(tr)
+                .collect::<Vec<_>>(),
+        )
+        .unwrap();
         let rn = crate::render_hairs::root_normals_on(&g.scalp, l);
-        s.set_root_normals(li, &rn.chunks_exact(3).flat_map(rot).collect::<Vec<_>>()).unwrap();
-        let st: Vec<f32> = s.layers[li].style.points.iter().flat_map(|p| t.transform_point3(*p).to_array()).collect();
+        s.set_root_normals(li, &rn.chunks_exact(3).flat_map(rot).collect::<Vec<_>>())
+            .unwrap();
+        let st: Vec<f32> = s.layers[li]
+            .style
+            .points
+            .iter()
+            .flat_map(|p| t.transform_point3(*p).to_array())
+            .collect();
         let n = s.layers[li].style.curve_count();
         s.set_style(li, n, &st).unwrap();
     }
-    let moved = PickView { view_proj: view.view_proj * t.inverse(), ..view };
+    let moved = PickView {
+        view_proj: view.view_proj * t.inverse(),
+        ..view
+    };
     let mut agree = 0;
     for (i, &(x, y)) in cur.iter().enumerate() {
-        let after = s.pick(&moved, &PickRequest { x, y, ..req.clone() }).unwrap().0;
+        let after = s
+            .pick(
+                &moved,
+                &PickRequest {
+                    x,
+                    y,
+                    ..req.clone()
+                },
+            )
+            .unwrap()
+            .0;
         match (before[i], after) {
             (Some(a), Some(b)) => {
-                assert_eq!((a.kind, a.layer, a.index), (b.kind, b.layer, b.index), "cursor {i}");
+                assert_eq!(
+                    (a.kind, a.layer, a.index),
+                    (b.kind, b.layer, b.index),
+                    "cursor {i}"
+                );
                 assert!((a.distance - b.distance).abs() < 1e-2, "{a:?} vs {b:?}");
                 agree += 1;
             }
@@ -307,24 +456,66 @@ fn bad_input_gets_named_errors() {
     let n = g.layers[0].curves.point_count() * 3;
     let mut nan = vec![0.0; n];
     nan[7] = f32::NAN;
-    assert!(s.set_points(0, &nan).unwrap_err().to_string().contains("finite"));
-    assert!(s.set_rows(0, &[u32::MAX], &[]).unwrap_err().to_string().contains("sim-guide row"));
-    assert!(s.set_points(99, &[]).unwrap_err().to_string().contains("99"));
-    assert!(s.set_style(0, 3, &[0.0; 10]).unwrap_err().to_string().contains("style-guide points"));
-    assert!(s.set_scalp(&[0.0; 3], &[0.0; 3]).unwrap_err().to_string().contains("scalp positions"));
+    assert!(s
+        .set_points(0, &nan)
+        .unwrap_err()
+        .to_string()
+        .contains("finite"));
+    assert!(s
+        .set_rows(0, &[u32::MAX], &[])
+        .unwrap_err()
+        .to_string()
+        .contains("sim-guide row"));
+    assert!(s
+        .set_points(99, &[])
+        .unwrap_err()
+        .to_string()
+        .contains("99"));
+    assert!(s
+        .set_style(0, 3, &[0.0; 10])
+        .unwrap_err()
+        .to_string()
+        .contains("style-guide points"));
+    assert!(s
+        .set_scalp(&[0.0; 3], &[0.0; 3])
+        .unwrap_err()
+        .to_string()
+        .contains("scalp positions"));
     let b = groom_box(&g);
     let view = view_around(&b, 0.0, 0.0, 1.0);
     let mut req = everything(&s, &rh);
     req.points_per_hair = 1;
-    assert!(s.pick(&view, &req).unwrap_err().to_string().contains("points per hair"));
+    assert!(s
+        .pick(&view, &req)
+        .unwrap_err()
+        .to_string()
+        .contains("points per hair"));
     req.points_per_hair = 16;
     req.pickable.pop();
-    assert!(s.pick(&view, &req).unwrap_err().to_string().contains("pickable"));
+    assert!(s
+        .pick(&view, &req)
+        .unwrap_err()
+        .to_string()
+        .contains("pickable"));
     let req = everything(&s, &rh);
-    let flat = PickView { view_proj: Mat4::ZERO, ..view };
-    assert!(s.pick(&flat, &req).unwrap_err().to_string().contains("view-projection"));
-    let x = PickRequest { x: f32::NAN, ..req.clone() };
-    assert!(s.pick(&view, &x).unwrap_err().to_string().contains("cursor x"));
+    let flat = PickView {
+        view_proj: Mat4::ZERO,
+        ..view
+    };
+    assert!(s
+        .pick(&flat, &req)
+        .unwrap_err()
+        .to_string()
+        .contains("view-projection"));
+    let x = PickRequest {
+        x: f32::NAN,
+        ..req.clone()
+    };
+    assert!(s
+        .pick(&view, &x)
+        .unwrap_err()
+        .to_string()
+        .contains("cursor x"));
     // Nothing the scene held was lost to the refused input.
     assert!(s.pick(&view, &req).is_ok());
 }
