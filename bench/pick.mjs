@@ -101,6 +101,23 @@ for (let i = 0; i < 10; i++) {
 out.editThenPick = median(edits);
 console.log(`edit of layer ${big} (${groom.curves(big).offsets.length - 1} sim guides), then a pick with every hair pickable: median ${median(edits).toFixed(1)} ms`);
 
+// A brush step (200 neighbouring sim guides of the largest layer moved, as
+// `setRows` from an edit reply), then a pick: only their clusters refit.
+const cv = groom.curves(big);
+const steps = [];
+for (let i = 0; i < 10; i++) {
+  const rows = Uint32Array.from({ length: 200 }, (_, k) => (i * 200 + k) % (cv.offsets.length - 1));
+  const pts = Float32Array.from([...rows].flatMap((r) => [...cv.points.subarray(3 * cv.offsets[r], 3 * cv.offsets[r + 1])].map((v, k) => (k % 3 === 1 ? v + 2e-3 : v))));
+  const [x, y] = cursors[i % cursors.length];
+  const [t] = time(() => {
+    scene.setRows(big, rows, pts);
+    return scene.pick(view, { ...cases.everyHair, x, y });
+  });
+  steps.push(t);
+}
+out.stepThenPick = median(steps);
+console.log(`brush step (200 sim guides of layer ${big} moved), then a pick with every hair pickable: median ${median(steps).toFixed(2)} ms`);
+
 // The reference: a scan of every drawn segment, with the same rule.
 for (const [name, req, reps] of [['guides', cases.guides, 10], ['everyHair', cases.everyHair, 2]]) {
   const ms = [];

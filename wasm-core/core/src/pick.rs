@@ -281,7 +281,15 @@ struct Hairs {
     bvh: Bvh,
     /// Points per hair the boxes were made for (0: not yet).
     bounds_points: u32,
+    /// Every box is stale (points of the whole layer, the scalp or the
+    /// level of detail changed).
     dirty: bool,
+    /// Sim guides moved since the last refit (a brush step's rows): only
+    /// the clusters bound to them are refitted.
+    dirty_guides: Vec<u32>,
+    /// The clusters bound to each sim guide (CSR: `guide_clusters_start[g]..[g + 1]`).
+    guide_clusters_start: Vec<u32>,
+    guide_clusters: Vec<u32>,
     /// The scalp or the root normals changed: `cluster_rot` is stale.
     normals_dirty: bool,
 }
@@ -632,7 +640,7 @@ impl PickScene {
         }
         if !rows.is_empty() {
             l.sim.dirty = true;
-            l.hairs.dirty = true;
+            l.hairs.dirty_guides.extend_from_slice(rows);
         }
         Ok(())
     }
@@ -1340,6 +1348,29 @@ fn build_hairs(
         }
     }
     h.cluster_rot = vec![(Mat3::IDENTITY, Mat3::IDENTITY, 0.0); h.cluster_guides.len()];
+    // Guide → clusters, for partial refits.
+    let mut start = vec![0u32; guides + 1];
+    let used = |e: usize| h.cluster_weights[e][1] > 0.0;
+    for e in 0..h.cluster_guides.len() {
+        if used(e) {
+            start[h.cluster_guides[e] as usize + 1] += 1;
+        }
+    }
+    for g in 0..guides {
+        start[g + 1] += start[g];
+    }
+    let mut fill = start.clone();
+    h.guide_clusters = vec![0; start[guides] as usize];
+    for (ci, c) in h.clusters.iter().enumerate() {
+        for e in c.guides_start as usize..c.guides_end as usize {
+            if used(e) {
+                let g = h.cluster_guides[e] as usize;
+                h.guide_clusters[fill[g] as usize] = ci as u32;
+                fill[g] += 1;
+            }
+        }
+    }
+    h.guide_clusters_start = start;
     // The per-hair arrays in cluster order: a cluster's hairs are adjacent
     // in memory (picks visit them together); `order` maps back to ids.
     h.triangle = h.order.iter().map(|&i| h.triangle[i as usize]).collect();
@@ -1358,34 +1389,47 @@ fn build_hairs(
 
 impl Hairs {
     fn refit(&mut self, sim: &Curves, normals: &[Vec3], scalp: &Scalp, points: u32) {
-        if self.clusters.is_empty() || (!self.dirty && self.bounds_points == points) {
+        if self.clusters.is_empty() {
             return;
         }
+        let full = self.dirty || self.normals_dirty || self.bounds_points != points;
+        if !full {
+            if self.dirty_guides.is_empty() {
+                return;
+            }
+            // A few sim guides moved: their chunk boxes, then the leaves of
+            // the clusters bound to them.
+            let mut guides = std::mem::take(&mut self.dirty_guides);
+            guides.sort_unstable();
+            guides.dedup();
+            let mut leaves = Vec::new();
+            for &g in &guides {
+                self.guide_chunk_boxes(sim, g as usize, points);
+                let (a, b) = (
+                    self.guide_clusters_start[g as usize],
+                    self.guide_clusters_start[g as usize + 1],
+                );
+                for &ci in &self.guide_clusters[a as usize..b as usize] {
+                    for c in 0..HAIR_CHUNKS {
+                        leaves.push(self.bvh.leaf_of(ci * HAIR_CHUNKS as u32 + c as u32));
+                    }
+                }
+            }
+            leaves.sort_unstable();
+            leaves.dedup();
+            let mut bvh = std::mem::take(&mut self.bvh);
+            let me = &*self;
+            bvh.refit_leaves(&leaves, |p| me.chunk_box(p, scalp));
+            self.bvh = bvh;
+            return;
+        }
+        self.dirty_guides.clear();
         // Per guide and chunk: the box of G(t) − G(0) over the chunk's parameters.
         let n = sim.curve_count();
-        self.guide_chunks.clear();
-        self.guide_chunks.reserve(n * HAIR_CHUNKS);
-        let pm1 = (points - 1) as f32;
+        self.guide_chunks
+            .resize(n * HAIR_CHUNKS, (Aabb::EMPTY, 0.0));
         for g in 0..n {
-            let (a, b) = (sim.offsets[g] as usize, sim.offsets[g + 1] as usize);
-            let len = b - a;
-            let root = sim.points[a];
-            for c in 0..HAIR_CHUNKS {
-                let (j0, j1) = chunk_segments(c, points);
-                let f0 = (j0 as f32 / pm1) * (len - 1) as f32;
-                let f1 = (j1 as f32 / pm1) * (len - 1) as f32;
-                // One guide point of slack each way for f32 rounding.
-                let i0 = (f0.floor() as usize).saturating_sub(1);
-                let i1 = (f1.ceil() as usize + 1).min(len - 1);
-                let mut bx = Aabb::EMPTY;
-                let mut rho = 0.0f32;
-                for p in &sim.points[a + i0..=a + i1] {
-                    let d = *p - root;
-                    bx.grow(d);
-                    rho = rho.max(d.length());
-                }
-                self.guide_chunks.push((bx, rho));
-            }
+            self.guide_chunk_boxes(sim, g, points);
         }
         for c in self.clusters.iter().filter(|_| self.normals_dirty) {
             let [va, vb, vc] = scalp.triangles[c.triangle as usize];
@@ -1427,6 +1471,30 @@ impl Hairs {
         self.bounds_points = points;
         self.dirty = false;
         self.normals_dirty = false;
+    }
+
+    /// Guide `g`'s chunk boxes (of `G(t) − G(0)`) for hairs of `points` points.
+    fn guide_chunk_boxes(&mut self, sim: &Curves, g: usize, points: u32) {
+        let pm1 = (points - 1) as f32;
+        let (a, b) = (sim.offsets[g] as usize, sim.offsets[g + 1] as usize);
+        let len = b - a;
+        let root = sim.points[a];
+        for c in 0..HAIR_CHUNKS {
+            let (j0, j1) = chunk_segments(c, points);
+            let f0 = (j0 as f32 / pm1) * (len - 1) as f32;
+            let f1 = (j1 as f32 / pm1) * (len - 1) as f32;
+            // One guide point of slack each way for f32 rounding.
+            let i0 = (f0.floor() as usize).saturating_sub(1);
+            let i1 = (f1.ceil() as usize + 1).min(len - 1);
+            let mut bx = Aabb::EMPTY;
+            let mut rho = 0.0f32;
+            for p in &sim.points[a + i0..=a + i1] {
+                let d = *p - root;
+                bx.grow(d);
+                rho = rho.max(d.length());
+            }
+            self.guide_chunks[g * HAIR_CHUNKS + c] = (bx, rho);
+        }
     }
 
     /// The box of every hair of a cluster over one parameter chunk.

@@ -217,9 +217,6 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   }
   const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.85));
   const session = new SculptSession(groom, { onProgress: (s, f) => progress(s, f, 0.85, 0.95) });
-  post({ type: 'progress', id, stage: 'indexing curves for picking', fraction: 0.95 });
-  const pick = groom.pickScene(renderHairs);
-  groom.layers.forEach((_, i) => pick.setStyle(i, session.styleSources(i).length, session.stylePoints(i)));
   const t2 = performance.now();
   const payload: GroomPayload = {
     source,
@@ -240,9 +237,16 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   current?.session.dispose();
   current?.pick.dispose();
   current?.groom.dispose();
-  current = { groom, source, session, pick };
-  refitWhenIdle();
+  // The pick scene is indexed after the groom is posted (from a copy of the
+  // render hairs, which the post transfers): the first frame does not wait
+  // on it, and a pick request waits in the queue behind it.
+  const r = renderHairs;
+  const hairs = { ...r, layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice() };
   post({ type: 'groom', id, groom: payload }, transferables(payload));
+  const pick = groom.pickScene(hairs);
+  current = { groom, source, session, pick };
+  groom.layers.forEach((_, i) => pick.setStyle(i, session.styleSources(i).length, session.stylePoints(i)));
+  refitWhenIdle();
 }
 
 function open(req: OpenRequest): void {

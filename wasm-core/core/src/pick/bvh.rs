@@ -111,6 +111,8 @@ pub struct Bvh {
     nodes: Vec<Node>,
     /// Primitive ids in leaf order.
     prims: Vec<u32>,
+    /// The leaf holding each primitive.
+    leaf_of: Vec<u32>,
 }
 
 impl Bvh {
@@ -120,6 +122,7 @@ impl Bvh {
         let mut bvh = Bvh {
             nodes: Vec::with_capacity(2 * n.div_ceil(LEAF) + 1),
             prims: (0..n as u32).collect(),
+            leaf_of: vec![0; n],
         };
         if n == 0 {
             return bvh;
@@ -143,6 +146,9 @@ impl Bvh {
             }
             bvh.nodes[i].bounds = b;
             if c <= LEAF {
+                for &p in &bvh.prims[s..s + c] {
+                    bvh.leaf_of[p as usize] = i as u32;
+                }
                 continue;
             }
             let ext = cb.max - cb.min;
@@ -210,6 +216,34 @@ impl Bvh {
                 b.union(&self.nodes[n.start as usize + 1].bounds);
             }
             self.nodes[i].bounds = b;
+        }
+    }
+
+    /// The leaf node holding primitive `p`.
+    pub fn leaf_of(&self, p: u32) -> u32 {
+        self.leaf_of[p as usize]
+    }
+
+    /// Recomputes the boxes of the given leaves from `prim_box`, then every
+    /// inner node from its children (other leaves keep their boxes): the
+    /// refit for an edit that moved a few primitives.
+    pub fn refit_leaves(&mut self, leaves: &[u32], prim_box: impl Fn(u32) -> Aabb) {
+        for &i in leaves {
+            let n = self.nodes[i as usize];
+            debug_assert!(n.count > 0, "node {i} is not a leaf");
+            let mut b = Aabb::EMPTY;
+            for &p in &self.prims[n.start as usize..(n.start + n.count) as usize] {
+                b.union(&prim_box(p));
+            }
+            self.nodes[i as usize].bounds = b;
+        }
+        for i in (0..self.nodes.len()).rev() {
+            let n = self.nodes[i];
+            if n.count == 0 {
+                let mut b = self.nodes[n.start as usize].bounds;
+                b.union(&self.nodes[n.start as usize + 1].bounds);
+                self.nodes[i].bounds = b;
+            }
         }
     }
 
@@ -296,6 +330,21 @@ mod tests {
         let mut all = Aabb::EMPTY;
         boxes.iter().for_each(|b| all.union(b));
         assert_eq!(bvh.bounds(), all);
+        // Moving a few boxes and refitting only their leaves gives the tree a
+        // full refit gives.
+        let moved = [3u32, 17, 400, 4999];
+        for &p in &moved {
+            boxes[p as usize].min += Vec3::splat(2.0);
+            boxes[p as usize].max += Vec3::splat(2.5);
+        }
+        let mut leaves: Vec<u32> = moved.iter().map(|&p| bvh.leaf_of(p)).collect();
+        leaves.dedup();
+        let mut partial = bvh.clone();
+        partial.refit_leaves(&leaves, |p| boxes[p as usize]);
+        bvh.refit(|p| boxes[p as usize]);
+        for i in 0..bvh.nodes.len() as u32 {
+            assert_eq!(partial.node(i).0, bvh.node(i).0, "node {i}");
+        }
     }
 
     #[test]

@@ -519,3 +519,67 @@ fn bad_input_gets_named_errors() {
     // Nothing the scene held was lost to the refused input.
     assert!(s.pick(&view, &req).is_ok());
 }
+
+#[test]
+fn a_brush_step_refits_only_its_clusters_and_every_box_still_holds_its_hairs() {
+    let (g, rh) = demo();
+    let mut s = PickScene::new(&g, &rh).unwrap();
+    let b = groom_box(&g);
+    let req = everything(&s, &rh);
+    let views = [
+        view_around(&b, 0.2, 0.1, 0.8),
+        view_around(&b, 2.0, 0.4, 0.6),
+    ];
+    s.pick(&views[0], &req).unwrap();
+    // A strong comb of 30 sim guides of the largest layer.
+    let li = (0..g.layers.len())
+        .max_by_key(|&l| g.layers[l].curves.len())
+        .unwrap();
+    let l = &g.layers[li];
+    let rows: Vec<u32> = (0..30).map(|i| (i * 7 % l.curves.len()) as u32).collect();
+    let mut pts = Vec::new();
+    for &c in &rows {
+        let root = l.curves.root(c as usize).as_vec3();
+        let rot = Mat3::from_axis_angle(Vec3::X, 1.2);
+        for i in 0..l.curves.curve_len(c as usize) {
+            pts.extend((root + rot * (l.curves.point(c as usize, i).as_vec3() - root)).to_array());
+        }
+    }
+    s.set_rows(li, &rows, &pts).unwrap();
+    s.pick(&views[0], &req).unwrap();
+    assert!(
+        s.layers[li].hairs.dirty_guides.is_empty() && !s.layers[li].hairs.dirty,
+        "a partial refit ran"
+    );
+    let hairs = &s.layers[li].hairs;
+    let mut out = Vec::new();
+    for (ci, c) in hairs.clusters.iter().enumerate() {
+        for chunk in 0..HAIR_CHUNKS {
+            let bx = hairs.chunk_box((ci * HAIR_CHUNKS + chunk) as u32, &s.scalp);
+            let node = hairs.bvh.leaf_of((ci * HAIR_CHUNKS + chunk) as u32);
+            let leaf = hairs.bvh.node(node).0;
+            let (j0, j1) = chunk_segments(chunk, 16);
+            for pos in c.start..c.end {
+                out.clear();
+                hairs.points(pos, j0, j1, 16, &s.layers[li], &s.scalp, &mut out);
+                for q in &out {
+                    assert!(
+                        bx.contains(*q) && leaf.contains(*q),
+                        "cluster {ci} chunk {chunk}: {q} outside"
+                    );
+                }
+            }
+        }
+    }
+    let mut g2 = g.clone();
+    let o = g2.layers[li].curves.offsets().to_vec();
+    let dst = g2.layers[li].curves.points_mut();
+    let mut k = 0;
+    for &c in &rows {
+        for i in o[c as usize] as usize..o[c as usize + 1] as usize {
+            dst[3 * i..3 * i + 3].copy_from_slice(&pts[3 * k..3 * k + 3]);
+            k += 1;
+        }
+    }
+    assert_bvh_equals_scan(&mut s, &g2, &req, &views, 30);
+}
