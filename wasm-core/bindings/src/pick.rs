@@ -165,8 +165,11 @@ impl WasmPickScene {
         hairs_drawn: &[u32],
         points_per_hair: u32,
     ) -> Result<Vec<f64>, JsError> {
-        let v = view(view_proj, width, height)?;
-        let r = request(
+        self.run(
+            false,
+            view_proj,
+            width,
+            height,
             x,
             y,
             radius,
@@ -174,14 +177,45 @@ impl WasmPickScene {
             pickable,
             hairs_drawn,
             points_per_hair,
-        )?;
-        Ok(reply(self.inner.pick(&v, &r).map_err(err)?))
+        )
     }
     /// The same pick by a scan of every drawn segment (the reference).
     #[allow(clippy::too_many_arguments)]
     #[wasm_bindgen(js_name = pickScan)]
     pub fn pick_scan(
         &mut self,
+        view_proj: &[f32],
+        width: f32,
+        height: f32,
+        x: f32,
+        y: f32,
+        radius: f32,
+        scalp_occludes: bool,
+        pickable: &[u8],
+        hairs_drawn: &[u32],
+        points_per_hair: u32,
+    ) -> Result<Vec<f64>, JsError> {
+        self.run(
+            true,
+            view_proj,
+            width,
+            height,
+            x,
+            y,
+            radius,
+            scalp_occludes,
+            pickable,
+            hairs_drawn,
+            points_per_hair,
+        )
+    }
+}
+
+impl WasmPickScene {
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &mut self,
+        scan: bool,
         view_proj: &[f32],
         width: f32,
         height: f32,
@@ -203,6 +237,11 @@ impl WasmPickScene {
             hairs_drawn,
             points_per_hair,
         )?;
-        Ok(reply(self.inner.pick_scan(&v, &r).map_err(err)?))
+        let out = if scan {
+            self.inner.pick_scan(&v, &r)
+        } else {
+            self.inner.pick(&v, &r)
+        };
+        Ok(reply(out.map_err(err)?))
     }
 }

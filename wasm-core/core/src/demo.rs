@@ -412,6 +412,19 @@ fn build_scalp(q: f64) -> Builder {
 }
 
 /// Generates the demo groom.
+/// A demo groom of `size` (a fraction of the full one, default seed) for tests.
+#[cfg(test)]
+pub(crate) fn small(size: f64) -> Groom {
+    generate(
+        &DemoParams {
+            size,
+            ..DemoParams::default()
+        },
+        &mut crate::progress::NoProgress,
+    )
+    .expect("the demo groom")
+}
+
 pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groom, GroomError> {
     check_range(
         "size",

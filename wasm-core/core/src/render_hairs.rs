@@ -293,20 +293,12 @@ pub fn expand(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::demo::{generate, DemoParams};
     use crate::kernel_interpolation::blend_point;
     use crate::progress::NoProgress;
 
     #[test]
     fn packs_24_bytes_per_hair_and_matches_a_direct_binding() {
-        let g = generate(
-            &DemoParams {
-                size: 0.03,
-                ..DemoParams::default()
-            },
-            &mut NoProgress,
-        )
-        .unwrap();
+        let g = crate::demo::small(0.03);
         let rh = build(&g, 20_000, 3, &mut NoProgress).unwrap();
         assert_eq!(BYTES_PER_HAIR, 24);
         assert_eq!(rh.instance_bytes(), rh.len() * BYTES_PER_HAIR);
@@ -341,14 +333,7 @@ mod tests {
 
     #[test]
     fn a_hair_blends_its_guides_shapes() {
-        let g = generate(
-            &DemoParams {
-                size: 0.03,
-                ..DemoParams::default()
-            },
-            &mut NoProgress,
-        )
-        .unwrap();
+        let g = crate::demo::small(0.03);
         let rh = build(&g, 2_000, 3, &mut NoProgress).unwrap();
         let li = 0;
         let layer = &g.layers[li];

@@ -1,18 +1,10 @@
 use super::*;
-use crate::demo::{generate, DemoParams};
 use crate::progress::NoProgress;
 use crate::rng::Rng;
 use glam::{Mat3, Quat};
 
 fn demo() -> (Groom, RenderHairs) {
-    let g = generate(
-        &DemoParams {
-            size: 0.03,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
+    let g = crate::demo::small(0.03);
     let rh = crate::render_hairs::build(&g, 30_000, 5, &mut NoProgress).unwrap();
     (g, rh)
 }

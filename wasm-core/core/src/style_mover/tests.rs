@@ -1,6 +1,5 @@
 //! Invariants of the hair style mover (algorithms.md §5.5).
 use super::*;
-use crate::demo::{generate, DemoParams};
 use crate::interpolation::tests::{fixture_groom, fixture_groom_spread, grid_mesh};
 use crate::kmeans::select_style_guides;
 use crate::progress::NoProgress;
@@ -63,14 +62,7 @@ fn apply_layer(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
 
 #[test]
 fn i1_no_sculpt_leaves_sim_guides_bitwise_unchanged() {
-    let g = generate(
-        &DemoParams {
-            size: 0.05,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
+    let g = crate::demo::small(0.05);
     let style = select_style_guides(&g, 5.0, 1).unwrap();
     for method in [
         Method::Mover,
@@ -104,14 +96,7 @@ fn i1_no_sculpt_leaves_sim_guides_bitwise_unchanged() {
 
 #[test]
 fn i2_a_style_guides_source_becomes_its_sculpt() {
-    let g = generate(
-        &DemoParams {
-            size: 0.05,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
+    let g = crate::demo::small(0.05);
     let style = select_style_guides(&g, 5.0, 2).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
     let l = 9; // back
@@ -262,14 +247,7 @@ use crate::mesh::PolyMesh as PolyMeshOf;
 
 #[test]
 fn i8_editing_one_layer_leaves_the_others_and_i11_resample_no_op() {
-    let g = generate(
-        &DemoParams {
-            size: 0.03,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
+    let g = crate::demo::small(0.03);
     let style = select_style_guides(&g, 5.0, 3).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
     let before: Vec<Vec<f32>> = (0..g.layers.len())
@@ -333,14 +311,7 @@ fn post_sim_mode_tracks_the_simulation_and_rides_the_sculpt_on_it() {
 
 #[test]
 fn manual_add_and_remove_rebuild_one_layer_and_keep_the_other_sculpts() {
-    let g = generate(
-        &DemoParams {
-            size: 0.03,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
+    let g = crate::demo::small(0.03);
     let style = select_style_guides(&g, 5.0, 4).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
     let l = 9;
