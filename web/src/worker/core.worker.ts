@@ -30,25 +30,44 @@ const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as Dedi
 let current: { groom: Groom; source: string; session: SculptSession; pick: PickScene } | null = null;
 
 /**
- * After an edit or a frame the pick scene's boxes are refitted once the
- * worker has been idle a while, so a click then pays no refit; a message
- * arriving first puts it off again (brush steps and playback never wait
- * behind it).
+ * After an edit the pick scene's boxes are refitted once the worker has been
+ * idle 300 ms, so a click then pays no refit; after a playback frame, once
+ * it has been idle a second (a paused timeline). A message arriving first
+ * puts it off again, so brush steps and playback never wait behind it.
  */
 let idleRefit: ReturnType<typeof setTimeout> | undefined;
-let needsRefit = false;
+let refitDelay = 0;
 let pickPoints = 16;
-const REFIT_IDLE_MS = 300;
-function refitWhenIdle(): void {
-  needsRefit = true;
+function refitWhenIdle(ms: number): void {
+  refitDelay = refitDelay ? Math.min(refitDelay, ms) : ms;
 }
 function scheduleRefit(): void {
   clearTimeout(idleRefit);
-  if (!needsRefit) return;
+  if (!refitDelay) return;
   idleRefit = setTimeout(() => {
-    needsRefit = false;
+    refitDelay = 0;
+    syncPick();
     current?.pick.prepare(pickPoints);
-  }, REFIT_IDLE_MS);
+  }, refitDelay);
+}
+
+/**
+ * The playback frame on show, not yet told to the pick scene: frames are
+ * handed to it only when a pick (or an idle refit) needs them, so playing
+ * costs no copies.
+ */
+let framePending: Playback | null = null;
+function syncPick(): void {
+  const pb = framePending;
+  if (!pb || !current) return;
+  framePending = null;
+  const p = current.pick;
+  p.setScalp(pb.scalp(), pb.scalpNormals());
+  for (const l of frameLayers(pb)) {
+    p.setPoints(l.layer, l.points);
+    p.setRootNormals(l.layer, l.rootNormals);
+    p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
+  }
 }
 
 /** Tells the pick scene what a change redraws (before its arrays are transferred). */
@@ -59,19 +78,7 @@ function pickChange(change: Change): void {
     p.setRows(l.layer, l.rows, l.points);
     p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
   }
-  if (change.layers.length) refitWhenIdle();
-}
-
-/** Tells the pick scene what a frame draws. */
-function pickFrame(f: FrameReply): void {
-  const p = current!.pick;
-  p.setScalp(f.scalp, f.scalpNormals);
-  for (const l of f.layers) {
-    p.setPoints(l.layer, l.points);
-    p.setRootNormals(l.layer, l.rootNormals);
-    p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
-  }
-  refitWhenIdle();
+  if (change.layers.length) refitWhenIdle(300);
 }
 
 /** Back to the rest scalp and root normals (the playback stopped). */
@@ -89,13 +96,19 @@ function pickRest(): void {
 let playback: { pb: Playback; restRevision: number; restMover: unknown } | null = null;
 
 function stopPlayback(): void {
+  framePending = null;
   playback?.pb.dispose();
   playback = null;
 }
 
 function frameReply(pb: Playback, steps: number, t0: number): FrameReply {
+  if (current!.session.mode === 'post') pb.applyTo(current!.session.mover);
+  return { frame: pb.frame, frameCount: pb.frameCount, fps: pb.fps, isCache: pb.isCache, steps, ms: performance.now() - t0, scalp: pb.scalp(), scalpNormals: pb.scalpNormals(), layers: frameLayers(pb) };
+}
+
+/** What a frame draws of each sim layer (the styled points in post-simulation mode). */
+function frameLayers(pb: Playback): FrameReply['layers'] {
   const { groom, session } = current!;
-  if (session.mode === 'post') pb.applyTo(session.mover);
   const layers: FrameReply['layers'] = [];
   groom.layers.forEach((l, i) => {
     if (l.role !== 'sim') return;
@@ -108,7 +121,7 @@ function frameReply(pb: Playback, steps: number, t0: number): FrameReply {
       stylePoints: session.stylePoints(i),
     });
   });
-  return { frame: pb.frame, frameCount: pb.frameCount, fps: pb.fps, isCache: pb.isCache, steps, ms: performance.now() - t0, scalp: pb.scalp(), scalpNormals: pb.scalpNormals(), layers };
+  return layers;
 }
 
 function playbackOp(req: PlaybackRequest): void {
@@ -139,7 +152,8 @@ function playbackOp(req: PlaybackRequest): void {
   }
   const steps = req.op === 'seek' ? p.pb.seek(req.frame) : 0;
   const reply = frameReply(p.pb, steps, t0);
-  pickFrame(reply);
+  framePending = p.pb;
+  refitWhenIdle(1000);
   post({ type: 'frame', id: req.id, reply }, frameTransferables(reply));
 }
 
@@ -246,7 +260,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   const pick = groom.pickScene(hairs);
   current = { groom, source, session, pick };
   groom.layers.forEach((_, i) => pick.setStyle(i, session.styleSources(i).length, session.stylePoints(i)));
-  refitWhenIdle();
+  refitWhenIdle(300);
 }
 
 function open(req: OpenRequest): void {
@@ -302,6 +316,7 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
       if (!current) throw new Error('no groom is loaded');
       const t0 = performance.now();
       pickPoints = req.request.pointsPerHair ?? 16;
+      syncPick();
       const r = current.pick.pick(req.view, req.request);
       post({ type: 'pick', id: req.id, reply: { ...r, ms: performance.now() - t0 } });
     } else if (req.type === 'export') {
