@@ -7,23 +7,16 @@
 // SwiftShader (the CPU) here, so GPU-bound figures are the CPU renderer's;
 // the GPU work is drained (a 1-pixel synchronous read) before each timing.
 import { chromium } from '@playwright/test';
-import { spawn } from 'node:child_process';
 import { chromiumArgs } from '../tests/browser/chromium.mjs';
-import { arg, median } from './util.mjs';
+import { arg, median, previewServer } from './util.mjs';
 
 const size = arg('size', 1);
 const repeat = arg('repeat', 5);
 /** Fraction of render hairs drawn (and pickable) for the render-hair pick. */
 const hairLod = arg('hair-lod', 0.25);
 const port = 4180;
-const server = spawn(process.execPath, ['node_modules/vite/bin/vite.js', 'preview', '--host', '127.0.0.1', '--port', String(port), '--strictPort', '--bypass-lock'], { stdio: 'ignore' });
-const base = `http://127.0.0.1:${port}/`;
-for (let i = 0; i < 100; i++) {
-  try {
-    if ((await fetch(base)).ok) break;
-  } catch {}
-  await new Promise((r) => setTimeout(r, 100));
-}
+const server = await previewServer(port);
+const base = server.base;
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
 try {
@@ -175,5 +168,5 @@ try {
 `);
 } finally {
   await browser.close();
-  server.kill();
+  server.stop();
 }

@@ -1,4 +1,5 @@
 // Helpers shared by the Node benchmark runners.
+import { spawn } from 'node:child_process';
 
 /** `--name value` from the command line as a number, else `d`. */
 export const arg = (k, d) => {
@@ -14,3 +15,22 @@ export const time = (f) => {
   const r = f();
   return [performance.now() - t, r];
 };
+
+/** `--name` present on the command line. */
+export const flag = (k) => process.argv.includes(`--${k}`);
+
+/**
+ * Serves the built app (dist/) with vite preview on `port`; resolves once it
+ * answers. `stop()` ends the server.
+ */
+export async function previewServer(port) {
+  const server = spawn(process.execPath, ['node_modules/vite/bin/vite.js', 'preview', '--host', '127.0.0.1', '--port', String(port), '--strictPort', '--bypass-lock'], { stdio: 'ignore' });
+  const base = `http://127.0.0.1:${port}/`;
+  for (let i = 0; i < 100; i++) {
+    try {
+      if ((await fetch(base)).ok) break;
+    } catch {}
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  return { base, stop: () => server.kill() };
+}

@@ -27,8 +27,10 @@ have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
 if [ "$have" = "$wb_version" ]; then
   say "wasm-bindgen CLI $wb_version: present"
 else
-  say "installing wasm-bindgen CLI $wb_version (builds from source, a few minutes)"
-  CARGO_PROFILE_RELEASE_DEBUG=0 cargo install wasm-bindgen-cli --version "$wb_version" --bin wasm-bindgen --force
+  # A debug build of the CLI takes about a minute on two cores (release: ~10) and
+  # writes byte-identical glue; the CLI runs for well under a second per build.
+  say "installing wasm-bindgen CLI $wb_version (debug build from source, about a minute)"
+  cargo install --debug wasm-bindgen-cli --version "$wb_version" --bin wasm-bindgen --force
 fi
 
 # npm dependencies: reinstall when package-lock.json is newer than node_modules.

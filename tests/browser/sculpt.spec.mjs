@@ -57,26 +57,47 @@ test('a scripted comb stroke moves the sim guides exactly as the core predicts, 
   expect(await allSim(page)).toEqual(after);
 });
 
-test('every brush changes style guides from the viewport by mouse, with symmetry on both sides', async ({ page }) => {
-  const { vp, tools } = await open(page);
-  const styleOf = () => page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.styleGuidePoints(l).points)));
+// Mouse tests: every pointer move waits for the page's next animation frame,
+// and on SwiftShader a frame of the scalp and guides alone costs tens of ms.
+// These tests draw few render hairs (what they check is the style guides),
+// and the frame budget draws fewer still while a stroke is in progress.
+const MOUSE_QUERY = `size=${SIZE}&seed=${SEED}&style=${STYLE}&hairs=2000&lod=1&points=8&restore=0`;
+
+async function openForMouse(page) {
+  const vp = new ViewportPage(page);
+  await vp.open(MOUSE_QUERY);
   const target = await page.evaluate(() => {
     const t = window.tuft;
     const s = t.state();
     const layer = s.layers.findIndex((l) => l.name === 'back');
     return t.screenPoint({ kind: 'styleGuides', layer, index: s.styleGuides[layer][0] }, 16);
   });
+  return { vp, tools: new ToolsPage(page), target };
+}
+
+test('every brush changes style guides from the viewport by mouse', async ({ page }) => {
+  const { vp, tools, target } = await openForMouse(page);
+  const styleOf = () => page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.styleGuidePoints(l).points)));
   for (const [label, kind] of [['Comb', 'comb'], ['Grow/shrink', 'grow'], ['Puff', 'puff'], ['Smooth', 'smooth'], ['Rotate/bend', 'rotate']]) {
     await tools.tool(label).click();
     await expect(tools.tool(label)).toHaveAttribute('aria-pressed', 'true');
     expect((await vp.state()).tool).toBe(kind);
     const before = await styleOf();
     const n0 = (await vp.state()).history.length;
-    await tools.drag([0, 1, 2, 3, 4, 5, 6].map((i) => ({ x: target.x + 8 * i, y: target.y })));
+    await tools.drag([0, 1, 2, 3, 4].map((i) => ({ x: target.x + 10 * i, y: target.y })));
     await expect.poll(async () => (await vp.state()).history.length, { message: label }).toBe(n0 + 1);
     expect(await styleOf(), label).not.toEqual(before);
   }
-  // Mirror symmetry: a comb on one side moves style guides on both sides of x = 0.
+  // The stroke drew within the frame budget and the full level of detail is back after it.
+  const info = await page.evaluate(async () => {
+    await window.tuft.frame();
+    return window.tuft.renderInfo();
+  });
+  expect(info.interactiveScale).toBe(1);
+});
+
+test('mirror symmetry: a comb by mouse on one side moves style guides on both sides of x = 0', async ({ page }) => {
+  const { vp, tools, target } = await openForMouse(page);
   await page.evaluate(() => window.tuft.setBrush({ symmetry: true, radius: 150 }));
   const sides = () =>
     page.evaluate(() => {
@@ -88,8 +109,9 @@ test('every brush changes style guides from the viewport by mouse, with symmetry
     });
   const b = await sides();
   await tools.tool('Comb').click();
+  const n0 = (await vp.state()).history.length;
   await tools.drag([0, 1, 2, 3, 4].map((i) => ({ x: target.x + 10 * i, y: target.y - 4 * i })));
-  await expect.poll(async () => (await vp.state()).history.length).toBeGreaterThan(5);
+  await expect.poll(async () => (await vp.state()).history.length).toBe(n0 + 1);
   const a = await sides();
   let left = 0;
   let right = 0;

@@ -79,3 +79,47 @@ test('an impossible request shows a clear error instead of a broken page', async
   expect(err).toMatch(/render hairs is more than the limit/);
   await expect(page.getByRole('alert')).toContainText('Could not load the groom');
 });
+
+test('the frame budget: during a stroke a slow frame draws fewer render hairs, and the full level of detail returns after it', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  await vp.open('size=0.02&seed=2022&hairs=20000&lod=1&points=8&restore=0');
+  const full = await page.evaluate(async () => {
+    await window.tuft.frame();
+    return window.tuft.renderInfo();
+  });
+  expect(full.interactiveScale).toBe(1);
+  // No GPU draws a frame in 0.1 ms: the budget is missed whatever the machine.
+  await page.evaluate(() => window.tuft.setFrameBudget({ budgetMs: 0.1 }));
+  await page.getByRole('toolbar', { name: 'Tools' }).getByRole('button', { name: 'Comb', exact: true }).click();
+  const p = await page.evaluate(() => {
+    const t = window.tuft;
+    const s = t.state();
+    const layer = s.layers.findIndex((l) => l.name === 'back');
+    return t.screenPoint({ kind: 'styleGuides', layer, index: s.styleGuides[layer][0] }, 16);
+  });
+  const box = await vp.canvas.boundingBox();
+  await page.mouse.move(box.x + p.x, box.y + p.y);
+  await page.mouse.down();
+  // Each move waits for a frame; the fence of one of them reports a frame drawn at a smaller scale.
+  let during = null;
+  for (let i = 1; i <= 20 && !(during?.interactiveScale < 1); i++) {
+    await page.mouse.move(box.x + p.x + 3 * i, box.y + p.y);
+    during = await page.evaluate(() => window.tuft.renderInfo());
+  }
+  expect(during.interactiveScale).toBeLessThan(1);
+  expect(during.lines).toBeLessThan(full.lines);
+  const mid = (await vp.state()).stats;
+  expect(mid.renderHairsDrawn).toBeLessThan(mid.renderHairsTotal);
+  await page.mouse.up();
+  // After the stroke: the next frame is the full level of detail again.
+  await expect.poll(() => page.evaluate(() => window.tuft.renderInfo().lines)).toBe(full.lines);
+  expect((await vp.state()).stats.renderHairsDrawn).toBe((await vp.state()).stats.renderHairsTotal);
+  // Disabled: a stroke draws every hair.
+  await page.evaluate(() => window.tuft.setFrameBudget({ enabled: false }));
+  await page.mouse.move(box.x + p.x, box.y + p.y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + p.x + 5, box.y + p.y);
+  expect((await vp.state()).stats.renderHairsDrawn).toBe((await vp.state()).stats.renderHairsTotal);
+  await page.mouse.up();
+  await expect(page.evaluate(() => window.tuft.setFrameBudget({ budgetMs: -1 }))).rejects.toThrow(/positive number of ms/);
+});

@@ -161,12 +161,33 @@ export interface TuftApi {
   /** Shows only one scope (null restores). */
   isolate(scope: Scope | null): Promise<void>;
   setLod(lod: { fraction?: number; pointsPerHair?: number }): Promise<void>;
+  /**
+   * The interactive level of detail: while a stroke or an orbit is in progress, render hairs are drawn at a
+   * scale of the level of detail that keeps a frame's GPU time within `budgetMs` (default 33); `enabled:
+   * false` always draws the full level of detail.
+   */
+  setFrameBudget(b: { enabled?: boolean; budgetMs?: number }): void;
   /** Orbits the camera: azimuth 0 looks at the creature's front; degrees. */
   setView(view: { azimuth: number; elevation: number }): Promise<void>;
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
   /** Draw calls and line segments of the last frame (three.js renderer.info). */
-  renderInfo(): { calls: number; lines: number; points: number; triangles: number; frame: number; geometries: number; textures: number };
+  /**
+   * The last frame: draw calls and primitives, the frame count, GPU resources alive; `gpuFrameMs`, the GPU
+   * time of the last measured frame (fence), and `interactiveScale`, the frame budget's scale of the level
+   * of detail it was drawn at (below 1 only during a stroke or an orbit on a GPU too slow for the budget).
+   */
+  renderInfo(): {
+    calls: number;
+    lines: number;
+    points: number;
+    triangles: number;
+    frame: number;
+    geometries: number;
+    textures: number;
+    gpuFrameMs: number;
+    interactiveScale: number;
+  };
   /** Picks the curve under a viewport pixel (CSS px) and applies it to the selection like a click. */
   pickAt(x: number, y: number, mode?: SelectMode): Promise<CurveRef | null>;
   boxSelect(x0: number, y0: number, x1: number, y1: number, mode?: SelectMode): Promise<CurveRef[]>;
@@ -752,6 +773,9 @@ export class App {
       .add(this.#lod, 'pointsPerHair', 2, 32, 1)
       .name('Points per hair')
       .onChange((v: number) => this.setLod({ pointsPerHair: v }));
+    // While a stroke or an orbit runs, fewer render hairs are drawn when a full frame would miss the budget.
+    lod.add(this.viewport.budget, 'enabled').name('Fewer hairs while interacting');
+    lod.add(this.viewport.budget, 'budgetMs', 8, 200, 1).name('Interactive frame budget (ms)');
     const brush = gui.addFolder('Brush');
     brush.add(this.#brush, 'radius', 5, 300, 1).name('Radius (px)');
     brush.add(this.#brush, 'strength', 0, 1, 0.01).name('Strength');
@@ -1143,6 +1167,7 @@ export class App {
   }
 
   #strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean): void {
+    if (!this.#stroke) this.viewport.beginInteraction();
     this.#stroke = { kind, invert, last: [x, y], pending: null, inflight: null, record: [], t0: performance.now() };
     void this.#edit({ op: 'strokeBegin', label: TOOL_LABELS[kind].toLowerCase() }).catch(() => {});
     // Brushes that act where they are (not by dragging) act on the press too.
@@ -1211,6 +1236,7 @@ export class App {
       else this.#pump();
     }
     this.#stroke = null;
+    this.viewport.endInteraction();
     await this.#edit({ op: 'strokeEnd' });
     await this.viewport.nextFrame();
     return s.record;
@@ -1322,12 +1348,27 @@ export class App {
         this.setLod(l);
         return frame();
       },
+      setFrameBudget: (b) => {
+        const fb = this.viewport.budget;
+        if (b.enabled !== undefined) fb.enabled = b.enabled;
+        if (b.budgetMs !== undefined) {
+          if (!(b.budgetMs > 0)) throw new Error(`frame budget must be a positive number of ms, got ${b.budgetMs}`);
+          fb.budgetMs = b.budgetMs;
+        }
+        this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      },
       setView: (v) => {
         this.viewport.setView(v.azimuth, v.elevation);
         return frame();
       },
       frame,
-      renderInfo: () => ({ ...this.viewport.lastInfo, frame: this.viewport.frames, ...this.viewport.memory() }),
+      renderInfo: () => ({
+        ...this.viewport.lastInfo,
+        frame: this.viewport.frames,
+        ...this.viewport.memory(),
+        gpuFrameMs: this.viewport.budget.lastGpuMs,
+        interactiveScale: this.viewport.budget.lastScale,
+      }),
       pickAt: (x, y, mode) => this.pickAt(x, y, mode),
       boxSelect: (x0, y0, x1, y1, mode) => this.boxSelect(x0, y0, x1, y1, mode),
       select: (refs, mode) => model().select(refs, mode),

@@ -19,6 +19,7 @@ export const BRIDGE_METHODS = [
   'setLayerToggle',
   'isolate',
   'setLod',
+  'setFrameBudget',
   'setView',
   'renderInfo',
   'select',

@@ -52,6 +52,8 @@ export class RenderHairs {
   readonly #tex: GroomTextures;
   readonly #arrays: GroomPayload['renderHairs'];
   #fraction = 1;
+  /** The frame budget's scale of the level of detail while interacting (1 otherwise). */
+  #interactive = 1;
   #points = 16;
   /** Bytes of per-hair instance attributes uploaded to the GPU. */
   readonly instanceBytes: number;
@@ -125,7 +127,20 @@ export class RenderHairs {
   /** Fraction of render hairs drawn, in [0, 1]. */
   setFraction(f: number): void {
     this.#fraction = Math.min(1, Math.max(0, f));
-    this.layers.forEach((m, l) => (m.geometry.instanceCount = Math.ceil(this.layerCounts[l] * this.#fraction)));
+    this.#applyCounts();
+  }
+
+  /** Scales the fraction drawn for the next frames (the frame budget while interacting), in (0, 1]. */
+  setInteractiveScale(s: number): void {
+    const v = Math.min(1, Math.max(0, s));
+    if (v === this.#interactive) return;
+    this.#interactive = v;
+    this.#applyCounts();
+  }
+
+  #applyCounts(): void {
+    const f = this.#fraction * this.#interactive;
+    this.layers.forEach((m, l) => (m.geometry.instanceCount = Math.ceil(this.layerCounts[l] * f)));
   }
 
   /** Points per drawn hair, 2..64. */

@@ -11,6 +11,7 @@ import { RenderHairs } from './RenderHairs.js';
 import { Scalp } from './Scalp.js';
 import { SimGuides, StyleGuides } from './Guides.js';
 import { GpuPicker } from './GpuPicker.js';
+import { FrameBudget, GpuFrameTimer } from './FrameBudget.js';
 
 export interface GroomDrawables {
   textures: GroomTextures;
@@ -34,6 +35,9 @@ export class Viewport {
   avgFrameMs = 0;
   frames = 0;
   onFrame: (() => void) | null = null;
+  /** The interactive level of detail: render hairs drawn while a stroke or orbit is in progress. */
+  readonly budget = new FrameBudget();
+  readonly #gpuTimer: GpuFrameTimer;
   #pending = false;
   #resolution = new THREE.Vector2(1, 1);
   #frameWaiters: (() => void)[] = [];
@@ -52,6 +56,9 @@ export class Viewport {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
     this.controls.addEventListener('change', () => this.requestRender());
+    this.controls.addEventListener('start', () => this.beginInteraction());
+    this.controls.addEventListener('end', () => this.endInteraction());
+    this.#gpuTimer = new GpuFrameTimer(this.renderer.getContext() as WebGL2RenderingContext);
     this.camera.position.set(1.2, 0.9, 2.6);
     this.controls.target.set(0, 0.65, 0);
     this.controls.update();
@@ -150,11 +157,24 @@ export class Viewport {
     });
   }
 
+  /** A stroke or an orbit starts: frames keep to the budget until it ends. */
+  beginInteraction(): void {
+    this.budget.begin();
+  }
+
+  /** The interaction ends: the next frame draws the full level of detail. */
+  endInteraction(): void {
+    if (this.budget.end()) this.requestRender();
+  }
+
   renderNow(): void {
     this.#pending = false;
     if (this.#disposed) return;
     const t0 = performance.now();
+    const scale = this.budget.scale;
+    this.groom?.renderHairs.setInteractiveScale(scale);
     this.renderer.render(this.scene, this.camera);
+    this.#gpuTimer.measure((ms) => this.budget.report(ms, scale));
     const i = this.renderer.info.render;
     this.lastInfo = { calls: i.calls, lines: i.lines, points: i.points, triangles: i.triangles };
     this.lastFrameMs = performance.now() - t0;
@@ -178,6 +198,7 @@ export class Viewport {
     cancelAnimationFrame(this.#raf);
     this.#pending = false;
     this.#resizeObserver.disconnect();
+    this.#gpuTimer.dispose();
     this.clearGroom();
     this.controls.dispose();
     this.renderer.dispose();
