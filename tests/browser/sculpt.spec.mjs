@@ -88,12 +88,12 @@ test('every brush changes style guides from the viewport by mouse', async ({ pag
     await expect.poll(async () => (await vp.state()).history.length, { message: label }).toBe(n0 + 1);
     expect(await styleOf(), label).not.toEqual(before);
   }
-  // The stroke drew within the frame budget and the full level of detail is back after it.
-  const info = await page.evaluate(async () => {
+  // After the strokes the frame budget is done: every render hair is drawn again.
+  const stats = await page.evaluate(async () => {
     await window.tuft.frame();
-    return window.tuft.renderInfo();
+    return window.tuft.state().stats;
   });
-  expect(info.interactiveScale).toBe(1);
+  expect(stats.renderHairsDrawn).toBe(stats.renderHairsTotal);
 });
 
 test('mirror symmetry: a comb by mouse on one side moves style guides on both sides of x = 0', async ({ page }) => {
