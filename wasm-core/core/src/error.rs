@@ -32,6 +32,8 @@ pub enum MeshError {
     InconsistentOrientation { a: u32, b: u32 },
     /// More elements than the 32-bit indices of the format allow.
     TooLarge { what: &'static str, count: usize },
+    /// Points for the mesh's vertices (a pose) of the wrong length.
+    PositionCount { expected: usize, got: usize },
 }
 
 impl fmt::Display for MeshError {
@@ -60,6 +62,9 @@ impl fmt::Display for MeshError {
                 "mesh edge {a}-{b} is traversed in the same direction by two faces (inconsistent orientation)"
             ),
             Self::TooLarge { what, count } => write!(f, "mesh has {count} {what}, more than 32-bit indices allow"),
+            Self::PositionCount { expected, got } => {
+                write!(f, "mesh pose has {got} coordinates; the mesh's vertices need {expected}")
+            }
         }
     }
 }

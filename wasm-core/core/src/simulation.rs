@@ -235,21 +235,19 @@ fn vertex_follows(groom: &Groom, head: Option<Collider>, body: Option<Collider>)
         .collect()
 }
 
-/// The scalp with its vertices at `positions` (same topology).
+/// The scalp with its vertices at `positions` (same topology), given in the
+/// order of the file's vertices (a time sample; for a repaired scalp they are
+/// carried to the working copy's vertices).
 pub fn posed_scalp(scalp: &PolyMesh, positions: &[f32]) -> Result<PolyMesh, GroomError> {
-    let t = scalp.topology();
-    if positions.len() != scalp.positions().len() {
+    let expected = scalp.as_read().1.len();
+    if positions.len() != expected {
         return Err(GroomError::LengthMismatch {
             what: "posed scalp positions (xyz per vertex)",
-            expected: scalp.positions().len(),
+            expected,
             got: positions.len(),
         });
     }
-    Ok(PolyMesh::new(
-        t.face_offsets().to_vec(),
-        t.face_vertices().to_vec(),
-        positions.to_vec(),
-    )?)
+    Ok(scalp.posed(positions)?)
 }
 
 /// Root frames of `roots` on a posed scalp (the rule every root's frame

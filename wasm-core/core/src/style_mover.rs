@@ -1316,6 +1316,8 @@ fn segment_map(nseg: usize, segs: usize, out: &mut Vec<usize>, pts: impl Iterato
 }
 
 #[cfg(test)]
+mod nasty_tests;
+#[cfg(test)]
 mod protocol;
 #[cfg(test)]
 pub(crate) mod tests;

@@ -73,10 +73,11 @@ fn syntax(line: usize, message: String) -> ReadError {
 /// Writes a mesh as `.obj` (for tests and export).
 pub fn write(m: &crate::PolyMesh) -> String {
     let mut s = String::from("# written by Tuft\n");
-    for p in m.positions().chunks_exact(3) {
+    // The mesh as it was read (Tuft's repairs are its working copy).
+    let (t, points) = m.as_read();
+    for p in points.chunks_exact(3) {
         s.push_str(&format!("v {} {} {}\n", p[0], p[1], p[2]));
     }
-    let t = m.topology();
     for f in 0..t.face_count() {
         s.push('f');
         for v in t.face(f) {

@@ -306,14 +306,15 @@ impl Source<'_> {
 
 /// Writes a mesh as binary little-endian PLY (for tests and export).
 pub fn write_binary(m: &crate::PolyMesh) -> Vec<u8> {
-    let t = m.topology();
+    // The mesh as it was read (Tuft's repairs are its working copy).
+    let (t, points) = m.as_read();
     let mut out = format!(
         "ply\nformat binary_little_endian 1.0\ncomment written by Tuft\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
-        m.vertex_count(),
+        t.vertex_count(),
         t.face_count()
     )
     .into_bytes();
-    for x in m.positions() {
+    for x in points {
         out.extend_from_slice(&x.to_le_bytes());
     }
     for f in 0..t.face_count() {

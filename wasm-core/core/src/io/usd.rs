@@ -517,7 +517,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
     if let Some(m) = &scalp {
         if scalp_samples
             .first()
-            .is_some_and(|s| s.len() != m.positions().len())
+            .is_some_and(|s| s.len() != m.as_read().1.len())
         {
             warnings.push(
                 "the scalp's time samples were left out: repairing the mesh changed its vertices"
@@ -1089,7 +1089,8 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
             .map(String::from)
             .to_vec(),
         );
-        let t = m.topology();
+        // The mesh as it was read (Tuft's repairs are its working copy, not an edit of the asset).
+        let (t, points) = m.as_read();
         let counts = (0..t.face_count())
             .map(|f| t.face(f).len() as i32)
             .collect();
@@ -1112,15 +1113,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
             false,
             None,
         )?;
-        w.attr(
-            &p,
-            "points",
-            "point3f[]",
-            vec3f(m.positions()),
-            false,
-            false,
-            None,
-        )?;
+        w.attr(&p, "points", "point3f[]", vec3f(points), false, false, None)?;
         w.samples(&p, "points", &doc.times, &doc.scalp_samples)?;
         w.attr(
             &p,

@@ -9,11 +9,15 @@
 //! [`PolyMesh::new`], after validation.
 
 pub mod closest;
+#[cfg(test)]
+pub(crate) mod nasty;
+pub mod repair;
 
 use crate::error::MeshError;
 
 use glam::DVec3;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// Face connectivity: face `f` owns `face_vertices[face_offsets[f]..face_offsets[f + 1]]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,6 +58,31 @@ pub struct PolyMesh {
     face_vector_areas: Vec<DVec3>,
     /// Area-weighted vertex normals (unit).
     vertex_normals: Vec<DVec3>,
+    /// The mesh as its file had it, when this is Tuft's repaired working copy of it.
+    source: Option<Arc<SourceMesh>>,
+}
+
+/// A mesh as a file had it, kept beside the repaired working copy: writers
+/// write it, and per-vertex data of the file (time samples) is carried to
+/// the working copy through `vertex_source`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SourceMesh {
+    pub topology: Topology,
+    pub positions: Vec<f32>,
+    /// The file vertex each working vertex came from.
+    pub vertex_source: Vec<u32>,
+}
+
+impl SourceMesh {
+    /// Per-vertex xyz of the file's vertices, carried to the working copy's.
+    pub fn to_working(&self, file_xyz: &[f32]) -> Vec<f32> {
+        let mut out = Vec::with_capacity(3 * self.vertex_source.len());
+        for &s in &self.vertex_source {
+            let i = 3 * s as usize;
+            out.extend_from_slice(&file_xyz[i..i + 3]);
+        }
+        out
+    }
 }
 
 /// Union–find root with path halving (connected components of faces and
@@ -84,6 +113,67 @@ pub fn polygon_area(face: &[u32], pos: impl Fn(u32) -> DVec3) -> (DVec3, f64) {
 /// perimeter (a relative threshold), or no perimeter at all.
 pub fn is_degenerate(area: DVec3, perimeter: f64, slack: f64) -> bool {
     area.length() <= 1e-12 * slack * perimeter * perimeter || perimeter == 0.0
+}
+
+/// Triangulates a polygon with vector area `area`: the fan from its first
+/// corner when every fan triangle faces the polygon's way (convex faces,
+/// and so every quad and triangle of a clean mesh), else ear clipping in
+/// the polygon's plane, so a concave n-gon's triangles cover it and nothing
+/// else. A polygon ear clipping cannot cut (self-intersecting in its plane)
+/// keeps the fan.
+pub fn triangulate(face: &[u32], area: DVec3, pos: impl Fn(u32) -> DVec3, out: &mut Vec<[u32; 3]>) {
+    let k = face.len();
+    let fan_ok = (1..k - 1).all(|i| {
+        let (a, b, c) = (pos(face[0]), pos(face[i]), pos(face[i + 1]));
+        (b - a).cross(c - a).dot(area) > 0.0
+    });
+    if fan_ok || k < 4 {
+        out.extend((1..k - 1).map(|i| [face[0], face[i], face[i + 1]]));
+        return;
+    }
+    let n = area.normalize_or(DVec3::Z);
+    let (t, b) = n.any_orthonormal_pair();
+    let p2: Vec<(f64, f64)> = face
+        .iter()
+        .map(|&v| {
+            let p = pos(v);
+            (p.dot(t), p.dot(b))
+        })
+        .collect();
+    let cross = |o: usize, a: usize, c: usize| {
+        let (ox, oy) = p2[o];
+        (p2[a].0 - ox) * (p2[c].1 - oy) - (p2[a].1 - oy) * (p2[c].0 - ox)
+    };
+    // (t, b, n) is right-handed, so a polygon wound along n is CCW in (t, b).
+    let mut ring: Vec<usize> = (0..k).collect();
+    let mut tris = Vec::with_capacity(k - 2);
+    while ring.len() > 3 {
+        let m = ring.len();
+        let ear = (0..m).find(|&i| {
+            let (a, o, c) = (ring[(i + m - 1) % m], ring[i], ring[(i + 1) % m]);
+            if cross(a, o, c) <= 0.0 {
+                return false;
+            }
+            // No other corner inside (or on) the candidate triangle.
+            ring.iter().all(|&q| {
+                q == a
+                    || q == o
+                    || q == c
+                    || cross(a, o, q) < 0.0
+                    || cross(o, c, q) < 0.0
+                    || cross(c, a, q) < 0.0
+            })
+        });
+        let Some(i) = ear else {
+            out.extend((1..k - 1).map(|i| [face[0], face[i], face[i + 1]]));
+            return;
+        };
+        let (a, o, c) = (ring[(i + m - 1) % m], ring[i], ring[(i + 1) % m]);
+        tris.push([face[a], face[o], face[c]]);
+        ring.remove(i);
+    }
+    tris.push([face[ring[0]], face[ring[1]], face[ring[2]]]);
+    out.extend(tris);
 }
 
 /// Counts of faces by degree, for reports ("quad-dominant").
@@ -193,10 +283,9 @@ impl PolyMesh {
                 return Err(MeshError::DegenerateFace { face: f as u32 });
             }
             face_vector_areas.push(a);
-            for i in 1..k - 1 {
-                triangles.push([face[0], face[i], face[i + 1]]);
-                triangle_face.push(f as u32);
-            }
+            let before = triangles.len();
+            triangulate(face, a, pos, &mut triangles);
+            triangle_face.resize(triangle_face.len() + triangles.len() - before, f as u32);
             for i in 0..k {
                 let (a, b) = (face[i], face[(i + 1) % k]);
                 let e = edges.entry((a.min(b), a.max(b))).or_insert((0, 0));
@@ -238,7 +327,71 @@ impl PolyMesh {
             triangle_face,
             face_vector_areas,
             vertex_normals,
+            source: None,
         })
+    }
+
+    /// Builds Tuft's working copy of a mesh as a file has it: points must be
+    /// finite and indices in range (errors otherwise), and every topological
+    /// defect is repaired ([`repair`]), never refused. The file's mesh is
+    /// kept ([`PolyMesh::source`]) when the repair changed anything.
+    pub fn repaired(
+        face_offsets: Vec<u32>,
+        face_vertices: Vec<u32>,
+        positions: Vec<f32>,
+    ) -> Result<(Self, repair::RepairReport), MeshError> {
+        let r = repair::repair(&face_offsets, &face_vertices, &positions)?;
+        if r.report.is_clean() {
+            return Ok((Self::new(face_offsets, face_vertices, positions)?, r.report));
+        }
+        let mut m = Self::new(r.face_offsets, r.face_vertices, r.positions)?;
+        let vertex_count = (positions.len() / 3) as u32;
+        m.source = Some(Arc::new(SourceMesh {
+            topology: Topology {
+                face_offsets,
+                face_vertices,
+                vertex_count,
+            },
+            positions,
+            vertex_source: r.vertex_source,
+        }));
+        Ok((m, r.report))
+    }
+
+    /// The file's mesh when this is a repaired working copy of it.
+    pub fn source(&self) -> Option<&SourceMesh> {
+        self.source.as_deref()
+    }
+
+    /// The mesh as it was read: the file's topology and points (the working copy's when nothing was repaired).
+    pub fn as_read(&self) -> (&Topology, &[f32]) {
+        match &self.source {
+            Some(s) => (&s.topology, &s.positions),
+            None => (&self.topology, &self.positions),
+        }
+    }
+
+    /// The same working topology with the file's vertices at `file_positions`
+    /// (a time sample, in the file's vertex order); the file's mesh is kept.
+    pub fn posed(&self, file_positions: &[f32]) -> Result<Self, MeshError> {
+        let expected = self.as_read().1.len();
+        if file_positions.len() != expected {
+            return Err(MeshError::PositionCount {
+                expected,
+                got: file_positions.len(),
+            });
+        }
+        let working = match &self.source {
+            Some(s) => s.to_working(file_positions),
+            None => file_positions.to_vec(),
+        };
+        let mut m = Self::new(
+            self.topology.face_offsets.clone(),
+            self.topology.face_vertices.clone(),
+            working,
+        )?;
+        m.source = self.source.clone();
+        Ok(m)
     }
 
     pub fn topology(&self) -> &Topology {

@@ -16,17 +16,17 @@ use crate::metrics::{compare, Report};
 use crate::progress::NoProgress;
 use crate::rng::Rng;
 
-struct Fixture {
-    groom: Groom,
-    truth: Vec<Vec<DVec3>>,
-    below: Option<Box<dyn Fn(DVec3, f64) -> bool>>,
+pub(super) struct Fixture {
+    pub(super) groom: Groom,
+    pub(super) truth: Vec<Vec<DVec3>>,
+    pub(super) below: Option<Box<dyn Fn(DVec3, f64) -> bool>>,
 }
 
 /// Sim guides of `points` points and length 0.3 at the given surface points,
 /// tilted 40° off the normal towards `comb(x)`, with a random sideways wave;
 /// the ground truth rotates each by `theta(x)` about its normal, then lifts
 /// it by `lift(x)`.
-fn build(
+pub(super) fn build(
     mesh: PolyMesh,
     roots: &[DVec3],
     comb: impl Fn(DVec3, DVec3) -> DVec3,
@@ -152,7 +152,7 @@ fn fold(r: f64) -> Fixture {
     }
 }
 
-fn head() -> Fixture {
+pub(super) fn head() -> Fixture {
     let mesh = lat_long_mesh(64, 40, |u, v| {
         let (th, ph) = (u * std::f64::consts::TAU, v * std::f64::consts::PI);
         DVec3::new(ph.sin() * th.cos(), ph.cos(), ph.sin() * th.sin())
@@ -213,7 +213,7 @@ fn seam_p99(rest: &[Vec<DVec3>], moved: &[Vec<DVec3>], guides: &[usize], rho: f6
         .unwrap_or(0.0)
 }
 
-fn run(f: &Fixture, pct: f64, method: Method) -> (Report, f64) {
+pub(super) fn run(f: &Fixture, pct: f64, method: Method) -> (Report, f64) {
     let g = &f.groom;
     let style = select_style_guides(g, pct, 1).expect("style guides");
     let mut m = StyleMover::new(
@@ -342,7 +342,7 @@ fn leakage(f: &Fixture, method: Method) -> f64 {
     (moved / nlow.max(1) as f64) / (delta / count.max(1) as f64)
 }
 
-const METHODS: [(&str, Method); 5] = [
+pub(super) const METHODS: [(&str, Method); 5] = [
     ("mover", Method::Mover),
     (
         "KB1 kernel Δ world",
