@@ -349,11 +349,17 @@ impl LayerMover {
         };
         lm.build_inverse(n);
         lm.rest_enc = lm.encode_all(&lm.rest_pts);
-        lm.sculpt_enc = lm.rest_enc.clone();
+        lm.sculpt_enc = unsculpted(&lm.rest_enc);
         lm.rest_at_sim = lm.interpolate_all(&lm.rest_enc);
-        lm.sculpt_at_sim = lm.rest_at_sim.clone();
+        lm.sculpt_at_sim = unsculpted(&lm.rest_at_sim);
         Ok(Some(lm))
     }
+}
+
+/// The sculpt encoding of an unsculpted rest encoding: the same vectors,
+/// log length ratio 0.
+fn unsculpted(rest: &[Enc]) -> Vec<Enc> {
+    rest.iter().map(|e| [e[0], e[1], e[2], 0.0]).collect()
 }
 
 fn curve_points(c: &crate::curves::CurveSet, i: usize) -> Vec<DVec3> {
@@ -383,6 +389,53 @@ pub fn resample(p: &[DVec3], n: usize) -> Vec<DVec3> {
             p[j - 1].lerp(p[j], t.clamp(0.0, 1.0))
         })
         .collect()
+}
+
+/// The sculpt re-parametrised to the rest's spacing: its points at the
+/// rest's fractions of arc length (`sculpt` itself when it already has them,
+/// bitwise when it is the rest). The mover encodes sculpts through it, so a
+/// sculpt that only re-spaces points along the rest curve encodes as the
+/// rest, and segment `j` of rest and sculpt is always the same part of the
+/// strand, whatever the spacing of the points given.
+pub fn along_rest(rest: &[DVec3], sculpt: &[DVec3]) -> Vec<DVec3> {
+    let n = rest.len();
+    if sculpt == rest || n < 3 || sculpt.len() != n {
+        return sculpt.to_vec();
+    }
+    let cum = |p: &[DVec3]| {
+        let mut c = vec![0.0; p.len()];
+        for i in 1..p.len() {
+            c[i] = c[i - 1] + p[i].distance(p[i - 1]);
+        }
+        c
+    };
+    let (cr, cs) = (cum(rest), cum(sculpt));
+    let (lr, ls) = (cr[n - 1], cs[n - 1]);
+    if !(lr > 0.0) || !(ls > 0.0) {
+        return sculpt.to_vec();
+    }
+    // Already at the rest's fractions (to rounding): keep the points given.
+    if (1..n - 1).all(|k| (cs[k] / ls - cr[k] / lr).abs() <= 1e-12) {
+        return sculpt.to_vec();
+    }
+    let mut out = Vec::with_capacity(n);
+    out.push(sculpt[0]);
+    let mut j = 1;
+    for k in 1..n - 1 {
+        let target = cr[k] / lr * ls;
+        while j < n - 1 && cs[j] < target {
+            j += 1;
+        }
+        let span = cs[j] - cs[j - 1];
+        let t = if span > 0.0 {
+            ((target - cs[j - 1]) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        out.push(sculpt[j - 1].lerp(sculpt[j], t));
+    }
+    out.push(sculpt[n - 1]);
+    out
 }
 
 /// `R = Rot(b̂, c·ψ) · Q(â → b̂)`: minimal arc plus the scalp-up twist
@@ -668,10 +721,34 @@ impl LayerMover {
         if self.mode == Mode::Post {
             self.capture_transform(g);
         }
-        let mut enc = vec![[0.0; 4]; self.segs];
-        self.encode_curve(g, &pts, &mut enc);
-        self.sculpt_enc[g * self.segs..(g + 1) * self.segs].copy_from_slice(&enc);
+        self.encode_sculpt(g, false);
         Ok(())
+    }
+
+    /// Encodes style guide `g`'s sculpt re-parametrised to its rest's
+    /// spacing ([`along_rest`]). Channel 3 of a sculpt encoding holds the
+    /// segment's log length ratio `ln(ℓ_sculpt / ℓ_rest)` (0 where unchanged),
+    /// the length channel; a rest encoding's holds `ℓ_rest`.
+    /// `read`: the sculpt is already along the rest's spacing (re-derived
+    /// from stored transforms by [`Self::track`]), so it is encoded as it is.
+    fn encode_sculpt(&mut self, g: usize, read: bool) {
+        let range = g * self.points..(g + 1) * self.points;
+        let q = if read {
+            self.sculpt_pts[range].to_vec()
+        } else {
+            along_rest(&self.rest_pts[range.clone()], &self.sculpt_pts[range])
+        };
+        let mut enc = vec![[0.0; 4]; self.segs];
+        self.encode_curve(g, &q, &mut enc);
+        let rest = &self.rest_enc[g * self.segs..(g + 1) * self.segs];
+        for (e, a) in enc.iter_mut().zip(rest) {
+            e[3] = if e[3] == a[3] || !(e[3] > 0.0 && a[3] > 0.0) {
+                0.0
+            } else {
+                (e[3] / a[3]).ln()
+            };
+        }
+        self.sculpt_enc[g * self.segs..(g + 1) * self.segs].copy_from_slice(&enc);
     }
 
     /// Recomputes the interpolated sculpt at the given sim roots from all
@@ -694,13 +771,12 @@ impl LayerMover {
     /// rotation and scale relative to its rest (in its root frame).
     fn capture_transform(&mut self, g: usize) {
         let f = self.style_frame(g);
+        let range = g * self.points..(g + 1) * self.points;
+        let rest = self.rest_pts[range.clone()].to_vec();
+        let sculpt = along_rest(&rest, &self.sculpt_pts[range]);
         for j in 0..self.segs {
-            let a = f.to_local(
-                self.rest_pts[g * self.points + j + 1] - self.rest_pts[g * self.points + j],
-            );
-            let b = f.to_local(
-                self.sculpt_pts[g * self.points + j + 1] - self.sculpt_pts[g * self.points + j],
-            );
+            let a = f.to_local(rest[j + 1] - rest[j]);
+            let b = f.to_local(sculpt[j + 1] - sculpt[j]);
             let (la, lb) = (a.length(), b.length());
             self.transforms[g * self.segs + j] =
                 if la > 1e-6 * self.mean_seg && lb > 1e-6 * self.mean_seg {
@@ -805,13 +881,13 @@ impl LayerMover {
             self.encode_curve(g, &rest, &mut enc);
             self.rest_enc[a..b].copy_from_slice(&enc);
             if sculpted {
-                let sc = self.sculpt_pts[base..base + self.points].to_vec();
-                self.encode_curve(g, &sc, &mut enc);
+                self.encode_sculpt(g, true);
                 for &r in &self.inverse[g] {
                     hit[r as usize] = true;
                 }
+            } else {
+                self.sculpt_enc[a..b].copy_from_slice(&unsculpted(&enc));
             }
-            self.sculpt_enc[a..b].copy_from_slice(&enc);
         }
         let rows: Vec<u32> = (0..n as u32).filter(|&r| hit[r as usize]).collect();
         // Every row is out of date; the hit rows are brought up to date (the
@@ -842,12 +918,16 @@ impl LayerMover {
                 &self.rest_enc[g * segs..(g + 1) * segs],
                 &self.sculpt_enc[g * segs..(g + 1) * segs],
             );
-            if a != b {
+            if a.iter()
+                .zip(b)
+                .any(|(x, y)| x[..3] != y[..3] || y[3] != 0.0)
+            {
                 *at = (delta.len() / segs) as u32;
+                // Channel 3 of a sculpt is its log length ratio, added whole.
                 delta.extend(
                     a.iter()
                         .zip(b)
-                        .map(|(x, y)| [y[0] - x[0], y[1] - x[1], y[2] - x[2], y[3] - x[3]]),
+                        .map(|(x, y)| [y[0] - x[0], y[1] - x[1], y[2] - x[2], y[3]]),
                 );
             }
         }
@@ -862,7 +942,9 @@ impl LayerMover {
                 accumulate(&mut ra, src, inf.omega[k].re, inf.omega[k].im, inf.w[k]);
             }
             let rb = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
-            rb.copy_from_slice(&ra);
+            for (b, a) in rb.iter_mut().zip(&ra) {
+                *b = [a[0], a[1], a[2], 0.0];
+            }
             for k in inf.row(r) {
                 let d = delta_at[inf.style[k] as usize];
                 if d != u32::MAX {
@@ -901,8 +983,8 @@ impl LayerMover {
     /// Resets every sculpt to the rest shape.
     pub fn reset_sculpt(&mut self) {
         self.sculpt_pts.copy_from_slice(&self.rest_pts);
-        self.sculpt_enc.copy_from_slice(&self.rest_enc);
-        self.sculpt_at_sim.copy_from_slice(&self.rest_at_sim);
+        self.sculpt_enc = unsculpted(&self.rest_enc);
+        self.sculpt_at_sim = unsculpted(&self.rest_at_sim);
         self.transforms.iter_mut().for_each(|t| {
             *t = SegTransform {
                 r: DMat3::IDENTITY,
@@ -927,17 +1009,24 @@ impl LayerMover {
         };
         let (fr, w) = s.weights_at(scalp, triangle, u, v)?;
         let p0 = scalp.triangle_point(triangle, u, v);
-        let decode = |enc: &[Enc]| {
+        let decode = |enc: &[Enc], sculpt: bool| {
             let mut pts = vec![p0];
             for j in 0..self.segs {
                 let mut acc = [0.0f64; 4];
                 for &(g, wg, om) in &w {
-                    let e = enc[g as usize * self.segs + j];
+                    let k = g as usize * self.segs + j;
+                    let e = enc[k];
                     let z = om * c64::new(e[0], e[1]);
                     acc[0] += z.re;
                     acc[1] += z.im;
                     acc[2] += wg * e[2];
-                    acc[3] += wg * e[3];
+                    // A sculpt's channel 3 is its log length ratio to the rest.
+                    let len = if sculpt {
+                        self.rest_enc[k][3] * e[3].exp()
+                    } else {
+                        e[3]
+                    };
+                    acc[3] += wg * len;
                 }
                 let mut d = fr.to_world(DVec3::new(acc[0], acc[1], acc[2]));
                 let l = d.length();
@@ -949,7 +1038,10 @@ impl LayerMover {
             }
             pts
         };
-        Some((decode(&self.rest_enc), decode(&self.sculpt_enc)))
+        Some((
+            decode(&self.rest_enc, false),
+            decode(&self.sculpt_enc, true),
+        ))
     }
 
     /// The sculpted points of style guide `g`.
@@ -1045,6 +1137,7 @@ impl LayerMover {
         let mut degenerate = 0usize;
         let mut seg_map = Vec::new();
         let mut valid: Vec<bool> = Vec::with_capacity(self.segs);
+        let mut scales: Vec<f64> = Vec::with_capacity(self.segs);
         let mut source: Vec<u32> = Vec::with_capacity(self.segs);
         for &r in rows {
             let r = r as usize;
@@ -1067,10 +1160,16 @@ impl LayerMover {
                     let f = posed.map_or_else(|| self.sim_frame(r), |fr| fr[r]);
                     let ra = &self.rest_at_sim[r * self.segs..(r + 1) * self.segs];
                     let rb = &self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs];
-                    // Which interpolated segments are usable; a degenerate one
+                    let wsum = self.row_weight(r);
+                    scales.clear();
+                    scales.extend(rb.iter().map(|b| Self::segment_scale(*b, wsum)));
+                    // Which interpolated segments are usable (long enough, and
+                    // not where the influences cancel); a degenerate one
                     // borrows the nearest valid segment (prefer j−1).
                     valid.clear();
-                    valid.extend((0..self.segs).map(|j| self.segment_valid(ra[j], rb[j])));
+                    valid.extend(
+                        (0..self.segs).map(|j| self.segment_valid(ra[j], rb[j], scales[j])),
+                    );
                     source.clear();
                     for j in 0..self.segs {
                         if valid[j] {
@@ -1086,10 +1185,20 @@ impl LayerMover {
                     let mut disp = DVec3::ZERO;
                     for i in 0..nseg {
                         let j = source[seg_map[i]];
+                        let sj = scales[seg_map[i]];
                         let xf = if j == u32::MAX {
-                            SegXf::Identity
+                            // No usable direction anywhere on the row: the
+                            // length channel alone.
+                            if sj == 1.0 {
+                                SegXf::Identity
+                            } else {
+                                SegXf::Matrix {
+                                    r: DMat3::IDENTITY,
+                                    s: sj,
+                                }
+                            }
                         } else {
-                            self.segment_transform(ra[j as usize], rb[j as usize])
+                            self.segment_transform(ra[j as usize], rb[j as usize], sj)
                         };
                         if xf == SegXf::Identity {
                             if disp != DVec3::ZERO {
@@ -1187,18 +1296,49 @@ impl LayerMover {
         }
     }
 
-    /// Whether both interpolated segments are long enough to define a transform.
+    /// `Σ |W|` of sim root `r`'s influences (surface weights).
+    fn row_weight(&self, r: usize) -> f64 {
+        match &self.weights {
+            Weights::Surface(s) => s.influences.row(r).map(|k| s.influences.w[k].abs()).sum(),
+            Weights::Kernel { .. } => 1.0,
+        }
+    }
+
+    /// Whether both interpolated segments define a direction: long enough,
+    /// and not where neighbouring influences cancel: the interpolated vector
+    /// below [`CANCELLATION`] of the weighted rest lengths it was summed
+    /// from (`Σ |W| ℓ`, channel 3 of the interpolated rest; scaled by the
+    /// length channel `s` for the sculpt).
     #[inline]
-    fn segment_valid(&self, a: Enc, b: Enc) -> bool {
+    fn segment_valid(&self, a: Enc, b: Enc, s: f64) -> bool {
         let eps2 = (1e-6 * self.mean_seg).powi(2);
-        a[0] * a[0] + a[1] * a[1] + a[2] * a[2] >= eps2
-            && b[0] * b[0] + b[1] * b[1] + b[2] * b[2] >= eps2
+        let (na, nb) = (
+            a[0] * a[0] + a[1] * a[1] + a[2] * a[2],
+            b[0] * b[0] + b[1] * b[1] + b[2] * b[2],
+        );
+        let m = CANCELLATION * a[3];
+        na >= eps2 && nb >= eps2 && na >= m * m && nb >= (m * s).powi(2)
+    }
+
+    /// The length channel of one interpolated segment: the geometric mean of
+    /// the influencing style guides' length ratios with weights `|W|`,
+    /// `exp(Σ |W| ln ρ / Σ |W|)` — always between the smallest and the
+    /// largest ratio of the style guides that influence it (never a ratio of
+    /// two interpolated lengths, which cancel towards zero where weights
+    /// change sign).
+    #[inline]
+    fn segment_scale(b: Enc, wsum: f64) -> f64 {
+        if b[3] == 0.0 || !(wsum > 0.0) {
+            1.0
+        } else {
+            (b[3] / wsum).exp()
+        }
     }
 
     /// `e ↦ s R e` between interpolated rest `a` and sculpt `b` (both valid).
     #[inline]
-    fn segment_transform(&self, a: Enc, b: Enc) -> SegXf {
-        if a == b {
+    fn segment_transform(&self, a: Enc, b: Enc, s: f64) -> SegXf {
+        if a[..3] == b[..3] && s == 1.0 {
             return SegXf::Identity;
         }
         let va = DVec3::new(a[0], a[1], a[2]);
@@ -1206,15 +1346,20 @@ impl LayerMover {
         let (la, lb) = (va.length(), vb.length());
         let (ah, bh) = (va / la, vb / lb);
         let s = if self.length_channel {
-            // Interpolated lengths, clamped (W may be slightly negative).
-            let eps = 1e-6 * self.mean_seg;
-            b[3].max(eps) / a[3].max(eps)
+            s
         } else {
-            lb / la
+            // The interpolated vectors' ratio, held within a factor 2.
+            (lb / la).clamp(0.5, 2.0)
         };
         upref_xf(ah, bh, s)
     }
 }
+
+/// An interpolated direction shorter than this fraction of the weighted
+/// lengths it was summed from is where neighbouring influences cancel (for
+/// example two style guides combed in opposite directions): its direction is
+/// noise, so the segment borrows the nearest usable one.
+pub const CANCELLATION: f64 = 0.1;
 
 /// Warps curves bound to the rest scalp onto a posed scalp of the same
 /// topology: `p_pose = x_pose + F_pose F_restᵀ (p − x_rest)` with each root's
@@ -1259,7 +1404,9 @@ pub fn warp_to_pose(
     Ok(out)
 }
 
-/// `out[j] += (Ω·ζ_j, W η_j, W ℓ_j)` for one influence, `Ω = or + i·oi`.
+/// `out[j] += (Ω·ζ_j, W η_j, |W| ℓ_j)` for one influence, `Ω = or + i·oi`.
+/// Channel 3 sums lengths with `|W|`: the size the interpolated vector would
+/// have if no influence cancelled another (the cancellation test).
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 #[inline(always)]
 fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
@@ -1267,7 +1414,7 @@ fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
         o[0] += or * e[0] - oi * e[1];
         o[1] += or * e[1] + oi * e[0];
         o[2] += w * e[2];
-        o[3] += w * e[3];
+        o[3] += w.abs() * e[3];
     }
 }
 
@@ -1279,7 +1426,7 @@ fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
     use core::arch::wasm32::*;
     let vor = f64x2_splat(or);
     let voi = f64x2(-oi, oi);
-    let vw = f64x2_splat(w);
+    let vw = f64x2(w, w.abs());
     for (o, e) in out.iter_mut().zip(src) {
         let z = f64x2(e[0], e[1]);
         let zs = f64x2(e[1], e[0]);
@@ -1321,3 +1468,5 @@ mod nasty_tests;
 mod protocol;
 #[cfg(test)]
 pub(crate) mod tests;
+#[cfg(test)]
+mod well_posed_tests;

@@ -496,9 +496,19 @@ fn style_guides_then_move_on_sintel() {
     assert!(report.moved > 200, "{report:?}");
     let src = style_back.source.as_ref().unwrap();
     let sim = &moved.layers[0].curves;
+    let points = |c: &CurveSet, g: usize| {
+        (0..c.curve_len(g))
+            .map(|i| c.point(g, i))
+            .collect::<Vec<_>>()
+    };
     for (g, &s) in src.iter().enumerate() {
-        for i in 0..lifted.curves.curve_len(g) {
-            let d = sim.point(s as usize, i).distance(lifted.curves.point(g, i));
+        // The sculpt as the mover reads it: along the rest's spacing.
+        let want = crate::style_mover::along_rest(
+            &points(&style_back.curves, g),
+            &points(&lifted.curves, g),
+        );
+        for (i, w) in want.iter().enumerate() {
+            let d = sim.point(s as usize, i).distance(*w);
             assert!(d < 1e-3, "style {g} point {i}: {d}");
         }
     }
@@ -712,17 +722,24 @@ fn post_simulation_move_on_a_time_sampled_groom_writes_a_time_sampled_result() {
                     glam::Vec3::from_slice(&p[i..i + 3])
                         .distance(glam::Vec3::from_slice(&p[i - 3..i]))
                 };
-                let want = bent
-                    .curves
-                    .point(k, j + 1)
-                    .distance(bent.curves.point(k, j))
+                // The sculpt as the mover reads it: along the rest's spacing.
+                let pts = |c: &CurveSet| {
+                    (0..c.curve_len(k))
+                        .map(|i| c.point(k, i))
+                        .collect::<Vec<_>>()
+                };
+                let read = crate::style_mover::along_rest(&pts(&style.curves), &pts(&bent.curves));
+                let want = read[j + 1].distance(read[j])
                     / style
                         .curves
                         .point(k, j + 1)
                         .distance(style.curves.point(k, j));
+                // The length channel is a geometric mean of the influencing
+                // style guides' ratios: at a style guide's own root, within
+                // a percent of its own.
                 let got = (len(b, i) / len(a, i)) as f64;
                 assert!(
-                    (got - want).abs() < 1e-4,
+                    (got / want - 1.0).abs() < 1e-2,
                     "frame {f}, segment {j}: scale {got} vs {want}"
                 );
             }

@@ -408,17 +408,44 @@ fn i3_segment_lengths_scale_by_the_interpolated_ratio_and_i5_scale_equivariance(
         err = err.max((*x as f64 * 3.0 - *y as f64).abs());
     }
     assert!(err < 1e-5, "I5 scale equivariance: {err}");
-    // I3: each sim segment's length changes by one factor per interpolated
-    // segment: the inner half keeps its length (ratio 1), the outer grows.
+    // I3: each sim segment's length changes by the interpolated ratio of its
+    // segment: a geometric mean of the style guides' `ℓ_sculpt / ℓ_rest`
+    // (the sculpt read along the rest's spacing, `along_rest`), so between
+    // the smallest and the largest of them.
     let c = &g1.layers[0].curves;
+    let m = mover(&g1, &every_nth(&g1, 9), MoverOptions::default());
+    let lm = m.layer(0).unwrap();
+    // Per segment, the smallest and largest ratio among the style guides.
+    let (mut lo, mut hi) = (vec![f64::INFINITY; 7], vec![0.0f64; 7]);
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        let mut sc = rotate_about_root(&rest, DVec3::new(0.3, 0.2, 1.0), 0.5);
+        for i in (sc.len() / 2)..sc.len() {
+            let base = sc[sc.len() / 2 - 1];
+            sc[i] = base + (sc[i] - base) * 1.5;
+        }
+        let read = along_rest(&rest, &sc);
+        for j in 0..7 {
+            let w = read[j + 1].distance(read[j]) / rest[j + 1].distance(rest[j]);
+            assert!(
+                w <= 1.5 + 1e-9,
+                "a chord along the sculpt never outgrows it: {w}"
+            );
+            lo[j] = lo[j].min(w);
+            hi[j] = hi[j].max(w);
+        }
+    }
+    assert!(hi.iter().any(|&w| w > 1.1), "{hi:?}");
     for r in 0..c.len() {
         let o = c.offsets()[r] as usize;
         let q = |k: usize| DVec3::new(a[3 * k] as f64, a[3 * k + 1] as f64, a[3 * k + 2] as f64);
-        for i in 0..2 {
-            let ratio = q(o + i + 1).distance(q(o + i)) / c.point(r, i + 1).distance(c.point(r, i));
+        for j in 0..7 {
+            let ratio = q(o + j + 1).distance(q(o + j)) / c.point(r, j + 1).distance(c.point(r, j));
             assert!(
-                (ratio - 1.0).abs() < 1e-4,
-                "guide {r} inner segment {i}: {ratio}"
+                ratio >= lo[j] * (1.0 - 1e-5) && ratio <= hi[j] * (1.0 + 1e-5),
+                "guide {r} segment {j}: {ratio} outside [{}, {}]",
+                lo[j],
+                hi[j]
             );
         }
     }
