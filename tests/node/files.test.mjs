@@ -163,6 +163,20 @@ test('binary .usdc written by usd-core reads the same as the .usda it came from'
   dc.dispose();
 });
 
+/** Distance from point `p` to the polyline through `curve` (arrays of xyz). */
+function distanceToPolyline(p, curve) {
+  let best = Infinity;
+  for (let k = 0; k + 1 < curve.length; k++) {
+    const [a, b] = [curve[k], curve[k + 1]];
+    const ab = [0, 1, 2].map((i) => b[i] - a[i]);
+    const ap = [0, 1, 2].map((i) => p[i] - a[i]);
+    const l2 = ab.reduce((s, x) => s + x * x, 0);
+    const t = l2 > 0 ? Math.min(1, Math.max(0, ab.reduce((s, x, i) => s + x * ap[i], 0) / l2)) : 0;
+    best = Math.min(best, Math.hypot(...[0, 1, 2].map((i) => ap[i] - t * ab[i])));
+  }
+  return best;
+}
+
 test('style-guides, move and render-hairs: a whole pipeline through usd-core', () => {
   const groom = join(dir, 'sintel.usda');
   assert.equal(tuft('convert', SINTEL, '--scalp', SINTEL_OBJ, '-o', groom).code, 0);
@@ -211,14 +225,18 @@ out.GetRootLayer().Save()
     const [sim, sty] = [doc.layer(0), doc.layer(1)];
     assert.deepEqual(Array.from(sty.source), style.source);
     if (method === 'mover') {
-      // Invariant I2 through the files: each style guide's source sim guide is the sculpt.
+      // Invariant I2 through the files: each style guide's source sim guide is
+      // the sculpt's shape (the mover reads a sculpt along the rest's spacing,
+      // so its points lie on the sculpted curve, ends included).
       for (const [g, src] of style.source.entries()) {
+        const curve = Array.from({ length: 32 }, (_, i) => sty.points.slice(3 * (32 * g + i), 3 * (32 * g + i) + 3));
         for (let i = 0; i < 32; i++) {
-          for (let a = 0; a < 3; a++) {
-            const d = Math.abs(sim.points[3 * (32 * src + i) + a] - sty.points[3 * (32 * g + i) + a]);
-            assert.ok(d < 1e-3, `guide ${g} point ${i}: ${d}`);
-          }
+          const p = sim.points.slice(3 * (32 * src + i), 3 * (32 * src + i) + 3);
+          const d = distanceToPolyline(p, curve);
+          assert.ok(d < 1e-3, `guide ${g} point ${i}: ${d} from the sculpted curve`);
         }
+        const ends = [0, 31].map((i) => Math.hypot(...[0, 1, 2].map((a) => sim.points[3 * (32 * src + i) + a] - sty.points[3 * (32 * g + i) + a])));
+        assert.ok(ends.every((d) => d < 1e-3), `guide ${g} ends: ${ends}`);
       }
     }
     assert.deepEqual(usdCore(moved)[0].errors, []);

@@ -721,7 +721,7 @@ impl LayerMover {
         if self.mode == Mode::Post {
             self.capture_transform(g);
         }
-        self.encode_sculpt(g, false);
+        self.encode_sculpt(g);
         Ok(())
     }
 
@@ -729,15 +729,9 @@ impl LayerMover {
     /// spacing ([`along_rest`]). Channel 3 of a sculpt encoding holds the
     /// segment's log length ratio `ln(ℓ_sculpt / ℓ_rest)` (0 where unchanged),
     /// the length channel; a rest encoding's holds `ℓ_rest`.
-    /// `read`: the sculpt is already along the rest's spacing (re-derived
-    /// from stored transforms by [`Self::track`]), so it is encoded as it is.
-    fn encode_sculpt(&mut self, g: usize, read: bool) {
+    fn encode_sculpt(&mut self, g: usize) {
         let range = g * self.points..(g + 1) * self.points;
-        let q = if read {
-            self.sculpt_pts[range].to_vec()
-        } else {
-            along_rest(&self.rest_pts[range.clone()], &self.sculpt_pts[range])
-        };
+        let q = along_rest(&self.rest_pts[range.clone()], &self.sculpt_pts[range]);
         let mut enc = vec![[0.0; 4]; self.segs];
         self.encode_curve(g, &q, &mut enc);
         let rest = &self.rest_enc[g * self.segs..(g + 1) * self.segs];
@@ -771,12 +765,15 @@ impl LayerMover {
     /// rotation and scale relative to its rest (in its root frame).
     fn capture_transform(&mut self, g: usize) {
         let f = self.style_frame(g);
-        let range = g * self.points..(g + 1) * self.points;
-        let rest = self.rest_pts[range.clone()].to_vec();
-        let sculpt = along_rest(&rest, &self.sculpt_pts[range]);
+        // Point by point as given: tracking re-derives the style guide's own
+        // points exactly (the mover reads them along the rest's spacing).
         for j in 0..self.segs {
-            let a = f.to_local(rest[j + 1] - rest[j]);
-            let b = f.to_local(sculpt[j + 1] - sculpt[j]);
+            let a = f.to_local(
+                self.rest_pts[g * self.points + j + 1] - self.rest_pts[g * self.points + j],
+            );
+            let b = f.to_local(
+                self.sculpt_pts[g * self.points + j + 1] - self.sculpt_pts[g * self.points + j],
+            );
             let (la, lb) = (a.length(), b.length());
             self.transforms[g * self.segs + j] =
                 if la > 1e-6 * self.mean_seg && lb > 1e-6 * self.mean_seg {
@@ -881,7 +878,7 @@ impl LayerMover {
             self.encode_curve(g, &rest, &mut enc);
             self.rest_enc[a..b].copy_from_slice(&enc);
             if sculpted {
-                self.encode_sculpt(g, true);
+                self.encode_sculpt(g);
                 for &r in &self.inverse[g] {
                     hit[r as usize] = true;
                 }
