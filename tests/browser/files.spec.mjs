@@ -1,6 +1,6 @@
 import { test, expect } from '@playwright/test';
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { ViewportPage } from './ViewportPage.mjs';
 import { FilesPage, FIXTURES, gridGlb, hairGrid } from './FilesPage.mjs';
 
@@ -90,4 +90,75 @@ test('exports the groom on show as USD with its style guides, and opens the expo
   expect(again.source).toBe('again.usda');
   expect(again.layers.map((l) => [l.name, l.scope, l.curves])).toEqual(s.layers.map((l) => [l.name, l.scope, l.curves]));
   expect(again.stats.styleGuidesDrawn).toBe(s.stats.styleGuidesDrawn);
+});
+
+/**
+ * Sintel's bust broken the ways production heads are: a fin on an edge
+ * (non-manifold), a tenth of the faces wound the other way, a row of faces
+ * on split (duplicated) vertices, a zero-area face and an unused vertex.
+ */
+function brokenSintelObj() {
+  const lines = readFileSync(FIXTURES + 'sintel/sintel.obj', 'utf8').split('\n');
+  const verts = lines.filter((l) => l.startsWith('v '));
+  const faces = lines.filter((l) => l.startsWith('f ')).map((l) => l.slice(2).trim().split(/\s+/).map((c) => Number(c.split('/')[0])));
+  const nv = verts.length;
+  const out = [...verts];
+  // Split vertices: faces 0..49 use copies of their corners.
+  const copies = new Map();
+  for (const f of faces.slice(0, 50)) {
+    f.forEach((v, i) => {
+      if (!copies.has(v)) {
+        out.push(verts[v - 1]);
+        copies.set(v, nv + copies.size + 1);
+      }
+      f[i] = copies.get(v);
+    });
+  }
+  // A tenth of the faces flipped.
+  faces.forEach((f, i) => i % 10 === 3 && f.reverse());
+  // A fin on the edge of face 200, a zero-area face, an unused vertex.
+  const [a, b] = faces[200];
+  const pa = verts[a - 1].split(/\s+/).slice(1).map(Number);
+  out.push(`v ${pa[0] + 0.05} ${pa[1] + 0.05} ${pa[2]}`);
+  const tip = out.length;
+  faces.push([a, b, tip], [a, b, a]);
+  out.push('v 9 9 9');
+  return Buffer.from(`${out.join('\n')}\n${faces.map((f) => `f ${f.join(' ')}`).join('\n')}\n`);
+}
+
+test('a head that is not manifold nor consistently oriented opens, is styled and sculpted, and exports as it was read', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  await vp.open(small);
+  const obj = brokenSintelObj();
+  const tfx = readFileSync(FIXTURES + 'sintel/sintel_hair.tfx');
+  await page.evaluate(
+    ([t, o]) => window.tuft.open([{ name: 'sintel_hair.tfx', bytes: new Uint8Array(t) }, { name: 'broken_head.obj', bytes: new Uint8Array(o) }]),
+    [Array.from(tfx), Array.from(obj)],
+  );
+  const s = await vp.state();
+  expect(s.error).toBeNull();
+  expect(s.source).toBe('sintel_hair.tfx + broken_head.obj');
+  for (const what of ['non-manifold edges', 'consistently oriented', 'coincident vertices welded', 'used by no face']) {
+    expect(s.warnings.filter((w) => w.includes(what)), what).toHaveLength(1);
+  }
+  expect(s.stats.styleGuidesDrawn).toBeGreaterThan(0);
+  // Sculpt: a comb stroke over the hair moves sim guides.
+  const before = await page.evaluate(() => Array.from(window.tuft.simGuidePoints(0)));
+  await page.evaluate(async () => {
+    const t = window.tuft;
+    const p = t.screenPoint({ kind: 'styleGuides', layer: 0, index: t.state().styleGuides[0][0] }, 12);
+    await t.stroke('comb', [0, 1, 2, 3, 4].map((i) => [p.x + 8 * i, p.y + 3 * i]), { radius: 150, strength: 0.8 });
+  });
+  const after = await page.evaluate(() => Array.from(window.tuft.simGuidePoints(0)));
+  expect(after.some((x, i) => x !== before[i])).toBe(true);
+  expect(after.every(Number.isFinite)).toBe(true);
+  await page.screenshot({ path: 'test-results/broken-head.png' });
+  // The export keeps the head as it was read (usd-core counts its points).
+  const usda = await page.evaluate(async () => Array.from(await window.tuft.exportUsd('usda')));
+  writeFileSync('test-results/broken-head.usda', Buffer.from(usda));
+  const [seen] = JSON.parse(execFileSync('python3', ['tests/usd/inspect_usd.py', 'test-results/broken-head.usda'], { encoding: 'utf8' }));
+  expect(seen.errors).toEqual([]);
+  const objVertices = obj.toString().split('\n').filter((l) => l.startsWith('v ')).length;
+  expect(seen.prims.find((p) => p.type === 'Mesh').points).toBe(objVertices);
+  expect(s.stats.scalpVertices).not.toBe(objVertices);
 });

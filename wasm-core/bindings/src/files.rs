@@ -193,9 +193,9 @@ impl WasmDocument {
     /// (style layers become its style guides). Warnings come back in JSON.
     #[wasm_bindgen(js_name = toGroom)]
     pub fn to_groom(&self) -> Result<WasmLoaded, JsError> {
+        // The document's own warnings come back in the loaded groom's, once.
         let loaded = self.inner.clone().into_groom(None).map_err(err)?;
-        let mut warnings = self.inner.warnings.clone();
-        warnings.extend(loaded.warnings);
+        let warnings = loaded.warnings;
         Ok(WasmLoaded {
             groom: Some(WasmGroom {
                 inner: loaded.groom,
