@@ -72,7 +72,8 @@ impl Format {
         }
     }
 
-    /// Whether the format holds only a mesh (a scalp) and no curves.
+    /// Whether the format is read as a mesh by [`read_mesh`] (a PLY file may
+    /// also hold strands: [`read`] tells them apart by its elements).
     pub fn is_mesh_only(self) -> bool {
         matches!(self, Format::Obj | Format::Ply | Format::TfxMesh)
     }
@@ -303,7 +304,26 @@ pub fn read(bytes: &[u8], name: &str) -> Result<Document, ReadError> {
         Format::HairSalon => Document::single(format, salon::read(bytes)?, &stem),
         Format::Tfx3 | Format::Tfx4 => Document::single(format, tfx::read(bytes)?, &stem),
         Format::Alembic => alembic::read(bytes)?,
-        Format::Obj | Format::Ply | Format::TfxMesh => {
+        Format::Ply => match ply::read_any(bytes)? {
+            ply::PlyContent::Strands(curves, warnings) => {
+                Document::single(format, (curves, warnings), &stem)
+            }
+            ply::PlyContent::Mesh(raw) => {
+                let mut warnings = Vec::new();
+                let mesh = mesh_repair::build(raw, &mut warnings)?;
+                Document {
+                    format,
+                    scalp: Some(mesh),
+                    layers: Vec::new(),
+                    warnings,
+                    meters_per_unit: None,
+                    times: Vec::new(),
+                    scalp_samples: Vec::new(),
+                    time_codes_per_second: None,
+                }
+            }
+        },
+        Format::Obj | Format::TfxMesh => {
             let (mesh, warnings) = read_mesh_as(bytes, format)?;
             Document {
                 format,

@@ -1,6 +1,11 @@
-//! Stanford `.ply` meshes, ASCII and binary (either byte order): the
-//! `vertex` element's x, y, z and the `face` element's index list, polygons
-//! of any degree. Other elements and properties are read past.
+//! Stanford `.ply`, ASCII and binary (either byte order), told apart by its
+//! elements: a **mesh** (the `vertex` element's x, y, z and the `face`
+//! element's index list, polygons of any degree) or **strands** as research
+//! tools write them (hapPLY's layout: `vertex` x, y, z with optional colour,
+//! `strand` with `nsegs` — each strand is the next `nsegs + 1` vertices —
+//! and an optional `edge` element; a file with edges but no strands or faces
+//! is read as the polylines its edges chain into). Other elements and
+//! properties are read past.
 
 use super::mesh_repair::RawMesh;
 use super::ReadError;
@@ -63,7 +68,29 @@ enum Encoding {
     Big,
 }
 
+/// What a PLY file holds.
+#[derive(Debug)]
+pub enum PlyContent {
+    Mesh(RawMesh),
+    Strands(crate::curves::CurveSet, Vec<String>),
+}
+
+/// Reads a PLY mesh (a strand file is an error that says what it is).
 pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
+    match read_any(bytes)? {
+        PlyContent::Mesh(m) => Ok(m),
+        PlyContent::Strands(c, _) => Err(ReadError::Invalid {
+            what: format!(
+                "this PLY file holds {} hair strands, not a mesh: it cannot be a scalp",
+                c.len()
+            ),
+        }),
+    }
+}
+
+/// Reads a PLY file: a mesh, or strands when it has a `strand` element (or
+/// only edges).
+pub fn read_any(bytes: &[u8]) -> Result<PlyContent, ReadError> {
     if !bytes.starts_with(b"ply") {
         return Err(ReadError::BadMagic {
             format: "PLY",
@@ -168,7 +195,39 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
     let mut m = RawMesh::default();
     m.face_offsets.push(0);
     let mut vertex_count = 0usize;
+    let mut nsegs: Vec<f64> = Vec::new();
+    let mut edges: Vec<[f64; 2]> = Vec::new();
+    let has = |n: &str| elements.iter().any(|e| e.name == n);
+    let strand_file = has("strand") || (has("edge") && !has("face"));
     for e in &elements {
+        let is_strand = e.name == "strand";
+        let is_edge = e.name == "edge" && !has("strand");
+        let nsegs_prop = e.props.iter().position(|p| {
+            p.list.is_none()
+                && matches!(
+                    p.name.as_str(),
+                    "nsegs" | "nseg" | "segments" | "num_segments"
+                )
+        });
+        if is_strand && nsegs_prop.is_none() {
+            return Err(ReadError::Invalid {
+                what: "PLY strand element needs an nsegs property".into(),
+            });
+        }
+        let edge_props = (
+            e.props
+                .iter()
+                .position(|p| p.list.is_none() && p.name == "vertex1"),
+            e.props
+                .iter()
+                .position(|p| p.list.is_none() && p.name == "vertex2"),
+        );
+        if is_edge && (edge_props.0.is_none() || edge_props.1.is_none()) {
+            return Err(ReadError::Invalid {
+                what: "PLY edge element needs vertex1 and vertex2 properties".into(),
+            });
+        }
+        let mut edge_now = [0f64; 2];
         let is_vertex = e.name == "vertex";
         let is_face = e.name == "face";
         let xyz: Vec<Option<usize>> = e
@@ -227,7 +286,19 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
                     if let (true, Some(a)) = (is_vertex, xyz[pi]) {
                         xyz_now[a] = v as f32;
                     }
+                    if is_strand && Some(pi) == nsegs_prop {
+                        nsegs.push(v);
+                    }
+                    if is_edge && Some(pi) == edge_props.0 {
+                        edge_now[0] = v;
+                    }
+                    if is_edge && Some(pi) == edge_props.1 {
+                        edge_now[1] = v;
+                    }
                 }
+            }
+            if is_edge {
+                edges.push(edge_now);
             }
             if is_vertex {
                 if xyz_now.iter().any(|x| !x.is_finite()) {
@@ -239,7 +310,75 @@ pub fn read(bytes: &[u8]) -> Result<RawMesh, ReadError> {
             }
         }
     }
-    Ok(m)
+    if !strand_file {
+        return Ok(PlyContent::Mesh(m));
+    }
+    let pts = &m.positions;
+    let mut strands = super::strands::Strands::with_capacity(nsegs.len().max(1), vertex_count);
+    if has("strand") {
+        let mut at = 0usize;
+        for (k, &n) in nsegs.iter().enumerate() {
+            if !(n >= 0.0 && n.fract() == 0.0 && at as f64 + n < vertex_count as f64) {
+                return Err(ReadError::Invalid {
+                    what: format!(
+                        "PLY strand {k}: {n} segments from vertex {at} run past the {vertex_count} vertices"
+                    ),
+                });
+            }
+            let end = at + n as usize + 1;
+            strands.push(&pts[3 * at..3 * end])?;
+            at = end;
+        }
+        let mut out = strands.into_curves();
+        if at < vertex_count {
+            out.1.push(format!(
+                "PLY: {} vertices after the last strand were not used",
+                vertex_count - at
+            ));
+        }
+        return Ok(PlyContent::Strands(out.0, out.1));
+    }
+    // Edges only: chain them into polylines (each vertex at most one next).
+    let mut next = vec![u32::MAX; vertex_count];
+    let mut has_prev = vec![false; vertex_count];
+    for (k, &[a, b]) in edges.iter().enumerate() {
+        let ok = |v: f64| v >= 0.0 && v.fract() == 0.0 && (v as usize) < vertex_count;
+        if !ok(a) || !ok(b) {
+            return Err(ReadError::Invalid {
+                what: format!(
+                    "PLY edge {k} refers to a vertex outside the {vertex_count} vertices"
+                ),
+            });
+        }
+        let (a, b) = (a as usize, b as usize);
+        if next[a] != u32::MAX || has_prev[b] || a == b {
+            return Err(ReadError::Invalid {
+                what: format!(
+                    "PLY edge {k} ({a}-{b}) branches or loops: edges must chain into strands"
+                ),
+            });
+        }
+        next[a] = b as u32;
+        has_prev[b] = true;
+    }
+    let mut buf = Vec::new();
+    for start in 0..vertex_count {
+        if has_prev[start] || next[start] == u32::MAX {
+            continue;
+        }
+        buf.clear();
+        let mut v = start;
+        loop {
+            buf.extend_from_slice(&pts[3 * v..3 * v + 3]);
+            if next[v] == u32::MAX {
+                break;
+            }
+            v = next[v] as usize;
+        }
+        strands.push(&buf)?;
+    }
+    let (c, w) = strands.into_curves();
+    Ok(PlyContent::Strands(c, w))
 }
 
 fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {

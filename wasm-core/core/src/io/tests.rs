@@ -1019,3 +1019,98 @@ fn a_broken_head_opens_with_one_warning_per_repair_and_exports_as_it_was_read() 
     assert_eq!(s.as_read().0.face_vertices(), &raw.vertices[..]);
     assert_eq!(s.as_read().1, &raw.positions[..]);
 }
+
+/// Two strands (3 and 4 points) in hapPLY's layout, with colour and edges.
+fn strand_ply(encoding: &str) -> Vec<u8> {
+    let pts: [[f32; 3]; 7] = [
+        [0.0, 0.0, 0.0],
+        [0.0, 0.1, 0.0],
+        [0.0, 0.2, 0.05],
+        [1.0, 0.0, 0.0],
+        [1.0, 0.1, 0.0],
+        [1.0, 0.2, 0.0],
+        [1.0, 0.3, 0.1],
+    ];
+    let mut h = format!(
+        "ply\nformat {encoding} 1.0\ncomment hapPLY strands\nelement vertex 7\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement strand 2\nproperty int nsegs\nelement edge 5\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+    )
+    .into_bytes();
+    let edges = [[0, 1], [1, 2], [3, 4], [4, 5], [5, 6]];
+    if encoding == "ascii" {
+        let mut t = String::new();
+        for p in pts {
+            t.push_str(&format!("{} {} {} 200 100 50\n", p[0], p[1], p[2]));
+        }
+        t.push_str("2\n3\n");
+        for e in edges {
+            t.push_str(&format!("{} {}\n", e[0], e[1]));
+        }
+        h.extend(t.into_bytes());
+        return h;
+    }
+    let big = encoding == "binary_big_endian";
+    let f = |x: f32| {
+        if big {
+            x.to_be_bytes()
+        } else {
+            x.to_le_bytes()
+        }
+    };
+    let i = |x: i32| {
+        if big {
+            x.to_be_bytes()
+        } else {
+            x.to_le_bytes()
+        }
+    };
+    for p in pts {
+        for c in p {
+            h.extend(f(c));
+        }
+        h.extend([200u8, 100, 50]);
+    }
+    h.extend(i(2));
+    h.extend(i(3));
+    for e in edges {
+        h.extend(i(e[0]));
+        h.extend(i(e[1]));
+    }
+    h
+}
+
+#[test]
+fn strand_ply_in_every_encoding_reads_as_strands_not_as_an_empty_scalp() {
+    for enc in ["ascii", "binary_little_endian", "binary_big_endian"] {
+        let doc = read(&strand_ply(enc), "strands.ply").unwrap_or_else(|e| panic!("{enc}: {e}"));
+        assert!(doc.scalp.is_none(), "{enc}");
+        assert_eq!(doc.layers.len(), 1);
+        let c = &doc.layers[0].curves;
+        assert_eq!(
+            (c.len(), c.curve_len(0), c.curve_len(1)),
+            (2, 3, 4),
+            "{enc}"
+        );
+        assert_eq!(
+            c.point(1, 3),
+            glam::DVec3::new(1.0, 0.3f32 as f64, 0.1f32 as f64)
+        );
+        // With a scalp it is a groom; as a scalp it is refused by name.
+        let e = read_mesh(&strand_ply(enc), "strands.ply")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("2 hair strands, not a mesh"), "{e}");
+    }
+    // Edges alone chain into the same strands.
+    let text = String::from_utf8(strand_ply("ascii")).unwrap();
+    let no_strands = text
+        .replace("element strand 2\nproperty int nsegs\n", "")
+        .replace("2\n3\n0 1", "0 1");
+    let doc = read(no_strands.as_bytes(), "edges.ply").unwrap();
+    let c = &doc.layers[0].curves;
+    assert_eq!((c.len(), c.curve_len(0), c.curve_len(1)), (2, 3, 4));
+    // Named errors: strands running past the vertices, branching edges.
+    let past = text.replace("2\n3\n", "2\n9\n");
+    assert!(err(past.as_bytes(), "s.ply").contains("run past the 7 vertices"));
+    let branch = no_strands.replace("3 4\n", "1 4\n");
+    assert!(err(branch.as_bytes(), "e.ply").contains("branches or loops"));
+}
