@@ -14,6 +14,7 @@
 
 pub mod alembic;
 mod binary;
+pub mod ct2hair;
 pub mod document;
 pub mod hair;
 pub mod mesh_repair;
@@ -23,6 +24,7 @@ pub mod ply;
 pub mod salon;
 pub mod strands;
 pub mod tfx;
+pub mod tfx2;
 pub mod tfxmesh;
 pub mod usd;
 
@@ -45,8 +47,12 @@ pub enum Format {
     Hair,
     /// USC-HairSalon `.data`.
     HairSalon,
+    /// AMD TressFX 2 ASCII `.tfx`.
+    Tfx2,
     Tfx3,
     Tfx4,
+    /// CT2Hair binary `.bin` strands.
+    Ct2Hair,
     /// Alembic (Ogawa) `.abc`.
     Alembic,
     Obj,
@@ -63,6 +69,8 @@ impl Format {
             Format::Usdz => "usdz",
             Format::Hair => "hair",
             Format::HairSalon => "hairsalon-data",
+            Format::Tfx2 => "tfx2",
+            Format::Ct2Hair => "ct2hair-bin",
             Format::Tfx3 => "tfx3",
             Format::Tfx4 => "tfx4",
             Format::Alembic => "alembic",
@@ -124,6 +132,8 @@ impl Format {
                 expected: "'ply'".into(),
                 found: magic_text(bytes),
             }),
+            "tfx" if bytes.trim_ascii_start().starts_with(b"version") => Ok(Format::Tfx2),
+            "bin" => Ok(Format::Ct2Hair),
             "tfx" => {
                 if bytes.len() < 4 {
                     return Err(ReadError::Truncated {
@@ -303,6 +313,8 @@ pub fn read(bytes: &[u8], name: &str) -> Result<Document, ReadError> {
         Format::Hair => Document::single(format, hair::read(bytes)?, &stem),
         Format::HairSalon => Document::single(format, salon::read(bytes)?, &stem),
         Format::Tfx3 | Format::Tfx4 => Document::single(format, tfx::read(bytes)?, &stem),
+        Format::Tfx2 => Document::single(format, tfx2::read(bytes)?, &stem),
+        Format::Ct2Hair => Document::single(format, ct2hair::read(bytes)?, &stem),
         Format::Alembic => alembic::read(bytes)?,
         Format::Ply => match ply::read_any(bytes)? {
             ply::PlyContent::Strands(curves, warnings) => {

@@ -1114,3 +1114,51 @@ fn strand_ply_in_every_encoding_reads_as_strands_not_as_an_empty_scalp() {
     let branch = no_strands.replace("3 4\n", "1 4\n");
     assert!(err(branch.as_bytes(), "e.ply").contains("branches or loops"));
 }
+
+#[test]
+fn ct2hair_bin_strands_round_trip_and_name_what_is_wrong() {
+    let c = small_curves();
+    let bytes = ct2hair::write(&c);
+    let doc = read(&bytes, "Bangs.bin").unwrap();
+    assert_eq!(doc.format, Format::Ct2Hair);
+    assert_eq!(doc.layers[0].name, "Bangs");
+    assert_eq!(doc.layers[0].curves, c);
+    assert!(doc.warnings.is_empty(), "{:?}", doc.warnings);
+    // Trailing bytes: a warning; truncated and impossible counts: errors.
+    let mut more = bytes.clone();
+    more.extend([0u8; 5]);
+    assert!(read(&more, "a.bin").unwrap().warnings[0].contains("5 bytes after the last strand"));
+    let e = err(&bytes[..bytes.len() - 3], "a.bin");
+    assert!(e.contains("strand 2") || e.contains("point"), "{e}");
+    let mut huge = bytes.clone();
+    huge[..4].copy_from_slice(&i32::MAX.to_le_bytes());
+    assert!(err(&huge, "a.bin").contains("strands"));
+    let mut neg = bytes.clone();
+    neg[4..8].copy_from_slice(&(-2i32).to_le_bytes());
+    assert!(err(&neg, "a.bin").contains("has -2 points"));
+}
+
+#[test]
+fn tressfx_2_ascii_strands_with_scale_and_translation() {
+    let text = "version 2.0\nscale 2.0\nrotation 0 0 0\ntranslation 1 0 0\nbothEndsImmovable 0\nmaxNumVerticesInStrand 3\nnumStrands 2\nis sorted 1\nstrand 0 numVerts 3 texcoord 0.5 0.5\n0 0 0\n0 0.1 0\n0 0.2 0\nstrand 1 numVerts 2 texcoord 0.1 0.9\n1 0 0\n1 0.5 0\n";
+    let doc = read(text.as_bytes(), "hair.tfx").unwrap();
+    assert_eq!(doc.format, Format::Tfx2);
+    let c = &doc.layers[0].curves;
+    assert_eq!((c.len(), c.curve_len(0), c.curve_len(1)), (2, 3, 2));
+    assert_eq!(c.point(0, 2), glam::DVec3::new(1.0, 0.4f32 as f64, 0.0));
+    assert_eq!(c.point(1, 1), glam::DVec3::new(3.0, 1.0, 0.0));
+    assert!(doc.warnings.is_empty(), "{:?}", doc.warnings);
+    let short = text.replace("1 0.5 0\n", "");
+    assert!(err(short.as_bytes(), "h.tfx").contains("1 point(s) short in strand 1"));
+    let rotated = text
+        .replace("rotation 0 0 0", "rotation 0 90 0")
+        .replace("numStrands 2", "numStrands 3");
+    let w = read(rotated.as_bytes(), "h.tfx").unwrap().warnings;
+    assert!(
+        w.iter().any(|x| x.contains("was not applied"))
+            && w.iter().any(|x| x.contains("numStrands says 3")),
+        "{w:?}"
+    );
+    let e = err(text.replace("0 0.1 0", "0 x 0").as_bytes(), "h.tfx");
+    assert!(e.contains("line 11"), "{e}");
+}
