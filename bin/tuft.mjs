@@ -20,7 +20,7 @@ Commands:
                                              explicit render hairs for renderers
 
 Reads .usda .usdc .usdz .hair .data .tfx (and scalps .obj .ply .tfxmesh).
-Writes .usda or .usdz (chosen by the extension of OUT).
+Writes .usda, .usdc or .usdz (chosen by the extension of OUT).
 Run 'tuft <command> --help' for a command's options.`,
   info: `usage: tuft info FILE [--json] [--scalp MESH]
 
@@ -29,7 +29,7 @@ scope, role, curves, points) and any warnings. --json prints one JSON object
 with the keys format, scalp ({vertices, faces} or null), layers and warnings.`,
   convert: `usage: tuft convert IN -o OUT [--scalp MESH]
 
-Writes IN as USD in the Tuft convention (OUT ends in .usda or .usdz).
+Writes IN as USD in the Tuft convention (OUT ends in .usda, .usdc or .usdz).
 --scalp MESH   use this mesh (.obj, .ply, .tfxmesh or a USD groom) as the scalp`,
   'style-guides': `usage: tuft style-guides IN --percent P [--seed N] [--scalp MESH] -o OUT
 
@@ -143,8 +143,8 @@ async function main(argv) {
   const needsOutput = command !== 'info';
   if (needsOutput && !v.output) throw usageError(`'${command}' needs -o OUT.usda`);
   const encoding = needsOutput ? extname(v.output).slice(1).toLowerCase() : null;
-  if (needsOutput && !['usda', 'usdz'].includes(encoding)) {
-    throw usageError(`output '${v.output}' must end in .usda or .usdz (Tuft reads .usdc but does not write it)`);
+  if (needsOutput && !['usda', 'usdc', 'usdz'].includes(encoding)) {
+    throw usageError(`output '${v.output}' must end in .usda, .usdc or .usdz`);
   }
   const number = (name, { integer = false, min = -Infinity, max = Infinity } = {}) => {
     const s = v[name];

@@ -161,4 +161,10 @@ test('a head that is not manifold nor consistently oriented opens, is styled and
   const objVertices = obj.toString().split('\n').filter((l) => l.startsWith('v ')).length;
   expect(seen.prims.find((p) => p.type === 'Mesh').points).toBe(objVertices);
   expect(s.stats.scalpVertices).not.toBe(objVertices);
+  // The binary crate export opens in usd-core exactly as the text one.
+  const usdc = await page.evaluate(async () => Array.from(await window.tuft.exportUsd('usdc')));
+  writeFileSync('test-results/broken-head.usdc', Buffer.from(usdc));
+  const [a, c] = JSON.parse(execFileSync('python3', ['tests/usd/inspect_usd.py', 'test-results/broken-head.usda', 'test-results/broken-head.usdc'], { encoding: 'utf8' }));
+  expect(c.errors).toEqual([]);
+  expect(c.prims).toEqual(a.prims);
 });

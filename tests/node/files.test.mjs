@@ -304,7 +304,7 @@ test('usage: --help on every command; bad options exit 2 with one line', () => {
     assert.match(r.out, /^usage: tuft/);
     assert.equal(r.err, '');
   }
-  for (const args of [['frob'], ['info'], ['convert', SINTEL], ['style-guides', SINTEL, '-o', 'x.usda'], ['convert', SINTEL, '-o', 'x.abc'], ['convert', SINTEL, '-o', 'x.usdc'], ['move', SINTEL, '-o', 'x.usda', '--method', 'magic'], ['info', SINTEL, '--bogus']]) {
+  for (const args of [['frob'], ['info'], ['convert', SINTEL], ['style-guides', SINTEL, '-o', 'x.usda'], ['convert', SINTEL, '-o', 'x.abc'], ['convert', SINTEL, '-o', 'x.usdx'], ['move', SINTEL, '-o', 'x.usda', '--method', 'magic'], ['info', SINTEL, '--bogus']]) {
     const r = tuft(...args);
     assert.equal(r.code, 2, args.join(' '));
     assert.match(r.err, /^tuft: error: .*\(see tuft --help\)\n$/);
@@ -362,4 +362,43 @@ stage.GetRootLayer().Export(sys.argv[2])
   assert.notDeepEqual(pb.points(0), groom.curves(0).points);
   assert.throws(() => pb.setRest(groom.styleMover()), /simulated elsewhere/);
   for (const x of [pb, groom, doc]) x.dispose();
+});
+
+test('.usdc written by Tuft opens in usd-core exactly as its .usda: arrays of every size from 1 to 40, and a whole groom', () => {
+  const dir = mkdtempSync(join(tmpdir(), 'tuft-usdc-'));
+  // One layer of n curves (n = 1 … 40, so curveVertexCounts of every size), 1 + (i % 5) + 1 points each.
+  const files = [];
+  for (let n = 1; n <= 40; n++) {
+    const counts = Array.from({ length: n }, (_, i) => 2 + (i % 5));
+    const pts = [];
+    counts.forEach((c, i) => {
+      for (let k = 0; k < c; k++) pts.push(`(${i * 0.1}, ${k * 0.05}, ${(i * k) % 3 * 0.01})`);
+    });
+    const usda = `#usda 1.0\n(\n    defaultPrim = "Groom"\n    upAxis = "Y"\n)\n\ndef Xform "Groom"\n{\n    def BasisCurves "hair"\n    {\n        uniform token type = "linear"\n        int[] curveVertexCounts = [${counts.join(', ')}]\n        point3f[] points = [${pts.join(', ')}]\n    }\n}\n`;
+    const doc = GroomDocument.read(new TextEncoder().encode(usda), `n${n}.usda`);
+    const [a, c] = [join(dir, `n${n}.usda`), join(dir, `n${n}.usdc`)];
+    writeFileSync(a, doc.toUsd('usda'));
+    writeFileSync(c, doc.toUsd('usdc'));
+    doc.dispose();
+    files.push([n, a, c]);
+  }
+  // And a whole groom: Sintel with its scalp and style guides.
+  const g = GroomDocument.read(readFileSync(SINTEL), 'sintel_hair.tfx');
+  g.setScalp(readFileSync(SINTEL_OBJ), 'sintel.obj');
+  const styled = g.withStyleGuides(10, 3);
+  const [ga, gc] = [join(dir, 'sintel.usda'), join(dir, 'sintel.usdc')];
+  writeFileSync(ga, styled.toUsd('usda'));
+  writeFileSync(gc, styled.toUsd('usdc'));
+  files.push(['sintel', ga, gc]);
+  const seen = usdCore(...files.flatMap(([, a, c]) => [a, c]));
+  files.forEach(([n, a, c], i) => {
+    const [sa, sc] = [seen[2 * i], seen[2 * i + 1]];
+    assert.deepEqual(sc.errors, [], `${n}: usd-core errors`);
+    assert.deepEqual(sc.prims, sa.prims, `${n}: usdc as usd-core sees it = usda`);
+    if (typeof n === 'number') assert.equal(sc.prims.find((p) => p.type === 'BasisCurves').curves, n);
+  });
+  // Tuft reads its own .usdc back to the same document.
+  const back = GroomDocument.read(readFileSync(gc), 'sintel.usdc');
+  assert.deepEqual(back.info().layers, styled.info().layers);
+  for (const d of [g, styled, back]) d.dispose();
 });

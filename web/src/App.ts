@@ -6,7 +6,7 @@
  */
 import GUI from 'lil-gui';
 import * as THREE from 'three';
-import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope } from './core/tuft.js';
+import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope, type UsdEncoding } from './core/tuft.js';
 import type { Change, StyleState } from './core/session.js';
 import { CoreClient } from './worker/CoreClient.js';
 import type { EditOp, EditReply, FileBytes, FrameReply, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
@@ -231,7 +231,7 @@ export interface TuftApi {
    */
   open(files: (File | FileBytes)[]): Promise<void>;
   /** The groom on show, with its style guides and moved sim guides, as USD bytes. */
-  exportUsd(encoding?: 'usda' | 'usdz'): Promise<Uint8Array>;
+  exportUsd(encoding?: UsdEncoding): Promise<Uint8Array>;
   /**
    * The timeline: choose what plays (a demo motion run by the solver in the
    * worker, or "file" for the groom's own time samples), go to a frame
@@ -791,6 +791,7 @@ export class App {
       reset: () => void this.resetSculpt(),
       open: () => this.#fileInput.click(),
       usda: () => void this.download('usda'),
+      usdc: () => void this.download('usdc'),
       usdz: () => void this.download('usdz'),
       exportSession: () => void this.downloadSession(),
       importSession: () => this.#sessionInput.click(),
@@ -812,6 +813,7 @@ export class App {
     const file = gui.addFolder('File');
     file.add(actions, 'open').name('Open groom…');
     file.add(actions, 'usda').name('Export USD (.usda)');
+    file.add(actions, 'usdc').name('Export USD (.usdc)');
     file.add(actions, 'usdz').name('Export USD (.usdz)');
     file.add(actions, 'exportSession').name('Export session…');
     file.add(actions, 'importSession').name('Import session…');
@@ -1256,10 +1258,11 @@ export class App {
   }
 
   /** Asks for a file download of the groom as USD. */
-  async download(encoding: 'usda' | 'usdz'): Promise<void> {
+  async download(encoding: UsdEncoding): Promise<void> {
     try {
       const f = await this.#core.exportUsd(encoding);
-      download(f.name, f.bytes as BlobPart, encoding === 'usda' ? 'text/plain' : 'model/vnd.usdz+zip');
+      const mime = { usda: 'text/plain', usdc: 'application/octet-stream', usdz: 'model/vnd.usdz+zip' }[encoding];
+      download(f.name, f.bytes as BlobPart, mime);
       this.#savedRevision = this.#history?.revision ?? 0;
     } catch (e) {
       this.#showError(`Could not export: ${message(e)}`);

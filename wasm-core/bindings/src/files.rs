@@ -124,6 +124,10 @@ impl WasmDocument {
     pub fn to_usda(&self) -> Result<String, JsError> {
         io::usd::write_usda(&self.inner).map_err(err)
     }
+    #[wasm_bindgen(js_name = toUsdc)]
+    pub fn to_usdc(&self) -> Result<Vec<u8>, JsError> {
+        io::usd::write_usdc(&self.inner).map_err(err)
+    }
     #[wasm_bindgen(js_name = toUsdz)]
     pub fn to_usdz(&self) -> Result<Vec<u8>, JsError> {
         io::usd::write_usdz(&self.inner).map_err(err)

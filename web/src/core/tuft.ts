@@ -697,8 +697,8 @@ export class StyleMover {
   }
 }
 
-/** Encodings Tuft writes (it reads .usdc too; see the README for why it does not write it). */
-export type UsdEncoding = 'usda' | 'usdz';
+/** Encodings Tuft writes: text, binary crate, and a zip archive of a text layer. */
+export type UsdEncoding = 'usda' | 'usdc' | 'usdz';
 
 export interface DocumentInfo {
   format: string;
@@ -757,8 +757,9 @@ export class GroomDocument {
   toUsd(encoding: UsdEncoding = 'usda'): Uint8Array {
     const w = this.wasm;
     if (encoding === 'usda') return new TextEncoder().encode(w.toUsda());
+    if (encoding === 'usdc') return w.toUsdc();
     if (encoding === 'usdz') return w.toUsdz();
-    throw new Error(`tuft: Tuft writes USD as usda or usdz, not '${String(encoding)}'`);
+    throw new Error(`tuft: Tuft writes USD as usda, usdc or usdz, not '${String(encoding)}'`);
   }
 
   /** A copy with style guides picked at `percent` % of each sim layer (k-means, seeded). */

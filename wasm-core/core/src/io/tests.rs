@@ -1162,3 +1162,20 @@ fn tressfx_2_ascii_strands_with_scale_and_translation() {
     let e = err(text.replace("0 0.1 0", "0 x 0").as_bytes(), "h.tfx");
     assert!(e.contains("line 11"), "{e}");
 }
+
+#[test]
+fn usdc_writes_and_reads_back_the_same_document() {
+    let doc = tuft_document();
+    let bytes = usd::write_usdc(&doc).unwrap();
+    assert!(bytes.starts_with(b"PXR-USDC"));
+    let back = read(&bytes, "g.usdc").unwrap();
+    assert_same(&doc, &back);
+    if let Ok(dir) = std::env::var("TUFT_USDC_OUT") {
+        std::fs::write(format!("{dir}/tuft-doc.usdc"), &bytes).unwrap();
+        std::fs::write(
+            format!("{dir}/tuft-doc.usda"),
+            usd::write_usda(&doc).unwrap(),
+        )
+        .unwrap();
+    }
+}

@@ -1289,12 +1289,16 @@ pub fn write_usda(doc: &Document) -> Result<String, ReadError> {
     openusd::usda::TextWriter::write_to_string(&data).map_err(usd_error)
 }
 
+/// Writes a document as a binary crate `.usdc` (openusd's writer, with the
+/// patch in `third_party/openusd/TUFT-PATCH.md` that Pixar's USD needs).
+pub fn write_usdc(doc: &Document) -> Result<Vec<u8>, ReadError> {
+    let data = build(doc)?;
+    let mut out = Cursor::new(Vec::new());
+    openusd::usdc::CrateWriter::write(&data, &mut out).map_err(usd_error)?;
+    Ok(out.into_inner())
+}
+
 /// Writes a document as a `.usdz` archive holding one `.usda` layer.
-///
-/// Binary `.usdc` is not written: the crate writer of openusd 0.6 (the newest
-/// release that builds with this toolchain) produces files whose prim
-/// children Pixar's USD rejects ("Invalid children found in primChildren"),
-/// and every file Tuft writes must open in Pixar's USD. `.usdc` is read.
 pub fn write_usdz(doc: &Document) -> Result<Vec<u8>, ReadError> {
     let layer = write_usda(doc)?;
     let mut zip = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
