@@ -113,6 +113,20 @@ impl DocLayer {
 
 impl Document {
     /// A one-layer document (formats that hold one set of strands).
+    /// A document holding only a scalp (a mesh file).
+    pub fn mesh_only(format: Format, scalp: PolyMesh, warnings: Vec<String>) -> Self {
+        Self {
+            format,
+            scalp: Some(scalp),
+            layers: Vec::new(),
+            warnings,
+            meters_per_unit: None,
+            times: Vec::new(),
+            scalp_samples: Vec::new(),
+            time_codes_per_second: None,
+        }
+    }
+
     pub fn single(format: Format, (curves, warnings): (CurveSet, Vec<String>), name: &str) -> Self {
         Self {
             format,

@@ -323,30 +323,12 @@ pub fn read(bytes: &[u8], name: &str) -> Result<Document, ReadError> {
             ply::PlyContent::Mesh(raw) => {
                 let mut warnings = Vec::new();
                 let mesh = mesh_repair::build(raw, &mut warnings)?;
-                Document {
-                    format,
-                    scalp: Some(mesh),
-                    layers: Vec::new(),
-                    warnings,
-                    meters_per_unit: None,
-                    times: Vec::new(),
-                    scalp_samples: Vec::new(),
-                    time_codes_per_second: None,
-                }
+                Document::mesh_only(format, mesh, warnings)
             }
         },
         Format::Obj | Format::TfxMesh => {
             let (mesh, warnings) = read_mesh_as(bytes, format)?;
-            Document {
-                format,
-                scalp: Some(mesh),
-                layers: Vec::new(),
-                warnings,
-                meters_per_unit: None,
-                times: Vec::new(),
-                scalp_samples: Vec::new(),
-                time_codes_per_second: None,
-            }
+            Document::mesh_only(format, mesh, warnings)
         }
     };
     doc.format = format;

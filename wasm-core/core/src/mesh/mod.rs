@@ -176,6 +176,59 @@ pub fn triangulate(face: &[u32], area: DVec3, pos: impl Fn(u32) -> DVec3, out: &
     out.extend(tris);
 }
 
+/// What flat mesh arrays must satisfy before anything reads them: xyz
+/// positions, 32-bit counts, finite points, at least one vertex and one
+/// face, offsets from 0 that never decrease and end at the corner count.
+/// Returns the vertex count. Shared by [`PolyMesh::new`] and [`repair::repair`].
+pub fn check_arrays(
+    face_offsets: &[u32],
+    face_vertices: &[u32],
+    positions: &[f32],
+) -> Result<usize, MeshError> {
+    if positions.len() % 3 != 0 {
+        return Err(MeshError::PositionsNotXyz {
+            len: positions.len(),
+        });
+    }
+    let vertex_count = positions.len() / 3;
+    if vertex_count > u32::MAX as usize {
+        return Err(MeshError::TooLarge {
+            what: "vertices",
+            count: vertex_count,
+        });
+    }
+    if face_vertices.len() > u32::MAX as usize {
+        return Err(MeshError::TooLarge {
+            what: "face corners",
+            count: face_vertices.len(),
+        });
+    }
+    if vertex_count == 0 || face_offsets.len() < 2 {
+        return Err(MeshError::Empty);
+    }
+    if face_offsets[0] != 0 {
+        return Err(MeshError::BadFaceOffsets {
+            reason: "the first offset must be 0",
+        });
+    }
+    if *face_offsets.last().unwrap_or(&0) as usize != face_vertices.len() {
+        return Err(MeshError::BadFaceOffsets {
+            reason: "the last offset must equal the number of face vertex indices",
+        });
+    }
+    if face_offsets.windows(2).any(|w| w[1] < w[0]) {
+        return Err(MeshError::BadFaceOffsets {
+            reason: "offsets must not decrease",
+        });
+    }
+    if let Some(i) = positions.iter().position(|x| !x.is_finite()) {
+        return Err(MeshError::NonFiniteVertex {
+            vertex: (i / 3) as u32,
+        });
+    }
+    Ok(vertex_count)
+}
+
 /// Counts of faces by degree, for reports ("quad-dominant").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FaceDegreeCounts {
@@ -191,47 +244,7 @@ impl PolyMesh {
         face_vertices: Vec<u32>,
         positions: Vec<f32>,
     ) -> Result<Self, MeshError> {
-        if positions.len() % 3 != 0 {
-            return Err(MeshError::PositionsNotXyz {
-                len: positions.len(),
-            });
-        }
-        let vertex_count = positions.len() / 3;
-        if vertex_count > u32::MAX as usize {
-            return Err(MeshError::TooLarge {
-                what: "vertices",
-                count: vertex_count,
-            });
-        }
-        if face_vertices.len() > u32::MAX as usize {
-            return Err(MeshError::TooLarge {
-                what: "face corners",
-                count: face_vertices.len(),
-            });
-        }
-        if vertex_count == 0 || face_offsets.len() < 2 {
-            return Err(MeshError::Empty);
-        }
-        if face_offsets[0] != 0 {
-            return Err(MeshError::BadFaceOffsets {
-                reason: "the first offset must be 0",
-            });
-        }
-        if *face_offsets.last().unwrap_or(&0) as usize != face_vertices.len() {
-            return Err(MeshError::BadFaceOffsets {
-                reason: "the last offset must equal the number of face vertex indices",
-            });
-        }
-        if face_offsets.windows(2).any(|w| w[1] < w[0]) {
-            return Err(MeshError::BadFaceOffsets {
-                reason: "offsets must not decrease",
-            });
-        }
-        if let Some(i) = positions.iter().position(|x| !x.is_finite()) {
-            return Err(MeshError::NonFiniteVertex {
-                vertex: (i / 3) as u32,
-            });
-        }
+        let vertex_count = check_arrays(&face_offsets, &face_vertices, &positions)?;
         let topology = Topology {
             face_offsets,
             face_vertices,

@@ -202,39 +202,12 @@ pub fn repair(
     face_vertices: &[u32],
     positions: &[f32],
 ) -> Result<Repair, MeshError> {
-    if positions.len() % 3 != 0 {
-        return Err(MeshError::PositionsNotXyz {
-            len: positions.len(),
-        });
-    }
-    let vc = positions.len() / 3;
+    let vc = super::check_arrays(face_offsets, face_vertices, positions)?;
+    // Splits add vertices: keep room for them in 32-bit indices.
     if vc > u32::MAX as usize / 2 || face_vertices.len() > u32::MAX as usize / 2 {
         return Err(MeshError::TooLarge {
             what: "vertices or face corners",
             count: vc.max(face_vertices.len()),
-        });
-    }
-    if let Some(i) = positions.iter().position(|x| !x.is_finite()) {
-        return Err(MeshError::NonFiniteVertex {
-            vertex: (i / 3) as u32,
-        });
-    }
-    if vc == 0 || face_offsets.len() < 2 {
-        return Err(MeshError::Empty);
-    }
-    if face_offsets[0] != 0 {
-        return Err(MeshError::BadFaceOffsets {
-            reason: "the first offset must be 0",
-        });
-    }
-    if *face_offsets.last().unwrap_or(&0) as usize != face_vertices.len() {
-        return Err(MeshError::BadFaceOffsets {
-            reason: "the last offset must equal the number of face vertex indices",
-        });
-    }
-    if face_offsets.windows(2).any(|w| w[1] < w[0]) {
-        return Err(MeshError::BadFaceOffsets {
-            reason: "offsets must not decrease",
         });
     }
     for (f, w) in face_offsets.windows(2).enumerate() {

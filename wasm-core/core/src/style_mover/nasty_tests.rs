@@ -5,7 +5,7 @@
 //! in `tests.rs`), and the mover beats every kernel baseline of the
 //! ground-truth protocol.
 use super::protocol::{build, run, Fixture, METHODS};
-use super::tests::{flat, rotate_about_root};
+use super::tests::{apply_layer, flat, rotate_about_root};
 use super::*;
 use crate::curves::CurveSet;
 use crate::groom::{Layer, RootBindings};
@@ -149,16 +149,6 @@ fn two_layers(g: &Groom) -> Groom {
     Groom::new(g.scalp.clone(), vec![half(0, "even"), half(1, "odd")]).expect("groom")
 }
 
-fn points_of(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
-    let c = &g.layers[l].curves;
-    let mut out = vec![0.0; c.points().len()];
-    m.layer(l)
-        .unwrap()
-        .apply(c.offsets(), c.points(), &mut out)
-        .unwrap();
-    out
-}
-
 /// Sculpts every style guide of layer `l` by `f` of its rest points.
 fn sculpt_all(
     m: &mut StyleMover,
@@ -202,11 +192,11 @@ fn on_every_broken_head_the_invariants_hold() {
 
         // I1: no sculpt → the sim guides bitwise.
         let mut m = new(&g, &style);
-        assert_eq!(points_of(&m, &g, 0), c.points(), "{name}: I1");
+        assert_eq!(apply_layer(&m, &g, 0), c.points(), "{name}: I1");
 
         // I2: a style guide's source becomes its sculpt; I10: determinism.
         let sculpts = sculpt_all(&mut m, 0, comb);
-        let out = points_of(&m, &g, 0);
+        let out = apply_layer(&m, &g, 0);
         assert!(out.iter().all(|x| x.is_finite()), "{name}: finite");
         for (k, &src) in style[0].iter().enumerate() {
             let len = c.length(src as usize);
@@ -221,7 +211,7 @@ fn on_every_broken_head_the_invariants_hold() {
         }
         let mut again = new(&g, &style);
         sculpt_all(&mut again, 0, comb);
-        assert_eq!(points_of(&again, &g, 0), out, "{name}: I10");
+        assert_eq!(apply_layer(&again, &g, 0), out, "{name}: I10");
 
         // I3 / I7: all style guides lengthened by σ → every sim segment scaled by σ.
         let sigma = 1.3;
@@ -229,7 +219,7 @@ fn on_every_broken_head_the_invariants_hold() {
         sculpt_all(&mut m, 0, |_, r| {
             r.iter().map(|p| r[0] + (*p - r[0]) * sigma).collect()
         });
-        let out = points_of(&m, &g, 0);
+        let out = apply_layer(&m, &g, 0);
         let mut worst = 0.0f64;
         for r in 0..c.len() {
             for i in 1..c.curve_len(r) {
@@ -263,8 +253,8 @@ fn on_every_broken_head_the_invariants_hold() {
                 let axis = lin(DVec3::new(0.3, 1.0, 0.2));
                 rotate_about_root(r, axis, 0.4 + 0.01 * k as f64)
             });
-            let a = points_of(&m1, &g, 0);
-            let b = points_of(&m2, &g2, 0);
+            let a = apply_layer(&m1, &g, 0);
+            let b = apply_layer(&m2, &g2, 0);
             let err = max_dist(&a, &b, &f);
             assert!(err < tol, "{name}: {what} {err}");
         }
@@ -277,17 +267,17 @@ fn on_every_broken_head_the_invariants_hold() {
         sculpt_all(&mut m1, 0, comb);
         let n = rev[0].len();
         sculpt_all(&mut m2, 0, |k, r| comb(n - 1 - k, r));
-        let err = max_dist(&points_of(&m1, &g, 0), &points_of(&m2, &g, 0), |p| p);
+        let err = max_dist(&apply_layer(&m1, &g, 0), &apply_layer(&m2, &g, 0), |p| p);
         assert!(err < 1e-6, "{name}: I9 {err}");
 
         // I8: editing one layer never changes another.
         let g2 = two_layers(&g);
         let style2 = select_style_guides(&g2, 8.0, 1).unwrap();
         let mut m = new(&g2, &style2);
-        let odd = points_of(&m, &g2, 1);
+        let odd = apply_layer(&m, &g2, 1);
         sculpt_all(&mut m, 0, comb);
-        assert_ne!(points_of(&m, &g2, 0), g2.layers[0].curves.points());
-        assert_eq!(points_of(&m, &g2, 1), odd, "{name}: I8");
+        assert_ne!(apply_layer(&m, &g2, 0), g2.layers[0].curves.points());
+        assert_eq!(apply_layer(&m, &g2, 1), odd, "{name}: I8");
 
         // I11: resampling a curve to its own point count is a no-op.
         for r in 0..c.len().min(20) {

@@ -50,7 +50,7 @@ fn max_error_vs_rotated(c: &crate::curves::CurveSet, out: &[f32], axis: DVec3, a
     err
 }
 
-fn apply_layer(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
+pub(crate) fn apply_layer(m: &StyleMover, g: &Groom, l: usize) -> Vec<f32> {
     let c = &g.layers[l].curves;
     let mut out = vec![0.0; c.points().len()];
     m.layer(l)

@@ -3,7 +3,7 @@
 //! points in one layer, opposite neighbouring sculpts, zero-length segments
 //! and coincident roots. Nothing flings: lengths stay within the style
 //! guides' own length changes, and a re-spacing is no sculpt at all.
-use super::tests::rotate_about_root;
+use super::tests::{apply_layer, flat, rotate_about_root};
 use super::*;
 use crate::curves::CurveSet;
 use crate::groom::RootBindings;
@@ -55,12 +55,6 @@ fn curve(c: &CurveSet, r: usize) -> Vec<DVec3> {
     (0..c.curve_len(r)).map(|i| c.point(r, i)).collect()
 }
 
-fn flat(p: &[DVec3]) -> Vec<f32> {
-    p.iter()
-        .flat_map(|q| [q.x as f32, q.y as f32, q.z as f32])
-        .collect()
-}
-
 fn out_curve(c: &CurveSet, out: &[f32], r: usize) -> Vec<DVec3> {
     (c.offsets()[r] as usize..c.offsets()[r + 1] as usize)
         .map(|k| {
@@ -93,16 +87,6 @@ fn recurved(g: &Groom, f: impl Fn(usize, &[DVec3]) -> Vec<DVec3>) -> Groom {
     g2.layers[0].roots = RootBindings::bind(&cp, &curves);
     g2.layers[0].curves = curves;
     g2
-}
-
-fn apply(m: &StyleMover, g: &Groom) -> Vec<f32> {
-    let c = &g.layers[0].curves;
-    let mut out = vec![0.0; c.points().len()];
-    m.layer(0)
-        .unwrap()
-        .apply(c.offsets(), c.points(), &mut out)
-        .unwrap();
-    out
 }
 
 /// M1 of each sim guide: its largest point displacement over its length.
@@ -163,7 +147,7 @@ fn a_sculpt_that_only_re_spaces_points_along_the_rest_curves_moves_nothing() {
             };
             lm.set_sculpt(k, &flat(&at_fractions(&rest, &u))).unwrap();
         }
-        let out = apply(&m, &g);
+        let out = apply_layer(&m, &g, 0);
         let worst = m1(&g.layers[0].curves, &out)
             .into_iter()
             .fold(0.0, f64::max);
@@ -214,7 +198,7 @@ fn lengths_stay_within_the_style_guides_own_changes_over_random_sculpts_spacings
             rho.push(length(&sculpt) / length(&rest));
             lm.set_sculpt(k, &flat(&sculpt)).unwrap();
         }
-        let out = apply(&m, &g);
+        let out = apply_layer(&m, &g, 0);
         let c = &g.layers[0].curves;
         let inf = &m.layer(0).unwrap().surface().unwrap().influences;
         for r in 0..c.len() {
@@ -270,7 +254,7 @@ fn opposite_neighbouring_sculpts_zero_length_segments_and_coincident_roots_stay_
         let sc: Vec<DVec3> = bent.iter().map(|p| bent[0] + (*p - bent[0]) * s).collect();
         lm.set_sculpt(k, &flat(&sc)).unwrap();
     }
-    let out = apply(&m, &g);
+    let out = apply_layer(&m, &g, 0);
     let c = &g.layers[0].curves;
     for r in 0..c.len() {
         let (a, b) = (curve(c, r), out_curve(c, &out, r));
