@@ -11,7 +11,7 @@ const USAGE = {
 
 Commands:
   info FILE [--json] [--scalp MESH]          what a groom file holds
-  convert IN -o OUT.usda [--scalp MESH]      any groom to USD (Tuft convention)
+  convert IN -o OUT [--scalp MESH]           any groom to USD or Alembic
   style-guides IN --percent P [--seed N] -o OUT.usda
                                              pick style guides by k-means
   move IN --sculpt SCULPT.usda [--method mover|kernel] [--mode pre|post] -o OUT.usda
@@ -19,8 +19,9 @@ Commands:
   render-hairs IN --count N [--seed N] -o OUT.usda
                                              explicit render hairs for renderers
 
-Reads .usda .usdc .usdz .hair .data .tfx (and scalps .obj .ply .tfxmesh).
-Writes .usda, .usdc or .usdz (chosen by the extension of OUT).
+Reads .usda .usdc .usdz .abc .hair .data .tfx .bin .ply (and scalps .obj .ply .tfxmesh).
+Writes .usda, .usdc, .usdz or .abc (chosen by the extension of OUT; .abc in
+Unreal's Alembic for Grooms convention: Y up, centimetres).
 Run 'tuft <command> --help' for a command's options.`,
   info: `usage: tuft info FILE [--json] [--scalp MESH]
 
@@ -29,7 +30,8 @@ scope, role, curves, points) and any warnings. --json prints one JSON object
 with the keys format, scalp ({vertices, faces} or null), layers and warnings.`,
   convert: `usage: tuft convert IN -o OUT [--scalp MESH]
 
-Writes IN as USD in the Tuft convention (OUT ends in .usda, .usdc or .usdz).
+Writes IN as USD in the Tuft convention, or as Alembic for Unreal and
+Houdini (OUT ends in .usda, .usdc, .usdz or .abc).
 --scalp MESH   use this mesh (.obj, .ply, .tfxmesh or a USD groom) as the scalp`,
   'style-guides': `usage: tuft style-guides IN --percent P [--seed N] [--scalp MESH] -o OUT
 
@@ -141,10 +143,10 @@ async function main(argv) {
   if (positionals.length !== 1) throw usageError(`'${command}' needs exactly one input file`);
   const input = positionals[0];
   const needsOutput = command !== 'info';
-  if (needsOutput && !v.output) throw usageError(`'${command}' needs -o OUT.usda`);
+  if (needsOutput && !v.output) throw usageError(`'${command}' needs -o OUT (.usda, .usdc, .usdz or .abc)`);
   const encoding = needsOutput ? extname(v.output).slice(1).toLowerCase() : null;
-  if (needsOutput && !['usda', 'usdc', 'usdz'].includes(encoding)) {
-    throw usageError(`output '${v.output}' must end in .usda, .usdc or .usdz`);
+  if (needsOutput && !['usda', 'usdc', 'usdz', 'abc'].includes(encoding)) {
+    throw usageError(`output '${v.output}' must end in .usda, .usdc, .usdz or .abc`);
   }
   const number = (name, { integer = false, min = -Infinity, max = Infinity } = {}) => {
     const s = v[name];
@@ -212,7 +214,7 @@ async function main(argv) {
   } finally {
     endProgress(bar);
   }
-  const data = blame(input, () => out.toUsd(encoding));
+  const data = blame(input, () => out.toFile(encoding));
   try {
     writeFileSync(v.output, data);
   } catch (e) {

@@ -50,6 +50,13 @@ if [ "$want_test" = 1 ]; then
     say "installing Pixar's usd-core (PyPI) for the USD tests"
     python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore "usd-core==26.11"
   fi
+  # PyAlembic (PyPI's alembic3d wheel): the tests read every .abc Tuft writes with it.
+  if python3 -c "import alembic3d" >/dev/null 2>&1; then
+    say "alembic3d (PyAlembic): present"
+  else
+    say "installing PyAlembic (PyPI's alembic3d) for the Alembic tests"
+    python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore "alembic3d==1.8.12.1"
+  fi
   # cargo-fuzz for the bounded fuzz runs of every reader.
   if cargo fuzz --version >/dev/null 2>&1; then
     say "cargo-fuzz: present"

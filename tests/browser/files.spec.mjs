@@ -167,4 +167,12 @@ test('a head that is not manifold nor consistently oriented opens, is styled and
   const [a, c] = JSON.parse(execFileSync('python3', ['tests/usd/inspect_usd.py', 'test-results/broken-head.usda', 'test-results/broken-head.usdc'], { encoding: 'utf8' }));
   expect(c.errors).toEqual([]);
   expect(c.prims).toEqual(a.prims);
+  // Alembic export (Unreal's groom convention): PyAlembic sees the head as read and every layer.
+  const abc = await page.evaluate(async () => Array.from(await window.tuft.exportUsd('abc')));
+  writeFileSync('test-results/broken-head.abc', Buffer.from(abc));
+  const seenAbc = JSON.parse(execFileSync('python3', ['tests/alembic/inspect_abc.py', 'test-results/broken-head.abc'], { encoding: 'utf8' }));
+  expect(seenAbc.objects.find((o) => o.schema === 'AbcGeom_PolyMesh_v1').points).toBe(objVertices);
+  const abcCurves = seenAbc.objects.filter((o) => o.schema === 'AbcGeom_Curve_v2');
+  expect(abcCurves.length).toBe(a.prims.filter((p) => p.type === 'BasisCurves').length);
+  expect(abcCurves.every((o) => o.arb.groom_version_major.values[0] === 1)).toBe(true);
 });

@@ -6,7 +6,7 @@
  */
 import GUI from 'lil-gui';
 import * as THREE from 'three';
-import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope, type UsdEncoding } from './core/tuft.js';
+import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope, type ExportFormat } from './core/tuft.js';
 import type { Change, StyleState } from './core/session.js';
 import { CoreClient } from './worker/CoreClient.js';
 import type { EditOp, EditReply, FileBytes, FrameReply, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
@@ -230,8 +230,11 @@ export interface TuftApi {
    * show stays if a file is bad.
    */
   open(files: (File | FileBytes)[]): Promise<void>;
-  /** The groom on show, with its style guides and moved sim guides, as USD bytes. */
-  exportUsd(encoding?: UsdEncoding): Promise<Uint8Array>;
+  /**
+   * The groom on show, with its style guides and moved sim guides, as file
+   * bytes: USD (`usda`, the default; `usdc`; `usdz`) or Alembic (`abc`).
+   */
+  exportUsd(encoding?: ExportFormat): Promise<Uint8Array>;
   /**
    * The timeline: choose what plays (a demo motion run by the solver in the
    * worker, or "file" for the groom's own time samples), go to a frame
@@ -260,7 +263,7 @@ const frameInfo = (f: FrameReply): FrameInfo => ({ frame: f.frame, frameCount: f
 
 /** Extensions of files that can only be a scalp. */
 const MESH_EXTENSIONS = ['obj', 'ply', 'tfxmesh', ...GLTF_EXTENSIONS];
-const OPEN_ACCEPT = '.usda,.usdc,.usdz,.usd,.hair,.data,.tfx,.obj,.ply,.tfxmesh,.gltf,.glb';
+const OPEN_ACCEPT = '.usda,.usdc,.usdz,.usd,.abc,.hair,.data,.tfx,.bin,.obj,.ply,.tfxmesh,.gltf,.glb';
 const BRUSHES: BrushKind[] = ['comb', 'grow', 'puff', 'smooth', 'rotate'];
 
 const extension = (name: string) => (name.includes('.') ? name.slice(name.lastIndexOf('.') + 1).toLowerCase() : '');
@@ -793,6 +796,7 @@ export class App {
       usda: () => void this.download('usda'),
       usdc: () => void this.download('usdc'),
       usdz: () => void this.download('usdz'),
+      abc: () => void this.download('abc'),
       exportSession: () => void this.downloadSession(),
       importSession: () => this.#sessionInput.click(),
     };
@@ -815,6 +819,7 @@ export class App {
     file.add(actions, 'usda').name('Export USD (.usda)');
     file.add(actions, 'usdc').name('Export USD (.usdc)');
     file.add(actions, 'usdz').name('Export USD (.usdz)');
+    file.add(actions, 'abc').name('Export Alembic (.abc)');
     file.add(actions, 'exportSession').name('Export session…');
     file.add(actions, 'importSession').name('Import session…');
     // Give every input the accessible name it shows.
@@ -1257,11 +1262,11 @@ export class App {
     return this.#strokeEnd();
   }
 
-  /** Asks for a file download of the groom as USD. */
-  async download(encoding: UsdEncoding): Promise<void> {
+  /** Asks for a file download of the groom as USD or Alembic. */
+  async download(encoding: ExportFormat): Promise<void> {
     try {
       const f = await this.#core.exportUsd(encoding);
-      const mime = { usda: 'text/plain', usdc: 'application/octet-stream', usdz: 'model/vnd.usdz+zip' }[encoding];
+      const mime = { usda: 'text/plain', usdc: 'application/octet-stream', usdz: 'model/vnd.usdz+zip', abc: 'application/octet-stream' }[encoding];
       download(f.name, f.bytes as BlobPart, mime);
       this.#savedRevision = this.#history?.revision ?? 0;
     } catch (e) {

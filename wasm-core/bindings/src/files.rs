@@ -128,6 +128,10 @@ impl WasmDocument {
     pub fn to_usdc(&self) -> Result<Vec<u8>, JsError> {
         io::usd::write_usdc(&self.inner).map_err(err)
     }
+    #[wasm_bindgen(js_name = toAbc)]
+    pub fn to_abc(&self) -> Result<Vec<u8>, JsError> {
+        io::alembic::write(&self.inner).map_err(err)
+    }
     #[wasm_bindgen(js_name = toUsdz)]
     pub fn to_usdz(&self) -> Result<Vec<u8>, JsError> {
         io::usd::write_usdz(&self.inner).map_err(err)

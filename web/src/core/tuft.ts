@@ -700,6 +700,9 @@ export class StyleMover {
 /** Encodings Tuft writes: text, binary crate, and a zip archive of a text layer. */
 export type UsdEncoding = 'usda' | 'usdc' | 'usdz';
 
+/** Every file format Tuft writes, named by its extension: USD, or Alembic (Unreal's groom convention). */
+export type ExportFormat = UsdEncoding | 'abc';
+
 export interface DocumentInfo {
   format: string;
   scalp: { vertices: number; faces: number } | null;
@@ -709,8 +712,9 @@ export interface DocumentInfo {
 
 /**
  * A groom file's content as read by the core: an optional scalp and curve
- * layers. Reads USD (usda/usdc/usdz), .hair, .data, TressFX .tfx, and scalp
- * meshes (.obj, .ply, .tfxmesh). Call `dispose()` when done.
+ * layers. Reads USD (usda/usdc/usdz), Alembic .abc, .hair, .data, TressFX .tfx
+ * (2, 3, 4), CT2Hair .bin, strand .ply, and scalp meshes (.obj, .ply, .tfxmesh).
+ * Call `dispose()` when done.
  */
 export class GroomDocument {
   #inner: WasmDocument | null;
@@ -751,6 +755,18 @@ export class GroomDocument {
   /** Uses a mesh given as flat polygon arrays as the scalp. */
   setScalpMesh(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): void {
     this.wasm.setScalpMesh(faceOffsets, faceVertices, positions);
+  }
+
+  /** Writes the document as Alembic `.abc` (Ogawa), in Unreal's *Alembic for Grooms* convention: Y up, centimetres. */
+  toAlembic(): Uint8Array {
+    return this.wasm.toAbc();
+  }
+
+  /** Writes the document in the format its extension names (`usda`, `usdc`, `usdz` or `abc`). */
+  toFile(format: ExportFormat): Uint8Array {
+    if (format === 'abc') return this.toAlembic();
+    if (format === 'usda' || format === 'usdc' || format === 'usdz') return this.toUsd(format);
+    throw new Error(`tuft: Tuft writes .usda, .usdc, .usdz or .abc, not '${String(format)}'`);
   }
 
   /** Writes the document in the Tuft USD convention. */

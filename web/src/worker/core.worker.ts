@@ -323,7 +323,7 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
       if (!current) throw new Error('no groom is loaded');
       const doc = current.groom.toDocument(current.session.mover);
       try {
-        const bytes = doc.toUsd(req.encoding);
+        const bytes = doc.toFile(req.encoding);
         const base = current.source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';
         post({ type: 'file', id: req.id, file: { name: `${base}.${req.encoding}`, bytes } }, [bytes.buffer as ArrayBuffer]);
       } finally {

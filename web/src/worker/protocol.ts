@@ -1,5 +1,5 @@
 /** Messages between the UI thread and the core worker. */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, UsdEncoding } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat } from '../core/tuft.js';
 import type { Change, StyleState } from '../core/session.js';
 
 export interface DemoRequest {
@@ -39,7 +39,7 @@ export interface OpenRequest {
 export interface ExportRequest {
   type: 'export';
   id: number;
-  encoding: UsdEncoding;
+  encoding: ExportFormat;
 }
 
 /** Style guides to brush: source sim guides per layer. */

@@ -40,6 +40,18 @@ impl<'a> Bytes<'a> {
         self.pos += n;
         Ok(s)
     }
+    pub fn u8(&mut self, what: &str) -> Result<u8, ReadError> {
+        Ok(self.take(1, what)?[0])
+    }
+    pub fn u64(&mut self, what: &str) -> Result<u64, ReadError> {
+        let b = self.take(8, what)?;
+        Ok(u64::from_le_bytes([
+            b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
+        ]))
+    }
+    pub fn f64(&mut self, what: &str) -> Result<f64, ReadError> {
+        Ok(f64::from_bits(self.u64(what)?))
+    }
     pub fn u16(&mut self, what: &str) -> Result<u16, ReadError> {
         let b = self.take(2, what)?;
         Ok(u16::from_le_bytes([b[0], b[1]]))

@@ -22,6 +22,9 @@ pub struct DocLayer {
     /// Animated layers: the points at each of the document's `times` (the
     /// layer's layout, world space); empty for a layer that does not move.
     pub samples: Vec<Vec<f32>>,
+    /// The strands' width as the file gives it (its median, scene units);
+    /// `None`: the writers estimate one from the strand lengths.
+    pub width: Option<f32>,
 }
 
 /// A scalp (if the file has one), layers and warnings.
@@ -139,6 +142,7 @@ impl Document {
                 sim_layer: None,
                 source: None,
                 samples: Vec::new(),
+                width: None,
             }],
             warnings,
             meters_per_unit: None,
@@ -356,6 +360,7 @@ impl Document {
                     sim_layer: Some(l.name.clone()),
                     source: Some(style),
                     samples: Vec::new(),
+                    width: None,
                 })
             };
             layers.push(DocLayer {
@@ -366,6 +371,7 @@ impl Document {
                 sim_layer: None,
                 source: None,
                 samples: Vec::new(),
+                width: None,
             });
             layers.extend(style_layer);
         }

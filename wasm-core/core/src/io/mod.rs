@@ -166,7 +166,7 @@ impl Format {
     }
 }
 
-fn magic_text(bytes: &[u8]) -> String {
+pub(crate) fn magic_text(bytes: &[u8]) -> String {
     let head = &bytes[..bytes.len().min(8)];
     if head.is_empty() {
         return "an empty file".into();
@@ -244,7 +244,7 @@ impl fmt::Display for ReadError {
         match self {
             Self::UnknownFormat { name } => write!(
                 f,
-                "unknown file format for '{name}' (Tuft reads .usda .usdc .usdz .hair .data .tfx .obj .ply .tfxmesh)"
+                "unknown file format for '{name}' (Tuft reads .usda .usdc .usdz .abc .hair .data .tfx .bin .ply .obj .tfxmesh)"
             ),
             Self::BadMagic {
                 format,

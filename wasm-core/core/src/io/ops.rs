@@ -249,6 +249,7 @@ pub fn render_hairs(
             sim_layer: Some(l.name.clone()),
             source: None,
             samples: Vec::new(),
+            width: None,
         });
     }
     Ok(out)

@@ -166,6 +166,7 @@ fn tuft_document() -> Document {
                 sim_layer: None,
                 source: None,
                 samples: Vec::new(),
+                width: None,
             },
             DocLayer {
                 name: "mane_style".into(),
@@ -175,6 +176,7 @@ fn tuft_document() -> Document {
                 sim_layer: Some("mane".into()),
                 source: Some(style_src),
                 samples: Vec::new(),
+                width: None,
             },
             DocLayer {
                 name: "brows".into(),
@@ -184,6 +186,7 @@ fn tuft_document() -> Document {
                 sim_layer: None,
                 source: None,
                 samples: Vec::new(),
+                width: None,
             },
         ],
         warnings: Vec::new(),
@@ -362,8 +365,8 @@ fn bad_input_gets_named_errors() {
     assert!(err(b"", "a.tfx").contains("truncated"));
     assert!(err(b"\0\0\0\0", "a.tfx").contains("version 3.0 or 4.0"));
     assert!(err(b"x", "a.xyz").contains("unknown file format"));
-    assert!(err(b"Ogawa\xff\x01\x00", "a.abc")
-        .starts_with("unsupported: Alembic .abc files are recognised but not read"));
+    assert!(err(b"Ogawa\xff\x01\x00", "a.abc").contains("Ogawa header"));
+    assert!(err(b"\x89HDF\r\n\x1a\n", "a.abc").contains("Ogawa"));
     // Counts larger than the file / absurd declared sizes.
     let mut big = hair.clone();
     big[4..8].copy_from_slice(&u32::MAX.to_le_bytes());
@@ -762,6 +765,7 @@ fn post_simulation_move_on_a_time_sampled_groom_writes_a_time_sampled_result() {
                 .iter()
                 .map(|l| DocLayer {
                     samples: Vec::new(),
+                    width: None,
                     ..l.clone()
                 })
                 .collect(),
@@ -989,6 +993,7 @@ fn a_broken_head_opens_with_one_warning_per_repair_and_exports_as_it_was_read() 
         sim_layer: None,
         source: None,
         samples: Vec::new(),
+        width: None,
     }];
     let loaded = doc.clone().into_groom(None).unwrap();
     let style = crate::kmeans::select_style_guides(&loaded.groom, 10.0, 1).unwrap();

@@ -396,12 +396,12 @@ fn evaluate_cubic(basis: &str, wrap: &str, cv: &[DVec3]) -> Vec<DVec3> {
     pts
 }
 
-struct FoundMesh {
-    path: String,
-    raw: RawMesh,
-    marked: bool,
+pub(super) struct FoundMesh {
+    pub(super) path: String,
+    pub(super) raw: RawMesh,
+    pub(super) marked: bool,
     /// Positions at each time code (empty: not animated).
-    samples: Vec<Vec<f32>>,
+    pub(super) samples: Vec<Vec<f32>>,
 }
 
 pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
@@ -504,6 +504,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                     sim_layer,
                     source,
                     samples,
+                    width: None,
                 });
             }
             _ => {}
@@ -853,7 +854,7 @@ fn read_curves_prim(
 
 /// The scalp: the mesh marked `tuft:role = "scalp"`, else the mesh closest to
 /// the curve roots (mean distance), else the only mesh.
-fn pick_scalp(
+pub(super) fn pick_scalp(
     meshes: Vec<FoundMesh>,
     layers: &[DocLayer],
     warnings: &mut Vec<String>,
@@ -1220,7 +1221,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
                 true,
                 None,
             )?;
-            let width = layer_width(c);
+            let width = l.width.unwrap_or_else(|| layer_width(c));
             w.attr(
                 &lp,
                 "widths",
@@ -1277,7 +1278,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
 }
 
 /// A display width for a layer: 1/200 of its mean strand length.
-fn layer_width(c: &crate::CurveSet) -> f32 {
+pub(super) fn layer_width(c: &crate::CurveSet) -> f32 {
     let n = c.len().min(64).max(1);
     let mean: f64 = (0..c.len().min(64)).map(|i| c.length(i)).sum::<f64>() / n as f64;
     (mean / 200.0).max(1e-6) as f32
