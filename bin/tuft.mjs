@@ -2,7 +2,7 @@
 // The `tuft` command line: reads, converts and edits grooms with the same
 // wasm core as the browser app. Exit 0 on success; on bad input exit 1 with
 // one line `tuft: error: <file>: <what is wrong>`; usage errors exit 2.
-import { readFileSync, writeFileSync } from 'node:fs';
+import { closeSync, openSync, readFileSync, rmSync, writeFileSync, writeSync } from 'node:fs';
 import { basename, extname } from 'node:path';
 import { parseArgs } from 'node:util';
 
@@ -206,6 +206,35 @@ async function main(argv) {
       const r = blame(input, () => doc.moved(sculpt, { method, mode, onProgress: bar }));
       out = r.document;
       summary = `${r.sculpted} sculpted style guide(s) moved ${r.moved} sim guide(s)${r.frames ? ` on ${r.frames} frames` : ''}`;
+    } else if (command === 'render-hairs' && (encoding === 'usda' || encoding === 'usdc')) {
+      // Streamed: each render layer is blended and written in turn, so the
+      // output never exists twice in memory (see BENCHMARKS.md).
+      let fd;
+      try {
+        fd = openSync(v.output, 'w');
+      } catch (e) {
+        throw new Failure(v.output, `cannot write (${e.code ?? e.message})`);
+      }
+      let r;
+      let ok = false;
+      try {
+        r = blame(input, () =>
+          doc.writeRenderHairs(count, seed, encoding, (offset, bytes) => {
+            let done = 0;
+            while (done < bytes.length) done += writeSync(fd, bytes, done, bytes.length - done, offset + done);
+          }, bar),
+        );
+        ok = true;
+      } finally {
+        closeSync(fd);
+        // A half-written file is no file: leave nothing behind on failure.
+        if (!ok) rmSync(v.output, { force: true });
+      }
+      endProgress(bar);
+      const report = [`wrote ${v.output}: ${r.hairs} render hairs in ${r.layers} layer(s)`];
+      for (const x of r.warnings) report.push(`warning: ${x}`);
+      process.stdout.write(report.join('\n') + '\n');
+      return 0;
     } else if (command === 'render-hairs') {
       out = blame(input, () => doc.withRenderHairs(count, seed, bar));
       const renders = out.info().layers.filter((l) => l.role === 'render');

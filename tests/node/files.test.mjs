@@ -304,7 +304,7 @@ test('usage: --help on every command; bad options exit 2 with one line', () => {
     assert.match(r.out, /^usage: tuft/);
     assert.equal(r.err, '');
   }
-  for (const args of [['frob'], ['info'], ['convert', SINTEL], ['style-guides', SINTEL, '-o', 'x.usda'], ['convert', SINTEL, '-o', 'x.abc'], ['convert', SINTEL, '-o', 'x.usdx'], ['move', SINTEL, '-o', 'x.usda', '--method', 'magic'], ['info', SINTEL, '--bogus']]) {
+  for (const args of [['frob'], ['info'], ['convert', SINTEL], ['style-guides', SINTEL, '-o', 'x.usda'], ['convert', SINTEL, '-o', 'x.fbx'], ['convert', SINTEL, '-o', 'x.usdx'], ['move', SINTEL, '-o', 'x.usda', '--method', 'magic'], ['info', SINTEL, '--bogus']]) {
     const r = tuft(...args);
     assert.equal(r.code, 2, args.join(' '));
     assert.match(r.err, /^tuft: error: .*\(see tuft --help\)\n$/);

@@ -36,3 +36,37 @@ test('raising the render-hair count adds hairs and keeps the existing ones in pl
   }
   g.dispose();
 });
+
+test('tuft render-hairs streams .usdc and .usda to disk: the same bytes as the in-memory writer, read by usd-core', async () => {
+  const { execFileSync, spawnSync } = await import('node:child_process');
+  const { mkdtempSync, readFileSync, writeFileSync, existsSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const { join } = await import('node:path');
+  const { GroomDocument } = await import('./helpers.mjs');
+  const dir = mkdtempSync(join(tmpdir(), 'tuft-rh-'));
+  const g = Groom.demo({ size: 0.05 });
+  const input = join(dir, 'demo.usda');
+  writeFileSync(input, g.toDocument().toUsd('usda'));
+  g.dispose();
+  const tuft = new URL('../../bin/tuft.mjs', import.meta.url).pathname;
+  const doc = GroomDocument.read(readFileSync(input), 'demo.usda');
+  const whole = doc.withRenderHairs(6000, 2);
+  for (const ext of ['usdc', 'usda']) {
+    const out = join(dir, `hairs.${ext}`);
+    const r = spawnSync(process.execPath, [tuft, 'render-hairs', input, '--count', '6000', '--seed', '2', '-o', out], { encoding: 'utf8' });
+    assert.equal(r.status, 0, r.stderr);
+    assert.match(r.stdout, /^wrote .*: \d+ render hairs in \d+ layer\(s\)/);
+    assert.deepEqual(new Uint8Array(readFileSync(out)), whole.toUsd(ext), ext);
+  }
+  const seen = JSON.parse(execFileSync('python3', [new URL('../usd/inspect_usd.py', import.meta.url).pathname, join(dir, 'hairs.usdc')], { encoding: 'utf8' }))[0];
+  assert.deepEqual(seen.errors, []);
+  const renders = whole.info().layers.filter((l) => l.role === 'render');
+  assert.equal(seen.prims.filter((p) => p.type === 'BasisCurves').length, whole.info().layers.length);
+  assert.ok(renders.length >= 3);
+  // A failed write leaves no half file behind.
+  const bad = join(dir, 'no-such-folder', 'x.usdc');
+  const f = spawnSync(process.execPath, [tuft, 'render-hairs', input, '--count', '100', '-o', bad], { encoding: 'utf8' });
+  assert.equal(f.status, 1);
+  assert.match(f.stderr, /^tuft: error: .*x\.usdc: cannot write/);
+  assert.equal(existsSync(bad), false);
+});

@@ -197,6 +197,54 @@ impl WasmDocument {
         })
     }
 
+    /// The groom plus about `count` render hairs written straight to
+    /// `on_chunk(offset, bytes)` as `usda` or `usdc`, one render layer at a
+    /// time (a file of millions of hairs is never held whole).
+    #[wasm_bindgen(js_name = writeRenderHairs)]
+    pub fn write_render_hairs(
+        &self,
+        count: f64,
+        seed: f64,
+        format: &str,
+        on_chunk: js_sys::Function,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmRenderHairsWritten, JsError> {
+        let format = match format {
+            "usda" => io::Format::Usda,
+            "usdc" => io::Format::Usdc,
+            f => {
+                return Err(JsError::new(&format!(
+                    "render hairs stream as usda or usdc, not '{f}'"
+                )))
+            }
+        };
+        let mut sink = io::sink::ChunkSink::new(|at: u64, bytes: &[u8]| {
+            // A view of wasm memory, not a copy (no JS garbage of the file's
+            // size): valid for the synchronous call, which allocates nothing in wasm.
+            let view = unsafe { js_sys::Uint8Array::view(bytes) };
+            on_chunk
+                .call2(&JsValue::NULL, &JsValue::from_f64(at as f64), &view)
+                .map(|_| ())
+                .map_err(|e| std::io::Error::other(thrown(&e)))
+        });
+        let r = ops::write_render_hairs(
+            self.inner.clone(),
+            None,
+            seed_from("count", count)?,
+            seed_from("seed", seed)?,
+            format,
+            &mut sink,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
+        sink.finish().map_err(err)?;
+        Ok(WasmRenderHairsWritten {
+            hairs: r.hairs,
+            layers: r.layers,
+            warnings: warnings_json(&r.warnings),
+        })
+    }
+
     /// Binds the layers to the scalp and makes a groom for the viewport
     /// (style layers become its style guides). Warnings come back in JSON.
     #[wasm_bindgen(js_name = toGroom)]
@@ -212,6 +260,32 @@ impl WasmDocument {
             }),
             warnings: warnings_json(&warnings),
         })
+    }
+}
+
+/// The message of what a JavaScript callback threw.
+fn thrown(e: &JsValue) -> String {
+    e.dyn_ref::<js_sys::Error>()
+        .map(|x| String::from(x.message()))
+        .or_else(|| e.as_string())
+        .unwrap_or_else(|| "the output callback failed".into())
+}
+
+/// What [`WasmDocument::write_render_hairs`] wrote.
+#[wasm_bindgen]
+pub struct WasmRenderHairsWritten {
+    #[wasm_bindgen(readonly)]
+    pub hairs: usize,
+    #[wasm_bindgen(readonly)]
+    pub layers: usize,
+    warnings: String,
+}
+
+#[wasm_bindgen]
+impl WasmRenderHairsWritten {
+    #[wasm_bindgen(getter, js_name = warningsJson)]
+    pub fn warnings_json(&self) -> String {
+        self.warnings.clone()
     }
 }
 

@@ -42,6 +42,10 @@ impl RenderHairs {
     pub fn len(&self) -> usize {
         self.triangle.len()
     }
+    /// Render hairs of groom layer `li`.
+    pub fn layer_len(&self, li: usize) -> usize {
+        (self.layer_start[li + 1] - self.layer_start[li]) as usize
+    }
     pub fn is_empty(&self) -> bool {
         self.triangle.is_empty()
     }
@@ -226,68 +230,96 @@ pub fn expand(
     hairs: &RenderHairs,
     points: usize,
 ) -> Result<Vec<CurveSet>, GroomError> {
-    let mut out = Vec::with_capacity(groom.layers.len());
-    for (li, layer) in groom.layers.iter().enumerate() {
-        let (s, e) = (
-            hairs.layer_start[li] as usize,
-            hairs.layer_start[li + 1] as usize,
-        );
-        if s == e {
-            out.push(CurveSet::empty());
-            continue;
-        }
-        let p = if points == 0 {
-            layer.curves.max_points().max(2)
-        } else {
-            points.max(2)
-        };
-        let normals = guide_root_normals(groom, li)?;
-        let normal = |g: u32| {
-            let k = 3 * g as usize;
-            DVec3::new(
-                normals[k] as f64,
-                normals[k + 1] as f64,
-                normals[k + 2] as f64,
-            )
-        };
-        let mut pts = Vec::with_capacity(3 * p * (e - s));
-        for h in s..e {
-            let t = hairs.triangle[h] as usize;
-            let (u, v) = hairs.uv_f64(h);
-            let x = groom.scalp.triangle_point(t, u, v);
-            let n = groom.scalp.triangle_normal(t, u, v);
-            let guides = &hairs.guides[K * h..K * h + K];
-            let weights = &hairs.weights[K * h..K * h + K];
-            for i in 0..p {
-                let f = i as f64 / (p - 1) as f64;
-                let mut q = x;
-                for k in 0..K {
-                    let w = weights[k] as f64 / 65535.0;
-                    if w <= 0.0 {
-                        continue;
-                    }
-                    let g = guides[k] as usize;
-                    let len = layer.curves.curve_len(g);
-                    let fi = f * (len - 1) as f64;
-                    let i0 = fi.floor() as usize;
-                    let i1 = (i0 + 1).min(len - 1);
-                    let a = layer
-                        .curves
-                        .point(g, i0)
-                        .lerp(layer.curves.point(g, i1), fi - i0 as f64);
-                    q += w * rotate_min_arc(normal(g as u32), n, a - layer.curves.root(g));
-                }
-                pts.extend([q.x as f32, q.y as f32, q.z as f32]);
+    (0..groom.layers.len())
+        .map(|li| {
+            if hairs.layer_len(li) == 0 {
+                return Ok(CurveSet::empty());
             }
-        }
-        out.push(
-            CurveSet::uniform(p as u32, pts).map_err(|error| GroomError::Curves {
-                layer: layer.name.clone(),
-                error,
-            })?,
-        );
+            let pts = expand_layer(groom, hairs, li, points)?;
+            CurveSet::uniform(layer_points(groom, li, points) as u32, pts).map_err(|error| {
+                GroomError::Curves {
+                    layer: groom.layers[li].name.clone(),
+                    error,
+                }
+            })
+        })
+        .collect()
+}
+
+/// Points per render hair of layer `li` when expanded with `points` (0:
+/// the layer's guide point count; at least 2).
+pub fn layer_points(groom: &Groom, li: usize, points: usize) -> usize {
+    if points == 0 {
+        groom.layers[li].curves.max_points().max(2)
+    } else {
+        points.max(2)
     }
-    Ok(out)
+}
+
+/// The points (xyz, [`layer_points`] per hair) of layer `li`'s render
+/// hairs, one layer at a time (a writer streams layers without holding
+/// them all).
+pub fn expand_layer(
+    groom: &Groom,
+    hairs: &RenderHairs,
+    li: usize,
+    points: usize,
+) -> Result<Vec<f32>, GroomError> {
+    expand_hairs(groom, hairs, li, points, hairs.layer_len(li))
+}
+
+/// The first `first` render hairs of layer `li` (all of them when it has fewer).
+pub fn expand_hairs(
+    groom: &Groom,
+    hairs: &RenderHairs,
+    li: usize,
+    points: usize,
+    first: usize,
+) -> Result<Vec<f32>, GroomError> {
+    let layer = &groom.layers[li];
+    let s = hairs.layer_start[li] as usize;
+    let e = s + first.min(hairs.layer_len(li));
+    let p = layer_points(groom, li, points);
+    let normals = guide_root_normals(groom, li)?;
+    let normal = |g: u32| {
+        let k = 3 * g as usize;
+        DVec3::new(
+            normals[k] as f64,
+            normals[k + 1] as f64,
+            normals[k + 2] as f64,
+        )
+    };
+    let mut pts = Vec::with_capacity(3 * p * (e - s));
+    for h in s..e {
+        let t = hairs.triangle[h] as usize;
+        let (u, v) = hairs.uv_f64(h);
+        let x = groom.scalp.triangle_point(t, u, v);
+        let n = groom.scalp.triangle_normal(t, u, v);
+        let guides = &hairs.guides[K * h..K * h + K];
+        let weights = &hairs.weights[K * h..K * h + K];
+        for i in 0..p {
+            let f = i as f64 / (p - 1) as f64;
+            let mut q = x;
+            for k in 0..K {
+                let w = weights[k] as f64 / 65535.0;
+                if w <= 0.0 {
+                    continue;
+                }
+                let g = guides[k] as usize;
+                let len = layer.curves.curve_len(g);
+                let fi = f * (len - 1) as f64;
+                let i0 = fi.floor() as usize;
+                let i1 = (i0 + 1).min(len - 1);
+                let a = layer
+                    .curves
+                    .point(g, i0)
+                    .lerp(layer.curves.point(g, i1), fi - i0 as f64);
+                q += w * rotate_min_arc(normal(g as u32), n, a - layer.curves.root(g));
+            }
+            pts.extend([q.x as f32, q.y as f32, q.z as f32]);
+        }
+    }
+    Ok(pts)
 }
 
 #[cfg(test)]

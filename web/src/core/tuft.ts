@@ -796,6 +796,28 @@ export class GroomDocument {
     }
   }
 
+  /**
+   * The document plus about `count` render hairs, written as `usda` or `usdc`
+   * straight to `onChunk(offset, bytes)` one render layer at a time, so a file
+   * of millions of hairs is never held whole (write each chunk at its offset;
+   * the crate writer fills in its header last). The bytes equal
+   * `withRenderHairs(count, seed).toUsd(format)`.
+   */
+  writeRenderHairs(
+    count: number,
+    seed: number,
+    format: 'usda' | 'usdc',
+    onChunk: (offset: number, bytes: Uint8Array) => void,
+    onProgress?: ProgressFn,
+  ): { hairs: number; layers: number; warnings: string[] } {
+    const r = this.wasm.writeRenderHairs(count, seed, format, onChunk, onProgress);
+    try {
+      return { hairs: r.hairs, layers: r.layers, warnings: JSON.parse(r.warningsJson) as string[] };
+    } finally {
+      r.free();
+    }
+  }
+
   /** A copy with explicit render-hair layers (about `count` hairs blended from the sim guides). */
   withRenderHairs(count: number, seed = 1, onProgress?: ProgressFn): GroomDocument {
     return new GroomDocument(this.wasm.withRenderHairs(count, seed, onProgress));

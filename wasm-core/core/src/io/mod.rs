@@ -22,12 +22,15 @@ pub mod obj;
 pub mod ops;
 pub mod ply;
 pub mod salon;
+pub mod sink;
 pub mod strands;
 pub mod tfx;
 pub mod tfx2;
 pub mod tfxmesh;
 pub mod usd;
 
+#[cfg(test)]
+mod stream_tests;
 #[cfg(test)]
 mod tests;
 

@@ -3,6 +3,7 @@
 //! sculpt back to the sim guides, expand render hairs.
 
 use super::document::{DocLayer, Document};
+use super::usd::{layer_width, Deferred, DeferredLayer};
 use super::ReadError;
 use crate::curves::CurveSet;
 use crate::groom::Role;
@@ -211,15 +212,21 @@ pub fn move_groom(
     Ok((out, report))
 }
 
-/// Scatters about `count` render hairs, blends each from its sim guides and
-/// adds them as `<layer>_render` layers (role render) after the groom's own.
-pub fn render_hairs(
+/// Render hairs scattered on a groom, ready to be expanded layer by layer.
+struct RenderHairsPlan {
+    /// The document with the groom's scalp and the binding warnings.
+    out: Document,
+    groom: crate::Groom,
+    hairs: render_hairs::RenderHairs,
+}
+
+fn plan_render_hairs(
     doc: Document,
     scalp: Option<PolyMesh>,
     count: u64,
     seed: u64,
     progress: &mut dyn Progress,
-) -> Result<Document, ReadError> {
+) -> Result<RenderHairsPlan, ReadError> {
     let mut out = doc.clone();
     let loaded = doc.into_groom(scalp)?;
     out.warnings.extend(loaded.warnings.iter().cloned());
@@ -233,11 +240,61 @@ pub fn render_hairs(
             end: 0.5,
         },
     )?;
-    progress.report("blending render hairs", 0.5);
-    let curves = render_hairs::expand(&loaded.groom, &hairs, 0)?;
-    progress.report("blending render hairs", 1.0);
     out.scalp = Some(loaded.groom.scalp.clone());
-    for (l, c) in loaded.groom.layers.iter().zip(curves) {
+    Ok(RenderHairsPlan {
+        out,
+        groom: loaded.groom,
+        hairs,
+    })
+}
+
+impl RenderHairsPlan {
+    /// Groom layers with render hairs, and each one's `<layer>_render` layer.
+    fn layers(&self) -> Result<Vec<(usize, DeferredLayer)>, ReadError> {
+        let mut out = Vec::new();
+        for (li, l) in self.groom.layers.iter().enumerate() {
+            let n = self.hairs.layer_len(li);
+            if n == 0 {
+                continue;
+            }
+            let p = render_hairs::layer_points(&self.groom, li, 0);
+            // The width the writers give an in-memory layer: from its first 64 hairs.
+            let first = render_hairs::expand_hairs(&self.groom, &self.hairs, li, 0, 64)?;
+            let first = CurveSet::uniform(p as u32, first).map_err(|error| ReadError::Curves {
+                layer: l.name.clone(),
+                error,
+            })?;
+            out.push((
+                li,
+                DeferredLayer {
+                    name: format!("{}_render", l.name),
+                    scope: l.scope,
+                    sim_layer: l.name.clone(),
+                    curves: n,
+                    points_per_curve: p,
+                    width: layer_width(&first),
+                },
+            ));
+        }
+        Ok(out)
+    }
+}
+
+/// Scatters about `count` render hairs, blends each from its sim guides and
+/// adds them as `<layer>_render` layers (role render) after the groom's own.
+pub fn render_hairs(
+    doc: Document,
+    scalp: Option<PolyMesh>,
+    count: u64,
+    seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<Document, ReadError> {
+    let plan = plan_render_hairs(doc, scalp, count, seed, progress)?;
+    progress.report("blending render hairs", 0.5);
+    let curves = render_hairs::expand(&plan.groom, &plan.hairs, 0)?;
+    progress.report("blending render hairs", 1.0);
+    let mut out = plan.out;
+    for (l, c) in plan.groom.layers.iter().zip(curves) {
         if c.is_empty() {
             continue;
         }
@@ -253,6 +310,55 @@ pub fn render_hairs(
         });
     }
     Ok(out)
+}
+
+/// What [`write_render_hairs`] wrote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderHairsWritten {
+    pub hairs: usize,
+    pub layers: usize,
+    pub warnings: Vec<String>,
+}
+
+/// [`render_hairs`] written straight to `out` as `.usda` or `.usdc`, each
+/// render layer blended when the writer reaches it and dropped once
+/// written: a file of millions of hairs never exists twice in memory. The
+/// bytes equal writing [`render_hairs`]'s document.
+pub fn write_render_hairs<W: std::io::Write + std::io::Seek>(
+    doc: Document,
+    scalp: Option<PolyMesh>,
+    count: u64,
+    seed: u64,
+    format: super::Format,
+    out: &mut W,
+    progress: &mut dyn Progress,
+) -> Result<RenderHairsWritten, ReadError> {
+    let plan = plan_render_hairs(doc, scalp, count, seed, progress)?;
+    let layers = plan.layers()?;
+    let n = layers.len().max(1);
+    let progress = std::cell::RefCell::new(progress);
+    let points = |i: usize| -> Result<Vec<f32>, ReadError> {
+        progress
+            .borrow_mut()
+            .report("writing render hairs", 0.5 + 0.5 * i as f32 / n as f32);
+        Ok(render_hairs::expand_layer(
+            &plan.groom,
+            &plan.hairs,
+            layers[i].0,
+            0,
+        )?)
+    };
+    let deferred = Deferred {
+        layers: layers.iter().map(|(_, l)| l.clone()).collect(),
+        points: &points,
+    };
+    super::usd::write_streaming(&plan.out, &deferred, format, out)?;
+    progress.borrow_mut().report("writing render hairs", 1.0);
+    Ok(RenderHairsWritten {
+        hairs: plan.hairs.len(),
+        layers: layers.len(),
+        warnings: plan.out.warnings.clone(),
+    })
 }
 
 /// Post-simulation styling of an animation (talk §3): on every frame the
