@@ -196,9 +196,21 @@ def many_curves(path):
     del arch
 
 
+def topology_changes(path):
+    """Curves whose strand count changes between samples (a growing groom):
+    readable, its animation left out with a warning."""
+    arch = Abc.OArchive(path)
+    tsi = arch.addTimeSampling(AbcCoreAbstract.TimeSampling(1.0 / 24.0, 0.0))
+    c = AbcGeom.OCurves(arch.getTop(), "growing", tsi)
+    for k in range(2):
+        pos, counts = strands(3 + k, lambda i: 4)
+        c.getSchema().set(AbcGeom.OCurvesSchemaSample(v3(pos), i32(counts), AbcGeom.CurveType.kLinear))
+    del arch
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
-    for name, make in (("static.abc", static_houdini_like), ("animated.abc", animated), ("many.abc", many_curves)):
+    for name, make in (("static.abc", static_houdini_like), ("animated.abc", animated), ("many.abc", many_curves), ("topology.abc", topology_changes)):
         p = os.path.join(OUT, name)
         make(p)
         expected(p)

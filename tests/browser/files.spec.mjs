@@ -24,7 +24,7 @@ test('opens the real Sintel groom with its bust mesh from the file picker, with 
   await page.screenshot({ path: 'test-results/sintel-opened.png' });
 });
 
-test('drag and drop: a .hair groom with a glTF (GLB) scalp read by three.js', async ({ page }) => {
+test('drag and drop: a .hair groom with a glTF (GLB) scalp read by three.js, then an Alembic groom', async ({ page }) => {
   const vp = new ViewportPage(page);
   const files = new FilesPage(page);
   await vp.open(small);
@@ -38,6 +38,12 @@ test('drag and drop: a .hair groom with a glTF (GLB) scalp read by three.js', as
   expect(s.layers[0].curves).toBe(64);
   expect(s.stats.scalpVertices).toBe(49);
   expect(s.stats.scalpFaces).toBe(72);
+  // An Alembic groom (written by the Alembic library) with its scalp inside.
+  await files.drop([{ name: 'static.abc', bytes: readFileSync('tests/fixtures/alembic/static.abc') }]);
+  await files.waitForSource('static.abc');
+  const a = await vp.state();
+  expect(a.layers.map((l) => [l.name, l.role, l.curves])).toEqual([['hair', 'sim', 7], ['brow_curves', 'sim', 4]]);
+  expect(a.stats.scalpVertices).toBe(25);
 });
 
 test('a bad file names the problem and keeps the groom on show', async ({ page }) => {

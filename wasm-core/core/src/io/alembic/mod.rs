@@ -225,6 +225,17 @@ pub fn read(bytes: &[u8]) -> Result<Document, ReadError> {
     if layers.is_empty() && scalp.is_none() {
         return Err(ReadError::NoCurves);
     }
+    let times: Vec<f64> = if animated {
+        secs.iter().map(|t| snap(t * fps)).collect()
+    } else {
+        Vec::new()
+    };
+    if let (Some(a), Some(b)) = (times.first(), times.last()) {
+        warnings.push(format!(
+            "animation: {} time samples from {a} to {b} ({fps} per second)",
+            times.len()
+        ));
+    }
     let mut doc = Document {
         format: Format::Alembic,
         scalp,
@@ -486,7 +497,14 @@ fn read_curves(
     let Some(pp) = g.get("P") else {
         return Ok(None);
     };
-    let (p, p_times) = samples_of(ar, pp, &gpath)?;
+    let (mut p, mut p_times) = samples_of(ar, pp, &gpath)?;
+    if p.iter().any(|s| s.len() != p[0].len()) {
+        warnings.push(format!(
+            "{path}: the curves change their point count over time; their animation was left out"
+        ));
+        p.truncate(1);
+        p_times.truncate(1);
+    }
     let counts_raw = match g.get("nVertices") {
         Some(n) => ar.numbers(n, 0, &gpath)?,
         None => {
@@ -506,7 +524,7 @@ fn read_curves(
         total += c as u64;
         counts.push(c as u32);
     }
-    if total * 3 != p[0].len() as u64 || p.iter().any(|s| s.len() % 3 != 0) {
+    if total * 3 != p[0].len() as u64 {
         return Err(ReadError::Invalid {
             what: format!(
                 "{gpath}: nVertices add up to {total} points, P has {}",
@@ -672,13 +690,9 @@ fn curves_layers(
     let rest = transform(&c.p[rest_k], &world(xforms, c.xform, rest_t));
     let mut frames = Vec::new();
     if animated {
+        // Every sample has the rest's length (read_curves keeps only those).
         for &t in secs {
             let s = &c.p[nearest(&c.p_times, t)];
-            if s.len() != rest.len() {
-                warnings.push(format!("{}: the curves change their point count over time; their animation was left out", c.path));
-                frames.clear();
-                break;
-            }
             charge(budget, s.len())?;
             frames.push(transform(s, &world(xforms, c.xform, t)));
         }

@@ -224,3 +224,18 @@ fn damaged_files_fail_with_errors() {
         .to_string();
     assert!(e.contains("never finished"), "{e}");
 }
+
+#[test]
+fn curves_that_change_their_point_count_keep_their_first_sample() {
+    let doc = read(&fixture("topology.abc"), "topology.abc").unwrap();
+    let l = layer(&doc, "growing");
+    assert_eq!(l.curves.len(), 3);
+    assert!(l.samples.is_empty());
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains("change their point count")),
+        "{:?}",
+        doc.warnings
+    );
+}
