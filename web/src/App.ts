@@ -1210,7 +1210,8 @@ export class App {
       center: drag ? from : to,
       delta: [to[0] - from[0], to[1] - from[1]],
       radius: b.radius,
-      strength: sign * b.strength * (s.kind === 'grow' ? 0.1 : 1),
+      // Grow's own step bound (4 % × strength a step) sets its pace.
+      strength: sign * b.strength,
       falloff: b.falloff,
       bend: b.bend,
       ignoreRadius: rotateSelection,

@@ -398,9 +398,9 @@ impl WasmGroom {
                 view_proj.len()
             ))
         })?;
-        let p: [f64; 12] = params.try_into().map_err(|_| {
+        let p: [f64; 14] = params.try_into().map_err(|_| {
             JsError::new(&format!(
-                "brush parameters have {} numbers; expected 12",
+                "brush parameters have {} numbers; expected 14",
                 params.len()
             ))
         })?;
@@ -419,16 +419,13 @@ impl WasmGroom {
             bend: p[9],
             ignore_radius: p[10] != 0.0,
             symmetry: p[11] != 0.0,
+            lie_flat: p[12] != 0.0,
+            stroke: seed_from("brush stroke", p[13])?,
         };
-        let step = brush::sculpt(
-            &self.inner,
-            layer,
-            mover.mover.layer_mut(layer).map_err(err)?,
-            guides,
-            &view,
-            &b,
-        )
-        .map_err(err)?;
+        let step = mover
+            .mover
+            .brush_step(&self.inner, layer, guides, &view, &b)
+            .map_err(err)?;
         mover.apply_rows(layer, &step.rows)?;
         Ok(WasmSculptStep {
             style: step.style,

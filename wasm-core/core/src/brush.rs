@@ -4,17 +4,36 @@
 //! a camera: each point's weight comes from its distance to the brush centre
 //! in pixels, `strength · falloff(d / radius)`. The kinds:
 //!
-//! - **comb**: points follow the drag (the pixel delta turned into a world
-//!   displacement at each point's depth), then segment lengths are restored
-//!   from the root outwards (follow-the-leader), so combing never stretches;
+//! - **comb**: the curve bends from its root towards the drag: each point
+//!   follows the drag (the pixel delta turned into a world displacement at
+//!   its depth) in proportion to its arc-length fraction and the curve's
+//!   brush weight, then segment lengths are restored from the root outwards
+//!   (follow-the-leader), so combing never stretches and never kinks a
+//!   strand the brush only partly covers;
 //! - **grow** (strength > 0) / shrink (< 0): every segment scaled by
-//!   `1 + strength · w`, directions kept;
-//! - **puff**: segments turned towards the root normal (lift from the scalp);
+//!   `1 + GROW_STEP · strength · w`, directions kept, so a step changes a
+//!   length by at most [`GROW_STEP`] × |strength|; within a stroke a guide
+//!   never grows past [`GROW_MAX`] × its length at the stroke's start, and
+//!   never shrinks below [`SHRINK_MIN`] × its rest length;
+//! - **puff**: the strand turns rigidly about its root so its root-to-tip
+//!   chord rises towards the root normal (the hair stands up from the
+//!   scalp), by [`PUFF_STEP`] × strength of the way a step: every point
+//!   ahead of the root lifts and the strand keeps its shape, so no turning
+//!   angle between consecutive segments grows (the floor may bend a strand
+//!   that would swing into the scalp, by at most [`PUFF_MAX_KINK_DEG`] a
+//!   stroke in the tests);
 //! - **smooth**: Laplacian smoothing of the points, lengths restored;
 //! - **rotate**: rigid rotation about the root towards the drag; with `bend`
 //!   = 1 the angle grows along the curve instead (a bend).
 //!
-//! Roots never move. With symmetry, the step is applied a second time to the
+//! Roots never move. **The scalp is a floor** ([`Floor`]): after every step
+//! each moved point lies at least [`FLOOR_CLEARANCE`] × its strand's length
+//! above the surface (on it with `lie_flat`), found by a closest-point query
+//! on the scalp's R*-tree and signed by the surface normal there; lengths
+//! are kept while a point is pushed out (it turns about the previous point).
+//! A point that was already below the surface (as imported) is never pushed
+//! deeper. Depths within [`FLOOR_TOLERANCE`] × the scalp's size count as on
+//! the surface. With symmetry, the step is applied a second time to the
 //! mirror image of every curve (mirror plane `x = 0`) and mirrored back, which
 //! is exactly the mirrored stroke: `P · M` projects the mirror image of a
 //! point where `P` projects the point.
@@ -22,6 +41,62 @@
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
 use crate::error::GroomError;
+use crate::mesh::closest::ClosestPoint;
+use crate::PolyMesh;
+
+/// Grow/shrink: the most a step changes a length, × |strength|.
+pub const GROW_STEP: f64 = 0.04;
+/// Grow: the most a stroke lengthens a guide, × its length at the stroke's start.
+pub const GROW_MAX: f64 = 2.0;
+/// Shrink: the shortest a guide gets, × its rest (unsculpted) length.
+pub const SHRINK_MIN: f64 = 0.05;
+/// Puff: the fraction of the way to the normal a step turns the strand's chord, × strength.
+pub const PUFF_STEP: f64 = 0.25;
+/// Puff: the most a stroke grows a turning angle between consecutive segments (tested).
+pub const PUFF_MAX_KINK_DEG: f64 = 15.0;
+/// The floor's clearance, × the strand's length: how far above the scalp a pushed point lands.
+pub const FLOOR_CLEARANCE: f64 = 0.01;
+/// Depths within this fraction of the scalp's bounding diagonal count as on the surface.
+pub const FLOOR_TOLERANCE: f64 = 1e-5;
+
+/// The scalp as a floor for brushed hair: a closest-point index over its
+/// triangles (built once per groom).
+pub struct Floor {
+    closest: ClosestPoint,
+    /// [`FLOOR_TOLERANCE`] × the scalp's bounding diagonal.
+    pub tolerance: f64,
+}
+
+impl Floor {
+    pub fn new(scalp: &PolyMesh) -> Self {
+        let (lo, hi) = scalp.bounds();
+        Self {
+            closest: ClosestPoint::new(scalp),
+            tolerance: FLOOR_TOLERANCE * lo.distance(hi),
+        }
+    }
+
+    /// Signed depth of `p` over the scalp (negative: below), its distance to
+    /// the surface and the surface normal at the closest point.
+    pub fn probe(&self, scalp: &PolyMesh, p: DVec3) -> Option<(f64, f64, DVec3)> {
+        let s = self.closest.project(p)?;
+        let n = scalp.triangle_normal(s.triangle as usize, s.u, s.v);
+        let d = (p - s.point).dot(n);
+        // The sign from the normal; the size from the distance (exact off edges too).
+        Some((
+            if d < 0.0 { -s.distance } else { s.distance },
+            s.distance,
+            n,
+        ))
+    }
+}
+
+/// The floor a brush step keeps hair above: the index and its scalp.
+#[derive(Clone, Copy)]
+pub struct FloorView<'a> {
+    pub floor: &'a Floor,
+    pub scalp: &'a PolyMesh,
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BrushKind {
@@ -112,6 +187,10 @@ pub struct Brush {
     /// Every curve gets the full strength (acting on a selection).
     pub ignore_radius: bool,
     pub symmetry: bool,
+    /// Points stopped by the scalp lie on it instead of [`FLOOR_CLEARANCE`] above.
+    pub lie_flat: bool,
+    /// The stroke this step belongs to (grow's bounds are per stroke); 0: none.
+    pub stroke: u64,
 }
 
 impl Brush {
@@ -168,6 +247,25 @@ pub struct BrushCurves<'a> {
     pub points: &'a mut [DVec3],
     pub per_curve: usize,
     pub root_normals: &'a [DVec3],
+    /// Per curve, grow's bounds: its length at the stroke's start and its
+    /// rest length (empty: the current length for both).
+    pub stroke_start: &'a [f64],
+    pub rest_length: &'a [f64],
+    pub floor: Option<FloorView<'a>>,
+}
+
+impl<'a> BrushCurves<'a> {
+    /// Curves with no floor and grow bounded from their current lengths.
+    pub fn new(points: &'a mut [DVec3], per_curve: usize, root_normals: &'a [DVec3]) -> Self {
+        Self {
+            points,
+            per_curve,
+            root_normals,
+            stroke_start: &[],
+            rest_length: &[],
+            floor: None,
+        }
+    }
 }
 
 /// Applies one brush step; returns the indices of the curves that changed.
@@ -240,16 +338,64 @@ fn step(
         }
         let normal = m(curves.root_normals[c]).normalize_or_zero();
         let before = buf.clone();
+        let len = lengths(&buf);
+        let total: f64 = len.iter().sum();
+        // The lengths the step keeps (grow: scaled within the stroke's bounds).
+        let mut keep = len.clone();
         match brush.kind {
             BrushKind::Comb => comb(&mut buf, &w, view, inverse, brush),
             BrushKind::Grow => {
                 let wc = w.iter().cloned().fold(0.0, f64::max) * brush.strength;
-                scale_segments(&mut buf, (1.0 + wc).max(0.05));
+                let start = curves.stroke_start.get(c).copied().unwrap_or(total);
+                let rest = curves.rest_length.get(c).copied().unwrap_or(total);
+                let lo = SHRINK_MIN * rest;
+                let hi = (GROW_MAX * start).max(lo);
+                // Never past the bounds (a guide already past one is not moved further).
+                let target = (total * (1.0 + GROW_STEP * wc))
+                    .max(lo.min(total))
+                    .min(hi.max(total));
+                let k = if total > 0.0 { target / total } else { 1.0 };
+                for l in &mut keep {
+                    *l *= k;
+                }
             }
-            BrushKind::Puff => puff(&mut buf, &w, normal, brush.strength),
+            BrushKind::Puff => {
+                // A rigid turn that would swing part of the strand into the
+                // scalp is shortened (halved until clear) rather than bent.
+                let floor = curves.floor.map(|f| FloorMirror { f, mirror });
+                let clearance = if brush.lie_flat {
+                    0.0
+                } else {
+                    FLOOR_CLEARANCE * total
+                };
+                let mut strength = brush.strength;
+                for _ in 0..7 {
+                    buf.copy_from_slice(&before);
+                    puff(&mut buf, &w, normal, strength);
+                    if floor.is_none_or(|f| !sinks(&buf, &before, f, clearance)) {
+                        break;
+                    }
+                    strength *= 0.5;
+                    if strength < brush.strength / 64.0 {
+                        buf.copy_from_slice(&before);
+                    }
+                }
+            }
             BrushKind::Smooth => smooth(&mut buf, &w, brush.strength),
             BrushKind::Rotate => rotate(&mut buf, &w, view, inverse, brush),
         }
+        let floor = curves.floor.map(|f| FloorMirror { f, mirror });
+        // Grow keeps each segment's direction; the others pull each point
+        // towards where the brush put it (follow-the-leader).
+        settle(
+            &mut buf,
+            &before,
+            &keep,
+            floor,
+            brush,
+            total,
+            brush.kind != BrushKind::Grow,
+        );
         if buf != before {
             *flag = true;
             for (p, b) in pts.iter_mut().zip(&buf) {
@@ -259,21 +405,117 @@ fn step(
     }
 }
 
-fn lengths(p: &[DVec3]) -> Vec<f64> {
-    p.windows(2).map(|s| s[1].distance(s[0])).collect()
+/// The depth a point that was at `before` and moved by `moved` must keep,
+/// and the slack allowed: the clearance above the surface, or the surface
+/// itself for a point already closer than that, or where it was if it was
+/// below (no slack there, so repeated steps cannot sink it). `None`: it was
+/// clear of the surface by more than it moved, so it cannot have crossed.
+fn floor_for(f: FloorMirror, before: DVec3, moved: f64, clearance: f64) -> Option<(f64, f64)> {
+    let (d0, dist0, _) = f.probe(before)?;
+    let tol = f.f.floor.tolerance;
+    let below = d0 < -tol;
+    let want = if below {
+        d0
+    } else if d0 >= clearance {
+        clearance
+    } else {
+        0.0
+    };
+    if d0 > 0.0 && dist0 - moved > want + tol {
+        return None;
+    }
+    Some((want, if below { 0.0 } else { tol }))
 }
 
-/// Follow-the-leader: rebuilds points from the root with the given segment
-/// lengths along the directions of the moved points.
-fn restore_lengths(p: &mut [DVec3], len: &[f64], fallback: &[DVec3]) {
+/// Whether any point of `p` (moved from `before`) ends below its floor.
+fn sinks(p: &[DVec3], before: &[DVec3], f: FloorMirror, clearance: f64) -> bool {
+    p.iter().zip(before).skip(1).any(|(q, b)| {
+        let moved = q.distance(*b);
+        moved > 0.0
+            && floor_for(f, *b, moved, clearance)
+                .is_some_and(|(want, slack)| f.probe(*q).is_some_and(|(d, _, _)| d < want - slack))
+    })
+}
+
+/// The floor seen from a (possibly mirrored) copy of the curves.
+#[derive(Clone, Copy)]
+struct FloorMirror<'a> {
+    f: FloorView<'a>,
+    mirror: bool,
+}
+
+impl FloorMirror<'_> {
+    fn probe(&self, p: DVec3) -> Option<(f64, f64, DVec3)> {
+        let q = if self.mirror { p * MIRROR } else { p };
+        let (d, dist, n) = self.f.floor.probe(self.f.scalp, q)?;
+        Some((d, dist, if self.mirror { n * MIRROR } else { n }))
+    }
+}
+
+/// Follow-the-leader from the root with segment lengths `len` along the
+/// directions the brush gave the points, keeping every point above the
+/// floor: a point that would end below is pushed out along the surface
+/// normal and turned about the previous point back to its length. Points
+/// the step did not move and that did not move downstream stay exactly.
+fn settle(
+    p: &mut [DVec3],
+    before: &[DVec3],
+    len: &[f64],
+    floor: Option<FloorMirror>,
+    brush: &Brush,
+    strand: f64,
+    follow: bool,
+) {
+    let fallback = directions(before);
+    let segments = directions(p);
+    let clearance = if brush.lie_flat {
+        0.0
+    } else {
+        FLOOR_CLEARANCE * strand
+    };
     for i in 1..p.len() {
-        let d = p[i] - p[i - 1];
+        let d = if follow {
+            p[i] - p[i - 1]
+        } else {
+            segments[i - 1]
+        };
         let dir = d
             .try_normalize()
             .or_else(|| fallback[i - 1].try_normalize())
             .unwrap_or(DVec3::Y);
         p[i] = p[i - 1] + dir * len[i - 1];
+        let Some(f) = floor else { continue };
+        let moved = p[i].distance(before[i]);
+        if moved == 0.0 {
+            continue;
+        }
+        let Some((want, slack)) = floor_for(f, before[i], moved, clearance) else {
+            continue;
+        };
+        // Turn the segment about the previous point, as little as needed to
+        // clear the surface's tangent plane at the closest point (exact on a
+        // plane; repeated for curvature). The length never changes.
+        for _ in 0..4 {
+            let Some((depth, _, n)) = f.probe(p[i]) else {
+                break;
+            };
+            if depth >= want - slack {
+                break;
+            }
+            let u = (p[i] - p[i - 1]) / len[i - 1].max(f64::MIN_POSITIVE);
+            // The height the segment's tip must gain over the plane, per unit length.
+            let h = (u.dot(n) + (want - depth) / len[i - 1].max(f64::MIN_POSITIVE)).min(1.0);
+            let tangent = (u - n * u.dot(n))
+                .try_normalize()
+                .unwrap_or_else(|| n.any_orthonormal_vector());
+            let turned = tangent * (1.0 - h * h).max(0.0).sqrt() + n * h;
+            p[i] = p[i - 1] + turned * len[i - 1];
+        }
     }
+}
+
+fn lengths(p: &[DVec3]) -> Vec<f64> {
+    p.windows(2).map(|s| s[1].distance(s[0])).collect()
 }
 
 fn directions(p: &[DVec3]) -> Vec<DVec3> {
@@ -281,63 +523,55 @@ fn directions(p: &[DVec3]) -> Vec<DVec3> {
 }
 
 fn comb(p: &mut [DVec3], w: &[f64], view: &ScreenView, inverse: &DMat4, brush: &Brush) {
+    // The curve's weight (the most any point has) and each point's share by
+    // arc length: the strand bends smoothly from the root, the tip the most.
+    let wc = w.iter().cloned().fold(0.0, f64::max) * brush.strength;
     let len = lengths(p);
-    let dirs = directions(p);
+    let total: f64 = len.iter().sum();
+    if wc == 0.0 || total <= 0.0 {
+        return;
+    }
+    let mut arc = 0.0;
+    let orig = p.to_vec();
     for i in 1..p.len() {
-        let s = w[i] * brush.strength;
-        if s == 0.0 {
-            continue;
-        }
-        let Some((px, depth)) = view.project(p[i]) else {
+        arc += len[i - 1];
+        let s = wc * arc / total;
+        let Some((px, depth)) = view.project(orig[i]) else {
             continue;
         };
         let target = view.unproject(px + brush.delta, depth, inverse);
-        p[i] += (target - p[i]) * s;
-    }
-    restore_lengths(p, &len, &dirs);
-}
-
-fn scale_segments(p: &mut [DVec3], k: f64) {
-    let dirs = directions(p);
-    for i in 1..p.len() {
-        p[i] = p[i - 1] + dirs[i - 1] * k;
+        p[i] = orig[i] + (target - orig[i]) * s;
     }
 }
 
 fn puff(p: &mut [DVec3], w: &[f64], normal: DVec3, strength: f64) {
-    if normal == DVec3::ZERO {
+    if normal == DVec3::ZERO || p.len() < 2 {
         return;
     }
-    let dirs = directions(p);
-    for i in 1..p.len() {
-        let d = dirs[i - 1];
-        let l = d.length();
-        let s = (w[i] * strength).clamp(0.0, 1.0);
-        let nd = match d.try_normalize() {
-            Some(u) if s > 0.0 => slerp(u, normal, s) * l,
-            _ => d,
-        };
-        p[i] = p[i - 1] + nd;
+    let wc = (w.iter().cloned().fold(0.0, f64::max) * strength).clamp(0.0, 1.0);
+    let root = p[0];
+    let Some(chord) = (p[p.len() - 1] - root).try_normalize() else {
+        return;
+    };
+    let to_normal = chord.dot(normal).clamp(-1.0, 1.0).acos();
+    let theta = PUFF_STEP * wc * to_normal;
+    if theta < 1e-12 {
+        return;
     }
-}
-
-/// Spherical interpolation between unit vectors.
-fn slerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
-    let c = a.dot(b).clamp(-1.0, 1.0);
-    let theta = c.acos();
-    if theta < 1e-9 {
-        return a;
-    }
-    let axis = a
-        .cross(b)
+    // The whole strand turns about its root so its root-to-tip chord rises
+    // towards the normal: every point ahead of the root along the chord
+    // lifts, and the strand's shape (every turning angle) is kept exactly.
+    let axis = chord
+        .cross(normal)
         .try_normalize()
-        .unwrap_or_else(|| a.any_orthonormal_vector());
-    DMat3::from_axis_angle(axis, theta * t) * a
+        .unwrap_or_else(|| chord.any_orthonormal_vector());
+    let r = DMat3::from_axis_angle(axis, theta);
+    for q in p.iter_mut().skip(1) {
+        *q = root + r * (*q - root);
+    }
 }
 
 fn smooth(p: &mut [DVec3], w: &[f64], strength: f64) {
-    let len = lengths(p);
-    let dirs = directions(p);
     let orig = p.to_vec();
     let last = p.len() - 1;
     for i in 1..p.len() {
@@ -350,7 +584,6 @@ fn smooth(p: &mut [DVec3], w: &[f64], strength: f64) {
         };
         p[i] = orig[i] + (target - orig[i]) * s;
     }
-    restore_lengths(p, &len, &dirs);
 }
 
 fn rotate(p: &mut [DVec3], w: &[f64], view: &ScreenView, inverse: &DMat4, brush: &Brush) {
@@ -394,10 +627,38 @@ pub struct SculptStep {
     pub rows: Vec<u32>,
 }
 
+/// Per style guide, its length when the current stroke first touched it
+/// (grow's per-stroke bound).
+#[derive(Clone, Debug, Default)]
+pub struct StrokeMemory {
+    stroke: u64,
+    start: std::collections::HashMap<u32, f64>,
+}
+
+impl StrokeMemory {
+    /// The stroke-start length of style guide `g` (now `current`), remembered
+    /// from its first touch in `stroke`; a step outside a stroke (0) starts fresh.
+    fn start(&mut self, stroke: u64, g: u32, current: f64) -> f64 {
+        if stroke == 0 {
+            return current;
+        }
+        if stroke != self.stroke {
+            self.stroke = stroke;
+            self.start.clear();
+        }
+        *self.start.entry(g).or_insert(current)
+    }
+}
+
+fn polyline_length(p: &[DVec3]) -> f64 {
+    p.windows(2).map(|s| s[1].distance(s[0])).sum()
+}
+
 /// One brush step on style guides `guides` of a layer's mover: reads their
 /// sculpts, applies the brush and stores the new sculpts (refreshing the
 /// interpolation at the sim roots they influence). `groom` gives the scalp
-/// normal at each brushed style guide's root (layer `layer_index`).
+/// normal at each brushed style guide's root (layer `layer_index`); `floor`
+/// (the groom's scalp) keeps the sculpts above it.
 pub fn sculpt(
     groom: &crate::groom::Groom,
     layer_index: usize,
@@ -405,12 +666,15 @@ pub fn sculpt(
     guides: &[u32],
     view: &ScreenView,
     brush: &Brush,
+    floor: Option<&Floor>,
 ) -> Result<SculptStep, GroomError> {
     let roots = &groom.layer(layer_index)?.roots;
     let per = layer.points_per_style_guide();
     let count = layer.style_count();
     let mut points = Vec::with_capacity(guides.len() * per);
     let mut normals = Vec::with_capacity(guides.len());
+    let mut start = Vec::with_capacity(guides.len());
+    let mut rest = Vec::with_capacity(guides.len());
     for &g in guides {
         if g as usize >= count {
             return Err(GroomError::InvalidParameter {
@@ -419,7 +683,11 @@ pub fn sculpt(
                 expected: "an index of the layer's style guides",
             });
         }
-        points.extend_from_slice(layer.sculpt(g as usize));
+        let sculpt = layer.sculpt(g as usize);
+        points.extend_from_slice(sculpt);
+        let now = polyline_length(sculpt);
+        rest.push(polyline_length(layer.rest(g as usize)));
+        start.push(layer.stroke.start(brush.stroke, g, now));
         // Only the brushed guides' root normals, not the whole layer's.
         let s = layer.style[g as usize] as usize;
         normals.push(groom.scalp.triangle_normal(
@@ -433,6 +701,12 @@ pub fn sculpt(
             points: &mut points,
             per_curve: per,
             root_normals: &normals,
+            stroke_start: &start,
+            rest_length: &rest,
+            floor: floor.map(|floor| FloorView {
+                floor,
+                scalp: &groom.scalp,
+            }),
         },
         view,
         brush,
@@ -449,3 +723,6 @@ pub fn sculpt(
     let rows = layer.set_sculpts(&style, &flat)?;
     Ok(SculptStep { style, rows })
 }
+
+#[cfg(test)]
+mod bounds_tests;

@@ -117,12 +117,16 @@ pub struct LayerMover {
     /// refreshed by the last tracked frame because no sculpted style guide
     /// influences them (so they are the identity); refreshed on demand.
     stale: Vec<bool>,
+    /// Brushing: each style guide's length when the current stroke first touched it.
+    pub stroke: crate::brush::StrokeMemory,
 }
 
 /// The mover for every layer of a groom.
 pub struct StyleMover {
     pub layers: Vec<Option<LayerMover>>,
     pub options: MoverOptions,
+    /// The scalp as the brushes' floor, built on the first brush step.
+    floor: std::cell::OnceCell<crate::brush::Floor>,
 }
 
 impl StyleMover {
@@ -157,7 +161,11 @@ impl StyleMover {
             )?);
         }
         progress.report("setting up the style mover", 1.0);
-        Ok(Self { layers, options })
+        Ok(Self {
+            layers,
+            options,
+            floor: std::cell::OnceCell::new(),
+        })
     }
 
     /// Replaces the style guides of one layer (manual add and remove): only
@@ -245,6 +253,31 @@ impl StyleMover {
                 index: l,
                 layers: self.layers.len(),
             })
+    }
+
+    /// One brush step on layer `l`'s style guides `guides` ([`crate::brush::sculpt`]),
+    /// with `groom`'s scalp as the floor.
+    pub fn brush_step(
+        &mut self,
+        groom: &Groom,
+        l: usize,
+        guides: &[u32],
+        view: &crate::brush::ScreenView,
+        brush: &crate::brush::Brush,
+    ) -> Result<crate::brush::SculptStep, GroomError> {
+        let floor = self
+            .floor
+            .get_or_init(|| crate::brush::Floor::new(&groom.scalp));
+        let n = self.layers.len();
+        let layer =
+            self.layers
+                .get_mut(l)
+                .and_then(|x| x.as_mut())
+                .ok_or(GroomError::NoSuchLayer {
+                    index: l,
+                    layers: n,
+                })?;
+        crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(floor))
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
@@ -346,6 +379,7 @@ impl LayerMover {
             degenerate_segments: std::cell::Cell::new(0),
             pose: None,
             stale: vec![false; n],
+            stroke: Default::default(),
         };
         lm.build_inverse(n);
         lm.rest_enc = lm.encode_all(&lm.rest_pts);

@@ -63,6 +63,7 @@ export class SculptSession {
   readonly #limit: number;
   #stroke: Map<number, Map<number, Float32Array>> | null = null;
   #strokeLabel = '';
+  #strokeId = 0;
   /** Increases with every edit, undo and redo (for autosave and "unsaved changes"). */
   revision = 0;
 
@@ -175,6 +176,8 @@ export class SculptSession {
   beginStroke(label: string): void {
     this.#stroke = new Map();
     this.#strokeLabel = label;
+    // Numbers the stroke for the core's per-stroke bounds (grow at most doubles a guide).
+    this.#strokeId += 1;
   }
 
   /**
@@ -199,7 +202,7 @@ export class SculptSession {
         const per = pts.length / fresh.length;
         fresh.forEach((g, k) => before!.set(sources[g], pts.slice(k * per, (k + 1) * per)));
       }
-      const r = this.groom.brush(this.#mover, t.layer, guides, brush, view);
+      const r = this.groom.brush(this.#mover, t.layer, guides, { ...brush, stroke: brush.stroke ?? this.#strokeId }, view);
       if (r.rows.length || r.style.length) layers.push(this.#change(t.layer, r.rows));
     }
     if (implicit) this.endStroke();

@@ -254,6 +254,8 @@ export class Groom {
       brush.bend ?? 0,
       brush.ignoreRadius ? 1 : 0,
       brush.symmetry ? 1 : 0,
+      brush.lieFlat ? 1 : 0,
+      brush.stroke ?? 0,
     );
     const r = this.#g.brushStep(mover.wasm, layer, guides, brush.kind, Float64Array.from(view.viewProj), p);
     try {
@@ -613,6 +615,14 @@ export interface BrushStep {
   ignoreRadius?: boolean;
   /** Mirror the stroke across the creature's mid-plane x = 0. */
   symmetry?: boolean;
+  /** Hair stopped by the scalp lies on it (default: it stays 1 % of its length above). */
+  lieFlat?: boolean;
+  /**
+   * The stroke this step belongs to (a positive integer per stroke): grow
+   * never more than doubles a guide within one stroke. `SculptSession`
+   * numbers its strokes itself; 0 (the default) bounds each step alone.
+   */
+  stroke?: number;
 }
 
 /** The camera a stroke is seen through: world → clip matrix (column-major, as three.js) and the viewport size. */

@@ -53,20 +53,13 @@ fn brush(kind: BrushKind, center: DVec2, delta: DVec2) -> Brush {
         bend: 0.0,
         ignore_radius: false,
         symmetry: false,
+        lie_flat: false,
+        stroke: 0,
     }
 }
 
 fn run(pts: &mut [DVec3], normals: &[DVec3], per: usize, view: &ScreenView, b: &Brush) -> Vec<u32> {
-    apply(
-        &mut BrushCurves {
-            points: pts,
-            per_curve: per,
-            root_normals: normals,
-        },
-        view,
-        b,
-    )
-    .unwrap()
+    apply(&mut BrushCurves::new(pts, per, normals), view, b).unwrap()
 }
 
 fn two_curves() -> (Vec<DVec3>, Vec<DVec3>) {
@@ -170,7 +163,7 @@ fn grow_and_shrink_scale_every_segment_exactly_with_a_hard_brush() {
         b.strength = s;
         run(&mut p, &n, 12, &view, &b);
         for (a, b) in seg_lengths(&p, 12).iter().zip(seg_lengths(&p0, 12)) {
-            assert!((a / b - (1.0 + s)).abs() < 1e-12);
+            assert!((a / b - (1.0 + GROW_STEP * s)).abs() < 1e-12);
         }
         // Directions are kept.
         let dirs = |q: &[DVec3]| q.chunks(12).flat_map(directions).collect::<Vec<_>>();
@@ -321,17 +314,9 @@ fn error_of(
     view: &ScreenView,
     b: &Brush,
 ) -> String {
-    apply(
-        &mut BrushCurves {
-            points: p,
-            per_curve: per,
-            root_normals: normals,
-        },
-        view,
-        b,
-    )
-    .unwrap_err()
-    .to_string()
+    apply(&mut BrushCurves::new(p, per, normals), view, b)
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
