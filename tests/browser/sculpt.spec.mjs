@@ -66,6 +66,8 @@ const MOUSE_QUERY = `size=${SIZE}&seed=${SEED}&style=${STYLE}&hairs=2000&lod=1&p
 async function openForMouse(page) {
   const vp = new ViewportPage(page);
   await vp.open(MOUSE_QUERY);
+  // Brushes reach only hair whose root faces the camera: look at the back.
+  await page.evaluate(() => window.tuft.setView({ azimuth: 180, elevation: 20 }));
   const target = await page.evaluate(() => {
     const t = window.tuft;
     const s = t.state();
@@ -94,6 +96,34 @@ test('every brush changes style guides from the viewport by mouse', async ({ pag
     return window.tuft.state().stats;
   });
   expect(stats.renderHairsDrawn).toBe(stats.renderHairsTotal);
+});
+
+test('keys like Blender: number keys pick tools, F and Shift+F set radius and strength by dragging, E opens the brush menu', async ({ page }) => {
+  const { vp, tools, target: local } = await openForMouse(page);
+  const target = await tools.toPage(local);
+  await page.mouse.move(target.x, target.y);
+  await page.keyboard.press('3');
+  expect((await vp.state()).tool).toBe('comb');
+  await page.keyboard.press('1');
+  expect((await vp.state()).tool).toBe('orbit');
+  const r0 = (await vp.state()).brush.radius;
+  await page.keyboard.press('f');
+  await page.mouse.move(target.x + 50, target.y);
+  await page.mouse.down();
+  await page.mouse.up();
+  expect((await vp.state()).brush.radius).toBe(r0 + 50);
+  const s0 = (await vp.state()).brush.strength;
+  await page.keyboard.press('Shift+F');
+  await page.mouse.move(target.x + 110, target.y);
+  expect((await vp.state()).brush.strength).not.toBe(s0);
+  await page.keyboard.press('Escape');
+  expect((await vp.state()).brush.strength).toBe(s0);
+  await page.keyboard.press('e');
+  const menu = page.getByRole('menu', { name: 'Brushes' });
+  await expect(menu.getByRole('menuitem')).toHaveCount(7);
+  await menu.getByRole('menuitem', { name: /Puff/ }).click();
+  expect((await vp.state()).tool).toBe('puff');
+  await expect(menu).toHaveCount(0);
 });
 
 test('mirror symmetry: a comb by mouse on one side moves style guides on both sides of x = 0', async ({ page }) => {

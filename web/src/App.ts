@@ -287,9 +287,18 @@ function download(name: string, bytes: BlobPart, type: string): void {
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
+/** The tools in toolbar order (number keys 1–7). */
+const TOOLS = Object.keys(TOOL_LABELS) as Tool[];
+
 interface StrokeState {
   kind: BrushKind;
   invert: boolean;
+  /** The pen's pressure at the latest event (1 for a mouse). */
+  pressure: number;
+  /** Pixels travelled since the last step (grow, puff, smooth: spaced steps). */
+  travel: number;
+  /** The pointer's latest position. */
+  at: [number, number];
   last: [number, number];
   pending: [number, number] | null;
   inflight: Promise<void> | null;
@@ -326,7 +335,8 @@ export class App {
   readonly #progressLog: { stage: string; fraction: number }[] = [];
   #showScalp = true;
   readonly #lod: { fraction: number; pointsPerHair: number };
-  readonly #brush: BrushSettings = { radius: 60, strength: 0.5, falloff: 0.5, bend: 0, shrink: false, symmetry: false };
+  // Defaults that visibly move hair on a first stroke at the demo's framing.
+  readonly #brush: BrushSettings = { radius: 100, strength: 0.7, falloff: 0.5, bend: 0, shrink: false, symmetry: false };
   readonly #styleUi = { percent: 5, seed: 1, method: 'mover' as 'mover' | 'kernel', mode: 'pre' as 'pre' | 'post' };
   readonly #toolButtons = new Map<Tool, HTMLButtonElement>();
   #undoButton!: HTMLButtonElement;
@@ -366,10 +376,14 @@ export class App {
     this.#tool = new PointerTool(this.viewport.renderer.domElement, this.viewport.controls as never, {
       pick: (x, y, mode) => void this.pickAt(x, y, mode),
       box: (x0, y0, x1, y1, mode) => void this.boxSelect(x0, y0, x1, y1, mode),
-      strokeBegin: (kind, x, y, invert) => this.#strokeBegin(kind, x, y, invert),
-      strokeMove: (x, y) => this.#strokeMove(x, y),
+      strokeBegin: (kind, x, y, invert, pressure) => this.#strokeBegin(kind, x, y, invert, pressure),
+      strokeMove: (x, y, pressure) => this.#strokeMove(x, y, pressure),
       strokeEnd: () => void this.#strokeEnd(),
       brushRadius: () => this.#brush.radius,
+      adjust: (what, value) => {
+        this.#brush[what] = what === 'radius' ? Math.round(value) : Math.round(value * 100) / 100;
+        this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+      },
     });
     this.#buildToolbar(root);
     this.#timeline = new Timeline(
@@ -707,7 +721,7 @@ export class App {
     bar.className = 'tuft-toolbar';
     bar.setAttribute('role', 'toolbar');
     bar.setAttribute('aria-label', 'Tools');
-    for (const t of Object.keys(TOOL_LABELS) as Tool[]) {
+    for (const t of TOOLS) {
       const b = document.createElement('button');
       b.type = 'button';
       b.textContent = TOOL_LABELS[t];
@@ -741,7 +755,20 @@ export class App {
         e.preventDefault();
         void this.redo();
       } else if (e.key === 'Escape') {
-        this.#model?.selectNone();
+        if (!this.#tool.endAdjust(false) && !this.#closeBrushMenu()) this.#model?.selectNone();
+      } else if (e.key === 'Enter' && this.#tool.adjusting) {
+        this.#tool.endAdjust(true);
+      } else if (!mod && !e.altKey && (e.key === 'f' || e.key === 'F')) {
+        // Blender's F (radius) and Shift+F (strength): move the pointer sideways, click to set.
+        e.preventDefault();
+        const what = e.shiftKey ? 'strength' : 'radius';
+        this.#tool.beginAdjust(what, this.#brush[what]);
+      } else if (!mod && !e.altKey && (e.key === 'e' || e.key === 'E')) {
+        e.preventDefault();
+        this.#openBrushMenu();
+      } else if (!mod && !e.altKey && /^[1-7]$/.test(e.key)) {
+        // Number keys pick the tools in toolbar order.
+        this.setTool(TOOLS[Number(e.key) - 1]);
       }
     });
   }
@@ -832,6 +859,39 @@ export class App {
   setTool(t: Tool): void {
     this.#tool.setTool(t);
     for (const [k, b] of this.#toolButtons) b.setAttribute('aria-pressed', String(k === t));
+  }
+
+  #brushMenu: HTMLElement | null = null;
+
+  /** E: the brushes as a menu at the pointer (Blender's brush menu). */
+  #openBrushMenu(): void {
+    this.#closeBrushMenu();
+    const menu = Object.assign(document.createElement('div'), { className: 'tuft-brush-menu' });
+    menu.setAttribute('role', 'menu');
+    menu.setAttribute('aria-label', 'Brushes');
+    const at = this.#tool.last;
+    const canvas = this.viewport.renderer.domElement.getBoundingClientRect();
+    const host = this.#root.getBoundingClientRect();
+    Object.assign(menu.style, { left: `${canvas.left - host.left + at.x}px`, top: `${canvas.top - host.top + at.y}px` });
+    TOOLS.forEach((t, i) => {
+      const b = Object.assign(document.createElement('button'), { type: 'button', textContent: `${i + 1}  ${TOOL_LABELS[t]}` });
+      b.setAttribute('role', 'menuitem');
+      b.addEventListener('click', () => {
+        this.setTool(t);
+        this.#closeBrushMenu();
+      });
+      menu.append(b);
+    });
+    this.#root.append(menu);
+    this.#brushMenu = menu;
+    (menu.querySelector('button') as HTMLButtonElement).focus();
+  }
+
+  #closeBrushMenu(): boolean {
+    const m = this.#brushMenu;
+    this.#brushMenu = null;
+    m?.remove();
+    return m !== null;
   }
 
   #refreshHistory(): void {
@@ -1173,17 +1233,29 @@ export class App {
     return { viewProj: m.elements.slice(), width: s.x, height: s.y };
   }
 
-  #strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean): void {
+  #strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean, pressure = 1): void {
     if (!this.#stroke) this.viewport.beginInteraction();
-    this.#stroke = { kind, invert, last: [x, y], pending: null, inflight: null, record: [], t0: performance.now() };
+    this.#stroke = { kind, invert, pressure, travel: 0, at: [x, y], last: [x, y], pending: null, inflight: null, record: [], t0: performance.now() };
     void this.#edit({ op: 'strokeBegin', label: TOOL_LABELS[kind].toLowerCase() }).catch(() => {});
     // Brushes that act where they are (not by dragging) act on the press too.
     if (kind !== 'comb' && kind !== 'rotate') this.#sendStep([x, y], [x, y]);
   }
 
-  #strokeMove(x: number, y: number): void {
+  /** Pixels between the steps of grow, puff and smooth (a quarter of the radius). */
+  #spacing(): number {
+    return Math.max(2, this.#brush.radius / 4);
+  }
+
+  #strokeMove(x: number, y: number, pressure = 1): void {
     const s = this.#stroke;
     if (!s) return;
+    s.pressure = pressure;
+    if (s.kind !== 'comb' && s.kind !== 'rotate') {
+      // Spaced by distance, not by events: a fast drag acts as much as a slow one.
+      s.travel += Math.hypot(x - s.at[0], y - s.at[1]);
+      s.at = [x, y];
+      if (s.travel < this.#spacing()) return;
+    }
     if (!s.pending) s.t0 = performance.now();
     s.pending = [x, y];
     this.#pump();
@@ -1210,13 +1282,18 @@ export class App {
       center: drag ? from : to,
       delta: [to[0] - from[0], to[1] - from[1]],
       radius: b.radius,
-      // Grow's own step bound (4 % × strength a step) sets its pace.
-      strength: sign * b.strength,
+      // Grow's own step bound (4 % × strength a step) sets its pace; a pen's pressure scales it.
+      strength: sign * b.strength * s.pressure,
       falloff: b.falloff,
       bend: b.bend,
       ignoreRadius: rotateSelection,
       symmetry: b.symmetry,
     };
+    if (!drag && s.travel > 0) {
+      const n = Math.min(16, Math.max(1, Math.floor(s.travel / this.#spacing())));
+      s.travel = Math.max(0, s.travel - n * this.#spacing());
+      brush.repeat = n;
+    }
     s.last = to;
     const view = this.#view();
     s.record.push({ targets: targets.map((t) => ({ layer: t.layer, sources: Array.from(t.sources) })), brush: { ...brush }, view });

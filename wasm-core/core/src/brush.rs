@@ -26,7 +26,9 @@
 //! - **rotate**: rigid rotation about the root towards the drag; with `bend`
 //!   = 1 the angle grows along the curve instead (a bend).
 //!
-//! Roots never move. **The scalp is a floor** ([`Floor`]): after every step
+//! Brushes act on strands whose root faces the camera only (never through
+//! the head), except on a selection (`ignore_radius`). Roots never move.
+//! **The scalp is a floor** ([`Floor`]): after every step
 //! each moved point lies at least [`FLOOR_CLEARANCE`] × its strand's length
 //! above the surface (on it with `lie_flat`), found by a closest-point query
 //! on the scalp's R*-tree and signed by the surface normal there; lengths
@@ -337,6 +339,11 @@ fn step(
             continue;
         }
         let normal = m(curves.root_normals[c]).normalize_or_zero();
+        // Front-facing only: a strand whose root faces away from the camera
+        // is on the far side of the head, and a brush never reaches through.
+        if !brush.ignore_radius && !faces_camera(view, inverse, buf[0], normal) {
+            continue;
+        }
         let before = buf.clone();
         let len = lengths(&buf);
         let total: f64 = len.iter().sum();
@@ -405,13 +412,12 @@ fn step(
     }
 }
 
-/// The depth a point that was at `before` and moved by `moved` must keep,
-/// and the slack allowed: the clearance above the surface, or the surface
-/// itself for a point already closer than that, or where it was if it was
-/// below (no slack there, so repeated steps cannot sink it). `None`: it was
-/// clear of the surface by more than it moved, so it cannot have crossed.
-fn floor_for(f: FloorMirror, before: DVec3, moved: f64, clearance: f64) -> Option<(f64, f64)> {
-    let (d0, dist0, _) = f.probe(before)?;
+/// The depth a point that was at `before` must keep, and the slack allowed:
+/// the clearance above the surface, or the surface itself for a point
+/// already closer than that, or where it was if it was below (no slack
+/// there, so repeated steps cannot sink it).
+fn floor_for(f: FloorMirror, before: DVec3, clearance: f64) -> Option<(f64, f64)> {
+    let (d0, _, _) = f.probe(before)?;
     let tol = f.f.floor.tolerance;
     let below = d0 < -tol;
     let want = if below {
@@ -421,20 +427,32 @@ fn floor_for(f: FloorMirror, before: DVec3, moved: f64, clearance: f64) -> Optio
     } else {
         0.0
     };
-    if d0 > 0.0 && dist0 - moved > want + tol {
-        return None;
-    }
     Some((want, if below { 0.0 } else { tol }))
 }
 
 /// Whether any point of `p` (moved from `before`) ends below its floor.
 fn sinks(p: &[DVec3], before: &[DVec3], f: FloorMirror, clearance: f64) -> bool {
     p.iter().zip(before).skip(1).any(|(q, b)| {
-        let moved = q.distance(*b);
-        moved > 0.0
-            && floor_for(f, *b, moved, clearance)
-                .is_some_and(|(want, slack)| f.probe(*q).is_some_and(|(d, _, _)| d < want - slack))
+        q != b
+            && f.probe(*q).is_some_and(|(d, _, _)| {
+                d < clearance - f.f.floor.tolerance
+                    && floor_for(f, *b, clearance).is_some_and(|(want, slack)| d < want - slack)
+            })
     })
+}
+
+/// Whether a root with this normal faces the camera (the ray through its
+/// pixel meets the surface from the front); a zero normal counts as facing.
+fn faces_camera(view: &ScreenView, inverse: &DMat4, root: DVec3, normal: DVec3) -> bool {
+    if normal == DVec3::ZERO {
+        return true;
+    }
+    let Some((px, _)) = view.project(root) else {
+        return false;
+    };
+    let near = view.unproject(px, -1.0, inverse);
+    let far = view.unproject(px, 1.0, inverse);
+    (far - near).dot(normal) < 0.0
 }
 
 /// The floor seen from a (possibly mirrored) copy of the curves.
@@ -489,7 +507,14 @@ fn settle(
         if moved == 0.0 {
             continue;
         }
-        let Some((want, slack)) = floor_for(f, before[i], moved, clearance) else {
+        // Clear of the floor where it is now (one probe, the usual case)?
+        let Some((now, _, _)) = f.probe(p[i]) else {
+            continue;
+        };
+        if now >= clearance - f.f.floor.tolerance {
+            continue;
+        }
+        let Some((want, slack)) = floor_for(f, before[i], clearance) else {
             continue;
         };
         // Turn the segment about the previous point, as little as needed to
@@ -510,6 +535,15 @@ fn settle(
                 .unwrap_or_else(|| n.any_orthonormal_vector());
             let turned = tangent * (1.0 - h * h).max(0.0).sqrt() + n * h;
             p[i] = p[i - 1] + turned * len[i - 1];
+        }
+        // Where no turn clears it (a crease between shells, a surface curving
+        // up faster than the segment can reach), the strand keeps its place
+        // this step: neither the floor nor a length gives way.
+        if f.probe(p[i])
+            .is_some_and(|(depth, _, _)| depth < want - slack)
+        {
+            p.copy_from_slice(before);
+            return;
         }
     }
 }

@@ -202,8 +202,15 @@ export class SculptSession {
         const per = pts.length / fresh.length;
         fresh.forEach((g, k) => before!.set(sources[g], pts.slice(k * per, (k + 1) * per)));
       }
-      const r = this.groom.brush(this.#mover, t.layer, guides, { ...brush, stroke: brush.stroke ?? this.#strokeId }, view);
-      if (r.rows.length || r.style.length) layers.push(this.#change(t.layer, r.rows));
+      // `repeat` steps at one place (a fast pointer's spacing, see BrushStep.repeat).
+      const rows = new Set<number>();
+      let touched = false;
+      for (let k = 0; k < Math.max(1, Math.min(16, Math.floor(brush.repeat ?? 1))); k++) {
+        const r = this.groom.brush(this.#mover, t.layer, guides, { ...brush, stroke: brush.stroke ?? this.#strokeId }, view);
+        r.rows.forEach((x) => rows.add(x));
+        touched ||= r.rows.length > 0 || r.style.length > 0;
+      }
+      if (touched) layers.push(this.#change(t.layer, Uint32Array.from([...rows].sort((a, b) => a - b))));
     }
     if (implicit) this.endStroke();
     return { styleSetsChanged: false, layers };

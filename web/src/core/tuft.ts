@@ -623,6 +623,13 @@ export interface BrushStep {
    * numbers its strokes itself; 0 (the default) bounds each step alone.
    */
   stroke?: number;
+  /**
+   * Steps to apply here at once (1–16, default 1): a stroke of the brushes
+   * that act where they are (grow, puff, smooth) sends one step per fixed
+   * distance the pointer travels, so a fast drag does as much as a slow one.
+   * `SculptSession.strokeStep` applies them; `Groom.brush` applies one.
+   */
+  repeat?: number;
 }
 
 /** The camera a stroke is seen through: world → clip matrix (column-major, as three.js) and the viewport size. */

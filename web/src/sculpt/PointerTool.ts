@@ -24,11 +24,18 @@ export const TOOL_LABELS: Record<Tool, string> = {
 export interface PointerToolHooks {
   pick(x: number, y: number, mode: SelectMode): void;
   box(x0: number, y0: number, x1: number, y1: number, mode: SelectMode): void;
-  strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean): void;
-  strokeMove(x: number, y: number): void;
+  /** `pressure`: the pen's, in (0, 1]; 1 for a mouse or touch. */
+  strokeBegin(kind: BrushKind, x: number, y: number, invert: boolean, pressure: number): void;
+  strokeMove(x: number, y: number, pressure: number): void;
   strokeEnd(): void;
   brushRadius(): number;
+  /** F / Shift+F: the value being set by dragging (radius in px, strength in [0, 1]); `done` once confirmed or cancelled. */
+  adjust(what: 'radius' | 'strength', value: number, done: boolean): void;
 }
+
+/** A pen's pressure; a mouse (which reports 0.5 while pressed) or a finger counts as full. */
+export const penPressure = (e: { pointerType: string; pressure: number }): number =>
+  e.pointerType === 'pen' && e.pressure > 0 ? Math.min(1, e.pressure) : 1;
 
 export const selectMode = (e: { shiftKey: boolean; ctrlKey: boolean; metaKey: boolean }): SelectMode =>
   e.shiftKey ? 'add' : e.ctrlKey || e.metaKey ? 'remove' : 'replace';
@@ -39,6 +46,9 @@ export class PointerTool {
   readonly boxEl: HTMLElement;
   #down: { x: number; y: number; id: number; mode: SelectMode } | null = null;
   #stroking = false;
+  /** The pointer's last position over the canvas (for F, Shift+F and the E menu). */
+  last = { x: 0, y: 0 };
+  #adjusting: { what: 'radius' | 'strength'; x0: number; start: number; value: number } | null = null;
 
   constructor(readonly canvas: HTMLCanvasElement, readonly controls: { mouseButtons: Record<string, number | null> }, readonly hooks: PointerToolHooks) {
     const parent = canvas.parentElement!;
@@ -75,7 +85,34 @@ export class PointerTool {
     this.cursor.hidden = false;
   }
 
+  /**
+   * Blender's F / Shift+F: moving the pointer sideways sets the brush radius
+   * (or strength) from `start`; a click or Enter confirms, Esc or a right
+   * click restores `start`.
+   */
+  beginAdjust(what: 'radius' | 'strength', start: number): void {
+    this.#adjusting = { what, x0: this.last.x, start, value: start };
+    this.#showCursor(this.last.x, this.last.y);
+  }
+
+  endAdjust(commit: boolean): boolean {
+    const a = this.#adjusting;
+    if (!a) return false;
+    this.#adjusting = null;
+    this.hooks.adjust(a.what, commit ? a.value : a.start, true);
+    return true;
+  }
+
+  get adjusting(): boolean {
+    return this.#adjusting !== null;
+  }
+
   #onDown(e: PointerEvent): void {
+    if (this.#adjusting) {
+      this.endAdjust(e.button === 0);
+      e.preventDefault();
+      return;
+    }
     if (e.button !== 0 || this.tool === 'orbit') return;
     const p = this.#local(e);
     this.canvas.setPointerCapture(e.pointerId);
@@ -84,15 +121,24 @@ export class PointerTool {
       return;
     }
     this.#stroking = true;
-    this.hooks.strokeBegin(this.tool, p.x, p.y, e.ctrlKey || e.metaKey);
+    this.hooks.strokeBegin(this.tool, p.x, p.y, e.ctrlKey || e.metaKey, penPressure(e));
     this.#showCursor(p.x, p.y);
   }
 
   #onMove(e: PointerEvent): void {
     const p = this.#local(e);
+    this.last = p;
+    const a = this.#adjusting;
+    if (a) {
+      const dx = p.x - a.x0;
+      a.value = a.what === 'radius' ? Math.max(2, Math.min(1000, a.start + dx)) : Math.max(0.01, Math.min(1, a.start + dx / 300));
+      this.hooks.adjust(a.what, a.value, false);
+      this.#showCursor(a.x0, p.y);
+      return;
+    }
     if (this.tool !== 'orbit' && this.tool !== 'select') this.#showCursor(p.x, p.y);
     if (this.#stroking) {
-      this.hooks.strokeMove(p.x, p.y);
+      this.hooks.strokeMove(p.x, p.y, penPressure(e));
       return;
     }
     const d = this.#down;

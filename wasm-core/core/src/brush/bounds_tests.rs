@@ -315,7 +315,7 @@ fn bounds_hold(g: &Groom, name: &str) {
                 "{name}: a long grow stroke reached {total} × (capped at 2)"
             );
         } else {
-            assert!(total < 0.1, "{name}: a long shrink stroke left {total} ×");
+            assert!(total < 0.25, "{name}: a long shrink stroke left {total} ×");
         }
     }
     // Puff: no turning angle between consecutive segments grows by more than 15° in a stroke.

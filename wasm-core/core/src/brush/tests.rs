@@ -337,3 +337,29 @@ fn bad_brushes_get_named_errors() {
     let e = error_of(&mut p, &n, 12, &bad_view, &b);
     assert!(e.contains("brush view"), "{e}");
 }
+
+#[test]
+fn brushes_act_on_front_facing_roots_only_but_a_selection_turns_whole() {
+    let view = front_view();
+    // Two strands at the same place on screen: one rooted on a surface facing
+    // the camera (+z, the camera is at z = 4), one on a surface facing away.
+    let mut p: Vec<DVec3> = curve(DVec3::new(0.0, 0.3, 0.5), 12, 0.0);
+    p.extend(curve(DVec3::new(0.0, 0.3, -0.5), 12, 0.0));
+    let n = vec![DVec3::Z, -DVec3::Z];
+    let c = center_px(&view, p[6]);
+    for kind in ALL {
+        let mut q = p.clone();
+        let changed = run(
+            &mut q,
+            &n,
+            12,
+            &view,
+            &brush(kind, c, DVec2::new(30.0, 10.0)),
+        );
+        assert_eq!(changed, vec![0], "{kind:?}");
+    }
+    let mut q = p.clone();
+    let mut b = brush(BrushKind::Rotate, c, DVec2::new(30.0, 10.0));
+    b.ignore_radius = true;
+    assert_eq!(run(&mut q, &n, 12, &view, &b), vec![0, 1]);
+}
