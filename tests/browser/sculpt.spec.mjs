@@ -126,6 +126,18 @@ test('keys like Blender: number keys pick tools, F and Shift+F set radius and st
   await expect(menu).toHaveCount(0);
 });
 
+test('undo and redo keys work whatever has focus, a side-panel button included', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  await vp.open(MOUSE_QUERY);
+  await page.getByRole('button', { name: 'Regenerate style guides' }).click();
+  await expect.poll(async () => (await vp.state()).history.canUndo).toBe(true);
+  // Focus stays on the panel's button.
+  await page.keyboard.press('Control+z');
+  await expect.poll(async () => (await vp.state()).history.canUndo).toBe(false);
+  await page.keyboard.press('Control+Shift+Z');
+  await expect.poll(async () => (await vp.state()).history.canUndo).toBe(true);
+});
+
 test('mirror symmetry: a comb by mouse on one side moves style guides on both sides of x = 0', async ({ page }) => {
   const { vp, tools, target } = await openForMouse(page);
   await page.evaluate(() => window.tuft.setBrush({ symmetry: true, radius: 150 }));

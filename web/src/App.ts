@@ -419,9 +419,9 @@ export class App {
     this.#installFileInputs(root);
   }
 
-  #listen(target: EventTarget, type: string, f: (e: Event) => void): void {
-    target.addEventListener(type, f);
-    this.#cleanup.push(() => target.removeEventListener(type, f));
+  #listen(target: EventTarget, type: string, f: (e: Event) => void, capture = false): void {
+    target.addEventListener(type, f, capture);
+    this.#cleanup.push(() => target.removeEventListener(type, f, capture));
   }
 
   #emit<K extends keyof TuftEventMap>(type: K, detail: TuftEventMap[K]): void {
@@ -742,6 +742,8 @@ export class App {
   }
 
   #installKeys(target: EventTarget): void {
+    // Captured: lil-gui stops keydown from leaving its panel, so Ctrl+Z after
+    // clicking a panel button (Reset sculpt, Regenerate) would never arrive.
     this.#listen(target, 'keydown', (ev) => {
       const e = ev as KeyboardEvent;
       // Inside a shadow root the event's target is the host; the real one is first in the path.
@@ -770,7 +772,7 @@ export class App {
         // Number keys pick the tools in toolbar order.
         this.setTool(TOOLS[Number(e.key) - 1]);
       }
-    });
+    }, true);
   }
 
   #buildPanel(): GUI {
