@@ -135,9 +135,22 @@ test('two <tuft-picker>s on a vite page: attributes, method API, events, isolate
       for (const t of ['tuft-selection-change', 'tuft-sculpt-change']) el.addEventListener(t, (e) => seen.push({ id: el.id, type: t, detail: e.detail }));
   });
   const events = () => page.evaluate(() => window.__events);
+  // Brushes reach only hair whose root faces the camera: look down on the crown.
+  await page.evaluate(() => document.getElementById('hero').api.setView({ azimuth: 0, elevation: 60 }));
   const picked = await page.evaluate(() => {
     const hero = document.getElementById('hero');
-    const ref = { kind: 'styleGuides', layer: 0, index: hero.state().styleGuides[0][0] };
+    // The style guide whose root is nearest the camera (clip-space depth).
+    const sources = hero.state().styleGuides[0];
+    const { points } = hero.api.styleGuidePoints(0);
+    const per = points.length / 3 / sources.length;
+    const m = hero.api.camera().viewProj;
+    const depth = (g) => {
+      const [x, y, z] = [points[3 * g * per], points[3 * g * per + 1], points[3 * g * per + 2]];
+      return (m[2] * x + m[6] * y + m[10] * z + m[14]) / (m[3] * x + m[7] * y + m[11] * z + m[15]);
+    };
+    let best = 0;
+    for (let g = 1; g < sources.length; g++) if (depth(g) < depth(best)) best = g;
+    const ref = { kind: 'styleGuides', layer: 0, index: sources[best] };
     hero.select([ref]);
     return ref;
   });

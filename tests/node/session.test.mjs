@@ -93,7 +93,7 @@ test('adding, removing and regenerating style guides are undoable; sculpts of ke
   assert.deepEqual(Array.from(snapshot(s)[layer].sources), Array.from(before.sources));
   s.regenerate(10, 7);
   assert.ok(s.styleSources(layer).length > sources.length);
-  assert.deepEqual(s.state().sculpts.flatMap((l) => l.sources), [], 'regenerating starts a fresh sculpt');
+  assert.ok(s.state().sculpts.some((l) => l.sources.length > 0), 'regenerating carries the sculpt to the new style guides');
   s.undo();
   assert.deepEqual(snapshot(s), sculpted);
   s.dispose();
@@ -138,4 +138,53 @@ test('bad strokes get named errors and change nothing', () => {
   assert.equal(s.historyLength, 0);
   s.dispose();
   g.dispose();
+});
+
+test('regenerate carries the sculpt to the new style guides: the sim guides keep their sculpted shape', () => {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(10, 1);
+  const s = new SculptSession(g);
+  const rest = snapshot(s);
+  s.beginStroke('comb');
+  for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
+  s.endStroke();
+  const sculpted = snapshot(s);
+  // M1: a sim guide's largest point displacement, in % of its length.
+  const m1 = (a, b, l, mean = false) => {
+    let worst = 0;
+    let sum = 0;
+    const off = g.curves(l).offsets;
+    for (let c = 0; c + 1 < off.length; c++) {
+      let len = 0;
+      let far = 0;
+      for (let i = off[c]; i < off[c + 1]; i++) {
+        if (i > off[c]) len += Math.hypot(a[3 * i] - a[3 * i - 3], a[3 * i + 1] - a[3 * i - 2], a[3 * i + 2] - a[3 * i - 1]);
+        far = Math.max(far, Math.hypot(a[3 * i] - b[3 * i], a[3 * i + 1] - b[3 * i + 1], a[3 * i + 2] - b[3 * i + 2]));
+      }
+      worst = Math.max(worst, (100 * far) / Math.max(len, 1e-12));
+      sum += (100 * far) / Math.max(len, 1e-12);
+    }
+    return mean ? sum / (off.length - 1) : worst;
+  };
+  const moved = sculpted.map((x, l) => m1(x.sim, rest[l].sim, l));
+  assert.ok(Math.max(...moved) > 10, `the stroke moved sim guides by ${Math.max(...moved)} %`);
+  // Refined: twice the style guides, another seed.
+  s.regenerate(20, 7);
+  const carried = snapshot(s);
+  assert.ok(carried.some((c, l) => c.sources.join() !== sculpted[l].sources.join()), 'a new set');
+  // The sculpted layers keep most of their shape (without the carry every
+  // guide would go back to rest, 100 % off): on average the carried result is
+  // within 35 % of what the sculpt moved, and no guide is off by
+  // more than three quarters of the sculpt's largest move (M1, % of its length).
+  sculpted.forEach((x, l) => {
+    if (moved[l] < 1) return;
+    const meanMoved = m1(x.sim, rest[l].sim, l, true);
+    const meanOff = m1(carried[l].sim, x.sim, l, true);
+    const worstOff = m1(carried[l].sim, x.sim, l);
+    assert.ok(meanOff < 0.35 * meanMoved, `layer ${l}: carried result off by ${meanOff.toFixed(2)} % on average (the sculpt moved ${meanMoved.toFixed(2)} %)`);
+    assert.ok(worstOff < 0.75 * moved[l], `layer ${l}: a carried guide off by ${worstOff.toFixed(1)} % (the sculpt moved up to ${moved[l].toFixed(1)} %)`);
+  });
+  // And it is one undoable step.
+  s.undo();
+  assert.deepEqual(snapshot(s).map((x) => x.sources), sculpted.map((x) => x.sources));
 });

@@ -573,6 +573,20 @@ impl WasmStyleMover {
             .set_sculpts(guides, points)
             .map_err(err)
     }
+    /// Sculpts every style guide of `layer` as `points` (a moved result in
+    /// the layer's layout) has its source sim guide; returns the rows changed.
+    #[wasm_bindgen(js_name = sculptFrom)]
+    pub fn sculpt_from(&mut self, layer: usize, points: &[f32]) -> Result<Vec<u32>, JsError> {
+        let offsets = self
+            .offsets
+            .get(layer)
+            .ok_or_else(|| JsError::new("no such layer"))?;
+        self.mover
+            .layer_mut(layer)
+            .map_err(err)?
+            .sculpt_from(offsets, points)
+            .map_err(err)
+    }
     /// Moves all sim guides of `layer`; returns their points.
     pub fn apply(&mut self, layer: usize) -> Result<Vec<f32>, JsError> {
         let l = self.mover.layer(layer).map_err(err)?;

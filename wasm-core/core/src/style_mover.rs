@@ -1076,6 +1076,45 @@ impl LayerMover {
     }
 
     /// The sculpted points of style guide `g`.
+    /// Sculpts every style guide as the shape `points` gives its source sim
+    /// guide (a moved result in the layer's curve layout `offsets`),
+    /// resampled to the style guides' point count; returns the sim guides
+    /// to refresh. Carries a sculpt to a new style-guide set: the old
+    /// mover's result at the new style guides' roots is its own field there
+    /// (invariant I2 makes the result at a style guide its sculpt).
+    pub fn sculpt_from(&mut self, offsets: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        let n = offsets.len().saturating_sub(1);
+        let end = offsets.last().copied().unwrap_or(0) as usize;
+        if points.len() != 3 * end {
+            return Err(GroomError::LengthMismatch {
+                what: "moved points (the layer's curve layout)",
+                expected: 3 * end,
+                got: points.len(),
+            });
+        }
+        let mut flat = Vec::with_capacity(3 * self.points * self.style.len());
+        for &s in &self.style {
+            let s = s as usize;
+            if s >= n {
+                return Err(GroomError::InvalidParameter {
+                    name: "style guide source",
+                    value: s as f64,
+                    expected: "a sim guide of the layer",
+                });
+            }
+            let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
+            let curve: Vec<DVec3> = points[3 * a..3 * b]
+                .chunks_exact(3)
+                .map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
+                .collect();
+            for q in resample(&curve, self.points) {
+                flat.extend([q.x as f32, q.y as f32, q.z as f32]);
+            }
+        }
+        let all: Vec<u32> = (0..self.style.len() as u32).collect();
+        self.set_sculpts(&all, &flat)
+    }
+
     pub fn sculpt(&self, g: usize) -> &[DVec3] {
         &self.sculpt_pts[g * self.points..(g + 1) * self.points]
     }

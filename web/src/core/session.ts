@@ -297,14 +297,24 @@ export class SculptSession {
     return change;
   }
 
-  /** Re-picks style guides by k-means at `percent` % per layer (sculpts are reset). */
+  /**
+   * Re-picks style guides by k-means at `percent` % per layer and carries the
+   * sculpt to them: each new style guide is sculpted as the current result
+   * has its sim guide (the mover's own field at its root), so the groom keeps
+   * its shape up to what the new, sparser or denser set can express.
+   */
   regenerate(percent: number, seed: number, onProgress?: ProgressFn): Change {
     const before = this.state();
-    const sets = this.groom.selectStyleGuides(percent, seed);
+    // The current result of every sculpted layer, before its mover goes.
+    const results = before.sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
+    this.groom.selectStyleGuides(percent, seed);
     this.#mover.dispose();
     this.#mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress });
+    results.forEach((r, l) => {
+      if (r && this.#mover.styleCount(l) > 0) this.#mover.sculptFrom(l, r);
+    });
     this.#applyAll();
-    const after: StyleState = { styleGuides: sets.map((s) => Uint32Array.from(s)), sculpts: sets.map(() => ({ sources: [], points: new Float32Array(0) })) };
+    const after = this.state();
     this.#push({ kind: 'state', label: `regenerate style guides (${percent} %, seed ${seed})`, before, after });
     return this.#fullChange(true);
   }

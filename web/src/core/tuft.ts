@@ -675,6 +675,14 @@ export class StyleMover {
   setSculpts(layer: number, guides: Uint32Array, points: Float32Array): Uint32Array {
     return this.#m.setSculpts(layer, guides, points);
   }
+  /**
+   * Sculpts every style guide of `layer` as `points` (a moved result in the
+   * layer's curve layout, e.g. another mover's) has its source sim guide;
+   * returns the sim guides changed. Carries a sculpt to new style guides.
+   */
+  sculptFrom(layer: number, points: Float32Array): Uint32Array {
+    return this.#m.sculptFrom(layer, points);
+  }
   /** Moves every sim guide of `layer`; returns their points (xyz, the layer's curve layout). */
   apply(layer: number): Float32Array {
     return this.#m.apply(layer);

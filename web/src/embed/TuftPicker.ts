@@ -42,7 +42,7 @@ const Base = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement) as ty
  * style-guides`), `lod` (fraction of render hairs drawn), `points-per-hair`,
  * `panels` (`picker tools settings stats timeline`, or `none`), `size`, `seed`,
  * `hairs`, `style-percent` (the demo), `autosave` (restore and keep an
- * IndexedDB autosave), `confirm-leave` (warn before leaving with unexported
+ * IndexedDB autosave; on unless `autosave="off"`), `confirm-leave` (warn before leaving with unexported
  * edits), `allowed-origins` (turns on the postMessage API for these exact
  * origins).
  *
@@ -142,7 +142,10 @@ export class TuftPicker extends Base {
       for (const w of words) if (w !== 'none' && !PANELS.includes(w as PanelName)) throw new Error(`panels: '${w}' is not a panel (expected ${PANELS.join(', ')} or none)`);
       panels = Object.fromEntries(PANELS.map((p) => [p, words.includes(p)]));
     }
-    const autosave = this.hasAttribute('autosave');
+    // On by default (an embed that forgets the attribute must not lose a
+    // reviewer's sculpt on reload); autosave="off" opts out.
+    const autosaveAttr = this.getAttribute('autosave');
+    const autosave = autosaveAttr === null || !['off', 'false', 'no', '0'].includes(autosaveAttr.trim().toLowerCase());
     const src = this.getAttribute('src');
     const lod = this.#lod();
     return {
