@@ -8,7 +8,7 @@
 //! JS-owned typed array, which the worker then transfers without copying.
 
 use glam::{DMat4, DVec2};
-use tuft_core::brush::{self, Brush, BrushKind, ScreenView};
+use tuft_core::brush::{Brush, BrushKind, ScreenView};
 use tuft_core::demo::{self, DemoParams};
 use tuft_core::groom::Groom;
 use tuft_core::interpolation::kernel::KernelVariant;
