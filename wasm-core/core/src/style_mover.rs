@@ -268,28 +268,26 @@ impl StyleMover {
         let floor = self
             .floor
             .get_or_init(|| crate::brush::Floor::new(&groom.scalp));
-        let n = self.layers.len();
-        let layer =
-            self.layers
-                .get_mut(l)
-                .and_then(|x| x.as_mut())
-                .ok_or(GroomError::NoSuchLayer {
-                    index: l,
-                    layers: n,
-                })?;
+        let layer = slot(&mut self.layers, l)?;
         crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(floor))
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
-        let n = self.layers.len();
-        self.layers
-            .get_mut(l)
-            .and_then(|x| x.as_mut())
-            .ok_or(GroomError::NoSuchLayer {
-                index: l,
-                layers: n,
-            })
+        slot(&mut self.layers, l)
     }
+}
+
+/// Layer `l`'s mover (borrowing only the layers, so a caller can hold
+/// another field of the [`StyleMover`] beside it).
+fn slot(layers: &mut [Option<LayerMover>], l: usize) -> Result<&mut LayerMover, GroomError> {
+    let n = layers.len();
+    layers
+        .get_mut(l)
+        .and_then(|x| x.as_mut())
+        .ok_or(GroomError::NoSuchLayer {
+            index: l,
+            layers: n,
+        })
 }
 
 impl LayerMover {

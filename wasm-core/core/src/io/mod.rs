@@ -22,6 +22,7 @@ pub mod obj;
 pub mod ops;
 pub mod ply;
 pub mod salon;
+mod scalp;
 pub mod sink;
 pub mod strands;
 pub mod tfx;

@@ -23,7 +23,7 @@ use glam::{DMat4, DVec3};
 use self::abc::{meta_value, Archive, Compound, Kind, ObjectHeader, Prop, MAX_DEPTH};
 use super::document::{DocLayer, Document};
 use super::mesh_repair::RawMesh;
-use super::usd::{pick_scalp, FoundMesh};
+use super::scalp::{pick_scalp, FoundMesh};
 use super::{Format, ReadError};
 use crate::curves::CurveSet;
 use crate::groom::{Role, Scope};

@@ -184,6 +184,22 @@ impl Abc {
         }
     }
 
+    /// A point-based schema's `.selfBnds` and `P` (xyz f32 per sample).
+    fn positions(&mut self, ts: u32, samples: &[Vec<u8>]) -> [Written; 2] {
+        let bnds: Vec<Vec<u8>> = samples.iter().map(|p| bounds(p)).collect();
+        [
+            self.scalar(".selfBnds", pod::F64, 6, ts, &bnds, "interpretation=box"),
+            self.array(
+                "P",
+                pod::F32,
+                3,
+                ts,
+                samples,
+                "geoScope=vtx;interpretation=point",
+            ),
+        ]
+    }
+
     fn strings(&mut self, name: &str, values: &[&str], meta: &str) -> Written {
         let mut data = Vec::new();
         for v in values {
@@ -322,17 +338,10 @@ pub fn write(doc: &Document) -> Result<Vec<u8>, ReadError> {
                 .collect();
             ts = frames_ts;
         }
-        let bnds: Vec<Vec<u8>> = p_samples.iter().map(|p| bounds(p)).collect();
+        let [bnds, p] = a.positions(ts, &p_samples);
         let geom = vec![
-            a.scalar(".selfBnds", pod::F64, 6, ts, &bnds, "interpretation=box"),
-            a.array(
-                "P",
-                pod::F32,
-                3,
-                ts,
-                &p_samples,
-                "geoScope=vtx;interpretation=point",
-            ),
+            bnds,
+            p,
             a.array(".faceIndices", pod::I32, 1, 0, &[bytes_i32(idx)], ""),
             a.array(".faceCounts", pod::I32, 1, 0, &[bytes_i32(counts)], ""),
         ];
@@ -376,7 +385,7 @@ pub fn write(doc: &Document) -> Result<Vec<u8>, ReadError> {
             p_samples = l.samples.iter().map(|s| bytes_f32(s, scale)).collect();
             ts = frames_ts;
         }
-        let bnds: Vec<Vec<u8>> = p_samples.iter().map(|p| bounds(p)).collect();
+        let [bnds, p] = a.positions(ts, &p_samples);
         let n = c.len();
         let counts = bytes_i32((0..n).map(|i| c.curve_len(i) as i32));
         let width = l.width.unwrap_or_else(|| layer_width(c)) * scale;
@@ -414,15 +423,8 @@ pub fn write(doc: &Document) -> Result<Vec<u8>, ReadError> {
             ));
         }
         let geom = vec![
-            a.scalar(".selfBnds", pod::F64, 6, ts, &bnds, "interpretation=box"),
-            a.array(
-                "P",
-                pod::F32,
-                3,
-                ts,
-                &p_samples,
-                "geoScope=vtx;interpretation=point",
-            ),
+            bnds,
+            p,
             a.array("nVertices", pod::I32, 1, 0, &[counts], ""),
             // linear, non-periodic (the basis is unused for linear curves)
             a.scalar("curveBasisAndType", pod::U8, 4, 0, &[vec![1, 0, 1, 1]], ""),

@@ -15,11 +15,11 @@ use glam::{DMat4, DQuat, DVec3};
 use openusd::sdf::{self, AbstractData, ChildrenKey, FieldKey, Specifier, Value};
 
 use super::document::{DocLayer, Document};
-use super::mesh_repair::{self, RawMesh};
+use super::mesh_repair::RawMesh;
+use super::scalp::{pick_scalp, FoundMesh};
 use super::strands::Strands;
 use super::{Format, ReadError};
 use crate::groom::{Role, Scope};
-use crate::mesh::closest::ClosestPoint;
 
 fn usd_error(e: impl std::fmt::Display) -> ReadError {
     // anyhow's alternate form carries the cause chain on one line.
@@ -392,14 +392,6 @@ fn evaluate_cubic(basis: &str, wrap: &str, cv: &[DVec3]) -> Vec<DVec3> {
     let w = cubic_weights(basis, 1.0);
     pts.push(p[0] * w[0] + p[1] * w[1] + p[2] * w[2] + p[3] * w[3]);
     pts
-}
-
-pub(super) struct FoundMesh {
-    pub(super) path: String,
-    pub(super) raw: RawMesh,
-    pub(super) marked: bool,
-    /// Positions at each time code (empty: not animated).
-    pub(super) samples: Vec<Vec<f32>>,
 }
 
 pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
@@ -848,62 +840,6 @@ fn read_curves_prim(
         frames.push(c.points().to_vec());
     }
     Ok((curves, skipped, frames))
-}
-
-/// The scalp: the mesh marked `tuft:role = "scalp"`, else the mesh closest to
-/// the curve roots (mean distance), else the only mesh.
-pub(super) fn pick_scalp(
-    meshes: Vec<FoundMesh>,
-    layers: &[DocLayer],
-    warnings: &mut Vec<String>,
-) -> Result<Option<(crate::PolyMesh, Samples)>, ReadError> {
-    if meshes.is_empty() {
-        return Ok(None);
-    }
-    if let Some(i) = meshes.iter().position(|m| m.marked) {
-        let Some(m) = meshes.into_iter().nth(i) else {
-            return Ok(None);
-        };
-        return Ok(Some((mesh_repair::build(m.raw, warnings)?, m.samples)));
-    }
-    let mut best: Option<(f64, crate::PolyMesh, String, Vec<Vec<f32>>)> = None;
-    let many = meshes.len() > 1;
-    for m in meshes {
-        let mut w = Vec::new();
-        let Ok(mesh) = mesh_repair::build(m.raw.clone(), &mut w) else {
-            if !many {
-                return Ok(Some((mesh_repair::build(m.raw, warnings)?, m.samples)));
-            }
-            warnings.push(format!(
-                "{}: mesh is not usable as a scalp; skipped",
-                m.path
-            ));
-            continue;
-        };
-        let cp = ClosestPoint::new(&mesh);
-        let mut sum = 0.0;
-        let mut n = 0usize;
-        for l in layers {
-            for c in (0..l.curves.len()).step_by((l.curves.len() / 256).max(1)) {
-                if let Some(s) = cp.project(l.curves.root(c)) {
-                    sum += s.distance;
-                    n += 1;
-                }
-            }
-        }
-        let d = if n == 0 { 0.0 } else { sum / n as f64 };
-        if best.as_ref().is_none_or(|b| d < b.0) {
-            warnings.extend(w);
-            best = Some((d, mesh, m.path, m.samples));
-        }
-    }
-    if let Some((_, mesh, path, samples)) = best {
-        if many {
-            warnings.push(format!("scalp: {path} (the mesh the roots lie closest to)"));
-        }
-        return Ok(Some((mesh, samples)));
-    }
-    Ok(None)
 }
 
 mod write;
