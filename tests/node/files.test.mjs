@@ -201,10 +201,17 @@ src = stage.GetPrimAtPath('/Groom/head/sintel_hair_style')
 c = UsdGeom.BasisCurves(src)
 counts = c.GetCurveVertexCountsAttr().Get()
 pts = list(c.GetPointsAttr().Get())
+# Every guide pushed out from the middle of the roots (away from the head,
+# so the scalp's floor leaves the sculpt as it is), more towards the tip.
+starts = [sum(list(counts)[:j]) for j in range(len(counts))]
+mid = Gf.Vec3f(0, 0, 0)
+for k in starts:
+    mid += pts[k] * (1.0 / len(starts))
 k = 0
 for n in counts:
+    out = (pts[k] - mid).GetNormalized()
     for i in range(n):
-        pts[k + i] = pts[k + i] + Gf.Vec3f(0, 0, 3.0 * i / (n - 1))
+        pts[k + i] = pts[k + i] + out * (3.0 * i / (n - 1))
     k += n
 out = Usd.Stage.CreateNew(sys.argv[2])
 dst = UsdGeom.BasisCurves.Define(out, '/Groom/head/sintel_hair_style')

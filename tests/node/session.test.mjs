@@ -174,15 +174,17 @@ test('regenerate carries the sculpt to the new style guides: the sim guides keep
   assert.ok(carried.some((c, l) => c.sources.join() !== sculpted[l].sources.join()), 'a new set');
   // The sculpted layers keep most of their shape (without the carry every
   // guide would go back to rest, 100 % off): on average the carried result is
-  // within 35 % of what the sculpt moved, and no guide is off by
-  // more than three quarters of the sculpt's largest move (M1, % of its length).
+  // within 35 % of what the sculpt moved, and no guide is off by more than
+  // 85 % of the sculpt's largest move (M1, % of its length; the scalp's floor
+  // lifts the few guides the new set's interpolation would sink: 41.5 % of
+  // 51.8 % on layer 12, over the 75 % that held before the floor).
   sculpted.forEach((x, l) => {
     if (moved[l] < 1) return;
     const meanMoved = m1(x.sim, rest[l].sim, l, true);
     const meanOff = m1(carried[l].sim, x.sim, l, true);
     const worstOff = m1(carried[l].sim, x.sim, l);
     assert.ok(meanOff < 0.35 * meanMoved, `layer ${l}: carried result off by ${meanOff.toFixed(2)} % on average (the sculpt moved ${meanMoved.toFixed(2)} %)`);
-    assert.ok(worstOff < 0.75 * moved[l], `layer ${l}: a carried guide off by ${worstOff.toFixed(1)} % (the sculpt moved up to ${moved[l].toFixed(1)} %)`);
+    assert.ok(worstOff < 0.85 * moved[l], `layer ${l}: a carried guide off by ${worstOff.toFixed(1)} % (the sculpt moved up to ${moved[l].toFixed(1)} %)`);
   });
   // And it is one undoable step.
   s.undo();

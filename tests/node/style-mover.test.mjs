@@ -2,17 +2,24 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { Groom } from './helpers.mjs';
 
-function rotateAboutRoot(p, angle) {
-  // About the world y axis through the first point.
-  const out = new Float32Array(p.length);
-  const [x0, y0, z0] = [p[0], p[1], p[2]];
+// A sculpt that stands a guide up: a rigid turn about its root by `angle`
+// towards the root normal n (lengths kept, and the scalp's floor leaves it
+// as it is).
+function raised(p, n, angle) {
+  const k = p.length - 3;
+  const chord = [p[k] - p[0], p[k + 1] - p[1], p[k + 2] - p[2]];
+  const ax = [chord[1] * n[2] - chord[2] * n[1], chord[2] * n[0] - chord[0] * n[2], chord[0] * n[1] - chord[1] * n[0]];
+  const len = Math.hypot(...ax);
+  const [x, y, z] = ax.map((a) => a / len);
   const c = Math.cos(angle);
   const s = Math.sin(angle);
+  const out = new Float32Array(p.length);
   for (let i = 0; i < p.length; i += 3) {
-    const [x, y, z] = [p[i] - x0, p[i + 1] - y0, p[i + 2] - z0];
-    out[i] = x0 + c * x + s * z;
-    out[i + 1] = y0 + y;
-    out[i + 2] = z0 - s * x + c * z;
+    const v = [p[i] - p[0], p[i + 1] - p[1], p[i + 2] - p[2]];
+    const d = x * v[0] + y * v[1] + z * v[2];
+    const cr = [y * v[2] - z * v[1], z * v[0] - x * v[2], x * v[1] - y * v[0]];
+    // Rodrigues: v c + (a × v) s + a (a · v)(1 − c).
+    for (let a = 0; a < 3; a++) out[i + a] = p[a] + v[a] * c + cr[a] * s + [x, y, z][a] * d * (1 - c);
   }
   return out;
 }
@@ -25,7 +32,9 @@ test('the mover leaves sim guides unchanged without a sculpt and moves them with
     const l = 9;
     const rest = g.curves(l).points;
     assert.deepEqual(m.apply(l), rest, `${method}: identity`);
-    const changed = m.setSculpt(l, 0, rotateAboutRoot(m.styleRest(l, 0), 0.6));
+    const normal = g.curves(l).rootNormals.slice(3 * sel[l][0], 3 * sel[l][0] + 3);
+    const sculpt = raised(m.styleRest(l, 0), normal, 0.4);
+    const changed = m.setSculpt(l, 0, sculpt);
     assert.ok(changed.length > 0);
     const moved = m.apply(l);
     const o = g.curves(l).offsets;
@@ -37,7 +46,7 @@ test('the mover leaves sim guides unchanged without a sculpt and moves them with
     // The source sim guide of style guide 0 becomes its sculpt (mover only).
     if (method === 'mover') {
       const src = sel[l][0];
-      const want = rotateAboutRoot(m.styleRest(l, 0), 0.6);
+      const want = sculpt;
       for (let i = 0; i < want.length; i++) assert.ok(Math.abs(moved[3 * o[src] + i] - want[i]) < 1e-5);
     }
     m.resetSculpt(l);

@@ -589,13 +589,14 @@ impl WasmStyleMover {
     }
     /// Moves all sim guides of `layer`; returns their points.
     pub fn apply(&mut self, layer: usize) -> Result<Vec<f32>, JsError> {
-        let l = self.mover.layer(layer).map_err(err)?;
-        l.apply(
-            &self.offsets[layer],
-            &self.current[layer],
-            &mut self.out[layer],
-        )
-        .map_err(err)?;
+        self.mover
+            .apply(
+                layer,
+                &self.offsets[layer],
+                &self.current[layer],
+                &mut self.out[layer],
+            )
+            .map_err(err)?;
         Ok(self.out[layer].clone())
     }
     /// Back to the rest pose after a playback: the sim guides are the
@@ -609,13 +610,15 @@ impl WasmStyleMover {
             };
             cur.clear();
             cur.extend_from_slice(layer.curves.points());
+            let post = self.mover.options.mode == tuft_core::style_mover::Mode::Post;
             match self.mover.layers[li].as_mut() {
                 Some(lm) => {
-                    if self.mover.options.mode == tuft_core::style_mover::Mode::Post {
+                    if post {
                         lm.track(&self.current[li], &self.offsets[li], None)
                             .map_err(err)?;
                     }
-                    lm.apply(&self.offsets[li], &self.current[li], &mut self.out[li])
+                    self.mover
+                        .apply(li, &self.offsets[li], &self.current[li], &mut self.out[li])
                         .map_err(err)?;
                 }
                 None => self.out[li].clone_from(&self.current[li]),
@@ -627,20 +630,22 @@ impl WasmStyleMover {
     /// Moves only the given sim guides of `layer` (the rest keep their last result).
     #[wasm_bindgen(js_name = applyRows)]
     pub fn apply_rows(&mut self, layer: usize, rows: &[u32]) -> Result<(), JsError> {
-        let l = self.mover.layer(layer).map_err(err)?;
         let n = self.offsets[layer].len() - 1;
         if let Some(&r) = rows.iter().find(|&&r| r as usize >= n) {
             return Err(JsError::new(&format!(
                 "sim guide {r} does not exist (layer {layer} has {n})"
             )));
         }
-        l.apply_rows(
-            &self.offsets[layer],
-            &self.current[layer],
-            &mut self.out[layer],
-            rows,
-        )
-        .map_err(err)
+        self.mover
+            .apply_rows(
+                layer,
+                &self.offsets[layer],
+                &self.current[layer],
+                &mut self.out[layer],
+                rows,
+            )
+            .map_err(err)?;
+        Ok(())
     }
     /// The last moved points of `layer`.
     pub fn moved(&self, layer: usize) -> Result<Vec<f32>, JsError> {

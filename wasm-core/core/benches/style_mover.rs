@@ -1,9 +1,12 @@
 //! Native figures beside bench/style-mover.mjs: k-means for all layers, mover
 //! set-up, a full update (every style guide moved) and a 30-guide brush step,
-//! on the full demo at 5 % style guides.
+//! on the full demo at 5 % style guides; the scalp's floor on a full update
+//! and on a comb step from the front.
 //!   cargo bench -p tuft-core --bench style_mover
 use criterion::{criterion_group, criterion_main, Criterion};
+use glam::DVec2;
 use glam::{DMat3, DVec3};
+use tuft_core::brush::{Brush, BrushKind, ScreenView};
 use tuft_core::demo::{generate, DemoParams};
 use tuft_core::kmeans::select_style_guides;
 use tuft_core::progress::NoProgress;
@@ -56,6 +59,86 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
+    g.bench_function("full_update_all_style_guides_with_floor", |b| {
+        b.iter(|| {
+            for (l, layer) in groom.layers.iter().enumerate() {
+                let Some(lm) = mover.layers[l].as_mut() else {
+                    continue;
+                };
+                let n = lm.style_count();
+                let pts: Vec<f32> = (0..n).flat_map(|k| rotated(lm.rest(k), 0.3)).collect();
+                lm.set_sculpts(&(0..n as u32).collect::<Vec<_>>(), &pts)
+                    .expect("sculpt");
+                mover
+                    .apply(
+                        l,
+                        layer.curves.offsets(),
+                        layer.curves.points(),
+                        &mut outs[l],
+                    )
+                    .expect("apply");
+            }
+        })
+    });
+    // A comb step from the front (radius 100 px, 800 × 600), every layer,
+    // with and without the scalp as its floor (the sculpts reset between).
+    let (lo, hi) = groom.scalp.bounds();
+    let (c, r) = ((lo + hi) * 0.5, lo.distance(hi));
+    let view = ScreenView::look_at(
+        c + DVec3::new(0.0, 0.3, 1.0).normalize() * 1.6 * r,
+        c,
+        35.0,
+        (800.0, 600.0),
+        (0.01 * r, 10.0 * r),
+    );
+    let at = view
+        .project(c + DVec3::new(0.0, 0.3, 1.0).normalize() * 0.4 * r)
+        .expect("front")
+        .0;
+    let comb = |stroke: u64| Brush {
+        kind: BrushKind::Comb,
+        center: at,
+        delta: DVec2::new(8.0, 2.0),
+        radius: 100.0,
+        strength: 0.7,
+        falloff: 0.5,
+        bend: 0.3,
+        ignore_radius: false,
+        symmetry: false,
+        lie_flat: false,
+        stroke,
+    };
+    let floor = tuft_core::floor::Floor::for_groom(&groom);
+    for (name, with) in [
+        ("comb_step_front_no_floor", false),
+        ("comb_step_front_with_floor", true),
+    ] {
+        let mut stroke = 0;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                stroke += 1;
+                for l in 0..groom.layers.len() {
+                    let Some(lm) = mover.layers[l].as_mut() else {
+                        continue;
+                    };
+                    if stroke % 8 == 0 {
+                        lm.reset_sculpt();
+                    }
+                    let all: Vec<u32> = (0..lm.style_count() as u32).collect();
+                    tuft_core::brush::sculpt(
+                        &groom,
+                        l,
+                        lm,
+                        &all,
+                        &view,
+                        &comb(stroke / 8),
+                        with.then_some(&floor),
+                    )
+                    .expect("brush");
+                }
+            })
+        });
+    }
     let back = groom
         .layers
         .iter()

@@ -31,7 +31,8 @@
 //! **The scalp is a floor** ([`Floor`]): after every step
 //! each moved point lies at least [`FLOOR_CLEARANCE`] × its strand's length
 //! above the surface (on it with `lie_flat`), found by a closest-point query
-//! on the scalp's R*-tree and signed by the surface normal there; lengths
+//! on the scalp (`crate::floor`: a grid near it, its R*-tree elsewhere) and
+//! signed by the surface normal there; lengths
 //! are kept while a point is pushed out (it turns about the previous point).
 //! A point that was already below the surface (as imported) is never pushed
 //! deeper. Depths within [`FLOOR_TOLERANCE`] × the scalp's size count as on
@@ -43,8 +44,7 @@
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
 use crate::error::GroomError;
-use crate::mesh::closest::ClosestPoint;
-use crate::PolyMesh;
+use crate::floor::Depth;
 
 /// Grow/shrink: the most a step changes a length, × |strength|.
 pub const GROW_STEP: f64 = 0.04;
@@ -56,49 +56,7 @@ pub const SHRINK_MIN: f64 = 0.05;
 pub const PUFF_STEP: f64 = 0.25;
 /// Puff: the most a stroke grows a turning angle between consecutive segments (tested).
 pub const PUFF_MAX_KINK_DEG: f64 = 15.0;
-/// The floor's clearance, × the strand's length: how far above the scalp a pushed point lands.
-pub const FLOOR_CLEARANCE: f64 = 0.01;
-/// Depths within this fraction of the scalp's bounding diagonal count as on the surface.
-pub const FLOOR_TOLERANCE: f64 = 1e-5;
-
-/// The scalp as a floor for brushed hair: a closest-point index over its
-/// triangles (built once per groom).
-pub struct Floor {
-    closest: ClosestPoint,
-    /// [`FLOOR_TOLERANCE`] × the scalp's bounding diagonal.
-    pub tolerance: f64,
-}
-
-impl Floor {
-    pub fn new(scalp: &PolyMesh) -> Self {
-        let (lo, hi) = scalp.bounds();
-        Self {
-            closest: ClosestPoint::new(scalp),
-            tolerance: FLOOR_TOLERANCE * lo.distance(hi),
-        }
-    }
-
-    /// Signed depth of `p` over the scalp (negative: below), its distance to
-    /// the surface and the surface normal at the closest point.
-    pub fn probe(&self, scalp: &PolyMesh, p: DVec3) -> Option<(f64, f64, DVec3)> {
-        let s = self.closest.project(p)?;
-        let n = scalp.triangle_normal(s.triangle as usize, s.u, s.v);
-        let d = (p - s.point).dot(n);
-        // The sign from the normal; the size from the distance (exact off edges too).
-        Some((
-            if d < 0.0 { -s.distance } else { s.distance },
-            s.distance,
-            n,
-        ))
-    }
-}
-
-/// The floor a brush step keeps hair above: the index and its scalp.
-#[derive(Clone, Copy)]
-pub struct FloorView<'a> {
-    pub floor: &'a Floor,
-    pub scalp: &'a PolyMesh,
-}
+pub use crate::floor::{Floor, FLOOR_CLEARANCE, FLOOR_TOLERANCE};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BrushKind {
@@ -142,6 +100,39 @@ pub struct ScreenView {
 }
 
 impl ScreenView {
+    /// A perspective camera at `eye` looking at `target` (y up; OpenGL's
+    /// conventions, as three.js), vertical field of view `fov_deg`, a
+    /// `width` × `height` viewport, clipping at `near` and `far`.
+    pub fn look_at(
+        eye: DVec3,
+        target: DVec3,
+        fov_deg: f64,
+        (width, height): (f64, f64),
+        (near, far): (f64, f64),
+    ) -> Self {
+        let f = 1.0 / (fov_deg.to_radians() / 2.0).tan();
+        let proj = DMat4::from_cols(
+            DVec4::new(f / (width / height), 0.0, 0.0, 0.0),
+            DVec4::new(0.0, f, 0.0, 0.0),
+            DVec4::new(0.0, 0.0, (far + near) / (near - far), -1.0),
+            DVec4::new(0.0, 0.0, 2.0 * far * near / (near - far), 0.0),
+        );
+        let fw = (target - eye).normalize();
+        let side = fw.cross(DVec3::Y).normalize_or(DVec3::X);
+        let up = side.cross(fw);
+        let look = DMat4::from_cols(
+            DVec4::new(side.x, up.x, -fw.x, 0.0),
+            DVec4::new(side.y, up.y, -fw.y, 0.0),
+            DVec4::new(side.z, up.z, -fw.z, 0.0),
+            DVec4::new(-side.dot(eye), -up.dot(eye), fw.dot(eye), 1.0),
+        );
+        Self {
+            view_proj: proj * look,
+            width,
+            height,
+        }
+    }
+
     /// Pixel position and NDC depth of a world point; `None` behind the camera.
     pub fn project(&self, p: DVec3) -> Option<(DVec2, f64)> {
         let c = self.view_proj * p.extend(1.0);
@@ -253,7 +244,7 @@ pub struct BrushCurves<'a> {
     /// rest length (empty: the current length for both).
     pub stroke_start: &'a [f64],
     pub rest_length: &'a [f64],
-    pub floor: Option<FloorView<'a>>,
+    pub floor: Option<&'a Floor>,
 }
 
 impl<'a> BrushCurves<'a> {
@@ -412,31 +403,20 @@ fn step(
     }
 }
 
-/// The depth a point that was at `before` must keep, and the slack allowed:
-/// the clearance above the surface, or the surface itself for a point
-/// already closer than that, or where it was if it was below (no slack
-/// there, so repeated steps cannot sink it).
+/// The depth a point that was at `before` must keep, and the slack allowed
+/// ([`Floor::keep`]).
 fn floor_for(f: FloorMirror, before: DVec3, clearance: f64) -> Option<(f64, f64)> {
-    let (d0, _, _) = f.probe(before)?;
-    let tol = f.f.floor.tolerance;
-    let below = d0 < -tol;
-    let want = if below {
-        d0
-    } else if d0 >= clearance {
-        clearance
-    } else {
-        0.0
-    };
-    Some((want, if below { 0.0 } else { tol }))
+    let d0 = f.probe(before)?.depth;
+    Some(f.f.keep(d0, clearance))
 }
 
 /// Whether any point of `p` (moved from `before`) ends below its floor.
 fn sinks(p: &[DVec3], before: &[DVec3], f: FloorMirror, clearance: f64) -> bool {
     p.iter().zip(before).skip(1).any(|(q, b)| {
         q != b
-            && f.probe(*q).is_some_and(|(d, _, _)| {
-                d < clearance - f.f.floor.tolerance
-                    && floor_for(f, *b, clearance).is_some_and(|(want, slack)| d < want - slack)
+            && !f.above(*q, clearance - f.f.tolerance)
+            && f.probe(*q).is_some_and(|d| {
+                floor_for(f, *b, clearance).is_some_and(|(want, slack)| d.depth < want - slack)
             })
     })
 }
@@ -458,15 +438,27 @@ fn faces_camera(view: &ScreenView, inverse: &DMat4, root: DVec3, normal: DVec3) 
 /// The floor seen from a (possibly mirrored) copy of the curves.
 #[derive(Clone, Copy)]
 struct FloorMirror<'a> {
-    f: FloorView<'a>,
+    f: &'a Floor,
     mirror: bool,
 }
 
 impl FloorMirror<'_> {
-    fn probe(&self, p: DVec3) -> Option<(f64, f64, DVec3)> {
-        let q = if self.mirror { p * MIRROR } else { p };
-        let (d, dist, n) = self.f.floor.probe(self.f.scalp, q)?;
-        Some((d, dist, if self.mirror { n * MIRROR } else { n }))
+    fn at(&self, p: DVec3) -> DVec3 {
+        if self.mirror {
+            p * MIRROR
+        } else {
+            p
+        }
+    }
+    fn probe(&self, p: DVec3) -> Option<Depth> {
+        let d = self.f.probe(self.at(p))?;
+        Some(Depth {
+            depth: d.depth,
+            normal: self.at(d.normal),
+        })
+    }
+    fn above(&self, p: DVec3, height: f64) -> bool {
+        self.f.above(self.at(p), height)
     }
 }
 
@@ -507,41 +499,19 @@ fn settle(
         if moved == 0.0 {
             continue;
         }
-        // Clear of the floor where it is now (one probe, the usual case)?
-        let Some((now, _, _)) = f.probe(p[i]) else {
-            continue;
-        };
-        if now >= clearance - f.f.floor.tolerance {
+        // Clear of the floor where it is now (the grid answers most points)?
+        if f.above(p[i], clearance - f.f.tolerance) {
             continue;
         }
         let Some((want, slack)) = floor_for(f, before[i], clearance) else {
             continue;
         };
-        // Turn the segment about the previous point, as little as needed to
-        // clear the surface's tangent plane at the closest point (exact on a
-        // plane; repeated for curvature). The length never changes.
-        for _ in 0..4 {
-            let Some((depth, _, n)) = f.probe(p[i]) else {
-                break;
-            };
-            if depth >= want - slack {
-                break;
-            }
-            let u = (p[i] - p[i - 1]) / len[i - 1].max(f64::MIN_POSITIVE);
-            // The height the segment's tip must gain over the plane, per unit length.
-            let h = (u.dot(n) + (want - depth) / len[i - 1].max(f64::MIN_POSITIVE)).min(1.0);
-            let tangent = (u - n * u.dot(n))
-                .try_normalize()
-                .unwrap_or_else(|| n.any_orthonormal_vector());
-            let turned = tangent * (1.0 - h * h).max(0.0).sqrt() + n * h;
-            p[i] = p[i - 1] + turned * len[i - 1];
-        }
+        // Turn the segment about the previous point, as little as needed.
         // Where no turn clears it (a crease between shells, a surface curving
         // up faster than the segment can reach), the strand keeps its place
         // this step: neither the floor nor a length gives way.
-        if f.probe(p[i])
-            .is_some_and(|(depth, _, _)| depth < want - slack)
-        {
+        let prev = p[i - 1];
+        if !Floor::lift(|q| f.probe(q), prev, &mut p[i], len[i - 1], want, slack) {
             p.copy_from_slice(before);
             return;
         }
@@ -737,10 +707,7 @@ pub fn sculpt(
             root_normals: &normals,
             stroke_start: &start,
             rest_length: &rest,
-            floor: floor.map(|floor| FloorView {
-                floor,
-                scalp: &groom.scalp,
-            }),
+            floor,
         },
         view,
         brush,
@@ -759,4 +726,4 @@ pub fn sculpt(
 }
 
 #[cfg(test)]
-mod bounds_tests;
+pub(crate) mod bounds_tests;

@@ -12,6 +12,7 @@ pub mod brush;
 pub mod curves;
 pub mod demo;
 pub mod error;
+pub mod floor;
 pub mod groom;
 pub mod interpolation;
 pub mod io;

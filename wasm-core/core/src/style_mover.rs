@@ -125,8 +125,8 @@ pub struct LayerMover {
 pub struct StyleMover {
     pub layers: Vec<Option<LayerMover>>,
     pub options: MoverOptions,
-    /// The scalp as the brushes' floor, built on the first brush step.
-    floor: std::cell::OnceCell<crate::brush::Floor>,
+    /// The scalp as the floor of the brushes and of the mover's output.
+    floor: crate::floor::Floor,
 }
 
 impl StyleMover {
@@ -164,7 +164,7 @@ impl StyleMover {
         Ok(Self {
             layers,
             options,
-            floor: std::cell::OnceCell::new(),
+            floor: crate::floor::Floor::for_groom(groom),
         })
     }
 
@@ -265,11 +265,39 @@ impl StyleMover {
         view: &crate::brush::ScreenView,
         brush: &crate::brush::Brush,
     ) -> Result<crate::brush::SculptStep, GroomError> {
-        let floor = self
-            .floor
-            .get_or_init(|| crate::brush::Floor::new(&groom.scalp));
         let layer = slot(&mut self.layers, l)?;
-        crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(floor))
+        crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(&self.floor))
+    }
+
+    /// The scalp as a floor (brushes and the mover's output).
+    pub fn floor(&self) -> &crate::floor::Floor {
+        &self.floor
+    }
+
+    /// Moves every sim guide of layer `l` ([`LayerMover::apply`]) and keeps
+    /// the moved points above the scalp ([`crate::floor::Floor::keep_rows_above`]).
+    pub fn apply(
+        &self,
+        l: usize,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+    ) -> Result<crate::floor::FloorReport, GroomError> {
+        let rows: Vec<u32> = (0..offsets.len().saturating_sub(1) as u32).collect();
+        self.apply_rows(l, offsets, current, out, &rows)
+    }
+
+    /// [`Self::apply`] for the sim guides `rows` only.
+    pub fn apply_rows(
+        &self,
+        l: usize,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+        rows: &[u32],
+    ) -> Result<crate::floor::FloorReport, GroomError> {
+        self.layer(l)?.apply_rows(offsets, current, out, rows)?;
+        Ok(self.floor.keep_rows_above(offsets, current, out, rows))
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {

@@ -4,7 +4,7 @@
 //! comb keeps lengths, grow/shrink stay in their bounds, puff never kinks,
 //! smooth settles.
 
-use glam::{DMat4, DVec2, DVec3, DVec4};
+use glam::{DVec2, DVec3};
 
 use super::*;
 use crate::groom::Groom;
@@ -16,7 +16,7 @@ fn demo() -> Groom {
     crate::demo::small(0.05)
 }
 
-fn sintel() -> Groom {
+pub(crate) fn sintel() -> Groom {
     let read = |p: &str| {
         let path = format!(
             "{}/../../tests/fixtures/grooms/sintel/{p}",
@@ -45,29 +45,7 @@ fn view(g: &Groom, from: DVec3) -> ScreenView {
     let c = (lo + hi) * 0.5;
     let r = lo.distance(hi);
     let eye = c + from.normalize() * 1.6 * r;
-    let (near, far) = (0.01 * r, 10.0 * r);
-    let f = 1.0 / (35f64.to_radians() / 2.0).tan();
-    let proj = DMat4::from_cols(
-        DVec4::new(f / (800.0 / 600.0), 0.0, 0.0, 0.0),
-        DVec4::new(0.0, f, 0.0, 0.0),
-        DVec4::new(0.0, 0.0, (far + near) / (near - far), -1.0),
-        DVec4::new(0.0, 0.0, 2.0 * far * near / (near - far), 0.0),
-    );
-    // Right-handed look-at (OpenGL conventions, as three.js).
-    let fw = (c - eye).normalize();
-    let side = fw.cross(DVec3::Y).normalize();
-    let up = side.cross(fw);
-    let look = DMat4::from_cols(
-        DVec4::new(side.x, up.x, -fw.x, 0.0),
-        DVec4::new(side.y, up.y, -fw.y, 0.0),
-        DVec4::new(side.z, up.z, -fw.z, 0.0),
-        DVec4::new(-side.dot(eye), -up.dot(eye), fw.dot(eye), 1.0),
-    );
-    ScreenView {
-        view_proj: proj * look,
-        width: 800.0,
-        height: 600.0,
-    }
+    ScreenView::look_at(eye, c, 35.0, (800.0, 600.0), (0.01 * r, 10.0 * r))
 }
 
 fn length(p: &[DVec3]) -> f64 {
@@ -145,9 +123,11 @@ fn stroke(
 /// The floor: after random strokes of every brush from three sides, no
 /// sculpted point is below the scalp unless it already was (and then no deeper).
 fn floor_holds(g: &Groom, name: &str) {
+    let closest = crate::mesh::closest::ClosestPoint::new(&g.scalp);
     let mut m = mover(g);
-    let floor = Floor::new(&g.scalp);
-    let depth = |p: DVec3| floor.probe(&g.scalp, p).unwrap().0;
+    // The reference: the R*-tree's closest point, not the floor's grid.
+    let floor = Floor::for_groom(g);
+    let depth = |p: DVec3| exact_depth(g, &closest, p);
     let start = sculpts(&m);
     let mut rng = Rng::new(7);
     let kinds = [
@@ -393,5 +373,20 @@ fn a_second_smooth_changes_less_than_the_first() {
             change[1],
             change[0]
         );
+    }
+}
+
+/// Signed depth over the scalp from the R*-tree alone (independent of the floor's grid).
+pub(crate) fn exact_depth(
+    g: &Groom,
+    closest: &crate::mesh::closest::ClosestPoint,
+    p: DVec3,
+) -> f64 {
+    let s = closest.project(p).unwrap();
+    let n = g.scalp.triangle_normal(s.triangle as usize, s.u, s.v);
+    if (p - s.point).dot(n) < 0.0 {
+        -s.distance
+    } else {
+        s.distance
     }
 }

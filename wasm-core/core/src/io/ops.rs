@@ -161,10 +161,12 @@ pub fn move_groom(
             "moving sim guides",
             0.6 + 0.4 * di as f32 / original.layers.len() as f32,
         );
-        let Ok(lm) = mover.layer(li) else { continue };
+        if mover.layer(li).is_err() {
+            continue;
+        }
         let current = l.curves.points();
         let mut moved = current.to_vec();
-        lm.apply(l.curves.offsets(), current, &mut moved)?;
+        mover.apply(li, l.curves.offsets(), current, &mut moved)?;
         report.moved += (0..l.curves.len())
             .filter(|&c| {
                 let (a, b) = (

@@ -1,0 +1,507 @@
+//! The scalp as a hard floor for hair: where a point is over the surface
+//! (signed by the surface normal at its closest point), cheaply enough to ask
+//! for every moved point of a brush step or a mover update.
+//!
+//! The exact answer is a closest-point query ([`ClosestPoint`], an R*-tree
+//! over the scalp's triangles). Most hair points are far from the scalp, and
+//! the rest close to a few of its triangles, so [`Floor`] puts a grid over
+//! the scalp's surroundings with cell size `h`:
+//!
+//! - a **near** cell lists every triangle within `2h` of its centre, so a
+//!   point in it whose nearest listed triangle is within `h` has found its
+//!   exact closest point (any triangle within `h` of a point in the cell is
+//!   within `h + 0.87h` of the centre, hence listed);
+//! - a **far** cell has no triangle within `2h` of its centre, so every point
+//!   in it is more than `h` from the surface and on the same side as the
+//!   centre (the segment between them, shorter than `0.87h`, cannot cross
+//!   it); the centre's side is asked once, the first time a point lands in
+//!   the cell.
+//!
+//! Everything else (a point in a near cell farther than `h` from every
+//! listed triangle, a point outside the grid) takes the exact query.
+//! [`Floor::probe`] is always exact; [`Floor::above`] answers "at least this
+//! high?" from the grid where it can. Far from the surface a point's side is
+//! the side it is on physically (the centre's), which is the closest
+//! normal's side except on the medial surface between two sheets that face
+//! each other (an ear and the head behind it), where the physical side is the
+//! one that matters for hair.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::atomic::{AtomicI8, Ordering};
+
+use glam::DVec3;
+
+use crate::mesh::closest::{closest_on_triangle, ClosestPoint};
+use crate::PolyMesh;
+
+/// The floor's clearance, × the strand's length: how far above the scalp a
+/// pushed point lands (brushes and the mover).
+pub const FLOOR_CLEARANCE: f64 = 0.01;
+/// Depths within this fraction of the scalp's bounding diagonal count as on
+/// the surface: the floor's tolerance.
+pub const FLOOR_TOLERANCE: f64 = 1e-5;
+/// The most grid cells a floor keeps (one byte each, plus the near cells'
+/// triangle lists).
+const MAX_CELLS: f64 = 4_194_304.0;
+
+/// The scalp as a floor: its triangles, a closest-point index and the grid.
+pub struct Floor {
+    scalp: PolyMesh,
+    closest: ClosestPoint,
+    grid: Grid,
+    /// [`FLOOR_TOLERANCE`] × the scalp's bounding diagonal.
+    pub tolerance: f64,
+}
+
+/// Where a point is over the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Depth {
+    /// Signed distance to the surface (negative: below).
+    pub depth: f64,
+    /// The surface normal at the closest point.
+    pub normal: DVec3,
+}
+
+impl Floor {
+    /// A floor for hair within `reach` of the scalp (points farther out are
+    /// answered exactly, only more slowly).
+    pub fn new(scalp: &PolyMesh, reach: f64) -> Self {
+        let (lo, hi) = scalp.bounds();
+        let diag = lo.distance(hi);
+        let reach = if reach.is_finite() && reach > 0.0 {
+            reach
+        } else {
+            0.1 * diag
+        };
+        Self {
+            closest: ClosestPoint::new(scalp),
+            grid: Grid::new(scalp, lo - DVec3::splat(reach), hi + DVec3::splat(reach)),
+            tolerance: FLOOR_TOLERANCE * diag,
+            scalp: scalp.clone(),
+        }
+    }
+
+    /// A floor for `groom`'s hair: reaching one and a half times its longest
+    /// curve out from the scalp.
+    pub fn for_groom(groom: &crate::Groom) -> Self {
+        let longest = groom
+            .layers
+            .iter()
+            .flat_map(|l| (0..l.curves.len()).map(|c| l.curves.length(c)))
+            .fold(0.0, f64::max);
+        Self::new(&groom.scalp, 1.5 * longest)
+    }
+
+    /// The scalp the floor was built from.
+    pub fn scalp(&self) -> &PolyMesh {
+        &self.scalp
+    }
+
+    /// The exact signed depth of `p` and the normal at its closest point.
+    pub fn probe(&self, p: DVec3) -> Option<Depth> {
+        if let Some(Near::Exact { tri, u, v, dist, q }) = self.grid.near(p) {
+            return Some(self.signed(p, q, dist, tri, u, v));
+        }
+        let s = self.closest.project(p)?;
+        Some(self.signed(p, s.point, s.distance, s.triangle, s.u, s.v))
+    }
+
+    /// Whether `p` is at least `height` above the surface (signed: a negative
+    /// height asks "no deeper than"). Exact where the grid cannot tell.
+    pub fn above(&self, p: DVec3, height: f64) -> bool {
+        match self.bound(p) {
+            Bound::Exact(d) => d.depth >= height,
+            Bound::Beyond { above, at_least } if height.abs() < at_least => above,
+            Bound::Unknown => self.probe(p).is_none_or(|d| d.depth >= height),
+            Bound::Beyond { .. } => self.probe(p).is_none_or(|d| d.depth >= height),
+        }
+    }
+
+    /// What the grid tells of `p` without the exact query where it can.
+    pub fn bound(&self, p: DVec3) -> Bound {
+        match self.grid.near(p) {
+            Some(Near::Exact { tri, u, v, dist, q }) => {
+                Bound::Exact(self.signed(p, q, dist, tri, u, v))
+            }
+            Some(Near::Far {
+                centre,
+                side,
+                at_least,
+            }) => {
+                let s = match side.load(Ordering::Relaxed) {
+                    0 => {
+                        let s = match self.probe(centre) {
+                            Some(d) if d.depth < 0.0 => -1,
+                            _ => 1,
+                        };
+                        side.store(s, Ordering::Relaxed);
+                        s
+                    }
+                    s => s,
+                };
+                Bound::Beyond {
+                    above: s > 0,
+                    at_least,
+                }
+            }
+            None => Bound::Unknown,
+        }
+    }
+
+    fn signed(&self, p: DVec3, q: DVec3, dist: f64, tri: u32, u: f64, v: f64) -> Depth {
+        let n = self.scalp.triangle_normal(tri as usize, u, v);
+        // The sign from the normal; the size from the distance (exact off edges too).
+        Depth {
+            depth: if (p - q).dot(n) < 0.0 { -dist } else { dist },
+            normal: n,
+        }
+    }
+
+    /// Turns the segment from `prev` to `p` about `prev`, as little as
+    /// needed, until `p` is at least `want - slack` above the surface (exact
+    /// on a plane; a few tries for curvature). The length never changes.
+    /// `probe` gives the depth (a mirrored view may wrap [`Self::probe`]).
+    /// Returns whether it cleared.
+    pub fn lift(
+        probe: impl Fn(DVec3) -> Option<Depth>,
+        prev: DVec3,
+        p: &mut DVec3,
+        len: f64,
+        want: f64,
+        slack: f64,
+    ) -> bool {
+        let len = len.max(f64::MIN_POSITIVE);
+        for _ in 0..4 {
+            let Some(Depth { depth, normal: n }) = probe(*p) else {
+                return true;
+            };
+            if depth >= want - slack {
+                return true;
+            }
+            let u = (*p - prev) / len;
+            // The height the segment's tip must gain over the plane, per unit length.
+            let h = (u.dot(n) + (want - depth) / len).min(1.0);
+            let tangent = (u - n * u.dot(n))
+                .try_normalize()
+                .unwrap_or_else(|| n.any_orthonormal_vector());
+            *p = prev + (tangent * (1.0 - h * h).max(0.0).sqrt() + n * h) * len;
+        }
+        probe(*p).is_none_or(|d| d.depth >= want - slack)
+    }
+
+    /// The depth a point that was at `before` (depth `d0`) must keep, and the
+    /// slack allowed: `clearance` above the surface, or the surface itself
+    /// for a point already closer than that, or where it was if it was below
+    /// (no slack there, so repeated steps cannot sink it).
+    pub fn keep(&self, d0: f64, clearance: f64) -> (f64, f64) {
+        let below = d0 < -self.tolerance;
+        let want = if below {
+            d0
+        } else if d0 >= clearance {
+            clearance
+        } else {
+            0.0
+        };
+        (want, if below { 0.0 } else { self.tolerance })
+    }
+}
+
+/// What the floor knows of a point cheaply.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bound {
+    /// Its exact depth.
+    Exact(Depth),
+    /// Farther than `at_least` from the surface, on the side given.
+    Beyond { above: bool, at_least: f64 },
+    /// Only the exact query can tell.
+    Unknown,
+}
+
+/// What the grid knows about a point.
+enum Near<'a> {
+    /// The exact closest point (within `h`).
+    Exact {
+        tri: u32,
+        u: f64,
+        v: f64,
+        dist: f64,
+        q: DVec3,
+    },
+    /// More than `at_least` (> 0.87h) from the surface, on the side of
+    /// `centre` (cached in `side`: 0 not yet asked).
+    Far {
+        centre: DVec3,
+        side: &'a AtomicI8,
+        at_least: f64,
+    },
+}
+
+/// A hasher for cell indices (already well spread; std's SipHash is slow here).
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.0 = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 16;
+    }
+}
+
+struct Grid {
+    lo: DVec3,
+    h: f64,
+    dims: [usize; 3],
+    /// Per cell: the centre's side, 0 not yet asked, 1 above, -1 below.
+    side: Vec<AtomicI8>,
+    /// Near cells: their range in `tris`.
+    near: HashMap<u32, (u32, u32), BuildHasherDefault<CellHasher>>,
+    tris: Vec<u32>,
+    /// Beside `tris`: each triangle's distance from the cell's centre (a lower bound).
+    dist: Vec<f32>,
+    /// Triangle corners, by fan-triangle index.
+    corners: Vec<[DVec3; 3]>,
+}
+
+impl Grid {
+    fn new(scalp: &PolyMesh, lo: DVec3, hi: DVec3) -> Self {
+        let ext = (hi - lo).max(DVec3::splat(1e-12));
+        let h = (ext.x * ext.y * ext.z / MAX_CELLS)
+            .cbrt()
+            .max(ext.max_element() / 4096.0);
+        let dims = [
+            ((ext.x / h).ceil() as usize).max(1),
+            ((ext.y / h).ceil() as usize).max(1),
+            ((ext.z / h).ceil() as usize).max(1),
+        ];
+        let corners: Vec<[DVec3; 3]> = scalp
+            .triangles()
+            .iter()
+            .map(|&[a, b, c]| [scalp.position(a), scalp.position(b), scalp.position(c)])
+            .collect();
+        // Every (cell, triangle) pair with the triangle within 2h of the
+        // cell's centre, with that distance (rounded down, so a bound).
+        let reach = 2.0 * h;
+        let mut pairs: Vec<(u32, f32, u32)> = Vec::new();
+        let cell_of = |x: f64, d: usize| ((x / h).floor().max(0.0) as usize).min(d - 1);
+        for (t, &[a, b, c]) in corners.iter().enumerate() {
+            let tlo = a.min(b).min(c) - DVec3::splat(reach) - lo;
+            let thi = a.max(b).max(c) + DVec3::splat(reach) - lo;
+            if thi.min_element() < 0.0 || (tlo - ext).max_element() > 0.0 {
+                continue;
+            }
+            let (x0, x1) = (cell_of(tlo.x, dims[0]), cell_of(thi.x, dims[0]));
+            let (y0, y1) = (cell_of(tlo.y, dims[1]), cell_of(thi.y, dims[1]));
+            let (z0, z1) = (cell_of(tlo.z, dims[2]), cell_of(thi.z, dims[2]));
+            for z in z0..=z1 {
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        let centre = lo + (DVec3::new(x as f64, y as f64, z as f64) + 0.5) * h;
+                        let (q, _, _) = closest_on_triangle(centre, a, b, c);
+                        let d = q.distance(centre);
+                        if d <= reach {
+                            let cell = (x + dims[0] * (y + dims[1] * z)) as u32;
+                            let down = (d * (1.0 - 1e-6)) as f32;
+                            pairs.push((cell, down, t as u32));
+                        }
+                    }
+                }
+            }
+        }
+        pairs.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut near = HashMap::default();
+        let (mut tris, mut dist) = (
+            Vec::with_capacity(pairs.len()),
+            Vec::with_capacity(pairs.len()),
+        );
+        let mut i = 0;
+        while i < pairs.len() {
+            let cell = pairs[i].0;
+            let start = tris.len() as u32;
+            while i < pairs.len() && pairs[i].0 == cell {
+                tris.push(pairs[i].2);
+                dist.push(pairs[i].1);
+                i += 1;
+            }
+            near.insert(cell, (start, tris.len() as u32));
+        }
+        let cells = dims[0] * dims[1] * dims[2];
+        Self {
+            lo,
+            h,
+            dims,
+            side: (0..cells).map(|_| AtomicI8::new(0)).collect(),
+            near,
+            tris,
+            dist,
+            corners,
+        }
+    }
+
+    fn centre(&self, x: usize, y: usize, z: usize) -> DVec3 {
+        self.lo + (DVec3::new(x as f64, y as f64, z as f64) + 0.5) * self.h
+    }
+
+    /// What the grid knows about `p`; `None` outside it or where it cannot tell.
+    fn near(&self, p: DVec3) -> Option<Near<'_>> {
+        let g = (p - self.lo) / self.h;
+        if g.is_nan() || g.min_element() < 0.0 {
+            return None;
+        }
+        let (x, y, z) = (g.x as usize, g.y as usize, g.z as usize);
+        if x >= self.dims[0] || y >= self.dims[1] || z >= self.dims[2] {
+            return None;
+        }
+        let cell = x + self.dims[0] * (y + self.dims[1] * z);
+        let centre = self.centre(x, y, z);
+        let pc = p.distance(centre);
+        // Every unlisted triangle is farther than this from `p`.
+        let unlisted = 2.0 * self.h - pc;
+        let far = |at_least: f64| Near::Far {
+            centre,
+            side: &self.side[cell],
+            at_least,
+        };
+        let Some(&(s, e)) = self.near.get(&(cell as u32)) else {
+            return Some(far(unlisted));
+        };
+        // Listed nearest to the centre first: a triangle `d` from the centre
+        // is at least `d − |p − c|` from `p`, so the search stops early.
+        let mut best = f64::INFINITY;
+        let mut hit: Option<(u32, DVec3, f64, f64)> = None;
+        for i in s as usize..e as usize {
+            if self.dist[i] as f64 - pc > best {
+                break;
+            }
+            let t = self.tris[i];
+            let [a, b, c] = self.corners[t as usize];
+            let (q, u, v) = closest_on_triangle(p, a, b, c);
+            let d = q.distance(p);
+            if d < best {
+                best = d;
+                hit = Some((t, q, u, v));
+            }
+        }
+        let (tri, q, u, v) = hit?;
+        if best <= unlisted {
+            return Some(Near::Exact {
+                tri,
+                u,
+                v,
+                dist: best,
+                q,
+            });
+        }
+        // Farther than `unlisted` (> 1.13h) from every triangle: the ball
+        // that clear about `p` holds the centre, whose side `p` is on.
+        Some(far(unlisted))
+    }
+}
+
+/// What the floor did to a mover's output.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FloorReport {
+    /// Rows with a point lifted back above the surface.
+    pub lifted: usize,
+    /// Rows no turn could clear (a crease): left as they were before the move.
+    pub kept: usize,
+}
+
+impl Floor {
+    /// Keeps the moved sim guides `rows` (xyz in the layout `offsets`) above
+    /// the surface: every point of `out` that moved from `current` ends at
+    /// least [`FLOOR_CLEARANCE`] × its strand's length above the scalp, or no
+    /// deeper than it was in `current` if it was already below. A point that
+    /// would end below turns about the previous point (its segment keeps its
+    /// length) and the rest of the strand follows rigidly; a strand that no
+    /// turn clears keeps its `current` shape.
+    pub fn keep_rows_above(
+        &self,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+        rows: &[u32],
+    ) -> FloorReport {
+        let at = |b: &[f32], k: usize| {
+            DVec3::new(b[3 * k] as f64, b[3 * k + 1] as f64, b[3 * k + 2] as f64)
+        };
+        let mut report = FloorReport::default();
+        for &r in rows {
+            let r = r as usize;
+            let (Some(&s), Some(&e)) = (offsets.get(r), offsets.get(r + 1)) else {
+                continue;
+            };
+            let (s, e) = (s as usize, e as usize);
+            if e <= s + 1 || 3 * e > current.len().min(out.len()) {
+                continue;
+            }
+            let strand: f64 = (s + 1..e)
+                .map(|k| at(current, k).distance(at(current, k - 1)))
+                .sum();
+            let clearance = FLOOR_CLEARANCE * strand;
+            let mut shift = DVec3::ZERO;
+            let mut prev = at(out, s);
+            let mut lifted = false;
+            let mut cleared = true;
+            // How far the previous point is known to be above the surface
+            // (a lower bound; 0 unknown): a point closer to it than that
+            // less the clearance is above too, with no query.
+            let mut free = 0.0f64;
+            let need = clearance - self.tolerance;
+            for k in s + 1..e {
+                let moved = at(out, k);
+                let mut q = moved + shift;
+                let before = at(current, k);
+                let step = q.distance(prev);
+                if free - step >= need {
+                    free -= step;
+                } else if q == before {
+                    free = 0.0;
+                } else {
+                    free = match self.bound(q) {
+                        Bound::Exact(d) if d.depth >= need => d.depth,
+                        Bound::Beyond {
+                            above: true,
+                            at_least,
+                        } if at_least >= need => at_least,
+                        _ => 0.0,
+                    };
+                    if free == 0.0 && !self.above(q, need) {
+                        let want = self.probe(before).map(|d| self.keep(d.depth, clearance));
+                        if let Some((want, slack)) = want {
+                            if self.probe(q).is_some_and(|d| d.depth < want - slack) {
+                                if !Self::lift(|x| self.probe(x), prev, &mut q, step, want, slack) {
+                                    cleared = false;
+                                    break;
+                                }
+                                lifted = true;
+                                shift = q - moved;
+                            }
+                        }
+                    }
+                }
+                if q != moved {
+                    out[3 * k..3 * k + 3].copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                }
+                prev = q;
+            }
+            if !cleared {
+                out[3 * s..3 * e].copy_from_slice(&current[3 * s..3 * e]);
+                report.kept += 1;
+            } else if lifted {
+                report.lifted += 1;
+            }
+        }
+        report
+    }
+}
+
+#[cfg(test)]
+mod tests;
