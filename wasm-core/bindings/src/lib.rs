@@ -465,6 +465,16 @@ impl WasmRenderHairs {
     pub fn count(&self) -> usize {
         self.inner.len()
     }
+    /// The most a render hair turns a guide's shape towards its own root normal (degrees).
+    #[wasm_bindgen(getter, js_name = maxTurnDeg)]
+    pub fn max_turn_deg(&self) -> f64 {
+        tuft_core::kernel_interpolation::MAX_TURN_DEG
+    }
+    /// Scattered roots with no guide facing their way (not drawn).
+    #[wasm_bindgen(getter)]
+    pub fn dropped(&self) -> usize {
+        self.inner.dropped
+    }
     #[wasm_bindgen(getter, js_name = bytesPerHair)]
     pub fn bytes_per_hair(&self) -> usize {
         render_hairs::BYTES_PER_HAIR

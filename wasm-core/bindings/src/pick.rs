@@ -44,6 +44,7 @@ impl WasmGroom {
             uv,
             guides,
             weights,
+            dropped: 0,
         };
         Ok(WasmPickScene {
             inner: PickScene::new(&self.inner, &hairs).map_err(err)?,

@@ -9,7 +9,7 @@
 //!
 //! The blended curve is `p_i = x + Σ_k w_k Q(n_k → n_x) (G_{k,i} − G_{k,0})`:
 //! root-relative guide offsets, rotated by the minimal rotation between the
-//! guide's and the hair's surface normals.
+//! guide's and the hair's surface normals (by at most [`MAX_TURN_DEG`]).
 
 use glam::DVec3;
 use rstar::primitives::GeomWithData;
@@ -99,21 +99,46 @@ impl GuideIndex {
     /// Binds `x` using the guides listed in `candidates` (see [`Self::candidates`]),
     /// which must be in ascending order.
     pub fn bind_with(&self, x: DVec3, candidates: &[u32]) -> KernelBinding {
+        self.bind_accepting(x, candidates, |_| 1.0)
+            .unwrap_or(KernelBinding {
+                guides: [0; K],
+                weights: [0.0; K],
+            })
+    }
+
+    /// [`Self::bind_with`] among the candidates `accept` gives a weight
+    /// factor in `(0, 1]` (0 rejects a guide; the kernel weights are scaled
+    /// by the factor, then normalised); `None` when it rejects them all.
+    pub fn bind_accepting(
+        &self,
+        x: DVec3,
+        candidates: &[u32],
+        accept: impl Fn(u32) -> f64,
+    ) -> Option<KernelBinding> {
         // The K+1 nearest. Candidates come in ascending index order and only a
         // strictly smaller distance displaces, so ties go to the smaller index.
-        let mut best = [(f64::INFINITY, u32::MAX); K + 1];
+        let mut best = [(f64::INFINITY, u32::MAX, 0.0); K + 1];
+        let mut n = 0;
         for &g in candidates {
             let d2 = self.roots[g as usize].distance_squared(x);
             if d2 < best[K].0 {
+                let a = accept(g);
+                if a.is_nan() || a <= 0.0 {
+                    continue;
+                }
+                n += 1;
                 let mut j = K;
                 while j > 0 && d2 < best[j - 1].0 {
                     best[j] = best[j - 1];
                     j -= 1;
                 }
-                best[j] = (d2, g);
+                best[j] = (d2, g, a.min(1.0));
             }
         }
-        let n = candidates.len().min(K + 1);
+        if n == 0 {
+            return None;
+        }
+        let n = n.min(K + 1);
         let mut guides = [0u32; K];
         let mut weights = [0.0f64; K];
         let used = n.min(K);
@@ -127,7 +152,7 @@ impl GuideIndex {
             let dmax = best[K].0.sqrt();
             for k in 0..K {
                 weights[k] = if dmax > 0.0 {
-                    wendland_c2(best[k].0.sqrt() / dmax)
+                    wendland_c2(best[k].0.sqrt() / dmax) * best[k].2
                 } else {
                     0.0
                 };
@@ -136,14 +161,14 @@ impl GuideIndex {
         if weights.iter().sum::<f64>() <= 0.0 {
             // Few guides, or every neighbour equidistant: inverse distance.
             for k in 0..used {
-                weights[k] = 1.0 / best[k].0.sqrt().max(1e-6);
+                weights[k] = best[k].2 / best[k].0.sqrt().max(1e-6);
             }
         }
         let s: f64 = weights.iter().sum();
         for w in &mut weights {
             *w /= s;
         }
-        KernelBinding { guides, weights }
+        Some(KernelBinding { guides, weights })
     }
 
     /// Binds one point by a direct query (no shared candidate set).
@@ -172,8 +197,34 @@ pub fn rotate_min_arc(a: DVec3, b: DVec3, x: DVec3) -> DVec3 {
     x * c + v.cross(x) + v * (v.dot(x) / (1.0 + c))
 }
 
+/// The most a render hair turns a guide's shape (towards its own root
+/// normal): beyond it the surface folds between them (a lid's rim, an ear),
+/// and a full turn would swing the hair out of its guides' reach. A hair
+/// point is then within `reach + 2 sin(MAX_TURN_DEG / 2) × length` of the
+/// same blend of its guides' own points.
+pub const MAX_TURN_DEG: f64 = 30.0;
+
+/// [`rotate_min_arc`] from `a` towards `b`, by at most [`MAX_TURN_DEG`]
+/// (the viewport's shader does the same).
+#[inline]
+pub fn rotate_capped(a: DVec3, b: DVec3, x: DVec3) -> DVec3 {
+    let (cap_cos, cap_sin) = (
+        MAX_TURN_DEG.to_radians().cos(),
+        MAX_TURN_DEG.to_radians().sin(),
+    );
+    let c = a.dot(b);
+    if c >= cap_cos {
+        return rotate_min_arc(a, b, x);
+    }
+    let u = (b - a * c)
+        .try_normalize()
+        .unwrap_or_else(|| a.any_orthonormal_vector());
+    rotate_min_arc(a, a * cap_cos + u * cap_sin, x)
+}
+
 /// Reference (CPU) evaluation of the blend for one point `i` of a hair with
-/// root `x` and normal `n`: `x + Σ_k w_k Q(n_k → n)(G_{k,i} − G_{k,0})`.
+/// root `x` and normal `n`: `x + Σ_k w_k Q(n_k → n)(G_{k,i} − G_{k,0})`
+/// (`Q` turning by at most [`MAX_TURN_DEG`], [`rotate_capped`]).
 /// `guide_offset(k, i)` returns guide `k`'s root-relative point `i` and
 /// `guide_normal(k)` its root normal.
 pub fn blend_point(
@@ -188,7 +239,7 @@ pub fn blend_point(
         let w = binding.weights[k];
         if w != 0.0 {
             let g = binding.guides[k];
-            p += w * rotate_min_arc(guide_normal(g), n, guide_offset(g));
+            p += w * rotate_capped(guide_normal(g), n, guide_offset(g));
         }
     }
     p
@@ -314,8 +365,13 @@ mod tests {
         assert!((p - (roots[7] + off)).length() < 1e-12);
         // ... and follow the hair's normal: a guide offset along its normal
         // lands along the hair's normal.
-        let n = DVec3::new(1.0, 0.0, 1.0).normalize();
+        let n = DVec3::new(20f64.to_radians().sin(), 0.0, 20f64.to_radians().cos());
         let p = blend_point(DVec3::ZERO, n, &b, |_| DVec3::Z * 0.5, |_| DVec3::Z);
         assert!((p - n * 0.5).length() < 1e-12);
+        // Beyond the cap the turn stops at it (a fold between them).
+        let n = DVec3::new(1.0, 0.0, 0.2).normalize();
+        let p = blend_point(DVec3::ZERO, n, &b, |_| DVec3::Z * 0.5, |_| DVec3::Z);
+        let cap = MAX_TURN_DEG.to_radians();
+        assert!((p - DVec3::new(cap.sin(), 0.0, cap.cos()) * 0.5).length() < 1e-12);
     }
 }

@@ -330,6 +330,33 @@ fn min_arc_matrix(a: Vec3, b: Vec3) -> Mat3 {
     )
 }
 
+/// cos and sin of the most a hair turns a guide's shape
+/// ([`crate::kernel_interpolation::MAX_TURN_DEG`]).
+fn turn_cap() -> (f32, f32) {
+    let c = crate::kernel_interpolation::MAX_TURN_DEG.to_radians();
+    (c.cos() as f32, c.sin() as f32)
+}
+
+/// The shader's `rotCapped` as a matrix: the minimal rotation from `a`
+/// towards `b`, by at most the cap.
+#[inline]
+fn capped_matrix(a: Vec3, b: Vec3) -> Mat3 {
+    let (cc, cs) = turn_cap();
+    let c = a.dot(b);
+    if c >= cc {
+        return min_arc_matrix(a, b);
+    }
+    let u = b - a * c;
+    let l = u.length();
+    let u = if l > 1e-6 {
+        u / l
+    } else {
+        a.cross(if a.x.abs() > 0.9 { Vec3::Y } else { Vec3::X })
+            .normalize()
+    };
+    min_arc_matrix(a, a * cc + u * cs)
+}
+
 /// The scalp as drawn, for occlusion.
 #[derive(Clone, Debug, Default)]
 struct Scalp {
@@ -1448,7 +1475,9 @@ impl Hairs {
                     .map(|v| ng.dot(*v))
                     .fold(1.0f32, f32::min)
                     .min(ng.dot(mid));
-                self.cluster_rot[e] = if cmin > 0.05 && mid != Vec3::ZERO {
+                // Within the cap for every hair normal of the triangle: the
+                // plain minimal rotation, bounded as below.
+                self.cluster_rot[e] = if cmin > turn_cap().0.max(0.05) && mid != Vec3::ZERO {
                     // Q(a→b) = I + [v]× + [v]×²/(1+c), v = a×b, c = a·b; over
                     // b with a·b ≥ cmin it moves by at most
                     // (1 + 2s/(1+cmin) + s²/(1+cmin)²)·|b − b'|, s = sin θmax.
@@ -1458,9 +1487,14 @@ impl Hairs {
                     let abs = Mat3::from_cols(r.x_axis.abs(), r.y_axis.abs(), r.z_axis.abs());
                     (r, abs, k * delta * 1.01 + 1e-4)
                 } else {
-                    // Normals a right angle apart or more: no rotation in the
-                    // box, and |Qd − d| ≤ 2|d| for any rotation.
-                    (Mat3::IDENTITY, Mat3::IDENTITY, 2.0)
+                    // Normals beyond the cap apart: no rotation in the box,
+                    // and |Qd − d| ≤ 2 sin(cap / 2)|d| for the capped turn.
+                    let half = (crate::kernel_interpolation::MAX_TURN_DEG / 2.0).to_radians();
+                    (
+                        Mat3::IDENTITY,
+                        Mat3::IDENTITY,
+                        2.0 * half.sin() as f32 * 1.01 + 1e-4,
+                    )
                 };
             }
         }
@@ -1562,8 +1596,8 @@ impl Hairs {
             .normalize();
         let sim = &layer.sim;
         // Per guide: weight, first point, point count, and the minimal
-        // rotation of its root normal onto the hair's (the shader's
-        // `rotMinArc`, as a matrix), made once per hair.
+        // rotation of its root normal towards the hair's (the shader's
+        // `rotCapped`, as a matrix), made once per hair.
         let mut gs: [(f32, usize, usize, Mat3); K] = [(0.0, 0, 0, Mat3::IDENTITY); K];
         let mut used = 0;
         for k in 0..K {
@@ -1574,7 +1608,7 @@ impl Hairs {
             let g = self.guides[h][k] as usize;
             let a = sim.offsets[g] as usize;
             let len = sim.offsets[g + 1] as usize - a;
-            gs[used] = (w, a, len, min_arc_matrix(layer.root_normals[g], n));
+            gs[used] = (w, a, len, capped_matrix(layer.root_normals[g], n));
             used += 1;
         }
         for j in j0..=j1 {

@@ -19,7 +19,7 @@
 use crate::curves::CurveSet;
 use crate::error::GroomError;
 use crate::groom::Groom;
-use crate::kernel_interpolation::{quantize_weights, rotate_min_arc, GuideIndex, K};
+use crate::kernel_interpolation::{quantize_weights, rotate_capped, GuideIndex, K};
 use crate::progress::{Progress, SubProgress};
 use crate::scatter::scatter_in_triangle_order;
 use glam::DVec3;
@@ -36,6 +36,8 @@ pub struct RenderHairs {
     pub uv: Vec<u16>,
     pub guides: Vec<u16>,
     pub weights: Vec<u16>,
+    /// Scattered roots with no guide facing their way (not drawn).
+    pub dropped: usize,
 }
 
 impl RenderHairs {
@@ -133,9 +135,11 @@ pub fn build(
         uv: Vec::with_capacity(2 * total),
         guides: Vec::with_capacity(K * total),
         weights: Vec::with_capacity(K * total),
+        dropped: 0,
     };
     out.layer_start.push(0);
     let mut cand: Vec<u32> = Vec::new();
+    let mut dropped = 0usize;
     let mut records: Vec<Packed> = Vec::new();
     let mut spare: Vec<Packed> = Vec::new();
     for (li, layer_roots) in roots.iter().enumerate() {
@@ -157,6 +161,15 @@ pub fn build(
                     .map(|c| layer.curves.root(c))
                     .collect(),
             );
+            let normals = guide_root_normals(groom, li)?;
+            let normal = |g: u32| {
+                let k = 3 * g as usize;
+                DVec3::new(
+                    normals[k] as f64,
+                    normals[k + 1] as f64,
+                    normals[k + 2] as f64,
+                )
+            };
             records.clear();
             records.reserve(layer_roots.len());
             // Roots arrive in triangle order: one candidate query per triangle.
@@ -176,7 +189,14 @@ pub fn build(
                 }
                 let (u, v) = (r.u as f64, r.v as f64);
                 let x: DVec3 = mesh.triangle_point(t, u, v);
-                let b = index.bind_with(x, &cand);
+                let n = mesh.triangle_normal(t, u, v);
+                // Guides across a fold (an ear and the head behind it) are
+                // rejected: a hair takes the shape only of guides whose
+                // roots face its way.
+                let Some(b) = index.bind_accepting(x, &cand, |g| facing(normal(g).dot(n))) else {
+                    dropped += 1;
+                    continue;
+                };
                 records.push(Packed {
                     key: r.key,
                     triangle: r.triangle,
@@ -197,7 +217,26 @@ pub fn build(
         out.layer_start.push(out.triangle.len() as u32);
     }
     progress.report("binding render hairs", 1.0);
+    out.dropped = dropped;
     Ok(out)
+}
+
+/// A render hair takes a guide's shape fully when their root normals are
+/// within this angle …
+pub const FACING_FULL_DEG: f64 = 30.0;
+/// … less and less up to this one, and not at all beyond (the guide is
+/// across a fold: an ear's back, a lip, the far side of a thin shell).
+pub const FACING_NONE_DEG: f64 = 60.0;
+
+/// The weight factor of a guide whose root normal makes `cos` with the hair's.
+#[inline]
+pub fn facing(cos: f64) -> f64 {
+    let (c0, c1) = (
+        FACING_NONE_DEG.to_radians().cos(),
+        FACING_FULL_DEG.to_radians().cos(),
+    );
+    let t = ((cos - c0) / (c1 - c0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// Per-guide root normals (interpolated vertex normals at the root binding),
@@ -314,7 +353,7 @@ pub fn expand_hairs(
                     .curves
                     .point(g, i0)
                     .lerp(layer.curves.point(g, i1), fi - i0 as f64);
-                q += w * rotate_min_arc(normal(g as u32), n, a - layer.curves.root(g));
+                q += w * rotate_capped(normal(g as u32), n, a - layer.curves.root(g));
             }
             pts.extend([q.x as f32, q.y as f32, q.z as f32]);
         }
@@ -335,8 +374,10 @@ mod tests {
         assert_eq!(BYTES_PER_HAIR, 24);
         assert_eq!(rh.instance_bytes(), rh.len() * BYTES_PER_HAIR);
         assert_eq!(*rh.layer_start.last().unwrap() as usize, rh.len());
+        let (mut checked, mut differ) = (0, 0);
         for li in 0..g.layers.len() {
             let layer = &g.layers[li];
+            let normals = guide_root_normals(&g, li).unwrap();
             let index = GuideIndex::new(
                 (0..layer.curves.len())
                     .map(|c| layer.curves.root(c))
@@ -348,19 +389,43 @@ mod tests {
                 assert_eq!(w, 65535);
                 let t = rh.triangle[h] as usize;
                 // The shared per-triangle candidate set gives the same guides
-                // as a direct query at the same (unquantised) point.
+                // as a direct query at the same (unquantised) point, with the
+                // same rule for guides across a fold.
                 let (u, v) = rh.uv_f64(h);
                 let x = g.scalp.triangle_point(t, u, v);
-                let direct = index.bind(x);
+                let n = g.scalp.triangle_normal(t, u, v);
+                // Every guide of the layer, so the rule alone decides.
+                let all: Vec<u32> = (0..layer.curves.len() as u32).collect();
+                let Some(direct) = index.bind_accepting(x, &all, |c| {
+                    let k = 3 * c as usize;
+                    let ng = DVec3::new(
+                        normals[k] as f64,
+                        normals[k + 1] as f64,
+                        normals[k + 2] as f64,
+                    );
+                    facing(ng.dot(n))
+                }) else {
+                    panic!(
+                        "layer {} hair {h}: drawn with no guide facing its way",
+                        layer.name
+                    );
+                };
                 let packed: Vec<u32> = rh.guides[4 * h..4 * h + 4]
                     .iter()
                     .map(|&g| g as u32)
                     .collect();
-                // Quantised uv moves x by < 1e-4 of a triangle: the nearest guide agrees.
-                assert_eq!(packed[0], direct.guides[0], "layer {} hair {h}", layer.name);
+                // Quantised uv moves x by < 1e-4 of a triangle: the nearest
+                // guide agrees, except where the triangle's candidates ran
+                // out of guides facing the hair's way (at a fold).
+                checked += 1;
+                differ += (packed[0] != direct.guides[0]) as usize;
                 assert!(packed.iter().all(|&g| (g as usize) < layer.curves.len()));
             }
         }
+        assert!(
+            differ * 100 <= checked,
+            "{differ} of {checked} hairs bound to another nearest guide"
+        );
     }
 
     #[test]
@@ -405,3 +470,6 @@ mod tests {
         );
     }
 }
+
+#[cfg(test)]
+mod follow_tests;

@@ -59,6 +59,10 @@ export interface CurveArrays {
 export interface RenderHairArrays {
   count: number;
   bytesPerHair: number;
+  /** The most a hair turns a guide's shape towards its own root normal, in degrees (the shader's cap). */
+  maxTurnDeg: number;
+  /** Scattered roots with no guide facing their way (across a fold), not drawn. */
+  dropped: number;
   /** Layer l owns hairs layerStart[l] .. layerStart[l + 1]. */
   layerStart: Uint32Array;
   triangle: Uint32Array;
@@ -272,6 +276,8 @@ export class Groom {
       return {
         count: r.count,
         bytesPerHair: r.bytesPerHair,
+        maxTurnDeg: r.maxTurnDeg,
+        dropped: r.dropped,
         layerStart: r.layerStart(),
         triangle: r.triangle(),
         uv: r.uv(),

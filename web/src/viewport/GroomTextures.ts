@@ -40,8 +40,12 @@ export class GroomTextures {
   /** First global guide index of each layer. */
   readonly layerBase: number[];
   readonly guideCount: number;
+  /** cos and sin of the most a render hair turns a guide's shape (the core's rule). */
+  readonly turnCap: THREE.Vector2;
 
   constructor(g: GroomPayload) {
+    const cap = (g.renderHairs.maxTurnDeg * Math.PI) / 180;
+    this.turnCap = new THREE.Vector2(Math.cos(cap), Math.sin(cap));
     this.layerBase = [];
     let total = 0;
     let stride = 2;

@@ -22,6 +22,7 @@ uniform sampler2D uScalpTriangles;
 uniform int uGuideBase;
 uniform int uStride;
 uniform int uGuidesPerRow;
+uniform vec2 uTurnCap;
 uniform vec3 uColor;
 uniform vec3 uLightDir;
 
@@ -53,6 +54,17 @@ vec3 rotMinArc(vec3 a, vec3 b, vec3 x) {
   return x * c + cross(v, x) + v * (dot(v, x) / (1.0 + c));
 }
 
+// rotMinArc from a towards b by at most the core's cap (uTurnCap: cos, sin),
+// as kernel_interpolation::rotate_capped.
+vec3 rotCapped(vec3 a, vec3 b, vec3 x) {
+  float c = dot(a, b);
+  if (c >= uTurnCap.x) return rotMinArc(a, b, x);
+  vec3 u = b - a * c;
+  float l = length(u);
+  u = l > 1e-6 ? u / l : normalize(cross(a, abs(a.x) > 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+  return rotMinArc(a, a * uTurnCap.x + u * uTurnCap.y, x);
+}
+
 float hash(uint x) {
   x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
   return float(x) / 4294967295.0;
@@ -80,7 +92,7 @@ void main() {
     int i1 = min(i0 + 1, int(info.w) - 1);
     vec3 root = guidePoint(g, 0);
     vec3 q = mix(guidePoint(g, i0), guidePoint(g, i1), f - float(i0));
-    p += w * rotMinArc(info.xyz, n, q - root);
+    p += w * rotCapped(info.xyz, n, q - root);
   }
   vec4 mv = modelViewMatrix * vec4(p, 1.0);
   gl_Position = projectionMatrix * mv;
@@ -127,6 +139,7 @@ export function createRenderHairMaterial(tex: GroomTextures, guideBase: number, 
       uScalpNormals: { value: tex.scalpNormals },
       uScalpTriangles: { value: tex.scalpTriangles },
       uGuideBase: { value: guideBase },
+      uTurnCap: { value: tex.turnCap },
       uStride: { value: tex.stride },
       uGuidesPerRow: { value: tex.guidesPerRow },
       uColor: { value: color },
