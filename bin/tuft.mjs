@@ -260,7 +260,9 @@ async function main(argv) {
 main(process.argv.slice(2)).then(
   (code) => process.exit(code),
   (e) => {
-    const message = (e instanceof Error ? e.message : String(e)).split('\n')[0];
+    let message = (e instanceof Error ? e.message : String(e)).split('\n')[0];
+    // The core says what is missing; the fix on the command line is a flag.
+    if (message.endsWith('no scalp mesh: the file has none')) message += ' (pass one with --scalp MESH)';
     const where = e instanceof Failure && e.file ? `${e.file}: ` : '';
     process.stderr.write(`tuft: error: ${where}${message}\n`);
     process.exit(e instanceof Failure ? e.code : 1);

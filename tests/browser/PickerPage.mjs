@@ -24,8 +24,9 @@ export class PickerPage {
     return this.layers.getByRole('checkbox', { name: `${layerName} ${KIND[kind]} ${WHAT[what]}`, exact: true });
   }
 
+  /** A scope's Isolate button (it reads "Show all" while its scope is isolated). */
   isolate(scope) {
-    return this.scopes.getByRole('button', { name: `Isolate ${SCOPE[scope]}`, exact: true });
+    return this.scopes.getByRole('button', { name: new RegExp(`^(Isolate|Show all) ${SCOPE[scope]}$`) });
   }
 
   layerButton(label, layerName) {

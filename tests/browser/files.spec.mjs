@@ -63,6 +63,10 @@ test('a bad file names the problem and keeps the groom on show', async ({ page }
   await expect(page.evaluate((b) => window.tuft.open([{ name: 'lone.tfx', bytes: new Uint8Array(b) }]), Array.from(files.fixture('sintel/sintel_hair.tfx').bytes))).rejects.toThrow(
     /lone\.tfx: no scalp mesh/,
   );
+  // Said in the browser's terms: no command-line flags, and the fix offered as a file picker.
+  await expect(files.alert).toContainText('lone.tfx has no scalp mesh');
+  await expect(files.alert).not.toContainText('--scalp');
+  await expect(page.getByRole('button', { name: 'Choose scalp mesh…' })).toBeVisible();
   await page.getByRole('button', { name: 'Dismiss' }).click();
   await expect(files.alert).toBeHidden();
 });

@@ -48,11 +48,11 @@ test('the layer list shows every layer with counts and per-layer toggles', async
   const { vp, picker } = await open(page);
   const s = await vp.state();
   const rows = picker.layers.getByRole('row');
-  await expect(rows).toHaveCount(s.layers.length + 2);
+  // Two header rows; per layer its toggles and, under them, its counts and selection buttons.
+  await expect(rows).toHaveCount(2 * s.layers.length + 2);
   const l = s.layers.findIndex((x) => x.scope === 'head');
   const name = s.layers[l].name;
-  const row = picker.layers.getByRole('row').filter({ has: page.getByRole('rowheader', { name: new RegExp(`^${name}\\b`) }) });
-  await expect(row).toContainText(`/ ${s.layers[l].curves} /`);
+  await expect(picker.layers).toContainText(`${s.layers[l].curves.toLocaleString('en-US')} sim`);
   await picker.scopeToggle('head', 'simGuides', 'visible').check();
   const headSims = s.layers.filter((x) => x.scope === 'head').reduce((a, x) => a + x.curves, 0);
   expect((await vp.state()).stats.simGuidesDrawn).toBe(headSims);
@@ -84,7 +84,13 @@ test('hovering the silhouette highlights a scope; clicking isolates it; the Isol
   for (const sc of ['eye', 'face', 'body']) expect(s.picker.scopes[sc].renderHairs.visible).toBe(false);
   expect(s.picker.scopes.head.renderHairs.visible).toBe(true);
   await expect(picker.isolate('head')).toHaveAttribute('aria-pressed', 'true');
+  // State shown truly: the button says what a click does now, and the Display panel's switches
+  // stay ticked for what is still drawn (the isolated scope's hairs).
+  await expect(picker.isolate('head')).toHaveText('Show all');
+  await expect(vp.toggle('Render hairs')).toBeChecked();
+  await expect(vp.toggle('Style guides')).toBeChecked();
   await page.mouse.click(head.x, head.y);
+  await expect(picker.isolate('head')).toHaveText('Isolate');
   s = await vp.state();
   expect(s.picker.isolated).toBe(null);
   expect(s.picker.scopes.body.renderHairs.visible).toBe(true);

@@ -251,3 +251,98 @@ test('a reload restores the autosaved sculpt; a session file exports and imports
   await page.close({ runBeforeUnload: true });
   await expect.poll(() => asked).toBe('beforeunload');
 });
+
+/** Signed depth of `p` over a scalp (closest point by brute force, signed by the interpolated normal). */
+function depthOver(scalp, p) {
+  const P = scalp.positions;
+  const N = scalp.normals;
+  const T = scalp.triangles;
+  const v = (i) => [P[3 * i], P[3 * i + 1], P[3 * i + 2]];
+  const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  let best = { d2: Infinity, q: null, n: null };
+  for (let t = 0; t < T.length; t += 3) {
+    const [ia, ib, ic] = [T[t], T[t + 1], T[t + 2]];
+    const [a, b, c] = [v(ia), v(ib), v(ic)];
+    // Ericson, Real-Time Collision Detection §5.1.5: barycentrics (u, v) of b and c.
+    const ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+    const d1 = dot(ab, ap), d2 = dot(ac, ap);
+    let u, w;
+    const bp = sub(p, b), d3 = dot(ab, bp), d4 = dot(ac, bp);
+    const cp = sub(p, c), d5 = dot(ab, cp), d6 = dot(ac, cp);
+    const vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d1 <= 0 && d2 <= 0) [u, w] = [0, 0];
+    else if (d3 >= 0 && d4 <= d3) [u, w] = [1, 0];
+    else if (vc <= 0 && d1 >= 0 && d3 <= 0) [u, w] = [d1 / (d1 - d3), 0];
+    else if (d6 >= 0 && d5 <= d6) [u, w] = [0, 1];
+    else if (vb <= 0 && d2 >= 0 && d6 <= 0) [u, w] = [0, d2 / (d2 - d6)];
+    else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+      const s = (d4 - d3) / (d4 - d3 + (d5 - d6));
+      [u, w] = [1 - s, s];
+    } else [u, w] = [vb / (va + vb + vc), vc / (va + vb + vc)];
+    const q = [0, 1, 2].map((k) => a[k] + ab[k] * u + ac[k] * w);
+    const e = sub(p, q);
+    const d2q = dot(e, e);
+    if (d2q < best.d2) {
+      const n = [0, 1, 2].map((k) => N[3 * ia + k] * (1 - u - w) + N[3 * ib + k] * u + N[3 * ic + k] * w);
+      best = { d2: d2q, q, n };
+    }
+  }
+  const d = Math.sqrt(best.d2);
+  return dot(sub(p, best.q), best.n) < 0 ? -d : d;
+}
+
+test("the brushes' bounds hold through the mouse: the scalp is a floor, comb keeps lengths, grow at most doubles a stroke, puff never kinks", async ({ page }) => {
+  const { tools, target } = await openForMouse(page);
+  const layer = await page.evaluate(() => window.tuft.state().layers.findIndex((l) => l.name === 'back'));
+  const guides = async () => {
+    const s = await page.evaluate((l) => {
+      const g = window.tuft.styleGuidePoints(l);
+      return { points: Array.from(g.points), per: g.points.length / 3 / Math.max(1, g.sources.length) };
+    }, layer);
+    return s;
+  };
+  await initTuftNode();
+  const g = Groom.demo({ size: SIZE, seed: SEED });
+  const scalp = g.scalp();
+  g.dispose();
+  const start = await guides();
+  const per = start.per;
+  const curves = (pts) => Array.from({ length: pts.length / (3 * per) }, (_, c) => Array.from({ length: per }, (_, i) => pts.slice(3 * (c * per + i), 3 * (c * per + i) + 3)));
+  const len = (c) => c.slice(1).reduce((s, p, i) => s + Math.hypot(p[0] - c[i][0], p[1] - c[i][1], p[2] - c[i][2]), 0);
+  const segs = (c) => c.slice(1).map((p, i) => Math.hypot(p[0] - c[i][0], p[1] - c[i][1], p[2] - c[i][2]));
+  const turns = (c) => {
+    const d = c.slice(1).map((p, i) => {
+      const v = [p[0] - c[i][0], p[1] - c[i][1], p[2] - c[i][2]];
+      const l = Math.hypot(...v) || 1;
+      return v.map((x) => x / l);
+    });
+    return d.slice(1).map((x, i) => (Math.acos(Math.max(-1, Math.min(1, x[0] * d[i][0] + x[1] * d[i][1] + x[2] * d[i][2]))) * 180) / Math.PI);
+  };
+  // Strokes that push down the back of the head, into the scalp.
+  const down = [0, 1, 2, 3, 4, 5].map((i) => ({ x: target.x + 3 * i, y: target.y + 14 * i }));
+  for (const [label, check] of [
+    ['Comb', (a, b) => a.forEach((c, k) => segs(b[k]).forEach((s, i) => expect(Math.abs(s - segs(c)[i]), `comb: guide ${k} segment ${i}`).toBeLessThan(1e-4 * len(c) + 1e-6)))],
+    ['Grow/shrink', (a, b) => a.forEach((c, k) => expect(len(b[k]), `grow: guide ${k}`).toBeLessThanOrEqual(2 * len(c) * (1 + 1e-5)))],
+    ['Puff', (a, b) => a.forEach((c, k) => turns(b[k]).forEach((t, i) => expect(t - turns(c)[i], `puff: guide ${k} turn ${i}`).toBeLessThanOrEqual(15)))],
+  ]) {
+    await tools.tool(label).click();
+    const before = curves((await guides()).points);
+    await tools.drag(down);
+    await expect.poll(async () => (await guides()).points.join() !== before.flat(2).join(), { message: `${label} moved something` }).toBe(true);
+    check(before, curves((await guides()).points));
+  }
+  // The floor, against a brute-force closest point: no point moved below the surface, unless it started below (then no deeper).
+  const end = curves((await guides()).points);
+  const first = curves(start.points);
+  let moved = 0;
+  end.forEach((c, k) =>
+    c.forEach((p, i) => {
+      if (i === 0 || p.join() === first[k][i].join()) return;
+      moved++;
+      const d0 = depthOver(scalp, first[k][i]);
+      expect(depthOver(scalp, p), `guide ${k} point ${i}`).toBeGreaterThanOrEqual(Math.min(0, d0) - 1e-4);
+    }),
+  );
+  expect(moved).toBeGreaterThan(20);
+});

@@ -34,7 +34,10 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
   const restScalp = await page.evaluate(() => Array.from(window.tuft.scalpPoints()));
   await expect(tl.label).toHaveText('rest');
   await expect(tl.rest).toBeDisabled();
+  // End is the motion's real last frame before anything plays (the core's count: 3 s + 0.5 s at 24 fps).
+  await expect(tl.end).toHaveValue('84');
   await tl.motion.selectOption({ label: 'Head turn' });
+  await expect.poll(async () => (await tl.state()).frameCount).toBe(85);
   await expect.poll(async () => (await tl.state()).active).toBe(true);
   // Play: frames advance; pause stops them.
   await tl.play.click();

@@ -190,3 +190,34 @@ test('regenerate carries the sculpt to the new style guides: the sim guides keep
   s.undo();
   assert.deepEqual(snapshot(s).map((x) => x.sources), sculpted.map((x) => x.sources));
 });
+
+test('regenerate says first what it would lose: a preview changes nothing, a cancel restores the set, and the regenerate that follows is the preview', () => {
+  const sculpted = () => {
+    const g = Groom.demo({ size: 0.05 });
+    g.selectStyleGuides(10, 1);
+    const s = new SculptSession(g);
+    s.beginStroke('comb');
+    for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
+    s.endStroke();
+    return s;
+  };
+  const s = sculpted();
+  const before = snapshot(s);
+  const sets = s.groom.layers.map((_, l) => s.groom.styleGuides(l));
+  // Coarser: the carry is rough somewhere, and says how rough.
+  const carry = s.previewRegenerate(1, 7);
+  assert.ok(carry.length > 0 && carry.every((c) => Number.isFinite(c.worstPercent) && c.worstPercent >= 0));
+  assert.ok(Math.max(...carry.map((c) => c.worstPercent)) > 5, JSON.stringify(carry));
+  assert.deepEqual(snapshot(s), before, 'a preview changes nothing');
+  s.cancelRegenerate();
+  assert.deepEqual(snapshot(s), before);
+  s.groom.layers.forEach((_, l) => assert.deepEqual(s.groom.styleGuides(l), sets[l], `layer ${l}: the groom's style guides are back`));
+  // Preview then regenerate gives what a plain regenerate gives, bit for bit.
+  s.previewRegenerate(20, 7);
+  s.regenerate(20, 7);
+  const t = sculpted();
+  t.regenerate(20, 7);
+  assert.deepEqual(snapshot(s), snapshot(t));
+  s.dispose();
+  t.dispose();
+});

@@ -259,6 +259,15 @@ export interface FrameInfo {
   ms: number;
 }
 
+/** Regenerate asks first when a carried sim guide would end farther than this (% of its length) from where it is. */
+const CARRY_WARN_PERCENT = 25;
+
+/** An ISO time as the reader's clock shows it ("18 Dec 2026, 14:05"); undefined when it is not a time. */
+export function localTime(iso: string | undefined): string | undefined {
+  const t = iso ? new Date(iso) : null;
+  return t && !Number.isNaN(t.getTime()) ? t.toLocaleString(undefined, { dateStyle: 'medium', timeStyle: 'short' }) : undefined;
+}
+
 const frameInfo = (f: FrameReply): FrameInfo => ({ frame: f.frame, frameCount: f.frameCount, steps: f.steps, ms: f.ms });
 
 /** Extensions of files that can only be a scalp. */
@@ -516,9 +525,9 @@ export class App {
     const show = (stage: string, fraction: number) => this.#report(stage, fraction);
     this.#clearError();
     this.#progressLog.length = 0;
+    let groomFile: FileBytes | null = null;
     try {
       if (files.length === 0 || files.length > 2) throw new Error('open one groom file, and optionally one scalp mesh');
-      if (askIfUnsaved && this.unsaved && !window.confirm('Open another groom? The sculpt on this one is autosaved but not exported.')) return;
       const all = await Promise.all(files.map(read));
       const meshes = all.filter((f) => MESH_EXTENSIONS.includes(extension(f.name)));
       const grooms = all.filter((f) => !MESH_EXTENSIONS.includes(extension(f.name)));
@@ -526,6 +535,7 @@ export class App {
       const groom = grooms[0] ?? null;
       const scalpFile = meshes[0] ?? grooms[1] ?? null;
       if (!groom) throw new Error(`${all.map((f) => f.name).join(', ')}: a scalp mesh alone is not a groom; open it together with a groom file`);
+      groomFile = { name: groom.name, bytes: groom.bytes.slice() };
       // Kept for the autosave (the worker receives transferred copies).
       const keep = [groom, ...(scalpFile ? [scalpFile] : [])].map((f) => ({ name: f.name, bytes: f.bytes.slice() }));
       const ref: GroomRef = {
@@ -543,14 +553,50 @@ export class App {
         scalp = scalpFile;
       }
       const o = this.options;
-      const g = await this.#core.open({ groom, scalp, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent }, show);
+      const req = { groom, scalp, seed: o.seed, renderHairs: o.renderHairs, stylePercent: o.stylePercent };
+      let g: GroomPayload;
+      if (askIfUnsaved && this.unsaved) {
+        // Asked once the file is known to open (and what it holds), never for one that fails.
+        const c = await this.#core.check(req, show);
+        this.#progress.hide();
+        const what = `${c.source} (${c.curves.toLocaleString()} curves in ${c.layers} layer${c.layers === 1 ? '' : 's'})`;
+        if (!window.confirm(`Open ${what}? The sculpt on the groom on show is autosaved but not exported.`)) {
+          await this.#core.discard();
+          return;
+        }
+        g = await this.#core.commit(show);
+      } else {
+        g = await this.#core.open(req, show);
+      }
       this.#groomFiles = keep;
       await this.#show(g, ref);
     } catch (e) {
       this.#progress.hide();
-      this.#showError(`Could not open: ${message(e)}`);
+      const m = message(e);
+      if (groomFile && /: no scalp mesh/.test(m)) {
+        // Said in the browser's terms: the fix is a second file, chosen here.
+        const g = groomFile;
+        this.#showError(`${g.name} has no scalp mesh, the surface its hair grows from. Choose the mesh to open it with (.obj, .ply, .usd or .glb).`, {
+          label: 'Choose scalp mesh…',
+          run: () => this.#chooseScalpFor(g),
+        });
+      } else {
+        this.#showError(`Could not open: ${m}`);
+      }
       throw e;
     }
+  }
+
+  /** Asks for a scalp mesh file and opens `groom` with it. */
+  #chooseScalpFor(groom: FileBytes): void {
+    const input = document.createElement('input');
+    input.type = 'file';
+    input.accept = [...MESH_EXTENSIONS, 'usd', 'usda', 'usdc', 'usdz'].map((e) => `.${e}`).join(',');
+    input.addEventListener('change', () => {
+      const f = input.files?.[0];
+      if (f) this.open([groom, f], false).catch(() => {});
+    });
+    input.click();
   }
 
   async #start(): Promise<void> {
@@ -611,7 +657,7 @@ export class App {
     this.#styleSources = g.styleGuides.map((s) => Uint32Array.from(s));
     const name = this.#root.querySelector('.tuft-groom-name');
     if (name) name.textContent = g.source;
-    this.#timeline.reset(g.animation.frames, g.animation.fps);
+    this.#timeline.reset(g.animation.frames, g.animation.fps, g.motionFrames);
     this.#scalpRest = { positions: g.scalp.positions.slice(), normals: g.scalp.normals.slice() };
     this.#allRows = g.curves.map((c) => Uint32Array.from({ length: c.offsets.length - 1 }, (_, i) => i));
     const d = this.viewport.setGroom(g);
@@ -640,7 +686,7 @@ export class App {
       this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
       // Restored work is still not exported.
       this.#savedRevision = -1;
-      this.#notice = `Restored the autosaved sculpt from ${rec.session.savedAt || 'the last session'}`;
+      this.#notice = `Restored the autosaved sculpt from ${localTime(rec.session.savedAt) ?? 'the last session'}`;
       this.#showNotice(this.#notice);
     } catch (e) {
       this.#showError(`Could not restore the autosave: ${message(e)}`);
@@ -679,12 +725,21 @@ export class App {
 
   // ---- errors and notices ------------------------------------------------------
 
-  #showError(text: string): void {
+  #showError(text: string, action?: { label: string; run: () => void }): void {
     this.#clearError();
     const box = document.createElement('div');
     box.className = 'tuft-error';
     box.setAttribute('role', 'alert');
     box.textContent = text;
+    if (action) {
+      const b = document.createElement('button');
+      b.textContent = action.label;
+      b.addEventListener('click', () => {
+        this.#clearError();
+        action.run();
+      });
+      box.appendChild(b);
+    }
     const close = document.createElement('button');
     close.textContent = 'Dismiss';
     close.addEventListener('click', () => this.#clearError());
@@ -790,9 +845,13 @@ export class App {
       const c = display.add(master, k).name(labels[k]).onChange((v: boolean) => this.setVisible(k, v));
       // Reflect the picker: checked when the kind is shown in every scope.
       c.updateDisplay = () => {
-        const on = this.#visibleEverywhere(k);
-        (c.domElement.querySelector('input') as HTMLInputElement).checked = on;
-        (master as Record<string, boolean>)[k] = on;
+        // Checked when the kind is shown wherever anything is (an isolated
+        // scope counts alone); mixed when only some of those scopes show it.
+        const shown = this.#visibleScopes(k);
+        const input = c.domElement.querySelector('input') as HTMLInputElement;
+        input.checked = shown === 'all';
+        input.indeterminate = shown === 'some';
+        (master as Record<string, boolean>)[k] = shown === 'all';
         return c;
       };
     }
@@ -817,7 +876,7 @@ export class App {
     brush.add(this.#brush, 'symmetry').name('Mirror symmetry');
     const style = gui.addFolder('Style guides');
     const actions = {
-      regenerate: () => void this.regenerateStyleGuides(this.#styleUi.percent, this.#styleUi.seed),
+      regenerate: () => void this.regenerateStyleGuides(this.#styleUi.percent, this.#styleUi.seed, true),
       add: () => void this.addSelectedAsStyleGuides(),
       remove: () => void this.removeSelectedStyleGuides(),
       reset: () => void this.resetSculpt(),
@@ -912,6 +971,16 @@ export class App {
     return m ? SCOPES.every((s) => m.scopes[s][k].visible) : true;
   }
 
+  /** Whether `k` shows in every scope in view (only the isolated one while isolating), some, or none. */
+  #visibleScopes(k: DrawableKind): 'all' | 'some' | 'none' {
+    if (k === 'scalp') return this.#showScalp ? 'all' : 'none';
+    const m = this.#model;
+    if (!m) return 'all';
+    const inView = m.isolated ? [m.isolated] : SCOPES;
+    const n = inView.filter((s) => m.scopes[s][k].visible).length;
+    return n === inView.length ? 'all' : n > 0 ? 'some' : 'none';
+  }
+
   #applyVisibility(): void {
     const d = this.viewport.groom;
     const m = this.#model;
@@ -937,7 +1006,8 @@ export class App {
 
   setVisible(kind: DrawableKind, visible: boolean): void {
     if (kind === 'scalp') this.#showScalp = visible;
-    else for (const s of SCOPES) this.#model?.setScope(s, kind, 'visible', visible);
+    // While a scope is isolated the panel's switch is that scope's.
+    else for (const s of this.#model?.isolated ? [this.#model.isolated] : SCOPES) this.#model?.setScope(s, kind, 'visible', visible);
     this.#applyVisibility();
     this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
     this.viewport.requestRender();
@@ -1159,10 +1229,28 @@ export class App {
     await this.viewport.nextFrame();
   }
 
-  async regenerateStyleGuides(percent: number, seed: number): Promise<void> {
+  /**
+   * Re-picks the style guides and carries the sculpt to them. With `ask` (the panel's button), when
+   * the new set would keep some layer's sculpt only roughly (a sim guide more than
+   * CARRY_WARN_PERCENT of its length from where it is), it says so and asks before anything changes.
+   */
+  async regenerateStyleGuides(percent: number, seed: number, ask = false): Promise<void> {
     this.#styleUi.percent = percent;
     this.#styleUi.seed = seed;
     this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
+    if (ask) {
+      const r = await this.#edit({ op: 'previewRegenerate', percent, seed });
+      const names = this.#model?.layerInfo ?? [];
+      const rough = (r.carry ?? []).filter((c) => c.worstPercent > CARRY_WARN_PERCENT);
+      if (rough.length) {
+        const list = rough.map((c) => `${names[c.layer]?.name ?? `layer ${c.layer}`} (a guide up to ${Math.round(c.worstPercent)} % of its length off)`).join(', ');
+        const go = window.confirm(`At ${percent} % the new style guides keep the sculpt only roughly on ${list}. Regenerate anyway? (Undo brings the current sculpt back.)`);
+        if (!go) {
+          await this.#edit({ op: 'cancelRegenerate' });
+          return;
+        }
+      }
+    }
     await this.#edit({ op: 'regenerate', percent, seed });
     await this.viewport.nextFrame();
   }

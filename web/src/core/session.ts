@@ -56,6 +56,8 @@ export interface SessionOptions {
 
 export class SculptSession {
   #mover: StyleMover;
+  /** A regenerated set `previewRegenerate` made, waiting for `regenerate` or `cancelRegenerate`. */
+  #preview: { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } | null = null;
   #method: MoverMethod;
   #mode: 'pre' | 'post';
   readonly #undo: Entry[] = [];
@@ -174,6 +176,7 @@ export class SculptSession {
 
   /** Starts a stroke: its steps become one undo entry at `endStroke`. */
   beginStroke(label: string): void {
+    this.cancelRegenerate();
     this.#stroke = new Map();
     this.#strokeLabel = label;
     // Numbers the stroke for the core's per-stroke bounds (grow at most doubles a guide).
@@ -305,22 +308,76 @@ export class SculptSession {
    */
   regenerate(percent: number, seed: number, onProgress?: ProgressFn): Change {
     const before = this.state();
-    // The current result of every sculpted layer, before its mover goes.
-    const results = before.sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
-    this.groom.selectStyleGuides(percent, seed);
+    const p = this.#preview?.percent === percent && this.#preview.seed === seed ? this.#preview : this.#carried(percent, seed, onProgress);
+    this.#preview = null;
     this.#mover.dispose();
-    this.#mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress });
-    results.forEach((r, l) => {
-      if (r && this.#mover.styleCount(l) > 0) this.#mover.sculptFrom(l, r);
-    });
+    this.#mover = p.mover;
     this.#applyAll();
     const after = this.state();
     this.#push({ kind: 'state', label: `regenerate style guides (${percent} %, seed ${seed})`, before, after });
     return this.#fullChange(true);
   }
 
+  /**
+   * What regenerating at `percent` % would keep of the sculpt, before anything changes: per sculpted
+   * layer, the farthest a sim guide's point would end from where it is now, in % of the guide's length
+   * (M1). The new set is kept ready, so a `regenerate` with the same arguments that follows reuses it;
+   * `cancelRegenerate` drops it.
+   */
+  previewRegenerate(percent: number, seed: number, onProgress?: ProgressFn): { layer: number; worstPercent: number }[] {
+    this.cancelRegenerate();
+    const now = this.state().sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
+    const p = this.#carried(percent, seed, onProgress);
+    this.#preview = p;
+    const out: { layer: number; worstPercent: number }[] = [];
+    now.forEach((a, l) => {
+      if (!a) return;
+      const b = p.mover.apply(l);
+      const off = this.groom.curves(l).offsets;
+      let worst = 0;
+      for (let c = 0; c + 1 < off.length; c++) {
+        let len = 0;
+        let far = 0;
+        for (let i = off[c]; i < off[c + 1]; i++) {
+          if (i > off[c]) len += Math.hypot(a[3 * i] - a[3 * i - 3], a[3 * i + 1] - a[3 * i - 2], a[3 * i + 2] - a[3 * i - 1]);
+          far = Math.max(far, Math.hypot(a[3 * i] - b[3 * i], a[3 * i + 1] - b[3 * i + 1], a[3 * i + 2] - b[3 * i + 2]));
+        }
+        worst = Math.max(worst, (100 * far) / Math.max(len, 1e-12));
+      }
+      out.push({ layer: l, worstPercent: worst });
+    });
+    return out;
+  }
+
+  /** Drops what `previewRegenerate` prepared (the groom's style guides go back to the current ones). */
+  cancelRegenerate(): void {
+    const p = this.#preview;
+    if (!p) return;
+    this.#preview = null;
+    p.mover.dispose();
+    p.sets.forEach((s, l) => this.groom.setStyleGuides(l, s));
+  }
+
+  /**
+   * A mover on the style guides k-means picks at `percent` %, each sculpted as the current result has
+   * its sim guide; the groom's style guides become the new ones (`sets`: the ones before).
+   */
+  #carried(percent: number, seed: number, onProgress?: ProgressFn): { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } {
+    const before = this.state();
+    const sets = before.styleGuides.map((_, l) => this.groom.styleGuides(l));
+    // The current result of every sculpted layer, before its mover goes.
+    const results = before.sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
+    this.groom.selectStyleGuides(percent, seed);
+    const mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress });
+    results.forEach((r, l) => {
+      if (r && mover.styleCount(l) > 0) mover.sculptFrom(l, r);
+    });
+    return { percent, seed, mover, sets };
+  }
+
   /** Adds sim guides of a layer as style guides. */
   addStyleGuides(layer: number, sims: ArrayLike<number>): Change {
+    this.cancelRegenerate();
     const set = new Set(this.#sources(layer));
     Array.from(sims).forEach((s) => set.add(s));
     return this.#record(`add ${sims.length} style guide${sims.length === 1 ? '' : 's'}`, () => {
@@ -330,6 +387,7 @@ export class SculptSession {
 
   /** Removes style guides (by source sim guide) from a layer. */
   removeStyleGuides(layer: number, sims: ArrayLike<number>): Change {
+    this.cancelRegenerate();
     const drop = new Set(Array.from(sims));
     const keep = Array.from(this.#sources(layer)).filter((s) => !drop.has(s));
     return this.#record(`remove ${drop.size} style guide${drop.size === 1 ? '' : 's'}`, () => {
@@ -339,6 +397,7 @@ export class SculptSession {
 
   /** Resets the sculpt of the given layers (default: all). */
   resetSculpt(layers?: number[]): Change {
+    this.cancelRegenerate();
     const which = layers ?? Array.from({ length: this.#layerCount() }, (_, i) => i);
     return this.#record('reset sculpt', () => {
       for (const l of which) if (this.#mover.styleCount(l) > 0) this.#mover.resetSculpt(l);
@@ -347,6 +406,7 @@ export class SculptSession {
 
   /** Replaces style guides and sculpts (import a session file); undoable. */
   load(s: StyleState, label = 'import session'): Change {
+    this.cancelRegenerate();
     const before = this.state();
     const change = this.#setState(s);
     this.#push({ kind: 'state', label, before, after: this.state() });
@@ -355,6 +415,7 @@ export class SculptSession {
 
   /** Switches the method (mover or a kernel baseline) or mode; sculpts are kept. Not an edit. */
   setMethod(method: MoverMethod, mode: 'pre' | 'post', onProgress?: ProgressFn): Change {
+    this.cancelRegenerate();
     if (method === this.#method && mode === this.#mode) return { styleSetsChanged: false, layers: [] };
     const s = this.state();
     const next = this.groom.styleMover({ method, mode, onProgress });
@@ -368,6 +429,7 @@ export class SculptSession {
   // ---- history ---------------------------------------------------------------
 
   undo(): Change | null {
+    this.cancelRegenerate();
     const e = this.#undo.pop();
     if (!e) return null;
     this.#redo.push(e);
@@ -376,6 +438,7 @@ export class SculptSession {
   }
 
   redo(): Change | null {
+    this.cancelRegenerate();
     const e = this.#redo.pop();
     if (!e) return null;
     this.#undo.push(e);
@@ -395,6 +458,7 @@ export class SculptSession {
   }
 
   dispose(): void {
+    this.cancelRegenerate();
     this.#mover.dispose();
   }
 }

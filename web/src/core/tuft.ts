@@ -301,7 +301,7 @@ export class Groom {
   playback(options: { motion: MotionName; fps?: number; frames?: number; params?: SimParams }): Playback {
     const fps = options.fps ?? 24;
     // Default: the motion and half a second for the hair to settle.
-    const frames = options.frames ?? Math.round(fps * (motionDuration(options.motion) + 0.5)) + 1;
+    const frames = options.frames ?? motionFrames(options.motion, fps);
     return new Playback(this, this.#g.playback(options.motion, fps, frames, options.params ? simParamsArray(options.params) : new Float32Array(0)));
   }
 
@@ -334,6 +334,11 @@ export class Groom {
 /** The demo's scalp motions. */
 export type MotionName = 'still' | 'head-turn' | 'nod' | 'shake' | 'jump';
 export const MOTIONS: readonly MotionName[] = ['still', 'head-turn', 'nod', 'shake', 'jump'];
+
+/** Frames a playback of a demo motion has by default: its keys and half a second of settling. */
+export function motionFrames(motion: MotionName, fps = 24): number {
+  return Math.round(fps * (motionDuration(motion) + 0.5)) + 1;
+}
 
 /** Length of a demo motion in seconds (its keys; the hair settles after). */
 export function motionDuration(motion: MotionName): number {

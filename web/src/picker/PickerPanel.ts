@@ -44,12 +44,36 @@ export class PickerPanel {
   readonly #selectionList: HTMLElement;
   readonly #selectionTitle: HTMLElement;
   readonly #layerCounts: HTMLElement[] = [];
+  /** The width the user gave the panel before folding it. */
+  #width = '';
 
   constructor(parent: HTMLElement, readonly model: PickerModel, readonly hooks: PickerPanelHooks) {
     this.root = el('section', { className: 'tuft-picker' });
     this.root.setAttribute('aria-label', 'Hair picker');
     const title = el('h2', { textContent: 'Hair picker' });
+    // Folds to its title so the viewport gets the room; drag the corner to resize.
+    const fold = el('button', { type: 'button', textContent: 'Fold', className: 'tuft-picker-fold' });
+    fold.setAttribute('aria-expanded', 'true');
+    fold.title = 'Fold the picker panel (the viewport gets the room)';
+    fold.addEventListener('click', () => {
+      const folded = parent.classList.toggle('tuft-picker-folded');
+      fold.textContent = folded ? 'Unfold' : 'Fold';
+      fold.setAttribute('aria-expanded', String(!folded));
+      if (folded) {
+        this.#width = this.root.style.width;
+        this.root.style.width = '';
+      } else {
+        this.root.style.width = this.#width;
+      }
+    });
+    title.append(fold);
     this.root.append(title);
+    // The panel's width (resized by its corner) is the layout's: the viewport starts after it.
+    new ResizeObserver(() => {
+      if (!parent.classList.contains('tuft-picker-folded') && this.root.style.width) {
+        parent.style.setProperty('--tuft-picker-w', this.root.style.width);
+      }
+    }).observe(this.root);
     this.silhouette.onHover = (s) => hooks.hoverScope(s);
     this.silhouette.onClick = (s, e) => (e.shiftKey ? hooks.selectScope(s) : model.isolate(s));
     this.root.append(el('div', { className: 'tuft-silhouette-wrap' }, [this.silhouette.canvas]));
@@ -117,51 +141,56 @@ export class PickerPanel {
     return table;
   }
 
-  /** Every layer: name, scope, counts, the same toggles, and select all / none / invert. */
+  /**
+   * Every layer: name and scope, the same toggles, and under them its counts and select all / none /
+   * invert (a second row, so the table fits the panel at any width it gets).
+   */
   #layerTable(): HTMLElement {
     const m = this.model;
     const wrap = el('div', { className: 'tuft-layers' });
-    const table = el('table', { className: 'tuft-grid' });
+    const table = el('table', { className: 'tuft-grid tuft-layer-grid' });
     table.setAttribute('aria-label', 'Layers');
     const kindIds = Object.fromEntries(CURVE_KINDS.map((k) => [k, id('lkind')])) as Record<CurveKind, string>;
     const whatIds = CURVE_KINDS.map(() => WHAT.map(() => id('lwhat')));
-    const head1 = el('tr', {}, [el('th', { textContent: 'Layer' }), el('th', { textContent: 'Curves' })]);
-    const head2 = el('tr', {}, [el('th'), el('th', { textContent: 'render / sim / style', className: 'tuft-sub' })]);
+    const head1 = el('tr', {}, [el('th', { textContent: 'Layer' })]);
+    const head2 = el('tr', {}, [el('th')]);
     CURVE_KINDS.forEach((k, ki) => {
       head1.append(el('th', { textContent: KIND_LABELS[k], colSpan: 2, id: kindIds[k] }));
       WHAT.forEach(([, label], wi) => head2.append(el('th', { textContent: label, id: whatIds[ki][wi], className: 'tuft-sub' })));
     });
-    head1.append(el('th', { textContent: 'Select' }));
-    head2.append(el('th'));
     table.append(el('thead', {}, [head1, head2]));
     const body = el('tbody');
+    const span = 1 + CURVE_KINDS.length * WHAT.length;
     m.layerInfo.forEach((info, l) => {
       const rowId = id('layer');
       const swatch = el('span', { className: 'tuft-swatch' });
       swatch.style.background = `rgb(${SCOPE_COLORS[info.scope].join(',')})`;
       swatch.setAttribute('aria-hidden', 'true');
-      const name = el('th', { scope: 'row' }, [swatch, el('span', { id: rowId, textContent: info.name })]);
+      const label = el('span', { id: rowId, textContent: info.name, className: 'tuft-layer-name' });
+      label.title = info.name;
+      const name = el('th', { scope: 'row' }, [swatch, label]);
       name.append(el('small', { textContent: ` ${info.scope}` }));
-      const counts = el('td', { className: 'tuft-counts' });
-      this.#layerCounts.push(counts);
-      const tr = el('tr', {}, [name, counts]);
+      const tr = el('tr', { className: 'tuft-layer-row' }, [name]);
       CURVE_KINDS.forEach((k, ki) =>
         WHAT.forEach(([what], wi) => tr.append(this.#checkbox([rowId, kindIds[k], whatIds[ki][wi]], () => m.layers[l][k][what], (v) => m.setLayer(l, k, what, v)))),
       );
-      const buttons = el('td', { className: 'tuft-select-buttons' });
-      for (const [label, f] of [
+      const counts = el('span', { className: 'tuft-counts' });
+      counts.title = 'render hairs / sim guides / style guides';
+      this.#layerCounts.push(counts);
+      const buttons = el('span', { className: 'tuft-select-buttons' });
+      for (const [text, f] of [
         ['All', () => m.selectAll(l, this.hooks.styleSources(l))],
         ['None', () => m.selectNone(l)],
         ['Invert', () => m.invert(l, this.hooks.styleSources(l))],
       ] as [string, () => void][]) {
         const bid = id('sel');
-        const b = el('button', { type: 'button', textContent: label, id: bid });
+        const b = el('button', { type: 'button', textContent: text, id: bid });
         b.setAttribute('aria-labelledby', `${bid} ${rowId}`);
         b.addEventListener('click', f);
         buttons.append(b);
       }
-      tr.append(buttons);
-      body.append(tr);
+      const more = el('td', { colSpan: span, className: 'tuft-layer-more' }, [counts, el('span', { textContent: ' select ', className: 'tuft-sub' }), buttons]);
+      body.append(tr, el('tr', { className: 'tuft-layer-detail' }, [more]));
     });
     table.append(body);
     wrap.append(table);
@@ -172,13 +201,18 @@ export class PickerPanel {
   refreshCounts(): void {
     this.#layerCounts.forEach((td, l) => {
       const c = this.hooks.counts(l);
-      td.textContent = `${c.renderHairs.toLocaleString('en-US')} / ${c.simGuides.toLocaleString('en-US')} / ${c.styleGuides.toLocaleString('en-US')}`;
+      td.textContent = `${c.renderHairs.toLocaleString()} render · ${c.simGuides.toLocaleString()} sim · ${c.styleGuides.toLocaleString()} style`;
     });
   }
 
   refreshToggles(): void {
     for (const b of this.#boxes) b.input.checked = b.get();
-    for (const [s, b] of this.#isolateButtons) b.setAttribute('aria-pressed', String(this.model.isolated === s));
+    for (const [s, b] of this.#isolateButtons) {
+      const on = this.model.isolated === s;
+      b.setAttribute('aria-pressed', String(on));
+      // Pressed, it undoes itself: the label says what a click does.
+      b.textContent = on ? 'Show all' : 'Isolate';
+    }
   }
 
   refreshSelection(): void {

@@ -42,6 +42,9 @@ void main() {
 }
 `;
 
+/** The figure's share of the canvas width (the labels' column takes the rest). */
+const FIGURE = 0.7;
+
 export class Silhouette {
   readonly canvas: HTMLCanvasElement;
   /** Scope code per canvas pixel (0 background). */
@@ -50,7 +53,7 @@ export class Silhouette {
   onHover: (scope: Scope | null) => void = () => {};
   onClick: (scope: Scope, e: MouseEvent) => void = () => {};
 
-  constructor(readonly width = 180, readonly height = 200) {
+  constructor(readonly width = 220, readonly height = 220) {
     this.canvas = document.createElement('canvas');
     this.canvas.width = width;
     this.canvas.height = height;
@@ -130,16 +133,17 @@ export class Silhouette {
     });
     const scene = new THREE.Scene();
     scene.add(new THREE.Mesh(geo, mat));
-    // Fit the front view (x right, y up) into the canvas with a margin.
+    // Fit the front view (x right, y up) into the canvas's left part with a margin; the labels
+    // take a column on the right, so none sits on a small region or on another label.
     const cx = (box.min.x + box.max.x) / 2;
     const cy = (box.min.y + box.max.y) / 2;
-    const aspect = this.width / this.height;
-    let hw = ((box.max.x - box.min.x) / 2) * 1.08;
-    let hh = ((box.max.y - box.min.y) / 2) * 1.08;
+    const aspect = (this.width * FIGURE) / this.height;
+    let hw = ((box.max.x - box.min.x) / 2) * 1.06;
+    let hh = ((box.max.y - box.min.y) / 2) * 1.04;
     if (hw / hh > aspect) hh = hw / aspect;
     else hw = hh * aspect;
     const depth = box.max.z - box.min.z + 1;
-    const cam = new THREE.OrthographicCamera(cx - hw, cx + hw, cy + hh, cy - hh, 0.01, depth + 1);
+    const cam = new THREE.OrthographicCamera(cx - hw, cx - hw + (2 * hw) / FIGURE, cy + hh, cy - hh, 0.01, depth + 1);
     cam.position.set(0, 0, box.max.z + 0.5);
     const target = new THREE.WebGLRenderTarget(this.width, this.height, { depthBuffer: true });
     const prev = renderer.getRenderTarget();
@@ -173,15 +177,38 @@ export class Silhouette {
     }
     ctx.clearRect(0, 0, this.width, this.height);
     ctx.putImageData(img, 0, 0);
+    this.#labels(ctx);
+  }
+
+  /** Scope names in a column right of the figure, each joined by a line to its region, never overlapping. */
+  #labels(ctx: CanvasRenderingContext2D): void {
+    const gap = 15;
+    const found = SCOPES.map((sc) => ({ sc, c: this.centerOf(sc) }))
+      .filter((l): l is { sc: Scope; c: { x: number; y: number } } => l.c !== null)
+      .sort((a, b) => a.c.y - b.c.y);
+    const ys: number[] = [];
+    for (const l of found) ys.push(Math.max(l.c.y, (ys.at(-1) ?? -Infinity) + gap, 8));
+    // Pushed past the bottom: shift the column up.
+    const over = (ys.at(-1) ?? 0) - (this.height - 6);
+    if (over > 0) ys.forEach((_, i) => (ys[i] -= over));
+    const x = Math.round(this.width * FIGURE) + 6;
     ctx.font = '11px system-ui, sans-serif';
-    ctx.textAlign = 'center';
-    for (const sc of SCOPES) {
-      const c = this.centerOf(sc);
-      if (!c) continue;
-      ctx.fillStyle = 'rgba(0,0,0,.55)';
-      ctx.fillText(sc, c.x + 1, c.y + 4);
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'middle';
+    found.forEach((l, i) => {
+      const [r, g, b] = SCOPE_COLORS[l.sc];
+      ctx.strokeStyle = `rgba(${r},${g},${b},.9)`;
+      ctx.lineWidth = 1;
+      ctx.beginPath();
+      ctx.moveTo(l.c.x, l.c.y);
+      ctx.lineTo(x - 3, ys[i]);
+      ctx.stroke();
       ctx.fillStyle = '#fff';
-      ctx.fillText(sc, c.x, c.y + 3);
-    }
+      ctx.beginPath();
+      ctx.arc(l.c.x, l.c.y, 1.8, 0, Math.PI * 2);
+      ctx.fill();
+      ctx.fillStyle = '#e6e6e6';
+      ctx.fillText(l.sc, x, ys[i]);
+    });
   }
 }

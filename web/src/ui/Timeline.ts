@@ -122,15 +122,18 @@ export class Timeline {
     return { ...this.#state };
   }
 
-  /** A new groom: its own animation is offered (and chosen) when it has one. */
-  reset(fileFrames: number, fileFps: number): void {
+  /**
+   * A new groom: its own animation is offered (and chosen) when it has one. `motionFrames`: the
+   * frames of each demo motion's playback (the core's count), so End is right before the first Play.
+   */
+  reset(fileFrames: number, fileFps: number, motionFrames: Record<string, number> = {}): void {
     this.pause();
     this.#state = { ...this.#state, active: false, frame: 0, lastMs: 0 };
     this.#setSources(fileFrames);
     const source: TimelineSource = fileFrames > 0 ? 'file' : 'head-turn';
     this.#state.source = source;
     this.#source.value = source;
-    const frames = fileFrames > 0 ? fileFrames : 48;
+    const frames = fileFrames > 0 ? fileFrames : (motionFrames[source] ?? 48);
     this.#state = { ...this.#state, frameCount: frames, start: 0, end: frames - 1, fps: fileFrames > 0 ? fileFps : 24 };
     this.#render();
   }

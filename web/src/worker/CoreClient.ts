@@ -1,9 +1,9 @@
 /** UI-side handle on the core worker: requests with ids, progress, and replies. */
-import type { EditOp, EditReply, ExportRequest, FileBytes, FrameReply, GroomPayload, OpenRequest, PickCurveRequest, PickReply, PlaybackOp, WorkerRequest, WorkerResponse } from './protocol.js';
+import type { CheckedGroom, EditOp, EditReply, ExportRequest, FileBytes, FrameReply, GroomPayload, OpenRequest, PickCurveRequest, PickReply, PlaybackOp, WorkerRequest, WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
-type Reply = GroomPayload | FileBytes | EditReply | FrameReply | PickReply;
+type Reply = GroomPayload | CheckedGroom | FileBytes | EditReply | FrameReply | PickReply;
 type Omit2<T> = T extends unknown ? Omit<T, 'type' | 'id'> : never;
 
 export class CoreClient {
@@ -21,6 +21,7 @@ export class CoreClient {
       else {
         this.#pending.delete(m.id);
         if (m.type === 'groom') p.resolve(m.groom);
+        else if (m.type === 'checked') p.resolve(m.checked);
         else if (m.type === 'file') p.resolve(m.file);
         else if (m.type === 'edit' || m.type === 'frame' || m.type === 'pick') p.resolve(m.reply);
         else p.reject(new Error(m.message));
@@ -51,6 +52,25 @@ export class CoreClient {
     if (s && 'bytes' in s) transfer.push(s.bytes.buffer as ArrayBuffer);
     if (s && 'mesh' in s) transfer.push(s.mesh.faceOffsets.buffer as ArrayBuffer, s.mesh.faceVertices.buffer as ArrayBuffer, s.mesh.positions.buffer as ArrayBuffer);
     return this.#request<GroomPayload>({ type: 'open', ...opts }, progress, transfer);
+  }
+
+  /** Reads and checks a groom file (as `open`) without showing it: `commit` shows it, `discard` drops it. */
+  check(opts: Omit<OpenRequest, 'type' | 'id' | 'hold'>, progress: Progress): Promise<CheckedGroom> {
+    const transfer: Transferable[] = [opts.groom.bytes.buffer as ArrayBuffer];
+    const s = opts.scalp;
+    if (s && 'bytes' in s) transfer.push(s.bytes.buffer as ArrayBuffer);
+    if (s && 'mesh' in s) transfer.push(s.mesh.faceOffsets.buffer as ArrayBuffer, s.mesh.faceVertices.buffer as ArrayBuffer, s.mesh.positions.buffer as ArrayBuffer);
+    return this.#request<CheckedGroom>({ type: 'open', ...opts, hold: true }, progress, transfer);
+  }
+
+  /** Shows the groom `check` read. */
+  commit(progress: Progress): Promise<GroomPayload> {
+    return this.#request<GroomPayload>({ type: 'commit' }, progress);
+  }
+
+  /** Drops the groom `check` read. */
+  async discard(): Promise<void> {
+    await this.#request<CheckedGroom>({ type: 'discard' }, () => {});
   }
 
   exportUsd(encoding: ExportRequest['encoding']): Promise<FileBytes> {

@@ -4,7 +4,7 @@
  * receives typed arrays (transferred, not copied), so the core never blocks
  * rendering or input. It keeps the groom on show, for export.
  */
-import { Groom, GroomDocument, initTuft, type PickScene, type Playback } from '../core/tuft.js';
+import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
 import { SculptSession, type Change } from '../core/session.js';
 import {
   changeTransferables,
@@ -178,6 +178,7 @@ function edit(id: number, op: EditOp): void {
   const none: Change = { styleSetsChanged: false, layers: [] };
   let change: Change = none;
   let state;
+  let carry;
   switch (op.op) {
     case 'strokeBegin':
       s.beginStroke(op.label);
@@ -196,6 +197,12 @@ function edit(id: number, op: EditOp): void {
       break;
     case 'regenerate':
       change = s.regenerate(op.percent, op.seed, progress);
+      break;
+    case 'previewRegenerate':
+      carry = s.previewRegenerate(op.percent, op.seed, progress);
+      break;
+    case 'cancelRegenerate':
+      s.cancelRegenerate();
       break;
     case 'addStyleGuides':
       change = s.addStyleGuides(op.layer, op.sims);
@@ -217,7 +224,7 @@ function edit(id: number, op: EditOp): void {
       break;
   }
   pickChange(change);
-  const reply: EditReply = { change, history: history(s), state, ms: performance.now() - t0 };
+  const reply: EditReply = { change, history: history(s), state, carry, ms: performance.now() - t0 };
   post({ type: 'edit', id, reply }, changeTransferables(change));
 }
 
@@ -244,6 +251,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     warnings,
     timings: { generateMs, renderHairsMs: t2 - t1 },
     animation: { frames: groom.animation.times.length, fps: groom.animation.fps },
+    motionFrames: Object.fromEntries(MOTIONS.map((m) => [m, motionFrames(m, 24)])),
   };
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
@@ -263,6 +271,9 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   refitWhenIdle(300);
 }
 
+/** A groom an `open` with `hold` checked, waiting for `commit` or `discard`. */
+let held: { groom: Groom; source: string; warnings: string[]; ms: number; req: OpenRequest } | null = null;
+
 function open(req: OpenRequest): void {
   const t0 = performance.now();
   post({ type: 'progress', id: req.id, stage: `reading ${req.groom.name}`, fraction: 0.05 });
@@ -281,7 +292,15 @@ function open(req: OpenRequest): void {
     post({ type: 'progress', id: req.id, stage: 'binding roots to the scalp', fraction: 0.35 });
     const { groom, warnings } = Groom.fromDocument(doc);
     const t1 = performance.now();
-    show(req.id, groom, s ? `${req.groom.name} + ${s.name}` : req.groom.name, warnings, t1 - t0, req);
+    const source = s ? `${req.groom.name} + ${s.name}` : req.groom.name;
+    if (req.hold) {
+      held?.groom.dispose();
+      held = { groom, source, warnings, ms: t1 - t0, req };
+      const curves = groom.layers.reduce((n, l) => n + l.curves, 0);
+      post({ type: 'checked', id: req.id, checked: { source, layers: groom.layers.length, curves } });
+      return;
+    }
+    show(req.id, groom, source, warnings, t1 - t0, req);
   } finally {
     doc.dispose();
   }
@@ -308,6 +327,15 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
         const m = e instanceof Error ? e.message : String(e);
         throw new Error(req.scalp && m.startsWith(`${req.scalp.name}: `) ? m : `${req.groom.name}: ${m}`);
       }
+    } else if (req.type === 'commit') {
+      if (!held) throw new Error('no checked groom to open');
+      const h = held;
+      held = null;
+      show(req.id, h.groom, h.source, h.warnings, h.ms, h.req);
+    } else if (req.type === 'discard') {
+      held?.groom.dispose();
+      held = null;
+      post({ type: 'checked', id: req.id, checked: { source: '', layers: 0, curves: 0 } });
     } else if (req.type === 'edit') {
       edit(req.id, req);
     } else if (req.type === 'playback') {

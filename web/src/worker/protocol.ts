@@ -34,6 +34,19 @@ export interface OpenRequest {
   renderHairs: number;
   /** Style guides to pick where the file has none. */
   stylePercent: number;
+  /**
+   * Check only: read the files and bind the roots, keep the result in the worker and reply with what
+   * it holds (`checked`); `commit` then shows it (the groom on show is untouched until then), `discard`
+   * drops it. Lets the UI ask before replacing work, once it knows the file opens.
+   */
+  hold?: boolean;
+}
+
+/** What a held (checked, not yet shown) groom holds. */
+export interface CheckedGroom {
+  source: string;
+  layers: number;
+  curves: number;
 }
 
 export interface ExportRequest {
@@ -56,6 +69,9 @@ export type EditOp =
   | { op: 'undo' }
   | { op: 'redo' }
   | { op: 'regenerate'; percent: number; seed: number }
+  /** What a regenerate would keep of the sculpt (`carry` in the reply); nothing changes yet. */
+  | { op: 'previewRegenerate'; percent: number; seed: number }
+  | { op: 'cancelRegenerate' }
   | { op: 'addStyleGuides'; layer: number; sims: number[] }
   | { op: 'removeStyleGuides'; layer: number; sims: number[] }
   | { op: 'resetSculpt'; layers?: number[] }
@@ -88,7 +104,13 @@ export interface PickReply {
   ms: number;
 }
 
-export type WorkerRequest = DemoRequest | OpenRequest | ExportRequest | EditRequest | PlaybackRequest | PickCurveRequest;
+/** Shows (`commit`) or drops (`discard`) the groom an `open` with `hold` checked. */
+export interface HeldRequest {
+  type: 'commit' | 'discard';
+  id: number;
+}
+
+export type WorkerRequest = DemoRequest | OpenRequest | HeldRequest | ExportRequest | EditRequest | PlaybackRequest | PickCurveRequest;
 
 /** One frame of a playback as the viewport draws it. */
 export interface FrameReply {
@@ -124,6 +146,8 @@ export interface EditReply {
   history: HistoryInfo;
   /** Only for `state`. */
   state?: StyleState;
+  /** Only for `previewRegenerate`: per sculpted layer, the farthest a sim guide's point would move, in % of its length. */
+  carry?: { layer: number; worstPercent: number }[];
   /** Core time of the edit in ms. */
   ms: number;
 }
@@ -143,11 +167,14 @@ export interface GroomPayload {
   timings: { generateMs: number; renderHairsMs: number };
   /** The file's animation: frames and rate (0 frames when still). */
   animation: { frames: number; fps: number };
+  /** Frames of each demo motion's playback at 24 fps (what the timeline's End shows before the first Play). */
+  motionFrames: Record<string, number>;
 }
 
 export type WorkerResponse =
   | { type: 'progress'; id: number; stage: string; fraction: number }
   | { type: 'groom'; id: number; groom: GroomPayload }
+  | { type: 'checked'; id: number; checked: CheckedGroom }
   | { type: 'file'; id: number; file: FileBytes }
   | { type: 'edit'; id: number; reply: EditReply }
   | { type: 'frame'; id: number; reply: FrameReply }

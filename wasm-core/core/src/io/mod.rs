@@ -156,7 +156,7 @@ impl Format {
                     Err(ReadError::BadMagic {
                         format: "TressFX .tfx",
                         expected: "version 3.0 or 4.0 as the first float".into(),
-                        found: format!("{v}"),
+                        found: readable_number(v as f64),
                     })
                 }
             }
@@ -283,10 +283,8 @@ impl fmt::Display for ReadError {
             Self::Unsupported { what } => write!(f, "unsupported: {what}"),
             Self::Invalid { what } => write!(f, "{what}"),
             Self::NoCurves => write!(f, "the file holds no curves"),
-            Self::NoScalp => write!(
-                f,
-                "no scalp mesh: the file has none (pass one with --scalp MESH)"
-            ),
+            // No advice here: the CLI adds its flag, the browser a file picker.
+            Self::NoScalp => write!(f, "no scalp mesh: the file has none"),
             Self::Mesh(e) => write!(f, "scalp: {e}"),
             Self::Curves { layer, error } => write!(f, "layer '{layer}': {error}"),
             Self::Groom(e) => write!(f, "{e}"),
@@ -295,6 +293,27 @@ impl fmt::Display for ReadError {
 }
 
 impl std::error::Error for ReadError {}
+
+/// A number as a message shows it: four significant digits at most, and
+/// scientific notation only for the very large or very small (a header that
+/// is not a float reads as "2.070e-19", not as twenty digits).
+pub fn readable_number(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-3..1e6).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.3e}")
+    }
+}
 
 impl From<MeshError> for ReadError {
     fn from(e: MeshError) -> Self {

@@ -1195,3 +1195,21 @@ fn usdc_writes_and_reads_back_the_same_document() {
         .unwrap();
     }
 }
+
+#[test]
+fn numbers_in_messages_are_rounded() {
+    use super::readable_number as r;
+    assert_eq!(r(2.0704473e-19), "2.070e-19");
+    assert_eq!(r(3.0), "3");
+    assert_eq!(r(4.5), "4.5");
+    assert_eq!(r(1234.5678), "1235");
+    assert_eq!(r(0.0123456), "0.01235");
+    assert_eq!(r(-7.25), "-7.25");
+    assert_eq!(r(3.4e12), "3.400e12");
+    assert_eq!(r(0.0), "0");
+    // A fake .tfx says what it found in a few characters.
+    let mut bytes = vec![0u8; 64];
+    bytes[..4].copy_from_slice(&2.0704473e-19f32.to_le_bytes());
+    let e = read(&bytes, "fake.tfx").unwrap_err().to_string();
+    assert!(e.ends_with("found 2.070e-19"), "{e}");
+}

@@ -24,7 +24,7 @@ pub fn read(bytes: &[u8]) -> Result<(CurveSet, Vec<String>), ReadError> {
         return Err(ReadError::BadMagic {
             format: "TressFX .tfx",
             expected: "version 3.0 or 4.0 as the first float".into(),
-            found: format!("{version}"),
+            found: super::readable_number(version as f64),
         });
     };
     let header = if version == 4.0 { V4_HEADER } else { V3_HEADER };
