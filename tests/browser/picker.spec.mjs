@@ -268,3 +268,31 @@ test('picks are the core\'s (CPU, in the worker) and follow what is drawn: the r
   expect(back.picked / back.tried).toBeGreaterThan(0.8);
   expect(back.points).toEqual(rest.points);
 });
+
+test('a layer is renamed and moved to another scope from the layer list: the scope toggles follow, undo restores, the session keeps it', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  const s0 = await vp.state();
+  const l = s0.layers.findIndex((x) => x.scope === 'head' && x.role === 'sim');
+  const name = s0.layers[l].name;
+  // Scope: the layer's own select.
+  await picker.layers.getByRole('combobox', { name: `scope ${name}`, exact: true }).selectOption('face');
+  await expect.poll(async () => (await vp.state()).layers[l].scope).toBe('face');
+  // Hiding the face scope's sim guides now hides this layer's too.
+  await picker.scopeToggle('face', 'simGuides', 'visible').check();
+  const faceSims = (await vp.state()).layers.filter((x) => x.scope === 'face').reduce((a, x) => a + x.curves, 0);
+  expect((await vp.state()).stats.simGuidesDrawn).toBe(faceSims);
+  // Rename: the button asks for the new name.
+  page.once('dialog', (d) => d.accept('fringe'));
+  await picker.layers.getByRole('button', { name: `Rename ${name}`, exact: true }).click();
+  await expect.poll(async () => (await vp.state()).layers[l].name).toBe('fringe');
+  await expect(picker.layers.getByRole('rowheader', { name: /^fringe\b/ })).toBeVisible();
+  // The session file carries both.
+  const session = JSON.parse(await page.evaluate(() => window.tuft.exportSession()));
+  expect(session.state.layers[l]).toEqual({ name: 'fringe', scope: 'face' });
+  expect(session.layers[l]).toBe(name);
+  // Undo, twice: the name, then the scope.
+  await page.keyboard.press('Control+z');
+  await expect.poll(async () => (await vp.state()).layers[l].name).toBe(name);
+  await page.keyboard.press('Control+z');
+  await expect.poll(async () => (await vp.state()).layers[l].scope).toBe('head');
+});

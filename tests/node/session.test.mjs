@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, SculptSession } from './helpers.mjs';
+import { Groom, GroomDocument, SculptSession } from './helpers.mjs';
 
 /** A three.js-style camera: perspective × view, column-major, looking at (0, 0.65, 0) from the front. */
 export function frontView(width = 800, height = 600, eye = [0, 0.65, 2.2]) {
@@ -218,6 +218,49 @@ test('regenerate says first what it would lose: a preview changes nothing, a can
   const t = sculpted();
   t.regenerate(20, 7);
   assert.deepEqual(snapshot(s), snapshot(t));
+  s.dispose();
+  t.dispose();
+});
+
+test('a layer is renamed and put under another scope: undoable, in the session state, and in the USD it exports', () => {
+  const g = Groom.demo({ size: 0.03 });
+  g.selectStyleGuides(10, 1);
+  const s = new SculptSession(g);
+  const was = { name: g.layers[0].name, scope: g.layers[0].scope };
+  s.setLayer(0, { scope: 'face' });
+  s.setLayer(0, { name: '  fringe ' });
+  assert.deepEqual({ name: g.layers[0].name, scope: g.layers[0].scope }, { name: 'fringe', scope: 'face' });
+  assert.deepEqual(s.state().layers[0], { name: 'fringe', scope: 'face' });
+  // Named errors, nothing changed.
+  assert.throws(() => s.setLayer(0, { name: g.layers[1].name }), /another layer has it/);
+  assert.throws(() => s.setLayer(0, { name: '  ' }), /needs a name/);
+  assert.throws(() => s.setLayer(0, { scope: 'tail' }), /scope "tail" is unknown/);
+  assert.equal(g.layers[0].name, 'fringe');
+  // The export writes the layer where it now belongs, and reads back so.
+  const doc = g.toDocument(s.mover);
+  const bytes = doc.toFile('usda');
+  doc.dispose();
+  const back = GroomDocument.read(bytes, 'renamed.usda');
+  const layers = back.info().layers;
+  back.dispose();
+  assert.ok(layers.some((l) => l.name === 'fringe' && l.scope === 'face' && l.role === 'sim'), JSON.stringify(layers.slice(0, 3)));
+  assert.ok(!layers.some((l) => l.name === was.name && l.role === 'sim'));
+  // Undo: the name, then the scope.
+  s.undo();
+  assert.equal(g.layers[0].name, was.name);
+  assert.equal(g.layers[0].scope, 'face');
+  s.undo();
+  assert.equal(g.layers[0].scope, was.scope);
+  s.redo();
+  s.redo();
+  assert.deepEqual({ name: g.layers[0].name, scope: g.layers[0].scope }, { name: 'fringe', scope: 'face' });
+  // A saved state brings the names and scopes back into a fresh session.
+  const saved = s.state();
+  const h = Groom.demo({ size: 0.03 });
+  h.selectStyleGuides(10, 1);
+  const t = new SculptSession(h);
+  t.load(saved);
+  assert.deepEqual({ name: t.groom.layers[0].name, scope: t.groom.layers[0].scope }, { name: 'fringe', scope: 'face' });
   s.dispose();
   t.dispose();
 });

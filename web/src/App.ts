@@ -217,6 +217,12 @@ export interface TuftApi {
   addSelectedAsStyleGuides(): Promise<void>;
   removeSelectedStyleGuides(): Promise<void>;
   resetSculpt(): Promise<void>;
+  /**
+   * Renames a layer (`name`: not empty, not another layer's) or puts it under another `scope`
+   * (imported grooms land every layer in head); undoable, autosaved, kept in session files and
+   * written to USD and Alembic exports.
+   */
+  setLayer(layer: number, to: { name?: string; scope?: Scope }): Promise<void>;
   setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void>;
   /** The session (groom reference, style guides, sculpt) as JSON text. */
   exportSession(): Promise<string>;
@@ -327,6 +333,8 @@ export class App {
   readonly #tool: PointerTool;
   readonly #autosave = new Autosave();
   #payload: GroomPayload | null = null;
+  /** The groom's layer names as its file has them (what a session file is checked against). */
+  #fileLayerNames: string[] = [];
   #groomRef: GroomRef | null = null;
   #groomFiles: FileBytes[] | null = null;
   /** The groom key whose file bytes are already in the autosave. */
@@ -696,7 +704,9 @@ export class App {
   #buildPicker(g: GroomPayload): void {
     this.#panel?.root.remove();
     const rhCounts = g.layers.map((_, l) => g.renderHairs.layerStart[l + 1] - g.renderHairs.layerStart[l]);
-    const model = new PickerModel(g.layers, (kind, l) =>
+    // The picker's own copy of the layers (renames and rescopes change it; the payload keeps the file's names).
+    this.#fileLayerNames = g.layers.map((l) => l.name);
+    const model = new PickerModel(g.layers.map((l) => ({ ...l })), (kind, l) =>
       kind === 'renderHairs' ? rhCounts[l] : kind === 'simGuides' ? g.curves[l].offsets.length - 1 : this.#styleSources[l].length,
     );
     this.#model = model;
@@ -719,6 +729,8 @@ export class App {
       selectScope: (s) => {
         for (const l of model.layersOf(s)) model.selectAll(l, this.#styleSources[l]);
       },
+      renameLayer: (l, name) => void this.setLayer(l, { name }).catch(() => {}),
+      setLayerScope: (l, scope) => void this.setLayer(l, { scope }).catch(() => {}),
     });
     this.#panel.silhouette.draw(this.viewport.renderer, g);
   }
@@ -1072,6 +1084,32 @@ export class App {
   // ---- edits -------------------------------------------------------------------------
 
   /** Runs an edit in the worker (in order with every other edit) and shows what changed. */
+  /** Renames a layer or puts it under another scope; undoable, autosaved, saved with the groom. */
+  async setLayer(layer: number, to: { name?: string; scope?: Scope }): Promise<void> {
+    await this.#edit({ op: 'setLayer', layer, ...to });
+    this.viewport.requestRender();
+  }
+
+  /** Follows the core's layer names and scopes (after a rename, a rescope or their undo). */
+  #relayer(layers: { name: string; scope: Scope }[]): void {
+    const m = this.#model;
+    const g = this.#payload;
+    if (!m || !g || !layers) return;
+    const changed = layers.some((x, l) => m.layerInfo[l] && (m.layerInfo[l].name !== x.name || m.layerInfo[l].scope !== x.scope));
+    if (!changed) return;
+    layers.forEach((x, l) => {
+      if (!m.layerInfo[l]) return;
+      m.layerInfo[l].name = x.name;
+      m.layerInfo[l].scope = x.scope;
+    });
+    // The scalp's scope regions, the silhouette and the layer table follow.
+    const now = { ...g, layers: m.layerInfo };
+    this.viewport.groom?.scalp.rescope(now);
+    this.#panel?.relayer();
+    if (this.#panel) this.#panel.silhouette.draw(this.viewport.renderer, now);
+    this.#applyVisibility();
+  }
+
   #edit(op: EditOp): Promise<EditReply> {
     const run = async () => {
       const showProgress = op.op === 'regenerate' || op.op === 'setMethod';
@@ -1081,6 +1119,7 @@ export class App {
       const revised = r.history.revision !== this.#history?.revision;
       this.#history = r.history;
       this.#applyChange(r.change);
+      this.#relayer(r.layers);
       this.#refreshHistory();
       if (revised && op.op !== 'strokeBegin' && op.op !== 'state')
         this.#emit('tuft-sculpt-change', {
@@ -1090,7 +1129,7 @@ export class App {
           canUndo: r.history.canUndo,
           canRedo: r.history.canRedo,
         });
-      if (r.change.layers.length || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo') this.#scheduleAutosave();
+      if (r.change.layers.length || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo' || op.op === 'setLayer') this.#scheduleAutosave();
       return r;
     };
     // Pre-simulation sculpts set the rest the simulation runs from, so they
@@ -1173,7 +1212,7 @@ export class App {
       format: 'tuft-session',
       version: 1,
       groom: this.#groomRef,
-      layers: this.#payload.layers.map((l) => l.name),
+      layers: this.#fileLayerNames,
       method: r.history.method,
       mode: r.history.mode,
       state: r.state as StyleState,
@@ -1186,7 +1225,7 @@ export class App {
     if (!ref || !this.#payload) throw new Error('no groom is loaded');
     if (groomKey(s.groom) !== groomKey(ref))
       throw new Error(`the session is for ${describeGroom(s.groom)}, but ${describeGroom(ref)} is open; open that groom first`);
-    const names = this.#payload.layers.map((l) => l.name);
+    const names = this.#fileLayerNames;
     if (s.layers.join('\n') !== names.join('\n')) throw new Error(`the session's layers (${s.layers.join(', ')}) are not this groom's (${names.join(', ')})`);
   }
 
@@ -1471,7 +1510,7 @@ export class App {
       loaded: this.viewport.groom !== null,
       source: this.#source,
       warnings: [...this.#warnings],
-      layers: this.#payload?.layers ?? [],
+      layers: this.#model?.layerInfo ?? this.#payload?.layers ?? [],
       visible: {
         scalp: this.#showScalp,
         renderHairs: this.#visibleEverywhere('renderHairs'),
@@ -1577,6 +1616,7 @@ export class App {
       addSelectedAsStyleGuides: () => this.addSelectedAsStyleGuides(),
       removeSelectedStyleGuides: () => this.removeSelectedStyleGuides(),
       resetSculpt: () => this.resetSculpt(),
+      setLayer: (l, to) => this.setLayer(l, to),
       setMethod: (m, mode) => this.setMethod(m, mode),
       exportSession: () => this.exportSession(),
       importSession: (j) => this.importSession(j),

@@ -213,6 +213,22 @@ impl WasmGroom {
         format!("[{}]", items.join(","))
     }
 
+    /// Renames a layer (not empty, not another layer's).
+    #[wasm_bindgen(js_name = renameLayer)]
+    pub fn rename_layer(&mut self, layer: usize, name: &str) -> Result<(), JsError> {
+        self.inner.rename_layer(layer, name).map_err(err)
+    }
+    /// Puts a layer under a scope: "head", "eye", "face" or "body".
+    #[wasm_bindgen(js_name = setLayerScope)]
+    pub fn set_layer_scope(&mut self, layer: usize, scope: &str) -> Result<(), JsError> {
+        let s = tuft_core::Scope::parse(scope).ok_or_else(|| {
+            JsError::new(&format!(
+                "scope {scope:?} is unknown (head, eye, face or body)"
+            ))
+        })?;
+        self.inner.set_layer_scope(layer, s).map_err(err)
+    }
+
     #[wasm_bindgen(js_name = scalpPositions)]
     pub fn scalp_positions(&self) -> Vec<f32> {
         self.inner.scalp.positions().to_vec()

@@ -140,6 +140,11 @@ pub enum GroomError {
         count: u64,
         limit: u64,
     },
+    /// A layer name that cannot be used (empty, or another layer's).
+    LayerName {
+        name: String,
+        why: &'static str,
+    },
 }
 
 impl fmt::Display for GroomError {
@@ -171,6 +176,7 @@ impl fmt::Display for GroomError {
             Self::TooMany { what, count, limit } => {
                 write!(f, "{count} {what} is more than the limit of {limit}")
             }
+            Self::LayerName { name, why } => write!(f, "layer name {name:?}: {why}"),
         }
     }
 }

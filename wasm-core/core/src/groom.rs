@@ -179,6 +179,47 @@ impl Groom {
         })
     }
 
+    /// Renames layer `index`. A name is what files call the layer: not empty
+    /// (after trimming), not another layer's, at most 200 characters; USD writes
+    /// it as a prim name (made valid there). Its style layer, when a file has
+    /// one, follows the name when written.
+    pub fn rename_layer(&mut self, index: usize, name: &str) -> Result<(), GroomError> {
+        self.layer(index)?;
+        let name = name.trim();
+        let bad = |why| {
+            Err(GroomError::LayerName {
+                name: name.to_string(),
+                why,
+            })
+        };
+        if name.is_empty() {
+            return bad("a layer needs a name");
+        }
+        if name.chars().count() > 200 {
+            return bad("longer than 200 characters");
+        }
+        if name.chars().any(char::is_control) {
+            return bad("holds control characters");
+        }
+        if self
+            .layers
+            .iter()
+            .enumerate()
+            .any(|(i, l)| i != index && l.name == name)
+        {
+            return bad("another layer has it");
+        }
+        self.layers[index].name = name.to_string();
+        Ok(())
+    }
+
+    /// Puts layer `index` under `scope` (imported layers land in `head`).
+    pub fn set_layer_scope(&mut self, index: usize, scope: Scope) -> Result<(), GroomError> {
+        self.layer(index)?;
+        self.layers[index].scope = scope;
+        Ok(())
+    }
+
     pub fn sim_guide_count(&self) -> usize {
         self.layers
             .iter()
@@ -201,5 +242,28 @@ mod tests {
             assert_eq!(Role::parse(r.name()), Some(r));
         }
         assert_eq!(Scope::parse("tail"), None);
+    }
+}
+
+#[cfg(test)]
+mod layer_meta_tests {
+    #[test]
+    fn layers_are_renamed_and_rescoped_with_named_errors() {
+        let mut g = crate::demo::small(0.02);
+        g.rename_layer(0, "  fringe ").unwrap();
+        assert_eq!(g.layers[0].name, "fringe");
+        let other = g.layers[1].name.clone();
+        let e = g.rename_layer(0, &other).unwrap_err().to_string();
+        assert!(e.contains("another layer has it"), "{e}");
+        assert!(g
+            .rename_layer(0, "   ")
+            .unwrap_err()
+            .to_string()
+            .contains("needs a name"));
+        assert!(g.rename_layer(99, "x").is_err());
+        assert_eq!(g.layers[0].name, "fringe", "a refused name changes nothing");
+        g.set_layer_scope(0, super::Scope::Face).unwrap();
+        assert_eq!(g.layers[0].scope, super::Scope::Face);
+        assert!(g.set_layer_scope(99, super::Scope::Eye).is_err());
     }
 }

@@ -9,7 +9,7 @@
  * entry holding exactly the sculpt points it replaced, so undo restores the
  * prior bits.
  */
-import type { BrushStep, BrushView, Groom, MoverMethod, ProgressFn, StyleMover } from './tuft.js';
+import type { BrushStep, BrushView, Groom, MoverMethod, ProgressFn, Scope, StyleMover } from './tuft.js';
 
 /** Sculpted style guides of one layer: source sim guides and their points (xyz, concatenated). */
 export interface LayerSculpt {
@@ -23,6 +23,8 @@ export interface StyleState {
   styleGuides: Uint32Array[];
   /** Per layer, only the style guides whose sculpt differs from the rest. */
   sculpts: LayerSculpt[];
+  /** Per layer, its name and scope (as renamed or rescoped; absent in sessions from before). */
+  layers?: { name: string; scope: Scope }[];
 }
 
 /** What an edit changed in one layer: the moved sim guides and every style guide of the layer. */
@@ -267,7 +269,7 @@ export class SculptSession {
       }
       sculpts.push({ sources: keep, points: concat(pts) });
     }
-    return { styleGuides, sculpts };
+    return { styleGuides, sculpts, layers: this.groom.layers.map((l) => ({ name: l.name, scope: l.scope })) };
   }
 
   /** Makes `s` the current state (style-guide sets, then sculpts) without recording it. */
@@ -276,6 +278,12 @@ export class SculptSession {
       throw new Error(`the session has ${s.styleGuides.length} layers; this groom has ${this.#layerCount()}`);
     }
     let setsChanged = false;
+    s.layers?.forEach((m, l) => {
+      const now = this.groom.layers[l];
+      if (!now) return;
+      if (now.scope !== m.scope) this.groom.setLayerScope(l, m.scope);
+      if (now.name !== m.name) this.groom.renameLayer(l, m.name);
+    });
     for (let l = 0; l < this.#layerCount(); l++) {
       if (!equal(this.#sources(l), s.styleGuides[l])) {
         this.groom.setLayerStyleGuides(this.#mover, l, s.styleGuides[l]);
@@ -373,6 +381,18 @@ export class SculptSession {
       if (r && mover.styleCount(l) > 0) mover.sculptFrom(l, r);
     });
     return { percent, seed, mover, sets };
+  }
+
+  /** Renames a layer or puts it under another scope; undoable, and kept in session files. */
+  setLayer(layer: number, to: { name?: string; scope?: Scope }): Change {
+    this.cancelRegenerate();
+    const l = this.groom.layers[layer];
+    if (!l) throw new Error(`layer ${layer} does not exist (the groom has ${this.groom.layers.length})`);
+    const label = to.name !== undefined && to.name !== l.name ? `rename layer ${l.name} to ${to.name.trim()}` : `put layer ${l.name} under ${to.scope}`;
+    return this.#record(label, () => {
+      if (to.scope !== undefined && to.scope !== l.scope) this.groom.setLayerScope(layer, to.scope);
+      if (to.name !== undefined && to.name !== l.name) this.groom.renameLayer(layer, to.name);
+    });
   }
 
   /** Adds sim guides of a layer as style guides. */

@@ -128,12 +128,25 @@ export interface DemoOptions {
 
 /** A groom held by the wasm core. Call `dispose()` when done. */
 export class Groom {
-  readonly layers: LayerInfo[];
+  /** The layers (kept in step by `renameLayer` and `setLayerScope`). */
+  layers: LayerInfo[];
   #inner: WasmGroom | null;
 
   private constructor(inner: WasmGroom) {
     this.#inner = inner;
     this.layers = JSON.parse(inner.layersJson()) as LayerInfo[];
+  }
+
+  /** Renames a layer: not empty, not another layer's (a named error otherwise; nothing changes). */
+  renameLayer(layer: number, name: string): void {
+    this.#g.renameLayer(layer, name);
+    this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
+  }
+
+  /** Puts a layer under a scope (imported grooms land every layer in `head`). */
+  setLayerScope(layer: number, scope: Scope): void {
+    this.#g.setLayerScope(layer, scope);
+    this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
   }
 
   /**

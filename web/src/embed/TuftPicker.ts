@@ -232,6 +232,10 @@ export class TuftPicker extends Base {
   undo(): Promise<void> {
     return this.#need().undo();
   }
+  /** Renames a layer or puts it under another scope (see TuftApi.setLayer). */
+  setLayer(...a: Parameters<TuftApi['setLayer']>): Promise<void> {
+    return this.#need().setLayer(...a);
+  }
   redo(): Promise<void> {
     return this.#need().redo();
   }

@@ -32,6 +32,7 @@ export const BRIDGE_METHODS = [
   'addSelectedAsStyleGuides',
   'removeSelectedStyleGuides',
   'resetSculpt',
+  'setLayer',
   'setMethod',
   'exportSession',
   'importSession',

@@ -3,7 +3,7 @@
  * JSON. Float32 sculpt points survive the trip exactly (a float32 widened to
  * a double prints and parses back to the same double).
  */
-import type { MoverMethod } from '../core/tuft.js';
+import { SCOPES, type MoverMethod, type Scope } from '../core/tuft.js';
 import type { StyleState } from '../core/session.js';
 
 /** Which groom a session belongs to. */
@@ -15,7 +15,7 @@ export interface SessionFile {
   format: 'tuft-session';
   version: 1;
   groom: GroomRef;
-  /** Layer names, to check the session against the groom it is loaded into. */
+  /** The groom's own layer names (as its file has them), to check the session against the groom it is loaded into. */
   layers: string[];
   method: MoverMethod;
   mode: 'pre' | 'post';
@@ -47,6 +47,7 @@ export function toJson(s: SessionFile): string {
       state: {
         styleGuides: s.state.styleGuides.map((a) => Array.from(a)),
         sculpts: s.state.sculpts.map((l) => ({ sources: l.sources, points: Array.from(l.points) })),
+        ...(s.state.layers ? { layers: s.state.layers } : {}),
       },
     },
     null,
@@ -62,7 +63,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   } catch (e) {
     throw new Error(`${name}: not JSON (${e instanceof Error ? e.message : String(e)})`);
   }
-  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown } };
+  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown } };
   if (!f || typeof f !== 'object' || f.format !== 'tuft-session') throw new Error(`${name}: not a Tuft session file (no "format": "tuft-session")`);
   if (f.version !== 1) throw new Error(`${name}: session version ${String(f.version)} is not supported (expected 1)`);
   if (!f.groom || (f.groom.kind !== 'demo' && f.groom.kind !== 'file')) throw new Error(`${name}: "groom" is missing or unknown`);
@@ -84,6 +85,14 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
       throw new Error(`${name}: layer ${l} has ${pts.length} sculpt numbers for ${sources.length} style guides`);
     return { sources, points: Float32Array.from(pts as number[]) };
   });
+  // Renamed or rescoped layers (optional: sessions from before have none).
+  let layers: { name: string; scope: Scope }[] | undefined;
+  if (st.layers !== undefined) {
+    const ls = st.layers;
+    if (!Array.isArray(ls) || ls.length !== f.layers.length || ls.some((l) => typeof l?.name !== 'string' || !(SCOPES as readonly string[]).includes(l?.scope)))
+      throw new Error(`${name}: "state.layers" must give a name and a scope (${SCOPES.join(', ')}) for each of the ${f.layers.length} layers`);
+    layers = ls.map((l: { name: string; scope: Scope }) => ({ name: l.name, scope: l.scope }));
+  }
   return {
     format: 'tuft-session',
     version: 1,
@@ -91,7 +100,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
     layers: f.layers,
     method: f.method ?? 'mover',
     mode: f.mode ?? 'pre',
-    state: { styleGuides, sculpts },
+    state: { styleGuides, sculpts, ...(layers ? { layers } : {}) },
     savedAt: f.savedAt ?? '',
   };
 }

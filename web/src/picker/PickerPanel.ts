@@ -34,12 +34,17 @@ export interface PickerPanelHooks {
   counts(layer: number): Record<CurveKind, number>;
   hoverScope(scope: Scope | null): void;
   selectScope(scope: Scope): void;
+  /** Renames a layer (an undoable edit; the panel is told by `relayer`). */
+  renameLayer(layer: number, name: string): void;
+  /** Puts a layer under another scope (an undoable edit). */
+  setLayerScope(layer: number, scope: Scope): void;
 }
 
 export class PickerPanel {
   readonly root: HTMLElement;
   readonly silhouette = new Silhouette();
-  readonly #boxes: { input: HTMLInputElement; get: () => boolean }[] = [];
+  #boxes: { input: HTMLInputElement; get: () => boolean }[] = [];
+  #layersEl: HTMLElement | null = null;
   readonly #isolateButtons = new Map<Scope, HTMLButtonElement>();
   readonly #selectionList: HTMLElement;
   readonly #selectionTitle: HTMLElement;
@@ -78,7 +83,8 @@ export class PickerPanel {
     this.silhouette.onClick = (s, e) => (e.shiftKey ? hooks.selectScope(s) : model.isolate(s));
     this.root.append(el('div', { className: 'tuft-silhouette-wrap' }, [this.silhouette.canvas]));
     this.root.append(this.#scopeGrid());
-    this.root.append(this.#layerTable());
+    this.#layersEl = this.#layerTable();
+    this.root.append(this.#layersEl);
     this.#selectionTitle = el('h3', { textContent: 'Selection' });
     const clear = el('button', { textContent: 'Clear selection', type: 'button' });
     clear.addEventListener('click', () => model.selectNone());
@@ -88,6 +94,16 @@ export class PickerPanel {
     parent.append(this.root);
     model.onChange((what) => (what === 'toggles' ? this.refreshToggles() : this.refreshSelection()));
     this.refreshSelection();
+  }
+
+  /** Builds the layer table again (a layer was renamed or moved to another scope). */
+  relayer(): void {
+    const old = this.#layersEl;
+    this.#layerCounts.length = 0;
+    this.#layersEl = this.#layerTable();
+    old?.replaceWith(this.#layersEl);
+    this.#boxes = this.#boxes.filter((b) => b.input.isConnected);
+    this.refreshToggles();
   }
 
   #checkbox(labelledBy: string[], get: () => boolean, set: (v: boolean) => void): HTMLElement {
@@ -169,7 +185,20 @@ export class PickerPanel {
       const label = el('span', { id: rowId, textContent: info.name, className: 'tuft-layer-name' });
       label.title = info.name;
       const name = el('th', { scope: 'row' }, [swatch, label]);
-      name.append(el('small', { textContent: ` ${info.scope}` }));
+      // The layer's scope (imported layers land in head) and its name, both editable.
+      const scopeId = id('lscope');
+      const scopeLabel = el('span', { id: scopeId, textContent: 'scope', className: 'tuft-sub' });
+      const scope = el('select', { className: 'tuft-layer-scope' });
+      scope.setAttribute('aria-labelledby', `${scopeId} ${rowId}`);
+      for (const sc of SCOPES) scope.append(el('option', { value: sc, textContent: sc, selected: sc === info.scope }));
+      scope.addEventListener('change', () => this.hooks.setLayerScope(l, scope.value as Scope));
+      const renameId = id('lrename');
+      const rename = el('button', { type: 'button', textContent: 'Rename', className: 'tuft-layer-rename', id: renameId });
+      rename.setAttribute('aria-labelledby', `${renameId} ${rowId}`);
+      rename.addEventListener('click', () => {
+        const to = window.prompt(`New name for the layer ${info.name}`, info.name);
+        if (to !== null && to.trim() && to.trim() !== info.name) this.hooks.renameLayer(l, to);
+      });
       const tr = el('tr', { className: 'tuft-layer-row' }, [name]);
       CURVE_KINDS.forEach((k, ki) =>
         WHAT.forEach(([what], wi) => tr.append(this.#checkbox([rowId, kindIds[k], whatIds[ki][wi]], () => m.layers[l][k][what], (v) => m.setLayer(l, k, what, v)))),
@@ -189,7 +218,7 @@ export class PickerPanel {
         b.addEventListener('click', f);
         buttons.append(b);
       }
-      const more = el('td', { colSpan: span, className: 'tuft-layer-more' }, [counts, el('span', { textContent: ' select ', className: 'tuft-sub' }), buttons]);
+      const more = el('td', { colSpan: span, className: 'tuft-layer-more' }, [scopeLabel, ' ', scope, ' ', rename, ' ', counts, el('span', { textContent: ' select ', className: 'tuft-sub' }), buttons]);
       body.append(tr, el('tr', { className: 'tuft-layer-detail' }, [more]));
     });
     table.append(body);

@@ -14,11 +14,23 @@ export function vertexScopes(g: GroomPayload): Int8Array {
   return out;
 }
 
+/** Triangle indices of each scope's region. */
+function scopeTriangles(g: GroomPayload): Uint32Array[] {
+  const s = g.scalp;
+  const scopes = vertexScopes(g);
+  const lists: number[][] = SCOPES.map(() => []);
+  for (let t = 0; t < s.triangles.length; t += 3) {
+    const sc = scopes[s.triangles[t]];
+    if (sc >= 0) lists[sc].push(s.triangles[t], s.triangles[t + 1], s.triangles[t + 2]);
+  }
+  return lists.map((l) => Uint32Array.from(l));
+}
+
 export class Scalp {
   readonly mesh: THREE.Mesh<THREE.BufferGeometry, THREE.MeshStandardMaterial>;
   readonly highlight: THREE.Mesh<THREE.BufferGeometry, THREE.MeshBasicMaterial>;
   /** Triangle indices of each scope's region. */
-  readonly #scopeTriangles: Uint32Array[];
+  #scopeTriangles: Uint32Array[];
   #highlighted: Scope | null = null;
 
   constructor(g: GroomPayload) {
@@ -37,13 +49,7 @@ export class Scalp {
     geo.computeBoundingSphere();
     this.mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.55, metalness: 0.0 }));
     this.mesh.name = 'scalp';
-    const scopes = vertexScopes(g);
-    const lists: number[][] = SCOPES.map(() => []);
-    for (let t = 0; t < s.triangles.length; t += 3) {
-      const sc = scopes[s.triangles[t]];
-      if (sc >= 0) lists[sc].push(s.triangles[t], s.triangles[t + 1], s.triangles[t + 2]);
-    }
-    this.#scopeTriangles = lists.map((l) => Uint32Array.from(l));
+    this.#scopeTriangles = scopeTriangles(g);
     const hg = new THREE.BufferGeometry();
     hg.setAttribute('position', geo.getAttribute('position'));
     hg.setIndex(new THREE.BufferAttribute(new Uint32Array(0), 1));
@@ -55,6 +61,12 @@ export class Scalp {
     this.highlight.visible = false;
     this.highlight.renderOrder = 1;
 
+  }
+
+  /** The layers' scopes changed (a layer moved to another scope): the highlight regions follow. */
+  rescope(g: GroomPayload): void {
+    this.#scopeTriangles = scopeTriangles(g);
+    if (this.#highlighted) this.setHighlight(this.#highlighted);
   }
 
   /** Moves the scalp's vertices (a playback frame, or back to rest), with the core's normals. */

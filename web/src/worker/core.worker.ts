@@ -134,7 +134,8 @@ function playbackOp(req: PlaybackRequest): void {
     const change = session.fullChange();
     pickRest();
     pickChange(change);
-    post({ type: 'edit', id: req.id, reply: { change, history: history(session), ms: performance.now() - t0 } }, changeTransferables(change));
+    const layers = groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
+    post({ type: 'edit', id: req.id, reply: { change, history: history(session), layers, ms: performance.now() - t0 } }, changeTransferables(change));
     return;
   }
   if (req.op === 'start') {
@@ -204,6 +205,9 @@ function edit(id: number, op: EditOp): void {
     case 'cancelRegenerate':
       s.cancelRegenerate();
       break;
+    case 'setLayer':
+      change = s.setLayer(op.layer, { name: op.name, scope: op.scope });
+      break;
     case 'addStyleGuides':
       change = s.addStyleGuides(op.layer, op.sims);
       break;
@@ -224,7 +228,8 @@ function edit(id: number, op: EditOp): void {
       break;
   }
   pickChange(change);
-  const reply: EditReply = { change, history: history(s), state, carry, ms: performance.now() - t0 };
+  const layers = s.groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
+  const reply: EditReply = { change, history: history(s), state, carry, layers, ms: performance.now() - t0 };
   post({ type: 'edit', id, reply }, changeTransferables(change));
 }
 

@@ -1,5 +1,5 @@
 /** Messages between the UI thread and the core worker. */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat } from '../core/tuft.js';
 import type { Change, StyleState } from '../core/session.js';
 
 export interface DemoRequest {
@@ -72,6 +72,8 @@ export type EditOp =
   /** What a regenerate would keep of the sculpt (`carry` in the reply); nothing changes yet. */
   | { op: 'previewRegenerate'; percent: number; seed: number }
   | { op: 'cancelRegenerate' }
+  /** Renames a layer or moves it to another scope (undoable). */
+  | { op: 'setLayer'; layer: number; name?: string; scope?: Scope }
   | { op: 'addStyleGuides'; layer: number; sims: number[] }
   | { op: 'removeStyleGuides'; layer: number; sims: number[] }
   | { op: 'resetSculpt'; layers?: number[] }
@@ -148,6 +150,8 @@ export interface EditReply {
   state?: StyleState;
   /** Only for `previewRegenerate`: per sculpted layer, the farthest a sim guide's point would move, in % of its length. */
   carry?: { layer: number; worstPercent: number }[];
+  /** Every layer's name and scope after the edit (a rename, a rescope, or their undo). */
+  layers: { name: string; scope: Scope }[];
   /** Core time of the edit in ms. */
   ms: number;
 }
