@@ -106,10 +106,8 @@ fn agrees(mesh: &PolyMesh, name: &str, seed: u64) {
         disagree, 0,
         "{name}: `above` disagreed with the exact depth {disagree} times"
     );
-    // The demo's ears and eyeballs sink into its head: between such shells a
-    // few points sit on the medial surface (6 of 4,000 there).
     assert!(
-        medial <= 8,
+        medial <= 4,
         "{name}: {medial} of 4000 points on a medial flip"
     );
 }
