@@ -113,6 +113,9 @@ async function styleGuideOnScreen(page) {
         const ref = { kind: 'styleGuides', layer, index };
         const p = t.screenPoint(ref, 10);
         if (!p || p.x < 10 || p.y < 10) continue;
+        // Not under a panel or the toolbar: the click must reach the canvas.
+        const c = document.querySelector('.tuft-viewport canvas').getBoundingClientRect();
+        if (document.elementFromPoint(c.x + p.x, c.y + p.y)?.tagName !== 'CANVAS') continue;
         const hit = await t.pickAt(p.x, p.y);
         if (hit && hit.kind === ref.kind && hit.layer === layer && hit.index === index) return { ref, p };
       }

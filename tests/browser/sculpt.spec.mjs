@@ -319,8 +319,8 @@ test("the brushes' bounds hold through the mouse: the scalp is a floor, comb kee
     });
     return d.slice(1).map((x, i) => (Math.acos(Math.max(-1, Math.min(1, x[0] * d[i][0] + x[1] * d[i][1] + x[2] * d[i][2]))) * 180) / Math.PI);
   };
-  // Strokes that push down the back of the head, into the scalp.
-  const down = [0, 1, 2, 3, 4, 5].map((i) => ({ x: target.x + 3 * i, y: target.y + 14 * i }));
+  // Strokes that push sideways and down over the back, towards the scalp.
+  const down = [0, 1, 2, 3, 4, 5].map((i) => ({ x: target.x + 10 * i, y: target.y + 8 * i }));
   for (const [label, check] of [
     ['Comb', (a, b) => a.forEach((c, k) => segs(b[k]).forEach((s, i) => expect(Math.abs(s - segs(c)[i]), `comb: guide ${k} segment ${i}`).toBeLessThan(1e-4 * len(c) + 1e-6)))],
     ['Grow/shrink', (a, b) => a.forEach((c, k) => expect(len(b[k]), `grow: guide ${k}`).toBeLessThanOrEqual(2 * len(c) * (1 + 1e-5)))],

@@ -105,7 +105,18 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
     const t = window.tuft;
     const s = t.state();
     const layer = s.layers.findIndex((l) => l.name === 'crown');
-    const p = t.screenPoint({ kind: 'styleGuides', layer, index: s.styleGuides[layer][0] }, 12);
+    // A crown style guide the camera sees (brushes reach only hair that faces it): the crown
+    // covers the top and back of the head.
+    await t.setView({ azimuth: 180, elevation: 35 });
+    let p = null;
+    for (const index of s.styleGuides[layer]) {
+      const q = t.screenPoint({ kind: 'styleGuides', layer, index }, 12);
+      const hit = q && (await t.pickAt(q.x, q.y));
+      if (hit && hit.kind === 'styleGuides' && hit.layer === layer && hit.index === index) {
+        p = q;
+        break;
+      }
+    }
     return t.stroke('comb', [0, 1, 2, 3, 4].map((i) => [p.x + 8 * i, p.y]), { radius: 120, strength: 0.8 });
   });
   const combed = await allSim(page);
