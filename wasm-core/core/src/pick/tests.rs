@@ -165,8 +165,15 @@ fn the_bvh_picks_exactly_what_a_scan_of_every_segment_picks() {
     .collect();
     let req = everything(&s, &rh);
     let kinds = assert_bvh_equals_scan(&mut s, &g, &req, &views, 40);
-    // All three kinds were picked somewhere (the test is not vacuous).
-    assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
+    // Every kind was picked somewhere (the test is not vacuous): style guides
+    // coincide with their sources, so they are checked alone as well.
+    assert!(kinds[0] > 0 && kinds[1] > 0, "{kinds:?}");
+    let style_only = PickRequest {
+        pickable: vec![[false, false, true]; s.layer_count()],
+        ..req.clone()
+    };
+    let kinds = assert_bvh_equals_scan(&mut s, &g, &style_only, &views, 40);
+    assert!(kinds[2] > 0, "{kinds:?}");
     // Level of detail: a quarter of the hairs, 5 points each; no occlusion.
     let lod = PickRequest {
         hairs_drawn: req.hairs_drawn.iter().map(|&n| n.div_ceil(4)).collect(),
