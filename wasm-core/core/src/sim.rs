@@ -384,18 +384,71 @@ impl Prepared {
         }
     }
 
-    /// Moves the lanes of `p` that are closer than `margin` to the surface out to it; returns
-    /// the mask of lanes moved (no square root when none is).
+    /// The nearest point of the collider's core (the sphere's centre, the capsule's axis) to `p`.
     #[inline(always)]
-    fn push_out(&self, p: &mut V3) -> f32x4 {
-        let d = if self.sphere {
-            p.sub(self.a)
+    fn core_point(&self, p: V3) -> V3 {
+        if self.sphere {
+            self.a
         } else {
             let t = (p.sub(self.a).dot(self.ab) * self.inv_ab2)
                 .max(f32x4::ZERO)
                 .min(f32x4::ONE);
-            p.sub(self.a.add(self.ab.scale(t)))
-        };
+            self.a.add(self.ab.scale(t))
+        }
+    }
+
+    /// Moves the lanes of `p` closer than the margin to the surface out to it while keeping
+    /// them at `len` from `parent`: the nearest point of the circle where the sphere of
+    /// radius `len` about the parent meets the collider's reach (about the core point
+    /// nearest `p`; exact for a sphere, and for a capsule wherever that core point holds).
+    /// A parent inside the reach lowers it to the parent's own distance. Returns (lanes
+    /// moved, lanes where no such circle exists — the parent on the core, or a segment
+    /// longer than the circle's diameter — which were pushed straight out, their length off).
+    #[inline(always)]
+    fn push_out_at_length(&self, p: &mut V3, parent: V3, len: f32x4) -> (f32x4, f32x4) {
+        let c = self.core_point(*p);
+        let d = p.sub(c);
+        let d2 = d.dot(d);
+        if !d2.simd_lt(self.reach * self.reach).any() {
+            return (f32x4::ZERO, f32x4::ZERO);
+        }
+        let u = parent.sub(c);
+        let du2 = u.dot(u);
+        let du = du2.sqrt();
+        // A parent within the reach (a root on the margin, a point the root's plane holds):
+        // the child is kept no deeper than the parent, never pulled in.
+        let r = self.reach.min(du);
+        let inside = d2.simd_lt(r * r);
+        if !inside.any() {
+            return (inside, inside);
+        }
+        let tiny = f32x4::splat(1e-12);
+        let inv_du = f32x4::ONE / du.max(tiny);
+        let uh = u.scale(inv_du);
+        // The circle's plane lies `a` from the core point along `uh`; its radius is `h`.
+        let a = (du2 + r * r - len * len) * f32x4::splat(0.5) * inv_du;
+        let h2 = r * r - a * a;
+        let w = d.sub(uh.scale(d.dot(uh)));
+        let wl = w.dot(w).sqrt();
+        let ok = h2.simd_gt(f32x4::ZERO) & wl.simd_gt(tiny);
+        let on_circle = c
+            .add(uh.scale(a))
+            .add(w.scale(h2.max(f32x4::ZERO).sqrt() / wl.max(tiny)));
+        let exact = inside & ok;
+        let mut straight = *p;
+        let fell_back = inside & !ok;
+        if fell_back.any() {
+            self.push_out(&mut straight);
+        }
+        *p = V3::select(exact, on_circle, V3::select(fell_back, straight, *p));
+        (inside, fell_back)
+    }
+
+    /// Moves the lanes of `p` that are closer than `margin` to the surface out to it; returns
+    /// the mask of lanes moved (no square root when none is).
+    #[inline(always)]
+    fn push_out(&self, p: &mut V3) -> f32x4 {
+        let d = p.sub(self.core_point(*p));
         let l2 = d.dot(d);
         let inside = l2.simd_lt(self.reach * self.reach);
         if !inside.any() {
@@ -756,10 +809,14 @@ impl StrandSim {
         xi = xi.add(parent.add(goal_dir.scale(len)).sub(xi).scale(k.bend));
         // 3. Shape and twist: the rest pose in the root's frame.
         xi = xi.add(root.add(m.apply(self.rest_local[s])).sub(xi).scale(k.shape));
-        // 4 and 5: the exact segment length, then collisions. Where a collider moves a point:
-        // the length once more and the collider again, which has the last word (a point never
-        // stays inside; its segment is off by the second-order remainder, only where it
-        // touches). The scalp's tangent plane is met exactly, at the right length.
+        // 4 and 5: the exact segment length, then collisions: a point a collider reaches goes to
+        // the nearest point on it at the segment's length (exact for a sphere; a capsule's core
+        // point may shift). A parent within the reach lowers it to the parent's own depth, so a
+        // child is never pulled in. Where no such point exists the collider pushes straight
+        // out and the length is restored. Then the root's tangent plane, met exactly at the
+        // right length; colliders and plane in turn until neither moves the point. The plane
+        // has the last word: where it passes through a collider (an ear's plane through the
+        // head's sphere) a strand lying on it may end a little inside.
         let predicted = xi;
         // (A point exactly on its parent, which the pulls never produce, stays there a step.)
         let ftl = |x: V3| {
@@ -767,37 +824,49 @@ impl StrandSim {
             parent.add(d.scale(len / d.dot(d).sqrt().max(f32x4::splat(f32::MIN_POSITIVE))))
         };
         xi = ftl(xi);
+        // On the root's tangent plane at height `margin` (or as low as the segment reaches),
+        // length kept; returns the lanes moved.
+        let onto_plane = |xi: &mut V3| {
+            let below = xi.sub(root).dot(normal).simd_lt(k.margin);
+            if below.any() {
+                let d = xi.sub(parent);
+                let hp = (parent.sub(root).dot(normal) - k.margin).max(f32x4::ZERO);
+                let down = hp.min(len);
+                let tang = d.sub(normal.scale(d.dot(normal)));
+                let tl = tang.dot(tang).sqrt();
+                let ok = tl.simd_gt(f32x4::splat(1e-12));
+                let gt = goal_dir.sub(normal.scale(goal_dir.dot(normal)));
+                let gl = gt.dot(gt).sqrt().max(f32x4::splat(1e-20));
+                let tdir = V3::select(ok, tang.scale(f32x4::ONE / tl), gt.scale(f32x4::ONE / gl));
+                let up = (len * len - down * down).max(f32x4::ZERO).sqrt();
+                *xi = V3::select(
+                    below,
+                    parent.sub(normal.scale(down)).add(tdir.scale(up)),
+                    *xi,
+                );
+            }
+            below
+        };
+        // The colliders and the plane in turn until none moves the point (they meet where
+        // the head's sphere and an ear's plane make a wedge); the plane has the last word.
         const PASSES: usize = 4;
         for pass in 0..PASSES {
-            let mut pushed = f32x4::ZERO;
+            let (mut pushed, mut broke) = (f32x4::ZERO, f32x4::ZERO);
             for col in colliders {
-                pushed |= col.push_out(&mut xi);
+                let (p, b) = col.push_out_at_length(&mut xi, parent, len);
+                pushed |= p;
+                broke |= b;
             }
-            if !pushed.any() {
+            if broke.any() {
+                xi = V3::select(broke, ftl(xi), xi);
+            }
+            // Settled once the colliders leave what the plane did alone.
+            if pass > 0 && !pushed.any() {
                 break;
             }
-            if pass + 1 < PASSES {
-                xi = V3::select(pushed, ftl(xi), xi);
+            if !onto_plane(&mut xi).any() {
+                break;
             }
-        }
-        let below = xi.sub(root).dot(normal).simd_lt(k.margin);
-        if below.any() {
-            // On the plane at height `margin` (or as low as the segment reaches), length kept.
-            let d = xi.sub(parent);
-            let hp = (parent.sub(root).dot(normal) - k.margin).max(f32x4::ZERO);
-            let down = hp.min(len);
-            let tang = d.sub(normal.scale(d.dot(normal)));
-            let tl = tang.dot(tang).sqrt();
-            let ok = tl.simd_gt(f32x4::splat(1e-12));
-            let gt = goal_dir.sub(normal.scale(goal_dir.dot(normal)));
-            let gl = gt.dot(gt).sqrt().max(f32x4::splat(1e-20));
-            let tdir = V3::select(ok, tang.scale(f32x4::ONE / tl), gt.scale(f32x4::ONE / gl));
-            let up = (len * len - down * down).max(f32x4::ZERO).sqrt();
-            xi = V3::select(
-                below,
-                parent.sub(normal.scale(down)).add(tdir.scale(up)),
-                xi,
-            );
         }
         let new_dir = xi.sub(parent).scale(self.inv_len[s]);
         // Dynamic follow-the-leader: the parent's velocity takes back part of this correction

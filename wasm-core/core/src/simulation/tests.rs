@@ -395,3 +395,60 @@ fn pre_and_post_sim_give_the_different_expected_results_on_a_scripted_case() {
         "pre: gravity lowers the sculpted tips by {pre_drop}"
     );
 }
+
+/// Every demo motion keeps segment lengths where strands lie on the head (the ears' tufts
+/// hang over it): a point a collider reaches goes to the collider at its segment's length.
+/// Before, alternating length and push-out left the tufts' tips 5 % long at size 0.05.
+/// No point ends more than 1 cm inside a collider: the root's tangent plane has the last
+/// word, and an ear's plane passes through the head's sphere (6 mm measured mid head turn;
+/// the old solver 3.4 mm at rest).
+#[test]
+fn strands_on_the_colliders_keep_their_lengths_under_every_motion() {
+    for size in [0.02, 0.05] {
+        let g = generate(
+            &DemoParams {
+                size,
+                ..DemoParams::default()
+            },
+            &mut NoProgress,
+        )
+        .unwrap();
+        for m in [
+            MotionKind::Still,
+            MotionKind::HeadTurn,
+            MotionKind::Nod,
+            MotionKind::Shake,
+            MotionKind::Jump,
+        ] {
+            let mut sim = GroomSim::new(&g, crate::sim::SimParams::default()).unwrap();
+            let frames = 36;
+            for f in 0..frames {
+                sim.step(m, f as f32 / 24.0, 1.0 / 24.0).unwrap();
+            }
+            let (head, body) = sim.transforms(m, (frames - 1) as f32 / 24.0);
+            let cols = sim.colliders(&head, &body);
+            let (mut touching, mut deepest) = (0, 0.0f32);
+            for l in &sim.layers {
+                let e = l.sim.max_length_error();
+                let name = &g.layers[l.layer].name;
+                assert!(e < 1e-3, "size {size}, {m:?}, {name}: length error {e}");
+                for i in 0..l.sim.point_count() {
+                    for c in &cols {
+                        let d = c.distance(l.sim.point(i)).0;
+                        deepest = deepest.min(d);
+                        touching += usize::from(d < 0.0025);
+                    }
+                }
+            }
+            // Where the root plane holds a point in, a few millimetres.
+            assert!(
+                deepest > -1e-2,
+                "size {size}, {m:?}: {deepest} inside a collider"
+            );
+            assert!(
+                touching > 0,
+                "size {size}, {m:?}: some strands lie on a collider"
+            );
+        }
+    }
+}
