@@ -2,8 +2,10 @@
 //! the spirit of the talk's red panda, built from a fixed seed.
 //!
 //! The scalp is quad-dominant (latitude–longitude grids closed by triangle
-//! fans) over five kinds of part: head (with the eye region, face and muzzle
-//! as regions of it), two thin ears, body and a ringed tail. Thirteen layers
+//! fans) over six kinds of part: head (a red panda's face as regions of it:
+//! bare eye sockets, nose and mouth; lids with lashes and brows; muzzle with
+//! whiskers, cheek patches, chin), two eyeballs, two thin ears with white
+//! tufts inside, body and a ringed tail. Thirteen layers
 //! under the four scopes each have their own length, lift, droop, curl,
 //! clump and comb direction. At `size = 1` there are 12,000 sim guides of
 //! 32 points on a ~20,000-vertex scalp; smaller sizes scale the guide count
@@ -276,28 +278,46 @@ fn head_point(d: DVec3) -> DVec3 {
         + DVec3::new(0.0, -0.3 * snout, snout)
 }
 
-/// `band`: the angular width of the lash ring, at least ~1.5 vertex spacings
-/// of the head grid so that coarse (small-size) demos still have lashes.
+/// Where each eye looks out of the head (unit direction on the head sphere).
+fn eye_dir(side: f64) -> DVec3 {
+    DVec3::new(0.40 * side, 0.30, 0.866).normalize()
+}
+
+/// The eye sockets' angular radius on the head sphere.
+const EYE_A: f64 = 0.12;
+
+/// A red panda's face on the head sphere `d` (front +z, up +y). `band`: the
+/// angular width of the lid and lash ring, at least ~1.5 vertex spacings of
+/// the head grid so that coarse (small-size) demos still have lashes.
+///
+/// Bare: the eye sockets (an eyeball sits in each, see [`build_scalp`]), the
+/// nose at the snout's tip and the mouth below it. Eye scope: lashes on the
+/// upper lids, brows above. Face scope: the white muzzle round the nose
+/// (whiskers on its sides), white cheek patches under the eyes, the dark
+/// chin. The rest is the crown.
 fn head_info(d: DVec3, band: f64) -> VertexInfo {
     let side = if d.x >= 0.0 { 1.0 } else { -1.0 };
-    let eye = DVec3::new(0.40 * side, 0.30, 0.866).normalize();
+    let eye = eye_dir(side);
     let a = d.dot(eye).clamp(-1.0, 1.0).acos();
     let mut extra = NONE;
-    let (layer, comb) = if a < 0.12 || (d.z > 0.985 && d.y > -0.2 && d.y < 0.02) {
-        (NONE, DVec3::Z) // eye, nose: bare
-    } else if a < 0.12 + band && d.y > eye.y - 0.02 {
+    let nose = d.z > 0.95 && d.y > -0.26 && d.y < -0.02 && d.x.abs() < 0.22;
+    let mouth = d.z > 0.78 && (d.y + 0.46).abs() < 0.035 && d.x.abs() < 0.3;
+    let (layer, comb) = if a < EYE_A || nose || mouth {
+        (NONE, DVec3::Z) // eyes, nose, mouth: bare
+    } else if a < EYE_A + band && d.y > eye.y - 0.02 {
         (LASHES, DVec3::new(0.3 * side, 0.7, 1.0))
-    } else if a > 0.13 + band && a < 0.25 + band && d.y - eye.y > 0.07 {
+    } else if a > EYE_A + 0.01 + band && a < EYE_A + 0.13 + band && d.y - eye.y > 0.07 {
         (BROWS, DVec3::new(0.6 * side, 1.0, 0.2))
-    } else if d.z > 0.7 && d.y < 0.05 {
-        if d.z < 0.9 && d.y > -0.32 && d.y < -0.04 && d.x.abs() > 0.28 {
+    } else if d.z > 0.72 && d.y < 0.02 && d.y > -0.62 {
+        if d.z < 0.9 && d.y > -0.36 && d.y < -0.06 && d.x.abs() > 0.26 {
             extra = WHISKERS;
         }
         (MUZZLE, DVec3::new(0.3 * d.x, -0.6, 1.0))
-    } else if d.y < -0.55 && d.z > 0.15 {
+    } else if d.y < -0.55 && d.z > 0.1 {
         (CHIN, DVec3::new(0.0, -1.0, 0.3))
-    } else if d.x.abs() > 0.55 && d.y > -0.6 && d.y < 0.2 && d.z > -0.3 {
-        (CHEEKS, DVec3::new(side, -0.5, -0.2))
+    } else if d.x.abs() > 0.42 && d.z > 0.2 && d.y > -0.55 && d.y < eye.y - 0.12 {
+        // The white patches under the eyes, towards the jaw.
+        (CHEEKS, DVec3::new(side, -0.5, 0.3))
     } else {
         (CROWN, DVec3::new(0.15 * d.x, 0.1, -1.0))
     };
@@ -333,6 +353,22 @@ fn build_scalp(q: f64) -> Builder {
         |u, v| head_point(sphere_dir(u, v)),
         move |u, v, _| head_info(sphere_dir(u, v), band),
     );
+    // Eyeballs: dark, bare, set into the sockets so they bulge a little
+    // through the bare patch (the lids and lashes ring them).
+    for side in [-1.0f64, 1.0] {
+        let centre = head_point(eye_dir(side)) - eye_dir(side) * 0.012;
+        let radius = 0.026;
+        b.add_part(
+            r(24.0, 8),
+            r(16.0, 6),
+            move |u, v| centre + sphere_dir(u, v) * radius,
+            |_u, _v, _p| VertexInfo {
+                layer: NONE,
+                extra: NONE,
+                comb: DVec3::Z,
+            },
+        );
+    }
     // Ears.
     for side in [-1.0f64, 1.0] {
         let axis = DVec3::new(0.55 * side, 1.0, -0.15).normalize();
@@ -720,7 +756,11 @@ mod tests {
         );
         let v = g.scalp.vertex_count();
         assert!((15_000..=25_000).contains(&v), "{v} vertices");
-        assert_eq!(g.scalp.face_components().1, 5, "head, two ears, body, tail");
+        assert_eq!(
+            g.scalp.face_components().1,
+            7,
+            "head, two eyeballs, two ears, body, tail"
+        );
     }
 
     #[test]
@@ -821,7 +861,7 @@ mod tests {
                 assert!(dom.contains(&(l as u16)), "{}", layer.name);
             }
         }
-        assert!(dom.contains(&u16::MAX), "bare eyes and nose");
+        assert!(dom.contains(&u16::MAX), "bare eyes, nose and mouth");
     }
 }
 
