@@ -299,3 +299,63 @@ test('a layer is renamed and moved to another scope from the layer list: the sco
   await page.keyboard.press('Control+z');
   await expect.poll(async () => (await vp.state()).layers[l].scope).toBe('head');
 });
+
+test('a layer is split by scalp part and by a selection from the layer list: the viewport, counts and toggles follow, the sculpt stays, undo and redo, the session and USD keep it', async ({ page }) => {
+  const { vp, picker } = await open(page);
+  const s0 = await vp.state();
+  // The front ear tufts grow on both ears: two parts of the scalp.
+  const l = s0.layers.findIndex((x) => x.name === 'ear_front');
+  const parts = await page.evaluate((l) => window.tuft.layerParts(l), l);
+  expect(parts).toHaveLength(2);
+  const sims0 = s0.stats.simGuidesDrawn;
+  // Hide the crown's render hairs: the toggle survives the split (by name).
+  const crown = s0.layers.findIndex((x) => x.name === 'crown');
+  await page.evaluate((c) => window.tuft.setLayerToggle(c, 'renderHairs', 'visible', false), crown);
+  await picker.layers.getByRole('button', { name: 'Split… ear_front', exact: true }).click();
+  const from = picker.layers.getByRole('combobox', { name: 'What to split off ear_front' });
+  await expect(from).toBeVisible();
+  // Nothing is selected: a scalp part is offered first.
+  expect(await from.inputValue()).toMatch(/^part:/);
+  await picker.layers.getByRole('textbox', { name: 'Name of the new layer' }).fill('ear_front_left');
+  await picker.layers.getByRole('button', { name: 'Split', exact: true }).click();
+  await expect.poll(async () => (await vp.state()).layers.length).toBe(s0.layers.length + 1);
+  const s1 = await vp.state();
+  expect(s1.layers[l + 1].name).toBe('ear_front_left');
+  expect(s1.layers[l + 1].scope).toBe(s0.layers[l].scope);
+  expect(s1.layers[l].curves + s1.layers[l + 1].curves).toBe(s0.layers[l].curves);
+  expect([s1.layers[l].curves, s1.layers[l + 1].curves].sort()).toEqual(parts.map((p) => p.curves).sort());
+  expect(s1.stats.simGuidesDrawn).toBe(sims0);
+  await expect(picker.layers.getByRole('rowheader', { name: /^ear_front_left\b/ })).toBeVisible();
+  expect(s1.picker.layers[crown + (crown > l ? 1 : 0)].renderHairs.visible).toBe(false);
+  expect((await vp.state()).notice).toContain('ear_front_left');
+  await page.screenshot({ path: 'test-results/layer-split.png' });
+  // Undo gives back the groom as it was; redo the split.
+  await page.keyboard.press('Control+z');
+  await expect.poll(async () => (await vp.state()).layers.map((x) => x.name)).toEqual(s0.layers.map((x) => x.name));
+  await page.keyboard.press('Control+Shift+z');
+  await expect.poll(async () => (await vp.state()).layers.length).toBe(s0.layers.length + 1);
+  // A selection: five sim guides of the crown, split off through the API.
+  const crownNow = (await vp.state()).layers.findIndex((x) => x.name === 'crown');
+  await page.evaluate((c) => window.tuft.select([0, 1, 2, 3, 4].map((index) => ({ kind: 'simGuides', layer: c, index }))), crownNow);
+  const r = await page.evaluate((c) => window.tuft.splitLayer(c, { name: 'fringe' }), crownNow);
+  expect(r.layer).toBe(crownNow + 1);
+  const s2 = await vp.state();
+  expect(s2.layers[crownNow + 1]).toMatchObject({ name: 'fringe', curves: 5 });
+  // The session file records both splits on the groom as loaded, and a fresh page restores them.
+  const json = await page.evaluate(() => window.tuft.exportSession());
+  const session = JSON.parse(json);
+  expect(session.layers).toEqual(s0.layers.map((x) => x.name));
+  expect(session.splits.map((x) => x.name)).toEqual(['ear_front_left', 'fringe']);
+  expect(session.state.styleGuides).toHaveLength(s0.layers.length + 2);
+  const usd = await page.evaluate(async () => new TextDecoder().decode(await window.tuft.exportUsd('usda')));
+  expect(usd).toContain('ear_front_left');
+  expect(usd).toContain('fringe');
+  await page.evaluate(() => window.tuft.undo());
+  await page.evaluate(() => window.tuft.undo());
+  await expect.poll(async () => (await vp.state()).layers.length).toBe(s0.layers.length);
+  await page.evaluate((j) => window.tuft.importSession(j), json);
+  await expect.poll(async () => (await vp.state()).layers.map((x) => x.name)).toEqual(s2.layers.map((x) => x.name));
+  // Bad splits are named on screen and change nothing.
+  await expect(page.evaluate(() => window.tuft.splitLayer(0, { name: 'muzzle', curves: [0] }))).rejects.toThrow(/another layer has it/);
+  expect((await vp.state()).layers.length).toBe(s2.layers.length);
+});

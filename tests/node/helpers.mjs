@@ -19,3 +19,16 @@ export function lookAt(eye, target, fovY, aspect, near, far) {
   for (let col = 0; col < 4; col++) for (let row = 0; row < 4; row++) for (let k = 0; k < 4; k++) m[col * 4 + row] += proj[k * 4 + row] * view[col * 4 + k];
   return m;
 }
+
+/** A three.js-style camera: perspective × view, column-major, looking at (0, 0.65, 0) from the front. */
+export function frontView(width = 800, height = 600, eye = [0, 0.65, 2.2]) {
+  const f = 1 / Math.tan((35 * Math.PI) / 360);
+  const [n, fa] = [0.01, 100];
+  const a = width / height;
+  // proj · translate(−eye), column-major.
+  const p = [f / a, 0, 0, 0, 0, f, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0, (2 * fa * n) / (n - fa), 0];
+  const t = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -eye[0], -eye[1], -eye[2], 1];
+  const m = new Array(16).fill(0);
+  for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) m[c * 4 + r] += p[k * 4 + r] * t[c * 4 + k];
+  return { viewProj: m, width, height };
+}

@@ -1,19 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, GroomDocument, SculptSession } from './helpers.mjs';
-
-/** A three.js-style camera: perspective × view, column-major, looking at (0, 0.65, 0) from the front. */
-export function frontView(width = 800, height = 600, eye = [0, 0.65, 2.2]) {
-  const f = 1 / Math.tan((35 * Math.PI) / 360);
-  const [n, fa] = [0.01, 100];
-  const a = width / height;
-  // proj · translate(−eye), column-major.
-  const p = [f / a, 0, 0, 0, 0, f, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0, (2 * fa * n) / (n - fa), 0];
-  const t = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -eye[0], -eye[1], -eye[2], 1];
-  const m = new Array(16).fill(0);
-  for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) m[c * 4 + r] += p[k * 4 + r] * t[c * 4 + k];
-  return { viewProj: m, width, height };
-}
+import { Groom, GroomDocument, SculptSession, frontView } from './helpers.mjs';
 
 function allStyle(s) {
   return s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));

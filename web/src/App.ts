@@ -15,7 +15,7 @@ import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp.js';
 import { ProgressBar } from './ui/ProgressBar.js';
 import { StatsReadout, type StatsValues } from './ui/StatsReadout.js';
 import { Viewport } from './viewport/Viewport.js';
-import type { CurveKind, PickHit } from './viewport/GpuPicker.js';
+import { CURVE_KINDS, type CurveKind, type PickHit } from './viewport/GpuPicker.js';
 import { PickerModel, type CurveRef, type SelectMode, type Toggle } from './picker/PickerModel.js';
 import { PickerPanel } from './picker/PickerPanel.js';
 import { PointerTool, TOOL_LABELS, type Tool } from './sculpt/PointerTool.js';
@@ -223,6 +223,17 @@ export interface TuftApi {
    * written to USD and Alembic exports.
    */
   setLayer(layer: number, to: { name?: string; scope?: Scope }): Promise<void>;
+  /**
+   * Splits sim guides of sim layer `layer` off to a new layer `name`, placed right after it with
+   * the same scope: the given `curves` (sim-guide indices in the layer; the selection's when
+   * neither is given) or every one rooted on scalp `part` (see `layerParts`). The sculpt is kept:
+   * sim guides it moved across the cut become style guides sculpted as they were (within 1 % of
+   * their length). Undoable, autosaved, kept in session files and written to exports. Resolves
+   * with the new layer's index and how many style guides were added on each side.
+   */
+  splitLayer(layer: number, to: { name: string; curves?: number[]; part?: number }): Promise<{ layer: number; added: number[] }>;
+  /** The connected scalp parts holding roots of `layer`, with how many of its sim guides each holds. */
+  layerParts(layer: number): Promise<{ part: number; curves: number; faces: number }[]>;
   setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void>;
   /** The session (groom reference, style guides, sculpt) as JSON text. */
   exportSession(): Promise<string>;
@@ -681,6 +692,45 @@ export class App {
     this.#emit('tuft-ready', { source: g.source, layers: g.layers });
   }
 
+  /**
+   * Puts the groom a layer split (or its undo or redo) made on screen: the
+   * view, the scope toggles and the toggles of layers it still has (by name)
+   * stay; the file, its autosave and its layer names (for session files) are
+   * the groom's as loaded.
+   */
+  #reshow(g: GroomPayload): void {
+    const cam = this.viewport.camera;
+    const view = { position: cam.position.clone(), target: this.viewport.controls.target.clone(), near: cam.near, far: cam.far };
+    const old = this.#model;
+    const names = this.#fileLayerNames;
+    this.#payload = g;
+    this.#styleSources = g.styleGuides.map((s) => Uint32Array.from(s));
+    this.#scalpRest = { positions: g.scalp.positions.slice(), normals: g.scalp.normals.slice() };
+    this.#allRows = g.curves.map((c) => Uint32Array.from({ length: c.offsets.length - 1 }, (_, i) => i));
+    const d = this.viewport.setGroom(g);
+    cam.position.copy(view.position);
+    this.viewport.controls.target.copy(view.target);
+    cam.near = view.near;
+    cam.far = view.far;
+    cam.updateProjectionMatrix();
+    this.viewport.controls.update();
+    d.renderHairs.setFraction(this.#lod.fraction);
+    d.renderHairs.setPointsPerHair(this.#lod.pointsPerHair);
+    this.#buildPicker(g);
+    this.#fileLayerNames = names;
+    const m = this.#model;
+    if (old && m) {
+      for (const sc of SCOPES) for (const k of CURVE_KINDS) Object.assign(m.scopes[sc][k], old.scopes[sc][k]);
+      old.layerInfo.forEach((l, i) => {
+        const j = m.layerInfo.findIndex((x) => x.name === l.name);
+        if (j >= 0) for (const k of CURVE_KINDS) Object.assign(m.layers[j][k], old.layers[i][k]);
+      });
+      this.#panel?.refreshToggles();
+    }
+    this.#applyVisibility();
+    this.viewport.requestRender();
+  }
+
   async #restoreAutosave(): Promise<void> {
     if (!this.#groomRef || !this.#payload) return;
     const rec = await this.#autosave.load(groomKey(this.#groomRef)).catch(() => undefined);
@@ -688,7 +738,7 @@ export class App {
     try {
       this.#checkSession(rec.session);
       await this.#edit({ op: 'setMethod', method: rec.session.method, mode: rec.session.mode });
-      await this.#edit({ op: 'load', state: rec.session.state, label: 'restore autosave' });
+      await this.#edit({ op: 'load', state: rec.session.state, label: 'restore autosave', splits: rec.session.splits ?? [] });
       this.#styleUi.method = rec.session.method === 'mover' ? 'mover' : 'kernel';
       this.#styleUi.mode = rec.session.mode;
       this.#gui.controllersRecursive().forEach((c) => c.updateDisplay());
@@ -731,6 +781,8 @@ export class App {
       },
       renameLayer: (l, name) => void this.setLayer(l, { name }).catch(() => {}),
       setLayerScope: (l, scope) => void this.setLayer(l, { scope }).catch(() => {}),
+      layerParts: (l) => this.layerParts(l),
+      splitLayer: (l, to) => this.splitLayer(l, to),
     });
     this.#panel.silhouette.draw(this.viewport.renderer, g);
   }
@@ -1090,6 +1142,22 @@ export class App {
     this.viewport.requestRender();
   }
 
+  async splitLayer(layer: number, to: { name: string; curves?: number[]; part?: number }): Promise<{ layer: number; added: number[] }> {
+    const curves = to.part === undefined ? (to.curves ?? [...(this.#model?.selected('simGuides', layer) ?? [])]) : undefined;
+    const r = await this.#edit({ op: 'splitLayer', layer, name: to.name, ...(curves ? { curves } : { part: to.part }) });
+    const added = r.added ?? [0, 0];
+    const name = this.#payload?.layers[layer + 1]?.name ?? to.name;
+    const n = this.#payload ? this.#payload.curves[layer + 1].offsets.length - 1 : 0;
+    const extra = added[0] + added[1];
+    this.#notice = `Split ${n.toLocaleString()} sim guides off to ${name}${extra ? `; ${extra} became style guides to keep the sculpt` : ''}. Undo puts them back.`;
+    this.#showNotice(this.#notice);
+    return { layer: layer + 1, added };
+  }
+
+  async layerParts(layer: number): Promise<{ part: number; curves: number; faces: number }[]> {
+    return (await this.#edit({ op: 'layerParts', layer })).parts ?? [];
+  }
+
   /** Follows the core's layer names and scopes (after a rename, a rescope or their undo). */
   #relayer(layers: { name: string; scope: Scope }[]): void {
     const m = this.#model;
@@ -1112,12 +1180,13 @@ export class App {
 
   #edit(op: EditOp): Promise<EditReply> {
     const run = async () => {
-      const showProgress = op.op === 'regenerate' || op.op === 'setMethod';
+      const showProgress = op.op === 'regenerate' || op.op === 'setMethod' || op.op === 'splitLayer';
       if (this.#disposed) throw new Error('this Tuft view was removed (disposed)');
       const r = await this.#core.edit(op, showProgress ? (s, f) => this.#progress.show(s, f) : undefined);
       if (showProgress) this.#progress.hide();
       const revised = r.history.revision !== this.#history?.revision;
       this.#history = r.history;
+      if (r.groom) this.#reshow(r.groom);
       this.#applyChange(r.change);
       this.#relayer(r.layers);
       this.#refreshHistory();
@@ -1129,7 +1198,7 @@ export class App {
           canUndo: r.history.canUndo,
           canRedo: r.history.canRedo,
         });
-      if (r.change.layers.length || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo' || op.op === 'setLayer') this.#scheduleAutosave();
+      if (r.change.layers.length || r.groom || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo' || op.op === 'setLayer') this.#scheduleAutosave();
       return r;
     };
     // Pre-simulation sculpts set the rest the simulation runs from, so they
@@ -1216,6 +1285,7 @@ export class App {
       method: r.history.method,
       mode: r.history.mode,
       state: r.state as StyleState,
+      ...(r.splits?.length ? { splits: r.splits } : {}),
       savedAt: new Date().toISOString(),
     };
   }
@@ -1251,7 +1321,7 @@ export class App {
       const s = fromJson(json, name);
       this.#checkSession(s);
       await this.setMethod(s.method === 'mover' ? 'mover' : 'kernel', s.mode);
-      await this.#edit({ op: 'load', state: s.state, label: `import ${name}` });
+      await this.#edit({ op: 'load', state: s.state, label: `import ${name}`, splits: s.splits ?? [] });
     } catch (e) {
       this.#showError(`Could not import: ${message(e)}`);
       throw e;
@@ -1617,6 +1687,8 @@ export class App {
       removeSelectedStyleGuides: () => this.removeSelectedStyleGuides(),
       resetSculpt: () => this.resetSculpt(),
       setLayer: (l, to) => this.setLayer(l, to),
+      splitLayer: (l, to) => this.splitLayer(l, to),
+      layerParts: (l) => this.layerParts(l),
       setMethod: (m, mode) => this.setMethod(m, mode),
       exportSession: () => this.exportSession(),
       importSession: (j) => this.importSession(j),

@@ -151,6 +151,57 @@ pub(crate) fn mover_options(method: &str, mode: &str) -> Result<MoverOptions, Js
     })
 }
 
+/// A split layer: the new groom (taken once) and where the curves went.
+#[wasm_bindgen]
+pub struct WasmLayerSplit {
+    groom: Option<WasmGroom>,
+    split: tuft_core::split::LayerSplit,
+}
+
+#[wasm_bindgen]
+impl WasmLayerSplit {
+    /// The split groom; `undefined` once taken.
+    #[wasm_bindgen(js_name = takeGroom)]
+    pub fn take_groom(&mut self) -> Option<WasmGroom> {
+        self.groom.take()
+    }
+    #[wasm_bindgen(getter)]
+    pub fn layer(&self) -> usize {
+        self.split.layer
+    }
+    /// The split layer's curves that stay, in order.
+    #[wasm_bindgen(getter)]
+    pub fn kept(&self) -> Vec<u32> {
+        self.split.kept.clone()
+    }
+    /// The curves now in the new layer, in order.
+    #[wasm_bindgen(getter)]
+    pub fn moved(&self) -> Vec<u32> {
+        self.split.moved.clone()
+    }
+}
+
+/// A connected part of the scalp holding roots of a layer.
+#[wasm_bindgen]
+pub struct WasmScalpPart(tuft_core::split::ScalpPart);
+
+#[wasm_bindgen]
+impl WasmScalpPart {
+    #[wasm_bindgen(getter)]
+    pub fn part(&self) -> u32 {
+        self.0.part
+    }
+    /// The layer's curves rooted on it.
+    #[wasm_bindgen(getter)]
+    pub fn curves(&self) -> u32 {
+        self.0.curves
+    }
+    #[wasm_bindgen(getter)]
+    pub fn faces(&self) -> u32 {
+        self.0.faces
+    }
+}
+
 /// A groom living in wasm memory.
 #[wasm_bindgen]
 pub struct WasmGroom {
@@ -227,6 +278,39 @@ impl WasmGroom {
             ))
         })?;
         self.inner.set_layer_scope(layer, s).map_err(err)
+    }
+
+    /// The groom with `curves` of sim layer `layer` moved to a new layer
+    /// `name` right after it (its file style guides and animation follow).
+    #[wasm_bindgen(js_name = splitLayer)]
+    pub fn split_layer(
+        &self,
+        layer: usize,
+        curves: &[u32],
+        name: &str,
+    ) -> Result<WasmLayerSplit, JsError> {
+        let (inner, split) = self.inner.split_layer(layer, curves, name).map_err(err)?;
+        let offsets = self.inner.layers[layer].curves.offsets();
+        let groom = WasmGroom {
+            inner,
+            style_guides: split.split_lists(&self.style_guides),
+            animation: self.animation.split(&split, offsets),
+        };
+        Ok(WasmLayerSplit {
+            groom: Some(groom),
+            split,
+        })
+    }
+    /// The connected scalp parts holding roots of `layer`.
+    #[wasm_bindgen(js_name = layerParts)]
+    pub fn layer_parts(&self, layer: usize) -> Result<Vec<WasmScalpPart>, JsError> {
+        let parts = self.inner.layer_parts(layer).map_err(err)?;
+        Ok(parts.into_iter().map(WasmScalpPart).collect())
+    }
+    /// The curves of `layer` rooted on scalp part `part`.
+    #[wasm_bindgen(js_name = curvesOnPart)]
+    pub fn curves_on_part(&self, layer: usize, part: u32) -> Result<Vec<u32>, JsError> {
+        self.inner.curves_on_part(layer, part).map_err(err)
     }
 
     #[wasm_bindgen(js_name = scalpPositions)]

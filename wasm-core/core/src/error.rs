@@ -145,6 +145,11 @@ pub enum GroomError {
         name: String,
         why: &'static str,
     },
+    /// A layer split that cannot be made (what was chosen, or the layer).
+    Split {
+        layer: String,
+        why: String,
+    },
 }
 
 impl fmt::Display for GroomError {
@@ -177,6 +182,7 @@ impl fmt::Display for GroomError {
                 write!(f, "{count} {what} is more than the limit of {limit}")
             }
             Self::LayerName { name, why } => write!(f, "layer name {name:?}: {why}"),
+            Self::Split { layer, why } => write!(f, "cannot split layer '{layer}': {why}"),
         }
     }
 }

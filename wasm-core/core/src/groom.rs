@@ -185,6 +185,17 @@ impl Groom {
     /// one, follows the name when written.
     pub fn rename_layer(&mut self, index: usize, name: &str) -> Result<(), GroomError> {
         self.layer(index)?;
+        self.layers[index].name = self.valid_layer_name(name, Some(index))?;
+        Ok(())
+    }
+
+    /// `name` trimmed, if it can name a layer (see [`Groom::rename_layer`]);
+    /// `except`: the layer being renamed, whose own name it may keep.
+    pub fn valid_layer_name(
+        &self,
+        name: &str,
+        except: Option<usize>,
+    ) -> Result<String, GroomError> {
         let name = name.trim();
         let bad = |why| {
             Err(GroomError::LayerName {
@@ -205,12 +216,11 @@ impl Groom {
             .layers
             .iter()
             .enumerate()
-            .any(|(i, l)| i != index && l.name == name)
+            .any(|(i, l)| Some(i) != except && l.name == name)
         {
             return bad("another layer has it");
         }
-        self.layers[index].name = name.to_string();
-        Ok(())
+        Ok(name.to_string())
     }
 
     /// Puts layer `index` under `scope` (imported layers land in `head`).

@@ -29,6 +29,7 @@ pub mod rng;
 pub mod scatter;
 pub mod sim;
 pub mod simulation;
+pub mod split;
 pub mod style_mover;
 
 pub use curves::CurveSet;

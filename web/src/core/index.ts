@@ -6,3 +6,4 @@
  */
 export * from './tuft.js';
 export * from './session.js';
+export * from './workbench.js';

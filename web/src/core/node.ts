@@ -9,6 +9,7 @@ import { initTuft as initWith } from './tuft.js';
 
 export * from './tuft.js';
 export * from './session.js';
+export * from './workbench.js';
 
 /**
  * Loads the wasm core; call (and await) once before anything else.

@@ -433,6 +433,20 @@ export class SculptSession {
     return change;
   }
 
+  /**
+   * Makes `s` the state without recording it: a fresh session that carries
+   * on another's work (after a layer split). Not an edit.
+   */
+  adopt(s: StyleState): Change {
+    this.cancelRegenerate();
+    return this.#setState(s);
+  }
+
+  /** Forgets what could be redone (a structural edit was made on top). */
+  dropRedo(): void {
+    this.#redo.length = 0;
+  }
+
   /** Switches the method (mover or a kernel baseline) or mode; sculpts are kept. Not an edit. */
   setMethod(method: MoverMethod, mode: 'pre' | 'post', onProgress?: ProgressFn): Change {
     this.cancelRegenerate();
@@ -497,4 +511,39 @@ function equal(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
   if (a.length !== b.length) return false;
   for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
   return true;
+}
+
+/**
+ * A session state after a layer split: the split layer's style guides and
+ * sculpts go with their sim guides (`kept` stay in `layer`, `moved` are the
+ * new layer `layer + 1`, both in the layer's old curve indices, in order).
+ */
+export function splitState(s: StyleState, split: { layer: number; kept: ArrayLike<number>; moved: ArrayLike<number> }): StyleState {
+  const l = split.layer;
+  const place = new Map<number, [number, number]>();
+  Array.from(split.kept).forEach((c, i) => place.set(c, [0, i]));
+  Array.from(split.moved).forEach((c, i) => place.set(c, [1, i]));
+  const sets: number[][] = [[], []];
+  for (const c of s.styleGuides[l] ?? []) {
+    const p = place.get(c);
+    if (p) sets[p[0]].push(p[1]);
+  }
+  const sc = s.sculpts[l] ?? { sources: [], points: new Float32Array(0) };
+  const per = sc.sources.length ? sc.points.length / sc.sources.length : 0;
+  const sculpts: { sources: number[]; points: Float32Array[] }[] = [
+    { sources: [], points: [] },
+    { sources: [], points: [] },
+  ];
+  sc.sources.forEach((c, g) => {
+    const p = place.get(c);
+    if (!p) return;
+    sculpts[p[0]].sources.push(p[1]);
+    sculpts[p[0]].points.push(sc.points.subarray(g * per, (g + 1) * per));
+  });
+  const styleGuides = s.styleGuides.slice();
+  styleGuides.splice(l, 1, Uint32Array.from(sets[0]), Uint32Array.from(sets[1]));
+  const out = s.sculpts.slice();
+  out.splice(l, 1, ...sculpts.map((x) => ({ sources: x.sources, points: concat(x.points) })));
+  // Names and scopes: the split groom's own.
+  return { styleGuides, sculpts: out };
 }

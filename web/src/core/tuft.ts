@@ -126,6 +126,22 @@ export interface DemoOptions {
   onProgress?: ProgressFn;
 }
 
+/** A split layer: the new groom, and where the split layer's curves went (`kept` stay in `layer`, `moved` are layer `layer + 1`; both in order). */
+export interface LayerSplit {
+  groom: Groom;
+  layer: number;
+  kept: Uint32Array;
+  moved: Uint32Array;
+}
+
+/** A connected part of the scalp holding roots of a layer. */
+export interface ScalpPart {
+  part: number;
+  /** The layer's curves rooted on it. */
+  curves: number;
+  faces: number;
+}
+
 /** A groom held by the wasm core. Call `dispose()` when done. */
 export class Groom {
   /** The layers (kept in step by `renameLayer` and `setLayerScope`). */
@@ -147,6 +163,36 @@ export class Groom {
   setLayerScope(layer: number, scope: Scope): void {
     this.#g.setLayerScope(layer, scope);
     this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
+  }
+
+  /**
+   * A new groom with `curves` of sim layer `layer` moved to a new layer `name`
+   * right after it (same scope; each scalp vertex's render-hair density goes
+   * with the nearest root; the file's style guides and animation follow).
+   * This groom is unchanged. Named errors: not a sim layer, no curves or all
+   * of them, a curve out of range, a name another layer has.
+   */
+  splitLayer(layer: number, curves: ArrayLike<number>, name: string): LayerSplit {
+    const r = this.#g.splitLayer(layer, Uint32Array.from(curves), name);
+    try {
+      return { groom: new Groom(r.takeGroom()!), layer: r.layer, kept: r.kept, moved: r.moved };
+    } finally {
+      r.free();
+    }
+  }
+
+  /** The connected parts of the scalp holding roots of `layer`, with how many of its curves each holds. */
+  layerParts(layer: number): ScalpPart[] {
+    return this.#g.layerParts(layer).map((p) => {
+      const part = { part: p.part, curves: p.curves, faces: p.faces };
+      p.free();
+      return part;
+    });
+  }
+
+  /** The curves of `layer` rooted on scalp part `part` (see `layerParts`). */
+  curvesOnPart(layer: number, part: number): Uint32Array {
+    return this.#g.curvesOnPart(layer, part);
   }
 
   /**

@@ -236,6 +236,14 @@ export class TuftPicker extends Base {
   setLayer(...a: Parameters<TuftApi['setLayer']>): Promise<void> {
     return this.#need().setLayer(...a);
   }
+  /** Splits sim guides of a layer off to a new layer (see TuftApi.splitLayer). */
+  splitLayer(...a: Parameters<TuftApi['splitLayer']>): ReturnType<TuftApi['splitLayer']> {
+    return this.#need().splitLayer(...a);
+  }
+  /** The scalp parts holding roots of a layer (see TuftApi.layerParts). */
+  layerParts(...a: Parameters<TuftApi['layerParts']>): ReturnType<TuftApi['layerParts']> {
+    return this.#need().layerParts(...a);
+  }
   redo(): Promise<void> {
     return this.#need().redo();
   }

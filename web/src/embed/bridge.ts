@@ -33,6 +33,8 @@ export const BRIDGE_METHODS = [
   'removeSelectedStyleGuides',
   'resetSculpt',
   'setLayer',
+  'splitLayer',
+  'layerParts',
   'setMethod',
   'exportSession',
   'importSession',

@@ -5,6 +5,7 @@
  */
 import { SCOPES, type MoverMethod, type Scope } from '../core/tuft.js';
 import type { StyleState } from '../core/session.js';
+import type { SplitRecord } from '../core/workbench.js';
 
 /** Which groom a session belongs to. */
 export type GroomRef =
@@ -19,7 +20,10 @@ export interface SessionFile {
   layers: string[];
   method: MoverMethod;
   mode: 'pre' | 'post';
+  /** Per layer of the groom on show (after `splits`): style guides, sculpts, names and scopes. */
   state: StyleState;
+  /** Layer splits from the groom as loaded to the one the state is for, in order (absent: none). */
+  splits?: SplitRecord[];
   savedAt: string;
 }
 
@@ -68,9 +72,18 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   if (f.version !== 1) throw new Error(`${name}: session version ${String(f.version)} is not supported (expected 1)`);
   if (!f.groom || (f.groom.kind !== 'demo' && f.groom.kind !== 'file')) throw new Error(`${name}: "groom" is missing or unknown`);
   if (!Array.isArray(f.layers)) throw new Error(`${name}: "layers" is missing`);
+  let splits: SplitRecord[] | undefined;
+  if (f.splits !== undefined) {
+    const sp = f.splits as unknown;
+    const ok = (x: { layer?: unknown; curves?: unknown; name?: unknown }) =>
+      Number.isInteger(x?.layer) && (x.layer as number) >= 0 && Array.isArray(x.curves) && x.curves.every((c) => Number.isInteger(c) && c >= 0) && typeof x.name === 'string';
+    if (!Array.isArray(sp) || !sp.every(ok)) throw new Error(`${name}: "splits" must be a list of { layer, curves, name } (a layer index, sim-guide indices, a name)`);
+    splits = sp.map((x: SplitRecord) => ({ layer: x.layer, curves: [...x.curves], name: x.name }));
+  }
+  const count = f.layers.length + (splits?.length ?? 0);
   const st = f.state;
-  if (!st || !Array.isArray(st.styleGuides) || !Array.isArray(st.sculpts) || st.styleGuides.length !== f.layers.length || st.sculpts.length !== f.layers.length)
-    throw new Error(`${name}: "state" must hold styleGuides and sculpts for each of the ${f.layers.length} layers`);
+  if (!st || !Array.isArray(st.styleGuides) || !Array.isArray(st.sculpts) || st.styleGuides.length !== count || st.sculpts.length !== count)
+    throw new Error(`${name}: "state" must hold styleGuides and sculpts for each of the ${count} layers${splits?.length ? ` (${f.layers.length} and ${splits.length} split off)` : ''}`);
   const ints = (a: unknown, what: string) => {
     if (!Array.isArray(a) || a.some((x) => !Number.isInteger(x) || x < 0)) throw new Error(`${name}: ${what} must be a list of non-negative integers`);
     return a as number[];
@@ -89,8 +102,8 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   let layers: { name: string; scope: Scope }[] | undefined;
   if (st.layers !== undefined) {
     const ls = st.layers;
-    if (!Array.isArray(ls) || ls.length !== f.layers.length || ls.some((l) => typeof l?.name !== 'string' || !(SCOPES as readonly string[]).includes(l?.scope)))
-      throw new Error(`${name}: "state.layers" must give a name and a scope (${SCOPES.join(', ')}) for each of the ${f.layers.length} layers`);
+    if (!Array.isArray(ls) || ls.length !== count || ls.some((l) => typeof l?.name !== 'string' || !(SCOPES as readonly string[]).includes(l?.scope)))
+      throw new Error(`${name}: "state.layers" must give a name and a scope (${SCOPES.join(', ')}) for each of the ${count} layers`);
     layers = ls.map((l: { name: string; scope: Scope }) => ({ name: l.name, scope: l.scope }));
   }
   return {
@@ -101,6 +114,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
     method: f.method ?? 'mover',
     mode: f.mode ?? 'pre',
     state: { styleGuides, sculpts, ...(layers ? { layers } : {}) },
+    ...(splits?.length ? { splits } : {}),
     savedAt: f.savedAt ?? '',
   };
 }

@@ -38,6 +38,10 @@ export interface PickerPanelHooks {
   renameLayer(layer: number, name: string): void;
   /** Puts a layer under another scope (an undoable edit). */
   setLayerScope(layer: number, scope: Scope): void;
+  /** The scalp parts holding roots of a layer. */
+  layerParts(layer: number): Promise<{ part: number; curves: number; faces: number }[]>;
+  /** Splits a layer's sim guides (the selected ones, or those on a scalp part) off to a new layer (undoable; the panel is rebuilt). */
+  splitLayer(layer: number, to: { name: string; curves?: number[]; part?: number }): Promise<unknown>;
 }
 
 export class PickerPanel {
@@ -199,6 +203,14 @@ export class PickerPanel {
         const to = window.prompt(`New name for the layer ${info.name}`, info.name);
         if (to !== null && to.trim() && to.trim() !== info.name) this.hooks.renameLayer(l, to);
       });
+      const splitId = id('lsplit');
+      const split = el('button', { type: 'button', textContent: 'Split…', className: 'tuft-layer-split', id: splitId });
+      split.setAttribute('aria-labelledby', `${splitId} ${rowId}`);
+      split.title = 'Split sim guides off to a new layer: the selected ones, or those on one part of the scalp';
+      split.disabled = info.role !== 'sim';
+      const splitRow = el('tr', { className: 'tuft-layer-split-row' });
+      splitRow.hidden = true;
+      split.addEventListener('click', () => void this.#splitForm(l, info.name, splitRow, span));
       const tr = el('tr', { className: 'tuft-layer-row' }, [name]);
       CURVE_KINDS.forEach((k, ki) =>
         WHAT.forEach(([what], wi) => tr.append(this.#checkbox([rowId, kindIds[k], whatIds[ki][wi]], () => m.layers[l][k][what], (v) => m.setLayer(l, k, what, v)))),
@@ -218,13 +230,53 @@ export class PickerPanel {
         b.addEventListener('click', f);
         buttons.append(b);
       }
-      const more = el('td', { colSpan: span, className: 'tuft-layer-more' }, [scopeLabel, ' ', scope, ' ', rename, ' ', counts, el('span', { textContent: ' select ', className: 'tuft-sub' }), buttons]);
-      body.append(tr, el('tr', { className: 'tuft-layer-detail' }, [more]));
+      const more = el('td', { colSpan: span, className: 'tuft-layer-more' }, [scopeLabel, ' ', scope, ' ', rename, ' ', split, ' ', counts, el('span', { textContent: ' select ', className: 'tuft-sub' }), buttons]);
+      body.append(tr, el('tr', { className: 'tuft-layer-detail' }, [more]), splitRow);
     });
     table.append(body);
     wrap.append(table);
     this.refreshCounts();
     return wrap;
+  }
+
+  /** The split form under a layer: what to split off (the selection or a scalp part), the new layer's name. */
+  async #splitForm(l: number, layerName: string, row: HTMLElement, span: number): Promise<void> {
+    if (!row.hidden) {
+      row.hidden = true;
+      return;
+    }
+    const selected = [...this.model.selected('simGuides', l)];
+    const parts = await this.hooks.layerParts(l).catch(() => []);
+    const from = el('select', { className: 'tuft-split-from' });
+    from.setAttribute('aria-label', `What to split off ${layerName}`);
+    from.append(el('option', { value: 'selection', textContent: `the selected sim guides (${selected.length})`, disabled: selected.length === 0 }));
+    parts.forEach((p, i) =>
+      from.append(el('option', { value: `part:${p.part}`, textContent: `scalp part ${i + 1} (${p.curves.toLocaleString()} sim guides)`, disabled: parts.length < 2 })),
+    );
+    if (!selected.length && parts.length > 1) from.value = `part:${parts.reduce((a, b) => (b.curves < a.curves ? b : a)).part}`;
+    const name = el('input', { type: 'text', value: `${layerName}_split`, className: 'tuft-split-name' });
+    name.setAttribute('aria-label', 'Name of the new layer');
+    const go = el('button', { type: 'button', textContent: 'Split', className: 'tuft-split-go' });
+    const cancel = el('button', { type: 'button', textContent: 'Cancel' });
+    const why = el('span', { className: 'tuft-sub' });
+    const check = () => {
+      const ok = from.value === 'selection' ? selected.length > 0 : parts.length > 1;
+      go.disabled = !ok || !name.value.trim();
+      why.textContent = ok ? '' : from.value === 'selection' ? ' select sim guides of this layer first' : ' this layer is on one part of the scalp';
+    };
+    from.addEventListener('change', check);
+    name.addEventListener('input', check);
+    cancel.addEventListener('click', () => (row.hidden = true));
+    go.addEventListener('click', () => {
+      const v = from.value;
+      const to = v === 'selection' ? { name: name.value, curves: selected } : { name: name.value, part: Number(v.slice(5)) };
+      go.disabled = true;
+      this.hooks.splitLayer(l, to).catch(() => (go.disabled = false));
+    });
+    row.replaceChildren(el('td', { colSpan: span, className: 'tuft-layer-more' }, [el('span', { textContent: 'split off ', className: 'tuft-sub' }), from, el('span', { textContent: ' as ', className: 'tuft-sub' }), name, ' ', go, ' ', cancel, why]));
+    row.hidden = false;
+    check();
+    name.focus();
   }
 
   refreshCounts(): void {

@@ -6,6 +6,7 @@
  */
 import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
 import { SculptSession, type Change } from '../core/session.js';
+import { Workbench } from '../core/workbench.js';
 import {
   changeTransferables,
   frameTransferables,
@@ -27,7 +28,22 @@ const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as Dedi
  * The groom on show, the name it came from, its sculpting session, and what
  * the viewport draws of it for picking (kept in step with every reply).
  */
-let current: { groom: Groom; source: string; session: SculptSession; pick: PickScene } | null = null;
+let current: {
+  groom: Groom;
+  source: string;
+  session: SculptSession;
+  pick: PickScene;
+  /** The groom and session above, with the layer splits that led to them (undoable). */
+  bench: Workbench;
+  /** What the render hairs were made with (a split remakes them alike). */
+  req: { seed: number; renderHairs: number };
+  warnings: string[];
+  generateMs: number;
+} | null = null;
+
+/** Increases with every change of the groom or its sculpt (autosave, "unsaved changes"). */
+let revision = 0;
+let seen: { session: SculptSession | null; revision: number } = { session: null, revision: -1 };
 
 /**
  * After an edit the pick scene's boxes are refitted once the worker has been
@@ -159,16 +175,36 @@ function playbackOp(req: PlaybackRequest): void {
 }
 
 function history(s: SculptSession): HistoryInfo {
+  if (seen.session !== s || seen.revision !== s.revision) {
+    revision++;
+    seen = { session: s, revision: s.revision };
+  }
+  const b = current?.bench;
   return {
-    canUndo: s.canUndo,
-    canRedo: s.canRedo,
-    undoLabel: s.undoLabel,
-    redoLabel: s.redoLabel,
-    length: s.historyLength,
-    revision: s.revision,
+    canUndo: b ? b.canUndo : s.canUndo,
+    canRedo: b ? b.canRedo : s.canRedo,
+    undoLabel: b ? b.undoLabel : s.undoLabel,
+    redoLabel: b ? b.redoLabel : s.redoLabel,
+    length: b ? b.historyLength : s.historyLength,
+    revision,
     method: s.method,
     mode: s.mode,
   };
+}
+
+/** Edits that are not undo or redo forget undone splits, as they forget undone edits. */
+const KEEPS_FUTURE = new Set(['undo', 'redo', 'state', 'layerParts', 'previewRegenerate', 'cancelRegenerate', 'strokeStep', 'strokeEnd']);
+
+/** After a split (or its undo or redo): the groom on show is the workbench's; its payload and pick scene are remade. */
+function restructured(id: number): GroomPayload {
+  const c = current!;
+  stopPlayback();
+  c.groom = c.bench.groom;
+  c.session = c.bench.session;
+  const { payload, pick } = build(id, c.groom, c.session, c.source, c.warnings, c.generateMs, c.req, false);
+  c.pick.dispose();
+  c.pick = pick();
+  return payload;
 }
 
 function edit(id: number, op: EditOp): void {
@@ -180,6 +216,21 @@ function edit(id: number, op: EditOp): void {
   let change: Change = none;
   let state;
   let carry;
+  let splits;
+  let parts;
+  let groom: GroomPayload | undefined;
+  let added: number[] | undefined;
+  const b = current.bench;
+  if (!KEEPS_FUTURE.has(op.op)) b.dropFuture();
+  // A structural step answers with the new groom and every layer as sculpted.
+  const restructure = () => {
+    groom = restructured(id);
+    change = current!.session.fullChange(true);
+  };
+  const structural = (step: ReturnType<Workbench['undo']>) => {
+    if (step?.kind === 'edit') change = step.change;
+    else if (step) restructure();
+  };
   switch (op.op) {
     case 'strokeBegin':
       s.beginStroke(op.label);
@@ -191,10 +242,21 @@ function edit(id: number, op: EditOp): void {
       s.endStroke();
       break;
     case 'undo':
-      change = s.undo() ?? none;
+      structural(b.undo());
       break;
     case 'redo':
-      change = s.redo() ?? none;
+      structural(b.redo());
+      break;
+    case 'splitLayer': {
+      const curves = op.part !== undefined ? current.groom.curvesOnPart(op.layer, op.part) : (op.curves ?? []);
+      progress(`splitting ${current.groom.layers[op.layer]?.name ?? `layer ${op.layer}`}`, 0.1);
+      b.split(op.layer, curves, op.name);
+      added = b.lastSplitAdded;
+      restructure();
+      break;
+    }
+    case 'layerParts':
+      parts = current.groom.layerParts(op.layer);
       break;
     case 'regenerate':
       change = s.regenerate(op.percent, op.seed, progress);
@@ -221,28 +283,46 @@ function edit(id: number, op: EditOp): void {
       change = s.setMethod(op.method, op.mode, progress);
       break;
     case 'load':
-      change = s.load(op.state, op.label);
+      if (op.splits && b.resplit(op.splits)) restructure();
+      change = current.session.load(op.state, op.label);
       break;
     case 'state':
       state = s.state();
+      splits = b.splits;
       break;
   }
+  const now = current.session;
   pickChange(change);
-  const layers = s.groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
-  const reply: EditReply = { change, history: history(s), state, carry, layers, ms: performance.now() - t0 };
-  post({ type: 'edit', id, reply }, changeTransferables(change));
+  const layers = now.groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
+  const reply: EditReply = { change, history: history(now), state, splits, parts, carry, groom, added, layers, ms: performance.now() - t0 };
+  post({ type: 'edit', id, reply }, [...changeTransferables(change), ...(groom ? transferables(groom) : [])]);
 }
 
-function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }) {
+/**
+ * The payload the UI draws of a groom, and its pick scene (indexed from a
+ * copy of the render hairs, which the post transfers). `choose`: pick style
+ * guides where the groom has none.
+ */
+function build(
+  id: number,
+  groom: Groom,
+  session: SculptSession | null,
+  source: string,
+  warnings: string[],
+  generateMs: number,
+  req: { seed: number; renderHairs: number; stylePercent?: number },
+  choose: boolean,
+): { payload: GroomPayload; session: SculptSession; pick: () => PickScene } {
   const progress = (stage: string, f: number, lo: number, hi: number) => post({ type: 'progress', id, stage, fraction: lo + (hi - lo) * f });
   const t1 = performance.now();
   let styleGuides = groom.layers.map((_, i) => groom.styleGuides(i));
-  if (styleGuides.every((s) => s.length === 0)) {
+  if (choose && styleGuides.every((s) => s.length === 0)) {
     post({ type: 'progress', id, stage: 'choosing style guides', fraction: 0.5 });
-    styleGuides = groom.selectStyleGuides(req.stylePercent, req.seed);
+    styleGuides = groom.selectStyleGuides(req.stylePercent ?? 5, req.seed);
   }
   const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.85));
-  const session = new SculptSession(groom, { onProgress: (s, f) => progress(s, f, 0.85, 0.95) });
+  const s = session ?? new SculptSession(groom, { onProgress: (st, f) => progress(st, f, 0.85, 0.95) });
+  styleGuides = groom.layers.map((_, i) => s.styleSources(i));
   const t2 = performance.now();
   const payload: GroomPayload = {
     source,
@@ -250,29 +330,35 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     scalp: groom.scalp(),
     curves: groom.layers.map((_, i) => groom.curves(i)),
     styleGuides,
-    stylePoints: groom.layers.map((_, i) => session.stylePoints(i)),
+    stylePoints: groom.layers.map((_, i) => s.stylePoints(i)),
     renderHairs,
-    history: history(session),
+    history: history(s),
     warnings,
     timings: { generateMs, renderHairsMs: t2 - t1 },
     animation: { frames: groom.animation.times.length, fps: groom.animation.fps },
     motionFrames: Object.fromEntries(MOTIONS.map((m) => [m, motionFrames(m, 24)])),
   };
+  const r = renderHairs;
+  const hairs = { ...r, layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice() };
+  const pick = () => {
+    const p = groom.pickScene(hairs);
+    groom.layers.forEach((_, i) => p.setStyle(i, s.styleSources(i).length, s.stylePoints(i)));
+    return p;
+  };
+  return { payload, session: s, pick };
+}
+
+function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }) {
+  const { payload, session, pick } = build(id, groom, null, source, warnings, generateMs, req, true);
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
   stopPlayback();
-  current?.session.dispose();
+  current?.bench.dispose();
   current?.pick.dispose();
-  current?.groom.dispose();
-  // The pick scene is indexed after the groom is posted (from a copy of the
-  // render hairs, which the post transfers): the first frame does not wait
-  // on it, and a pick request waits in the queue behind it.
-  const r = renderHairs;
-  const hairs = { ...r, layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice() };
+  // The pick scene is indexed after the groom is posted: the first frame
+  // does not wait on it, and a pick request waits in the queue behind it.
   post({ type: 'groom', id, groom: payload }, transferables(payload));
-  const pick = groom.pickScene(hairs);
-  current = { groom, source, session, pick };
-  groom.layers.forEach((_, i) => pick.setStyle(i, session.styleSources(i).length, session.stylePoints(i)));
+  current = { groom, source, session, pick: pick(), bench: new Workbench(groom, session), req, warnings, generateMs };
   refitWhenIdle(300);
 }
 

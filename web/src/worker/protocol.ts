@@ -1,6 +1,7 @@
 /** Messages between the UI thread and the core worker. */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
 import type { Change, StyleState } from '../core/session.js';
+import type { SplitRecord } from '../core/workbench.js';
 
 export interface DemoRequest {
   type: 'demo';
@@ -74,11 +75,19 @@ export type EditOp =
   | { op: 'cancelRegenerate' }
   /** Renames a layer or moves it to another scope (undoable). */
   | { op: 'setLayer'; layer: number; name?: string; scope?: Scope }
+  /**
+   * Splits sim guides of a layer off to a new layer `name` right after it: the given `curves`, or
+   * every one rooted on scalp part `part` (undoable; the reply carries the new groom).
+   */
+  | { op: 'splitLayer'; layer: number; curves?: number[]; part?: number; name: string }
+  /** The connected scalp parts holding roots of a layer (`parts` in the reply). */
+  | { op: 'layerParts'; layer: number }
   | { op: 'addStyleGuides'; layer: number; sims: number[] }
   | { op: 'removeStyleGuides'; layer: number; sims: number[] }
   | { op: 'resetSculpt'; layers?: number[] }
   | { op: 'setMethod'; method: MoverMethod; mode: 'pre' | 'post' }
-  | { op: 'load'; state: StyleState; label?: string }
+  /** Loads a session state; `splits` first makes the groom the one they make from the groom as loaded. */
+  | { op: 'load'; state: StyleState; label?: string; splits?: SplitRecord[] }
   | { op: 'state' };
 
 export type EditRequest = EditOp & { type: 'edit'; id: number };
@@ -148,6 +157,14 @@ export interface EditReply {
   history: HistoryInfo;
   /** Only for `state`. */
   state?: StyleState;
+  /** Only for `state`: the layer splits from the groom as loaded to the one on show. */
+  splits?: SplitRecord[];
+  /** Only for `layerParts`. */
+  parts?: ScalpPart[];
+  /** After a layer split, or its undo or redo: the groom on show now (the viewport reloads it, keeping the view). */
+  groom?: GroomPayload;
+  /** Only for `splitLayer`: style guides added on each side (kept layer, new layer) to keep the sculpted shape. */
+  added?: number[];
   /** Only for `previewRegenerate`: per sculpted layer, the farthest a sim guide's point would move, in % of its length. */
   carry?: { layer: number; worstPercent: number }[];
   /** Every layer's name and scope after the edit (a rename, a rescope, or their undo). */

@@ -80,6 +80,23 @@ impl GroomAnimation {
     pub fn is_empty(&self) -> bool {
         self.times.is_empty()
     }
+    /// The animation after `split` of a layer laid out by `offsets` (the split
+    /// layer's curve offsets): its samples go with its curves.
+    pub fn split(&self, split: &crate::split::LayerSplit, offsets: &[u32]) -> GroomAnimation {
+        let mut out = self.clone();
+        if let Some(samples) = out.layers.get_mut(split.layer) {
+            let (kept, moved): (Vec<_>, Vec<_>) = samples
+                .iter()
+                .map(|p| split.split_points(offsets, p))
+                .unzip();
+            *samples = kept;
+            out.layers.insert(split.layer + 1, moved);
+        } else if !out.layers.is_empty() {
+            out.layers.insert(split.layer + 1, Vec::new());
+        }
+        out
+    }
+
     /// Points of groom layer `l` at frame `k`: its sample, else `rest`.
     pub fn layer_points<'a>(&'a self, l: usize, k: usize, rest: &'a [f32]) -> &'a [f32] {
         self.layers
