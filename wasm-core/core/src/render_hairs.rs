@@ -162,14 +162,7 @@ pub fn build(
                     .collect(),
             );
             let normals = guide_root_normals(groom, li)?;
-            let normal = |g: u32| {
-                let k = 3 * g as usize;
-                DVec3::new(
-                    normals[k] as f64,
-                    normals[k + 1] as f64,
-                    normals[k + 2] as f64,
-                )
-            };
+            let normal = |g: u32| normal_of(&normals, g);
             records.clear();
             records.reserve(layer_roots.len());
             // Roots arrive in triangle order: one candidate query per triangle.
@@ -237,6 +230,16 @@ pub fn facing(cos: f64) -> f64 {
     );
     let t = ((cos - c0) / (c1 - c0)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
+}
+
+/// Guide `g`'s normal from xyz-per-guide `normals`.
+fn normal_of(normals: &[f32], g: u32) -> DVec3 {
+    let k = 3 * g as usize;
+    DVec3::new(
+        normals[k] as f64,
+        normals[k + 1] as f64,
+        normals[k + 2] as f64,
+    )
 }
 
 /// Per-guide root normals (interpolated vertex normals at the root binding),
@@ -320,14 +323,7 @@ pub fn expand_hairs(
     let e = s + first.min(hairs.layer_len(li));
     let p = layer_points(groom, li, points);
     let normals = guide_root_normals(groom, li)?;
-    let normal = |g: u32| {
-        let k = 3 * g as usize;
-        DVec3::new(
-            normals[k] as f64,
-            normals[k + 1] as f64,
-            normals[k + 2] as f64,
-        )
-    };
+    let normal = |g: u32| normal_of(&normals, g);
     let mut pts = Vec::with_capacity(3 * p * (e - s));
     for h in s..e {
         let t = hairs.triangle[h] as usize;

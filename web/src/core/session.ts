@@ -334,8 +334,8 @@ export class SculptSession {
    */
   previewRegenerate(percent: number, seed: number, onProgress?: ProgressFn): { layer: number; worstPercent: number }[] {
     this.cancelRegenerate();
-    const now = this.state().sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
-    const p = this.#carried(percent, seed, onProgress);
+    const now = this.#results();
+    const p = this.#carried(percent, seed, onProgress, now);
     this.#preview = p;
     const out: { layer: number; worstPercent: number }[] = [];
     now.forEach((a, l) => {
@@ -370,17 +370,24 @@ export class SculptSession {
    * A mover on the style guides k-means picks at `percent` %, each sculpted as the current result has
    * its sim guide; the groom's style guides become the new ones (`sets`: the ones before).
    */
-  #carried(percent: number, seed: number, onProgress?: ProgressFn): { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } {
-    const before = this.state();
-    const sets = before.styleGuides.map((_, l) => this.groom.styleGuides(l));
-    // The current result of every sculpted layer, before its mover goes.
-    const results = before.sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
+  #carried(
+    percent: number,
+    seed: number,
+    onProgress?: ProgressFn,
+    results = this.#results(),
+  ): { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } {
+    const sets = this.groom.layers.map((_, l) => this.groom.styleGuides(l));
     this.groom.selectStyleGuides(percent, seed);
     const mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress });
     results.forEach((r, l) => {
       if (r && mover.styleCount(l) > 0) mover.sculptFrom(l, r);
     });
     return { percent, seed, mover, sets };
+  }
+
+  /** The current result of every sculpted layer (null where nothing is sculpted). */
+  #results(): (Float32Array | null)[] {
+    return this.state().sculpts.map((sc, l) => (sc.sources.length ? this.#mover.apply(l).slice() : null));
   }
 
   /** Renames a layer or puts it under another scope; undoable, and kept in session files. */
