@@ -300,11 +300,13 @@ fn head_info(d: DVec3, band: f64) -> VertexInfo {
     let eye = eye_dir(side);
     let a = d.dot(eye).clamp(-1.0, 1.0).acos();
     let mut extra = NONE;
-    let nose = d.z > 0.95 && d.y > -0.26 && d.y < -0.02 && d.x.abs() < 0.22;
+    let nose = d.z > 0.96 && d.y > -0.22 && d.y < -0.04 && d.x.abs() < 0.15;
     let mouth = d.z > 0.78 && (d.y + 0.46).abs() < 0.035 && d.x.abs() < 0.3;
-    let (layer, comb) = if a < EYE_A || nose || mouth {
-        (NONE, DVec3::Z) // eyes, nose, mouth: bare
-    } else if a < EYE_A + band && d.y > eye.y - 0.02 {
+    // The lower lid is bare skin, as the socket (lashes grow on the upper one).
+    let lower_lid = a < EYE_A + band && d.y <= eye.y - 0.02;
+    let (layer, comb) = if a < EYE_A || lower_lid || nose || mouth {
+        (NONE, DVec3::Z) // eyes, lower lids, nose, mouth: bare
+    } else if a < EYE_A + band {
         (LASHES, DVec3::new(0.3 * side, 0.7, 1.0))
     } else if a > EYE_A + 0.01 + band && a < EYE_A + 0.13 + band && d.y - eye.y > 0.07 {
         (BROWS, DVec3::new(0.6 * side, 1.0, 0.2))
@@ -318,6 +320,9 @@ fn head_info(d: DVec3, band: f64) -> VertexInfo {
     } else if d.x.abs() > 0.42 && d.z > 0.2 && d.y > -0.55 && d.y < eye.y - 0.12 {
         // The white patches under the eyes, towards the jaw.
         (CHEEKS, DVec3::new(side, -0.5, 0.3))
+    } else if a < EYE_A + 0.4 && d.z > 0.3 {
+        // Round the eyes the crown leans up, out and back, clear of them.
+        (CROWN, DVec3::new(0.4 * side, 0.6, -1.0))
     } else {
         (CROWN, DVec3::new(0.15 * d.x, 0.1, -1.0))
     };

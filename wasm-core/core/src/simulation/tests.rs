@@ -281,10 +281,28 @@ fn post_sim_sculpt_rides_on_the_motion_on_every_frame() {
                 .into_iter()
                 .map(carry)
                 .collect();
+            // Exact up to f32 where UpRef's twist is whole: a segment within 20° of the root
+            // normal fades the twist (algorithms.md §5.2), so there a rotation about the normal
+            // no longer commutes with the encoding; those guides are held to 1 % of their length.
+            let rc = rest_curve(s);
+            let faded = rc.windows(2).any(|w| {
+                (w[1] - w[0]).normalize().dot(normals[s]).abs() > 20f64.to_radians().cos()
+            });
+            let tol = if faded {
+                0.01 * layer.curves.length(s)
+            } else {
+                1e-5
+            };
             let d = max_dist(lm.sculpt(k), &want);
-            assert!(d < 1e-5, "frame {f}, style guide {k}: sculpt off by {d}");
+            assert!(
+                d < tol,
+                "frame {f}, style guide {k}: sculpt off by {d} (faded twist: {faded})"
+            );
             let d = max_dist(&curve(&out, offs, s), &want);
-            assert!(d < 1e-4, "frame {f}, source of style guide {k}: off by {d}");
+            assert!(
+                d < tol.max(1e-4),
+                "frame {f}, source of style guide {k}: off by {d}"
+            );
         }
     }
 }
