@@ -1,0 +1,381 @@
+//! Encoding curves per segment in their root frames, interpolating the
+//! encodings to the sim roots, and storing sculpts (what a brush step or a
+//! sculpt change updates).
+use super::*;
+
+impl LayerMover {
+    pub(super) fn build_inverse(&mut self, n: usize) {
+        for r in 0..n {
+            match &self.weights {
+                Weights::Surface(s) => {
+                    for k in s.influences.row(r) {
+                        self.inverse[s.influences.style[k] as usize].push(r as u32);
+                    }
+                }
+                Weights::Kernel { weights, .. } => {
+                    let b = &weights.bindings[r];
+                    for k in 0..b.guides.len() {
+                        if b.weights[k] != 0.0 {
+                            let list = &mut self.inverse[b.guides[k] as usize];
+                            if list.last() != Some(&(r as u32)) {
+                                list.push(r as u32);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    pub(super) fn encode_curve(&self, g: usize, pts: &[DVec3], out: &mut [Enc]) {
+        let f = self.style_frame(g);
+        for j in 0..self.segs {
+            let e = pts[j + 1] - pts[j];
+            let l = f.to_local(e);
+            out[j] = [l.x, l.y, l.z, e.length()];
+        }
+    }
+
+    pub(super) fn encode_all(&self, pts: &[DVec3]) -> Vec<Enc> {
+        let mut out = vec![[0.0; 4]; self.style.len() * self.segs];
+        for g in 0..self.style.len() {
+            let (s, e) = (g * self.points, (g + 1) * self.points);
+            self.encode_curve(g, &pts[s..e], &mut out[g * self.segs..(g + 1) * self.segs]);
+        }
+        out
+    }
+
+    /// Interpolated encoding at sim root `r` (surface weights only).
+    pub(super) fn interpolate_row(&self, enc: &[Enc], r: usize, out: &mut [Enc]) {
+        out.iter_mut().for_each(|x| *x = [0.0; 4]);
+        if let Weights::Surface(s) = &self.weights {
+            let inf = &s.influences;
+            for k in inf.row(r) {
+                let g = inf.style[k] as usize;
+                let (w, or, oi) = (inf.w[k], inf.omega[k].re, inf.omega[k].im);
+                let src = &enc[g * self.segs..(g + 1) * self.segs];
+                accumulate(out, src, or, oi, w);
+            }
+        }
+    }
+
+    pub(super) fn interpolate_all(&self, enc: &[Enc]) -> Vec<Enc> {
+        let n = self.sim_count();
+        let mut out = vec![[0.0; 4]; n * self.segs];
+        for r in 0..n {
+            self.interpolate_row(enc, r, &mut out[r * self.segs..(r + 1) * self.segs]);
+        }
+        out
+    }
+
+    /// Sets the sculpts of several style guides at once (`points`: their xyz
+    /// points concatenated, `points_per_style_guide()` each) and refreshes
+    /// each affected sim root once. Returns the affected sim roots (sorted).
+    pub fn set_sculpts(&mut self, guides: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        let per = 3 * self.points;
+        if points.len() != guides.len() * per {
+            return Err(GroomError::LengthMismatch {
+                what: "sculpt points (xyz per point of each style guide)",
+                expected: guides.len() * per,
+                got: points.len(),
+            });
+        }
+        let mut hit = vec![false; self.sim_count()];
+        for (k, &g) in guides.iter().enumerate() {
+            if g as usize >= self.style.len() {
+                return Err(GroomError::InvalidParameter {
+                    name: "style guide",
+                    value: g as f64,
+                    expected: "an index of the layer's style guides",
+                });
+            }
+            self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
+            for &r in &self.inverse[g as usize] {
+                hit[r as usize] = true;
+            }
+        }
+        let rows: Vec<u32> = (0..hit.len() as u32).filter(|&r| hit[r as usize]).collect();
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
+    /// Sets the sculpted shape of style guide `g` (`points` xyz, world space).
+    /// Returns the sim roots whose result changes (sorted).
+    pub fn set_sculpt(&mut self, g: usize, points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        self.store_sculpt(g, points)?;
+        let rows = self.inverse[g].clone();
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
+    /// Validates, resamples and encodes one sculpt without refreshing the sim roots.
+    pub(super) fn store_sculpt(&mut self, g: usize, points: &[f32]) -> Result<(), GroomError> {
+        if g >= self.style.len() {
+            return Err(GroomError::InvalidParameter {
+                name: "style guide",
+                value: g as f64,
+                expected: "an index of the layer's style guides",
+            });
+        }
+        if points.len() % 3 != 0 || points.len() / 3 < 2 || points.iter().any(|x| !x.is_finite()) {
+            return Err(GroomError::InvalidParameter {
+                name: "sculpt points",
+                value: points.len() as f64,
+                expected: "at least 2 finite xyz points",
+            });
+        }
+        let pts: Vec<DVec3> = points
+            .chunks_exact(3)
+            .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+            .collect();
+        // A sculpt given with another point count is resampled by arc length
+        // (a no-op when the count matches, §5.1 step 1).
+        let pts = resample(&pts, self.points);
+        self.sculpt_pts[g * self.points..(g + 1) * self.points].copy_from_slice(&pts);
+        if self.mode == Mode::Post {
+            self.capture_transform(g);
+        }
+        self.encode_sculpt(g);
+        Ok(())
+    }
+
+    /// Encodes style guide `g`'s sculpt re-parametrised to its rest's
+    /// spacing ([`along_rest`]). Channel 3 of a sculpt encoding holds the
+    /// segment's log length ratio `ln(ℓ_sculpt / ℓ_rest)` (0 where unchanged),
+    /// the length channel; a rest encoding's holds `ℓ_rest`.
+    pub(super) fn encode_sculpt(&mut self, g: usize) {
+        let range = g * self.points..(g + 1) * self.points;
+        let q = along_rest(&self.rest_pts[range.clone()], &self.sculpt_pts[range]);
+        let mut enc = vec![[0.0; 4]; self.segs];
+        self.encode_curve(g, &q, &mut enc);
+        let rest = &self.rest_enc[g * self.segs..(g + 1) * self.segs];
+        for (e, a) in enc.iter_mut().zip(rest) {
+            e[3] = if e[3] == a[3] || !(e[3] > 0.0 && a[3] > 0.0) {
+                0.0
+            } else {
+                (e[3] / a[3]).ln()
+            };
+        }
+        self.sculpt_enc[g * self.segs..(g + 1) * self.segs].copy_from_slice(&enc);
+    }
+
+    /// Recomputes the interpolated sculpt at the given sim roots from all
+    /// their influences (same order as the rest: identical data ⇒ identical bits).
+    pub(super) fn refresh_rows(&mut self, rows: &[u32]) {
+        let mut buf = vec![[0.0; 4]; self.segs];
+        for &r in rows {
+            let r = r as usize;
+            if self.stale[r] {
+                self.interpolate_row(&self.rest_enc, r, &mut buf);
+                self.rest_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
+                self.stale[r] = false;
+            }
+            self.interpolate_row(&self.sculpt_enc, r, &mut buf);
+            self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
+        }
+    }
+
+    /// Post-simulation mode: stores style guide `g`'s sculpt as per-segment
+    /// rotation and scale relative to its rest (in its root frame).
+    pub(super) fn capture_transform(&mut self, g: usize) {
+        let f = self.style_frame(g);
+        // Point by point as given: tracking re-derives the style guide's own
+        // points exactly (the mover reads them along the rest's spacing).
+        for j in 0..self.segs {
+            let a = f.to_local(
+                self.rest_pts[g * self.points + j + 1] - self.rest_pts[g * self.points + j],
+            );
+            let b = f.to_local(
+                self.sculpt_pts[g * self.points + j + 1] - self.sculpt_pts[g * self.points + j],
+            );
+            let (la, lb) = (a.length(), b.length());
+            self.transforms[g * self.segs + j] =
+                if la > 1e-6 * self.mean_seg && lb > 1e-6 * self.mean_seg {
+                    SegTransform {
+                        r: upref_rotation(a / la, b / lb),
+                        s: lb / la,
+                    }
+                } else {
+                    SegTransform {
+                        r: DMat3::IDENTITY,
+                        s: 1.0,
+                    }
+                };
+        }
+    }
+
+    /// Whether style guide `g` carries a post-simulation sculpt (a stored
+    /// transform other than the identity).
+    pub(super) fn is_sculpted(&self, g: usize) -> bool {
+        self.transforms[g * self.segs..(g + 1) * self.segs]
+            .iter()
+            .any(|t| t.s != 1.0 || t.r != DMat3::IDENTITY)
+    }
+
+    /// Resets every sculpt to the rest shape.
+    pub fn reset_sculpt(&mut self) {
+        self.sculpt_pts.copy_from_slice(&self.rest_pts);
+        self.sculpt_enc = unsculpted(&self.rest_enc);
+        self.sculpt_at_sim = unsculpted(&self.rest_at_sim);
+        self.transforms.iter_mut().for_each(|t| {
+            *t = SegTransform {
+                r: DMat3::IDENTITY,
+                s: 1.0,
+            }
+        });
+    }
+
+    /// Decodes the interpolated rest and sculpted curves at any scalp point
+    /// `(fan triangle, u, v)` (surface mover only; `None` outside the layer's
+    /// domain): per segment `d = Re ζ t1 + Im ζ t2 + η n`, rescaled to the
+    /// interpolated length, accumulated from the point.
+    pub fn interpolated_at(
+        &self,
+        scalp: &crate::mesh::PolyMesh,
+        triangle: usize,
+        u: f64,
+        v: f64,
+    ) -> Option<(Vec<DVec3>, Vec<DVec3>)> {
+        let Weights::Surface(s) = &self.weights else {
+            return None;
+        };
+        let (fr, w) = s.weights_at(scalp, triangle, u, v)?;
+        let p0 = scalp.triangle_point(triangle, u, v);
+        let decode = |enc: &[Enc], sculpt: bool| {
+            let mut pts = vec![p0];
+            for j in 0..self.segs {
+                let mut acc = [0.0f64; 4];
+                for &(g, wg, om) in &w {
+                    let k = g as usize * self.segs + j;
+                    let e = enc[k];
+                    let z = om * c64::new(e[0], e[1]);
+                    acc[0] += z.re;
+                    acc[1] += z.im;
+                    acc[2] += wg * e[2];
+                    // A sculpt's channel 3 is its log length ratio to the rest.
+                    let len = if sculpt {
+                        self.rest_enc[k][3] * e[3].exp()
+                    } else {
+                        e[3]
+                    };
+                    acc[3] += wg * len;
+                }
+                let mut d = fr.to_world(DVec3::new(acc[0], acc[1], acc[2]));
+                let l = d.length();
+                if self.length_channel && l > 1e-12 * acc[3].abs().max(f64::MIN_POSITIVE) {
+                    d *= acc[3].max(0.0) / l;
+                }
+                let last = pts[pts.len() - 1];
+                pts.push(last + d);
+            }
+            pts
+        };
+        Some((
+            decode(&self.rest_enc, false),
+            decode(&self.sculpt_enc, true),
+        ))
+    }
+
+    /// The sculpted points of style guide `g`.
+    /// Sculpts every style guide as the shape `points` gives its source sim
+    /// guide (a moved result in the layer's curve layout `offsets`),
+    /// resampled to the style guides' point count; returns the sim guides
+    /// to refresh. Carries a sculpt to a new style-guide set: the old
+    /// mover's result at the new style guides' roots is its own field there
+    /// (invariant I2 makes the result at a style guide its sculpt).
+    pub fn sculpt_from(&mut self, offsets: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        let n = offsets.len().saturating_sub(1);
+        let end = offsets.last().copied().unwrap_or(0) as usize;
+        if points.len() != 3 * end {
+            return Err(GroomError::LengthMismatch {
+                what: "moved points (the layer's curve layout)",
+                expected: 3 * end,
+                got: points.len(),
+            });
+        }
+        let mut flat = Vec::with_capacity(3 * self.points * self.style.len());
+        for &s in &self.style {
+            let s = s as usize;
+            if s >= n {
+                return Err(GroomError::InvalidParameter {
+                    name: "style guide source",
+                    value: s as f64,
+                    expected: "a sim guide of the layer",
+                });
+            }
+            let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
+            let curve: Vec<DVec3> = points[3 * a..3 * b]
+                .chunks_exact(3)
+                .map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
+                .collect();
+            for q in resample(&curve, self.points) {
+                flat.extend([q.x as f32, q.y as f32, q.z as f32]);
+            }
+        }
+        let all: Vec<u32> = (0..self.style.len() as u32).collect();
+        self.set_sculpts(&all, &flat)
+    }
+}
+
+/// `out[j] += (Ω·ζ_j, W η_j, |W| ℓ_j)` for one influence, `Ω = or + i·oi`.
+/// Channel 3 sums lengths with `|W|`: the size the interpolated vector would
+/// have if no influence cancelled another (the cancellation test).
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+#[inline(always)]
+pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
+    for (o, e) in out.iter_mut().zip(src) {
+        o[0] += or * e[0] - oi * e[1];
+        o[1] += or * e[1] + oi * e[0];
+        o[2] += w * e[2];
+        o[3] += w.abs() * e[3];
+    }
+}
+
+/// The same with wasm `simd128`: two f64x2 lanes per segment. Identical
+/// arithmetic to the scalar version (same products and sums, no FMA).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+#[inline(always)]
+pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
+    use core::arch::wasm32::*;
+    let vor = f64x2_splat(or);
+    let voi = f64x2(-oi, oi);
+    let vw = f64x2(w, w.abs());
+    for (o, e) in out.iter_mut().zip(src) {
+        let z = f64x2(e[0], e[1]);
+        let zs = f64x2(e[1], e[0]);
+        let h = f64x2(e[2], e[3]);
+        let acc01 = f64x2(o[0], o[1]);
+        let acc23 = f64x2(o[2], o[3]);
+        let r01 = f64x2_add(acc01, f64x2_add(f64x2_mul(vor, z), f64x2_mul(voi, zs)));
+        let r23 = f64x2_add(acc23, f64x2_mul(vw, h));
+        o[0] = f64x2_extract_lane::<0>(r01);
+        o[1] = f64x2_extract_lane::<1>(r01);
+        o[2] = f64x2_extract_lane::<0>(r23);
+        o[3] = f64x2_extract_lane::<1>(r23);
+    }
+}
+
+/// Maps sim-guide segment `i` (of `nseg`) to interpolated segment
+/// `j = min(J−1, ⌊u_i J⌋)` by normalised arc-length midpoint; identity when
+/// the counts agree.
+pub(super) fn segment_map(
+    nseg: usize,
+    segs: usize,
+    out: &mut Vec<usize>,
+    pts: impl Iterator<Item = DVec3>,
+) {
+    out.clear();
+    if nseg == segs {
+        out.extend(0..segs);
+        return;
+    }
+    let p: Vec<DVec3> = pts.collect();
+    let lens: Vec<f64> = p.windows(2).map(|w| w[1].distance(w[0])).collect();
+    let total: f64 = lens.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let mut acc = 0.0;
+    for l in &lens {
+        let mid = (acc + 0.5 * l) / total;
+        acc += l;
+        out.push(((mid * segs as f64) as usize).min(segs - 1));
+    }
+}

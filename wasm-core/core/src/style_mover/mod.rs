@@ -1,0 +1,510 @@
+//! The hair style mover (talk §3; algorithms.md §5): carries sculpts of style
+//! guides back to the sim guides.
+//!
+//! Rest and sculpted style guides are encoded per segment in their root
+//! frames (`ζ = t1·e + i t2·e`, `η = n·e`, `ℓ = |e|`), interpolated to every
+//! sim root with the surface weights (`ζ_r = Σ Ω_rg ζ_g`, `η_r = Σ W_rg η_g`,
+//! `ℓ_r = Σ W_rg ℓ_g`), and for each segment the rotation (minimal arc plus
+//! the scalp-up twist, "UpRef") and scale `s = |b|/|a|` between the two
+//! interpolated curves are applied to the current sim guide in its root
+//! frame. Points are rebuilt by accumulating displacements, so an unchanged
+//! sculpt leaves the sim guides bitwise unchanged.
+//!
+//! [`StyleMover::new`] prefactors once per style set; [`StyleMover::set_sculpt`]
+//! updates only the sim roots a style guide influences; [`StyleMover::apply`]
+//! writes into caller buffers. The kernel baselines (KB1–KB3) sit behind the
+//! same interface ([`Method::Kernel`]).
+
+use crate::error::GroomError;
+use crate::groom::{Groom, Role};
+use crate::interpolation::kernel::{KernelVariant, KernelWeights};
+use crate::interpolation::{DomainReport, Frame, SurfaceInterpolation, DEFAULT_INFLUENCES};
+use crate::kernel_interpolation::rotate_min_arc;
+use crate::operators::Frames;
+use crate::progress::Progress;
+use faer::c64;
+use glam::{DMat3, DVec3};
+
+mod apply;
+mod encode;
+mod tracking;
+mod upref;
+
+use encode::*;
+pub use tracking::warp_to_pose;
+use upref::*;
+pub use upref::{along_rest, resample, upref_rotation};
+
+/// How sculpts travel from style guides to sim guides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The surface-aware hair style mover.
+    Mover,
+    /// A kernel-interpolation baseline.
+    Kernel(KernelVariant),
+}
+
+/// Pre-simulation (sculpts set the rest/target state) or post-simulation
+/// (sculpts ride on the simulated sim guides).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Pre,
+    Post,
+}
+
+/// Options of [`StyleMover::new`].
+#[derive(Clone, Debug)]
+pub struct MoverOptions {
+    pub method: Method,
+    pub mode: Mode,
+    /// Influences kept per sim root (`usize::MAX`: all).
+    pub max_influences: usize,
+    /// The length channel (§4.2 channel 3).
+    pub length_channel: bool,
+}
+
+impl Default for MoverOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Mover,
+            mode: Mode::Pre,
+            max_influences: DEFAULT_INFLUENCES,
+            length_channel: true,
+        }
+    }
+}
+
+/// One encoded segment: `(Re ζ, Im ζ, η, ℓ)`.
+type Enc = [f64; 4];
+
+/// Per-segment sculpt transform (post-simulation mode): rotation and scale in
+/// the root frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SegTransform {
+    r: DMat3,
+    s: f64,
+}
+
+enum Weights {
+    Surface(SurfaceInterpolation),
+    Kernel {
+        variant: KernelVariant,
+        weights: KernelWeights,
+        sim_frames: Vec<Frame>,
+        style_frames: Vec<Frame>,
+    },
+}
+
+/// The mover of one layer.
+pub struct LayerMover {
+    weights: Weights,
+    /// Sim-guide index of each style guide.
+    pub style: Vec<u32>,
+    points: usize,
+    segs: usize,
+    /// Mean segment length of the layer's sim guides (relative thresholds).
+    mean_seg: f64,
+    length_channel: bool,
+    mode: Mode,
+    /// Style guides in world space: rest and sculpt, `points` each.
+    rest_pts: Vec<DVec3>,
+    sculpt_pts: Vec<DVec3>,
+    rest_enc: Vec<Enc>,
+    sculpt_enc: Vec<Enc>,
+    /// Interpolated encodings at each sim root (`segs` each).
+    rest_at_sim: Vec<Enc>,
+    sculpt_at_sim: Vec<Enc>,
+    /// Style guide → sim roots it influences.
+    inverse: Vec<Vec<u32>>,
+    /// Post-simulation sculpt transforms per style guide and segment.
+    transforms: Vec<SegTransform>,
+    /// Degenerate segments met by the last `apply`.
+    pub degenerate_segments: std::cell::Cell<usize>,
+    /// Post-simulation: the sim roots' frames on the posed scalp of the last
+    /// tracked frame (`None`: the rest scalp).
+    pose: Option<Vec<Frame>>,
+    /// Post-simulation: sim roots whose interpolated rest and sculpt were not
+    /// refreshed by the last tracked frame because no sculpted style guide
+    /// influences them (so they are the identity); refreshed on demand.
+    stale: Vec<bool>,
+    /// Brushing: each style guide's length when the current stroke first touched it.
+    pub stroke: crate::brush::StrokeMemory,
+}
+
+/// The mover for every layer of a groom.
+pub struct StyleMover {
+    pub layers: Vec<Option<LayerMover>>,
+    pub options: MoverOptions,
+    /// The scalp as the floor of the brushes and of the mover's output.
+    floor: crate::floor::Floor,
+}
+
+impl StyleMover {
+    /// Prefactors the mover for `style_sets` (per layer, sim-guide indices),
+    /// with the layers' current sim guides as the rest shape of the style guides.
+    pub fn new(
+        groom: &Groom,
+        style_sets: &[Vec<u32>],
+        options: MoverOptions,
+        progress: &mut dyn Progress,
+    ) -> Result<Self, GroomError> {
+        if style_sets.len() != groom.layers.len() {
+            return Err(GroomError::LengthMismatch {
+                what: "style-guide sets (one per layer)",
+                expected: groom.layers.len(),
+                got: style_sets.len(),
+            });
+        }
+        let frames = Frames::of_polymesh(&groom.scalp);
+        let mut layers = Vec::with_capacity(groom.layers.len());
+        for li in 0..groom.layers.len() {
+            progress.report(
+                "setting up the style mover",
+                li as f32 / groom.layers.len() as f32,
+            );
+            layers.push(LayerMover::build(
+                groom,
+                li,
+                &style_sets[li],
+                &options,
+                &frames,
+            )?);
+        }
+        progress.report("setting up the style mover", 1.0);
+        Ok(Self {
+            layers,
+            options,
+            floor: crate::floor::Floor::for_groom(groom),
+        })
+    }
+
+    /// Replaces the style guides of one layer (manual add and remove): only
+    /// that layer is refactored; style guides kept from the old set keep
+    /// their sculpts. Returns the layer's new style-guide list.
+    pub fn set_style_guides(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
+        mut style: Vec<u32>,
+    ) -> Result<Vec<u32>, GroomError> {
+        let l = groom.layer(layer)?;
+        if let Some(&s) = style.iter().find(|&&s| s as usize >= l.curves.len()) {
+            return Err(GroomError::InvalidParameter {
+                name: "style guide source",
+                value: s as f64,
+                expected: "an index of a sim guide of the layer",
+            });
+        }
+        style.sort_unstable();
+        style.dedup();
+        let frames = Frames::of_polymesh(&groom.scalp);
+        let mut fresh = LayerMover::build(groom, layer, &style, &self.options, &frames)?;
+        if let (Some(new), Some(old)) = (fresh.as_mut(), self.layers[layer].as_ref()) {
+            let mut keep = Vec::new();
+            let mut pts = Vec::new();
+            for (g, s) in new.style.iter().enumerate() {
+                if let Ok(k) = old.style.binary_search(s) {
+                    if old.sculpt(k) != old.rest(k) {
+                        keep.push(g as u32);
+                        pts.extend(
+                            old.sculpt(k)
+                                .iter()
+                                .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
+                        );
+                    }
+                }
+            }
+            if !keep.is_empty() {
+                new.set_sculpts(&keep, &pts)?;
+            }
+        }
+        self.layers[layer] = fresh;
+        Ok(style)
+    }
+
+    /// The style guides (source sim guides) of `layer`; empty without any.
+    pub fn style_set(&self, layer: usize) -> Vec<u32> {
+        self.layers
+            .get(layer)
+            .and_then(|l| l.as_ref())
+            .map(|l| l.style.clone())
+            .unwrap_or_default()
+    }
+
+    /// Adds sim guide `sim` of `layer` as a style guide.
+    pub fn add_style_guide(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
+        sim: u32,
+    ) -> Result<Vec<u32>, GroomError> {
+        let mut s = self.style_set(layer);
+        s.push(sim);
+        self.set_style_guides(groom, layer, s)
+    }
+
+    /// Removes the style guide made from sim guide `sim` of `layer`.
+    pub fn remove_style_guide(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
+        sim: u32,
+    ) -> Result<Vec<u32>, GroomError> {
+        let mut s = self.style_set(layer);
+        s.retain(|&x| x != sim);
+        self.set_style_guides(groom, layer, s)
+    }
+
+    pub fn layer(&self, l: usize) -> Result<&LayerMover, GroomError> {
+        self.layers
+            .get(l)
+            .and_then(|x| x.as_ref())
+            .ok_or(GroomError::NoSuchLayer {
+                index: l,
+                layers: self.layers.len(),
+            })
+    }
+
+    /// One brush step on layer `l`'s style guides `guides` ([`crate::brush::sculpt`]),
+    /// with `groom`'s scalp as the floor.
+    pub fn brush_step(
+        &mut self,
+        groom: &Groom,
+        l: usize,
+        guides: &[u32],
+        view: &crate::brush::ScreenView,
+        brush: &crate::brush::Brush,
+    ) -> Result<crate::brush::SculptStep, GroomError> {
+        let layer = slot(&mut self.layers, l)?;
+        crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(&self.floor))
+    }
+
+    /// The scalp as a floor (brushes and the mover's output).
+    pub fn floor(&self) -> &crate::floor::Floor {
+        &self.floor
+    }
+
+    /// Moves every sim guide of layer `l` ([`LayerMover::apply`]) and keeps
+    /// the moved points above the scalp ([`crate::floor::Floor::keep_rows_above`]).
+    pub fn apply(
+        &self,
+        l: usize,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+    ) -> Result<crate::floor::FloorReport, GroomError> {
+        let rows: Vec<u32> = (0..offsets.len().saturating_sub(1) as u32).collect();
+        self.apply_rows(l, offsets, current, out, &rows)
+    }
+
+    /// [`Self::apply`] for the sim guides `rows` only.
+    pub fn apply_rows(
+        &self,
+        l: usize,
+        offsets: &[u32],
+        current: &[f32],
+        out: &mut [f32],
+        rows: &[u32],
+    ) -> Result<crate::floor::FloorReport, GroomError> {
+        self.layer(l)?.apply_rows(offsets, current, out, rows)?;
+        Ok(self.floor.keep_rows_above(offsets, current, out, rows))
+    }
+
+    pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
+        slot(&mut self.layers, l)
+    }
+}
+
+/// Layer `l`'s mover (borrowing only the layers, so a caller can hold
+/// another field of the [`StyleMover`] beside it).
+fn slot(layers: &mut [Option<LayerMover>], l: usize) -> Result<&mut LayerMover, GroomError> {
+    let n = layers.len();
+    layers
+        .get_mut(l)
+        .and_then(|x| x.as_mut())
+        .ok_or(GroomError::NoSuchLayer {
+            index: l,
+            layers: n,
+        })
+}
+
+impl LayerMover {
+    /// Prefactors the mover of layer `li` for the style guides `style`
+    /// (sim-guide indices); `None` for layers without sim guides or style guides.
+    fn build(
+        groom: &Groom,
+        li: usize,
+        style: &[u32],
+        options: &MoverOptions,
+        frames: &Frames,
+    ) -> Result<Option<Self>, GroomError> {
+        let layer = &groom.layers[li];
+        if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
+            return Ok(None);
+        }
+        let points = layer.curves.max_points();
+        let segs = points - 1;
+        let n = layer.curves.len();
+        let mut total = 0.0;
+        let mut count = 0usize;
+        for c in 0..n {
+            total += layer.curves.length(c);
+            count += layer.curves.curve_len(c) - 1;
+        }
+        let mean_seg = (total / count.max(1) as f64).max(f64::MIN_POSITIVE);
+        let weights = match options.method {
+            Method::Mover => Weights::Surface(SurfaceInterpolation::new(
+                &groom.scalp,
+                frames,
+                &layer.roots,
+                style,
+                options.max_influences,
+            )?),
+            Method::Kernel(variant) => {
+                let sim_frames: Vec<Frame> = (0..n)
+                    .map(|i| {
+                        crate::interpolation::root_frame(
+                            &groom.scalp,
+                            layer.roots.triangle[i] as usize,
+                            layer.roots.uv[2 * i] as f64,
+                            layer.roots.uv[2 * i + 1] as f64,
+                        )
+                    })
+                    .collect();
+                let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
+                let sim_roots: Vec<DVec3> = (0..n).map(|c| layer.curves.root(c)).collect();
+                let weights = KernelWeights::new(
+                    &sim_roots,
+                    style.iter().map(|&s| sim_roots[s as usize]).collect(),
+                );
+                Weights::Kernel {
+                    variant,
+                    weights,
+                    sim_frames,
+                    style_frames,
+                }
+            }
+        };
+        let m = style.len();
+        let mut rest_pts = Vec::with_capacity(m * points);
+        for &s in style {
+            rest_pts.extend(resample(&curve_points(&layer.curves, s as usize), points));
+        }
+        let mut lm = LayerMover {
+            weights,
+            style: style.to_vec(),
+            points,
+            segs,
+            mean_seg,
+            length_channel: options.length_channel,
+            mode: options.mode,
+            sculpt_pts: rest_pts.clone(),
+            rest_pts,
+            rest_enc: Vec::new(),
+            sculpt_enc: Vec::new(),
+            rest_at_sim: Vec::new(),
+            sculpt_at_sim: Vec::new(),
+            inverse: vec![Vec::new(); m],
+            transforms: vec![
+                SegTransform {
+                    r: DMat3::IDENTITY,
+                    s: 1.0
+                };
+                m * segs
+            ],
+            degenerate_segments: std::cell::Cell::new(0),
+            pose: None,
+            stale: vec![false; n],
+            stroke: Default::default(),
+        };
+        lm.build_inverse(n);
+        lm.rest_enc = lm.encode_all(&lm.rest_pts);
+        lm.sculpt_enc = unsculpted(&lm.rest_enc);
+        lm.rest_at_sim = lm.interpolate_all(&lm.rest_enc);
+        lm.sculpt_at_sim = unsculpted(&lm.rest_at_sim);
+        Ok(Some(lm))
+    }
+}
+
+/// The sculpt encoding of an unsculpted rest encoding: the same vectors,
+/// log length ratio 0.
+fn unsculpted(rest: &[Enc]) -> Vec<Enc> {
+    rest.iter().map(|e| [e[0], e[1], e[2], 0.0]).collect()
+}
+
+fn curve_points(c: &crate::curves::CurveSet, i: usize) -> Vec<DVec3> {
+    (0..c.curve_len(i)).map(|k| c.point(i, k)).collect()
+}
+
+impl LayerMover {
+    pub fn style_count(&self) -> usize {
+        self.style.len()
+    }
+    pub fn points_per_style_guide(&self) -> usize {
+        self.points
+    }
+    pub fn report(&self) -> Option<&DomainReport> {
+        match &self.weights {
+            Weights::Surface(s) => Some(&s.report),
+            Weights::Kernel { .. } => None,
+        }
+    }
+    /// The surface interpolation weights (mover only).
+    pub fn surface(&self) -> Option<&SurfaceInterpolation> {
+        match &self.weights {
+            Weights::Surface(s) => Some(s),
+            Weights::Kernel { .. } => None,
+        }
+    }
+    fn sim_count(&self) -> usize {
+        match &self.weights {
+            Weights::Surface(s) => s.sim_frames.len(),
+            Weights::Kernel { sim_frames, .. } => sim_frames.len(),
+        }
+    }
+    fn style_frame(&self, g: usize) -> Frame {
+        if let Some(p) = &self.pose {
+            return p[self.style[g] as usize];
+        }
+        match &self.weights {
+            Weights::Surface(s) => s.style_frames[g],
+            Weights::Kernel { style_frames, .. } => style_frames[g],
+        }
+    }
+    fn sim_frame(&self, r: usize) -> Frame {
+        if let Some(p) = &self.pose {
+            return p[r];
+        }
+        self.rest_frames()[r]
+    }
+
+    /// The sim roots' frames on the rest scalp.
+    pub fn rest_frames(&self) -> &[Frame] {
+        match &self.weights {
+            Weights::Surface(s) => &s.sim_frames,
+            Weights::Kernel { sim_frames, .. } => sim_frames,
+        }
+    }
+
+    pub fn sculpt(&self, g: usize) -> &[DVec3] {
+        &self.sculpt_pts[g * self.points..(g + 1) * self.points]
+    }
+    pub fn rest(&self, g: usize) -> &[DVec3] {
+        &self.rest_pts[g * self.points..(g + 1) * self.points]
+    }
+}
+
+/// An interpolated direction shorter than this fraction of the weighted
+/// lengths it was summed from is where neighbouring influences cancel (for
+/// example two style guides combed in opposite directions): its direction is
+/// noise, so the segment borrows the nearest usable one.
+pub const CANCELLATION: f64 = 0.1;
+
+#[cfg(test)]
+mod nasty_tests;
+#[cfg(test)]
+mod protocol;
+#[cfg(test)]
+pub(crate) mod tests;
+#[cfg(test)]
+mod well_posed_tests;
