@@ -7,13 +7,13 @@ use std::rc::Rc;
 use tuft_core::groom::Role;
 use tuft_core::io::document::GroomAnimation;
 use tuft_core::mesh::PolyMesh;
-use tuft_core::motion::MotionKind;
+use tuft_core::sim::motion::MotionKind;
 use tuft_core::sim::SimParams;
-use tuft_core::simulation::{self, GroomSim, SimTimeline};
+use tuft_core::sim::{self, GroomSim, SimTimeline};
 use tuft_core::style_mover::Mode;
 use wasm_bindgen::prelude::*;
 
-/// The simulation of a groom's sim guides (see `tuft_core::simulation`).
+/// The simulation of a groom's sim guides (see `tuft_core::sim`).
 #[wasm_bindgen]
 pub struct WasmGroomSim {
     inner: GroomSim,
@@ -212,7 +212,7 @@ impl WasmPlayback {
                 return Ok(Some(m.clone()));
             }
         }
-        let m = Rc::new(simulation::posed_scalp(&groom.inner.scalp, p).map_err(err)?);
+        let m = Rc::new(sim::posed_scalp(&groom.inner.scalp, p).map_err(err)?);
         *self.posed.borrow_mut() = Some((*frame, m.clone()));
         Ok(Some(m))
     }
@@ -278,7 +278,7 @@ impl WasmPlayback {
         let rotation = match &self.source {
             Source::Sim(t) => {
                 let (h, b) = t.transforms();
-                let r = if tuft_core::motion::follows_head(l.scope) {
+                let r = if tuft_core::sim::motion::follows_head(l.scope) {
                     h
                 } else {
                     b
@@ -420,7 +420,7 @@ impl WasmPlayback {
                         (Source::Sim(t), Some((h, b))) => {
                             let i = t.sim().layers.iter().position(|s| s.layer == li);
                             i.and_then(|i| {
-                                simulation::rotate_frames(
+                                sim::rotate_frames(
                                     lm.rest_frames(),
                                     t.sim().layer_transform(i, h, b).rotation,
                                 )
@@ -428,7 +428,7 @@ impl WasmPlayback {
                         }
                         _ => posed
                             .as_deref()
-                            .map(|m| simulation::posed_root_frames(m, &layer.roots)),
+                            .map(|m| sim::posed_root_frames(m, &layer.roots)),
                     };
                     out[li].resize(cur.len(), 0.0);
                     moved += lm

@@ -3,10 +3,10 @@
 //!   cargo bench -p tuft-core --bench sim
 use criterion::{criterion_group, criterion_main, Criterion};
 use tuft_core::demo::{generate, DemoParams};
-use tuft_core::motion::MotionKind;
 use tuft_core::progress::NoProgress;
+use tuft_core::sim::motion::MotionKind;
+use tuft_core::sim::GroomSim;
 use tuft_core::sim::SimParams;
-use tuft_core::simulation::GroomSim;
 
 fn bench(c: &mut Criterion) {
     let groom = generate(&DemoParams::default(), &mut NoProgress).expect("demo");
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
     let frames: Vec<Vec<_>> = sim
         .layers
         .iter()
-        .map(|l| tuft_core::motion::root_frames(&head, &l.roots))
+        .map(|l| tuft_core::sim::motion::root_frames(&head, &l.roots))
         .collect();
     g.bench_function("step_full_demo_no_colliders", |b| {
         b.iter(|| {
@@ -47,7 +47,7 @@ fn bench(c: &mut Criterion) {
 /// style guides): the identity (no sculpt), a local sculpt (30 neighbouring
 /// style guides of the largest layer), and every style guide sculpted.
 fn post_frame(c: &mut Criterion, groom: &tuft_core::Groom) {
-    use tuft_core::simulation::{post_sim_frame, SimTimeline};
+    use tuft_core::sim::{post_sim_frame, SimTimeline};
     use tuft_core::style_mover::{Mode, MoverOptions, StyleMover};
     let style = tuft_core::kmeans::select_style_guides(groom, 5.0, 1).expect("style guides");
     let sim = GroomSim::new(groom, SimParams::default()).expect("sim");

@@ -20,7 +20,6 @@ pub mod kernel_interpolation;
 pub mod kmeans;
 pub mod mesh;
 pub mod metrics;
-pub mod motion;
 pub mod operators;
 pub mod pick;
 pub mod progress;
@@ -28,7 +27,6 @@ pub mod render_hairs;
 pub mod rng;
 pub mod scatter;
 pub mod sim;
-pub mod simulation;
 pub mod split;
 pub mod style_mover;
 

@@ -377,7 +377,7 @@ fn post_sim_frames(
     for k in 0..anim.frames() {
         progress.report("post-simulation frames", k as f32 / anim.frames() as f32);
         let posed = match anim.scalp.get(k) {
-            Some(p) => Some(crate::simulation::posed_scalp(&groom.scalp, p)?),
+            Some(p) => Some(crate::sim::posed_scalp(&groom.scalp, p)?),
             None => None,
         };
         for (li, layer) in groom.layers.iter().enumerate() {
@@ -402,7 +402,7 @@ fn post_sim_frames(
             }
             let frames = posed
                 .as_ref()
-                .map(|m| crate::simulation::posed_root_frames(m, &layer.roots));
+                .map(|m| crate::sim::posed_root_frames(m, &layer.roots));
             let mut moved = vec![0.0; current.len()];
             lm.post_frame(current, layer.curves.offsets(), frames, &mut moved)?;
             out[li].push(moved);

@@ -1,5 +1,6 @@
 use super::*;
-use crate::motion::{self, MotionKind, Rigid};
+use crate::curves::CurveSet;
+use crate::sim::motion::{self, MotionKind, Rigid};
 use glam::Vec3A;
 
 /// `k` straight strands of `n` points, 1 cm segments, growing along `dir` from roots spaced along z.

@@ -10,7 +10,7 @@
 //! frame. Points are rebuilt by accumulating displacements, so an unchanged
 //! sculpt leaves the sim guides bitwise unchanged.
 //!
-//! [`StyleMover::new`] prefactors once per style set; [`StyleMover::set_sculpt`]
+//! [`StyleMover::new`] prefactors once per style set; [`LayerMover::set_sculpt`]
 //! updates only the sim roots a style guide influences; [`StyleMover::apply`]
 //! writes into caller buffers. The kernel baselines (KB1–KB3) sit behind the
 //! same interface ([`Method::Kernel`]).

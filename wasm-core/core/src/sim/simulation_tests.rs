@@ -2,10 +2,15 @@
 //! identity and tracking on every frame, and pre vs post on a scripted case.
 use super::*;
 use crate::demo::{generate, DemoParams};
+use crate::groom::Groom;
 use crate::kmeans::select_style_guides;
+use crate::mesh::PolyMesh;
 use crate::progress::NoProgress;
+use crate::sim::motion::MotionKind;
 use crate::style_mover::tests::{flat, rotate_about_root};
+use crate::style_mover::StyleMover;
 use crate::style_mover::{Mode, MoverOptions};
+use glam::{DVec3, Vec3A};
 
 fn small_groom() -> Groom {
     generate(

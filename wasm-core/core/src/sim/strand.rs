@@ -1,208 +1,10 @@
-//! Strand dynamics for sim guides: a position-based solver with exact
-//! inextensibility (dynamic follow-the-leader, Müller et al. 2012), bending
-//! and shape stiffness from the rest shape, damping, roots pinned to a moving
-//! scalp, and collisions against spheres, capsules and the scalp.
-//!
-//! One step per strand, root to tip, in one pass:
-//! 1. Verlet prediction with gravity and velocity damping (the root is set
-//!    to its frame's position: pinned exactly).
-//! 2. Bending: the point is pulled towards where the rest shape puts it
-//!    relative to its parent segment (the rest turn between consecutive
-//!    segments, carried by the parent's current direction).
-//! 3. Shape (and twist): the point is pulled towards its rest position in
-//!    the root's moving frame, so a twisted root twists the strand.
-//! 4. Collisions: pushed out of every collider and onto the outer side of
-//!    the root's tangent plane (the scalp).
-//! 5. Follow-the-leader: the point is put back at its rest segment length
-//!    from the parent, so segment lengths hold to rounding; the correction is
-//!    fed back into the parent's velocity (the "dynamic" FTL damping).
-//!
-//! Stiffnesses are given per step at 60 steps per second and converted for
-//! any step, so the look holds from 24 to 60 steps per second. Everything
-//! is sequential f32 arithmetic: the same input gives the same bits.
-
-use glam::{Quat, Vec3A};
-use std::fmt;
-use wide::f32x4;
-
+//! The strand solver: four strands to a SIMD lane set, one pass root to tip
+//! per step (see the module doc of `sim`).
+use super::colliders::Prepared;
+use super::*;
 use crate::curves::CurveSet;
-
-/// Per-layer solver settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SimParams {
-    /// m/s², world space.
-    pub gravity: [f32; 3],
-    /// Velocity damping, 1/s (0 = none).
-    pub damping: f32,
-    /// Pull towards the rest turn between consecutive segments, per 1/60 s, in [0, 1].
-    pub bend: f32,
-    /// Pull towards the rest shape in the root's frame, per 1/60 s, in [0, 1].
-    pub shape: f32,
-    /// Follow-the-leader velocity correction in [0, 1] (0.9 in the paper).
-    pub ftl_damping: f32,
-    /// Distance kept from colliders and from the scalp's tangent plane, metres.
-    pub margin: f32,
-}
-
-impl Default for SimParams {
-    fn default() -> Self {
-        SimParams {
-            gravity: [0.0, -9.81, 0.0],
-            damping: 2.0,
-            bend: 0.35,
-            shape: 0.02,
-            ftl_damping: 0.9,
-            margin: 0.002,
-        }
-    }
-}
-
-/// A collision shape in world space.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Collider {
-    Sphere {
-        center: [f32; 3],
-        radius: f32,
-    },
-    Capsule {
-        a: [f32; 3],
-        b: [f32; 3],
-        radius: f32,
-    },
-}
-
-impl Collider {
-    /// Signed distance from `p` to the surface (negative inside) and the outward normal.
-    pub fn distance(&self, p: Vec3A) -> (f32, Vec3A) {
-        let (c, r) = match *self {
-            Collider::Sphere { center, radius } => (Vec3A::from(center), radius),
-            Collider::Capsule { a, b, radius } => {
-                let (a, b) = (Vec3A::from(a), Vec3A::from(b));
-                let ab = b - a;
-                let t =
-                    ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
-                (a + ab * t, radius)
-            }
-        };
-        let d = p - c;
-        let len = d.length();
-        let n = if len > 0.0 { d / len } else { Vec3A::Y };
-        (len - r, n)
-    }
-
-    /// The same shape moved by a rigid transform (rotation about `pivot`, then translation).
-    pub fn transformed(&self, rotation: Quat, pivot: [f32; 3], translation: [f32; 3]) -> Collider {
-        let (pv, t) = (Vec3A::from(pivot), Vec3A::from(translation));
-        let f = |x: [f32; 3]| -> [f32; 3] { (rotation * (Vec3A::from(x) - pv) + pv + t).into() };
-        match *self {
-            Collider::Sphere { center, radius } => Collider::Sphere {
-                center: f(center),
-                radius,
-            },
-            Collider::Capsule { a, b, radius } => Collider::Capsule {
-                a: f(a),
-                b: f(b),
-                radius,
-            },
-        }
-    }
-}
-
-/// Where a strand's root is this step: position and orientation relative to rest.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RootFrame {
-    pub position: [f32; 3],
-    pub rotation: Quat,
-}
-
-/// What is wrong with a simulation request.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SimError {
-    /// `root_normals` must hold xyz per curve.
-    NormalsLength { expected: usize, got: usize },
-    /// A parameter is out of its range or not finite.
-    BadParam {
-        name: &'static str,
-        value: f32,
-        range: &'static str,
-    },
-    /// The time step must be finite and in (0, 0.1] seconds.
-    BadStep { dt: f32 },
-    /// One root frame per curve (or none, for the rest pose).
-    RootsLength { expected: usize, got: usize },
-    /// A root frame or a collider has a NaN or infinite value.
-    NonFinite { what: &'static str, index: usize },
-    /// New rest points must match the strands' layout.
-    RestLength { expected: usize, got: usize },
-    /// A segment of the rest shape has zero length.
-    ZeroSegment { curve: usize, point: usize },
-}
-
-impl fmt::Display for SimError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NormalsLength { expected, got } => {
-                write!(
-                    f,
-                    "simulation: {got} root-normal floats; expected {expected} (xyz per curve)"
-                )
-            }
-            Self::BadParam { name, value, range } => {
-                write!(
-                    f,
-                    "simulation parameter {name} = {value} is outside {range}"
-                )
-            }
-            Self::BadStep { dt } => write!(f, "simulation time step {dt} s is not in (0, 0.1]"),
-            Self::RootsLength { expected, got } => {
-                write!(
-                    f,
-                    "simulation: {got} root frames; expected {expected} (one per curve) or none"
-                )
-            }
-            Self::NonFinite { what, index } => {
-                write!(f, "simulation: {what} {index} has a NaN or infinite value")
-            }
-            Self::RestLength { expected, got } => {
-                write!(f, "simulation: {got} rest-point floats; expected {expected} (the strands' layout)")
-            }
-            Self::ZeroSegment { curve, point } => {
-                write!(
-                    f,
-                    "simulation: curve {curve} has a zero-length segment ending at point {point}"
-                )
-            }
-        }
-    }
-}
-
-impl std::error::Error for SimError {}
-
-impl SimParams {
-    pub fn validate(&self) -> Result<(), SimError> {
-        let check = |name, value: f32, lo: f32, hi: f32, range| {
-            if value.is_finite() && value >= lo && value <= hi {
-                Ok(())
-            } else {
-                Err(SimError::BadParam { name, value, range })
-            }
-        };
-        for (i, g) in self.gravity.iter().enumerate() {
-            check(
-                ["gravity.x", "gravity.y", "gravity.z"][i],
-                *g,
-                -1000.0,
-                1000.0,
-                "[-1000, 1000] m/s²",
-            )?;
-        }
-        check("damping", self.damping, 0.0, 1000.0, "[0, 1000] 1/s")?;
-        check("bend", self.bend, 0.0, 1.0, "[0, 1]")?;
-        check("shape", self.shape, 0.0, 1.0, "[0, 1]")?;
-        check("ftl_damping", self.ftl_damping, 0.0, 1.0, "[0, 1]")?;
-        check("margin", self.margin, 0.0, 1.0, "[0, 1] m")
-    }
-}
+use glam::{Quat, Vec3A};
+use wide::f32x4;
 
 /// The strands of one layer and their state.
 ///
@@ -234,23 +36,23 @@ pub struct StrandSim {
 
 /// Four strands stepped together.
 #[derive(Clone, Copy, Debug)]
-struct Group {
+pub(super) struct Group {
     /// First slot.
-    start: usize,
+    pub(super) start: usize,
     /// Points of the longest of its strands.
-    len: usize,
+    pub(super) len: usize,
     /// Its curves (`usize::MAX` in unused lanes).
-    curves: [usize; 4],
+    pub(super) curves: [usize; 4],
     /// All four lanes hold a strand of `len` points (no padding to mask).
-    full: bool,
+    pub(super) full: bool,
 }
 
 /// Three coordinates of four points.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct V3 {
-    x: f32x4,
-    y: f32x4,
-    z: f32x4,
+pub(super) struct V3 {
+    pub(super) x: f32x4,
+    pub(super) y: f32x4,
+    pub(super) z: f32x4,
 }
 
 impl V3 {
@@ -261,7 +63,7 @@ impl V3 {
     };
 
     #[inline(always)]
-    fn splat(v: Vec3A) -> V3 {
+    pub(super) fn splat(v: Vec3A) -> V3 {
         V3 {
             x: f32x4::splat(v.x),
             y: f32x4::splat(v.y),
@@ -269,7 +71,7 @@ impl V3 {
         }
     }
     #[inline(always)]
-    fn lane(&self, l: usize) -> Vec3A {
+    pub(super) fn lane(&self, l: usize) -> Vec3A {
         Vec3A::new(
             self.x.as_array()[l],
             self.y.as_array()[l],
@@ -277,7 +79,7 @@ impl V3 {
         )
     }
     #[inline(always)]
-    fn set_lane(&mut self, l: usize, v: Vec3A) {
+    pub(super) fn set_lane(&mut self, l: usize, v: Vec3A) {
         let (mut x, mut y, mut z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
         x[l] = v.x;
         y[l] = v.y;
@@ -289,7 +91,7 @@ impl V3 {
         };
     }
     #[inline(always)]
-    fn add(self, o: V3) -> V3 {
+    pub(super) fn add(self, o: V3) -> V3 {
         V3 {
             x: self.x + o.x,
             y: self.y + o.y,
@@ -297,7 +99,7 @@ impl V3 {
         }
     }
     #[inline(always)]
-    fn sub(self, o: V3) -> V3 {
+    pub(super) fn sub(self, o: V3) -> V3 {
         V3 {
             x: self.x - o.x,
             y: self.y - o.y,
@@ -305,7 +107,7 @@ impl V3 {
         }
     }
     #[inline(always)]
-    fn scale(self, k: f32x4) -> V3 {
+    pub(super) fn scale(self, k: f32x4) -> V3 {
         V3 {
             x: self.x * k,
             y: self.y * k,
@@ -313,12 +115,12 @@ impl V3 {
         }
     }
     #[inline(always)]
-    fn dot(self, o: V3) -> f32x4 {
+    pub(super) fn dot(self, o: V3) -> f32x4 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
     /// Lanes of `a` where `mask` is set, else of `b`.
     #[inline(always)]
-    fn select(mask: f32x4, a: V3, b: V3) -> V3 {
+    pub(super) fn select(mask: f32x4, a: V3, b: V3) -> V3 {
         V3 {
             x: mask.bitselect(a.x, b.x),
             y: mask.bitselect(a.y, b.y),
@@ -329,13 +131,13 @@ impl V3 {
 
 /// Four 3 × 3 rotations, column by column.
 #[derive(Clone, Copy)]
-struct M3 {
-    c: [V3; 3],
+pub(super) struct M3 {
+    pub(super) c: [V3; 3],
 }
 
 impl M3 {
     #[inline(always)]
-    fn apply(&self, v: V3) -> V3 {
+    pub(super) fn apply(&self, v: V3) -> V3 {
         self.c[0]
             .scale(v.x)
             .add(self.c[1].scale(v.y))
@@ -343,12 +145,12 @@ impl M3 {
     }
 }
 
-fn vec(p: &[f32], i: usize) -> Vec3A {
+pub(super) fn vec(p: &[f32], i: usize) -> Vec3A {
     Vec3A::new(p[3 * i], p[3 * i + 1], p[3 * i + 2])
 }
 
 /// A per-step stiffness given at 60 steps per second, for a step of `dt`.
-fn per_step(k: f32, dt: f32) -> f32 {
+pub(super) fn per_step(k: f32, dt: f32) -> f32 {
     if k >= 1.0 {
         1.0
     } else {
@@ -356,136 +158,24 @@ fn per_step(k: f32, dt: f32) -> f32 {
     }
 }
 
-/// A collider with what its distance test needs precomputed.
-struct Prepared {
-    sphere: bool,
-    a: V3,
-    ab: V3,
-    inv_ab2: f32x4,
-    reach: f32x4,
-}
-
-impl Prepared {
-    fn new(c: &Collider, margin: f32) -> Self {
-        let (a, b, r) = match *c {
-            Collider::Sphere { center, radius } => {
-                (Vec3A::from(center), Vec3A::from(center), radius)
-            }
-            Collider::Capsule { a, b, radius } => (Vec3A::from(a), Vec3A::from(b), radius),
-        };
-        let ab = b - a;
-        let l2 = ab.length_squared();
-        Prepared {
-            sphere: l2 == 0.0,
-            a: V3::splat(a),
-            ab: V3::splat(ab),
-            inv_ab2: f32x4::splat(if l2 > 0.0 { 1.0 / l2 } else { 0.0 }),
-            reach: f32x4::splat(r + margin),
-        }
-    }
-
-    /// The nearest point of the collider's core (the sphere's centre, the capsule's axis) to `p`.
-    #[inline(always)]
-    fn core_point(&self, p: V3) -> V3 {
-        if self.sphere {
-            self.a
-        } else {
-            let t = (p.sub(self.a).dot(self.ab) * self.inv_ab2)
-                .max(f32x4::ZERO)
-                .min(f32x4::ONE);
-            self.a.add(self.ab.scale(t))
-        }
-    }
-
-    /// Moves the lanes of `p` closer than the margin to the surface out to it while keeping
-    /// them at `len` from `parent`: the nearest point of the circle where the sphere of
-    /// radius `len` about the parent meets the collider's reach (about the core point
-    /// nearest `p`; exact for a sphere, and for a capsule wherever that core point holds).
-    /// A parent inside the reach lowers it to the parent's own distance. Returns (lanes
-    /// moved, lanes where no such circle exists — the parent on the core, or a segment
-    /// longer than the circle's diameter — which were pushed straight out, their length off).
-    #[inline(always)]
-    fn push_out_at_length(&self, p: &mut V3, parent: V3, len: f32x4) -> (f32x4, f32x4) {
-        let c = self.core_point(*p);
-        let d = p.sub(c);
-        let d2 = d.dot(d);
-        if !d2.simd_lt(self.reach * self.reach).any() {
-            return (f32x4::ZERO, f32x4::ZERO);
-        }
-        let u = parent.sub(c);
-        let du2 = u.dot(u);
-        let du = du2.sqrt();
-        // A parent within the reach (a root on the margin, a point the root's plane holds):
-        // the child is kept no deeper than the parent, never pulled in.
-        let r = self.reach.min(du);
-        let inside = d2.simd_lt(r * r);
-        if !inside.any() {
-            return (inside, inside);
-        }
-        let tiny = f32x4::splat(1e-12);
-        let inv_du = f32x4::ONE / du.max(tiny);
-        let uh = u.scale(inv_du);
-        // The circle's plane lies `a` from the core point along `uh`; its radius is `h`.
-        let a = (du2 + r * r - len * len) * f32x4::splat(0.5) * inv_du;
-        let h2 = r * r - a * a;
-        let w = d.sub(uh.scale(d.dot(uh)));
-        let wl = w.dot(w).sqrt();
-        let ok = h2.simd_gt(f32x4::ZERO) & wl.simd_gt(tiny);
-        let on_circle = c
-            .add(uh.scale(a))
-            .add(w.scale(h2.max(f32x4::ZERO).sqrt() / wl.max(tiny)));
-        let exact = inside & ok;
-        let mut straight = *p;
-        let fell_back = inside & !ok;
-        if fell_back.any() {
-            self.push_out(&mut straight);
-        }
-        *p = V3::select(exact, on_circle, V3::select(fell_back, straight, *p));
-        (inside, fell_back)
-    }
-
-    /// Moves the lanes of `p` that are closer than `margin` to the surface out to it; returns
-    /// the mask of lanes moved (no square root when none is).
-    #[inline(always)]
-    fn push_out(&self, p: &mut V3) -> f32x4 {
-        let d = p.sub(self.core_point(*p));
-        let l2 = d.dot(d);
-        let inside = l2.simd_lt(self.reach * self.reach);
-        if !inside.any() {
-            return inside;
-        }
-        let l = l2.sqrt();
-        // A point exactly on the axis goes out along +y.
-        let safe = l.simd_gt(f32x4::ZERO);
-        let inv = safe.bitselect(f32x4::ONE / l, f32x4::ZERO);
-        let n = V3 {
-            x: d.x * inv,
-            y: safe.bitselect(d.y * inv, f32x4::ONE),
-            z: d.z * inv,
-        };
-        *p = V3::select(inside, p.add(n.scale(self.reach - l)), *p);
-        inside
-    }
-}
-
 /// Per-step constants.
-struct StepConsts {
-    g: V3,
-    keep: f32x4,
-    bend: f32x4,
-    shape: f32x4,
-    margin: f32x4,
-    ftl_damping: f32x4,
+pub(super) struct StepConsts {
+    pub(super) g: V3,
+    pub(super) keep: f32x4,
+    pub(super) bend: f32x4,
+    pub(super) shape: f32x4,
+    pub(super) margin: f32x4,
+    pub(super) ftl_damping: f32x4,
 }
 
 /// The four strands' frames at this point of the step.
-struct Frame {
-    first: bool,
-    full: bool,
-    root: V3,
-    m: M3,
-    normal: V3,
-    parent_dir: V3,
+pub(super) struct Frame {
+    pub(super) first: bool,
+    pub(super) full: bool,
+    pub(super) root: V3,
+    pub(super) m: M3,
+    pub(super) normal: V3,
+    pub(super) parent_dir: V3,
 }
 
 impl StrandSim {
@@ -556,12 +246,12 @@ impl StrandSim {
     }
 
     /// Slot and lane of point `j` of curve `c`.
-    fn at(&self, c: usize, j: usize) -> (usize, usize) {
+    pub(super) fn at(&self, c: usize, j: usize) -> (usize, usize) {
         (self.groups[c / 4].start + j, c % 4)
     }
 
     /// Curve and index within it of point `i` of the layout.
-    fn curve_of(&self, i: usize) -> (usize, usize) {
+    pub(super) fn curve_of(&self, i: usize) -> (usize, usize) {
         let c = self.offsets.partition_point(|&o| o as usize <= i) - 1;
         (c, i - self.offsets[c] as usize)
     }
@@ -790,7 +480,13 @@ impl StrandSim {
 
     /// One point of four strands; returns the new direction of the segment ending there.
     #[inline(always)]
-    fn point_step(&mut self, s: usize, f: &Frame, k: &StepConsts, colliders: &[Prepared]) -> V3 {
+    pub(super) fn point_step(
+        &mut self,
+        s: usize,
+        f: &Frame,
+        k: &StepConsts,
+        colliders: &[Prepared],
+    ) -> V3 {
         let (first, root, m, normal, parent_dir) = (f.first, f.root, &f.m, f.normal, f.parent_dir);
         // 1. Prediction.
         let xo = self.x[s];
@@ -919,63 +615,3 @@ impl StrandSim {
         e
     }
 }
-
-/// A sphere inside a cloud of surface points: at their centroid, with the
-/// radius of the `fraction` quantile of their distances (0.5: the median).
-pub fn fit_sphere(points: &[Vec3A], fraction: f32) -> Option<Collider> {
-    if points.is_empty() {
-        return None;
-    }
-    let c = points.iter().fold(Vec3A::ZERO, |s, p| s + *p) / points.len() as f32;
-    let mut d: Vec<f32> = points.iter().map(|p| p.distance(c)).collect();
-    d.sort_by(f32::total_cmp);
-    let r = d[((d.len() - 1) as f32 * fraction.clamp(0.0, 1.0)) as usize];
-    Some(Collider::Sphere {
-        center: c.into(),
-        radius: r,
-    })
-}
-
-/// A capsule inside a cloud of surface points: its axis is their principal
-/// direction (power iteration on the covariance), its ends the extent of the
-/// points along it less the radius, its radius the `fraction` quantile of
-/// their distances from the axis.
-pub fn fit_capsule(points: &[Vec3A], fraction: f32) -> Option<Collider> {
-    if points.len() < 3 {
-        return fit_sphere(points, fraction);
-    }
-    let n = points.len() as f32;
-    let c = points.iter().fold(Vec3A::ZERO, |s, p| s + *p) / n;
-    let cov = points.iter().fold(glam::Mat3A::ZERO, |m, p| {
-        let d = *p - c;
-        m + glam::Mat3A::from_cols(d * d.x, d * d.y, d * d.z)
-    });
-    let mut axis = Vec3A::new(0.577, 0.577, 0.577);
-    for _ in 0..50 {
-        axis = (cov * axis).normalize_or(Vec3A::Y);
-    }
-    let (mut lo, mut hi) = (f32::MAX, f32::MIN);
-    let mut radial: Vec<f32> = Vec::with_capacity(points.len());
-    for p in points {
-        let d = *p - c;
-        let t = d.dot(axis);
-        lo = lo.min(t);
-        hi = hi.max(t);
-        radial.push((d - axis * t).length());
-    }
-    radial.sort_by(f32::total_cmp);
-    let r = radial[((radial.len() - 1) as f32 * fraction.clamp(0.0, 1.0)) as usize];
-    let (t0, t1) = if hi - lo > 2.0 * r {
-        (lo + r, hi - r)
-    } else {
-        ((lo + hi) / 2.0, (lo + hi) / 2.0)
-    };
-    Some(Collider::Capsule {
-        a: (c + axis * t0).into(),
-        b: (c + axis * t1).into(),
-        radius: r,
-    })
-}
-
-#[cfg(test)]
-mod tests;
