@@ -6,7 +6,7 @@
  */
 import GUI from 'lil-gui';
 import * as THREE from 'three';
-import { SCOPES, type BrushKind, type BrushStep, type BrushView, type LayerInfo, type MoverMethod, type Scope, type ExportFormat } from './core/tuft.js';
+import { CURVE_KINDS, SCOPES, type BrushKind, type BrushStep, type BrushView, type CurveKind, type LayerInfo, type MoverMethod, type Scope, type ExportFormat } from './core/tuft.js';
 import type { Change, StyleState } from './core/session.js';
 import { CoreClient } from './worker/CoreClient.js';
 import type { EditOp, EditReply, FileBytes, FrameReply, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
@@ -15,7 +15,7 @@ import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp.js';
 import { ProgressBar } from './ui/ProgressBar.js';
 import { StatsReadout, type StatsValues } from './ui/StatsReadout.js';
 import { Viewport } from './viewport/Viewport.js';
-import { CURVE_KINDS, type CurveKind, type PickHit } from './viewport/GpuPicker.js';
+import type { PickHit } from './viewport/GpuPicker.js';
 import { PickerModel, type CurveRef, type SelectMode, type Toggle } from './picker/PickerModel.js';
 import { PickerPanel } from './picker/PickerPanel.js';
 import { PointerTool, TOOL_LABELS, type Tool } from './sculpt/PointerTool.js';

@@ -13,4 +13,4 @@ export type { FileBytes, HistoryInfo } from '../worker/protocol.js';
 export type { StatsValues } from '../ui/StatsReadout.js';
 export type { Tool } from '../sculpt/PointerTool.js';
 export type { CurveRef, SelectMode, Toggle } from '../picker/PickerModel.js';
-export type { CurveKind } from '../viewport/GpuPicker.js';
+export type { CurveKind } from '../core/tuft.js';

@@ -10,7 +10,7 @@
  * source sim guide, which stays stable when style guides are added or removed.
  */
 import { SCOPES, type LayerInfo, type Scope } from '../core/tuft.js';
-import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker.js';
+import { CURVE_KINDS, type CurveKind } from '../core/tuft.js';
 
 export interface Toggle {
   visible: boolean;

@@ -9,7 +9,7 @@
  * its row header, e.g. "Isolate Head", "All hair_head".
  */
 import { SCOPES, type Scope } from '../core/tuft.js';
-import { CURVE_KINDS, type CurveKind } from '../viewport/GpuPicker.js';
+import { CURVE_KINDS, type CurveKind } from '../core/tuft.js';
 import { KIND_LABELS, SCOPE_LABELS, type PickerModel, type Toggle } from './PickerModel.js';
 import { Silhouette, SCOPE_COLORS } from './Silhouette.js';
 

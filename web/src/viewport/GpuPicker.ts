@@ -11,10 +11,8 @@ import * as THREE from 'three';
 import type { GroomDrawables } from './Viewport.js';
 import { createRenderHairMaterial, pickFragmentShader } from './RenderHairMaterial.js';
 
-import type { CurveKind } from '../core/tuft.js';
+import { CURVE_KINDS, type CurveKind } from '../core/tuft.js';
 
-export type { CurveKind };
-export const CURVE_KINDS: readonly CurveKind[] = ['renderHairs', 'simGuides', 'styleGuides'];
 
 /** A picked curve: for style guides `index` is the style guide's position in its layer's list. */
 export interface PickHit {

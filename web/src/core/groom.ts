@@ -1,0 +1,277 @@
+/** A groom held by the wasm core (`Groom`), mesh checks and k-means. */
+import { demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmGroom } from './pkg/tuft_wasm.js';
+import { GroomDocument } from './document.js';
+import { StyleMover } from './mover.js';
+import { PickScene } from './pick.js';
+import { GroomSimulation, Playback, motionFrames, simParamsArray } from './playback.js';
+import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type ProgressFn, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
+import { requireReady } from './wasm.js';
+
+/** Validates a polygon mesh given as flat arrays; throws an Error naming what is wrong. */
+export function meshSummary(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): MeshSummary {
+  requireReady();
+  return JSON.parse(wasmMeshSummary(faceOffsets, faceVertices, positions)) as MeshSummary;
+}
+
+/** k-means (greedy k-means++, Lloyd with scikit-learn's stopping rule) on `n × dim` points, row-major. */
+export function kmeans(points: Float64Array, dim: number, k: number, seed = 0): KMeansResult {
+  requireReady();
+  const r = wasmKmeans(points, dim, k, seed);
+  return { inertia: r[0], iterations: r[1], labels: Uint32Array.from(r.subarray(2)) };
+}
+
+/** A split layer: the new groom, and where the split layer's curves went (`kept` stay in `layer`, `moved` are layer `layer + 1`; both in order). */
+export interface LayerSplit {
+  groom: Groom;
+  layer: number;
+  kept: Uint32Array;
+  moved: Uint32Array;
+}
+
+/** A groom held by the wasm core. Call `dispose()` when done. */
+export class Groom {
+  /** The layers (kept in step by `renameLayer` and `setLayerScope`). */
+  layers: LayerInfo[];
+  #inner: WasmGroom | null;
+
+  private constructor(inner: WasmGroom) {
+    this.#inner = inner;
+    this.layers = JSON.parse(inner.layersJson()) as LayerInfo[];
+  }
+
+  /** Renames a layer: not empty, not another layer's (a named error otherwise; nothing changes). */
+  renameLayer(layer: number, name: string): void {
+    this.#g.renameLayer(layer, name);
+    this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
+  }
+
+  /** Puts a layer under a scope (imported grooms land every layer in `head`). */
+  setLayerScope(layer: number, scope: Scope): void {
+    this.#g.setLayerScope(layer, scope);
+    this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
+  }
+
+  /**
+   * A new groom with `curves` of sim layer `layer` moved to a new layer `name`
+   * right after it (same scope; each scalp vertex's render-hair density goes
+   * with the nearest root; the file's style guides and animation follow).
+   * This groom is unchanged. Named errors: not a sim layer, no curves or all
+   * of them, a curve out of range, a name another layer has.
+   */
+  splitLayer(layer: number, curves: ArrayLike<number>, name: string): LayerSplit {
+    const r = this.#g.splitLayer(layer, Uint32Array.from(curves), name);
+    try {
+      return { groom: new Groom(r.takeGroom()!), layer: r.layer, kept: r.kept, moved: r.moved };
+    } finally {
+      r.free();
+    }
+  }
+
+  /** The connected parts of the scalp holding roots of `layer`, with how many of its curves each holds. */
+  layerParts(layer: number): ScalpPart[] {
+    return this.#g.layerParts(layer).map((p) => {
+      const part = { part: p.part, curves: p.curves, faces: p.faces };
+      p.free();
+      return part;
+    });
+  }
+
+  /** The curves of `layer` rooted on scalp part `part` (see `layerParts`). */
+  curvesOnPart(layer: number, part: number): Uint32Array {
+    return this.#g.curvesOnPart(layer, part);
+  }
+
+  /**
+   * Binds a document's layers to its scalp (set one with `setScalp` if the
+   * file has none); its style layers become the groom's style guides.
+   */
+  static fromDocument(doc: GroomDocument): { groom: Groom; warnings: string[] } {
+    requireReady();
+    const loaded = doc.wasm.toGroom();
+    try {
+      const warnings = JSON.parse(loaded.warningsJson) as string[];
+      return { groom: new Groom(loaded.takeGroom()), warnings };
+    } finally {
+      loaded.free();
+    }
+  }
+
+  /** The groom as a document for export; with `mover`, the sim guides as it last moved them. */
+  toDocument(mover?: StyleMover): GroomDocument {
+    return new GroomDocument(mover ? mover.wasm.toDocument(this.#g) : this.#g.toDocument());
+  }
+
+  /** The built-in demo creature. */
+  static demo(options: DemoOptions = {}): Groom {
+    requireReady();
+    return new Groom(demoGroom(options.size ?? 1, options.seed ?? 2022, options.onProgress));
+  }
+
+  /** @internal The wasm handle (for playbacks). */
+  get wasm(): WasmGroom {
+    return this.#g;
+  }
+
+  get #g(): WasmGroom {
+    if (!this.#inner) throw new Error('tuft: this groom has been disposed');
+    return this.#inner;
+  }
+
+  get simGuideCount(): number {
+    return this.layers.filter((l) => l.role === 'sim').reduce((s, l) => s + l.curves, 0);
+  }
+
+  scalp(): ScalpArrays {
+    const g = this.#g;
+    return {
+      positions: g.scalpPositions(),
+      normals: g.scalpNormals(),
+      triangles: g.scalpTriangles(),
+      faceOffsets: g.scalpFaceOffsets(),
+      faceVertices: g.scalpFaceVertices(),
+      regions: g.scalpRegions(),
+    };
+  }
+
+  curves(layer: number): CurveArrays {
+    const g = this.#g;
+    return { points: g.layerPoints(layer), offsets: g.layerOffsets(layer), rootNormals: g.layerRootNormals(layer) };
+  }
+
+  /** Per scalp vertex render-hair density of a layer. */
+  density(layer: number): Float32Array {
+    return this.#g.layerDensity(layer);
+  }
+
+  /** Distance of each curve's root from the scalp. */
+  rootDistances(layer: number): Float32Array {
+    return this.#g.layerRootDistances(layer);
+  }
+
+  /** Picks style guides by k-means at `percent` of each layer; returns them per layer. */
+  selectStyleGuides(percent: number, seed = 1): Uint32Array[] {
+    const g = this.#g;
+    g.selectStyleGuides(percent, seed);
+    return this.layers.map((_, i) => g.styleGuides(i));
+  }
+
+  styleGuides(layer: number): Uint32Array {
+    return this.#g.styleGuides(layer);
+  }
+
+  /** Sets a layer's style guides (sim-guide indices) without a mover; build one afterwards. */
+  setStyleGuides(layer: number, simGuides: Uint32Array): Uint32Array {
+    return this.#g.setStyleGuides(layer, simGuides);
+  }
+
+  /**
+   * Prefactors the hair style mover for the current style guides
+   * (`selectStyleGuides` first). `method` "mover" is the surface-aware mover;
+   * the kernel baselines are "kernel-world" (KB1), "kernel-rotated" (KB2),
+   * "kernel-gated" (KB2 with a normal gate) and "kernel-shape" (KB3).
+   */
+  styleMover(options: { method?: MoverMethod; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {}): StyleMover {
+    return new StyleMover(this.#g.styleMover(options.method ?? 'mover', options.mode ?? 'pre', options.onProgress));
+  }
+
+  /**
+   * Manual add/remove of style guides: sets one layer's style guides (sim-guide
+   * indices) and refactors `mover` for that layer only; sculpts of style guides
+   * that stay are kept. Returns the new list.
+   */
+  setLayerStyleGuides(mover: StyleMover, layer: number, simGuides: Uint32Array): Uint32Array {
+    return this.#g.setLayerStyleGuides(mover.wasm, layer, simGuides);
+  }
+
+  /**
+   * One sculpting brush step on style guides `guides` (indices into the
+   * layer's style guides) of `layer`: the core reads their sculpts from
+   * `mover`, applies the brush seen through `view`, stores the new sculpts
+   * and moves the affected sim guides (read them with `mover.movedRows`).
+   */
+  brush(mover: StyleMover, layer: number, guides: Uint32Array, brush: BrushStep, view: BrushView): { style: Uint32Array; rows: Uint32Array } {
+    const p = Float64Array.of(
+      view.width,
+      view.height,
+      brush.center[0],
+      brush.center[1],
+      brush.delta?.[0] ?? 0,
+      brush.delta?.[1] ?? 0,
+      brush.radius,
+      brush.strength,
+      brush.falloff ?? 0.5,
+      brush.bend ?? 0,
+      brush.ignoreRadius ? 1 : 0,
+      brush.symmetry ? 1 : 0,
+      brush.lieFlat ? 1 : 0,
+      brush.stroke ?? 0,
+    );
+    const r = this.#g.brushStep(mover.wasm, layer, guides, brush.kind, Float64Array.from(view.viewProj), p);
+    try {
+      return { style: r.style, rows: r.rows };
+    } finally {
+      r.free();
+    }
+  }
+
+  /** Scatters about `count` render hairs over the layers' density maps and binds them to sim guides. */
+  renderHairs(count: number, seed = 1, onProgress?: ProgressFn): RenderHairArrays {
+    const r = this.#g.renderHairs(count, seed, onProgress);
+    try {
+      return {
+        count: r.count,
+        bytesPerHair: r.bytesPerHair,
+        maxTurnDeg: r.maxTurnDeg,
+        dropped: r.dropped,
+        layerStart: r.layerStart(),
+        triangle: r.triangle(),
+        uv: r.uv(),
+        guides: r.guides(),
+        weights: r.weights(),
+      };
+    } finally {
+      r.free();
+    }
+  }
+
+  /** The strand simulation of every sim layer, at rest (see {@link SimParams}; defaults without). */
+  simulation(params?: SimParams): GroomSimulation {
+    return new GroomSimulation(this.#g.simulation(params ? simParamsArray(params) : new Float32Array(0)));
+  }
+
+  /**
+   * A playback of Tuft's solver: `frames` frames of `motion` at `fps`
+   * (frame 0 is the rest), seekable in any order with the same result.
+   */
+  playback(options: { motion: MotionName; fps?: number; frames?: number; params?: SimParams }): Playback {
+    const fps = options.fps ?? 24;
+    // Default: the motion and half a second for the hair to settle.
+    const frames = options.frames ?? motionFrames(options.motion, fps);
+    return new Playback(this, this.#g.playback(options.motion, fps, frames, options.params ? simParamsArray(options.params) : new Float32Array(0)));
+  }
+
+  /** A playback of the file's time samples (a simulation cache from another tool); throws when it has none. */
+  cachePlayback(): Playback {
+    return new Playback(this, this.#g.cachePlayback());
+  }
+
+  /**
+   * What the viewport draws, for picking the curve under the cursor on the
+   * CPU: this groom at rest with the render hairs {@link Groom.renderHairs}
+   * made. Keep it in step with what is drawn (`setPoints`, `setRows`,
+   * `setStyle`, `setScalp`, `setRootNormals`), then `pick`.
+   */
+  pickScene(hairs: RenderHairArrays): PickScene {
+    return new PickScene(this.#g.pickScene(hairs.layerStart, hairs.triangle, hairs.uv, hairs.guides, hairs.weights));
+  }
+
+  /** The file's animation: its time codes and their rate (no times when still). */
+  get animation(): { times: Float64Array; fps: number } {
+    return { times: Float64Array.from(this.#g.animationTimes()), fps: this.#g.animationFps };
+  }
+
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}

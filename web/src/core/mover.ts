@@ -1,0 +1,84 @@
+/** The hair style mover (`StyleMover`) and the brushes' parameters. */
+import { WasmStyleMover } from './pkg/tuft_wasm.js';
+import { Groom } from './groom.js';
+
+/** Carries sculpts of style guides to the sim guides. Call `dispose()` when done. */
+export class StyleMover {
+  #inner: WasmStyleMover | null;
+
+  /** @internal Made by the core (Groom.styleMover, GroomDocument.read), not by hand. */
+  constructor(inner: WasmStyleMover) {
+    this.#inner = inner;
+  }
+
+  /** @internal The wasm handle (for Groom.setLayerStyleGuides). */
+  get wasm(): WasmStyleMover {
+    return this.#m;
+  }
+
+  get #m(): WasmStyleMover {
+    if (!this.#inner) throw new Error('tuft: this style mover has been disposed');
+    return this.#inner;
+  }
+
+  styleCount(layer: number): number {
+    return this.#m.styleCount(layer);
+  }
+  /** Rest points (xyz) of style guide `g` of `layer`. */
+  styleRest(layer: number, g: number): Float32Array {
+    return this.#m.styleRest(layer, g);
+  }
+  /** Sets the sculpted points of a style guide; returns the sim guides whose result changes. */
+  setSculpt(layer: number, g: number, points: Float32Array): Uint32Array {
+    return this.#m.setSculpt(layer, g, points);
+  }
+  /** Sets several sculpts at once (points concatenated); each affected sim guide is refreshed once. */
+  setSculpts(layer: number, guides: Uint32Array, points: Float32Array): Uint32Array {
+    return this.#m.setSculpts(layer, guides, points);
+  }
+  /**
+   * Sculpts every style guide of `layer` as `points` (a moved result in the
+   * layer's curve layout, e.g. another mover's) has its source sim guide;
+   * returns the sim guides changed. Carries a sculpt to new style guides.
+   */
+  sculptFrom(layer: number, points: Float32Array): Uint32Array {
+    return this.#m.sculptFrom(layer, points);
+  }
+  /** Moves every sim guide of `layer`; returns their points (xyz, the layer's curve layout). */
+  apply(layer: number): Float32Array {
+    return this.#m.apply(layer);
+  }
+  /** Back to the rest pose after a playback (every layer moved again). */
+  atRest(groom: Groom): void {
+    this.#m.atRest(groom.wasm);
+  }
+  /** Moves only `rows` of `layer` (for a brush step); read the result with `moved`. */
+  applyRows(layer: number, rows: Uint32Array): void {
+    this.#m.applyRows(layer, rows);
+  }
+  moved(layer: number): Float32Array {
+    return this.#m.moved(layer);
+  }
+  resetSculpt(layer: number): void {
+    this.#m.resetSculpt(layer);
+  }
+  /** Sim-guide index of each style guide of `layer`. */
+  styleSources(layer: number): Uint32Array {
+    return this.#m.styleSources(layer);
+  }
+  pointsPerStyleGuide(layer: number): number {
+    return this.#m.pointsPerStyleGuide(layer);
+  }
+  /** Current sculpts of style guides `guides` of `layer` (xyz, concatenated). */
+  sculpts(layer: number, guides: Uint32Array): Float32Array {
+    return this.#m.sculpts(layer, guides);
+  }
+  /** Last moved points of sim guides `rows` of `layer`, concatenated. */
+  movedRows(layer: number, rows: Uint32Array): Float32Array {
+    return this.#m.movedRows(layer, rows);
+  }
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}

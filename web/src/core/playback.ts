@@ -1,0 +1,145 @@
+/** Simulation and playback: the demo motions, the strand simulation of a groom, a playback a timeline seeks. */
+import { motionDuration as wasmMotionDuration, WasmGroomSim, WasmPlayback } from './pkg/tuft_wasm.js';
+import { Groom } from './groom.js';
+import { StyleMover } from './mover.js';
+import { type MotionName, type SimParams } from './types.js';
+import { requireReady } from './wasm.js';
+
+/** Frames a playback of a demo motion has by default: its keys and half a second of settling. */
+export function motionFrames(motion: MotionName, fps = 24): number {
+  return Math.round(fps * (motionDuration(motion) + 0.5)) + 1;
+}
+
+/** Length of a demo motion in seconds (its keys; the hair settles after). */
+export function motionDuration(motion: MotionName): number {
+  requireReady();
+  return wasmMotionDuration(motion);
+}
+
+/** @internal */
+export function simParamsArray(p: SimParams): Float32Array {
+  return Float32Array.from([...p.gravity, p.damping, p.bend, p.shape, p.ftlDamping, p.margin]);
+}
+
+/** The sim guides of a groom under a scalp motion. Call `dispose()` when done. */
+export class GroomSimulation {
+  #inner: WasmGroomSim | null;
+  /** Groom layer index of each simulated layer. */
+  readonly layers: Uint32Array;
+
+  /** @internal Made by {@link Groom.simulation}. */
+  constructor(inner: WasmGroomSim) {
+    this.#inner = inner;
+    this.layers = inner.layerIndices();
+  }
+
+  get #s(): WasmGroomSim {
+    if (!this.#inner) throw new Error('tuft: this simulation has been disposed');
+    return this.#inner;
+  }
+
+  /** One step of `dt` seconds to time `t` of `motion`. */
+  step(motion: MotionName, t: number, dt: number): void {
+    this.#s.step(motion, t, dt);
+  }
+
+  /** Back to rest. */
+  reset(): void {
+    this.#s.reset();
+  }
+
+  /** Points (xyz) of simulated layer `i` (groom layer `layers[i]`). */
+  points(i: number): Float32Array {
+    return this.#s.points(i);
+  }
+
+  setParams(i: number, p: SimParams): void {
+    this.#s.setParams(i, simParamsArray(p));
+  }
+
+  /** Largest relative segment-length error over every layer. */
+  maxLengthError(): number {
+    return this.#s.maxLengthError();
+  }
+
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
+
+/**
+ * Frames of a groom's sim guides over time, from the solver or from the
+ * file's time samples. Call `dispose()` when done.
+ */
+export class Playback {
+  #inner: WasmPlayback | null;
+
+  /** @internal Made by {@link Groom.playback} and {@link Groom.cachePlayback}. */
+  constructor(
+    readonly groom: Groom,
+    inner: WasmPlayback,
+  ) {
+    this.#inner = inner;
+  }
+
+  get #p(): WasmPlayback {
+    if (!this.#inner) throw new Error('tuft: this playback has been disposed');
+    return this.#inner;
+  }
+
+  get frame(): number {
+    return this.#p.frame;
+  }
+  get frameCount(): number {
+    return this.#p.frameCount;
+  }
+  get fps(): number {
+    return this.#p.fps;
+  }
+  /** Whether the frames are the file's (not Tuft's solver). */
+  get isCache(): boolean {
+    return this.#p.isCache;
+  }
+  /** Goes to `frame` (clamped to the range); returns the solver steps it took. */
+  seek(frame: number): number {
+    if (!Number.isInteger(frame) || frame < 0) throw new Error(`frame ${frame} is not a whole number ≥ 0`);
+    return this.#p.seek(frame);
+  }
+  /** Sim guides of groom layer `layer` at this frame (xyz, the layer's layout). */
+  points(layer: number): Float32Array {
+    return this.#p.points(this.groom.wasm, layer);
+  }
+  /** The scalp's positions at this frame. */
+  scalp(): Float32Array {
+    return this.#p.scalp(this.groom.wasm);
+  }
+  /** The scalp's vertex normals at this frame. */
+  scalpNormals(): Float32Array {
+    return this.#p.scalpNormals(this.groom.wasm);
+  }
+  /** Root normals (xyz per curve) of groom layer `layer` at this frame. */
+  rootNormals(layer: number): Float32Array {
+    return this.#p.rootNormals(this.groom.wasm, layer);
+  }
+  /** Pre-simulation: the mover's output becomes the rest the solver runs from (back to frame 0). */
+  setRest(mover: StyleMover): void {
+    this.#p.setRest(mover.wasm);
+  }
+  /** Solver parameters of simulated layer `i`; back to frame 0. */
+  setParams(i: number, p: SimParams): void {
+    this.#p.setParams(i, simParamsArray(p));
+  }
+  /**
+   * Post-simulation: the style guides track this frame's sim guides and the
+   * sculpt rides on them; read the result with `mover.moved(layer)`.
+   * Returns the sim guides the sculpt moved (0 for a pre-simulation mover).
+   */
+  applyTo(mover: StyleMover): number {
+    return this.#p.applyTo(this.groom.wasm, mover.wasm);
+  }
+  dispose(): void {
+    this.#inner?.free();
+    this.#inner = null;
+  }
+}
