@@ -16,11 +16,12 @@
 //!    segments, carried by the parent's current direction).
 //! 3. Shape (and twist): the point is pulled towards its rest position in
 //!    the root's moving frame, so a twisted root twists the strand.
-//! 4. Collisions: pushed out of every collider and onto the outer side of
-//!    the root's tangent plane (the scalp).
-//! 5. Follow-the-leader: the point is put back at its rest segment length
+//! 4. Follow-the-leader: the point is put back at its rest segment length
 //!    from the parent, so segment lengths hold to rounding; the correction is
 //!    fed back into the parent's velocity (the "dynamic" FTL damping).
+//! 5. Collisions at that length: onto the nearest point of every collider it
+//!    reaches and onto the outer side of the root's tangent plane (the
+//!    scalp), each at the segment's length, in turn until neither moves it.
 //!
 //! Stiffnesses are given per step at 60 steps per second and converted for
 //! any step, so the look holds from 24 to 60 steps per second. Everything
