@@ -6,284 +6,29 @@
  */
 import GUI from 'lil-gui';
 import * as THREE from 'three';
-import { CURVE_KINDS, SCOPES, type BrushKind, type BrushStep, type BrushView, type CurveKind, type LayerInfo, type MoverMethod, type Scope, type ExportFormat } from './core/tuft.js';
+import { CURVE_KINDS, SCOPES, type BrushKind, type BrushStep, type BrushView, type MoverMethod, type Scope, type ExportFormat } from './core/tuft.js';
 import type { Change, StyleState } from './core/session.js';
 import { CoreClient } from './worker/CoreClient.js';
 import type { EditOp, EditReply, FileBytes, FrameReply, GroomPayload, HistoryInfo, OpenRequest, StrokeTargets } from './worker/protocol.js';
-import { Timeline, type TimelineSource, type TimelineState } from './ui/Timeline.js';
+import { Timeline } from './ui/Timeline.js';
 import { GLTF_EXTENSIONS, gltfScalp } from './files/gltfScalp.js';
 import { ProgressBar } from './ui/ProgressBar.js';
 import { StatsReadout, type StatsValues } from './ui/StatsReadout.js';
 import { Viewport } from './viewport/Viewport.js';
 import type { PickHit } from './viewport/GpuPicker.js';
-import { PickerModel, type CurveRef, type SelectMode, type Toggle } from './picker/PickerModel.js';
+import { PickerModel, type CurveRef, type SelectMode } from './picker/PickerModel.js';
 import { PickerPanel } from './picker/PickerPanel.js';
 import { PointerTool, TOOL_LABELS, type Tool } from './sculpt/PointerTool.js';
 import { Autosave, type AutosaveRecord } from './persist/Autosave.js';
 import { describeGroom, fromJson, groomKey, hashBytes, toJson, type GroomRef, type SessionFile } from './persist/sessionFile.js';
+import type { AppEnvironment, AppOptions, AppState, BrushSettings, DrawableKind, FrameInfo, StrokeRecord, TuftApi, TuftEventMap } from './app/api.js';
+import { download, extension, fetchFile, localTime, message } from './app/util.js';
 
-export interface AppOptions {
-  /** Fraction of the production-size demo (1 = 12,000 sim guides). */
-  size: number;
-  seed: number;
-  /** Render hairs to scatter. */
-  renderHairs: number;
-  /** Fraction of render hairs drawn. */
-  lod: number;
-  pointsPerHair: number;
-  stylePercent: number;
-  /** Restore the autosave on start (`?restore=0` turns it off). */
-  restore: boolean;
-  /** Write an autosave after every edit (IndexedDB). */
-  autosave: boolean;
-  /** Ask before the page is left with edits not exported. */
-  confirmLeave: boolean;
-  /** Open this groom (and scalp) URL instead of the demo creature. */
-  groomUrl?: string;
-  scalpUrl?: string;
-  /** Initial visibility per kind (the rest keep their defaults). */
-  visible?: Partial<Record<DrawableKind, boolean>>;
-  /** Which panels show (all by default); a viewport-only embed turns them off. */
-  panels?: Partial<Record<PanelName, boolean>>;
-}
-
-export type PanelName = 'picker' | 'tools' | 'settings' | 'stats' | 'timeline';
-
-/** Where the app sends its DOM events and listens for keyboard shortcuts. */
-export interface AppEnvironment {
-  /** Receives `tuft-ready`, `tuft-selection-change`, `tuft-sculpt-change` and `tuft-error` (CustomEvents). */
-  events?: EventTarget;
-  /** Where Ctrl+Z and friends listen: the page for the standalone app, the element when embedded. */
-  keys?: EventTarget;
-}
-
-/** The events an app dispatches, with their `detail`. */
-export interface TuftEventMap {
-  'tuft-ready': { source: string; layers: LayerInfo[] };
-  'tuft-selection-change': { selection: CurveRef[] };
-  'tuft-sculpt-change': { label: string; revision: number; layers: number[]; canUndo: boolean; canRedo: boolean };
-  'tuft-error': { message: string };
-}
-
-export function readOptions(q: URLSearchParams): AppOptions {
-  const num = (k: string, d: number) => {
-    const v = q.get(k);
-    const x = v === null ? NaN : Number(v);
-    return Number.isFinite(x) ? x : d;
-  };
-  const size = Math.min(1, Math.max(1e-4, num('size', 1)));
-  const renderHairs = Math.max(0, Math.round(num('hairs', 2_000_000 * size)));
-  return {
-    size,
-    seed: Math.max(0, Math.round(num('seed', 2022))),
-    renderHairs,
-    lod: Math.min(1, Math.max(0, num('lod', Math.min(1, 500_000 / Math.max(1, renderHairs))))),
-    pointsPerHair: Math.min(64, Math.max(2, Math.round(num('points', 16)))),
-    stylePercent: Math.min(100, Math.max(0.01, num('style', 5))),
-    restore: q.get('restore') !== '0',
-    autosave: true,
-    confirmLeave: true,
-  };
-}
-
-export type DrawableKind = 'scalp' | 'renderHairs' | 'simGuides' | 'styleGuides';
-
-export interface BrushSettings {
-  /** Pixels. */
-  radius: number;
-  strength: number;
-  falloff: number;
-  /** Rotate/bend: 0 rigid … 1 bend. */
-  bend: number;
-  /** Grow/shrink: shrink instead of grow (ctrl inverts while stroking). */
-  shrink: boolean;
-  symmetry: boolean;
-}
-
-export interface AppState {
-  loaded: boolean;
-  /** What is on show: "demo creature" or the opened file names. */
-  source: string;
-  /** Warnings from reading and binding the groom. */
-  warnings: string[];
-  layers: LayerInfo[];
-  /** Per kind, whether it is shown in every scope (the Display panel's master switches). */
-  visible: Record<DrawableKind, boolean>;
-  picker: { scopes: Record<Scope, Record<CurveKind, Toggle>>; layers: Record<CurveKind, Toggle>[]; isolated: Scope | null };
-  selection: CurveRef[];
-  /** Per layer, the style guides (source sim guides). */
-  styleGuides: number[][];
-  tool: Tool;
-  brush: BrushSettings;
-  history: HistoryInfo | null;
-  /** Edits not yet exported (as a session file or USD). */
-  unsaved: boolean;
-  lod: { fraction: number; pointsPerHair: number };
-  stats: StatsValues;
-  timings: {
-    generateMs: number;
-    renderHairsMs: number;
-    /** The last pick (click): round trip to the core worker; and the core's own time in it. */
-    pickMs?: number;
-    pickCoreMs?: number;
-    /** The last brush step: core time in the worker, and pointer-to-frame time. */
-    brushCoreMs?: number;
-    brushFrameMs?: number;
-  } | null;
-  error: string | null;
-  /** Every progress report shown while loading, in order. */
-  progress: { stage: string; fraction: number }[];
-  /** A notice such as "restored the autosave". */
-  notice: string | null;
-  /** The scope highlighted in the viewport (hovering the silhouette or a scope row). */
-  highlightedScope: Scope | null;
-}
-
-/** One recorded brush step, as sent to the core (to replay it elsewhere). */
-export interface StrokeRecord {
-  targets: { layer: number; sources: number[] }[];
-  brush: BrushStep;
-  view: { viewProj: number[]; width: number; height: number };
-  /** Core time of the step in the worker, and pointer-to-frame time (filled in when it lands). */
-  coreMs?: number;
-  frameMs?: number;
-}
-
-/** The automation API on `window.tuft`. */
-export interface TuftApi {
-  /** Resolves when the groom is shown (rejects if loading failed). */
-  ready: Promise<void>;
-  state(): AppState;
-  /** Shows or hides a kind in every scope (or the scalp). */
-  setVisible(kind: DrawableKind, visible: boolean): Promise<void>;
-  setScopeToggle(scope: Scope, kind: CurveKind, what: keyof Toggle, on: boolean): Promise<void>;
-  setLayerToggle(layer: number, kind: CurveKind, what: keyof Toggle, on: boolean): Promise<void>;
-  /** Shows only one scope (null restores). */
-  isolate(scope: Scope | null): Promise<void>;
-  setLod(lod: { fraction?: number; pointsPerHair?: number }): Promise<void>;
-  /**
-   * The interactive level of detail: while a stroke or an orbit is in progress, render hairs are drawn at a
-   * scale of the level of detail that keeps a frame's GPU time within `budgetMs` (default 33); `enabled:
-   * false` always draws the full level of detail.
-   */
-  setFrameBudget(b: { enabled?: boolean; budgetMs?: number }): void;
-  /** Orbits the camera: azimuth 0 looks at the creature's front; degrees. */
-  setView(view: { azimuth: number; elevation: number }): Promise<void>;
-  /** Renders a frame and resolves after it. */
-  frame(): Promise<void>;
-  /** Draw calls and line segments of the last frame (three.js renderer.info). */
-  /**
-   * The last frame: draw calls and primitives, the frame count, GPU resources alive; `gpuFrameMs`, the GPU
-   * time of the last measured frame (fence), and `interactiveScale`, the frame budget's scale of the level
-   * of detail it was drawn at (below 1 only during a stroke or an orbit on a GPU too slow for the budget).
-   */
-  renderInfo(): {
-    calls: number;
-    lines: number;
-    points: number;
-    triangles: number;
-    frame: number;
-    geometries: number;
-    textures: number;
-    gpuFrameMs: number;
-    interactiveScale: number;
-  };
-  /** Picks the curve under a viewport pixel (CSS px) and applies it to the selection like a click. */
-  pickAt(x: number, y: number, mode?: SelectMode): Promise<CurveRef | null>;
-  boxSelect(x0: number, y0: number, x1: number, y1: number, mode?: SelectMode): Promise<CurveRef[]>;
-  select(refs: CurveRef[], mode?: SelectMode): void;
-  selectAll(layer: number): void;
-  selectNone(layer?: number): void;
-  invertSelection(layer: number): void;
-  /** The camera as brushes see it: world → clip (column-major) and the viewport size in CSS px. */
-  camera(): { viewProj: number[]; width: number; height: number };
-  /** The middle of a scope's region in the picker's silhouette (CSS px of the canvas). */
-  silhouettePoint(scope: Scope): { x: number; y: number } | null;
-  /** Where a curve's point is on screen (CSS px of the viewport), for scripted clicks. */
-  screenPoint(ref: CurveRef, point: number): { x: number; y: number } | null;
-  setTool(tool: Tool): void;
-  setBrush(b: Partial<BrushSettings>): void;
-  /** Runs a stroke of the tool along viewport points (CSS px), one brush step per point after the first. */
-  stroke(tool: BrushKind, points: [number, number][], brush?: Partial<BrushSettings>): Promise<StrokeRecord[]>;
-  /** Sim-guide points of a layer as drawn. */
-  simGuidePoints(layer: number): Float32Array;
-  /** The scalp's vertex positions as drawn (posed during a playback). */
-  scalpPoints(): Float32Array;
-  /** A layer's style guides and their sculpts as drawn. */
-  styleGuidePoints(layer: number): { sources: number[]; points: Float32Array };
-  undo(): Promise<void>;
-  redo(): Promise<void>;
-  regenerateStyleGuides(percent: number, seed: number): Promise<void>;
-  addSelectedAsStyleGuides(): Promise<void>;
-  removeSelectedStyleGuides(): Promise<void>;
-  resetSculpt(): Promise<void>;
-  /**
-   * Renames a layer (`name`: not empty, not another layer's) or puts it under another `scope`
-   * (imported grooms land every layer in head); undoable, autosaved, kept in session files and
-   * written to USD and Alembic exports.
-   */
-  setLayer(layer: number, to: { name?: string; scope?: Scope }): Promise<void>;
-  /**
-   * Splits sim guides of sim layer `layer` off to a new layer `name`, placed right after it with
-   * the same scope: the given `curves` (sim-guide indices in the layer; the selection's when
-   * neither is given) or every one rooted on scalp `part` (see `layerParts`). The sculpt is kept:
-   * sim guides it moved across the cut become style guides sculpted as they were (within 1 % of
-   * their length). Undoable, autosaved, kept in session files and written to exports. Resolves
-   * with the new layer's index and how many style guides were added on each side.
-   */
-  splitLayer(layer: number, to: { name: string; curves?: number[]; part?: number }): Promise<{ layer: number; added: number[] }>;
-  /** The connected scalp parts holding roots of `layer`, with how many of its sim guides each holds. */
-  layerParts(layer: number): Promise<{ part: number; curves: number; faces: number }[]>;
-  setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void>;
-  /** The session (groom reference, style guides, sculpt) as JSON text. */
-  exportSession(): Promise<string>;
-  importSession(json: string): Promise<void>;
-  /** Resolves when the autosave has written the latest edit. */
-  autosaved(): Promise<void>;
-  /**
-   * Opens a groom file, optionally with a separate scalp mesh (.obj, .ply,
-   * .tfxmesh, .gltf/.glb or a USD groom). Which file is the scalp is decided
-   * by extension. Rejects with the error shown to the user; the groom on
-   * show stays if a file is bad.
-   */
-  open(files: (File | FileBytes)[]): Promise<void>;
-  /**
-   * The groom on show, with its style guides and moved sim guides, as file
-   * bytes: USD (`usda`, the default; `usdc`; `usdz`) or Alembic (`abc`).
-   */
-  exportUsd(encoding?: ExportFormat): Promise<Uint8Array>;
-  /**
-   * The timeline: choose what plays (a demo motion run by the solver in the
-   * worker, or "file" for the groom's own time samples), go to a frame
-   * (drawn when it resolves), play, pause, set the frame range, and go back
-   * to the rest pose. In post-simulation mode each frame carries the sculpt.
-   */
-  timeline: {
-    state(): TimelineState;
-    setSource(source: TimelineSource): Promise<FrameInfo>;
-    seek(frame: number): Promise<FrameInfo>;
-    play(): Promise<void>;
-    pause(): void;
-    rest(): Promise<void>;
-  };
-}
-
-/** A frame the timeline drew: its index, the solver steps and core time it took. */
-export interface FrameInfo {
-  frame: number;
-  frameCount: number;
-  steps: number;
-  ms: number;
-}
+export * from './app/api.js';
+export { localTime } from './app/util.js';
 
 /** Regenerate asks first when a carried sim guide would end farther than this (% of its length) from where it is. */
 const CARRY_WARN_PERCENT = 25;
-
-/** An ISO time as the reader's clock shows it ("18 Dec 2026, 14:05"); undefined when it is not a time. */
-export function localTime(iso: string | undefined): string | undefined {
-  const t = iso ? new Date(iso) : null;
-  return t && !Number.isNaN(t.getTime()) ? t.toLocaleString(undefined, { dateStyle: 'medium', timeStyle: 'short' }) : undefined;
-}
 
 const frameInfo = (f: FrameReply): FrameInfo => ({ frame: f.frame, frameCount: f.frameCount, steps: f.steps, ms: f.ms });
 
@@ -292,26 +37,6 @@ const MESH_EXTENSIONS = ['obj', 'ply', 'tfxmesh', ...GLTF_EXTENSIONS];
 const OPEN_ACCEPT = '.usda,.usdc,.usdz,.usd,.abc,.hair,.data,.tfx,.bin,.obj,.ply,.tfxmesh,.gltf,.glb';
 const BRUSHES: BrushKind[] = ['comb', 'grow', 'puff', 'smooth', 'rotate'];
 
-const extension = (name: string) => (name.includes('.') ? name.slice(name.lastIndexOf('.') + 1).toLowerCase() : '');
-const message = (e: unknown) => (e instanceof Error ? e.message : String(e));
-
-/** Fetches a groom or scalp file by URL, named by the URL's last path part. */
-async function fetchFile(url: string): Promise<FileBytes> {
-  const u = new URL(url, document.baseURI);
-  const r = await fetch(u);
-  if (!r.ok) throw new Error(`${url}: HTTP ${r.status} ${r.statusText}`.trim());
-  const name = decodeURIComponent(u.pathname.split('/').pop() || 'groom');
-  return { name, bytes: new Uint8Array(await r.arrayBuffer()) };
-}
-
-function download(name: string, bytes: BlobPart, type: string): void {
-  const url = URL.createObjectURL(new Blob([bytes], { type }));
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = name;
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
-}
 
 /** The tools in toolbar order (number keys 1–7). */
 const TOOLS = Object.keys(TOOL_LABELS) as Tool[];
