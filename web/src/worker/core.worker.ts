@@ -7,6 +7,7 @@
 import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
 import { SculptSession, type Change } from '../core/session.js';
 import { Workbench } from '../core/workbench.js';
+import { PickSync } from './PickSync.js';
 import {
   changeTransferables,
   frameTransferables,
@@ -45,65 +46,8 @@ let current: {
 let revision = 0;
 let seen: { session: SculptSession | null; revision: number } = { session: null, revision: -1 };
 
-/**
- * After an edit the pick scene's boxes are refitted once the worker has been
- * idle 300 ms, so a click then pays no refit; after a playback frame, once
- * it has been idle a second (a paused timeline). A message arriving first
- * puts it off again, so brush steps and playback never wait behind it.
- */
-let idleRefit: ReturnType<typeof setTimeout> | undefined;
-let refitDelay = 0;
-let pickPoints = 16;
-function refitWhenIdle(ms: number): void {
-  refitDelay = refitDelay ? Math.min(refitDelay, ms) : ms;
-}
-function scheduleRefit(): void {
-  clearTimeout(idleRefit);
-  if (!refitDelay) return;
-  idleRefit = setTimeout(() => {
-    refitDelay = 0;
-    syncPick();
-    current?.pick.prepare(pickPoints);
-  }, refitDelay);
-}
-
-/**
- * The playback frame on show, not yet told to the pick scene: frames are
- * handed to it only when a pick (or an idle refit) needs them, so playing
- * costs no copies.
- */
-let framePending: Playback | null = null;
-function syncPick(): void {
-  const pb = framePending;
-  if (!pb || !current) return;
-  framePending = null;
-  const p = current.pick;
-  p.setScalp(pb.scalp(), pb.scalpNormals());
-  for (const l of frameLayers(pb)) {
-    p.setPoints(l.layer, l.points);
-    p.setRootNormals(l.layer, l.rootNormals);
-    p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
-  }
-}
-
-/** Tells the pick scene what a change redraws (before its arrays are transferred). */
-function pickChange(change: Change): void {
-  const p = current?.pick;
-  if (!p) return;
-  for (const l of change.layers) {
-    p.setRows(l.layer, l.rows, l.points);
-    p.setStyle(l.layer, l.styleSources.length, l.stylePoints);
-  }
-  if (change.layers.length) refitWhenIdle(300);
-}
-
-/** Back to the rest scalp and root normals (the playback stopped). */
-function pickRest(): void {
-  const { groom, pick } = current!;
-  const s = groom.scalp();
-  pick.setScalp(s.positions, s.normals);
-  groom.layers.forEach((_, i) => pick.setRootNormals(i, groom.curves(i).rootNormals));
-}
+/** The pick scene kept in step with what is drawn (see PickSync). */
+const sync = new PickSync(() => current, (pb) => frameLayers(pb));
 
 /**
  * The playback on show (timeline), and for pre-simulation mode the session
@@ -112,7 +56,7 @@ function pickRest(): void {
 let playback: { pb: Playback; restRevision: number; restMover: unknown } | null = null;
 
 function stopPlayback(): void {
-  framePending = null;
+  sync.dropFrame();
   playback?.pb.dispose();
   playback = null;
 }
@@ -148,8 +92,8 @@ function playbackOp(req: PlaybackRequest): void {
     stopPlayback();
     session.mover.atRest(groom);
     const change = session.fullChange();
-    pickRest();
-    pickChange(change);
+    sync.rest();
+    sync.change(change);
     const layers = groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
     post({ type: 'edit', id: req.id, reply: { change, history: history(session), layers, ms: performance.now() - t0 } }, changeTransferables(change));
     return;
@@ -169,8 +113,7 @@ function playbackOp(req: PlaybackRequest): void {
   }
   const steps = req.op === 'seek' ? p.pb.seek(req.frame) : 0;
   const reply = frameReply(p.pb, steps, t0);
-  framePending = p.pb;
-  refitWhenIdle(1000);
+  sync.framePlayed(p.pb);
   post({ type: 'frame', id: req.id, reply }, frameTransferables(reply));
 }
 
@@ -292,7 +235,7 @@ function edit(id: number, op: EditOp): void {
       break;
   }
   const now = current.session;
-  pickChange(change);
+  sync.change(change);
   const layers = now.groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
   const reply: EditReply = { change, history: history(now), state, splits, parts, carry, groom, added, layers, ms: performance.now() - t0 };
   post({ type: 'edit', id, reply }, [...changeTransferables(change), ...(groom ? transferables(groom) : [])]);
@@ -359,7 +302,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   // does not wait on it, and a pick request waits in the queue behind it.
   post({ type: 'groom', id, groom: payload }, transferables(payload));
   current = { groom, source, session, pick: pick(), bench: new Workbench(groom, session), req, warnings, generateMs };
-  refitWhenIdle(300);
+  sync.refitWhenIdle(300);
 }
 
 /** A groom an `open` with `hold` checked, waiting for `commit` or `discard`. */
@@ -399,7 +342,7 @@ function open(req: OpenRequest): void {
 
 self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
   const req = ev.data;
-  clearTimeout(idleRefit);
+  sync.hold();
   try {
     await initTuft();
     if (req.type === 'demo') {
@@ -434,8 +377,8 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
     } else if (req.type === 'pick') {
       if (!current) throw new Error('no groom is loaded');
       const t0 = performance.now();
-      pickPoints = req.request.pointsPerHair ?? 16;
-      syncPick();
+      sync.pointsPerHair = req.request.pointsPerHair ?? 16;
+      sync.sync();
       const r = current.pick.pick(req.view, req.request);
       post({ type: 'pick', id: req.id, reply: { ...r, ms: performance.now() - t0 } });
     } else if (req.type === 'export') {
@@ -452,6 +395,6 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
   } catch (e) {
     post({ type: 'error', id: req.id, message: e instanceof Error ? e.message : String(e) });
   } finally {
-    scheduleRefit();
+    sync.schedule();
   }
 };
