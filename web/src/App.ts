@@ -190,6 +190,7 @@ export class App {
     if (this.#disposed) return;
     this.#disposed = true;
     for (const f of this.#cleanup.splice(0)) f();
+    this.#tool.dispose();
     this.#gui.destroy();
     this.#timeline.dispose();
     this.#panel?.root.remove();
@@ -823,7 +824,7 @@ export class App {
     // Picked on the CPU in the core worker, from its BVHs of what is drawn.
     const cam = this.viewport.camera;
     cam.updateMatrixWorld();
-    const viewProj = new THREE.Matrix4().multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
+    const viewProj = this.#viewProj.multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
     const size = this.viewport.cssSize();
     const layers = d.simGuides.layers.length;
     const pickable = Array.from({ length: layers }, (_, l) => ({
@@ -834,7 +835,7 @@ export class App {
     const hairsDrawn = d.renderHairs.layers.map((h) => h.geometry.instanceCount);
     const t0 = performance.now();
     const r = await this.#core.pick(
-      { viewProj: viewProj.elements, width: size.x, height: size.y },
+      { viewProj: viewProj.elements.slice(), width: size.x, height: size.y },
       { x, y, radius: 8, scalpOccludes: this.#showScalp, pickable, hairsDrawn, pointsPerHair: d.renderHairs.pointsPerHair },
     );
     this.#timings.pickMs = performance.now() - t0;
@@ -1149,10 +1150,13 @@ export class App {
     return out;
   }
 
+  /** Scratch for the camera's projection × view (each pick and brush step), allocated once. */
+  readonly #viewProj = new THREE.Matrix4();
+
   #view(): BrushView & { viewProj: number[] } {
     const cam = this.viewport.camera;
     cam.updateMatrixWorld();
-    const m = new THREE.Matrix4().multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
+    const m = this.#viewProj.multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
     const s = this.viewport.cssSize();
     return { viewProj: m.elements.slice(), width: s.x, height: s.y };
   }

@@ -55,14 +55,43 @@ export class PointerTool {
     this.cursor = Object.assign(document.createElement('div'), { className: 'tuft-brush-cursor', hidden: true });
     this.boxEl = Object.assign(document.createElement('div'), { className: 'tuft-box', hidden: true });
     parent.append(this.cursor, this.boxEl);
-    canvas.addEventListener('pointerdown', (e) => this.#onDown(e));
-    canvas.addEventListener('pointermove', (e) => this.#onMove(e));
-    canvas.addEventListener('pointerup', (e) => this.#onUp(e));
-    canvas.addEventListener('pointercancel', (e) => this.#onUp(e));
-    canvas.addEventListener('pointerleave', () => {
-      if (!this.#stroking) this.cursor.hidden = true;
-    });
+    this.connect();
     this.setTool('orbit');
+  }
+
+  readonly #listeners: [keyof HTMLElementEventMap, (e: PointerEvent) => void][] = [
+    ['pointerdown', (e) => this.#onDown(e)],
+    ['pointermove', (e) => this.#onMove(e)],
+    ['pointerup', (e) => this.#onUp(e)],
+    ['pointercancel', (e) => this.#onUp(e)],
+    [
+      'pointerleave',
+      () => {
+        if (!this.#stroking) this.cursor.hidden = true;
+      },
+    ],
+  ];
+  #connected = false;
+
+  /** Listens to the canvas's pointer events (as three.js controls' `connect`); the constructor calls it. */
+  connect(): void {
+    if (this.#connected) return;
+    this.#connected = true;
+    for (const [type, f] of this.#listeners) this.canvas.addEventListener(type, f as EventListener);
+  }
+
+  /** Stops listening (the tool keeps its state; `connect` resumes). */
+  disconnect(): void {
+    if (!this.#connected) return;
+    this.#connected = false;
+    for (const [type, f] of this.#listeners) this.canvas.removeEventListener(type, f as EventListener);
+  }
+
+  /** Disconnects and removes the brush cursor and the selection box. */
+  dispose(): void {
+    this.disconnect();
+    this.cursor.remove();
+    this.boxEl.remove();
   }
 
   setTool(t: Tool): void {
