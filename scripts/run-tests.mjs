@@ -27,6 +27,11 @@ function record(name, passed, failed, code) {
 }
 
 {
+  // The Rust sources as rustfmt writes them (one check).
+  const r = await run('format', 'cargo', ['fmt', '--all', '--check']);
+  record('format', r.code === 0 ? 1 : 0, r.code === 0 ? 0 : 1, r.code);
+}
+{
   const r = await run('rust', 'cargo', ['test', '--workspace', '--color', 'never']);
   let p = 0;
   let f = 0;
