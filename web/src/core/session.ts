@@ -341,17 +341,7 @@ export class SculptSession {
     now.forEach((a, l) => {
       if (!a) return;
       const b = p.mover.apply(l);
-      const off = this.groom.curves(l).offsets;
-      let worst = 0;
-      for (let c = 0; c + 1 < off.length; c++) {
-        let len = 0;
-        let far = 0;
-        for (let i = off[c]; i < off[c + 1]; i++) {
-          if (i > off[c]) len += Math.hypot(a[3 * i] - a[3 * i - 3], a[3 * i + 1] - a[3 * i - 2], a[3 * i + 2] - a[3 * i - 1]);
-          far = Math.max(far, Math.hypot(a[3 * i] - b[3 * i], a[3 * i + 1] - b[3 * i + 1], a[3 * i + 2] - b[3 * i + 2]));
-        }
-        worst = Math.max(worst, (100 * far) / Math.max(len, 1e-12));
-      }
+      const worst = Math.max(0, ...curveM1(this.groom.curves(l).offsets, a, b));
       out.push({ layer: l, worstPercent: worst });
     });
     return out;
@@ -553,4 +543,22 @@ export function splitState(s: StyleState, split: { layer: number; kept: ArrayLik
   out.splice(l, 1, ...sculpts.map((x) => ({ sources: x.sources, points: concat(x.points) })));
   // Names and scopes: the split groom's own.
   return { styleGuides, sculpts: out };
+}
+
+/**
+ * M1 per curve: the farthest a point of curve `c` is between `a` and `b`
+ * (points in the layout `offsets`), in % of the curve's length in `a`.
+ */
+export function curveM1(offsets: ArrayLike<number>, a: ArrayLike<number>, b: ArrayLike<number>): number[] {
+  const out: number[] = [];
+  for (let c = 0; c + 1 < offsets.length; c++) {
+    let len = 0;
+    let far = 0;
+    for (let i = offsets[c]; i < offsets[c + 1]; i++) {
+      if (i > offsets[c]) len += Math.hypot(a[3 * i] - a[3 * i - 3], a[3 * i + 1] - a[3 * i - 2], a[3 * i + 2] - a[3 * i - 1]);
+      far = Math.max(far, Math.hypot(a[3 * i] - b[3 * i], a[3 * i + 1] - b[3 * i + 1], a[3 * i + 2] - b[3 * i + 2]));
+    }
+    out.push((100 * far) / Math.max(len, 1e-12));
+  }
+  return out;
 }

@@ -8,7 +8,7 @@
  * split forgets the split, as it forgets any undone edit.
  */
 import { Groom } from './tuft.js';
-import { SculptSession, splitState, type Change, type SessionOptions } from './session.js';
+import { SculptSession, curveM1, splitState, type Change, type SessionOptions } from './session.js';
 
 /** A split as a session file records it: on the groom as it then was. */
 export interface SplitRecord {
@@ -208,16 +208,7 @@ function keepShape(groom: Groom, session: SculptSession, layer: number, target: 
   let added = 0;
   for (let round = 0; round < 4; round++) {
     const now = mover.styleCount(layer) > 0 ? mover.apply(layer) : groom.curves(layer).points;
-    const far: number[] = [];
-    for (let c = 0; c + 1 < off.length; c++) {
-      let len = 0;
-      let d = 0;
-      for (let i = off[c]; i < off[c + 1]; i++) {
-        if (i > off[c]) len += Math.hypot(target[3 * i] - target[3 * i - 3], target[3 * i + 1] - target[3 * i - 2], target[3 * i + 2] - target[3 * i - 1]);
-        d = Math.max(d, Math.hypot(now[3 * i] - target[3 * i], now[3 * i + 1] - target[3 * i + 1], now[3 * i + 2] - target[3 * i + 2]));
-      }
-      if ((100 * d) / Math.max(len, 1e-12) > SPLIT_SHAPE_TOLERANCE_PERCENT) far.push(c);
-    }
+    const far = curveM1(off, target, now).flatMap((m, c) => (m > SPLIT_SHAPE_TOLERANCE_PERCENT ? [c] : []));
     if (!far.length) break;
     const set = groom.setLayerStyleGuides(mover, layer, Uint32Array.from(new Set([...session.styleSources(layer), ...far])).sort());
     // The new style guides sculpted as their sim guides were (the others keep their sculpts).
