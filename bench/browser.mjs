@@ -8,7 +8,7 @@
 // the GPU work is drained (a 1-pixel synchronous read) before each timing.
 import { chromium } from '@playwright/test';
 import { chromiumArgs } from '../tests/browser/chromium.mjs';
-import { arg, median, previewServer } from './util.mjs';
+import { arg, previewServer } from './util.mjs';
 
 const size = arg('size', 1);
 const repeat = arg('repeat', 5);

@@ -39,7 +39,7 @@ delete env.OPENBLAS_L2_SIZE;
 let sk;
 try {
   sk = JSON.parse(execFileSync('python3', [new URL('./sklearn_kmeans.py', import.meta.url).pathname, file, String(runs)], { env, encoding: 'utf8' }));
-} catch (e) {
+} catch {
   console.error('bench: scikit-learn is needed for the reference (pip install scikit-learn threadpoolctl)');
   process.exit(1);
 }

@@ -27,13 +27,8 @@ function rotY(p, a) {
 
 const groom = Groom.demo({ size: 1 });
 const kmeansMs = [];
-let sel;
-for (let i = 0; i < runs; i++) {
-  const [ms, s] = time(() => groom.selectStyleGuides(5, 1 + i));
-  kmeansMs.push(ms);
-  sel = s;
-}
-sel = groom.selectStyleGuides(5, 1);
+for (let i = 0; i < runs; i++) kmeansMs.push(time(() => groom.selectStyleGuides(5, 1 + i))[0]);
+const sel = groom.selectStyleGuides(5, 1);
 const setupMs = [];
 let mover;
 for (let i = 0; i < Math.min(runs, 3); i++) {

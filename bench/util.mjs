@@ -29,7 +29,9 @@ export async function previewServer(port) {
   for (let i = 0; i < 100; i++) {
     try {
       if ((await fetch(base)).ok) break;
-    } catch {}
+    } catch {
+      // Not listening yet.
+    }
     await new Promise((r) => setTimeout(r, 100));
   }
   return { base, stop: () => server.kill() };

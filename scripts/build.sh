@@ -4,6 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
+# Tools cargo installs (wasm-bindgen) live under CARGO_HOME when it is set.
+if [ -n "${CARGO_HOME:-}" ]; then export PATH="$CARGO_HOME/bin:$PATH"; fi
 say() { echo "build: $*" >&2; }
 
 say "wasm core (release)"

@@ -32,6 +32,15 @@ function record(name, passed, failed, code) {
   record('format', r.code === 0 ? 1 : 0, r.code === 0 ? 0 : 1, r.code);
 }
 {
+  // Lints, one check each: clippy on every target (warnings are errors; the
+  // allowed lints and why are in Cargo.toml), and ESLint on the TypeScript and
+  // the .mjs scripts, tests and benches (eslint.config.mjs).
+  const clippy = await run('lint', 'cargo', ['clippy', '--workspace', '--all-targets', '--color', 'never', '--', '-D', 'warnings']);
+  record('lint', clippy.code === 0 ? 1 : 0, clippy.code === 0 ? 0 : 1, clippy.code);
+  const eslint = await run('lint', process.execPath, ['node_modules/eslint/bin/eslint.js', '.']);
+  record('lint', eslint.code === 0 ? 1 : 0, eslint.code === 0 ? 0 : 1, eslint.code);
+}
+{
   const r = await run('rust', 'cargo', ['test', '--workspace', '--color', 'never']);
   let p = 0;
   let f = 0;

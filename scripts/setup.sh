@@ -12,6 +12,8 @@ say() { echo "setup: $*" >&2; }
 if ! command -v cargo >/dev/null 2>&1; then
   [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
 fi
+# Tools cargo installs (wasm-bindgen) live under CARGO_HOME when it is set.
+if [ -n "${CARGO_HOME:-}" ]; then export PATH="$CARGO_HOME/bin:$PATH"; fi
 command -v cargo >/dev/null 2>&1 || { say "error: Rust (cargo) is not installed; install it with rustup"; exit 1; }
 if rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
   say "wasm32 target: present"
@@ -19,6 +21,15 @@ else
   say "adding the wasm32-unknown-unknown target"
   rustup target add wasm32-unknown-unknown
 fi
+# rustfmt and clippy (the format and lint checks of npm test); in rustup's default profile.
+for c in rustfmt clippy; do
+  if rustup component list --installed 2>/dev/null | grep -q "^$c"; then
+    say "$c: present"
+  else
+    say "adding the $c component"
+    rustup component add "$c"
+  fi
+done
 
 # wasm-bindgen CLI pinned to the crate version in Cargo.lock.
 if [ ! -f Cargo.lock ]; then cargo generate-lockfile; fi

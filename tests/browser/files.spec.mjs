@@ -24,6 +24,24 @@ test('opens the real Sintel groom with its bust mesh from the file picker, with 
   await page.screenshot({ path: 'test-results/sintel-opened.png' });
 });
 
+test('File → Open sample opens Ratboy with its body from public/samples; the app has an icon', async ({ page }) => {
+  const vp = new ViewportPage(page);
+  const files = new FilesPage(page);
+  await vp.open(small);
+  await page.getByRole('button', { name: 'Ratboy (mohawk + body)' }).click();
+  await files.waitForSource('Ratboy_mohawk.tfx + Ratboy_body.tfxmesh');
+  const s = await vp.state();
+  expect(s.layers.map((l) => [l.name, l.role, l.curves])).toEqual([['Ratboy_mohawk', 'sim', 2228]]);
+  expect(s.stats.scalpVertices).toBe(12909);
+  await expect(vp.progress).toBeHidden();
+  // The icon the page names is served (public/icon.svg), and so are the samples' licences.
+  const icon = await page.locator('link[rel="icon"]').getAttribute('href');
+  const r = await page.request.get(new URL(icon, page.url()).href);
+  expect(r.status()).toBe(200);
+  expect(await r.text()).toContain('<svg');
+  expect((await page.request.get(new URL('samples/ratboy/LICENSE.txt', page.url()).href)).status()).toBe(200);
+});
+
 test('drag and drop: a .hair groom with a glTF (GLB) scalp read by three.js, then an Alembic groom', async ({ page }) => {
   const vp = new ViewportPage(page);
   const files = new FilesPage(page);

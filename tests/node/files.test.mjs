@@ -97,7 +97,7 @@ test('tuft info prints the format, scalp, layers and warnings (text and --json)'
   writeFileSync(h, hairFile(strands));
   const t = tuft('info', h);
   assert.equal(t.code, 0);
-  assert.match(t.out, /^.*few\.hair: hair\nscalp: none\nlayers: 1\n  few\s+head\s+sim\s+3 curves\s+9 points\nwarning: 1 strand\(s\) with fewer than 2 points skipped\n$/);
+  assert.match(t.out, /^.*few\.hair: hair\nscalp: none\nlayers: 1\n {2}few\s+head\s+sim\s+3 curves\s+9 points\nwarning: 1 strand\(s\) with fewer than 2 points skipped\n$/);
   assert.equal(JSON.parse(tuft('info', h, '--json').out).scalp, null);
 });
 
@@ -398,7 +398,7 @@ test('.usdc written by Tuft opens in usd-core exactly as its .usda: arrays of ev
   writeFileSync(gc, styled.toUsd('usdc'));
   files.push(['sintel', ga, gc]);
   const seen = usdCore(...files.flatMap(([, a, c]) => [a, c]));
-  files.forEach(([n, a, c], i) => {
+  files.forEach(([n], i) => {
     const [sa, sc] = [seen[2 * i], seen[2 * i + 1]];
     assert.deepEqual(sc.errors, [], `${n}: usd-core errors`);
     assert.deepEqual(sc.prims, sa.prims, `${n}: usdc as usd-core sees it = usda`);

@@ -64,7 +64,7 @@ test('the BVH pick equals the core\'s scan of every drawn segment, for every kin
 });
 
 test('sim-guide picks agree with an independent JS scan (f64, the same rule)', () => {
-  const { groom, hairs, scene, view } = setup();
+  const { groom, scene, view } = setup();
   const n = groom.layers.length;
   const req = { scalpOccludes: false, hairsDrawn: groom.layers.map(() => 0), pointsPerHair: 8, pickable: Array.from({ length: n }, () => ({ renderHairs: false, simGuides: true, styleGuides: false })) };
   const curves = groom.layers.map((_, l) => groom.curves(l));

@@ -3,7 +3,7 @@
 // exactly through the workbench (with the history on either side of it).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, SculptSession, Workbench, frontView } from './helpers.mjs';
+import { Groom, SculptSession, Workbench, curveM1 as m1, frontView } from './helpers.mjs';
 
 const allStyle = (s) => s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
 const comb = (s, x, y, dx, dy) => s.strokeStep(allStyle(s), { kind: 'comb', center: [x, y], delta: [dx, dy], radius: 150, strength: 0.8 }, frontView());
@@ -13,27 +13,6 @@ const sculpt = (s) => {
   s.endStroke();
 };
 const snap = (s) => s.groom.layers.map((_, l) => ({ sim: s.simPoints(l), style: s.stylePoints(l), sources: s.styleSources(l) }));
-
-/** Curve `c` of layer `l`'s points in a layer's layout. */
-function curve(g, l, points, c) {
-  const off = g.curves(l).offsets;
-  return points.slice(3 * off[c], 3 * off[c + 1]);
-}
-
-/** M1 per sim guide: its largest point displacement between `a` and `b`, in % of its length (in `a`). */
-function m1(offsets, a, b) {
-  const out = [];
-  for (let c = 0; c + 1 < offsets.length; c++) {
-    let len = 0;
-    let far = 0;
-    for (let i = offsets[c]; i < offsets[c + 1]; i++) {
-      if (i > offsets[c]) len += Math.hypot(a[3 * i] - a[3 * i - 3], a[3 * i + 1] - a[3 * i - 2], a[3 * i + 2] - a[3 * i - 1]);
-      far = Math.max(far, Math.hypot(a[3 * i] - b[3 * i], a[3 * i + 1] - b[3 * i + 1], a[3 * i + 2] - b[3 * i + 2]));
-    }
-    out.push((100 * far) / Math.max(len, 1e-12));
-  }
-  return out;
-}
 
 /** The split layer's points as one layout again (kept and moved curves in their old order). */
 function joined(g, l, kept, moved, keptPts, movedPts) {

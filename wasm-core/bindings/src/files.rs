@@ -1,7 +1,8 @@
 //! Reading and writing grooms: thin wrappers over `tuft_core::io`.
 
-use crate::{err, json_str, mover_options, seed_from, JsProgress, WasmGroom, WasmStyleMover};
+use crate::{err, mover_options, seed_from, JsProgress, WasmGroom, WasmStyleMover};
 use tuft_core::io::{self, ops, Document};
+use tuft_core::styled::StyledGroom;
 use tuft_core::PolyMesh;
 use wasm_bindgen::prelude::*;
 
@@ -31,48 +32,30 @@ impl WasmDocument {
     }
 }
 
-fn warnings_json(w: &[String]) -> String {
-    format!(
-        "[{}]",
-        w.iter().map(|s| json_str(s)).collect::<Vec<_>>().join(",")
-    )
-}
-
 #[wasm_bindgen]
 impl WasmDocument {
-    /// `{format, scalp: {vertices, faces} | null, layers: [{name, scope,
-    /// role, curves, points}], warnings}` as JSON.
-    #[wasm_bindgen(js_name = infoJson)]
-    pub fn info_json(&self) -> String {
-        let d = &self.inner;
-        let scalp = match &d.scalp {
-            Some(m) => format!(
-                "{{\"vertices\":{},\"faces\":{}}}",
-                m.vertex_count(),
-                m.face_count()
-            ),
-            None => "null".into(),
-        };
-        let layers: Vec<String> = d
-            .layers
-            .iter()
-            .map(|l| {
-                format!(
-                    "{{\"name\":{},\"scope\":\"{}\",\"role\":\"{}\",\"curves\":{},\"points\":{}}}",
-                    json_str(&l.name),
-                    l.scope.name(),
-                    l.role.name(),
-                    l.curves.len(),
-                    l.curves.point_count()
-                )
-            })
-            .collect();
-        format!(
-            "{{\"format\":\"{}\",\"scalp\":{scalp},\"layers\":[{}],\"warnings\":{}}}",
-            d.format.name(),
-            layers.join(","),
-            warnings_json(&d.warnings)
-        )
+    /// The file's format name.
+    #[wasm_bindgen(getter)]
+    pub fn format(&self) -> String {
+        self.inner.format.name().into()
+    }
+    /// The scalp's vertex count (undefined: no scalp).
+    #[wasm_bindgen(getter, js_name = scalpVertices)]
+    pub fn scalp_vertices(&self) -> Option<usize> {
+        self.inner.scalp.as_ref().map(|m| m.vertex_count())
+    }
+    /// The scalp's face count (undefined: no scalp).
+    #[wasm_bindgen(getter, js_name = scalpFaces)]
+    pub fn scalp_faces(&self) -> Option<usize> {
+        self.inner.scalp.as_ref().map(|m| m.face_count())
+    }
+    /// Every layer's name, scope, role and counts.
+    pub fn layers(&self) -> Vec<crate::info::WasmLayerInfo> {
+        crate::info::doc_layers(&self.inner)
+    }
+    /// What reading the file warned about.
+    pub fn warnings(&self) -> Vec<String> {
+        self.inner.warnings.clone()
     }
 
     /// Points (xyz) of layer `i`.
@@ -241,12 +224,12 @@ impl WasmDocument {
         Ok(WasmRenderHairsWritten {
             hairs: r.hairs,
             layers: r.layers,
-            warnings: warnings_json(&r.warnings),
+            warnings: r.warnings,
         })
     }
 
     /// Binds the layers to the scalp and makes a groom for the viewport
-    /// (style layers become its style guides). Warnings come back in JSON.
+    /// (style layers become its style guides), with the warnings of binding it.
     #[wasm_bindgen(js_name = toGroom)]
     pub fn to_groom(&self) -> Result<WasmLoaded, JsError> {
         // The document's own warnings come back in the loaded groom's, once.
@@ -254,11 +237,9 @@ impl WasmDocument {
         let warnings = loaded.warnings;
         Ok(WasmLoaded {
             groom: Some(WasmGroom {
-                inner: loaded.groom,
-                style_guides: loaded.style_guides,
-                animation: loaded.animation,
+                styled: StyledGroom::with(loaded.groom, loaded.style_guides, loaded.animation),
             }),
-            warnings: warnings_json(&warnings),
+            warnings,
         })
     }
 }
@@ -278,13 +259,14 @@ pub struct WasmRenderHairsWritten {
     pub hairs: usize,
     #[wasm_bindgen(readonly)]
     pub layers: usize,
-    warnings: String,
+    warnings: Vec<String>,
 }
 
 #[wasm_bindgen]
 impl WasmRenderHairsWritten {
-    #[wasm_bindgen(getter, js_name = warningsJson)]
-    pub fn warnings_json(&self) -> String {
+    /// What the work warned about.
+    #[wasm_bindgen(getter)]
+    pub fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
     }
 }
@@ -319,13 +301,14 @@ impl WasmMoveResult {
 #[wasm_bindgen]
 pub struct WasmLoaded {
     groom: Option<WasmGroom>,
-    warnings: String,
+    warnings: Vec<String>,
 }
 
 #[wasm_bindgen]
 impl WasmLoaded {
-    #[wasm_bindgen(getter, js_name = warningsJson)]
-    pub fn warnings_json(&self) -> String {
+    /// What the work warned about.
+    #[wasm_bindgen(getter)]
+    pub fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
     }
     #[wasm_bindgen(js_name = takeGroom)]
@@ -342,7 +325,8 @@ impl WasmGroom {
     #[wasm_bindgen(js_name = toDocument)]
     pub fn to_document(&self) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
-            inner: Document::from_groom(&self.inner, &self.style_guides, None).map_err(err)?,
+            inner: Document::from_groom(self.groom(), self.styled.style_sets(), None)
+                .map_err(err)?,
         })
     }
 }
@@ -355,8 +339,12 @@ impl WasmStyleMover {
     #[wasm_bindgen(js_name = toDocument)]
     pub fn to_document(&self, groom: &WasmGroom) -> Result<WasmDocument, JsError> {
         Ok(WasmDocument {
-            inner: Document::from_groom(&groom.inner, &groom.style_guides, Some(&self.out))
-                .map_err(err)?,
+            inner: Document::from_groom(
+                groom.groom(),
+                groom.styled.style_sets(),
+                Some(self.inner.output()),
+            )
+            .map_err(err)?,
         })
     }
 }

@@ -7,16 +7,18 @@
 //! typed arrays (`&[f32]`), outputs are one copy out of wasm memory into a
 //! JS-owned typed array, which the worker then transfers without copying.
 
-use glam::{DMat4, DVec2};
-use tuft_core::brush::{Brush, BrushKind, ScreenView};
+use params::{WasmBrush, WasmView};
 use tuft_core::demo::{self, DemoParams};
 use tuft_core::groom::Groom;
 use tuft_core::interpolation::kernel::KernelVariant;
-use tuft_core::style_mover::{Method, Mode, MoverOptions, StyleMover};
-use tuft_core::{kmeans, render_hairs, PolyMesh};
+use tuft_core::render_hairs;
+use tuft_core::style_mover::{Method, Mode, MoverOptions};
+use tuft_core::styled::{GroomMover, StyledGroom};
 use wasm_bindgen::prelude::*;
 
 mod files;
+mod info;
+mod params;
 mod pick;
 mod sim;
 
@@ -49,74 +51,6 @@ impl tuft_core::Progress for JsProgress<'_> {
             );
         }
     }
-}
-
-pub(crate) fn json_str(s: &str) -> String {
-    let mut o = String::with_capacity(s.len() + 2);
-    o.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => o.push_str("\\\""),
-            '\\' => o.push_str("\\\\"),
-            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
-            c => o.push(c),
-        }
-    }
-    o.push('"');
-    o
-}
-
-/// Validates a polygon mesh given as flat arrays; returns a JSON summary
-/// `{vertices, faces, triangles, quads, ngons}` or throws naming the problem.
-#[wasm_bindgen(js_name = meshSummary)]
-pub fn mesh_summary(
-    face_offsets: &[u32],
-    face_vertices: &[u32],
-    positions: &[f32],
-) -> Result<String, JsError> {
-    let m = PolyMesh::new(
-        face_offsets.to_vec(),
-        face_vertices.to_vec(),
-        positions.to_vec(),
-    )
-    .map_err(err)?;
-    let c = m.face_degree_counts();
-    Ok(format!(
-        "{{\"vertices\":{},\"faces\":{},\"triangles\":{},\"quads\":{},\"ngons\":{}}}",
-        m.vertex_count(),
-        m.face_count(),
-        c.triangles,
-        c.quads,
-        c.ngons
-    ))
-}
-
-/// k-means (greedy k-means++ then Lloyd, scikit-learn's rules) on `n × dim`
-/// points, row-major. Returns `[inertia, iterations, label_0, label_1, …]`.
-#[wasm_bindgen(js_name = kmeans)]
-pub fn kmeans_points(points: &[f64], dim: usize, k: usize, seed: f64) -> Result<Vec<f64>, JsError> {
-    if dim == 0 || points.len() % dim != 0 || points.is_empty() {
-        return Err(JsError::new(&format!(
-            "k-means points: {} values do not form rows of {dim}",
-            points.len()
-        )));
-    }
-    if let Some(i) = points.iter().position(|x| !x.is_finite()) {
-        return Err(JsError::new(&format!(
-            "k-means points: value {i} is NaN or infinite"
-        )));
-    }
-    let n = points.len() / dim;
-    if k == 0 || k > n {
-        return Err(JsError::new(&format!(
-            "k-means: k = {k} must be between 1 and the {n} points"
-        )));
-    }
-    let x = kmeans::Points::new(points.to_vec(), dim);
-    let km = kmeans::kmeans(&x, k, seed_from("seed", seed)?);
-    let mut out = vec![km.inertia, km.iterations as f64];
-    out.extend(km.labels.iter().map(|&l| l as f64));
-    Ok(out)
 }
 
 /// Parses the mover's `method` ("mover", "kernel-world" (KB1),
@@ -202,13 +136,17 @@ impl WasmScalpPart {
     }
 }
 
-/// A groom living in wasm memory.
+/// A groom living in wasm memory, with its style guides and its file's
+/// animation (`tuft_core::styled::StyledGroom`).
 #[wasm_bindgen]
 pub struct WasmGroom {
-    pub(crate) inner: Groom,
-    pub(crate) style_guides: Vec<Vec<u32>>,
-    /// A file's animation (time-sampled scalp and curves); empty when still.
-    pub(crate) animation: tuft_core::io::document::GroomAnimation,
+    pub(crate) styled: StyledGroom,
+}
+
+impl WasmGroom {
+    pub(crate) fn groom(&self) -> &Groom {
+        &self.styled.groom
+    }
 }
 
 /// Generates the built-in demo creature at `size` ∈ (0, 1] of production scale.
@@ -223,12 +161,9 @@ pub fn demo_groom(
         seed: seed_from("seed", seed)?,
         ..DemoParams::default()
     };
-    let inner = demo::generate(&params, &mut JsProgress(progress.as_ref())).map_err(err)?;
-    let style_guides = vec![Vec::new(); inner.layers.len()];
+    let groom = demo::generate(&params, &mut JsProgress(progress.as_ref())).map_err(err)?;
     Ok(WasmGroom {
-        inner,
-        style_guides,
-        animation: Default::default(),
+        styled: StyledGroom::new(groom),
     })
 }
 
@@ -236,38 +171,13 @@ pub fn demo_groom(
 impl WasmGroom {
     #[wasm_bindgen(js_name = layerCount)]
     pub fn layer_count(&self) -> usize {
-        self.inner.layers.len()
-    }
-
-    /// JSON array of `{name, scope, role, curves, points, color, renderDensity}`.
-    #[wasm_bindgen(js_name = layersJson)]
-    pub fn layers_json(&self) -> String {
-        let items: Vec<String> = self
-            .inner
-            .layers
-            .iter()
-            .map(|l| {
-                format!(
-                    "{{\"name\":{},\"scope\":\"{}\",\"role\":\"{}\",\"curves\":{},\"points\":{},\"color\":[{},{},{}],\"renderDensity\":{}}}",
-                    json_str(&l.name),
-                    l.scope.name(),
-                    l.role.name(),
-                    l.curves.len(),
-                    l.curves.point_count(),
-                    l.color[0],
-                    l.color[1],
-                    l.color[2],
-                    l.render_density
-                )
-            })
-            .collect();
-        format!("[{}]", items.join(","))
+        self.styled.groom.layers.len()
     }
 
     /// Renames a layer (not empty, not another layer's).
     #[wasm_bindgen(js_name = renameLayer)]
     pub fn rename_layer(&mut self, layer: usize, name: &str) -> Result<(), JsError> {
-        self.inner.rename_layer(layer, name).map_err(err)
+        self.styled.groom.rename_layer(layer, name).map_err(err)
     }
     /// Puts a layer under a scope: "head", "eye", "face" or "body".
     #[wasm_bindgen(js_name = setLayerScope)]
@@ -277,7 +187,7 @@ impl WasmGroom {
                 "scope {scope:?} is unknown (head, eye, face or body)"
             ))
         })?;
-        self.inner.set_layer_scope(layer, s).map_err(err)
+        self.styled.groom.set_layer_scope(layer, s).map_err(err)
     }
 
     /// The groom with `curves` of sim layer `layer` moved to a new layer
@@ -289,60 +199,54 @@ impl WasmGroom {
         curves: &[u32],
         name: &str,
     ) -> Result<WasmLayerSplit, JsError> {
-        let (inner, split) = self.inner.split_layer(layer, curves, name).map_err(err)?;
-        let offsets = self.inner.layers[layer].curves.offsets();
-        let groom = WasmGroom {
-            inner,
-            style_guides: split.split_lists(&self.style_guides),
-            animation: self.animation.split(&split, offsets),
-        };
+        let (styled, split) = self.styled.split_layer(layer, curves, name).map_err(err)?;
         Ok(WasmLayerSplit {
-            groom: Some(groom),
+            groom: Some(WasmGroom { styled }),
             split,
         })
     }
     /// The connected scalp parts holding roots of `layer`.
     #[wasm_bindgen(js_name = layerParts)]
     pub fn layer_parts(&self, layer: usize) -> Result<Vec<WasmScalpPart>, JsError> {
-        let parts = self.inner.layer_parts(layer).map_err(err)?;
+        let parts = self.styled.groom.layer_parts(layer).map_err(err)?;
         Ok(parts.into_iter().map(WasmScalpPart).collect())
     }
     /// The curves of `layer` rooted on scalp part `part`.
     #[wasm_bindgen(js_name = curvesOnPart)]
     pub fn curves_on_part(&self, layer: usize, part: u32) -> Result<Vec<u32>, JsError> {
-        self.inner.curves_on_part(layer, part).map_err(err)
+        self.styled.groom.curves_on_part(layer, part).map_err(err)
     }
 
     #[wasm_bindgen(js_name = scalpPositions)]
     pub fn scalp_positions(&self) -> Vec<f32> {
-        self.inner.scalp.positions().to_vec()
+        self.styled.groom.scalp.positions().to_vec()
     }
     #[wasm_bindgen(js_name = scalpNormals)]
     pub fn scalp_normals(&self) -> Vec<f32> {
-        self.inner.scalp.vertex_normals_f32()
+        self.styled.groom.scalp.vertex_normals_f32()
     }
     #[wasm_bindgen(js_name = scalpTriangles)]
     pub fn scalp_triangles(&self) -> Vec<u32> {
-        self.inner.scalp.triangle_indices()
+        self.styled.groom.scalp.triangle_indices()
     }
     #[wasm_bindgen(js_name = scalpFaceOffsets)]
     pub fn scalp_face_offsets(&self) -> Vec<u32> {
-        self.inner.scalp.topology().face_offsets().to_vec()
+        self.styled.groom.scalp.topology().face_offsets().to_vec()
     }
     #[wasm_bindgen(js_name = scalpFaceVertices)]
     pub fn scalp_face_vertices(&self) -> Vec<u32> {
-        self.inner.scalp.topology().face_vertices().to_vec()
+        self.styled.groom.scalp.topology().face_vertices().to_vec()
     }
     /// Per scalp vertex, the layer growing there (65535 = bare).
     #[wasm_bindgen(js_name = scalpRegions)]
     pub fn scalp_regions(&self) -> Vec<u16> {
-        self.inner.dominant_layer_per_vertex()
+        self.styled.groom.dominant_layer_per_vertex()
     }
 
     #[wasm_bindgen(js_name = layerPoints)]
     pub fn layer_points(&self, layer: usize) -> Result<Vec<f32>, JsError> {
         Ok(self
-            .inner
+            .groom()
             .layer(layer)
             .map_err(err)?
             .curves
@@ -352,7 +256,7 @@ impl WasmGroom {
     #[wasm_bindgen(js_name = layerOffsets)]
     pub fn layer_offsets(&self, layer: usize) -> Result<Vec<u32>, JsError> {
         Ok(self
-            .inner
+            .groom()
             .layer(layer)
             .map_err(err)?
             .curves
@@ -361,30 +265,34 @@ impl WasmGroom {
     }
     #[wasm_bindgen(js_name = layerRootNormals)]
     pub fn layer_root_normals(&self, layer: usize) -> Result<Vec<f32>, JsError> {
-        render_hairs::guide_root_normals(&self.inner, layer).map_err(err)
+        render_hairs::guide_root_normals(self.groom(), layer).map_err(err)
     }
     #[wasm_bindgen(js_name = layerRootDistances)]
     pub fn layer_root_distances(&self, layer: usize) -> Result<Vec<f32>, JsError> {
-        Ok(self.inner.layer(layer).map_err(err)?.roots.distance.clone())
+        Ok(self
+            .styled
+            .groom
+            .layer(layer)
+            .map_err(err)?
+            .roots
+            .distance
+            .clone())
     }
     #[wasm_bindgen(js_name = layerDensity)]
     pub fn layer_density(&self, layer: usize) -> Result<Vec<f32>, JsError> {
-        Ok(self.inner.layer(layer).map_err(err)?.density.clone())
+        Ok(self.styled.groom.layer(layer).map_err(err)?.density.clone())
     }
 
     /// Picks style guides by k-means at `percent` of each layer's sim guides.
     #[wasm_bindgen(js_name = selectStyleGuides)]
     pub fn select_style_guides(&mut self, percent: f64, seed: f64) -> Result<(), JsError> {
-        self.style_guides =
-            kmeans::select_style_guides(&self.inner, percent, seed_from("seed", seed)?)
-                .map_err(err)?;
-        Ok(())
+        let seed = seed_from("seed", seed)?;
+        self.styled.select_style_guides(percent, seed).map_err(err)
     }
     /// Indices (into the layer's sim guides) of the layer's style guides.
     #[wasm_bindgen(js_name = styleGuides)]
     pub fn style_guides(&self, layer: usize) -> Result<Vec<u32>, JsError> {
-        self.inner.layer(layer).map_err(err)?;
-        Ok(self.style_guides[layer].clone())
+        Ok(self.styled.style_guides(layer).map_err(err)?.to_vec())
     }
 
     /// Prefactors the hair style mover for the current style guides.
@@ -398,37 +306,12 @@ impl WasmGroom {
         mode: &str,
         progress: Option<js_sys::Function>,
     ) -> Result<WasmStyleMover, JsError> {
-        if self.style_guides.iter().all(|s| s.is_empty()) {
-            return Err(JsError::new(
-                "no style guides: call selectStyleGuides first",
-            ));
-        }
         let options = mover_options(method, mode)?;
-        let mover = StyleMover::new(
-            &self.inner,
-            &self.style_guides,
-            options,
-            &mut JsProgress(progress.as_ref()),
-        )
-        .map_err(err)?;
-        let offsets = self
-            .inner
-            .layers
-            .iter()
-            .map(|l| l.curves.offsets().to_vec())
-            .collect();
-        let current: Vec<Vec<f32>> = self
-            .inner
-            .layers
-            .iter()
-            .map(|l| l.curves.points().to_vec())
-            .collect();
-        Ok(WasmStyleMover {
-            mover,
-            offsets,
-            out: current.clone(),
-            current,
-        })
+        let inner = self
+            .styled
+            .mover(options, &mut JsProgress(progress.as_ref()))
+            .map_err(err)?;
+        Ok(WasmStyleMover { inner })
     }
 
     /// Sets the style guides of one layer (sim-guide indices, sorted and
@@ -436,17 +319,7 @@ impl WasmGroom {
     /// the mover afterwards.
     #[wasm_bindgen(js_name = setStyleGuides)]
     pub fn set_style_guides(&mut self, layer: usize, indices: &[u32]) -> Result<Vec<u32>, JsError> {
-        let n = self.inner.layer(layer).map_err(err)?.curves.len();
-        if let Some(&s) = indices.iter().find(|&&s| s as usize >= n) {
-            return Err(JsError::new(&format!(
-                "style guide source {s} is not a sim guide of layer {layer} (it has {n})"
-            )));
-        }
-        let mut v = indices.to_vec();
-        v.sort_unstable();
-        v.dedup();
-        self.style_guides[layer] = v.clone();
-        Ok(v)
+        self.styled.set_style_guides(layer, indices).map_err(err)
     }
 
     /// Manual add/remove: sets the style guides of one layer (sim-guide
@@ -459,74 +332,33 @@ impl WasmGroom {
         layer: usize,
         indices: &[u32],
     ) -> Result<Vec<u32>, JsError> {
-        let set = mover
-            .mover
-            .set_style_guides(&self.inner, layer, indices.to_vec())
-            .map_err(err)?;
-        self.style_guides[layer] = set.clone();
-        if mover.mover.layers[layer].is_none() {
-            // No style guides left: the layer's sim guides are their rest shape.
-            mover.out[layer].clone_from(&mover.current[layer]);
-        }
-        Ok(set)
+        self.styled
+            .set_layer_style_guides(&mut mover.inner, layer, indices)
+            .map_err(err)
     }
 
     /// One sculpting brush step on style guides `guides` (indices into the
-    /// layer's style guides) of `layer`, seen through `view_proj` (world →
-    /// clip, 16 numbers column-major as three.js stores them). `params`:
-    /// `[width, height, centreX, centreY, deltaX, deltaY, radius, strength,
-    /// falloff, bend, ignoreRadius, symmetry]` (pixels; flags 0/1). Stores the
-    /// new sculpts in `mover` and moves the affected sim guides.
+    /// layer's style guides) of `layer`, seen through `view`. Stores the new
+    /// sculpts in `mover` and moves the affected sim guides.
     #[wasm_bindgen(js_name = brushStep)]
     pub fn brush_step(
         &self,
         mover: &mut WasmStyleMover,
         layer: usize,
         guides: &[u32],
-        kind: &str,
-        view_proj: &[f64],
-        params: &[f64],
+        view: &WasmView,
+        brush: &WasmBrush,
     ) -> Result<WasmSculptStep, JsError> {
-        let kind = BrushKind::parse(kind).ok_or_else(|| {
-            JsError::new(&format!(
-                "brush '{kind}' is unknown; expected comb, grow, puff, smooth or rotate"
-            ))
-        })?;
-        let m: [f64; 16] = view_proj.try_into().map_err(|_| {
-            JsError::new(&format!(
-                "brush view matrix has {} numbers; expected 16",
-                view_proj.len()
-            ))
-        })?;
-        let p: [f64; 14] = params.try_into().map_err(|_| {
-            JsError::new(&format!(
-                "brush parameters have {} numbers; expected 14",
-                params.len()
-            ))
-        })?;
-        let view = ScreenView {
-            view_proj: DMat4::from_cols_array(&m),
-            width: p[0],
-            height: p[1],
-        };
-        let b = Brush {
-            kind,
-            center: DVec2::new(p[2], p[3]),
-            delta: DVec2::new(p[4], p[5]),
-            radius: p[6],
-            strength: p[7],
-            falloff: p[8],
-            bend: p[9],
-            ignore_radius: p[10] != 0.0,
-            symmetry: p[11] != 0.0,
-            lie_flat: p[12] != 0.0,
-            stroke: seed_from("brush stroke", p[13])?,
-        };
-        let step = mover
-            .mover
-            .brush_step(&self.inner, layer, guides, &view, &b)
+        let step = self
+            .styled
+            .brush_step(
+                &mut mover.inner,
+                layer,
+                guides,
+                &view.screen()?,
+                &brush.brush()?,
+            )
             .map_err(err)?;
-        mover.apply_rows(layer, &step.rows)?;
         Ok(WasmSculptStep {
             style: step.style,
             rows: step.rows,
@@ -543,7 +375,7 @@ impl WasmGroom {
     ) -> Result<WasmRenderHairs, JsError> {
         let count = seed_from("count", count)?;
         let inner = render_hairs::build(
-            &self.inner,
+            self.groom(),
             count,
             seed_from("seed", seed)?,
             &mut JsProgress(progress.as_ref()),
@@ -568,7 +400,7 @@ impl WasmRenderHairs {
     /// The most a render hair turns a guide's shape towards its own root normal (degrees).
     #[wasm_bindgen(getter, js_name = maxTurnDeg)]
     pub fn max_turn_deg(&self) -> f64 {
-        tuft_core::kernel_interpolation::MAX_TURN_DEG
+        tuft_core::MAX_TURN_DEG
     }
     /// Scattered roots with no guide facing their way (not drawn).
     #[wasm_bindgen(getter)]
@@ -618,14 +450,11 @@ impl WasmSculptStep {
     }
 }
 
-/// A prefactored hair style mover over a groom's sim guides.
+/// A prefactored hair style mover over a groom's sim guides, with the sim
+/// guides it applies to and its output (`tuft_core::styled::GroomMover`).
 #[wasm_bindgen]
 pub struct WasmStyleMover {
-    pub(crate) mover: StyleMover,
-    pub(crate) offsets: Vec<Vec<u32>>,
-    /// The sim guides the sculpt applies to: the rest, or a simulated frame.
-    pub(crate) current: Vec<Vec<f32>>,
-    pub(crate) out: Vec<Vec<f32>>,
+    pub(crate) inner: GroomMover,
 }
 
 #[wasm_bindgen]
@@ -633,26 +462,12 @@ impl WasmStyleMover {
     /// Style guides of a layer (0 for layers without).
     #[wasm_bindgen(js_name = styleCount)]
     pub fn style_count(&self, layer: usize) -> usize {
-        self.mover
-            .layers
-            .get(layer)
-            .and_then(|l| l.as_ref())
-            .map_or(0, |l| l.style_count())
+        self.inner.style_count(layer)
     }
     /// Rest points of style guide `g` of `layer` (xyz).
     #[wasm_bindgen(js_name = styleRest)]
     pub fn style_rest(&self, layer: usize, g: usize) -> Result<Vec<f32>, JsError> {
-        let l = self.mover.layer(layer).map_err(err)?;
-        if g >= l.style_count() {
-            return Err(JsError::new(&format!(
-                "style guide {g} does not exist (layer {layer} has {})",
-                l.style_count()
-            )));
-        }
-        Ok(l.rest(g)
-            .iter()
-            .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
-            .collect())
+        self.inner.style_rest(layer, g).map_err(err)
     }
     /// Sets a style guide's sculpt; returns the sim guides it changes.
     #[wasm_bindgen(js_name = setSculpt)]
@@ -662,11 +477,8 @@ impl WasmStyleMover {
         g: usize,
         points: &[f32],
     ) -> Result<Vec<u32>, JsError> {
-        self.mover
-            .layer_mut(layer)
-            .map_err(err)?
-            .set_sculpt(g, points)
-            .map_err(err)
+        let l = self.inner.mover.layer_mut(layer).map_err(err)?;
+        l.set_sculpt(g, points).map_err(err)
     }
     /// Sets the sculpts of several style guides (points concatenated); returns
     /// the sim guides they change, each refreshed once.
@@ -677,151 +489,55 @@ impl WasmStyleMover {
         guides: &[u32],
         points: &[f32],
     ) -> Result<Vec<u32>, JsError> {
-        self.mover
-            .layer_mut(layer)
-            .map_err(err)?
-            .set_sculpts(guides, points)
-            .map_err(err)
+        let l = self.inner.mover.layer_mut(layer).map_err(err)?;
+        l.set_sculpts(guides, points).map_err(err)
     }
     /// Sculpts every style guide of `layer` as `points` (a moved result in
     /// the layer's layout) has its source sim guide; returns the rows changed.
     #[wasm_bindgen(js_name = sculptFrom)]
     pub fn sculpt_from(&mut self, layer: usize, points: &[f32]) -> Result<Vec<u32>, JsError> {
-        let offsets = self
-            .offsets
-            .get(layer)
-            .ok_or_else(|| JsError::new("no such layer"))?;
-        self.mover
-            .layer_mut(layer)
-            .map_err(err)?
-            .sculpt_from(offsets, points)
-            .map_err(err)
+        self.inner.sculpt_from(layer, points).map_err(err)
     }
     /// Moves all sim guides of `layer`; returns their points.
     pub fn apply(&mut self, layer: usize) -> Result<Vec<f32>, JsError> {
-        self.mover
-            .apply(
-                layer,
-                &self.offsets[layer],
-                &self.current[layer],
-                &mut self.out[layer],
-            )
-            .map_err(err)?;
-        Ok(self.out[layer].clone())
+        Ok(self.inner.apply(layer).map_err(err)?.to_vec())
     }
-    /// Back to the rest pose after a playback: the sim guides are the
-    /// groom's again (post-simulation: the style guides track them) and
-    /// every layer is moved.
+    /// Back to the rest pose after a playback (see `GroomMover::at_rest`).
     #[wasm_bindgen(js_name = atRest)]
     pub fn at_rest(&mut self, groom: &WasmGroom) -> Result<(), JsError> {
-        for (li, layer) in groom.inner.layers.iter().enumerate() {
-            let Some(cur) = self.current.get_mut(li) else {
-                continue;
-            };
-            cur.clear();
-            cur.extend_from_slice(layer.curves.points());
-            let post = self.mover.options.mode == tuft_core::style_mover::Mode::Post;
-            match self.mover.layers[li].as_mut() {
-                Some(lm) => {
-                    if post {
-                        lm.track(&self.current[li], &self.offsets[li], None)
-                            .map_err(err)?;
-                    }
-                    self.mover
-                        .apply(li, &self.offsets[li], &self.current[li], &mut self.out[li])
-                        .map_err(err)?;
-                }
-                None => self.out[li].clone_from(&self.current[li]),
-            }
-        }
-        Ok(())
+        self.inner.at_rest(groom.groom()).map_err(err)
     }
-
     /// Moves only the given sim guides of `layer` (the rest keep their last result).
     #[wasm_bindgen(js_name = applyRows)]
     pub fn apply_rows(&mut self, layer: usize, rows: &[u32]) -> Result<(), JsError> {
-        let n = self.offsets[layer].len() - 1;
-        if let Some(&r) = rows.iter().find(|&&r| r as usize >= n) {
-            return Err(JsError::new(&format!(
-                "sim guide {r} does not exist (layer {layer} has {n})"
-            )));
-        }
-        self.mover
-            .apply_rows(
-                layer,
-                &self.offsets[layer],
-                &self.current[layer],
-                &mut self.out[layer],
-                rows,
-            )
-            .map_err(err)?;
-        Ok(())
+        self.inner.apply_rows(layer, rows).map_err(err)
     }
     /// The last moved points of `layer`.
     pub fn moved(&self, layer: usize) -> Result<Vec<f32>, JsError> {
-        self.out
-            .get(layer)
-            .cloned()
-            .ok_or_else(|| JsError::new(&format!("layer index {layer} does not exist")))
+        Ok(self.inner.moved(layer).map_err(err)?.to_vec())
     }
     /// Sim-guide index of each style guide of `layer`.
     #[wasm_bindgen(js_name = styleSources)]
     pub fn style_sources(&self, layer: usize) -> Vec<u32> {
-        self.mover.style_set(layer)
+        self.inner.style_sources(layer)
     }
     /// Points per style guide of `layer` (0 without style guides).
     #[wasm_bindgen(js_name = pointsPerStyleGuide)]
     pub fn points_per_style_guide(&self, layer: usize) -> usize {
-        self.mover
-            .layers
-            .get(layer)
-            .and_then(|l| l.as_ref())
-            .map_or(0, |l| l.points_per_style_guide())
+        self.inner.points_per_style_guide(layer)
     }
     /// Current sculpted points of style guides `guides` of `layer`, concatenated.
     pub fn sculpts(&self, layer: usize, guides: &[u32]) -> Result<Vec<f32>, JsError> {
-        let l = self.mover.layer(layer).map_err(err)?;
-        let mut out = Vec::with_capacity(guides.len() * 3 * l.points_per_style_guide());
-        for &g in guides {
-            if g as usize >= l.style_count() {
-                return Err(JsError::new(&format!(
-                    "style guide {g} does not exist (layer {layer} has {})",
-                    l.style_count()
-                )));
-            }
-            out.extend(
-                l.sculpt(g as usize)
-                    .iter()
-                    .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
-            );
-        }
-        Ok(out)
+        self.inner.sculpts(layer, guides).map_err(err)
     }
-    /// Last moved points of sim guides `rows` of `layer`, concatenated in
-    /// row order (each with the layer's point count for that curve).
+    /// Last moved points of sim guides `rows` of `layer`, concatenated in row order.
     #[wasm_bindgen(js_name = movedRows)]
     pub fn moved_rows(&self, layer: usize, rows: &[u32]) -> Result<Vec<f32>, JsError> {
-        let (off, out) = match (self.offsets.get(layer), self.out.get(layer)) {
-            (Some(o), Some(p)) => (o, p),
-            _ => return Err(JsError::new(&format!("layer index {layer} does not exist"))),
-        };
-        let n = off.len() - 1;
-        let mut v = Vec::new();
-        for &r in rows {
-            let r = r as usize;
-            if r >= n {
-                return Err(JsError::new(&format!(
-                    "sim guide {r} does not exist (layer {layer} has {n})"
-                )));
-            }
-            v.extend_from_slice(&out[3 * off[r] as usize..3 * off[r + 1] as usize]);
-        }
-        Ok(v)
+        self.inner.moved_rows(layer, rows).map_err(err)
     }
     /// Resets every sculpt of `layer` to the rest shape.
     #[wasm_bindgen(js_name = resetSculpt)]
     pub fn reset_sculpt(&mut self, layer: usize) -> Result<(), JsError> {
-        self.mover.layer_mut(layer).map_err(err)?.reset_sculpt();
-        Ok(())
+        self.inner.reset_sculpt(layer).map_err(err)
     }
 }

@@ -1,7 +1,7 @@
 //! Picking bindings: a thin layer over `tuft_core::pick`.
+use crate::params::{WasmPickReply, WasmPickRequest, WasmView};
 use crate::{err, WasmGroom};
-use glam::Mat4;
-use tuft_core::pick::{PickRequest, PickScene, PickView};
+use tuft_core::pick::PickScene;
 use tuft_core::render_hairs::RenderHairs;
 use wasm_bindgen::prelude::*;
 
@@ -47,76 +47,9 @@ impl WasmGroom {
             dropped: 0,
         };
         Ok(WasmPickScene {
-            inner: PickScene::new(&self.inner, &hairs).map_err(err)?,
+            inner: PickScene::new(self.groom(), &hairs).map_err(err)?,
         })
     }
-}
-
-fn request(
-    x: f32,
-    y: f32,
-    radius: f32,
-    scalp_occludes: bool,
-    pickable: &[u8],
-    hairs_drawn: &[u32],
-    points_per_hair: u32,
-) -> Result<PickRequest, JsError> {
-    if pickable.len() % 3 != 0 {
-        return Err(JsError::new(&format!(
-            "pickable flags: {} values; expected 3 per layer (render hairs, sim guides, style guides)",
-            pickable.len()
-        )));
-    }
-    Ok(PickRequest {
-        x,
-        y,
-        radius,
-        scalp_occludes,
-        pickable: pickable
-            .chunks_exact(3)
-            .map(|f| [f[0] != 0, f[1] != 0, f[2] != 0])
-            .collect(),
-        hairs_drawn: hairs_drawn.to_vec(),
-        points_per_hair,
-    })
-}
-
-fn view(view_proj: &[f32], width: f32, height: f32) -> Result<PickView, JsError> {
-    if view_proj.len() != 16 {
-        return Err(JsError::new(&format!(
-            "view-projection matrix: {} values; expected 16 (column-major)",
-            view_proj.len()
-        )));
-    }
-    Ok(PickView {
-        view_proj: Mat4::from_cols_slice(view_proj),
-        width,
-        height,
-    })
-}
-
-/// `[kind, layer, index, distance, depth]` (or empty for no hit), then
-/// `[segments, hairChunks, candidates, rays, searchedRadius]`.
-fn reply(r: (Option<tuft_core::pick::PickHit>, tuft_core::pick::PickStats)) -> Vec<f64> {
-    let (hit, s) = r;
-    let mut out = match hit {
-        Some(h) => vec![
-            h.kind as u8 as f64,
-            h.layer as f64,
-            h.index as f64,
-            h.distance as f64,
-            h.depth as f64,
-        ],
-        None => vec![-1.0, 0.0, 0.0, 0.0, 0.0],
-    };
-    out.extend([
-        s.segments as f64,
-        s.hair_chunks as f64,
-        s.candidates as f64,
-        s.rays as f64,
-        s.searched_radius as u8 as f64,
-    ]);
-    out
 }
 
 #[wasm_bindgen]
@@ -151,98 +84,29 @@ impl WasmPickScene {
     pub fn prepare(&mut self, points_per_hair: u32) -> Result<(), JsError> {
         self.inner.prepare(points_per_hair).map_err(err)
     }
-    /// The curve under the cursor (see `reply` for the layout).
-    #[allow(clippy::too_many_arguments)]
+    /// The curve under the cursor, seen through `view`.
     pub fn pick(
         &mut self,
-        view_proj: &[f32],
-        width: f32,
-        height: f32,
-        x: f32,
-        y: f32,
-        radius: f32,
-        scalp_occludes: bool,
-        pickable: &[u8],
-        hairs_drawn: &[u32],
-        points_per_hair: u32,
-    ) -> Result<Vec<f64>, JsError> {
-        self.run(
-            false,
-            view_proj,
-            width,
-            height,
-            x,
-            y,
-            radius,
-            scalp_occludes,
-            pickable,
-            hairs_drawn,
-            points_per_hair,
-        )
+        view: &WasmView,
+        request: &WasmPickRequest,
+    ) -> Result<WasmPickReply, JsError> {
+        let r = self
+            .inner
+            .pick(&view.pick(), &request.request())
+            .map_err(err)?;
+        Ok(WasmPickReply::new(r))
     }
     /// The same pick by a scan of every drawn segment (the reference).
-    #[allow(clippy::too_many_arguments)]
     #[wasm_bindgen(js_name = pickScan)]
     pub fn pick_scan(
         &mut self,
-        view_proj: &[f32],
-        width: f32,
-        height: f32,
-        x: f32,
-        y: f32,
-        radius: f32,
-        scalp_occludes: bool,
-        pickable: &[u8],
-        hairs_drawn: &[u32],
-        points_per_hair: u32,
-    ) -> Result<Vec<f64>, JsError> {
-        self.run(
-            true,
-            view_proj,
-            width,
-            height,
-            x,
-            y,
-            radius,
-            scalp_occludes,
-            pickable,
-            hairs_drawn,
-            points_per_hair,
-        )
-    }
-}
-
-impl WasmPickScene {
-    #[allow(clippy::too_many_arguments)]
-    fn run(
-        &mut self,
-        scan: bool,
-        view_proj: &[f32],
-        width: f32,
-        height: f32,
-        x: f32,
-        y: f32,
-        radius: f32,
-        scalp_occludes: bool,
-        pickable: &[u8],
-        hairs_drawn: &[u32],
-        points_per_hair: u32,
-    ) -> Result<Vec<f64>, JsError> {
-        let v = view(view_proj, width, height)?;
-        let r = request(
-            x,
-            y,
-            radius,
-            scalp_occludes,
-            pickable,
-            hairs_drawn,
-            points_per_hair,
-        )?;
-        let out = if scan {
-            self.inner.pick_scan(&v, &r)
-        } else {
-            self.inner.pick(&v, &r)
-        };
-        Ok(reply(out.map_err(err)?))
+        view: &WasmView,
+        request: &WasmPickRequest,
+    ) -> Result<WasmPickReply, JsError> {
+        let r = self
+            .inner
+            .pick_scan(&view.pick(), &request.request())
+            .map_err(err)?;
+        Ok(WasmPickReply::new(r))
     }
 }

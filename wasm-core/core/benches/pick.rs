@@ -14,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let groom = generate(&DemoParams::default(), &mut NoProgress).expect("demo");
     let hairs =
         tuft_core::render_hairs::build(&groom, 2_000_000, 1, &mut NoProgress).expect("hairs");
-    let style = tuft_core::kmeans::select_style_guides(&groom, 5.0, 1).expect("style guides");
+    let style = tuft_core::style_guides::select_style_guides(&groom, 5.0, 1).expect("style guides");
     let t0 = Instant::now();
     let mut scene = PickScene::new(&groom, &hairs).expect("scene");
     eprintln!("pick scene for {} render hairs built in {:.0} ms; (clusters, hairs, guide entries) = {:?}, scalp triangles {}", hairs.len(), t0.elapsed().as_secs_f64() * 1e3, scene.cluster_stats(), groom.scalp.triangles().len());

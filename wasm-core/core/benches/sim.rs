@@ -49,7 +49,7 @@ fn bench(c: &mut Criterion) {
 fn post_frame(c: &mut Criterion, groom: &tuft_core::Groom) {
     use tuft_core::sim::{post_sim_frame, SimTimeline};
     use tuft_core::style_mover::{Mode, MoverOptions, StyleMover};
-    let style = tuft_core::kmeans::select_style_guides(groom, 5.0, 1).expect("style guides");
+    let style = tuft_core::style_guides::select_style_guides(groom, 5.0, 1).expect("style guides");
     let sim = GroomSim::new(groom, SimParams::default()).expect("sim");
     let mut t = SimTimeline::new(sim, MotionKind::HeadTurn, 24.0, 48).expect("timeline");
     t.seek(20).expect("seek");

@@ -8,8 +8,8 @@ use glam::DVec2;
 use glam::{DMat3, DVec3};
 use tuft_core::brush::{Brush, BrushKind, ScreenView};
 use tuft_core::demo::{generate, DemoParams};
-use tuft_core::kmeans::select_style_guides;
 use tuft_core::progress::NoProgress;
+use tuft_core::style_guides::select_style_guides;
 use tuft_core::style_mover::{MoverOptions, StyleMover};
 
 fn rotated(points: &[DVec3], a: f64) -> Vec<f32> {

@@ -277,7 +277,7 @@ pub fn apply(
             got: curves.points.len(),
         });
     }
-    if !(view.width > 0.0 && view.height > 0.0) || !view.view_proj.is_finite() {
+    if !(view.width > 0.0 && view.height > 0.0 && view.view_proj.is_finite()) {
         return Err(GroomError::InvalidParameter {
             name: "brush view",
             value: view.width.min(view.height),
@@ -620,7 +620,7 @@ fn rotate(p: &mut [DVec3], w: &[f64], view: &ScreenView, inverse: &DMat4, brush:
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 /// What a brush step on a layer's style guides changed.
 #[derive(Debug, Default, PartialEq)]

@@ -53,11 +53,7 @@ impl CurveSet {
     /// `count` curves of `points_per_curve` points each.
     pub fn uniform(points_per_curve: u32, points: Vec<f32>) -> Result<Self, CurveError> {
         let total = (points.len() / 3) as u32;
-        let n = if points_per_curve == 0 {
-            0
-        } else {
-            total / points_per_curve
-        };
+        let n = total.checked_div(points_per_curve).unwrap_or(0);
         let offsets = (0..=n).map(|c| c * points_per_curve).collect();
         Self::new(offsets, points)
     }

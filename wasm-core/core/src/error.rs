@@ -150,6 +150,15 @@ pub enum GroomError {
         layer: String,
         why: String,
     },
+    /// A curve index (a sim guide, a style guide) that the layer does not have.
+    NoSuchCurve {
+        what: &'static str,
+        index: usize,
+        layer: usize,
+        count: usize,
+    },
+    /// A mover was asked for before any style guide was chosen.
+    NoStyleGuides,
 }
 
 impl fmt::Display for GroomError {
@@ -183,6 +192,19 @@ impl fmt::Display for GroomError {
             }
             Self::LayerName { name, why } => write!(f, "layer name {name:?}: {why}"),
             Self::Split { layer, why } => write!(f, "cannot split layer '{layer}': {why}"),
+            Self::NoSuchCurve {
+                what,
+                index,
+                layer,
+                count,
+            } => write!(
+                f,
+                "{what} {index} does not exist (layer {layer} has {count})"
+            ),
+            Self::NoStyleGuides => write!(
+                f,
+                "no style guides: choose them first (selectStyleGuides, or a file's own)"
+            ),
         }
     }
 }

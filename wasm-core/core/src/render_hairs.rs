@@ -19,8 +19,9 @@
 use crate::curves::CurveSet;
 use crate::error::GroomError;
 use crate::groom::Groom;
-use crate::kernel_interpolation::{quantize_weights, rotate_capped, GuideIndex, K};
+use crate::kernel_interpolation::{quantize_weights, GuideIndex, K};
 use crate::progress::{Progress, SubProgress};
+use crate::rotation::rotate_capped;
 use crate::scatter::scatter_in_triangle_order;
 use glam::DVec3;
 

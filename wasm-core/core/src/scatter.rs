@@ -66,6 +66,7 @@ pub fn layer_weights(groom: &Groom) -> Vec<f64> {
 
 /// Scatters about `count` render-hair roots over the groom's sim layers.
 /// Returns the roots of each layer, sorted by their stable random key.
+#[cfg(test)]
 pub fn scatter(
     groom: &Groom,
     count: u64,

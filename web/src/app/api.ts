@@ -30,6 +30,8 @@ export interface AppOptions {
   scalpUrl?: string;
   /** Initial visibility per kind (the rest keep their defaults). */
   visible?: Partial<Record<DrawableKind, boolean>>;
+  /** Where the sample grooms are (File → Open sample), relative to the page; absent: none are offered. */
+  samplesUrl?: string;
   /** Which panels show (all by default); a viewport-only embed turns them off. */
   panels?: Partial<Record<PanelName, boolean>>;
 }
@@ -70,6 +72,7 @@ export function readOptions(q: URLSearchParams): AppOptions {
     restore: q.get('restore') !== '0',
     autosave: true,
     confirmLeave: true,
+    samplesUrl: 'samples/',
   };
 }
 
@@ -158,7 +161,6 @@ export interface TuftApi {
   setView(view: { azimuth: number; elevation: number }): Promise<void>;
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
-  /** Draw calls and line segments of the last frame (three.js renderer.info). */
   /**
    * The last frame: draw calls and primitives, the frame count, GPU resources alive; `gpuFrameMs`, the GPU
    * time of the last measured frame (fence), and `interactiveScale`, the frame budget's scale of the level

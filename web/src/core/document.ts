@@ -1,7 +1,7 @@
 /** A groom file as the core reads and writes it (`GroomDocument`). */
 import { readDocument, WasmDocument } from './pkg/tuft_wasm.js';
 import { type DocumentInfo, type ExportFormat, type MoverMethod, type ProgressFn, type UsdEncoding } from './types.js';
-import { requireReady } from './wasm.js';
+import { layerInfos, requireReady } from './wasm.js';
 
 /**
  * A groom file's content as read by the core: an optional scalp and curve
@@ -31,7 +31,11 @@ export class GroomDocument {
   }
 
   info(): DocumentInfo {
-    return JSON.parse(this.wasm.infoJson()) as DocumentInfo;
+    const w = this.wasm;
+    const v = w.scalpVertices;
+    const scalp = v === undefined ? null : { vertices: v, faces: w.scalpFaces ?? 0 };
+    const layers = layerInfos(w.layers()).map(({ name, scope, role, curves, points }) => ({ name, scope, role, curves, points }));
+    return { format: w.format, scalp, layers, warnings: w.warnings() };
   }
 
   /** A layer's curves: points (xyz) and offsets; style layers also carry their source sim guides. */
@@ -105,7 +109,7 @@ export class GroomDocument {
   ): { hairs: number; layers: number; warnings: string[] } {
     const r = this.wasm.writeRenderHairs(count, seed, format, onChunk, onProgress);
     try {
-      return { hairs: r.hairs, layers: r.layers, warnings: JSON.parse(r.warningsJson) as string[] };
+      return { hairs: r.hairs, layers: r.layers, warnings: r.warnings };
     } finally {
       r.free();
     }

@@ -1,23 +1,32 @@
 /** A groom held by the wasm core (`Groom`), mesh checks and k-means. */
-import { demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmGroom } from './pkg/tuft_wasm.js';
+import { demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmBrush, WasmGroom, type WasmSculptStep } from './pkg/tuft_wasm.js';
 import { GroomDocument } from './document.js';
 import { StyleMover } from './mover.js';
 import { PickScene } from './pick.js';
-import { GroomSimulation, Playback, motionFrames, simParamsArray } from './playback.js';
+import { GroomSimulation, Playback, motionFrames, wasmSimParams } from './playback.js';
 import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type ProgressFn, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
-import { requireReady } from './wasm.js';
+import { layerInfos, requireReady, wasmView } from './wasm.js';
 
 /** Validates a polygon mesh given as flat arrays; throws an Error naming what is wrong. */
 export function meshSummary(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): MeshSummary {
   requireReady();
-  return JSON.parse(wasmMeshSummary(faceOffsets, faceVertices, positions)) as MeshSummary;
+  const m = wasmMeshSummary(faceOffsets, faceVertices, positions);
+  try {
+    return { vertices: m.vertices, faces: m.faces, triangles: m.triangles, quads: m.quads, ngons: m.ngons };
+  } finally {
+    m.free();
+  }
 }
 
 /** k-means (greedy k-means++, Lloyd with scikit-learn's stopping rule) on `n × dim` points, row-major. */
 export function kmeans(points: Float64Array, dim: number, k: number, seed = 0): KMeansResult {
   requireReady();
   const r = wasmKmeans(points, dim, k, seed);
-  return { inertia: r[0], iterations: r[1], labels: Uint32Array.from(r.subarray(2)) };
+  try {
+    return { inertia: r.inertia, iterations: r.iterations, labels: r.labels() };
+  } finally {
+    r.free();
+  }
 }
 
 /** A split layer: the new groom, and where the split layer's curves went (`kept` stay in `layer`, `moved` are layer `layer + 1`; both in order). */
@@ -36,19 +45,19 @@ export class Groom {
 
   private constructor(inner: WasmGroom) {
     this.#inner = inner;
-    this.layers = JSON.parse(inner.layersJson()) as LayerInfo[];
+    this.layers = layerInfos(inner.layers());
   }
 
   /** Renames a layer: not empty, not another layer's (a named error otherwise; nothing changes). */
   renameLayer(layer: number, name: string): void {
     this.#g.renameLayer(layer, name);
-    this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
+    this.layers = layerInfos(this.#g.layers());
   }
 
   /** Puts a layer under a scope (imported grooms land every layer in `head`). */
   setLayerScope(layer: number, scope: Scope): void {
     this.#g.setLayerScope(layer, scope);
-    this.layers = JSON.parse(this.#g.layersJson()) as LayerInfo[];
+    this.layers = layerInfos(this.#g.layers());
   }
 
   /**
@@ -89,7 +98,7 @@ export class Groom {
     requireReady();
     const loaded = doc.wasm.toGroom();
     try {
-      const warnings = JSON.parse(loaded.warningsJson) as string[];
+      const warnings = loaded.warnings;
       return { groom: new Groom(loaded.takeGroom()), warnings };
     } finally {
       loaded.free();
@@ -190,23 +199,28 @@ export class Groom {
    * and moves the affected sim guides (read them with `mover.movedRows`).
    */
   brush(mover: StyleMover, layer: number, guides: Uint32Array, brush: BrushStep, view: BrushView): { style: Uint32Array; rows: Uint32Array } {
-    const p = Float64Array.of(
-      view.width,
-      view.height,
-      brush.center[0],
-      brush.center[1],
-      brush.delta?.[0] ?? 0,
-      brush.delta?.[1] ?? 0,
-      brush.radius,
-      brush.strength,
-      brush.falloff ?? 0.5,
-      brush.bend ?? 0,
-      brush.ignoreRadius ? 1 : 0,
-      brush.symmetry ? 1 : 0,
-      brush.lieFlat ? 1 : 0,
-      brush.stroke ?? 0,
-    );
-    const r = this.#g.brushStep(mover.wasm, layer, guides, brush.kind, Float64Array.from(view.viewProj), p);
+    const v = wasmView(view);
+    let b: WasmBrush | undefined;
+    let r: WasmSculptStep;
+    try {
+      b = new WasmBrush(brush.kind);
+      b.centerX = brush.center[0];
+      b.centerY = brush.center[1];
+      b.deltaX = brush.delta?.[0] ?? 0;
+      b.deltaY = brush.delta?.[1] ?? 0;
+      b.radius = brush.radius;
+      b.strength = brush.strength;
+      b.falloff = brush.falloff ?? 0.5;
+      b.bend = brush.bend ?? 0;
+      b.ignoreRadius = !!brush.ignoreRadius;
+      b.symmetry = !!brush.symmetry;
+      b.lieFlat = !!brush.lieFlat;
+      b.stroke = brush.stroke ?? 0;
+      r = this.#g.brushStep(mover.wasm, layer, guides, v, b);
+    } finally {
+      v.free();
+      b?.free();
+    }
     try {
       return { style: r.style, rows: r.rows };
     } finally {
@@ -236,7 +250,7 @@ export class Groom {
 
   /** The strand simulation of every sim layer, at rest (see {@link SimParams}; defaults without). */
   simulation(params?: SimParams): GroomSimulation {
-    return new GroomSimulation(this.#g.simulation(params ? simParamsArray(params) : new Float32Array(0)));
+    return new GroomSimulation(this.#g.simulation(wasmSimParams(params)));
   }
 
   /**
@@ -247,7 +261,7 @@ export class Groom {
     const fps = options.fps ?? 24;
     // Default: the motion and half a second for the hair to settle.
     const frames = options.frames ?? motionFrames(options.motion, fps);
-    return new Playback(this, this.#g.playback(options.motion, fps, frames, options.params ? simParamsArray(options.params) : new Float32Array(0)));
+    return new Playback(this, this.#g.playback(options.motion, fps, frames, wasmSimParams(options.params)));
   }
 
   /** A playback of the file's time samples (a simulation cache from another tool); throws when it has none. */

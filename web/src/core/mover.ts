@@ -1,6 +1,6 @@
 /** The hair style mover (`StyleMover`) and the brushes' parameters. */
 import { WasmStyleMover } from './pkg/tuft_wasm.js';
-import { Groom } from './groom.js';
+import type { GroomHandle } from './wasm.js';
 
 /** Carries sculpts of style guides to the sim guides. Call `dispose()` when done. */
 export class StyleMover {
@@ -49,7 +49,7 @@ export class StyleMover {
     return this.#m.apply(layer);
   }
   /** Back to the rest pose after a playback (every layer moved again). */
-  atRest(groom: Groom): void {
+  atRest(groom: GroomHandle): void {
     this.#m.atRest(groom.wasm);
   }
   /** Moves only `rows` of `layer` (for a brush step); read the result with `moved`. */

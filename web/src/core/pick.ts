@@ -1,5 +1,6 @@
 /** The curve under the cursor, picked by the core (`PickScene`). */
-import { WasmPickScene } from './pkg/tuft_wasm.js';
+import { WasmPickRequest, WasmPickScene, type WasmPickReply } from './pkg/tuft_wasm.js';
+import { wasmView } from './wasm.js';
 import { CURVE_KINDS, type PickRequest, type PickResult, type PickStats, type PickView } from './types.js';
 
 /** The groom as drawn, for CPU picking (BVHs refitted after edits; see the core's `pick` module). */
@@ -43,13 +44,24 @@ export class PickScene {
   }
 
   #run(scan: boolean, view: PickView, req: PickRequest): { hit: PickResult | null; stats: PickStats } {
-    const flags = new Uint8Array(req.pickable.length * 3);
-    req.pickable.forEach((p, l) => CURVE_KINDS.forEach((k, i) => (flags[3 * l + i] = p[k] ? 1 : 0)));
-    const args = [Float32Array.from(view.viewProj), view.width, view.height, req.x, req.y, req.radius ?? 8, req.scalpOccludes ?? true, flags, Uint32Array.from(req.hairsDrawn), req.pointsPerHair ?? 16] as const;
-    const r = scan ? this.#s.pickScan(...args) : this.#s.pick(...args);
-    const stats: PickStats = { segments: r[5], hairChunks: r[6], candidates: r[7], rays: r[8], searchedRadius: r[9] === 1 };
-    const hit = r[0] < 0 ? null : { kind: CURVE_KINDS[r[0]], layer: r[1], index: r[2], distance: r[3], depth: r[4] };
-    return { hit, stats };
+    const v = wasmView(view);
+    const q = new WasmPickRequest(req.x, req.y);
+    let r: WasmPickReply | undefined;
+    try {
+      q.radius = req.radius ?? 8;
+      q.scalpOccludes = req.scalpOccludes ?? true;
+      q.pointsPerHair = req.pointsPerHair ?? 16;
+      req.pickable.forEach((p, l) => q.setPickable(l, !!p.renderHairs, !!p.simGuides, !!p.styleGuides));
+      q.setHairsDrawn(Uint32Array.from(req.hairsDrawn));
+      r = scan ? this.#s.pickScan(v, q) : this.#s.pick(v, q);
+      const stats: PickStats = { segments: r.segments, hairChunks: r.hairChunks, candidates: r.candidates, rays: r.rays, searchedRadius: r.searchedRadius };
+      const hit = r.hit ? { kind: CURVE_KINDS[r.kind], layer: r.layer, index: r.index, distance: r.distance, depth: r.depth } : null;
+      return { hit, stats };
+    } finally {
+      v.free();
+      q.free();
+      r?.free();
+    }
   }
 
   /**

@@ -1,9 +1,8 @@
 /** Simulation and playback: the demo motions, the strand simulation of a groom, a playback a timeline seeks. */
-import { motionDuration as wasmMotionDuration, WasmGroomSim, WasmPlayback } from './pkg/tuft_wasm.js';
-import { Groom } from './groom.js';
+import { motionDuration as wasmMotionDuration, WasmGroomSim, WasmPlayback, WasmSimParams } from './pkg/tuft_wasm.js';
 import { StyleMover } from './mover.js';
 import { type MotionName, type SimParams } from './types.js';
-import { requireReady } from './wasm.js';
+import { requireReady, type GroomHandle } from './wasm.js';
 
 /** Frames a playback of a demo motion has by default: its keys and half a second of settling. */
 export function motionFrames(motion: MotionName, fps = 24): number {
@@ -16,9 +15,17 @@ export function motionDuration(motion: MotionName): number {
   return wasmMotionDuration(motion);
 }
 
-/** @internal */
-export function simParamsArray(p: SimParams): Float32Array {
-  return Float32Array.from([...p.gravity, p.damping, p.bend, p.shape, p.ftlDamping, p.margin]);
+/** @internal The core's solver parameters for `p` (undefined: the core's defaults); passing it to the core hands it over. */
+export function wasmSimParams(p?: SimParams): WasmSimParams | undefined {
+  if (!p) return undefined;
+  const w = new WasmSimParams();
+  w.setGravity(p.gravity[0], p.gravity[1], p.gravity[2]);
+  w.damping = p.damping;
+  w.bend = p.bend;
+  w.shape = p.shape;
+  w.ftlDamping = p.ftlDamping;
+  w.margin = p.margin;
+  return w;
 }
 
 /** The sim guides of a groom under a scalp motion. Call `dispose()` when done. */
@@ -54,7 +61,12 @@ export class GroomSimulation {
   }
 
   setParams(i: number, p: SimParams): void {
-    this.#s.setParams(i, simParamsArray(p));
+    const w = wasmSimParams(p)!;
+    try {
+      this.#s.setParams(i, w);
+    } finally {
+      w.free();
+    }
   }
 
   /** Largest relative segment-length error over every layer. */
@@ -74,12 +86,11 @@ export class GroomSimulation {
  */
 export class Playback {
   #inner: WasmPlayback | null;
+  readonly #groom: GroomHandle;
 
   /** @internal Made by {@link Groom.playback} and {@link Groom.cachePlayback}. */
-  constructor(
-    readonly groom: Groom,
-    inner: WasmPlayback,
-  ) {
+  constructor(groom: GroomHandle, inner: WasmPlayback) {
+    this.#groom = groom;
     this.#inner = inner;
   }
 
@@ -108,19 +119,19 @@ export class Playback {
   }
   /** Sim guides of groom layer `layer` at this frame (xyz, the layer's layout). */
   points(layer: number): Float32Array {
-    return this.#p.points(this.groom.wasm, layer);
+    return this.#p.points(this.#groom.wasm, layer);
   }
   /** The scalp's positions at this frame. */
   scalp(): Float32Array {
-    return this.#p.scalp(this.groom.wasm);
+    return this.#p.scalp(this.#groom.wasm);
   }
   /** The scalp's vertex normals at this frame. */
   scalpNormals(): Float32Array {
-    return this.#p.scalpNormals(this.groom.wasm);
+    return this.#p.scalpNormals(this.#groom.wasm);
   }
   /** Root normals (xyz per curve) of groom layer `layer` at this frame. */
   rootNormals(layer: number): Float32Array {
-    return this.#p.rootNormals(this.groom.wasm, layer);
+    return this.#p.rootNormals(this.#groom.wasm, layer);
   }
   /** Pre-simulation: the mover's output becomes the rest the solver runs from (back to frame 0). */
   setRest(mover: StyleMover): void {
@@ -128,7 +139,12 @@ export class Playback {
   }
   /** Solver parameters of simulated layer `i`; back to frame 0. */
   setParams(i: number, p: SimParams): void {
-    this.#p.setParams(i, simParamsArray(p));
+    const w = wasmSimParams(p)!;
+    try {
+      this.#p.setParams(i, w);
+    } finally {
+      w.free();
+    }
   }
   /**
    * Post-simulation: the style guides track this frame's sim guides and the
@@ -136,7 +152,7 @@ export class Playback {
    * Returns the sim guides the sculpt moved (0 for a pre-simulation mover).
    */
   applyTo(mover: StyleMover): number {
-    return this.#p.applyTo(this.groom.wasm, mover.wasm);
+    return this.#p.applyTo(this.#groom.wasm, mover.wasm);
   }
   dispose(): void {
     this.#inner?.free();

@@ -1,5 +1,16 @@
 /** Loading the wasm module (once) and the check every entry point makes. */
-import init, { initSync } from './pkg/tuft_wasm.js';
+import init, { initSync, WasmView, type WasmGroom, type WasmLayerInfo } from './pkg/tuft_wasm.js';
+import type { LayerInfo, Role, Scope } from './types.js';
+
+/**
+ * What holds a groom in the core: a {@link Groom}. (The mover and playback
+ * modules take this rather than `Groom`, so they need not import `groom.ts`,
+ * which imports them.)
+ */
+export interface GroomHandle {
+  /** @internal The wasm handle. */
+  readonly wasm: WasmGroom;
+}
 
 let ready = false;
 
@@ -18,4 +29,29 @@ export async function initTuft(wasm?: BufferSource | WebAssembly.Module): Promis
 /** @internal Throws until `initTuft` has run. */
 export function requireReady(): void {
   if (!ready) throw new Error('tuft: the wasm core is not loaded; await initTuft() first');
+}
+
+/** @internal The core's camera for a view (free it after the call). */
+export function wasmView(view: { viewProj: ArrayLike<number>; width: number; height: number }): WasmView {
+  return new WasmView(Float64Array.from(view.viewProj), view.width, view.height);
+}
+
+/** @internal Layers as the core lists them, as plain data (the core's objects are freed). */
+export function layerInfos(layers: WasmLayerInfo[]): LayerInfo[] {
+  return layers.map((l) => {
+    try {
+      const c = l.color;
+      return {
+        name: l.name,
+        scope: l.scope as Scope,
+        role: l.role as Role,
+        curves: l.curves,
+        points: l.points,
+        color: [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0],
+        renderDensity: l.renderDensity,
+      };
+    } finally {
+      l.free();
+    }
+  });
 }

@@ -8,7 +8,7 @@
  * and the readback is asynchronous so the UI thread does not wait on the GPU.
  */
 import * as THREE from 'three';
-import type { GroomDrawables } from './Viewport.js';
+import type { GroomDrawables } from './drawables.js';
 import { createRenderHairMaterial, pickFragmentShader } from './RenderHairMaterial.js';
 
 import { CURVE_KINDS, type CurveKind } from '../core/tuft.js';

@@ -5,7 +5,9 @@
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import type { BrushView } from '../core/tuft.js';
 import type { GroomPayload } from '../worker/protocol.js';
+import type { GroomDrawables } from './drawables.js';
 import { GroomTextures } from './GroomTextures.js';
 import { RenderHairs } from './RenderHairs.js';
 import { Scalp } from './Scalp.js';
@@ -13,13 +15,8 @@ import { SimGuides, StyleGuides } from './Guides.js';
 import { GpuPicker } from './GpuPicker.js';
 import { FrameBudget, GpuFrameTimer } from './FrameBudget.js';
 
-export interface GroomDrawables {
-  textures: GroomTextures;
-  scalp: Scalp;
-  renderHairs: RenderHairs;
-  simGuides: SimGuides;
-  styleGuides: StyleGuides;
-}
+export type { GroomDrawables } from './drawables.js';
+
 
 export class Viewport {
   readonly renderer: THREE.WebGLRenderer;
@@ -103,6 +100,25 @@ export class Viewport {
   /** The viewport's size in CSS pixels. */
   cssSize(): THREE.Vector2 {
     return new THREE.Vector2(Math.max(1, this.container.clientWidth), Math.max(1, this.container.clientHeight));
+  }
+
+  /** Scratch for the camera's projection × view (each pick and brush step), allocated once. */
+  readonly #viewProj = new THREE.Matrix4();
+
+  /** The camera as the core's brushes and picks take it: projection × view (column-major) and the CSS size. */
+  view(): BrushView & { viewProj: number[] } {
+    const cam = this.camera;
+    cam.updateMatrixWorld();
+    const m = this.#viewProj.multiplyMatrices(cam.projectionMatrix, cam.matrixWorldInverse);
+    const s = this.cssSize();
+    return { viewProj: m.elements.slice(), width: s.x, height: s.y };
+  }
+
+  /** Where a world point is on screen, in CSS pixels from the viewport's top left. */
+  toScreen(x: number, y: number, z: number): { x: number; y: number } {
+    const p = new THREE.Vector3(x, y, z).project(this.camera);
+    const s = this.cssSize();
+    return { x: ((p.x + 1) / 2) * s.x, y: ((1 - p.y) / 2) * s.y };
   }
 
   /** Points the camera at a bounding sphere, keeping the view direction. */

@@ -1,15 +1,27 @@
-/** UI-side handle on the core worker: requests with ids, progress, and replies. */
-import type { CheckedGroom, EditOp, EditReply, ExportRequest, FileBytes, FrameReply, GroomPayload, OpenRequest, PickCurveRequest, PickReply, PlaybackOp, WorkerRequest, WorkerResponse } from './protocol.js';
+/**
+ * UI-side handle on the core worker: requests with ids, progress, and
+ * replies. Each method sends one request type of `Protocol` and resolves
+ * with that type's reply (the worker's handler table is typed by the same map).
+ */
+import type { DemoBody, EditOp, ExportFormat, FileBytes, OpenBody, PickBody, PlaybackOp, Protocol, ReplyOf, RequestType, WorkerRequest, WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
-type Reply = GroomPayload | CheckedGroom | FileBytes | EditReply | FrameReply | PickReply;
-type Omit2<T> = T extends unknown ? Omit<T, 'type' | 'id'> : never;
+const quiet: Progress = () => {};
+
+/** The typed arrays' buffers of a groom file and its scalp, transferred (not copied) to the worker. */
+function openTransfer(o: OpenBody): Transferable[] {
+  const transfer: Transferable[] = [o.groom.bytes.buffer as ArrayBuffer];
+  const s = o.scalp;
+  if (s && 'bytes' in s) transfer.push(s.bytes.buffer as ArrayBuffer);
+  if (s && 'mesh' in s) transfer.push(s.mesh.faceOffsets.buffer as ArrayBuffer, s.mesh.faceVertices.buffer as ArrayBuffer, s.mesh.positions.buffer as ArrayBuffer);
+  return transfer;
+}
 
 export class CoreClient {
   #worker: Worker;
   #next = 1;
-  #pending = new Map<number, { resolve: (r: Reply) => void; reject: (e: Error) => void; progress: Progress }>();
+  #pending = new Map<number, { resolve: (r: ReplyOf<RequestType>) => void; reject: (e: Error) => void; progress: Progress }>();
 
   constructor() {
     this.#worker = new Worker(new URL('./core.worker.ts', import.meta.url), { type: 'module' });
@@ -17,15 +29,10 @@ export class CoreClient {
       const m = ev.data;
       const p = this.#pending.get(m.id);
       if (!p) return;
-      if (m.type === 'progress') p.progress(m.stage, m.fraction);
-      else {
-        this.#pending.delete(m.id);
-        if (m.type === 'groom') p.resolve(m.groom);
-        else if (m.type === 'checked') p.resolve(m.checked);
-        else if (m.type === 'file') p.resolve(m.file);
-        else if (m.type === 'edit' || m.type === 'frame' || m.type === 'pick') p.resolve(m.reply);
-        else p.reject(new Error(m.message));
-      }
+      if (m.type === 'progress') return p.progress(m.stage, m.fraction);
+      this.#pending.delete(m.id);
+      if (m.type === 'reply') p.resolve(m.reply);
+      else p.reject(new Error(m.message));
     };
     this.#worker.onerror = (ev) => {
       for (const p of this.#pending.values()) p.reject(new Error(`core worker failed: ${ev.message}`));
@@ -33,68 +40,61 @@ export class CoreClient {
     };
   }
 
-  #request<T extends Reply>(msg: Omit2<WorkerRequest> & { type: WorkerRequest['type'] }, progress: Progress, transfer: Transferable[] = []): Promise<T> {
+  /** Sends a request of type `type`; resolves with that type's reply. */
+  #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
     const id = this.#next++;
-    return new Promise<T>((resolve, reject) => {
-      this.#pending.set(id, { resolve: resolve as (r: Reply) => void, reject, progress });
-      this.#worker.postMessage({ ...msg, id } as WorkerRequest, transfer);
+    return new Promise<ReplyOf<K>>((resolve, reject) => {
+      this.#pending.set(id, { resolve: resolve as (r: ReplyOf<RequestType>) => void, reject, progress });
+      this.#worker.postMessage({ ...body, type, id } as WorkerRequest<K>, transfer);
     });
   }
 
-  demo(opts: Omit<Extract<WorkerRequest, { type: 'demo' }>, 'type' | 'id'>, progress: Progress): Promise<GroomPayload> {
-    return this.#request<GroomPayload>({ type: 'demo', ...opts }, progress);
+  demo(opts: DemoBody, progress: Progress): Promise<ReplyOf<'demo'>> {
+    return this.#request('demo', opts, progress);
   }
 
   /** Opens a groom file (and optionally a scalp); the bytes are transferred. */
-  open(opts: Omit<OpenRequest, 'type' | 'id'>, progress: Progress): Promise<GroomPayload> {
-    const transfer: Transferable[] = [opts.groom.bytes.buffer as ArrayBuffer];
-    const s = opts.scalp;
-    if (s && 'bytes' in s) transfer.push(s.bytes.buffer as ArrayBuffer);
-    if (s && 'mesh' in s) transfer.push(s.mesh.faceOffsets.buffer as ArrayBuffer, s.mesh.faceVertices.buffer as ArrayBuffer, s.mesh.positions.buffer as ArrayBuffer);
-    return this.#request<GroomPayload>({ type: 'open', ...opts }, progress, transfer);
+  open(opts: OpenBody, progress: Progress): Promise<ReplyOf<'open'>> {
+    return this.#request('open', opts, progress, openTransfer(opts));
   }
 
   /** Reads and checks a groom file (as `open`) without showing it: `commit` shows it, `discard` drops it. */
-  check(opts: Omit<OpenRequest, 'type' | 'id' | 'hold'>, progress: Progress): Promise<CheckedGroom> {
-    const transfer: Transferable[] = [opts.groom.bytes.buffer as ArrayBuffer];
-    const s = opts.scalp;
-    if (s && 'bytes' in s) transfer.push(s.bytes.buffer as ArrayBuffer);
-    if (s && 'mesh' in s) transfer.push(s.mesh.faceOffsets.buffer as ArrayBuffer, s.mesh.faceVertices.buffer as ArrayBuffer, s.mesh.positions.buffer as ArrayBuffer);
-    return this.#request<CheckedGroom>({ type: 'open', ...opts, hold: true }, progress, transfer);
+  check(opts: OpenBody, progress: Progress): Promise<ReplyOf<'check'>> {
+    return this.#request('check', opts, progress, openTransfer(opts));
   }
 
   /** Shows the groom `check` read. */
-  commit(progress: Progress): Promise<GroomPayload> {
-    return this.#request<GroomPayload>({ type: 'commit' }, progress);
+  commit(progress: Progress): Promise<ReplyOf<'commit'>> {
+    return this.#request('commit', {}, progress);
   }
 
   /** Drops the groom `check` read. */
   async discard(): Promise<void> {
-    await this.#request<CheckedGroom>({ type: 'discard' }, () => {});
+    await this.#request('discard', {});
   }
 
-  exportUsd(encoding: ExportRequest['encoding']): Promise<FileBytes> {
-    return this.#request<FileBytes>({ type: 'export', encoding }, () => {});
+  exportUsd(encoding: ExportFormat): Promise<FileBytes> {
+    return this.#request('export', { encoding });
   }
 
   /** A sculpting-session edit (stroke step, undo, style-guide change…); resolves with what changed. */
-  edit(op: EditOp, progress: Progress = () => {}): Promise<EditReply> {
-    return this.#request<EditReply>({ type: 'edit', ...op } as Omit2<WorkerRequest> & { type: 'edit' }, progress);
+  edit(op: EditOp, progress: Progress = quiet): Promise<ReplyOf<'edit'>> {
+    return this.#request('edit', op, progress);
   }
 
   /** Starts a playback or goes to a frame (resolves with the frame to draw). */
-  playback(op: Exclude<PlaybackOp, { op: 'stop' }>): Promise<FrameReply> {
-    return this.#request<FrameReply>({ type: 'playback', ...op } as Omit2<WorkerRequest> & { type: 'playback' }, () => {});
+  playback(op: PlaybackOp): Promise<ReplyOf<'playback'>> {
+    return this.#request('playback', op);
   }
 
   /** Ends the playback: back to the rest pose (resolves with every layer to redraw). */
-  stopPlayback(): Promise<EditReply> {
-    return this.#request<EditReply>({ type: 'playback', op: 'stop' } as Omit2<WorkerRequest> & { type: 'playback' }, () => {});
+  stopPlayback(): Promise<ReplyOf<'stopPlayback'>> {
+    return this.#request('stopPlayback', {});
   }
 
   /** Picks the curve under the cursor in the worker (the core's BVHs of what is drawn). */
-  pick(view: PickCurveRequest['view'], request: PickCurveRequest['request']): Promise<PickReply> {
-    return this.#request<PickReply>({ type: 'pick', view, request }, () => {});
+  pick(view: PickBody['view'], request: PickBody['request']): Promise<ReplyOf<'pick'>> {
+    return this.#request('pick', { view, request });
   }
 
   dispose(): void {

@@ -13,17 +13,25 @@ import {
   frameTransferables,
   transferables,
   type FrameReply,
-  type PlaybackRequest,
   type EditOp,
   type EditReply,
   type GroomPayload,
   type HistoryInfo,
-  type OpenRequest,
+  type OpenBody,
+  type ReplyOf,
+  type RequestType,
   type WorkerRequest,
   type WorkerResponse,
 } from './protocol.js';
 
 const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as DedicatedWorkerGlobalScope).postMessage(m, transfer);
+
+/** A handler's answer: the reply (its buffers transferred), and what to do once it is posted. */
+interface Answer<R> {
+  reply: R;
+  transfer?: Transferable[];
+  after?: () => void;
+}
 
 /**
  * The groom on show, the name it came from, its sculpting session, and what
@@ -84,20 +92,24 @@ function frameLayers(pb: Playback): FrameReply['layers'] {
   return layers;
 }
 
-function playbackOp(req: PlaybackRequest): void {
+/** Ends the playback: the sim guides back at rest, every layer to redraw. */
+function backToRest(): Answer<ReplyOf<'stopPlayback'>> {
   if (!current) throw new Error('no groom is loaded');
   const t0 = performance.now();
   const { groom, session } = current;
-  if (req.op === 'stop') {
-    stopPlayback();
-    session.mover.atRest(groom);
-    const change = session.fullChange();
-    sync.rest();
-    sync.change(change);
-    const layers = groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
-    post({ type: 'edit', id: req.id, reply: { change, history: history(session), layers, ms: performance.now() - t0 } }, changeTransferables(change));
-    return;
-  }
+  stopPlayback();
+  session.mover.atRest(groom);
+  const change = session.fullChange();
+  sync.rest();
+  sync.change(change);
+  const layers = groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
+  return { reply: { change, history: history(session), layers, ms: performance.now() - t0 }, transfer: changeTransferables(change) };
+}
+
+function playbackOp(req: WorkerRequest<'playback'>): Answer<ReplyOf<'playback'>> {
+  if (!current) throw new Error('no groom is loaded');
+  const t0 = performance.now();
+  const { groom, session } = current;
   if (req.op === 'start') {
     stopPlayback();
     const pb = req.source.kind === 'cache' ? groom.cachePlayback() : groom.playback({ motion: req.source.motion, fps: req.source.fps, frames: req.source.frames });
@@ -114,7 +126,7 @@ function playbackOp(req: PlaybackRequest): void {
   const steps = req.op === 'seek' ? p.pb.seek(req.frame) : 0;
   const reply = frameReply(p.pb, steps, t0);
   sync.framePlayed(p.pb);
-  post({ type: 'frame', id: req.id, reply }, frameTransferables(reply));
+  return { reply, transfer: frameTransferables(reply) };
 }
 
 function history(s: SculptSession): HistoryInfo {
@@ -150,7 +162,7 @@ function restructured(id: number): GroomPayload {
   return payload;
 }
 
-function edit(id: number, op: EditOp): void {
+function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
   if (!current) throw new Error('no groom is loaded');
   const s = current.session;
   const t0 = performance.now();
@@ -238,7 +250,7 @@ function edit(id: number, op: EditOp): void {
   sync.change(change);
   const layers = now.groom.layers.map((l) => ({ name: l.name, scope: l.scope }));
   const reply: EditReply = { change, history: history(now), state, splits, parts, carry, groom, added, layers, ms: performance.now() - t0 };
-  post({ type: 'edit', id, reply }, [...changeTransferables(change), ...(groom ? transferables(groom) : [])]);
+  return { reply, transfer: [...changeTransferables(change), ...(groom ? transferables(groom) : [])] };
 }
 
 /**
@@ -291,24 +303,41 @@ function build(
   return { payload, session: s, pick };
 }
 
-function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }) {
+function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }): Answer<ReplyOf<'open'>> {
   const { payload, session, pick } = build(id, groom, null, source, warnings, generateMs, req, true);
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
   stopPlayback();
   current?.bench.dispose();
   current?.pick.dispose();
-  // The pick scene is indexed after the groom is posted: the first frame
-  // does not wait on it, and a pick request waits in the queue behind it.
-  post({ type: 'groom', id, groom: payload }, transferables(payload));
-  current = { groom, source, session, pick: pick(), bench: new Workbench(groom, session), req, warnings, generateMs };
-  sync.refitWhenIdle(300);
+  current = null;
+  return {
+    reply: payload,
+    transfer: transferables(payload),
+    // The pick scene is indexed after the groom is posted: the first frame
+    // does not wait on it, and a pick request waits in the queue behind it.
+    after: () => {
+      current = { groom, source, session, pick: pick(), bench: new Workbench(groom, session), req, warnings, generateMs };
+      sync.refitWhenIdle(300);
+    },
+  };
 }
 
-/** A groom an `open` with `hold` checked, waiting for `commit` or `discard`. */
-let held: { groom: Groom; source: string; warnings: string[]; ms: number; req: OpenRequest } | null = null;
+/** A groom `check` read, waiting for `commit` or `discard`. */
+let held: { groom: Groom; source: string; warnings: string[]; ms: number; req: OpenBody } | null = null;
 
-function open(req: OpenRequest): void {
+/** Reads a groom file (and its scalp) and binds the roots; errors name the file. */
+function read(req: WorkerRequest<'open' | 'check'>): { groom: Groom; source: string; warnings: string[]; ms: number } {
+  try {
+    return readFiles(req);
+  } catch (e) {
+    // Name the groom file unless the message already names a file.
+    const m = e instanceof Error ? e.message : String(e);
+    throw new Error(req.scalp && m.startsWith(`${req.scalp.name}: `) ? m : `${req.groom.name}: ${m}`);
+  }
+}
+
+function readFiles(req: WorkerRequest<'open' | 'check'>): { groom: Groom; source: string; warnings: string[]; ms: number } {
   const t0 = performance.now();
   post({ type: 'progress', id: req.id, stage: `reading ${req.groom.name}`, fraction: 0.05 });
   const doc = GroomDocument.read(req.groom.bytes, req.groom.name);
@@ -325,19 +354,73 @@ function open(req: OpenRequest): void {
     }
     post({ type: 'progress', id: req.id, stage: 'binding roots to the scalp', fraction: 0.35 });
     const { groom, warnings } = Groom.fromDocument(doc);
-    const t1 = performance.now();
     const source = s ? `${req.groom.name} + ${s.name}` : req.groom.name;
-    if (req.hold) {
-      held?.groom.dispose();
-      held = { groom, source, warnings, ms: t1 - t0, req };
-      const curves = groom.layers.reduce((n, l) => n + l.curves, 0);
-      post({ type: 'checked', id: req.id, checked: { source, layers: groom.layers.length, curves } });
-      return;
-    }
-    show(req.id, groom, source, warnings, t1 - t0, req);
+    return { groom, source, warnings, ms: performance.now() - t0 };
   } finally {
     doc.dispose();
   }
+}
+
+/** One handler per request type, each returning its type's reply. */
+const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<K>> } = {
+  demo: (req) => {
+    const t0 = performance.now();
+    const groom = Groom.demo({
+      size: req.size,
+      seed: req.seed,
+      onProgress: (s, f) => post({ type: 'progress', id: req.id, stage: s, fraction: 0.45 * f }),
+    });
+    return show(req.id, groom, 'demo creature', [], performance.now() - t0, req);
+  },
+  open: (req) => {
+    const r = read(req);
+    return show(req.id, r.groom, r.source, r.warnings, r.ms, req);
+  },
+  check: (req) => {
+    const r = read(req);
+    held?.groom.dispose();
+    held = { ...r, req };
+    const curves = r.groom.layers.reduce((n, l) => n + l.curves, 0);
+    return { reply: { source: r.source, layers: r.groom.layers.length, curves } };
+  },
+  commit: (req) => {
+    if (!held) throw new Error('no checked groom to open');
+    const h = held;
+    held = null;
+    return show(req.id, h.groom, h.source, h.warnings, h.ms, h.req);
+  },
+  discard: () => {
+    held?.groom.dispose();
+    held = null;
+    return { reply: null };
+  },
+  edit: (req) => edit(req.id, req),
+  playback: (req) => playbackOp(req),
+  stopPlayback: () => backToRest(),
+  pick: (req) => {
+    if (!current) throw new Error('no groom is loaded');
+    const t0 = performance.now();
+    sync.pointsPerHair = req.request.pointsPerHair ?? 16;
+    sync.sync();
+    const r = current.pick.pick(req.view, req.request);
+    return { reply: { ...r, ms: performance.now() - t0 } };
+  },
+  export: (req) => {
+    if (!current) throw new Error('no groom is loaded');
+    const doc = current.groom.toDocument(current.session.mover);
+    try {
+      const bytes = doc.toFile(req.encoding);
+      const base = current.source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';
+      return { reply: { name: `${base}.${req.encoding}`, bytes }, transfer: [bytes.buffer as ArrayBuffer] };
+    } finally {
+      doc.dispose();
+    }
+  },
+};
+
+function handle<K extends RequestType>(req: WorkerRequest<K>): Answer<ReplyOf<K>> {
+  // The table's type pairs each request with its handler; TypeScript cannot follow that through `req.type`.
+  return (handlers[req.type] as unknown as (r: WorkerRequest<K>) => Answer<ReplyOf<K>>)(req);
 }
 
 self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
@@ -345,53 +428,9 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
   sync.hold();
   try {
     await initTuft();
-    if (req.type === 'demo') {
-      const t0 = performance.now();
-      const groom = Groom.demo({
-        size: req.size,
-        seed: req.seed,
-        onProgress: (s, f) => post({ type: 'progress', id: req.id, stage: s, fraction: 0.45 * f }),
-      });
-      show(req.id, groom, 'demo creature', [], performance.now() - t0, req);
-    } else if (req.type === 'open') {
-      try {
-        open(req);
-      } catch (e) {
-        // Name the groom file unless the message already names a file.
-        const m = e instanceof Error ? e.message : String(e);
-        throw new Error(req.scalp && m.startsWith(`${req.scalp.name}: `) ? m : `${req.groom.name}: ${m}`);
-      }
-    } else if (req.type === 'commit') {
-      if (!held) throw new Error('no checked groom to open');
-      const h = held;
-      held = null;
-      show(req.id, h.groom, h.source, h.warnings, h.ms, h.req);
-    } else if (req.type === 'discard') {
-      held?.groom.dispose();
-      held = null;
-      post({ type: 'checked', id: req.id, checked: { source: '', layers: 0, curves: 0 } });
-    } else if (req.type === 'edit') {
-      edit(req.id, req);
-    } else if (req.type === 'playback') {
-      playbackOp(req);
-    } else if (req.type === 'pick') {
-      if (!current) throw new Error('no groom is loaded');
-      const t0 = performance.now();
-      sync.pointsPerHair = req.request.pointsPerHair ?? 16;
-      sync.sync();
-      const r = current.pick.pick(req.view, req.request);
-      post({ type: 'pick', id: req.id, reply: { ...r, ms: performance.now() - t0 } });
-    } else if (req.type === 'export') {
-      if (!current) throw new Error('no groom is loaded');
-      const doc = current.groom.toDocument(current.session.mover);
-      try {
-        const bytes = doc.toFile(req.encoding);
-        const base = current.source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';
-        post({ type: 'file', id: req.id, file: { name: `${base}.${req.encoding}`, bytes } }, [bytes.buffer as ArrayBuffer]);
-      } finally {
-        doc.dispose();
-      }
-    }
+    const a = handle(req);
+    post({ type: 'reply', id: req.id, reply: a.reply }, a.transfer ?? []);
+    a.after?.();
   } catch (e) {
     post({ type: 'error', id: req.id, message: e instanceof Error ? e.message : String(e) });
   } finally {

@@ -1,16 +1,20 @@
-/** Messages between the UI thread and the core worker. */
+/**
+ * Messages between the UI thread and the core worker. `Protocol` maps each
+ * request type to its body and its reply: `CoreClient` can only ask for a
+ * request's own reply, and the worker's handler table must return it.
+ */
 import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
 import type { Change, StyleState } from '../core/session.js';
 import type { SplitRecord } from '../core/workbench.js';
 
-export interface DemoRequest {
-  type: 'demo';
-  id: number;
+export interface DemoBody {
   size: number;
   seed: number;
   renderHairs: number;
   stylePercent: number;
 }
+
+export type { ExportFormat };
 
 /** A file the user opened: its name and bytes. */
 export interface FileBytes {
@@ -25,9 +29,8 @@ export interface MeshArrays {
   positions: Float32Array;
 }
 
-export interface OpenRequest {
-  type: 'open';
-  id: number;
+/** A groom file to open (or only check: `check`), with optionally its scalp. */
+export interface OpenBody {
   groom: FileBytes;
   /** A separate scalp: a mesh file, or a mesh already turned into arrays. */
   scalp?: FileBytes | { name: string; mesh: MeshArrays };
@@ -35,12 +38,6 @@ export interface OpenRequest {
   renderHairs: number;
   /** Style guides to pick where the file has none. */
   stylePercent: number;
-  /**
-   * Check only: read the files and bind the roots, keep the result in the worker and reply with what
-   * it holds (`checked`); `commit` then shows it (the groom on show is untouched until then), `discard`
-   * drops it. Lets the UI ask before replacing work, once it knows the file opens.
-   */
-  hold?: boolean;
 }
 
 /** What a held (checked, not yet shown) groom holds. */
@@ -50,11 +47,6 @@ export interface CheckedGroom {
   curves: number;
 }
 
-export interface ExportRequest {
-  type: 'export';
-  id: number;
-  encoding: ExportFormat;
-}
 
 /** Style guides to brush: source sim guides per layer. */
 export interface StrokeTargets {
@@ -90,20 +82,15 @@ export type EditOp =
   | { op: 'load'; state: StyleState; label?: string; splits?: SplitRecord[] }
   | { op: 'state' };
 
-export type EditRequest = EditOp & { type: 'edit'; id: number };
 
 /** Where playback frames come from: Tuft's solver under a named motion, or the file's time samples. */
 export type PlaybackSource = { kind: 'sim'; motion: MotionName; fps: number; frames?: number } | { kind: 'cache' };
 
-/** Playback of the sim guides over time (timeline): start, go to a frame, or back to the rest pose. */
-export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek'; frame: number } | { op: 'stop' };
-
-export type PlaybackRequest = PlaybackOp & { type: 'playback'; id: number };
+/** Playback of the sim guides over time (timeline): start, or go to a frame (`stopPlayback` ends it). */
+export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek'; frame: number };
 
 /** The curve under the cursor, picked on the CPU by the core (BVHs of what is drawn). */
-export interface PickCurveRequest {
-  type: 'pick';
-  id: number;
+export interface PickBody {
   view: PickView;
   request: PickRequest;
 }
@@ -115,13 +102,6 @@ export interface PickReply {
   ms: number;
 }
 
-/** Shows (`commit`) or drops (`discard`) the groom an `open` with `hold` checked. */
-export interface HeldRequest {
-  type: 'commit' | 'discard';
-  id: number;
-}
-
-export type WorkerRequest = DemoRequest | OpenRequest | HeldRequest | ExportRequest | EditRequest | PlaybackRequest | PickCurveRequest;
 
 /** One frame of a playback as the viewport draws it. */
 export interface FrameReply {
@@ -192,14 +172,39 @@ export interface GroomPayload {
   motionFrames: Record<string, number>;
 }
 
+/** Every request: its body (what is sent besides `type` and `id`) and the reply it gets. */
+export interface Protocol {
+  /** Generates the demo creature and shows it. */
+  demo: { body: DemoBody; reply: GroomPayload };
+  /** Reads a groom file (and its scalp), binds the roots and shows it. */
+  open: { body: OpenBody; reply: GroomPayload };
+  /**
+   * Reads and binds as `open`, but keeps the result in the worker and says what it holds; `commit`
+   * then shows it (the groom on show is untouched until then), `discard` drops it. Lets the UI ask
+   * before replacing work, once it knows the file opens.
+   */
+  check: { body: OpenBody; reply: CheckedGroom };
+  commit: { body: Record<never, never>; reply: GroomPayload };
+  discard: { body: Record<never, never>; reply: null };
+  /** The groom on show as file bytes. */
+  export: { body: { encoding: ExportFormat }; reply: FileBytes };
+  /** An edit of the sculpting session. */
+  edit: { body: EditOp; reply: EditReply };
+  /** Starts a playback or goes to a frame. */
+  playback: { body: PlaybackOp; reply: FrameReply };
+  /** Ends the playback: back to the rest pose, every layer to redraw. */
+  stopPlayback: { body: Record<never, never>; reply: EditReply };
+  pick: { body: PickBody; reply: PickReply };
+}
+
+export type RequestType = keyof Protocol;
+export type ReplyOf<K extends RequestType> = Protocol[K]['reply'];
+/** A request as posted to the worker (one type per member of `Protocol`). */
+export type WorkerRequest<K extends RequestType = RequestType> = K extends RequestType ? Protocol[K]['body'] & { type: K; id: number } : never;
+
 export type WorkerResponse =
   | { type: 'progress'; id: number; stage: string; fraction: number }
-  | { type: 'groom'; id: number; groom: GroomPayload }
-  | { type: 'checked'; id: number; checked: CheckedGroom }
-  | { type: 'file'; id: number; file: FileBytes }
-  | { type: 'edit'; id: number; reply: EditReply }
-  | { type: 'frame'; id: number; reply: FrameReply }
-  | { type: 'pick'; id: number; reply: PickReply }
+  | { type: 'reply'; id: number; reply: ReplyOf<RequestType> }
   | { type: 'error'; id: number; message: string };
 
 /** Every typed-array buffer in a payload, for a zero-copy transfer. */

@@ -11,7 +11,7 @@ const ALL: [BrushKind; 5] = [
 const H: f64 = 600.0;
 
 /// A camera at (0, 0.5, 4) looking down −z (OpenGL clip conventions, as three.js).
-fn front_view() -> ScreenView {
+pub(crate) fn front_view() -> ScreenView {
     let (near, far) = (0.1, 100.0);
     let f = 1.0 / (35f64.to_radians() / 2.0).tan();
     let proj = DMat4::from_cols(
@@ -75,7 +75,7 @@ fn two_curves() -> (Vec<DVec3>, Vec<DVec3>) {
 }
 
 fn seg_lengths(p: &[DVec3], per: usize) -> Vec<f64> {
-    p.chunks(per).flat_map(|c| lengths(c)).collect()
+    p.chunks(per).flat_map(lengths).collect()
 }
 
 fn center_px(view: &ScreenView, p: DVec3) -> DVec2 {

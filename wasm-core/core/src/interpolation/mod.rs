@@ -23,6 +23,12 @@ use crate::operators::frames::{tangent_from, transport, Frames};
 use crate::operators::{connection_laplacian, scalar_laplacian, Surface};
 use domain::Domain;
 use faer::c64;
+
+/// One style vertex's influence on a point: its index, real weight `W` and complex weight `Ω`.
+pub type Influence = (u32, f64, c64);
+
+/// The vertex responses to unit data at each style vertex (real, complex) and the factorisation kept for re-solves.
+type Responses = (Mat<f64>, Mat<c64>, Option<Solver>);
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
@@ -293,7 +299,7 @@ impl SurfaceInterpolation {
         triangle: usize,
         u: f64,
         v: f64,
-    ) -> Option<(Frame, Vec<(u32, f64, c64)>)> {
+    ) -> Option<(Frame, Vec<Influence>)> {
         let q = self.query.as_ref()?;
         let fr = root_frame(scalp, triangle, u, v);
         let p = scalp.triangle_point(triangle, u, v);
@@ -343,7 +349,7 @@ fn solve_responses(
     style_of_vertex: &[u32],
     n_free: usize,
     m: usize,
-) -> Result<(Mat<f64>, Mat<c64>, Option<Solver>), GroomError> {
+) -> Result<Responses, GroomError> {
     let mut tr = Vec::new();
     let mut uc_r = Vec::new();
     let mut uc_c = Vec::new();

@@ -58,7 +58,7 @@ pub(crate) fn fixture_groom_spread(
         let dir_t = t * az.cos() + b * az.sin();
         let el = 35f64.to_radians();
         let side = nrm.cross(dir_t);
-        let phase = rng.range(0.0, 6.28);
+        let phase = rng.range(0.0, std::f64::consts::TAU);
         let mut p = s.point;
         for k in 0..points {
             if k > 0 {

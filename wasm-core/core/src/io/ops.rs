@@ -7,8 +7,8 @@ use super::usd::{layer_width, Deferred, DeferredLayer};
 use super::ReadError;
 use crate::curves::CurveSet;
 use crate::groom::Role;
-use crate::kmeans;
 use crate::progress::{Progress, SubProgress};
+use crate::style_guides;
 use crate::style_mover::{resample, Mode, MoverOptions, StyleMover};
 use crate::{render_hairs, PolyMesh};
 use glam::DVec3;
@@ -25,7 +25,7 @@ pub fn select_style_guides(
     let units = doc.meters_per_unit;
     let loaded = doc.into_groom(scalp)?;
     warnings.extend(loaded.warnings);
-    let style = kmeans::select_style_guides(&loaded.groom, percent, seed)?;
+    let style = style_guides::select_style_guides(&loaded.groom, percent, seed)?;
     let mut out = Document::from_groom(&loaded.groom, &style, None)?;
     out.set_animation(&loaded.animation, None);
     out.warnings = warnings;

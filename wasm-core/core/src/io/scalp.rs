@@ -16,13 +16,16 @@ pub(super) struct FoundMesh {
     pub(super) samples: Vec<Vec<f32>>,
 }
 
+/// A scalp mesh and each layer's per-vertex density on it.
+type ScalpAndDensities = (crate::PolyMesh, Vec<Vec<f32>>);
+
 /// The scalp: the mesh marked `tuft:role = "scalp"`, else the mesh closest to
 /// the curve roots (mean distance), else the only mesh.
 pub(super) fn pick_scalp(
     meshes: Vec<FoundMesh>,
     layers: &[DocLayer],
     warnings: &mut Vec<String>,
-) -> Result<Option<(crate::PolyMesh, Vec<Vec<f32>>)>, ReadError> {
+) -> Result<Option<ScalpAndDensities>, ReadError> {
     if meshes.is_empty() {
         return Ok(None);
     }

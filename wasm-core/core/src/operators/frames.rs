@@ -6,7 +6,7 @@
 //! the rotation `Q(n_v → n_f)` (minimal arc) read in the two frames, a unit
 //! complex number `ρ`.
 
-use crate::kernel_interpolation::rotate_min_arc;
+use crate::rotation::rotate_min_arc;
 use faer::c64;
 use glam::DVec3;
 
@@ -86,6 +86,7 @@ pub fn transport(n_v: DVec3, t1_v: DVec3, n_f: DVec3, t1_f: DVec3, t2_f: DVec3) 
 
 /// Complex tangent coordinates of `d` in the frame `(t1, t2)`.
 #[inline]
+#[cfg(test)]
 pub fn to_complex(d: DVec3, t1: DVec3, t2: DVec3) -> c64 {
     c64::new(t1.dot(d), t2.dot(d))
 }

@@ -50,10 +50,8 @@ impl Surface for crate::mesh::PolyMesh {
 #[derive(Clone, Debug)]
 pub struct FaceOperators {
     pub k: usize,
-    pub vector_area: DVec3,
     pub area: f64,
     pub normal: DVec3,
-    pub centroid: DVec3,
     /// Gradient: `k` columns (3-vectors).
     pub gradient: Vec<DVec3>,
     /// Flat: `k` rows (3-vectors).
@@ -87,10 +85,8 @@ impl FaceOperators {
             .collect();
         Self {
             k,
-            vector_area: a,
             area,
             normal,
-            centroid,
             gradient,
             flat,
             sharp,
@@ -124,6 +120,7 @@ impl FaceOperators {
     }
 
     /// The 1-form inner product `M_f = A_f U_fᵀU_f + λ P_fᵀP_f`, row-major.
+    #[cfg(test)]
     pub fn inner_product(&self) -> Vec<f64> {
         let k = self.k;
         let p = self.projection();
@@ -210,6 +207,7 @@ pub fn connection_laplacian<S: Surface>(s: &S, frames: &Frames) -> SparseColMat<
 }
 
 /// Lumped vertex mass `M_v = Σ_{f∋v} A_f / k_f`.
+#[cfg(test)]
 pub fn lumped_mass<S: Surface>(s: &S) -> Vec<f64> {
     let mut m = vec![0.0; s.vertex_count()];
     let mut x = Vec::new();

@@ -5,6 +5,7 @@
 use super::bvh::{Aabb, Bvh};
 use super::*;
 use super::{guides::*, occluder::*, query::*};
+use crate::rotation::shader::{capped_matrix, min_arc_matrix, turn_cap};
 use glam::{Mat3, Vec3};
 
 /// Render hairs of one layer that share a root triangle.
@@ -70,55 +71,6 @@ pub(super) fn chunk_segments(c: usize, points: u32) -> (u32, u32) {
     };
     // Segments j0..j1 (exclusive), points j0..=j1.
     (j0.min(points - 1), j1.min(points - 1))
-}
-
-/// The shader's minimal rotation taking unit `a` to unit `b`, applied to `x`
-/// (`rotMinArc` in RenderHairMaterial.ts, including its cut-off).
-#[inline]
-pub(super) fn rot_min_arc(a: Vec3, b: Vec3, x: Vec3) -> Vec3 {
-    let v = a.cross(b);
-    let c = a.dot(b);
-    if c < -0.9999 {
-        return x;
-    }
-    x * c + v.cross(x) + v * (v.dot(x) / (1.0 + c))
-}
-
-/// [`rot_min_arc`] as a matrix (its columns are the turned axes).
-#[inline]
-pub(super) fn min_arc_matrix(a: Vec3, b: Vec3) -> Mat3 {
-    Mat3::from_cols(
-        rot_min_arc(a, b, Vec3::X),
-        rot_min_arc(a, b, Vec3::Y),
-        rot_min_arc(a, b, Vec3::Z),
-    )
-}
-
-/// cos and sin of the most a hair turns a guide's shape
-/// ([`crate::kernel_interpolation::MAX_TURN_DEG`]).
-pub(super) fn turn_cap() -> (f32, f32) {
-    let c = crate::kernel_interpolation::MAX_TURN_DEG.to_radians();
-    (c.cos() as f32, c.sin() as f32)
-}
-
-/// The shader's `rotCapped` as a matrix: the minimal rotation from `a`
-/// towards `b`, by at most the cap.
-#[inline]
-pub(super) fn capped_matrix(a: Vec3, b: Vec3) -> Mat3 {
-    let (cc, cs) = turn_cap();
-    let c = a.dot(b);
-    if c >= cc {
-        return min_arc_matrix(a, b);
-    }
-    let u = b - a * c;
-    let l = u.length();
-    let u = if l > 1e-6 {
-        u / l
-    } else {
-        a.cross(if a.x.abs() > 0.9 { Vec3::Y } else { Vec3::X })
-            .normalize()
-    };
-    min_arc_matrix(a, a * cc + u * cs)
 }
 
 pub(super) fn build_hairs(
@@ -335,7 +287,7 @@ impl Hairs {
                 } else {
                     // Normals beyond the cap apart: no rotation in the box,
                     // and |Qd − d| ≤ 2 sin(cap / 2)|d| for the capped turn.
-                    let half = (crate::kernel_interpolation::MAX_TURN_DEG / 2.0).to_radians();
+                    let half = (crate::rotation::MAX_TURN_DEG / 2.0).to_radians();
                     (
                         Mat3::IDENTITY,
                         Mat3::IDENTITY,

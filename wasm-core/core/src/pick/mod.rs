@@ -12,7 +12,7 @@
 //!   along the curve parameter into [`HAIR_CHUNKS`] chunks (`hairs`). A
 //!   hair is `x + Σ w_k Q_k d_k(t)` with `x` in the triangle, `w_k` within
 //!   the cluster's range for slot `k`, and `Q_k` the guide's shape turned
-//!   towards the hair's normal by at most [`crate::kernel_interpolation::MAX_TURN_DEG`]
+//!   towards the hair's normal by at most [`crate::rotation::MAX_TURN_DEG`]
 //!   (the shader's `rotCapped`). A chunk's box is the triangle's box plus,
 //!   per slot, the guide chunk's box turned by the rotation onto the
 //!   triangle's middle normal and grown by how far any hair's own rotation

@@ -65,10 +65,7 @@ pub(crate) fn follow_stats(g: &Groom, hairs: &RenderHairs) -> (f64, f64, usize) 
 fn follows(g: &Groom, name: &str, most_out: f64) {
     let hairs = build(g, 20_000, 1, &mut NoProgress).unwrap();
     let (len, out, n) = follow_stats(g, &hairs);
-    let bound = 2.0
-        * (crate::kernel_interpolation::MAX_TURN_DEG / 2.0)
-            .to_radians()
-            .sin();
+    let bound = 2.0 * (crate::rotation::MAX_TURN_DEG / 2.0).to_radians().sin();
     assert!(n > 19_000, "{name}: {n} hairs ({} dropped)", hairs.dropped);
     assert!(
         len <= 1.0 + 1e-5,

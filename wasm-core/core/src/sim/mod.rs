@@ -1,7 +1,8 @@
 //! Strand simulation: the solver (`strand`), its colliders (`colliders`),
 //! the demo's scalp motions (`motion`), a whole groom under a motion
-//! (`groom`: [`GroomSim`]) and the frames of a playback (`timeline`:
-//! [`SimTimeline`]). The parameters, root frames and errors live here.
+//! (`groom`: [`GroomSim`]), the frames of a playback (`timeline`:
+//! [`SimTimeline`]) and what a timeline draws of them, from the solver or a
+//! file's time samples (`playback`: [`Playback`]). The parameters, root frames and errors live here.
 //!
 //! Strand dynamics for sim guides: a position-based solver with exact
 //! inextensibility (dynamic follow-the-leader, Müller et al. 2012), bending
@@ -30,6 +31,7 @@
 mod colliders;
 mod groom;
 pub mod motion;
+mod playback;
 mod strand;
 mod timeline;
 
@@ -37,6 +39,7 @@ pub use colliders::{fit_capsule, fit_sphere, Collider};
 pub use groom::{
     posed_root_frames, posed_scalp, post_sim_frame, rotate_frames, GroomSim, SimLayer,
 };
+pub use playback::{Playback, PlaybackError};
 pub use strand::StrandSim;
 pub use timeline::SimTimeline;
 

@@ -3,10 +3,10 @@
 use super::*;
 use crate::demo::{generate, DemoParams};
 use crate::groom::Groom;
-use crate::kmeans::select_style_guides;
 use crate::mesh::PolyMesh;
 use crate::progress::NoProgress;
 use crate::sim::motion::MotionKind;
+use crate::style_guides::select_style_guides;
 use crate::style_mover::tests::{flat, rotate_about_root};
 use crate::style_mover::StyleMover;
 use crate::style_mover::{Mode, MoverOptions};

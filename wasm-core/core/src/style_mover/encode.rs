@@ -320,38 +320,109 @@ impl LayerMover {
 /// `out[j] += (Ω·ζ_j, W η_j, |W| ℓ_j)` for one influence, `Ω = or + i·oi`.
 /// Channel 3 sums lengths with `|W|`: the size the interpolated vector would
 /// have if no influence cancelled another (the cancellation test).
-#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+///
+/// Two `f64x2` lanes per segment ([`lanes::F2`]: wasm `simd128` in the app,
+/// the same lane arithmetic on two `f64`s natively), so `cargo test` runs the
+/// kernel's logic as the app ships it. The same products and sums as
+/// [`accumulate_scalar`] (no FMA): the two agree bit for bit (a test holds
+/// them to it). `wide::f64x2` was tried first: its lane construction cost
+/// the post-simulation frame 13 % in wasm (71 → 81 ms), so the two lane
+/// primitives are written out here, one line each.
 #[inline(always)]
 pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
+    use lanes::F2;
+    let vor = F2::splat(or);
+    let voi = F2::new(-oi, oi);
+    let vw = F2::new(w, w.abs());
+    for (o, e) in out.iter_mut().zip(src) {
+        let z = F2::new(e[0], e[1]);
+        let zs = F2::new(e[1], e[0]);
+        let h = F2::new(e[2], e[3]);
+        let r01 = F2::new(o[0], o[1]).add(vor.mul(z).add(voi.mul(zs)));
+        let r23 = F2::new(o[2], o[3]).add(vw.mul(h));
+        let (a, b) = r01.lanes();
+        let (c, d) = r23.lanes();
+        *o = [a, b, c, d];
+    }
+}
+
+/// Two `f64` lanes: `simd128` in the wasm build, a pair of `f64`s elsewhere
+/// (the same IEEE operation per lane either way).
+mod lanes {
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    mod imp {
+        use core::arch::wasm32::*;
+
+        #[derive(Clone, Copy)]
+        pub struct F2(v128);
+
+        impl F2 {
+            #[inline(always)]
+            pub fn new(a: f64, b: f64) -> Self {
+                F2(f64x2(a, b))
+            }
+            #[inline(always)]
+            pub fn splat(a: f64) -> Self {
+                F2(f64x2_splat(a))
+            }
+            #[inline(always)]
+            pub fn add(self, o: Self) -> Self {
+                F2(f64x2_add(self.0, o.0))
+            }
+            #[inline(always)]
+            pub fn mul(self, o: Self) -> Self {
+                F2(f64x2_mul(self.0, o.0))
+            }
+            #[inline(always)]
+            pub fn lanes(self) -> (f64, f64) {
+                (
+                    f64x2_extract_lane::<0>(self.0),
+                    f64x2_extract_lane::<1>(self.0),
+                )
+            }
+        }
+    }
+
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    mod imp {
+        #[derive(Clone, Copy)]
+        pub struct F2([f64; 2]);
+
+        impl F2 {
+            #[inline(always)]
+            pub fn new(a: f64, b: f64) -> Self {
+                F2([a, b])
+            }
+            #[inline(always)]
+            pub fn splat(a: f64) -> Self {
+                F2([a, a])
+            }
+            #[inline(always)]
+            pub fn add(self, o: Self) -> Self {
+                F2([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+            }
+            #[inline(always)]
+            pub fn mul(self, o: Self) -> Self {
+                F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+            }
+            #[inline(always)]
+            pub fn lanes(self) -> (f64, f64) {
+                (self.0[0], self.0[1])
+            }
+        }
+    }
+
+    pub use imp::F2;
+}
+
+/// [`accumulate`] written out per channel: the reference it is tested against.
+#[cfg(test)]
+pub(super) fn accumulate_scalar(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
     for (o, e) in out.iter_mut().zip(src) {
         o[0] += or * e[0] - oi * e[1];
         o[1] += or * e[1] + oi * e[0];
         o[2] += w * e[2];
         o[3] += w.abs() * e[3];
-    }
-}
-
-/// The same with wasm `simd128`: two f64x2 lanes per segment. Identical
-/// arithmetic to the scalar version (same products and sums, no FMA).
-#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-#[inline(always)]
-pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
-    use core::arch::wasm32::*;
-    let vor = f64x2_splat(or);
-    let voi = f64x2(-oi, oi);
-    let vw = f64x2(w, w.abs());
-    for (o, e) in out.iter_mut().zip(src) {
-        let z = f64x2(e[0], e[1]);
-        let zs = f64x2(e[1], e[0]);
-        let h = f64x2(e[2], e[3]);
-        let acc01 = f64x2(o[0], o[1]);
-        let acc23 = f64x2(o[2], o[3]);
-        let r01 = f64x2_add(acc01, f64x2_add(f64x2_mul(vor, z), f64x2_mul(voi, zs)));
-        let r23 = f64x2_add(acc23, f64x2_mul(vw, h));
-        o[0] = f64x2_extract_lane::<0>(r01);
-        o[1] = f64x2_extract_lane::<1>(r01);
-        o[2] = f64x2_extract_lane::<0>(r23);
-        o[3] = f64x2_extract_lane::<1>(r23);
     }
 }
 
@@ -377,5 +448,46 @@ pub(super) fn segment_map(
         let mid = (acc + 0.5 * l) / total;
         acc += l;
         out.push(((mid * segs as f64) as usize).min(segs - 1));
+    }
+}
+
+#[cfg(test)]
+mod kernel_tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    #[test]
+    fn the_lane_kernel_agrees_with_the_scalar_reference_bit_for_bit() {
+        let mut r = Rng::new(21);
+        let wild = |r: &mut Rng| match r.next_u64() % 8 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => r.normal() * 1e-300,
+            3 => r.normal() * 1e300,
+            _ => r.normal(),
+        };
+        for _ in 0..200 {
+            let n = 1 + (r.next_u64() % 40) as usize;
+            let src: Vec<Enc> = (0..n)
+                .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
+                .collect();
+            let start: Vec<Enc> = (0..n)
+                .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
+                .collect();
+            let (or, oi, w) = (wild(&mut r), wild(&mut r), wild(&mut r));
+            let (mut a, mut b) = (start.clone(), start);
+            for _ in 0..3 {
+                accumulate(&mut a, &src, or, oi, w);
+                accumulate_scalar(&mut b, &src, or, oi, w);
+            }
+            for (x, y) in a.iter().zip(&b) {
+                for k in 0..4 {
+                    assert!(
+                        x[k].to_bits() == y[k].to_bits() || (x[k].is_nan() && y[k].is_nan()),
+                        "{x:?} vs {y:?}"
+                    );
+                }
+            }
+        }
     }
 }

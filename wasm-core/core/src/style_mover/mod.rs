@@ -19,9 +19,9 @@ use crate::error::GroomError;
 use crate::groom::{Groom, Role};
 use crate::interpolation::kernel::{KernelVariant, KernelWeights};
 use crate::interpolation::{DomainReport, Frame, SurfaceInterpolation, DEFAULT_INFLUENCES};
-use crate::kernel_interpolation::rotate_min_arc;
 use crate::operators::Frames;
 use crate::progress::Progress;
+use crate::rotation::rotate_min_arc;
 use faer::c64;
 use glam::{DMat3, DVec3};
 
@@ -85,6 +85,7 @@ struct SegTransform {
     s: f64,
 }
 
+#[allow(clippy::large_enum_variant)] // one per layer; boxing it cost the post-simulation frame ~15 % in wasm (measured)
 enum Weights {
     Surface(SurfaceInterpolation),
     Kernel {

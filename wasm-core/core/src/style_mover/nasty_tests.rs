@@ -9,12 +9,12 @@ use super::tests::{apply_layer, flat, rotate_about_root};
 use super::*;
 use crate::curves::CurveSet;
 use crate::groom::{Layer, RootBindings};
-use crate::kmeans::select_style_guides;
 use crate::mesh::closest::ClosestPoint;
 use crate::mesh::nasty::{nasty_head, Defect};
 use crate::mesh::PolyMesh;
 use crate::progress::NoProgress;
 use crate::rng::Rng;
+use crate::style_guides::select_style_guides;
 
 /// Every defect alone, then all of them together.
 fn defect_sets() -> Vec<(String, Vec<Defect>)> {

@@ -5,16 +5,19 @@
 //! guides at a percentage carry it; each method reconstructs all sim guides;
 //! M1–M4, M7, M8 and M9 are reported over the sim guides that are not style
 //! sources.
+// The fixtures' waves use 6.28, as when the figures in ARCHITECTURE.md were
+// measured; TAU would move them in the last digits.
+#![allow(clippy::approx_constant)]
 use super::*;
 use crate::curves::CurveSet;
 use crate::demo::lat_long_mesh;
 use crate::groom::{Layer, RootBindings, Scope};
-use crate::kmeans::select_style_guides;
 use crate::mesh::closest::ClosestPoint;
 use crate::mesh::PolyMesh;
 use crate::metrics::{compare, Report};
 use crate::progress::NoProgress;
 use crate::rng::Rng;
+use crate::style_guides::select_style_guides;
 
 pub(super) struct Fixture {
     pub(super) groom: Groom,

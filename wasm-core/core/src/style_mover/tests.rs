@@ -1,8 +1,8 @@
 //! Invariants of the hair style mover (algorithms.md §5.5).
 use super::*;
 use crate::interpolation::tests::{fixture_groom, fixture_groom_spread, grid_mesh};
-use crate::kmeans::select_style_guides;
 use crate::progress::NoProgress;
+use crate::style_guides::select_style_guides;
 
 fn mover(g: &Groom, style: &[Vec<u32>], options: MoverOptions) -> StyleMover {
     StyleMover::new(g, style, options, &mut NoProgress).unwrap()
@@ -458,7 +458,7 @@ fn i9_the_order_of_style_guides_does_not_matter() {
     let mut rev = fwd.clone();
     rev.reverse();
     let run = |style: Vec<u32>| {
-        let mut m = mover(&g, &[style.clone()], MoverOptions::default());
+        let mut m = mover(&g, std::slice::from_ref(&style), MoverOptions::default());
         let lm = m.layer_mut(0).unwrap();
         for (k, &s) in style.iter().enumerate() {
             let rest = lm.rest(k).to_vec();

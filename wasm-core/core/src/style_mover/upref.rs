@@ -2,6 +2,7 @@
 //! to its rest along the strand, and the UpRef rotation (minimal arc plus
 //! the scalp-up twist, faded near the normal; algorithms.md §5.2).
 use super::*;
+use crate::rotation::min_arc_matrix;
 
 /// Resamples a curve to `n` points uniformly in arc length (no-op when it
 /// already has `n` points).
@@ -162,17 +163,5 @@ pub(super) fn skew(v: DVec3) -> DMat3 {
         DVec3::new(0.0, v.z, -v.y),
         DVec3::new(-v.z, 0.0, v.x),
         DVec3::new(v.y, -v.x, 0.0),
-    )
-}
-
-/// Minimal rotation matrix taking unit `a` to unit `b` (exactly `I` when `a = b`).
-pub(super) fn min_arc_matrix(a: DVec3, b: DVec3) -> DMat3 {
-    if a == b {
-        return DMat3::IDENTITY;
-    }
-    DMat3::from_cols(
-        rotate_min_arc(a, b, DVec3::X),
-        rotate_min_arc(a, b, DVec3::Y),
-        rotate_min_arc(a, b, DVec3::Z),
     )
 }

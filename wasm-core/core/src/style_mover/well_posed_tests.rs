@@ -8,10 +8,10 @@ use super::*;
 use crate::curves::CurveSet;
 use crate::groom::RootBindings;
 use crate::interpolation::tests::{fixture_groom, grid_mesh};
-use crate::kmeans::select_style_guides;
 use crate::mesh::closest::ClosestPoint;
 use crate::progress::NoProgress;
 use crate::rng::Rng;
+use crate::style_guides::select_style_guides;
 
 /// The points of polyline `p` at arc-length fractions `u` (0 … 1).
 fn at_fractions(p: &[DVec3], u: &[f64]) -> Vec<DVec3> {

@@ -79,7 +79,7 @@ fn a_broken_head_opens_with_one_warning_per_repair_and_exports_as_it_was_read() 
         width: None,
     }];
     let loaded = doc.clone().into_groom(None).unwrap();
-    let style = crate::kmeans::select_style_guides(&loaded.groom, 10.0, 1).unwrap();
+    let style = crate::style_guides::select_style_guides(&loaded.groom, 10.0, 1).unwrap();
     let mut m = crate::style_mover::StyleMover::new(
         &loaded.groom,
         &style,

@@ -471,7 +471,7 @@ fn build(doc: &Document) -> Result<sdf::Data, ReadError> {
 
 /// A display width for a layer: 1/200 of its mean strand length.
 pub(crate) fn layer_width(c: &crate::CurveSet) -> f32 {
-    let n = c.len().min(64).max(1);
+    let n = c.len().clamp(1, 64);
     let mean: f64 = (0..c.len().min(64)).map(|i| c.length(i)).sum::<f64>() / n as f64;
     (mean / 200.0).max(1e-6) as f32
 }

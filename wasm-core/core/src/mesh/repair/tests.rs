@@ -282,7 +282,7 @@ fn a_pose_in_the_files_vertex_order_is_carried_to_the_working_copy() {
         .map(|(i, x)| if i % 3 == 1 { x + 1.0 } else { *x })
         .collect();
     let posed = m.posed(&shifted).expect("posed");
-    for v in 0..m.vertex_count() as usize {
+    for v in 0..m.vertex_count() {
         let (a, b) = (
             &posed.positions()[3 * v..3 * v + 3],
             &m.positions()[3 * v..3 * v + 3],

@@ -1,0 +1,157 @@
+//! What a sculpting session edits, as one value each: a groom with its
+//! style-guide sets and its file's animation ([`StyledGroom`]), and a hair
+//! style mover over it with the sim guides it applies to and its output
+//! ([`GroomMover`]). The wasm bindings hold one of each and only convert;
+//! the logic (which buffers a brush step refreshes, what "at rest" means in
+//! post-simulation mode) lives here and is tested natively.
+
+mod mover;
+#[cfg(test)]
+mod tests;
+
+pub use mover::{Buffers, GroomMover};
+
+use crate::brush::{Brush, ScreenView, SculptStep};
+use crate::error::GroomError;
+use crate::groom::Groom;
+use crate::io::document::GroomAnimation;
+use crate::progress::Progress;
+use crate::split::LayerSplit;
+use crate::style_mover::{MoverOptions, StyleMover};
+
+/// A groom, the style guides chosen on each layer (sim-guide indices, sorted),
+/// and its file's animation (empty when still).
+#[derive(Clone, Debug)]
+pub struct StyledGroom {
+    pub groom: Groom,
+    style_guides: Vec<Vec<u32>>,
+    pub animation: GroomAnimation,
+}
+
+impl StyledGroom {
+    /// A groom with no style guides yet and no animation.
+    pub fn new(groom: Groom) -> Self {
+        let n = groom.layers.len();
+        Self {
+            groom,
+            style_guides: vec![Vec::new(); n],
+            animation: GroomAnimation::default(),
+        }
+    }
+
+    /// A groom as a file gave it: its style guides (one list per layer; any
+    /// missing are empty) and its animation.
+    pub fn with(groom: Groom, mut style_guides: Vec<Vec<u32>>, animation: GroomAnimation) -> Self {
+        style_guides.resize(groom.layers.len(), Vec::new());
+        Self {
+            groom,
+            style_guides,
+            animation,
+        }
+    }
+
+    /// Every layer's style guides.
+    pub fn style_sets(&self) -> &[Vec<u32>] {
+        &self.style_guides
+    }
+
+    /// Layer `layer`'s style guides (sim-guide indices, sorted).
+    pub fn style_guides(&self, layer: usize) -> Result<&[u32], GroomError> {
+        self.groom.layer(layer)?;
+        Ok(&self.style_guides[layer])
+    }
+
+    /// Picks style guides by k-means at `percent` of each sim layer's sim
+    /// guides ([`crate::style_guides::select_style_guides`]).
+    pub fn select_style_guides(&mut self, percent: f64, seed: u64) -> Result<(), GroomError> {
+        self.style_guides = crate::style_guides::select_style_guides(&self.groom, percent, seed)?;
+        Ok(())
+    }
+
+    /// Sets layer `layer`'s style guides without a mover (e.g. to restore a
+    /// saved session; build the mover afterwards). Returns them sorted and
+    /// deduplicated.
+    pub fn set_style_guides(
+        &mut self,
+        layer: usize,
+        indices: &[u32],
+    ) -> Result<Vec<u32>, GroomError> {
+        let n = self.groom.layer(layer)?.curves.len();
+        if let Some(&s) = indices.iter().find(|&&s| s as usize >= n) {
+            return Err(GroomError::NoSuchCurve {
+                what: "sim guide",
+                index: s as usize,
+                layer,
+                count: n,
+            });
+        }
+        let mut v = indices.to_vec();
+        v.sort_unstable();
+        v.dedup();
+        self.style_guides[layer].clone_from(&v);
+        Ok(v)
+    }
+
+    /// Prefactors the hair style mover for the current style guides.
+    pub fn mover(
+        &self,
+        options: MoverOptions,
+        progress: &mut dyn Progress,
+    ) -> Result<GroomMover, GroomError> {
+        if self.style_guides.iter().all(|s| s.is_empty()) {
+            return Err(GroomError::NoStyleGuides);
+        }
+        let mover = StyleMover::new(&self.groom, &self.style_guides, options, progress)?;
+        Ok(GroomMover::new(&self.groom, mover))
+    }
+
+    /// Manual add/remove: sets layer `layer`'s style guides and updates
+    /// `mover` for that layer only, keeping the sculpts of style guides that
+    /// stay. Returns the layer's new style-guide list.
+    pub fn set_layer_style_guides(
+        &mut self,
+        mover: &mut GroomMover,
+        layer: usize,
+        indices: &[u32],
+    ) -> Result<Vec<u32>, GroomError> {
+        let set = mover.set_style_guides(&self.groom, layer, indices)?;
+        self.style_guides[layer].clone_from(&set);
+        Ok(set)
+    }
+
+    /// One brush step on style guides `guides` (indices into the layer's
+    /// style guides) of `layer`: stores the new sculpts in `mover` and moves
+    /// the sim guides they affect.
+    pub fn brush_step(
+        &self,
+        mover: &mut GroomMover,
+        layer: usize,
+        guides: &[u32],
+        view: &ScreenView,
+        brush: &Brush,
+    ) -> Result<SculptStep, GroomError> {
+        let step = mover
+            .mover
+            .brush_step(&self.groom, layer, guides, view, brush)?;
+        mover.apply_rows(layer, &step.rows)?;
+        Ok(step)
+    }
+
+    /// The groom with `curves` of sim layer `layer` moved to a new layer
+    /// `name` right after it; its style guides and animation follow.
+    pub fn split_layer(
+        &self,
+        layer: usize,
+        curves: &[u32],
+        name: &str,
+    ) -> Result<(StyledGroom, LayerSplit), GroomError> {
+        let (groom, split) = self.groom.split_layer(layer, curves, name)?;
+        let offsets = self.groom.layers[layer].curves.offsets();
+        let styled = StyledGroom {
+            style_guides: split.split_lists(&self.style_guides),
+            animation: self.animation.split(&split, offsets),
+            groom,
+        };
+        Ok((styled, split))
+    }
+}

@@ -1,0 +1,168 @@
+use super::*;
+use crate::brush::tests::front_view;
+use crate::brush::BrushKind;
+use crate::demo::{generate, DemoParams};
+use crate::progress::NoProgress;
+use crate::sim::motion::MotionKind;
+use crate::sim::{Playback, PlaybackError, SimParams};
+use crate::style_mover::{Mode, MoverOptions};
+use glam::DVec2;
+
+fn demo() -> StyledGroom {
+    let g = generate(
+        &DemoParams {
+            size: 0.02,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
+    let mut s = StyledGroom::new(g);
+    s.select_style_guides(10.0, 1).unwrap();
+    s
+}
+
+fn mover(s: &StyledGroom, mode: Mode) -> GroomMover {
+    s.mover(
+        MoverOptions {
+            mode,
+            ..MoverOptions::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap()
+}
+
+fn sim_layer(s: &StyledGroom) -> usize {
+    (0..s.groom.layers.len())
+        .max_by_key(|&l| s.style_sets()[l].len())
+        .unwrap()
+}
+
+#[test]
+fn a_new_mover_shows_the_rest_and_a_brush_step_moves_only_the_rows_it_names() {
+    let s = demo();
+    let mut m = mover(&s, Mode::Pre);
+    for (l, layer) in s.groom.layers.iter().enumerate() {
+        assert_eq!(
+            m.moved(l).unwrap(),
+            layer.curves.points(),
+            "layer {l} starts at rest"
+        );
+    }
+    let l = sim_layer(&s);
+    let before = m.moved(l).unwrap().to_vec();
+    let guides: Vec<u32> = (0..m.style_count(l) as u32).collect();
+    let brush = Brush {
+        kind: BrushKind::Comb,
+        center: DVec2::new(400.0, 300.0),
+        delta: DVec2::new(60.0, 0.0),
+        radius: 400.0,
+        strength: 1.0,
+        falloff: 0.5,
+        bend: 0.0,
+        ignore_radius: true,
+        symmetry: false,
+        lie_flat: false,
+        stroke: 1,
+    };
+    let step = s
+        .brush_step(&mut m, l, &guides, &front_view(), &brush)
+        .unwrap();
+    assert!(!step.rows.is_empty(), "the comb moved something");
+    let after = m.moved(l).unwrap().to_vec();
+    let off = s.groom.layers[l].curves.offsets();
+    let rows: std::collections::HashSet<u32> = step.rows.iter().copied().collect();
+    for c in 0..off.len() - 1 {
+        let (a, b) = (3 * off[c] as usize, 3 * off[c + 1] as usize);
+        if !rows.contains(&(c as u32)) {
+            assert_eq!(
+                &after[a..b],
+                &before[a..b],
+                "row {c} was not named and must not move"
+            );
+        }
+    }
+    // The rows it names are what a full update gives (the row update is exact).
+    let moved_rows = m.moved_rows(l, &step.rows).unwrap();
+    let full = m.apply(l).unwrap().to_vec();
+    let expect: Vec<f32> = step
+        .rows
+        .iter()
+        .flat_map(|&r| {
+            full[3 * off[r as usize] as usize..3 * off[r as usize + 1] as usize].to_vec()
+        })
+        .collect();
+    assert_eq!(moved_rows, expect);
+}
+
+#[test]
+fn post_simulation_without_a_sculpt_is_the_simulation_and_at_rest_is_the_rest() {
+    let s = demo();
+    let mut m = mover(&s, Mode::Post);
+    let mut pb =
+        Playback::solver(&s, MotionKind::HeadTurn, 24.0, 12, SimParams::default()).unwrap();
+    pb.seek(6).unwrap();
+    pb.apply_to(&s, &mut m).unwrap();
+    for (l, layer) in s.groom.layers.iter().enumerate() {
+        if layer.role != crate::groom::Role::Sim {
+            continue;
+        }
+        let frame = pb.points(&s, l).unwrap();
+        let moved = m.moved(l).unwrap();
+        let worst = frame
+            .iter()
+            .zip(moved)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(
+            worst < 1e-5,
+            "layer {l}: the styled frame is {worst} off the simulation"
+        );
+    }
+    m.at_rest(&s.groom).unwrap();
+    for (l, layer) in s.groom.layers.iter().enumerate() {
+        let worst = layer
+            .curves
+            .points()
+            .iter()
+            .zip(m.moved(l).unwrap())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(
+            worst < 1e-5,
+            "layer {l}: back at rest is {worst} off the rest"
+        );
+    }
+    // A pre-simulation mover is not restyled by a frame.
+    let mut pre = mover(&s, Mode::Pre);
+    assert_eq!(pb.apply_to(&s, &mut pre).unwrap(), 0);
+    pb.set_rest(&pre).unwrap();
+}
+
+#[test]
+fn errors_name_what_is_wrong() {
+    let s = demo();
+    let m = mover(&s, Mode::Pre);
+    let l = sim_layer(&s);
+    let e = m.style_rest(l, 9999).unwrap_err().to_string();
+    assert!(e.starts_with("style guide 9999 does not exist"), "{e}");
+    let e = m.moved_rows(l, &[1_000_000]).unwrap_err().to_string();
+    assert!(e.starts_with("sim guide 1000000 does not exist"), "{e}");
+    assert!(matches!(
+        m.moved(99),
+        Err(GroomError::NoSuchLayer { index: 99, .. })
+    ));
+    let bare = StyledGroom::new(s.groom.clone());
+    assert!(matches!(
+        bare.mover(MoverOptions::default(), &mut NoProgress),
+        Err(GroomError::NoStyleGuides)
+    ));
+    assert!(matches!(
+        Playback::cache(&s),
+        Err(PlaybackError::NoAnimation)
+    ));
+    let mut st = s.clone();
+    assert!(st.set_style_guides(l, &[u32::MAX]).is_err());
+    assert_eq!(st.set_style_guides(l, &[5, 3, 5]).unwrap(), vec![3, 5]);
+}

@@ -1,0 +1,157 @@
+/**
+ * The typed automation API (`TuftApi`) that `window.tuft`, `<tuft-picker>`
+ * and the postMessage bridge expose: each entry maps onto a part of the app
+ * and resolves once what it changed is drawn.
+ */
+import type * as THREE from 'three';
+import type { ExportFormat } from '../core/tuft.js';
+import type { StrokeController } from '../sculpt/StrokeController.js';
+import type { Timeline } from '../ui/Timeline.js';
+import type { Viewport } from '../viewport/Viewport.js';
+import type { FileBytes, FrameReply } from '../worker/protocol.js';
+import type { BrushSettings, FrameInfo, TuftApi } from './api.js';
+import type { GroomLoader } from './GroomLoader.js';
+import type { GroomView } from './GroomView.js';
+import type { SettingsPanel } from './SettingsPanel.js';
+import type { Toolbar } from './Toolbar.js';
+
+type Delegated =
+  | 'state'
+  | 'pickAt'
+  | 'boxSelect'
+  | 'undo'
+  | 'redo'
+  | 'regenerateStyleGuides'
+  | 'addSelectedAsStyleGuides'
+  | 'removeSelectedStyleGuides'
+  | 'resetSculpt'
+  | 'setLayer'
+  | 'splitLayer'
+  | 'layerParts'
+  | 'setMethod'
+  | 'exportSession'
+  | 'importSession';
+
+/** What the API is made from: the app's parts and the methods it passes on as they are (the `App` is one). */
+export interface ApiHost extends Pick<TuftApi, Delegated> {
+  readonly viewport: Viewport;
+  readonly view: GroomView;
+  readonly timeline: Timeline;
+  readonly settings: SettingsPanel;
+  readonly toolbar: Toolbar;
+  readonly strokes: StrokeController;
+  readonly loader: GroomLoader;
+  readonly brush: BrushSettings;
+  /** Resolves when every queued edit is done and autosaved. */
+  settled(): Promise<void>;
+  exportBytes(encoding: ExportFormat): Promise<FileBytes>;
+}
+
+const frameInfo = (f: FrameReply): FrameInfo => ({ frame: f.frame, frameCount: f.frameCount, steps: f.steps, ms: f.ms });
+
+export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
+  const { viewport, view, timeline } = app;
+  const frame = () => viewport.nextFrame();
+  const model = () => {
+    if (!view.model) throw new Error('no groom is loaded');
+    return view.model;
+  };
+  const drawn = () => {
+    if (!viewport.groom) throw new Error('no groom is loaded');
+    return viewport.groom;
+  };
+  return {
+    ready,
+    state: () => app.state(),
+    setVisible: (k, v) => {
+      view.setVisible(k, v);
+      return frame();
+    },
+    setScopeToggle: (s, k, w, on) => {
+      model().setScope(s, k, w, on);
+      return frame();
+    },
+    setLayerToggle: (l, k, w, on) => {
+      model().setLayer(l, k, w, on);
+      return frame();
+    },
+    isolate: (s) => {
+      model().isolate(s);
+      return frame();
+    },
+    setLod: (l) => {
+      view.setLod(l);
+      return frame();
+    },
+    setFrameBudget: (b) => {
+      const fb = viewport.budget;
+      if (b.enabled !== undefined) fb.enabled = b.enabled;
+      if (b.budgetMs !== undefined) {
+        if (!(b.budgetMs > 0)) throw new Error(`frame budget must be a positive number of ms, got ${b.budgetMs}`);
+        fb.budgetMs = b.budgetMs;
+      }
+      app.settings.refresh();
+    },
+    setView: (v) => {
+      viewport.setView(v.azimuth, v.elevation);
+      return frame();
+    },
+    frame,
+    renderInfo: () => ({
+      ...viewport.lastInfo,
+      frame: viewport.frames,
+      ...viewport.memory(),
+      gpuFrameMs: viewport.budget.lastGpuMs,
+      interactiveScale: viewport.budget.lastScale,
+    }),
+    pickAt: (x, y, mode) => app.pickAt(x, y, mode),
+    boxSelect: (x0, y0, x1, y1, mode) => app.boxSelect(x0, y0, x1, y1, mode),
+    select: (refs, mode) => model().select(refs, mode),
+    selectAll: (l) => model().selectAll(l, view.styleSources[l]),
+    selectNone: (l) => model().selectNone(l),
+    invertSelection: (l) => model().invert(l, view.styleSources[l]),
+    screenPoint: (ref, point) => view.screenPoint(ref, point),
+    camera: () => viewport.view(),
+    silhouettePoint: (scope) => {
+      const s = view.panel?.silhouette;
+      const c = s?.centerOf(scope);
+      if (!s || !c) return null;
+      return { x: (c.x / s.width) * s.canvas.clientWidth, y: (c.y / s.height) * s.canvas.clientHeight };
+    },
+    setTool: (t) => app.toolbar.setTool(t),
+    setBrush: (b) => {
+      Object.assign(app.brush, b);
+      app.settings.refresh();
+    },
+    stroke: (tool, points, brush) => app.strokes.stroke(tool, points, brush),
+    simGuidePoints: (l) => drawn().simGuides.curvePointsAll(l),
+    scalpPoints: () => ((drawn().scalp.mesh.geometry.getAttribute('position') as THREE.BufferAttribute).array as Float32Array).slice(),
+    styleGuidePoints: (l) => {
+      const s = drawn().styleGuides.layers[l];
+      return { sources: Array.from(s.sources), points: s.points.slice() };
+    },
+    undo: () => app.undo(),
+    redo: () => app.redo(),
+    regenerateStyleGuides: (p, s) => app.regenerateStyleGuides(p, s),
+    addSelectedAsStyleGuides: () => app.addSelectedAsStyleGuides(),
+    removeSelectedStyleGuides: () => app.removeSelectedStyleGuides(),
+    resetSculpt: () => app.resetSculpt(),
+    setLayer: (l, to) => app.setLayer(l, to),
+    splitLayer: (l, to) => app.splitLayer(l, to),
+    layerParts: (l) => app.layerParts(l),
+    setMethod: (m, mode) => app.setMethod(m, mode),
+    exportSession: () => app.exportSession(),
+    importSession: (j) => app.importSession(j),
+    autosaved: () => app.settled(),
+    open: (files) => app.loader.open(files, false),
+    exportUsd: async (encoding = 'usda') => (await app.exportBytes(encoding)).bytes,
+    timeline: {
+      state: () => timeline.state,
+      setSource: async (s) => frameInfo(await timeline.setSource(s)),
+      seek: async (f) => frameInfo(await timeline.seek(f)),
+      play: () => timeline.play(),
+      pause: () => timeline.pause(),
+      rest: () => timeline.rest(),
+    },
+  };
+}
