@@ -9,7 +9,7 @@ use wasm_bindgen::prelude::*;
 /// A file's content: scalp (if any), layers and warnings.
 #[wasm_bindgen]
 pub struct WasmDocument {
-    inner: Document,
+    pub(crate) inner: Document,
 }
 
 /// Reads any supported groom or mesh file; `name` is its file name (the
@@ -152,12 +152,7 @@ impl WasmDocument {
             &mut JsProgress(progress.as_ref()),
         )
         .map_err(err)?;
-        Ok(WasmMoveResult {
-            doc: Some(WasmDocument { inner: doc }),
-            sculpted: report.sculpted,
-            moved: report.moved,
-            frames: report.frames,
-        })
+        Ok(WasmMoveResult::new(WasmDocument { inner: doc }, &report))
     }
 
     /// The groom plus explicit render-hair layers (about `count` hairs).
@@ -284,6 +279,17 @@ pub struct WasmMoveResult {
     /// Time samples written (post-simulation mode on an animated groom).
     #[wasm_bindgen(readonly)]
     pub frames: usize,
+}
+
+impl WasmMoveResult {
+    pub(crate) fn new(doc: WasmDocument, report: &ops::MoveReport) -> Self {
+        Self {
+            doc: Some(doc),
+            sculpted: report.sculpted,
+            moved: report.moved,
+            frames: report.frames,
+        }
+    }
 }
 
 #[wasm_bindgen]

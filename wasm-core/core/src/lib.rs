@@ -13,6 +13,7 @@
 pub mod brush;
 mod curves;
 pub mod demo;
+pub mod emote;
 mod error;
 pub mod floor;
 pub mod groom;

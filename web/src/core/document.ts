@@ -1,7 +1,18 @@
 /** A groom file as the core reads and writes it (`GroomDocument`). */
-import { readDocument, WasmDocument } from './pkg/tuft_wasm.js';
-import { type DocumentInfo, type ExportFormat, type MoverMethod, type ProgressFn, type UsdEncoding } from './types.js';
+import { readDocument, WasmDocument, type WasmMoveResult } from './pkg/tuft_wasm.js';
+import { type DocumentInfo, type Ease, type EmoteInfo, type ExportFormat, type MoverMethod, type ProgressFn, type ShotInfo, type ShotMotion, type UsdEncoding } from './types.js';
 import { layerInfos, requireReady } from './wasm.js';
+
+/** What carrying a sculpt, a blend or a shot to the sim guides made. */
+export interface MoveResult {
+  document: GroomDocument;
+  /** Style guides whose sculpt differs from their rest shape (on any frame, for a shot). */
+  sculpted: number;
+  /** Sim guides whose points changed. */
+  moved: number;
+  /** Time samples written (a shot, or post-simulation mode on an animated groom). */
+  frames: number;
+}
 
 /**
  * A groom file's content as read by the core: an optional scalp and curve
@@ -84,13 +95,76 @@ export class GroomDocument {
   moved(
     sculpt: GroomDocument,
     options: { method?: MoverMethod | 'kernel'; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {},
-  ): { document: GroomDocument; sculpted: number; moved: number; frames: number } {
-    const r = this.wasm.moved(sculpt.wasm, options.method ?? 'mover', options.mode ?? 'pre', options.onProgress);
-    try {
-      return { document: new GroomDocument(r.takeDocument()), sculpted: r.sculpted, moved: r.moved, frames: r.frames };
-    } finally {
-      r.free();
-    }
+  ): MoveResult {
+    return moveResult(this.wasm.moved(sculpt.wasm, options.method ?? 'mover', options.mode ?? 'pre', options.onProgress));
+  }
+
+  /** The emotes (named sculpts): each one's name, the sim layers it sculpts and how many style guides it holds. */
+  emotes(): EmoteInfo[] {
+    return this.wasm.emotes().map((e) => {
+      try {
+        return { name: e.name, layers: e.layers, styleGuides: e.styleGuides };
+      } finally {
+        e.free();
+      }
+    });
+  }
+
+  /** The shots: frames, mode, motion, style-guide set and keys (weights per emote). */
+  shots(): ShotInfo[] {
+    return this.wasm.shots().map((s) => {
+      try {
+        const keys = s.keys.map((k) => {
+          try {
+            const weights: Record<string, number> = {};
+            k.emotes.forEach((n, i) => (weights[n] = k.weights[i]));
+            return { frame: k.frame, weights, ease: k.ease as Ease };
+          } finally {
+            k.free();
+          }
+        });
+        const styleGuides: ShotInfo['styleGuides'] = s.percent === undefined ? 'rig' : { percent: s.percent, seed: s.seed ?? 1 };
+        return { name: s.name, frames: [s.start, s.end], mode: s.mode as 'pre' | 'post', motion: s.motion as ShotMotion, styleGuides, keys };
+      } finally {
+        s.free();
+      }
+    });
+  }
+
+  /** A copy with emote `name` made from `sculpt` (this document's style layers with new points). */
+  withEmote(sculpt: GroomDocument, name: string): GroomDocument {
+    return new GroomDocument(this.wasm.withEmote(sculpt.wasm, name));
+  }
+
+  /** A copy without emote `name` (and without its weights in the shots' keys). */
+  withoutEmote(name: string): GroomDocument {
+    return new GroomDocument(this.wasm.withoutEmote(name));
+  }
+
+  /** The blend of emotes at `weights` (name → weight) carried to the sim guides. */
+  movedWithEmotes(
+    weights: Record<string, number>,
+    options: { method?: MoverMethod | 'kernel'; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {},
+  ): MoveResult {
+    const names = Object.keys(weights);
+    const r = this.wasm.movedWithEmotes(names, new Float64Array(names.map((n) => weights[n])), options.method ?? 'mover', options.mode ?? 'pre', options.onProgress);
+    return moveResult(r);
+  }
+
+  /** A copy with shot `name` over frames `start..end`, on the rig's style guides or, with `percent`, on-demand ones. */
+  withShot(name: string, shot: { start: number; end: number; percent?: number; seed?: number; mode?: 'pre' | 'post' }): GroomDocument {
+    return new GroomDocument(this.wasm.withShot(name, shot.start, shot.end, shot.percent, shot.seed ?? 1, shot.mode ?? 'pre'));
+  }
+
+  /** A copy with a key on shot `shot` at `frame` (emotes not named keep the weight the keys give there). */
+  withKey(shot: string, frame: number, weights: Record<string, number>, ease?: Ease): GroomDocument {
+    const names = Object.keys(weights);
+    return new GroomDocument(this.wasm.withKey(shot, frame, names, new Float64Array(names.map((n) => weights[n])), ease ?? ''));
+  }
+
+  /** Shot `name` played: time-sampled sim guides (and style guides) on each of its frames. */
+  movedShot(name: string, options: { method?: MoverMethod | 'kernel'; onProgress?: ProgressFn } = {}): MoveResult {
+    return moveResult(this.wasm.movedShot(name, options.method ?? 'mover', options.onProgress));
   }
 
   /**
@@ -123,5 +197,13 @@ export class GroomDocument {
   dispose(): void {
     this.#inner?.free();
     this.#inner = null;
+  }
+}
+
+function moveResult(r: WasmMoveResult): MoveResult {
+  try {
+    return { document: new GroomDocument(r.takeDocument()), sculpted: r.sculpted, moved: r.moved, frames: r.frames };
+  } finally {
+    r.free();
   }
 }

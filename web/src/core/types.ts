@@ -216,3 +216,34 @@ export interface DocumentInfo {
   layers: { name: string; scope: Scope; role: Role; curves: number; points: number }[];
   warnings: string[];
 }
+
+/** How emote weights go from a key to the next: straight, or easing out of one key and into the next. */
+export type Ease = 'linear' | 'smooth';
+
+/** What moves underneath a shot: nothing, the app's demo motion, or the file's time samples. */
+export type ShotMotion = 'none' | 'demo' | 'file';
+
+/** An emote (a named sculpt): the sim layers it sculpts and how many style guides it holds. */
+export interface EmoteInfo {
+  name: string;
+  layers: string[];
+  styleGuides: number;
+}
+
+/** A key of a shot: at `frame`, these emote weights (an emote not named weighs 0 there). */
+export interface ShotKey {
+  frame: number;
+  weights: Record<string, number>;
+  ease: Ease;
+}
+
+/** A shot: its frames, mode, motion, style-guide set (the rig's, or on-demand by percent and seed) and keys. */
+export interface ShotInfo {
+  name: string;
+  frames: [number, number];
+  mode: 'pre' | 'post';
+  motion: ShotMotion;
+  styleGuides: 'rig' | { percent: number; seed: number };
+  keys: ShotKey[];
+}
+

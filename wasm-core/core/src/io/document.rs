@@ -45,6 +45,10 @@ pub struct Document {
     pub scalp_samples: Vec<Vec<f32>>,
     /// Frame rate of the time codes (USD `timeCodesPerSecond`, 24 where unsaid).
     pub time_codes_per_second: Option<f64>,
+    /// Named sculpts (USD only; see [`super::emotes`]).
+    pub emotes: Vec<super::emotes::DocEmote>,
+    /// Shots: frame ranges with keyed emote weights (USD only).
+    pub shots: Vec<super::emotes::DocShot>,
 }
 
 /// A groom ready for the numerics: the [`Groom`], its style guides per layer
@@ -144,6 +148,8 @@ impl Document {
             times: Vec::new(),
             scalp_samples: Vec::new(),
             time_codes_per_second: None,
+            emotes: Vec::new(),
+            shots: Vec::new(),
         }
     }
 
@@ -166,6 +172,8 @@ impl Document {
             times: Vec::new(),
             scalp_samples: Vec::new(),
             time_codes_per_second: None,
+            emotes: Vec::new(),
+            shots: Vec::new(),
         }
     }
 
@@ -401,6 +409,8 @@ impl Document {
             times: Vec::new(),
             scalp_samples: Vec::new(),
             time_codes_per_second: None,
+            emotes: Vec::new(),
+            shots: Vec::new(),
         })
     }
 }

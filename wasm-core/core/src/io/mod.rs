@@ -16,6 +16,7 @@ pub mod alembic;
 mod binary;
 pub mod ct2hair;
 pub mod document;
+pub mod emotes;
 pub mod hair;
 pub mod mesh_repair;
 pub mod obj;

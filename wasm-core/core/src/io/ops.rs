@@ -23,6 +23,8 @@ pub fn select_style_guides(
 ) -> Result<Document, ReadError> {
     let mut warnings = doc.warnings.clone();
     let units = doc.meters_per_unit;
+    // Emotes keep the sets they were made on; shots on the rig's set now use the new one.
+    let (emotes, shots) = (doc.emotes.clone(), doc.shots.clone());
     let loaded = doc.into_groom(scalp)?;
     warnings.extend(loaded.warnings);
     let style = style_guides::select_style_guides(&loaded.groom, percent, seed)?;
@@ -30,6 +32,8 @@ pub fn select_style_guides(
     out.set_animation(&loaded.animation, None);
     out.warnings = warnings;
     out.meters_per_unit = units;
+    out.emotes = emotes;
+    out.shots = shots;
     Ok(out)
 }
 
@@ -195,6 +199,8 @@ pub fn move_groom(
         times: Vec::new(),
         scalp_samples: Vec::new(),
         time_codes_per_second: None,
+        emotes: original.emotes.clone(),
+        shots: original.shots.clone(),
     };
     if !anim.is_empty() {
         let points = match mode {

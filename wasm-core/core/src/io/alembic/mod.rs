@@ -250,6 +250,8 @@ pub fn read(bytes: &[u8]) -> Result<Document, ReadError> {
         },
         scalp_samples,
         time_codes_per_second: animated.then_some(fps),
+        emotes: Vec::new(),
+        shots: Vec::new(),
     };
     doc.drop_empty_layers();
     Ok(doc)

@@ -112,6 +112,8 @@ pub(super) fn tuft_document() -> Document {
         times: Vec::new(),
         scalp_samples: Vec::new(),
         time_codes_per_second: None,
+        emotes: Vec::new(),
+        shots: Vec::new(),
     }
 }
 
@@ -168,6 +170,7 @@ pub(super) fn fuzz_case(name: &str) -> Vec<u8> {
 
 mod bad_input;
 mod broken_head;
+mod emotes;
 mod operations;
 mod readers;
 mod usd_files;

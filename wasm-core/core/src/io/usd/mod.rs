@@ -27,6 +27,7 @@ use super::{Format, ReadError};
 use crate::groom::{Role, Scope};
 
 mod cubic;
+mod emotes;
 mod open;
 mod read;
 mod values;

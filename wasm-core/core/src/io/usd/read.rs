@@ -10,6 +10,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
     let mut meshes: Vec<FoundMesh> = Vec::new();
     let mut layers: Vec<DocLayer> = Vec::new();
     let mut times = Times::default();
+    let mut gathered = super::emotes::Gathered::default();
     // Depth-first in authored order, carrying the parent's world transform
     // and the nearest scope-named ancestor.
     let mut stack: Vec<(sdf::Path, DMat4, Scope)> = Vec::new();
@@ -43,6 +44,11 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
             .and_then(token)
             .unwrap_or_default();
         let role_attr = attr(data, &path, "tuft:role")?.and_then(|(v, _)| token(&v));
+        if role_attr.as_deref() == Some("shot") {
+            gathered.shot(data, &path, &mut warnings)?;
+            continue;
+        }
+        let emote = role_attr.as_deref() == Some("emote");
         match type_name.as_str() {
             "Mesh" => {
                 if let Some((raw, samples)) = read_mesh_prim(data, &path, &world, &mut times)? {
@@ -57,6 +63,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
             "BasisCurves" => {
                 let (curves, skipped, samples) = read_curves_prim(data, &path, &world, &mut times)?;
                 let role = match role_attr.as_deref() {
+                    Some("emote") => Role::Style,
                     Some(r) => Role::parse(r).ok_or_else(|| ReadError::Invalid {
                         what: format!("{path}: tuft:role '{r}' is not sim, style or render"),
                     })?,
@@ -95,7 +102,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                         });
                     }
                 }
-                layers.push(DocLayer {
+                let layer = DocLayer {
                     name,
                     scope,
                     role,
@@ -104,7 +111,12 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                     source,
                     samples,
                     width: None,
-                });
+                };
+                if emote {
+                    gathered.emote_layer(&path, layer);
+                } else {
+                    layers.push(layer);
+                }
             }
             _ => {}
         }
@@ -144,6 +156,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         Some(Value::Float(m)) if m.is_finite() && m > 0.0 => Some(m as f64),
         _ => None,
     };
+    let (emotes, shots) = gathered.finish(data, &mut warnings)?;
     Ok(Document {
         format,
         scalp,
@@ -153,6 +166,8 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         times: times.times,
         scalp_samples,
         time_codes_per_second,
+        emotes,
+        shots,
     })
 }
 

@@ -32,12 +32,12 @@ pub fn identifier(name: &str) -> String {
     s
 }
 
-struct Writer {
-    data: sdf::Data,
+pub(super) struct Writer {
+    pub(super) data: sdf::Data,
 }
 
 impl Writer {
-    fn prim(
+    pub(super) fn prim(
         &mut self,
         path: &sdf::Path,
         type_name: &str,
@@ -61,7 +61,7 @@ impl Writer {
         }
     }
 
-    fn attr(
+    pub(super) fn attr(
         &mut self,
         prim: &sdf::Path,
         name: &str,
@@ -126,7 +126,7 @@ impl Writer {
     }
 }
 
-fn vec3f(points: &[f32]) -> Value {
+pub(super) fn vec3f(points: &[f32]) -> Value {
     Value::Vec3fVec(
         points
             .chunks_exact(3)
@@ -160,7 +160,7 @@ pub struct Deferred<'a> {
 
 /// What the writer needs of a layer, from a [`DocLayer`] or a
 /// [`DeferredLayer`] (whose `points` are `None` until written).
-struct LayerOut<'a> {
+pub(super) struct LayerOut<'a> {
     name: &'a str,
     scope: Scope,
     role: Role,
@@ -173,7 +173,7 @@ struct LayerOut<'a> {
 }
 
 impl<'a> LayerOut<'a> {
-    fn of(l: &'a DocLayer) -> Self {
+    pub(super) fn of(l: &'a DocLayer) -> Self {
         let c = &l.curves;
         Self {
             name: &l.name,
@@ -251,6 +251,12 @@ fn build_with(
         children.push("Scalp".into());
     }
     children.extend(scopes.iter().map(|s| s.name().to_string()));
+    if !doc.emotes.is_empty() {
+        children.push("Emotes".into());
+    }
+    if !doc.shots.is_empty() {
+        children.push("Shots".into());
+    }
     w.prim(&groom, "Xform", children, Vec::new());
     if let Some(m) = &doc.scalp {
         let p = groom.append_path("Scalp").map_err(usd_error)?;
@@ -336,133 +342,143 @@ fn build_with(
             .zip(names)
         {
             let lp = sp.append_path(name.as_str()).map_err(usd_error)?;
-            let mut props: Vec<String> = [
-                "basis",
-                "curveVertexCounts",
-                "points",
-                "type",
-                "widths",
-                "wrap",
-                "tuft:role",
-                "tuft:scope",
-            ]
-            .map(String::from)
-            .to_vec();
-            if l.sim_layer.is_some() {
-                props.push("tuft:layer".into());
-            }
-            if l.source.is_some() {
-                props.push("primvars:tuft:source".into());
-            }
-            w.prim(&lp, "BasisCurves", Vec::new(), props);
-            let counts = l.counts.clone();
-            w.attr(
-                &lp,
-                "curveVertexCounts",
-                "int[]",
-                Value::IntVec(counts),
-                false,
-                false,
-                None,
-            )?;
-            w.attr(
-                &lp,
-                "points",
-                "point3f[]",
-                match l.points {
-                    Some(p) => vec3f(p),
-                    None => {
-                        deferred_paths[li - doc.layers.len()] =
-                            lp.append_property("points").map_err(usd_error)?;
-                        Value::Vec3fVec(Vec::new())
-                    }
-                },
-                false,
-                false,
-                None,
-            )?;
-            w.samples(&lp, "points", &doc.times, l.samples)?;
-            w.attr(
-                &lp,
-                "type",
-                "token",
-                Value::Token("linear".into()),
-                false,
-                true,
-                None,
-            )?;
-            w.attr(
-                &lp,
-                "basis",
-                "token",
-                Value::Token("bezier".into()),
-                false,
-                true,
-                None,
-            )?;
-            w.attr(
-                &lp,
-                "wrap",
-                "token",
-                Value::Token("nonperiodic".into()),
-                false,
-                true,
-                None,
-            )?;
-            let width = l.width;
-            w.attr(
-                &lp,
-                "widths",
-                "float[]",
-                Value::FloatVec(vec![width]),
-                false,
-                false,
-                Some("constant"),
-            )?;
-            w.attr(
-                &lp,
-                "tuft:role",
-                "string",
-                Value::String(l.role.name().into()),
-                true,
-                false,
-                None,
-            )?;
-            w.attr(
-                &lp,
-                "tuft:scope",
-                "string",
-                Value::String(l.scope.name().into()),
-                true,
-                false,
-                None,
-            )?;
-            if let Some(sl) = &l.sim_layer {
-                w.attr(
-                    &lp,
-                    "tuft:layer",
-                    "string",
-                    Value::String(sl.to_string()),
-                    true,
-                    false,
-                    None,
-                )?;
-            }
-            if let Some(src) = &l.source {
-                let v = src.iter().map(|&i| i as i32).collect();
-                w.attr(
-                    &lp,
-                    "primvars:tuft:source",
-                    "int[]",
-                    Value::IntVec(v),
-                    false,
-                    true,
-                    Some("uniform"),
-                )?;
-            }
+            let points = match l.points {
+                Some(p) => vec3f(p),
+                None => {
+                    deferred_paths[li - doc.layers.len()] =
+                        lp.append_property("points").map_err(usd_error)?;
+                    Value::Vec3fVec(Vec::new())
+                }
+            };
+            w.curves_prim(&lp, l, l.role.name(), points, &doc.times)?;
         }
     }
+    w.emotes_and_shots(&groom, doc)?;
     Ok((w.data, deferred_paths))
+}
+
+impl Writer {
+    /// A layer's `BasisCurves` prim at `lp` (`role`: its `tuft:role`;
+    /// `points`: its points attribute value, written before its `samples`).
+    pub(super) fn curves_prim(
+        &mut self,
+        lp: &sdf::Path,
+        l: &LayerOut,
+        role: &str,
+        points: Value,
+        times: &[f64],
+    ) -> Result<(), ReadError> {
+        let mut props: Vec<String> = [
+            "basis",
+            "curveVertexCounts",
+            "points",
+            "type",
+            "widths",
+            "wrap",
+            "tuft:role",
+            "tuft:scope",
+        ]
+        .map(String::from)
+        .to_vec();
+        if l.sim_layer.is_some() {
+            props.push("tuft:layer".into());
+        }
+        if l.source.is_some() {
+            props.push("primvars:tuft:source".into());
+        }
+        self.prim(lp, "BasisCurves", Vec::new(), props);
+        let counts = l.counts.clone();
+        self.attr(
+            lp,
+            "curveVertexCounts",
+            "int[]",
+            Value::IntVec(counts),
+            false,
+            false,
+            None,
+        )?;
+        self.attr(lp, "points", "point3f[]", points, false, false, None)?;
+        self.samples(lp, "points", times, l.samples)?;
+        self.attr(
+            lp,
+            "type",
+            "token",
+            Value::Token("linear".into()),
+            false,
+            true,
+            None,
+        )?;
+        self.attr(
+            lp,
+            "basis",
+            "token",
+            Value::Token("bezier".into()),
+            false,
+            true,
+            None,
+        )?;
+        self.attr(
+            lp,
+            "wrap",
+            "token",
+            Value::Token("nonperiodic".into()),
+            false,
+            true,
+            None,
+        )?;
+        let width = l.width;
+        self.attr(
+            lp,
+            "widths",
+            "float[]",
+            Value::FloatVec(vec![width]),
+            false,
+            false,
+            Some("constant"),
+        )?;
+        self.attr(
+            lp,
+            "tuft:role",
+            "string",
+            Value::String(role.into()),
+            true,
+            false,
+            None,
+        )?;
+        self.attr(
+            lp,
+            "tuft:scope",
+            "string",
+            Value::String(l.scope.name().into()),
+            true,
+            false,
+            None,
+        )?;
+        if let Some(sl) = &l.sim_layer {
+            self.attr(
+                lp,
+                "tuft:layer",
+                "string",
+                Value::String(sl.to_string()),
+                true,
+                false,
+                None,
+            )?;
+        }
+        if let Some(src) = &l.source {
+            let v = src.iter().map(|&i| i as i32).collect();
+            self.attr(
+                lp,
+                "primvars:tuft:source",
+                "int[]",
+                Value::IntVec(v),
+                false,
+                true,
+                Some("uniform"),
+            )?;
+        }
+        Ok(())
+    }
 }
 
 fn build(doc: &Document) -> Result<sdf::Data, ReadError> {

@@ -1,0 +1,222 @@
+//! Emotes and shots of a document: thin wrappers over `tuft_core::io::emotes`.
+
+use crate::files::{WasmDocument, WasmMoveResult};
+use crate::{err, mover_options, seed_from, JsProgress};
+use tuft_core::emote::Ease;
+use tuft_core::io::emotes::{self, mode_name, parse_mode, SetChoice};
+use wasm_bindgen::prelude::*;
+
+/// An emote as `tuft emote list` shows it.
+#[wasm_bindgen(getter_with_clone)]
+pub struct WasmEmoteInfo {
+    #[wasm_bindgen(readonly)]
+    pub name: String,
+    /// The sim layers it sculpts.
+    #[wasm_bindgen(readonly)]
+    pub layers: Vec<String>,
+    #[wasm_bindgen(readonly, js_name = styleGuides)]
+    pub style_guides: usize,
+}
+
+/// A key of a shot: the emotes it names and their weights, in one order.
+#[wasm_bindgen(getter_with_clone)]
+#[derive(Clone)]
+pub struct WasmKeyInfo {
+    #[wasm_bindgen(readonly)]
+    pub frame: f64,
+    #[wasm_bindgen(readonly)]
+    pub emotes: Vec<String>,
+    #[wasm_bindgen(readonly)]
+    pub weights: Vec<f64>,
+    #[wasm_bindgen(readonly)]
+    pub ease: String,
+}
+
+/// A shot as `tuft shot list` shows it (`percent`/`seed` only for an
+/// on-demand style-guide set).
+#[wasm_bindgen(getter_with_clone)]
+pub struct WasmShotInfo {
+    #[wasm_bindgen(readonly)]
+    pub name: String,
+    #[wasm_bindgen(readonly)]
+    pub start: f64,
+    #[wasm_bindgen(readonly)]
+    pub end: f64,
+    #[wasm_bindgen(readonly)]
+    pub mode: String,
+    #[wasm_bindgen(readonly)]
+    pub motion: String,
+    #[wasm_bindgen(readonly)]
+    pub percent: Option<f64>,
+    #[wasm_bindgen(readonly)]
+    pub seed: Option<f64>,
+    #[wasm_bindgen(readonly)]
+    pub keys: Vec<WasmKeyInfo>,
+}
+
+fn weights(names: Vec<String>, values: Vec<f64>) -> Result<Vec<(String, f64)>, JsError> {
+    if names.len() != values.len() {
+        return Err(JsError::new(&format!(
+            "{} emote names for {} weights",
+            names.len(),
+            values.len()
+        )));
+    }
+    Ok(names.into_iter().zip(values).collect())
+}
+
+fn wrap(inner: tuft_core::io::Document) -> WasmDocument {
+    WasmDocument { inner }
+}
+
+#[wasm_bindgen]
+impl WasmDocument {
+    pub fn emotes(&self) -> Vec<WasmEmoteInfo> {
+        self.inner
+            .emotes
+            .iter()
+            .map(|e| WasmEmoteInfo {
+                name: e.name.clone(),
+                layers: e.sim_layers(),
+                style_guides: e.style_guides(),
+            })
+            .collect()
+    }
+
+    pub fn shots(&self) -> Vec<WasmShotInfo> {
+        self.inner
+            .shots
+            .iter()
+            .map(|s| WasmShotInfo {
+                name: s.name.clone(),
+                start: s.start,
+                end: s.end,
+                mode: mode_name(s.mode).into(),
+                motion: s.motion.name().into(),
+                percent: s.set.map(|c| c.percent),
+                seed: s.set.map(|c| c.seed as f64),
+                keys: s
+                    .keys
+                    .iter()
+                    .map(|k| WasmKeyInfo {
+                        frame: k.frame,
+                        emotes: k.weights.iter().map(|(n, _)| n.clone()).collect(),
+                        weights: k.weights.iter().map(|&(_, w)| w).collect(),
+                        ease: k.ease.name().into(),
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+
+    /// The document with emote `name` made from `sculpt` (its style layers).
+    #[wasm_bindgen(js_name = withEmote)]
+    pub fn with_emote(&self, sculpt: &WasmDocument, name: &str) -> Result<WasmDocument, JsError> {
+        emotes::add_emote(self.inner.clone(), &sculpt.inner, name)
+            .map(wrap)
+            .map_err(err)
+    }
+
+    #[wasm_bindgen(js_name = withoutEmote)]
+    pub fn without_emote(&self, name: &str) -> Result<WasmDocument, JsError> {
+        emotes::remove_emote(self.inner.clone(), name)
+            .map(wrap)
+            .map_err(err)
+    }
+
+    /// The blend of the named emotes at `values` carried to the sim guides.
+    #[wasm_bindgen(js_name = movedWithEmotes)]
+    pub fn moved_with_emotes(
+        &self,
+        names: Vec<String>,
+        values: Vec<f64>,
+        method: &str,
+        mode: &str,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmMoveResult, JsError> {
+        let (doc, report) = emotes::move_with_emotes(
+            self.inner.clone(),
+            &weights(names, values)?,
+            None,
+            mover_options(method, mode)?,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
+        Ok(WasmMoveResult::new(wrap(doc), &report))
+    }
+
+    /// The document with shot `name` over frames `start..=end`; `percent`
+    /// (with `seed`) picks an on-demand style-guide set, else the rig's.
+    #[wasm_bindgen(js_name = withShot)]
+    pub fn with_shot(
+        &self,
+        name: &str,
+        start: f64,
+        end: f64,
+        percent: Option<f64>,
+        seed: f64,
+        mode: &str,
+    ) -> Result<WasmDocument, JsError> {
+        let set = match percent {
+            Some(percent) => Some(SetChoice {
+                percent,
+                seed: seed_from("seed", seed)?,
+            }),
+            None => None,
+        };
+        let mode = parse_mode(mode).ok_or_else(|| {
+            JsError::new(&format!("mode '{mode}' is unknown; expected pre or post"))
+        })?;
+        emotes::add_shot(self.inner.clone(), name, (start, end), set, mode)
+            .map(wrap)
+            .map_err(err)
+    }
+
+    /// The document with a key on shot `shot` at `frame`; `ease` is
+    /// `linear`, `smooth` or empty (keep the key's).
+    #[wasm_bindgen(js_name = withKey)]
+    pub fn with_key(
+        &self,
+        shot: &str,
+        frame: f64,
+        names: Vec<String>,
+        values: Vec<f64>,
+        ease: &str,
+    ) -> Result<WasmDocument, JsError> {
+        let ease = match ease {
+            "" => None,
+            e => Some(Ease::parse(e).ok_or_else(|| {
+                JsError::new(&format!("ease '{e}' is unknown; expected linear or smooth"))
+            })?),
+        };
+        emotes::key_shot(
+            self.inner.clone(),
+            shot,
+            frame,
+            &weights(names, values)?,
+            ease,
+        )
+        .map(wrap)
+        .map_err(err)
+    }
+
+    /// Shot `shot` played into time samples of the sim (and style) guides.
+    #[wasm_bindgen(js_name = movedShot)]
+    pub fn moved_shot(
+        &self,
+        shot: &str,
+        method: &str,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmMoveResult, JsError> {
+        let options = mover_options(method, "pre")?;
+        let (doc, report) = emotes::move_shot(
+            self.inner.clone(),
+            shot,
+            None,
+            options.method,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
+        Ok(WasmMoveResult::new(wrap(doc), &report))
+    }
+}
