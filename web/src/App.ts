@@ -9,7 +9,7 @@
  */
 import type { MoverMethod, Scope, ExportFormat } from './core/tuft.js';
 import { CoreClient } from './worker/CoreClient.js';
-import type { EditOp, EditReply, FileBytes, GroomPayload, HistoryInfo } from './worker/protocol.js';
+import type { EditOp, EditReply, EmoteOp, FileBytes, GroomPayload, HistoryInfo } from './worker/protocol.js';
 import { Timeline } from './ui/Timeline.js';
 import { ProgressBar } from './ui/ProgressBar.js';
 import { StatsReadout } from './ui/StatsReadout.js';
@@ -19,6 +19,7 @@ import { PointerTool } from './sculpt/PointerTool.js';
 import { StrokeController } from './sculpt/StrokeController.js';
 import type { GroomRef } from './persist/sessionFile.js';
 import type { AppEnvironment, AppOptions, AppState, BrushSettings, TuftApi, TuftEventMap } from './app/api.js';
+import { EmotesPanel } from './app/EmotesPanel.js';
 import { GroomLoader, SAMPLES, type SampleId } from './app/GroomLoader.js';
 import { GroomView } from './app/GroomView.js';
 import { Messages } from './app/Messages.js';
@@ -43,6 +44,7 @@ export class App {
   readonly loader: GroomLoader;
   readonly session: SessionIO;
   readonly settings: SettingsPanel;
+  readonly emotesPanel: EmotesPanel;
   readonly toolbar: Toolbar;
   readonly tool: PointerTool;
   readonly strokes: StrokeController;
@@ -145,6 +147,7 @@ export class App {
       options.autosave,
     );
     this.settings = this.#buildSettings();
+    this.emotesPanel = new EmotesPanel(this.settings.emotes, (op) => void this.editEmotes(op).catch(() => {}));
     // A narrow embed starts with the settings folded, so the groom is visible.
     if (root.clientWidth > 0 && root.clientWidth <= 960) this.settings.close();
     this.viewport.onFrame = () => this.#stats.update(this.view.statsValues());
@@ -226,6 +229,7 @@ export class App {
     this.timeline.reset(g.animation.frames, g.animation.fps, g.motionFrames);
     this.view.show(g);
     this.toolbar.refreshHistory(this.#history);
+    this.emotesPanel.refresh(this.#history.emotes);
     await this.viewport.nextFrame();
     this.messages.hideProgress();
     if (this.options.restore) await this.session.restore();
@@ -313,6 +317,7 @@ export class App {
       this.view.applyChange(r.change);
       this.view.relayer(r.layers);
       this.toolbar.refreshHistory(this.#history);
+      this.emotesPanel.refresh(this.#history.emotes);
       if (revised && op.op !== 'strokeBegin' && op.op !== 'state')
         this.#emit('tuft-sculpt-change', {
           label: op.op,
@@ -427,6 +432,10 @@ export class App {
 
   resetSculpt(): Promise<void> {
     return this.#editAndDraw({ op: 'resetSculpt' });
+  }
+
+  editEmotes(op: EmoteOp): Promise<void> {
+    return this.#editAndDraw(op);
   }
 
   async setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void> {

@@ -109,6 +109,21 @@ impl WasmDocument {
             .collect()
     }
 
+    /// Adds a session's emote layer: sim layer `simLayer`'s style guides
+    /// (`sources`) and their sculpted points.
+    #[wasm_bindgen(js_name = addEmoteLayer)]
+    pub fn add_emote_layer(
+        &mut self,
+        emote: &str,
+        sim_layer: &str,
+        sources: Vec<u32>,
+        points: Vec<f32>,
+    ) -> Result<(), JsError> {
+        self.inner
+            .add_emote_layer(emote, sim_layer, sources, points)
+            .map_err(err)
+    }
+
     /// The document with emote `name` made from `sculpt` (its style layers).
     #[wasm_bindgen(js_name = withEmote)]
     pub fn with_emote(&self, sculpt: &WasmDocument, name: &str) -> Result<WasmDocument, JsError> {
@@ -219,4 +234,28 @@ impl WasmDocument {
         .map_err(err)?;
         Ok(WasmMoveResult::new(wrap(doc), &report))
     }
+}
+
+/// The blend of emotes on style guides: `rest` their rest points (xyz,
+/// `per` points each), `parts` one such array per weight, concatenated.
+#[wasm_bindgen(js_name = blendSculpts)]
+pub fn blend_sculpts(
+    rest: &[f32],
+    per: usize,
+    parts: &[f32],
+    weights: &[f64],
+) -> Result<Vec<f32>, JsError> {
+    tuft_core::emote::blend_flat(rest, per, parts, weights).map_err(err)
+}
+
+/// The correction that, blended at weight 1 with `parts`, gives `target`.
+#[wasm_bindgen(js_name = unblendSculpts)]
+pub fn unblend_sculpts(
+    rest: &[f32],
+    per: usize,
+    target: &[f32],
+    parts: &[f32],
+    weights: &[f64],
+) -> Result<Vec<f32>, JsError> {
+    tuft_core::emote::unblend_flat(rest, per, target, parts, weights).map_err(err)
 }

@@ -21,6 +21,8 @@
 
 use glam::{DQuat, DVec3};
 
+use crate::GroomError;
+
 /// How weights go from one key to the next.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Ease {
@@ -210,6 +212,149 @@ pub fn blend_curve(rest: &[DVec3], parts: &[Part]) -> Vec<DVec3> {
     out
 }
 
+/// Per segment, the rotation vector and log length ratio of `curve`
+/// against `rest` (zero where a length is zero).
+fn segment_logs(rest: &[DVec3], curve: &[DVec3], j: usize) -> (DVec3, f64) {
+    let (d0, d) = (rest[j] - rest[j - 1], curve[j] - curve[j - 1]);
+    let (l0, l) = (d0.length(), d.length());
+    let s = if l0 > 0.0 && l > 0.0 {
+        (l / l0).ln()
+    } else {
+        0.0
+    };
+    (min_arc_log(d0, d), s)
+}
+
+/// The correction `c` that, blended at weight 1 with `parts`, gives
+/// `target`: per segment, `target`'s rotation vector and log length ratio
+/// minus the parts' weighted sum (the inverse of [`blend_curve`] with `c`
+/// as one more part; exactly `target` when no part is active). A brush
+/// stroke on a blend edits this correction, so moving a slider afterwards
+/// keeps the stroke.
+pub fn unblend_curve(rest: &[DVec3], target: &[DVec3], parts: &[Part]) -> Vec<DVec3> {
+    let active: Vec<&Part> = parts
+        .iter()
+        .filter(|(p, w)| *w != 0.0 && p.len() == rest.len() && *p != rest)
+        .collect();
+    if active.is_empty() || target.len() != rest.len() {
+        return target.to_vec();
+    }
+    let mut out = Vec::with_capacity(rest.len());
+    let Some(&root) = target.first() else {
+        return out;
+    };
+    out.push(root);
+    let mut at = root;
+    for j in 1..rest.len() {
+        let (mut log_r, mut log_s) = segment_logs(rest, target, j);
+        for (p, w) in &active {
+            let (r, s) = segment_logs(rest, p, j);
+            log_r -= *w * r;
+            log_s -= *w * s;
+        }
+        at += DQuat::from_scaled_axis(log_r) * (rest[j] - rest[j - 1]) * log_s.exp();
+        out.push(at);
+    }
+    out
+}
+
+fn to_points(flat: &[f32]) -> Vec<DVec3> {
+    flat.chunks_exact(3)
+        .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .collect()
+}
+
+/// Flat arrays for [`blend_flat`] and [`unblend_flat`]: `rest` holds the
+/// style guides' points (xyz, `per` points each); `parts` one array like
+/// it per weight, concatenated.
+fn check_flat(rest: &[f32], per: usize, parts: &[f32], weights: &[f64]) -> Result<(), GroomError> {
+    if per < 2 || rest.len() % (3 * per) != 0 {
+        return Err(GroomError::LengthMismatch {
+            what: "rest points (xyz, the same point count per style guide)",
+            expected: 3 * per * (rest.len() / (3 * per.max(1))).max(1),
+            got: rest.len(),
+        });
+    }
+    if parts.len() != rest.len() * weights.len() {
+        return Err(GroomError::LengthMismatch {
+            what: "emote points (one array like the rest per weight)",
+            expected: rest.len() * weights.len(),
+            got: parts.len(),
+        });
+    }
+    if let Some(w) = weights.iter().find(|w| !w.is_finite()) {
+        return Err(GroomError::InvalidParameter {
+            name: "emote weight",
+            value: *w,
+            expected: "a finite number",
+        });
+    }
+    Ok(())
+}
+
+fn per_guide(
+    rest: &[f32],
+    per: usize,
+    parts: &[f32],
+    weights: &[f64],
+    f: impl Fn(&[DVec3], &[Part], usize) -> Vec<DVec3>,
+) -> Vec<f32> {
+    let n = rest.len();
+    let mut out = Vec::with_capacity(n);
+    for (g, r) in rest.chunks_exact(3 * per).enumerate() {
+        let r = to_points(r);
+        let own: Vec<Vec<DVec3>> = (0..weights.len())
+            .map(|k| to_points(&parts[k * n + g * 3 * per..k * n + (g + 1) * 3 * per]))
+            .collect();
+        let p: Vec<Part> = own
+            .iter()
+            .map(|c| c.as_slice())
+            .zip(weights.iter().copied())
+            .collect();
+        out.extend(
+            f(&r, &p, g)
+                .iter()
+                .flat_map(|q| [q.x as f32, q.y as f32, q.z as f32]),
+        );
+    }
+    out
+}
+
+/// [`blend_curve`] over flat arrays of style guides (see `check_flat`);
+/// a guide the blend leaves exact keeps its `f32` points bit for bit.
+pub fn blend_flat(
+    rest: &[f32],
+    per: usize,
+    parts: &[f32],
+    weights: &[f64],
+) -> Result<Vec<f32>, GroomError> {
+    check_flat(rest, per, parts, weights)?;
+    Ok(per_guide(rest, per, parts, weights, |r, p, _| {
+        blend_curve(r, p)
+    }))
+}
+
+/// [`unblend_curve`] over flat arrays; `target` is laid out like `rest`.
+pub fn unblend_flat(
+    rest: &[f32],
+    per: usize,
+    target: &[f32],
+    parts: &[f32],
+    weights: &[f64],
+) -> Result<Vec<f32>, GroomError> {
+    check_flat(rest, per, parts, weights)?;
+    if target.len() != rest.len() {
+        return Err(GroomError::LengthMismatch {
+            what: "sculpt points (laid out like the rest)",
+            expected: rest.len(),
+            got: target.len(),
+        });
+    }
+    Ok(per_guide(rest, per, parts, weights, |r, p, g| {
+        unblend_curve(r, &to_points(&target[g * 3 * per..(g + 1) * 3 * per]), p)
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -297,6 +442,45 @@ mod tests {
         assert!(half.iter().all(|p| p.is_finite()));
         let a = angle(rest[1] - rest[0], half[1] - half[0]);
         assert!((a - 90.0).abs() < 1e-9, "{a}");
+    }
+
+    #[test]
+    fn unblending_a_blend_gives_back_the_correction() {
+        let rest = curve(0.0, 9);
+        let (a, b, c) = (curve(25.0, 9), curve(-40.0, 9), curve(12.0, 9));
+        // A brush stroke's result on top of a blend of a and b…
+        let target = blend_curve(&rest, &[(&c, 1.0), (&a, 0.3), (&b, 0.6)]);
+        let got = unblend_curve(&rest, &target, &[(&a, 0.3), (&b, 0.6)]);
+        for (x, y) in got.iter().zip(&c) {
+            assert!(x.distance(*y) < 1e-12);
+        }
+        // …and blending the correction again with new weights keeps it.
+        let again = blend_curve(&rest, &[(&got, 1.0), (&a, 0.0), (&b, 0.0)]);
+        assert_eq!(again, got, "weights 0: the correction alone, bit for bit");
+        // Nothing active: the target itself.
+        assert_eq!(unblend_curve(&rest, &target, &[(&a, 0.0)]), target);
+    }
+
+    #[test]
+    fn flat_blends_check_their_arrays_and_keep_exact_guides_bitwise() {
+        let flat = |c: &[DVec3]| {
+            c.iter()
+                .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+                .collect::<Vec<f32>>()
+        };
+        let rest: Vec<f32> = [flat(&curve(0.0, 4)), flat(&curve(5.0, 4))].concat();
+        let emote: Vec<f32> = [flat(&curve(30.0, 4)), rest[12..].to_vec()].concat();
+        let one = blend_flat(&rest, 4, &emote, &[1.0]).unwrap();
+        assert_eq!(one, emote);
+        assert_eq!(blend_flat(&rest, 4, &emote, &[0.0]).unwrap(), rest);
+        let half = blend_flat(&rest, 4, &emote, &[0.5]).unwrap();
+        assert_eq!(&half[12..], &rest[12..], "a guide the emote leaves alone");
+        let back = unblend_flat(&rest, 4, &half, &emote, &[0.5]).unwrap();
+        assert!(back.iter().zip(&rest).all(|(a, b)| (a - b).abs() < 1e-5));
+        assert!(blend_flat(&rest, 4, &emote[..9], &[1.0]).is_err());
+        assert!(blend_flat(&rest, 5, &emote, &[1.0]).is_err());
+        assert!(blend_flat(&rest, 4, &emote, &[f64::NAN]).is_err());
+        assert!(unblend_flat(&rest, 4, &half[..3], &emote, &[0.5]).is_err());
     }
 
     fn key(frame: f64, w: &[(&str, f64)], ease: Ease) -> Key {

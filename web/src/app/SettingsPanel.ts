@@ -41,6 +41,8 @@ const LABELS: Record<DrawableKind, string> = { scalp: 'Scalp mesh', renderHairs:
 
 export class SettingsPanel {
   readonly gui: GUI;
+  /** The Emotes folder (after Style guides), which `EmotesPanel` fills. */
+  readonly emotes: GUI;
 
   constructor(
     container: HTMLElement,
@@ -112,6 +114,7 @@ export class SettingsPanel {
       .name('Mode')
       .onChange(() => a.setMethod());
     style.add(buttons, 'reset').name('Reset sculpt');
+    this.emotes = gui.addFolder('Emotes');
     const file = gui.addFolder('File');
     file.add(buttons, 'open').name('Open groom…');
     if (a.samples.length) {

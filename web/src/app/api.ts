@@ -206,6 +206,17 @@ export interface TuftApi {
   addSelectedAsStyleGuides(): Promise<void>;
   removeSelectedStyleGuides(): Promise<void>;
   resetSculpt(): Promise<void>;
+  /** The emotes (named sculpts) and their weights in the sculpt on show. */
+  emotes(): { name: string; weight: number }[];
+  /** Saves the sculpt on show as emote `name` (its weight becomes 1, the others' 0; undoable, autosaved, in session files). */
+  saveEmote(name: string): Promise<void>;
+  removeEmote(name: string): Promise<void>;
+  /**
+   * Sets emote weights (name → weight; others keep theirs): the sculpt on show becomes their
+   * per-segment log-space blend on top of what strokes made since, computed in the core.
+   * `commit: false` previews (a slider dragging); the default records one undo step.
+   */
+  setEmoteWeights(weights: Record<string, number>, commit?: boolean): Promise<void>;
   /**
    * Renames a layer (`name`: not empty, not another layer's) or puts it under another `scope`
    * (imported grooms land every layer in head); undoable, autosaved, kept in session files and

@@ -8,7 +8,7 @@ import type { ExportFormat } from '../core/tuft.js';
 import type { StrokeController } from '../sculpt/StrokeController.js';
 import type { Timeline } from '../ui/Timeline.js';
 import type { Viewport } from '../viewport/Viewport.js';
-import type { FileBytes, FrameReply } from '../worker/protocol.js';
+import type { EmoteOp, FileBytes, FrameReply } from '../worker/protocol.js';
 import type { BrushSettings, FrameInfo, TuftApi } from './api.js';
 import type { GroomLoader } from './GroomLoader.js';
 import type { GroomView } from './GroomView.js';
@@ -34,6 +34,7 @@ type Delegated =
 
 /** What the API is made from: the app's parts and the methods it passes on as they are (the `App` is one). */
 export interface ApiHost extends Pick<TuftApi, Delegated> {
+  editEmotes(op: EmoteOp): Promise<void>;
   readonly viewport: Viewport;
   readonly view: GroomView;
   readonly timeline: Timeline;
@@ -136,6 +137,10 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     addSelectedAsStyleGuides: () => app.addSelectedAsStyleGuides(),
     removeSelectedStyleGuides: () => app.removeSelectedStyleGuides(),
     resetSculpt: () => app.resetSculpt(),
+    emotes: () => app.state().history?.emotes ?? [],
+    saveEmote: (name) => app.editEmotes({ op: 'saveEmote', name }),
+    removeEmote: (name) => app.editEmotes({ op: 'removeEmote', name }),
+    setEmoteWeights: (weights, commit = true) => app.editEmotes({ op: 'setEmoteWeights', weights, commit }),
     setLayer: (l, to) => app.setLayer(l, to),
     splitLayer: (l, to) => app.splitLayer(l, to),
     layerParts: (l) => app.layerParts(l),

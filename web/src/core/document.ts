@@ -131,6 +131,11 @@ export class GroomDocument {
     });
   }
 
+  /** Adds to emote `emote` (made if missing) sim layer `simLayer`'s style guides (`sources`) and their sculpted points, as a session holds them. */
+  addEmoteLayer(emote: string, simLayer: string, sources: Uint32Array, points: Float32Array): void {
+    this.wasm.addEmoteLayer(emote, simLayer, sources, points);
+  }
+
   /** A copy with emote `name` made from `sculpt` (this document's style layers with new points). */
   withEmote(sculpt: GroomDocument, name: string): GroomDocument {
     return new GroomDocument(this.wasm.withEmote(sculpt.wasm, name));

@@ -9,6 +9,7 @@
  * entry holding exactly the sculpt points it replaced, so undo restores the
  * prior bits.
  */
+import { blendSculpts, unblendSculpts, type SculptPart } from './emotes.js';
 import type { BrushStep, BrushView, Groom, MoverMethod, ProgressFn, Scope, StyleMover } from './tuft.js';
 
 /** Sculpted style guides of one layer: source sim guides and their points (xyz, concatenated). */
@@ -25,6 +26,19 @@ export interface StyleState {
   sculpts: LayerSculpt[];
   /** Per layer, its name and scope (as renamed or rescoped; absent in sessions from before). */
   layers?: { name: string; scope: Scope }[];
+  /** Named sculpts (absent in sessions from before emotes). */
+  emotes?: SessionEmote[];
+  /** Each emote's weight in the sculpt on show (absent: 0). */
+  weights?: Record<string, number>;
+}
+
+/**
+ * An emote: a named sculpt, per layer the style guides (source sim guides) of the set it was made
+ * on and their points (xyz, concatenated) as saved.
+ */
+export interface SessionEmote {
+  name: string;
+  layers: { layer: number; sources: number[]; points: Float32Array }[];
 }
 
 /** What an edit changed in one layer: the moved sim guides and every style guide of the layer. */
@@ -66,6 +80,10 @@ export class SculptSession {
   readonly #redo: Entry[] = [];
   readonly #limit: number;
   #stroke: Map<number, Map<number, Float32Array>> | null = null;
+  #emotes: SessionEmote[] = [];
+  #weights: Record<string, number> = {};
+  /** While a slider drags: the state before it and, per layer, the correction under the blend. */
+  #blend: { revision: number; before: StyleState; base: (Float32Array | null)[] } | null = null;
   #strokeLabel = '';
   #strokeId = 0;
   /** Increases with every edit, undo and redo (for autosave and "unsaved changes"). */
@@ -269,7 +287,13 @@ export class SculptSession {
       }
       sculpts.push({ sources: keep, points: concat(pts) });
     }
-    return { styleGuides, sculpts, layers: this.groom.layers.map((l) => ({ name: l.name, scope: l.scope })) };
+    return {
+      styleGuides,
+      sculpts,
+      layers: this.groom.layers.map((l) => ({ name: l.name, scope: l.scope })),
+      emotes: this.#emotes.map((e) => ({ name: e.name, layers: e.layers.map((x) => ({ ...x, sources: [...x.sources], points: x.points.slice() })) })),
+      weights: { ...this.#weights },
+    };
   }
 
   /** Makes `s` the current state (style-guide sets, then sculpts) without recording it. */
@@ -295,6 +319,9 @@ export class SculptSession {
       if (sc.sources.length) this.#mover.setSculpts(l, this.#indices(l, sc.sources), sc.points);
       this.#mover.apply(l);
     }
+    this.#emotes = (s.emotes ?? []).map((e) => ({ name: e.name, layers: e.layers.map((x) => ({ ...x, sources: [...x.sources], points: x.points.slice() })) }));
+    this.#weights = Object.fromEntries(Object.entries(s.weights ?? {}).filter(([n]) => this.#emotes.some((e) => e.name === n)));
+    this.#blend = null;
     return this.#fullChange(setsChanged);
   }
 
@@ -418,7 +445,110 @@ export class SculptSession {
     const which = layers ?? Array.from({ length: this.#layerCount() }, (_, i) => i);
     return this.#record('reset sculpt', () => {
       for (const l of which) if (this.#mover.styleCount(l) > 0) this.#mover.resetSculpt(l);
+      // The whole sculpt at rest: no emote is on show (so a slider starts from the rest).
+      if (!layers) this.#weights = {};
     });
+  }
+
+  // ---- emotes ------------------------------------------------------------------
+
+  /** The emotes and their weights in the sculpt on show. */
+  emotes(): { name: string; weight: number }[] {
+    return this.#emotes.map((e) => ({ name: e.name, weight: this.#weights[e.name] ?? 0 }));
+  }
+
+  /**
+   * Saves the sculpt on show as emote `name` (undoable). Its weight becomes 1 and every other
+   * emote's 0, so nothing on show changes: the emote alone at weight 1 is its sculpt exactly.
+   */
+  saveEmote(name: string): Change {
+    const n = name.trim();
+    if (!n) throw new Error('an emote needs a name');
+    if (this.#emotes.some((e) => e.name === n)) throw new Error(`there is already an emote '${n}'`);
+    this.cancelRegenerate();
+    return this.#record(`save emote '${n}'`, () => {
+      const layers: SessionEmote['layers'] = [];
+      for (let l = 0; l < this.#layerCount(); l++) {
+        if (this.#mover.styleCount(l) > 0) layers.push({ layer: l, sources: Array.from(this.#sources(l)), points: this.stylePoints(l) });
+      }
+      this.#emotes.push({ name: n, layers });
+      this.#weights = { [n]: 1 };
+    });
+  }
+
+  /** Deletes emote `name` (undoable); the sculpt on show stays as it is. */
+  removeEmote(name: string): Change {
+    if (!this.#emotes.some((e) => e.name === name)) throw new Error(`there is no emote '${name}'`);
+    return this.#record(`delete emote '${name}'`, () => {
+      this.#emotes = this.#emotes.filter((e) => e.name !== name);
+      delete this.#weights[name];
+    });
+  }
+
+  /** A layer's parts for `weights`: each weighted emote's points for the current style guides (rest where it has none). */
+  #parts(l: number, weights: Record<string, number>): SculptPart[] {
+    const sources = this.#sources(l);
+    const parts: SculptPart[] = [];
+    for (const e of this.#emotes) {
+      const w = weights[e.name] ?? 0;
+      const saved = e.layers.find((x) => x.layer === l);
+      if (w === 0 || !saved) continue;
+      const per = saved.points.length / Math.max(1, saved.sources.length);
+      const at = new Map(saved.sources.map((s, i) => [s, i]));
+      const points = new Float32Array(sources.length * 3 * this.#mover.pointsPerStyleGuide(l));
+      const step = points.length / Math.max(1, sources.length);
+      sources.forEach((s, g) => {
+        const i = at.get(s);
+        points.set(i !== undefined && per === step ? saved.points.subarray(i * per, (i + 1) * per) : this.#mover.styleRest(l, g), g * step);
+      });
+      parts.push({ points, weight: w });
+    }
+    return parts;
+  }
+
+  /**
+   * Sets emote weights: the sculpt on show becomes the blend of the emotes at `weights` on top of
+   * the correction under the current blend (what strokes made since), so a slider never loses a
+   * stroke. Call with `commit: false` while a slider drags and `commit: true` on release: one undo
+   * entry per drag.
+   */
+  setEmoteWeights(weights: Record<string, number>, commit = true): Change {
+    for (const [n, w] of Object.entries(weights)) {
+      if (!this.#emotes.some((e) => e.name === n)) throw new Error(`there is no emote '${n}'`);
+      if (!Number.isFinite(w)) throw new Error(`emote '${n}': weight ${w} is not a number`);
+    }
+    this.cancelRegenerate();
+    if (!this.#blend || this.#blend.revision !== this.revision) {
+      const base = Array.from({ length: this.#layerCount() }, (_, l) => {
+        if (this.#mover.styleCount(l) === 0) return null;
+        const parts = this.#parts(l, this.#weights);
+        return parts.length ? unblendSculpts(this.#restPoints(l), this.#mover.pointsPerStyleGuide(l), this.stylePoints(l), parts) : this.stylePoints(l);
+      });
+      this.#blend = { revision: this.revision, before: this.state(), base };
+    }
+    const next = { ...this.#weights, ...weights };
+    const layers: LayerChange[] = [];
+    this.#blend.base.forEach((base, l) => {
+      if (!base) return;
+      const parts = [{ points: base, weight: 1 }, ...this.#parts(l, next)];
+      const sculpt = blendSculpts(this.#restPoints(l), this.#mover.pointsPerStyleGuide(l), parts);
+      const n = this.#mover.styleCount(l);
+      const rows = this.#mover.setSculpts(l, Uint32Array.from({ length: n }, (_, i) => i), sculpt);
+      this.#mover.applyRows(l, rows);
+      layers.push(this.#change(l, rows));
+    });
+    this.#weights = Object.fromEntries(Object.entries(next).filter(([, w]) => w !== 0));
+    if (commit) {
+      const before = this.#blend.before;
+      this.#push({ kind: 'state', label: 'emote weights', before, after: this.state() });
+      this.#blend = null;
+    }
+    return { styleSetsChanged: false, layers };
+  }
+
+  #restPoints(l: number): Float32Array {
+    const n = this.#mover.styleCount(l);
+    return concat(Array.from({ length: n }, (_, g) => this.#mover.styleRest(l, g)));
   }
 
   /** Replaces style guides and sculpts (import a session file); undoable. */

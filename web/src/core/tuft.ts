@@ -11,3 +11,4 @@ export { motionFrames, motionDuration, GroomSimulation, Playback } from './playb
 export * from './pick.js';
 export * from './mover.js';
 export * from './document.js';
+export * from './emotes.js';

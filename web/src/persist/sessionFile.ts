@@ -4,7 +4,7 @@
  * a double prints and parses back to the same double).
  */
 import { SCOPES, type MoverMethod, type Scope } from '../core/tuft.js';
-import type { StyleState } from '../core/session.js';
+import type { SessionEmote, StyleState } from '../core/session.js';
 import type { SplitRecord } from '../core/workbench.js';
 
 /** Which groom a session belongs to. */
@@ -52,6 +52,10 @@ export function toJson(s: SessionFile): string {
         styleGuides: s.state.styleGuides.map((a) => Array.from(a)),
         sculpts: s.state.sculpts.map((l) => ({ sources: l.sources, points: Array.from(l.points) })),
         ...(s.state.layers ? { layers: s.state.layers } : {}),
+        ...(s.state.emotes?.length
+          ? { emotes: s.state.emotes.map((e) => ({ name: e.name, layers: e.layers.map((x) => ({ layer: x.layer, sources: x.sources, points: Array.from(x.points) })) })) }
+          : {}),
+        ...(s.state.weights && Object.keys(s.state.weights).length ? { weights: s.state.weights } : {}),
       },
     },
     null,
@@ -67,7 +71,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   } catch (e) {
     throw new Error(`${name}: not JSON (${e instanceof Error ? e.message : String(e)})`);
   }
-  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown } };
+  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown; emotes?: unknown; weights?: unknown } };
   if (!f || typeof f !== 'object' || f.format !== 'tuft-session') throw new Error(`${name}: not a Tuft session file (no "format": "tuft-session")`);
   if (f.version !== 1) throw new Error(`${name}: session version ${String(f.version)} is not supported (expected 1)`);
   if (!f.groom || (f.groom.kind !== 'demo' && f.groom.kind !== 'file')) throw new Error(`${name}: "groom" is missing or unknown`);
@@ -106,6 +110,32 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
       throw new Error(`${name}: "state.layers" must give a name and a scope (${SCOPES.join(', ')}) for each of the ${count} layers`);
     layers = ls.map((l: { name: string; scope: Scope }) => ({ name: l.name, scope: l.scope }));
   }
+  // Emotes and their weights (optional: sessions from before have none).
+  let emotes: SessionEmote[] | undefined;
+  if (st.emotes !== undefined) {
+    if (!Array.isArray(st.emotes)) throw new Error(`${name}: "state.emotes" must be a list of { name, layers }`);
+    emotes = (st.emotes as { name?: unknown; layers?: unknown }[]).map((e, k) => {
+      if (typeof e?.name !== 'string' || !e.name || !Array.isArray(e.layers)) throw new Error(`${name}: emote ${k} needs a name and layers`);
+      const en = e.name;
+      return {
+        name: en,
+        layers: (e.layers as { layer?: unknown; sources?: unknown; points?: unknown }[]).map((x) => {
+          if (!Number.isInteger(x?.layer) || (x.layer as number) < 0 || (x.layer as number) >= count) throw new Error(`${name}: emote '${en}' names layer ${String(x?.layer)}, which is not one of the ${count} layers`);
+          const sources = ints(x.sources, `sources of emote '${en}'`);
+          const pts = x.points;
+          if (!Array.isArray(pts) || pts.some((v) => typeof v !== 'number' || !Number.isFinite(v)) || (sources.length ? pts.length % (3 * sources.length) !== 0 : pts.length !== 0))
+            throw new Error(`${name}: emote '${en}' has ${Array.isArray(pts) ? pts.length : 'no'} point numbers for ${sources.length} style guides`);
+          return { layer: x.layer as number, sources, points: Float32Array.from(pts as number[]) };
+        }),
+      };
+    });
+  }
+  let weights: Record<string, number> | undefined;
+  if (st.weights !== undefined) {
+    const w = st.weights as Record<string, unknown>;
+    if (!w || typeof w !== 'object' || Object.values(w).some((x) => typeof x !== 'number' || !Number.isFinite(x))) throw new Error(`${name}: "state.weights" must map emote names to numbers`);
+    weights = w as Record<string, number>;
+  }
   return {
     format: 'tuft-session',
     version: 1,
@@ -113,7 +143,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
     layers: f.layers,
     method: f.method ?? 'mover',
     mode: f.mode ?? 'pre',
-    state: { styleGuides, sculpts, ...(layers ? { layers } : {}) },
+    state: { styleGuides, sculpts, ...(layers ? { layers } : {}), ...(emotes ? { emotes } : {}), ...(weights ? { weights } : {}) },
     ...(splits?.length ? { splits } : {}),
     savedAt: f.savedAt ?? '',
   };

@@ -144,6 +144,7 @@ function history(s: SculptSession): HistoryInfo {
     revision,
     method: s.method,
     mode: s.mode,
+    emotes: s.emotes(),
   };
 }
 
@@ -236,6 +237,15 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
       break;
     case 'setMethod':
       change = s.setMethod(op.method, op.mode, progress);
+      break;
+    case 'saveEmote':
+      change = s.saveEmote(op.name);
+      break;
+    case 'removeEmote':
+      change = s.removeEmote(op.name);
+      break;
+    case 'setEmoteWeights':
+      change = s.setEmoteWeights(op.weights, op.commit);
       break;
     case 'load':
       if (op.splits && b.resplit(op.splits)) restructure();
@@ -409,6 +419,10 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
     if (!current) throw new Error('no groom is loaded');
     const doc = current.groom.toDocument(current.session.mover);
     try {
+      // The session's emotes go with the groom (USD keeps them; Alembic has no place for them).
+      for (const e of current.session.state().emotes ?? []) {
+        for (const x of e.layers) doc.addEmoteLayer(e.name, current.groom.layers[x.layer].name, Uint32Array.from(x.sources), x.points);
+      }
       const bytes = doc.toFile(req.encoding);
       const base = current.source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';
       return { reply: { name: `${base}.${req.encoding}`, bytes }, transfer: [bytes.buffer as ArrayBuffer] };

@@ -55,6 +55,9 @@ export interface StrokeTargets {
 }
 
 /** Edits of the sculpting session; each answers with a `change`. */
+/** Edits of the emotes: save the sculpt on show as one (undoable; its weight becomes 1, the others' 0), delete one, or set weights (`commit: false` while a slider drags, `true` on release: one undo entry). */
+export type EmoteOp = { op: 'saveEmote'; name: string } | { op: 'removeEmote'; name: string } | { op: 'setEmoteWeights'; weights: Record<string, number>; commit: boolean };
+
 export type EditOp =
   | { op: 'strokeBegin'; label: string }
   | { op: 'strokeStep'; targets: StrokeTargets[]; brush: BrushStep; view: BrushView }
@@ -78,6 +81,7 @@ export type EditOp =
   | { op: 'removeStyleGuides'; layer: number; sims: number[] }
   | { op: 'resetSculpt'; layers?: number[] }
   | { op: 'setMethod'; method: MoverMethod; mode: 'pre' | 'post' }
+  | EmoteOp
   /** Loads a session state; `splits` first makes the groom the one they make from the groom as loaded. */
   | { op: 'load'; state: StyleState; label?: string; splits?: SplitRecord[] }
   | { op: 'state' };
@@ -130,6 +134,8 @@ export interface HistoryInfo {
   revision: number;
   method: MoverMethod;
   mode: 'pre' | 'post';
+  /** The emotes and their weights in the sculpt on show. */
+  emotes: { name: string; weight: number }[];
 }
 
 export interface EditReply {

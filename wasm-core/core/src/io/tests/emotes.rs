@@ -520,3 +520,40 @@ fn a_post_simulation_shot_rides_on_the_files_frames() {
     });
     assert!(roots_kept, "roots stay where the file has them");
 }
+
+#[test]
+fn a_sessions_emote_layers_become_a_document_emote() {
+    let d = styled(10.0);
+    let st = style_layer(&d).clone();
+    let mut out = d.clone();
+    let sources = st.source.clone().unwrap();
+    out.add_emote_layer(
+        "grin",
+        "sintel_hair",
+        sources.clone(),
+        st.curves.points().to_vec(),
+    )
+    .unwrap();
+    assert_eq!(out.emotes.len(), 1);
+    let e = &out.emotes[0].layers[0];
+    assert_eq!(
+        (e.name.as_str(), e.sim_layer.as_deref()),
+        ("sintel_hair_style", Some("sintel_hair"))
+    );
+    assert_eq!(e.curves, st.curves);
+    let back = read(usd::write_usda(&out).unwrap().as_bytes(), "g.usda").unwrap();
+    assert_eq!(back.emotes, out.emotes);
+    let err = |r: Result<(), ReadError>| r.unwrap_err().to_string();
+    assert!(
+        err(out.add_emote_layer("grin", "nope", sources.clone(), vec![0.0; 6]))
+            .contains("no sim layer 'nope'")
+    );
+    assert!(
+        err(out.add_emote_layer("grin", "sintel_hair", sources, vec![0.0; 7]))
+            .contains("7 coordinates for 23 style guides")
+    );
+    assert!(
+        err(out.add_emote_layer("grin", "sintel_hair", vec![9999], vec![0.0; 6]))
+            .contains("source 9999 is not a sim guide")
+    );
+}
