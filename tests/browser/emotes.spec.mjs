@@ -97,6 +97,13 @@ test('save as emote, blend it by its slider, undo, and keep it through a reload 
   expect(info.name).toBe('bristle');
   expect(info.styleGuides).toBeGreaterThan(10);
   doc.dispose();
+  // Rename (to the name typed above) and duplicate from the panel.
+  await page.getByRole('textbox', { name: 'Emote name' }).fill('gust');
+  await page.getByRole('button', { name: 'Rename bristle (to the name above)' }).click();
+  await expect.poll(() => page.evaluate(() => window.tuft.emotes().map((e) => e.name))).toEqual(['gust']);
+  await page.getByRole('button', { name: 'Duplicate gust' }).click();
+  await expect.poll(() => page.evaluate(() => window.tuft.emotes().map((e) => e.name))).toEqual(['gust', 'gust copy']);
+  await page.evaluate(() => window.tuft.renameEmote('gust', 'bristle'));
   // A second emote needs another name.
   const err = await page.evaluate(() => window.tuft.saveEmote('bristle').then(() => null, (e) => e.message));
   expect(err).toMatch(/already an emote 'bristle'/);

@@ -36,12 +36,23 @@ export class EmotesPanel {
       this.#shown = key;
       for (const c of [...this.#list.controllers]) c.destroy();
       for (const e of emotes) {
-        const o = { weight: e.weight, remove: () => this.edit({ op: 'removeEmote', name: e.name }) };
+        const o = {
+          weight: e.weight,
+          remove: () => this.edit({ op: 'removeEmote', name: e.name }),
+          duplicate: () => this.edit({ op: 'duplicateEmote', name: e.name }),
+          // Renames to the text in "Emote name".
+          rename: () => {
+            const to = this.#form.name.trim();
+            if (to) this.edit({ op: 'renameEmote', name: e.name, to });
+          },
+        };
         this.#list
           .add(o, 'weight', 0, 1, 0.01)
           .name(e.name)
           .onChange((w: number) => this.edit({ op: 'setEmoteWeights', weights: { [e.name]: w }, commit: false }))
           .onFinishChange((w: number) => this.edit({ op: 'setEmoteWeights', weights: { [e.name]: w }, commit: true }));
+        this.#list.add(o, 'rename').name(`Rename ${e.name} (to the name above)`);
+        this.#list.add(o, 'duplicate').name(`Duplicate ${e.name}`);
         this.#list.add(o, 'remove').name(`Delete ${e.name}`);
       }
       this.#label(this.#list);

@@ -211,6 +211,10 @@ export interface TuftApi {
   /** Saves the sculpt on show as emote `name` (its weight becomes 1, the others' 0; undoable, autosaved, in session files). */
   saveEmote(name: string): Promise<void>;
   removeEmote(name: string): Promise<void>;
+  /** Renames an emote (its weight goes with it); undoable. */
+  renameEmote(name: string, to: string): Promise<void>;
+  /** Copies an emote as `<name> copy` at weight 0; undoable. */
+  duplicateEmote(name: string): Promise<void>;
   /**
    * Sets emote weights (name → weight; others keep theirs): the sculpt on show becomes their
    * per-segment log-space blend on top of what strokes made since, computed in the core.

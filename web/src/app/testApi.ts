@@ -140,6 +140,8 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     emotes: () => app.state().history?.emotes ?? [],
     saveEmote: (name) => app.editEmotes({ op: 'saveEmote', name }),
     removeEmote: (name) => app.editEmotes({ op: 'removeEmote', name }),
+    renameEmote: (name, to) => app.editEmotes({ op: 'renameEmote', name, to }),
+    duplicateEmote: (name) => app.editEmotes({ op: 'duplicateEmote', name }),
     setEmoteWeights: (weights, commit = true) => app.editEmotes({ op: 'setEmoteWeights', weights, commit }),
     setLayer: (l, to) => app.setLayer(l, to),
     splitLayer: (l, to) => app.splitLayer(l, to),

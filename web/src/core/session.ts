@@ -476,6 +476,33 @@ export class SculptSession {
     });
   }
 
+  /** Renames emote `name` to `to` (undoable; its weight goes with it). */
+  renameEmote(name: string, to: string): Change {
+    const n = to.trim();
+    if (!this.#emotes.some((e) => e.name === name)) throw new Error(`there is no emote '${name}'`);
+    if (!n) throw new Error('an emote needs a name');
+    if (n !== name && this.#emotes.some((e) => e.name === n)) throw new Error(`there is already an emote '${n}'`);
+    return this.#record(`rename emote '${name}' to '${n}'`, () => {
+      for (const e of this.#emotes) if (e.name === name) e.name = n;
+      if (name in this.#weights) {
+        this.#weights[n] = this.#weights[name];
+        if (n !== name) delete this.#weights[name];
+      }
+    });
+  }
+
+  /** Copies emote `name` as `<name> copy` (or `<name> copy 2`, …) at weight 0 (undoable); returns the copy's name. */
+  duplicateEmote(name: string): { change: Change; name: string } {
+    const e = this.#emotes.find((x) => x.name === name);
+    if (!e) throw new Error(`there is no emote '${name}'`);
+    let copy = `${name} copy`;
+    for (let k = 2; this.#emotes.some((x) => x.name === copy); k++) copy = `${name} copy ${k}`;
+    const change = this.#record(`duplicate emote '${name}'`, () => {
+      this.#emotes.push({ name: copy, layers: e.layers.map((x) => ({ ...x, sources: [...x.sources], points: x.points.slice() })) });
+    });
+    return { change, name: copy };
+  }
+
   /** Deletes emote `name` (undoable); the sculpt on show stays as it is. */
   removeEmote(name: string): Change {
     if (!this.#emotes.some((e) => e.name === name)) throw new Error(`there is no emote '${name}'`);
@@ -671,8 +698,25 @@ export function splitState(s: StyleState, split: { layer: number; kept: ArrayLik
   styleGuides.splice(l, 1, Uint32Array.from(sets[0]), Uint32Array.from(sets[1]));
   const out = s.sculpts.slice();
   out.splice(l, 1, ...sculpts.map((x) => ({ sources: x.sources, points: concat(x.points) })));
+  // Emotes go with their style guides: layers after the split move down one, the split layer's
+  // guides go to the side their sim guide went to.
+  const emotes = s.emotes?.map((e) => ({
+    name: e.name,
+    layers: e.layers.flatMap((x) => {
+      if (x.layer !== l) return [{ ...x, layer: x.layer > l ? x.layer + 1 : x.layer }];
+      const n = x.sources.length ? x.points.length / x.sources.length : 0;
+      const sides = [0, 1].map((k) => ({ layer: l + k, sources: [] as number[], points: [] as Float32Array[] }));
+      x.sources.forEach((c, g) => {
+        const p = place.get(c);
+        if (!p) return;
+        sides[p[0]].sources.push(p[1]);
+        sides[p[0]].points.push(x.points.subarray(g * n, (g + 1) * n));
+      });
+      return sides.filter((d) => d.sources.length).map((d) => ({ layer: d.layer, sources: d.sources, points: concat(d.points) }));
+    }),
+  }));
   // Names and scopes: the split groom's own.
-  return { styleGuides, sculpts: out };
+  return { styleGuides, sculpts: out, ...(emotes ? { emotes, weights: { ...s.weights } } : {}) };
 }
 
 /**

@@ -244,6 +244,12 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
     case 'removeEmote':
       change = s.removeEmote(op.name);
       break;
+    case 'renameEmote':
+      change = s.renameEmote(op.name, op.to);
+      break;
+    case 'duplicateEmote':
+      change = s.duplicateEmote(op.name).change;
+      break;
     case 'setEmoteWeights':
       change = s.setEmoteWeights(op.weights, op.commit);
       break;

@@ -56,7 +56,12 @@ export interface StrokeTargets {
 
 /** Edits of the sculpting session; each answers with a `change`. */
 /** Edits of the emotes: save the sculpt on show as one (undoable; its weight becomes 1, the others' 0), delete one, or set weights (`commit: false` while a slider drags, `true` on release: one undo entry). */
-export type EmoteOp = { op: 'saveEmote'; name: string } | { op: 'removeEmote'; name: string } | { op: 'setEmoteWeights'; weights: Record<string, number>; commit: boolean };
+export type EmoteOp =
+  | { op: 'saveEmote'; name: string }
+  | { op: 'removeEmote'; name: string }
+  | { op: 'renameEmote'; name: string; to: string }
+  | { op: 'duplicateEmote'; name: string }
+  | { op: 'setEmoteWeights'; weights: Record<string, number>; commit: boolean };
 
 export type EditOp =
   | { op: 'strokeBegin'; label: string }
