@@ -95,7 +95,8 @@ test('save as emote, blend it by its slider, undo, and keep it through a reload 
   const doc = GroomDocument.read(new TextEncoder().encode(usda), 'export.usda');
   const [info] = doc.emotes();
   expect(info.name).toBe('bristle');
-  expect(info.styleGuides).toBeGreaterThan(10);
+  expect(info.styleGuides).toBeGreaterThan(5);
+  expect(info.layers).toContain('crown');
   doc.dispose();
   // Rename (to the name typed above) and duplicate from the panel.
   await page.getByRole('textbox', { name: 'Emote name' }).fill('gust');

@@ -83,7 +83,7 @@ export class SculptSession {
   #emotes: SessionEmote[] = [];
   #weights: Record<string, number> = {};
   /** While a slider drags: the state before it and, per layer, the correction under the blend. */
-  #blend: { revision: number; before: StyleState; base: (Float32Array | null)[] } | null = null;
+  #blend: { revision: number; before: StyleState; base: (Float32Array | null)[]; rest: (Float32Array | null)[] } | null = null;
   #strokeLabel = '';
   #strokeId = 0;
   /** Increases with every edit, undo and redo (for autosave and "unsaved changes"). */
@@ -468,8 +468,10 @@ export class SculptSession {
     this.cancelRegenerate();
     return this.#record(`save emote '${n}'`, () => {
       const layers: SessionEmote['layers'] = [];
+      // Every layer with a sculpted style guide, whole (its set, so the emote says what it was made on).
+      const sculpted = this.state().sculpts;
       for (let l = 0; l < this.#layerCount(); l++) {
-        if (this.#mover.styleCount(l) > 0) layers.push({ layer: l, sources: Array.from(this.#sources(l)), points: this.stylePoints(l) });
+        if (sculpted[l].sources.length) layers.push({ layer: l, sources: Array.from(this.#sources(l)), points: this.stylePoints(l) });
       }
       this.#emotes.push({ name: n, layers });
       this.#weights = { [n]: 1 };
@@ -546,21 +548,36 @@ export class SculptSession {
     }
     this.cancelRegenerate();
     if (!this.#blend || this.#blend.revision !== this.revision) {
-      const base = Array.from({ length: this.#layerCount() }, (_, l) => {
-        if (this.#mover.styleCount(l) === 0) return null;
+      const rest = Array.from({ length: this.#layerCount() }, (_, l) => (this.#mover.styleCount(l) && this.#emotes.some((e) => e.layers.some((x) => x.layer === l)) ? this.#restPoints(l) : null));
+      const base = rest.map((r, l) => {
+        if (!r) return null;
         const parts = this.#parts(l, this.#weights);
-        return parts.length ? unblendSculpts(this.#restPoints(l), this.#mover.pointsPerStyleGuide(l), this.stylePoints(l), parts) : this.stylePoints(l);
+        return parts.length ? unblendSculpts(r, this.#mover.pointsPerStyleGuide(l), this.stylePoints(l), parts) : this.stylePoints(l);
       });
-      this.#blend = { revision: this.revision, before: this.state(), base };
+      this.#blend = { revision: this.revision, before: this.state(), base, rest };
     }
     const next = { ...this.#weights, ...weights };
     const layers: LayerChange[] = [];
-    this.#blend.base.forEach((base, l) => {
-      if (!base) return;
-      const parts = [{ points: base, weight: 1 }, ...this.#parts(l, next)];
-      const sculpt = blendSculpts(this.#restPoints(l), this.#mover.pointsPerStyleGuide(l), parts);
-      const n = this.#mover.styleCount(l);
-      const rows = this.#mover.setSculpts(l, Uint32Array.from({ length: n }, (_, i) => i), sculpt);
+    const { base: bases, rest: rests } = this.#blend;
+    bases.forEach((base, l) => {
+      const rest = rests[l];
+      if (!base || !rest) return;
+      const will = this.#parts(l, next);
+      // No emote weighted here before or after: the layer is its correction already.
+      if (!will.length && !this.#parts(l, this.#weights).length) return;
+      const parts = [{ points: base, weight: 1 }, ...will];
+      const per = 3 * this.#mover.pointsPerStyleGuide(l);
+      const sculpt = blendSculpts(rest, per / 3, parts);
+      // Only the style guides whose sculpt changes, so the mover refreshes only the sim guides they reach.
+      const now = this.stylePoints(l);
+      const changed: number[] = [];
+      for (let g = 0; g * per < sculpt.length; g++) {
+        if (!equal(sculpt.subarray(g * per, (g + 1) * per), now.subarray(g * per, (g + 1) * per))) changed.push(g);
+      }
+      if (!changed.length) return;
+      const pts = new Float32Array(changed.length * per);
+      changed.forEach((g, k) => pts.set(sculpt.subarray(g * per, (g + 1) * per), k * per));
+      const rows = this.#mover.setSculpts(l, Uint32Array.from(changed), pts);
       this.#mover.applyRows(l, rows);
       layers.push(this.#change(l, rows));
     });
