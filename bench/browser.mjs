@@ -8,7 +8,7 @@
 // the GPU work is drained (a 1-pixel synchronous read) before each timing.
 import { chromium } from '@playwright/test';
 import { chromiumArgs } from '../tests/browser/chromium.mjs';
-import { arg, previewServer } from './util.mjs';
+import { arg, previewServer, report } from './util.mjs';
 
 const size = arg('size', 1);
 const repeat = arg('repeat', 5);
@@ -153,8 +153,10 @@ try {
     const e = gl.getExtension('WEBGL_debug_renderer_info');
     return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
   });
-  console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
-  console.log(`
+  const figures = { load_first_frame_ms: readyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, wasm_memory_bytes: null };
+  await report(figures, () => {
+    console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
+    console.log(`
 | measure (size ${size}: ${r.simGuides.toLocaleString('en-US')} sim guides, ${r.renderHairs.toLocaleString('en-US')} render hairs) | result |
 |---|---|
 | load to first frame | ${(readyMs / 1000).toFixed(1)} s |
@@ -166,6 +168,7 @@ try {
 | brush step, pointer to the frame that shows it (render hairs hidden) | ${r.brushFrameMs.toFixed(0)} ms |
 | main-thread long tasks (> 50 ms) during the stroke | ${r.longTasks} (longest ${r.longestTaskMs.toFixed(0)} ms) |
 `);
+  });
 } finally {
   await browser.close();
   server.stop();

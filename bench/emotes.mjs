@@ -5,10 +5,9 @@
 //   node bench/emotes.mjs [--runs 7] [--json]
 import os from 'node:os';
 import { Groom, SculptSession, blendSculpts } from '../tests/node/helpers.mjs';
-import { arg, flag, median, time } from './util.mjs';
+import { arg, median, report, time } from './util.mjs';
 
 const runs = arg('runs', 7);
-const json = flag('json');
 
 function turned(p, a) {
   // Each strand turned by `a` about the x axis through its root.
@@ -72,15 +71,11 @@ const figures = {
   slider_step_whole_ms: results.whole,
   blend_crown_ms: blendMs,
   crown_style_guides: n,
-  workers: 1,
-  wasm_memory_bytes: null,
 };
-if (json) {
-  process.stdout.write(JSON.stringify(figures) + '\n');
-} else {
+await report(figures, () => {
   console.log(`emote slider, full demo (${os.cpus()[0].model}, Node ${process.version}), median of ${runs - 1} steps:`);
   console.log(`  crown emote (${n} style guides): ${results.crown.toFixed(1)} ms per step (blend alone ${blendMs.toFixed(2)} ms)`);
   console.log(`  whole-groom emote:                ${results.whole.toFixed(1)} ms per step`);
-}
+});
 session.dispose();
 groom.dispose();

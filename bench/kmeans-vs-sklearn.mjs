@@ -6,7 +6,7 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { join } from 'node:path';
 import { Groom, kmeans } from '../tests/node/helpers.mjs';
-import { arg, median } from './util.mjs';
+import { arg, median, report } from './util.mjs';
 
 const runs = arg('runs', 5);
 const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
@@ -45,7 +45,8 @@ try {
 }
 const ours = median(times);
 const theirs = median(sk.times_ms);
-console.log(
+await report({ tuft_ms: Math.round(ours * 10) / 10, sklearn_ms: Math.round(theirs * 10) / 10, ratio: +(ours / theirs).toFixed(3), inertia_ratio: +(mean(inertia) / mean(sk.inertia)).toFixed(4) }, () =>
+  console.log(
   JSON.stringify(
     {
       machine: `${os.cpus()[0].model}, ${os.cpus().length} cores, Node ${process.version}`,
@@ -62,5 +63,6 @@ console.log(
     },
     null,
     2,
+  ),
   ),
 );

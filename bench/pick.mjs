@@ -8,7 +8,10 @@
 // of a whole layer (the refit). The reference is the same pick by a scan of
 // every drawn segment (PickScene.pickScan), in the same run.
 import { Groom, lookAt } from '../tests/node/helpers.mjs';
-import { arg, median, time } from './util.mjs';
+import { arg, flag, median, report, time } from './util.mjs';
+
+// With --json the running commentary goes to stderr: stdout is the one JSON line.
+const log = flag('json') ? (...a) => console.error(...a) : (...a) => console.log(...a);
 
 const size = arg('size', 1);
 const count = arg('hairs', 2_000_000 * size);
@@ -82,7 +85,7 @@ for (const [name, req] of Object.entries(cases)) {
   }
   ms.sort((a, b) => a - b);
   out[name] = { median: median(ms), p90: ms[Math.floor(ms.length * 0.9)], max: ms[ms.length - 1], hits, searched };
-  console.log(`${name}: median ${median(ms).toFixed(2)} ms, 90th ${out[name].p90.toFixed(2)} ms, max ${out[name].max.toFixed(2)} ms (${hits}/${picks} hits, ${searched} searched the radius)`);
+  log(`${name}: median ${median(ms).toFixed(2)} ms, 90th ${out[name].p90.toFixed(2)} ms, max ${out[name].max.toFixed(2)} ms (${hits}/${picks} hits, ${searched} searched the radius)`);
 }
 
 // An edit of the largest layer (every sim guide moved), then a pick with every hair pickable.
@@ -99,7 +102,7 @@ for (let i = 0; i < 10; i++) {
   edits.push(t);
 }
 out.editThenPick = median(edits);
-console.log(`edit of layer ${big} (${groom.curves(big).offsets.length - 1} sim guides), then a pick with every hair pickable: median ${median(edits).toFixed(1)} ms`);
+log(`edit of layer ${big} (${groom.curves(big).offsets.length - 1} sim guides), then a pick with every hair pickable: median ${median(edits).toFixed(1)} ms`);
 
 // A brush step (200 neighbouring sim guides of the largest layer moved, as
 // `setRows` from an edit reply), then a pick: only their clusters refit.
@@ -116,7 +119,7 @@ for (let i = 0; i < 10; i++) {
   steps.push(t);
 }
 out.stepThenPick = median(steps);
-console.log(`brush step (200 sim guides of layer ${big} moved), then a pick with every hair pickable: median ${median(steps).toFixed(2)} ms`);
+log(`brush step (200 sim guides of layer ${big} moved), then a pick with every hair pickable: median ${median(steps).toFixed(2)} ms`);
 
 // The reference: a scan of every drawn segment, with the same rule.
 for (const [name, req, reps] of [['guides', cases.guides, 10], ['everyHair', cases.everyHair, 2]]) {
@@ -130,8 +133,13 @@ for (const [name, req, reps] of [['guides', cases.guides, 10], ['everyHair', cas
     agree += JSON.stringify(slow.hit && [slow.hit.kind, slow.hit.layer, slow.hit.index]) === JSON.stringify(fast.hit && [fast.hit.kind, fast.hit.layer, fast.hit.index]) ? 1 : 0;
   }
   out[`${name}Scan`] = median(ms);
-  console.log(`reference scan, ${name}: median ${median(ms).toFixed(1)} ms (${agree}/${reps} agree with the BVH pick; BVH / scan = ${(out[name].median / median(ms)).toFixed(4)})`);
+  log(`reference scan, ${name}: median ${median(ms).toFixed(1)} ms (${agree}/${reps} agree with the BVH pick; BVH / scan = ${(out[name].median / median(ms)).toFixed(4)})`);
 }
-console.log(`pick scene built in ${buildMs.toFixed(0)} ms for ${hairs.count} render hairs`);
-console.log(JSON.stringify(out));
+await report(
+  { pick_guides_ms: out.guides.median, pick_all_hairs_ms: out.everyHair.median, pick_all_hairs_p90_ms: out.everyHair.p90, pick_after_brush_ms: out.stepThenPick },
+  () => {
+    console.log(`pick scene built in ${buildMs.toFixed(0)} ms for ${hairs.count} render hairs`);
+    console.log(JSON.stringify(out));
+  },
+);
 

@@ -6,7 +6,7 @@
 // neighbouring style guides of one layer, as one brush stroke makes), and
 // every style guide of every layer sculpted (the worst case).
 import { Groom } from '../tests/node/helpers.mjs';
-import { arg, median } from './util.mjs';
+import { arg, median, report } from './util.mjs';
 
 const size = arg('size', 1);
 const frames = arg('frames', 48);
@@ -55,7 +55,9 @@ for (let f = 1; f <= frames; f++) {
     times[k].push(performance.now() - t1);
   }
 }
-console.log(
+const post = (k) => +median(times[k]).toFixed(2);
+await report({ no_sculpt_ms: post('none'), local_sculpt_ms: post('local'), whole_sculpt_ms: post('everything') }, () =>
+  console.log(
   JSON.stringify({
     size,
     simGuides: groom.simGuideCount,
@@ -65,6 +67,8 @@ console.log(
     postFrameMs: Object.fromEntries(Object.entries(times).map(([k, t]) => [k, +median(t).toFixed(2)])),
     simGuidesMovedBySculpt: moved,
   }),
+
+  ),
 );
 for (const m of Object.values(cases)) m.dispose();
 pb.dispose();

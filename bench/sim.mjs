@@ -2,7 +2,7 @@
 // every sim guide of the demo in the wasm build (Node), during the head shake
 // at 60 steps per second with the head and body colliders.
 import { Groom } from '../tests/node/helpers.mjs';
-import { arg, median } from './util.mjs';
+import { arg, median, report } from './util.mjs';
 
 const size = Number(arg('size', '1'));
 const steps = Number(arg('steps', '120'));
@@ -15,15 +15,18 @@ for (let f = 0; f < steps; f++) {
   sim.step('shake', (f / 60) % 2, 1 / 60);
   times.push(performance.now() - t0);
 }
-console.log(
-  JSON.stringify({
-    size,
-    simGuides: groom.simGuideCount,
-    points,
-    steps,
-    medianStepMs: +median(times.slice(10)).toFixed(2),
-    maxLengthError: sim.maxLengthError(),
-  }),
+const stepMs = +median(times.slice(10)).toFixed(2);
+await report({ step_ms: stepMs }, () =>
+  console.log(
+    JSON.stringify({
+      size,
+      simGuides: groom.simGuideCount,
+      points,
+      steps,
+      medianStepMs: stepMs,
+      maxLengthError: sim.maxLengthError(),
+    }),
+  ),
 );
 sim.dispose();
 groom.dispose();

@@ -4,7 +4,7 @@
 //   node bench/style-mover.mjs [--runs 5]
 import os from 'node:os';
 import { Groom } from '../tests/node/helpers.mjs';
-import { arg, median, time } from './util.mjs';
+import { arg, median, report, time } from './util.mjs';
 
 const runs = arg('runs', 5);
 const bar = (stage, f) => {
@@ -82,7 +82,8 @@ for (let i = 0; i < runs * 4; i++) {
   touched = rows.length;
 }
 const round = (x) => Math.round(x * 10) / 10;
-console.log(
+await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)) }, () =>
+  console.log(
   JSON.stringify(
     {
       machine: `${os.cpus()[0].model}, ${os.cpus().length} cores, Node ${process.version}`,
@@ -96,6 +97,7 @@ console.log(
     null,
     2,
   ),
+),
 );
 mover.dispose();
 groom.dispose();

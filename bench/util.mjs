@@ -36,3 +36,23 @@ export async function previewServer(port) {
   }
   return { base, stop: () => server.kill() };
 }
+
+/**
+ * Ends a benchmark: with `--json`, one JSON line of `figures` (milliseconds unless a key says
+ * otherwise; `workers` 1 and the wasm core's memory in this thread unless given); otherwise
+ * `human()` prints the readable form.
+ */
+export async function report(figures, human) {
+  if (flag('json')) {
+    let memory = null;
+    try {
+      const { wasmMemoryBytes } = await import('../build/lib/core/node.js');
+      memory = wasmMemoryBytes();
+    } catch {
+      // No wasm core loaded in this process (a browser benchmark): unknown here.
+    }
+    process.stdout.write(JSON.stringify({ workers: 1, wasm_memory_bytes: memory, ...figures }) + '\n');
+  } else {
+    human();
+  }
+}

@@ -5,7 +5,7 @@
  * glue; this one gathers them.
  */
 export * from './types.js';
-export { initTuft, type GroomHandle } from './wasm.js';
+export { initTuft, wasmMemoryBytes, type GroomHandle } from './wasm.js';
 export * from './groom.js';
 export { motionFrames, motionDuration, GroomSimulation, Playback } from './playback.js';
 export * from './pick.js';

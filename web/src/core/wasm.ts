@@ -13,6 +13,7 @@ export interface GroomHandle {
 }
 
 let ready = false;
+let memory: WebAssembly.Memory | undefined;
 
 /**
  * Loads the wasm module. In a browser call it without arguments (the module
@@ -21,9 +22,17 @@ let ready = false;
  */
 export async function initTuft(wasm?: BufferSource | WebAssembly.Module): Promise<void> {
   if (ready) return;
-  if (wasm) initSync({ module: wasm });
-  else await init();
+  memory = (wasm ? initSync({ module: wasm }) : await init()).memory;
   ready = true;
+}
+
+/**
+ * The wasm core's linear memory in bytes. It only grows, so this is the peak the core has needed
+ * so far in this thread (benchmarks report it as `wasm_memory_bytes`).
+ */
+export function wasmMemoryBytes(): number {
+  requireReady();
+  return memory?.buffer.byteLength ?? 0;
 }
 
 /** @internal Throws until `initTuft` has run. */

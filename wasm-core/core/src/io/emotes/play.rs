@@ -492,6 +492,11 @@ pub fn move_shot(
         style_samples.push(shapes.into_iter().flatten().collect());
     }
     progress.report("playing the shot", 1.0);
+    if s.motion == Motion::Demo {
+        warnings.push(format!(
+            "shot '{shot}' moves with the app's demo motion, which only the app simulates; played here without motion"
+        ));
+    }
     if held {
         warnings.push(format!(
             "shot '{shot}': some of its frames are not among the file's time codes; each holds the sample before it"
