@@ -291,7 +291,7 @@ export class SculptSession {
       styleGuides,
       sculpts,
       layers: this.groom.layers.map((l) => ({ name: l.name, scope: l.scope })),
-      emotes: this.#emotes.map((e) => ({ name: e.name, layers: e.layers.map((x) => ({ ...x, sources: [...x.sources], points: x.points.slice() })) })),
+      emotes: this.#emotes.map((e) => copyEmote(e, e.name)),
       weights: { ...this.#weights },
     };
   }
@@ -319,7 +319,7 @@ export class SculptSession {
       if (sc.sources.length) this.#mover.setSculpts(l, this.#indices(l, sc.sources), sc.points);
       this.#mover.apply(l);
     }
-    this.#emotes = (s.emotes ?? []).map((e) => ({ name: e.name, layers: e.layers.map((x) => ({ ...x, sources: [...x.sources], points: x.points.slice() })) }));
+    this.#emotes = (s.emotes ?? []).map((e) => copyEmote(e, e.name));
     this.#weights = Object.fromEntries(Object.entries(s.weights ?? {}).filter(([n]) => this.#emotes.some((e) => e.name === n)));
     this.#blend = null;
     return this.#fullChange(setsChanged);
@@ -500,7 +500,7 @@ export class SculptSession {
     let copy = `${name} copy`;
     for (let k = 2; this.#emotes.some((x) => x.name === copy); k++) copy = `${name} copy ${k}`;
     const change = this.#record(`duplicate emote '${name}'`, () => {
-      this.#emotes.push({ name: copy, layers: e.layers.map((x) => ({ ...x, sources: [...x.sources], points: x.points.slice() })) });
+      this.#emotes.push(copyEmote(e, copy));
     });
     return { change, name: copy };
   }
@@ -666,6 +666,11 @@ export class SculptSession {
     this.cancelRegenerate();
     this.#mover.dispose();
   }
+}
+
+/** A deep copy of an emote under `name` (sessions hand out and take in copies, never their own arrays). */
+function copyEmote(e: SessionEmote, name: string): SessionEmote {
+  return { name, layers: e.layers.map((x) => ({ layer: x.layer, sources: [...x.sources], points: x.points.slice() })) };
 }
 
 function concat(parts: Float32Array[]): Float32Array {

@@ -22,18 +22,16 @@ fn style_layer(d: &Document) -> &DocLayer {
     d.layers.iter().find(|l| l.role == Role::Style).unwrap()
 }
 
-/// A sculpt document: the style layer with each curve turned by `deg`
-/// about `axis` at its root (a comb), only curves `pick` says.
-fn combed(d: &Document, axis: DVec3, deg: f64, pick: &dyn Fn(usize) -> bool) -> Document {
+/// A sculpt document: the style layer with each point of curve `g` moved
+/// by `f(g, i, point)`.
+fn sculpted(d: &Document, f: &dyn Fn(usize, usize, DVec3) -> DVec3) -> Document {
     let s = style_layer(d).clone();
     let c = &s.curves;
-    let q = DQuat::from_axis_angle(axis.normalize(), deg.to_radians());
     let mut pts = c.points().to_vec();
-    for g in (0..c.len()).filter(|&g| pick(g)) {
-        let root = c.point(g, 0);
+    for g in 0..c.len() {
         let o = c.offsets()[g] as usize;
         for i in 0..c.curve_len(g) {
-            let p = root + q * (c.point(g, i) - root);
+            let p = f(g, i, c.point(g, i));
             pts[3 * (o + i)..3 * (o + i) + 3]
                 .copy_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
         }
@@ -50,33 +48,29 @@ fn combed(d: &Document, axis: DVec3, deg: f64, pick: &dyn Fn(usize) -> bool) -> 
     }
 }
 
-/// A sculpt document: every style guide pushed out from the middle of the
-/// roots (away from the head, so the scalp's floor leaves it as it is),
-/// more towards the tip.
-fn pushed_out(d: &Document, amount: f64) -> Document {
-    let s = style_layer(d).clone();
-    let c = &s.curves;
-    let mid = (0..c.len()).map(|g| c.root(g)).sum::<DVec3>() / c.len() as f64;
-    let mut pts = c.points().to_vec();
-    for g in 0..c.len() {
-        let out = (c.root(g) - mid).normalize();
-        let (o, n) = (c.offsets()[g] as usize, c.curve_len(g));
-        for i in 0..n {
-            let p = c.point(g, i) + out * (amount * i as f64 / (n - 1) as f64);
-            pts[3 * (o + i)..3 * (o + i) + 3]
-                .copy_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
+/// Each curve `pick` says turned by `deg` about `axis` at its root (a comb).
+fn combed(d: &Document, axis: DVec3, deg: f64, pick: &dyn Fn(usize) -> bool) -> Document {
+    let c = &style_layer(d).curves;
+    let q = DQuat::from_axis_angle(axis.normalize(), deg.to_radians());
+    sculpted(d, &|g, _, p| {
+        let root = c.point(g, 0);
+        if pick(g) {
+            root + q * (p - root)
+        } else {
+            p
         }
-    }
-    Document {
-        layers: vec![DocLayer {
-            curves: CurveSet::new(c.offsets().to_vec(), pts).unwrap(),
-            ..s
-        }],
-        scalp: None,
-        emotes: Vec::new(),
-        shots: Vec::new(),
-        ..d.clone()
-    }
+    })
+}
+
+/// Every style guide pushed out from the middle of the roots (away from
+/// the head, so the scalp's floor leaves it as it is), more towards the tip.
+fn pushed_out(d: &Document, amount: f64) -> Document {
+    let c = &style_layer(d).curves;
+    let mid = (0..c.len()).map(|g| c.root(g)).sum::<DVec3>() / c.len() as f64;
+    sculpted(d, &|g, i, p| {
+        let out = (c.root(g) - mid).normalize();
+        p + out * (amount * i as f64 / (c.curve_len(g) - 1) as f64)
+    })
 }
 
 fn blend(d: &Document, w: &[(&str, f64)]) -> Document {
