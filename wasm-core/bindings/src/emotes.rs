@@ -1,9 +1,9 @@
 //! Emotes and shots of a document: thin wrappers over `tuft_core::io::emotes`.
 
 use crate::files::{WasmDocument, WasmMoveResult};
-use crate::{err, mover_options, seed_from, JsProgress};
+use crate::{err, mover_options, seed_from, JsProgress, WasmGroom};
 use tuft_core::emote::Ease;
-use tuft_core::io::emotes::{self, mode_name, parse_mode, SetChoice};
+use tuft_core::io::emotes::{self, mode_name, parse_mode, Motion, SetChoice};
 use wasm_bindgen::prelude::*;
 
 /// An emote as `tuft emote list` shows it.
@@ -187,6 +187,20 @@ impl WasmDocument {
             .map_err(err)
     }
 
+    /// The document with shot `shot` moving with `motion` (`none`, `file`
+    /// or a demo motion's name).
+    #[wasm_bindgen(js_name = withShotMotion)]
+    pub fn with_shot_motion(&self, shot: &str, motion: &str) -> Result<WasmDocument, JsError> {
+        let m = Motion::parse(motion).ok_or_else(|| {
+            JsError::new(&format!(
+                "motion '{motion}' is unknown; expected none, file, head-turn, nod, shake, jump or still"
+            ))
+        })?;
+        emotes::set_shot_motion(self.inner.clone(), shot, m)
+            .map(wrap)
+            .map_err(err)
+    }
+
     /// The document with a key on shot `shot` at `frame`; `ease` is
     /// `linear`, `smooth` or empty (keep the key's).
     #[wasm_bindgen(js_name = withKey)]
@@ -258,4 +272,75 @@ pub fn unblend_sculpts(
     weights: &[f64],
 ) -> Result<Vec<f32>, JsError> {
     tuft_core::emote::unblend_flat(rest, per, target, parts, weights).map_err(err)
+}
+
+/// The emote weights keyed at `frame` (see `tuft_core::emote::weights_at`):
+/// keys at `frames` (sorted) with their `eases` (`linear` or `smooth`), each
+/// giving a weight to every one of `names` (`weights` row by row, key by
+/// key). Returns one weight per name.
+#[wasm_bindgen(js_name = keyedWeights)]
+pub fn keyed_weights(
+    frames: &[f64],
+    eases: Vec<String>,
+    names: Vec<String>,
+    weights: &[f64],
+    frame: f64,
+) -> Result<Vec<f64>, JsError> {
+    let n = names.len();
+    if eases.len() != frames.len() || weights.len() != n * frames.len() {
+        return Err(JsError::new(&format!(
+            "{} keys with {} eases and {} weights for {n} emotes",
+            frames.len(),
+            eases.len(),
+            weights.len()
+        )));
+    }
+    let mut keys = Vec::with_capacity(frames.len());
+    for (k, (&f, e)) in frames.iter().zip(&eases).enumerate() {
+        let ease = Ease::parse(e).ok_or_else(|| {
+            JsError::new(&format!("ease '{e}' is unknown; expected linear or smooth"))
+        })?;
+        let row = &weights[k * n..(k + 1) * n];
+        keys.push(tuft_core::emote::Key {
+            frame: f,
+            weights: names.iter().cloned().zip(row.iter().copied()).collect(),
+            ease,
+        });
+    }
+    if keys.windows(2).any(|w| !(w[0].frame < w[1].frame)) {
+        return Err(JsError::new(
+            "key frames must be numbers in increasing order",
+        ));
+    }
+    let at = tuft_core::emote::weights_at(&keys, frame);
+    Ok(names
+        .iter()
+        .map(|name| at.iter().find(|(m, _)| m == name).map_or(0.0, |&(_, w)| w))
+        .collect())
+}
+
+#[wasm_bindgen]
+impl WasmGroom {
+    /// Layer `layer`'s sculpt on style guides `from` (`points`: xyz, `per`
+    /// points each) carried to the style guides `to` (`per_out` points
+    /// each): the mover's field on `from` read at `to`'s sim guides.
+    #[wasm_bindgen(js_name = carrySculpt)]
+    pub fn carry_sculpt(
+        &self,
+        layer: usize,
+        from: &[u32],
+        points: &[f32],
+        per: usize,
+        to: &[u32],
+        per_out: usize,
+    ) -> Result<Vec<f32>, JsError> {
+        emotes::carry_layer(self.groom(), layer, (from, points, per), to, per_out).map_err(err)
+    }
+
+    /// A set that nests `coarse`: `fine` with each of `coarse`'s guides
+    /// swapped in for the nearest fine guide (so levels of detail round-trip).
+    #[wasm_bindgen(js_name = nestedStyleGuides)]
+    pub fn nested_style_guides(&self, layer: usize, fine: &[u32], coarse: &[u32]) -> Vec<u32> {
+        emotes::nested_layer(self.groom(), layer, fine, coarse)
+    }
 }

@@ -197,6 +197,10 @@ impl WasmPlayback {
     pub fn set_rest(&mut self, mover: &WasmStyleMover) -> Result<(), JsError> {
         self.inner.set_rest(&mover.inner).map_err(err)
     }
+    /// Pre-simulation mode: the mover's output becomes the rest the solver pulls toward from the next step on; the frame stays.
+    pub fn restyle(&mut self, mover: &WasmStyleMover) -> Result<(), JsError> {
+        self.inner.restyle(&mover.inner).map_err(err)
+    }
     /// Sets the solver parameters of simulated layer `i` and starts over at frame 0.
     #[wasm_bindgen(js_name = setParams)]
     pub fn set_params(&mut self, i: usize, params: &WasmSimParams) -> Result<(), JsError> {

@@ -104,9 +104,16 @@ impl GroomSim {
     /// layout; e.g. the style mover's output) the rest shape every sim layer
     /// runs from, and puts the strands there.
     pub fn set_rest_points(&mut self, points: &[Vec<f32>]) -> Result<(), SimError> {
+        self.set_rest_shapes(points, true)
+    }
+
+    /// The rest shapes of every sim layer (per groom layer); with `place`
+    /// the strands are put there, else they keep their state (see
+    /// [`StrandSim::set_rest_shape`]).
+    pub fn set_rest_shapes(&mut self, points: &[Vec<f32>], place: bool) -> Result<(), SimError> {
         for l in &mut self.layers {
             if let Some(p) = points.get(l.layer) {
-                l.sim.set_rest(p)?;
+                l.sim.set_rest_shape(p, place)?;
             }
         }
         Ok(())

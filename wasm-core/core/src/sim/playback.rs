@@ -267,6 +267,18 @@ impl Playback {
         }
     }
 
+    /// Pre-simulation mode with a rest that changes over time (a shot's
+    /// keyed emotes): the mover's current output becomes the rest the
+    /// solver pulls toward from the next step on; the frame stays.
+    pub fn restyle(&mut self, mover: &GroomMover) -> Result<(), PlaybackError> {
+        match &mut self.source {
+            Source::Sim(t) => Ok(t.restyle(mover.output())?),
+            Source::Cache { .. } => Err(PlaybackError::NeedsSolver {
+                what: "pre-simulation styling",
+            }),
+        }
+    }
+
     /// Sets the solver parameters of simulated layer `i` and starts over at frame 0.
     pub fn set_params(&mut self, i: usize, params: SimParams) -> Result<(), PlaybackError> {
         match &mut self.source {

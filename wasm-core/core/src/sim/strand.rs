@@ -260,6 +260,15 @@ impl StrandSim {
     /// strands there at rest: the pre-simulation styling sets the state the
     /// simulation runs from.
     pub fn set_rest(&mut self, points: &[f32]) -> Result<(), SimError> {
+        self.set_rest_shape(points, true)
+    }
+
+    /// Makes `points` the shape the strands return to; with `place`, the
+    /// strands are put there at rest (as [`Self::set_rest`]), else they keep
+    /// where they are and how fast they move, and the solver pulls them
+    /// toward the new shape from the next step on (a rest that changes
+    /// over time: a pre-simulation shot's keyed emotes).
+    pub fn set_rest_shape(&mut self, points: &[f32], place: bool) -> Result<(), SimError> {
         let n = self.point_count();
         if points.len() != 3 * n {
             return Err(SimError::RestLength {
@@ -293,7 +302,9 @@ impl StrandSim {
                 let p = vec(points, a + j);
                 let local = p - root;
                 self.rest_local[slot].set_lane(l, local);
-                self.x[slot].set_lane(l, p);
+                if place {
+                    self.x[slot].set_lane(l, p);
+                }
                 let mut active = self.active[slot].to_array();
                 active[l] = f32::from_bits(u32::MAX);
                 self.active[slot] = active.into();
@@ -314,7 +325,9 @@ impl StrandSim {
                 }
             }
         }
-        self.prev.clone_from(&self.x);
+        if place {
+            self.prev.clone_from(&self.x);
+        }
         Ok(())
     }
 

@@ -373,6 +373,42 @@ fn set_rest_makes_a_sculpt_the_shape_the_simulation_returns_to() {
 }
 
 #[test]
+fn a_rest_changed_in_flight_keeps_the_strand_where_it_is_and_pulls_it_to_the_new_shape() {
+    let (c, n) = strands(1, 16, Vec3A::Y);
+    let p = SimParams {
+        gravity: [0.0; 3],
+        shape: 0.2,
+        ..params()
+    };
+    let mut s = StrandSim::new(&c, &n, p).unwrap();
+    let straight = s.points().to_vec();
+    let bent: Vec<f32> = (0..16)
+        .flat_map(|i| {
+            let a = 0.08 * i as f32;
+            (Vec3A::new(0.0, 1.0, 0.0) + Vec3A::new(a.sin(), a.cos(), 0.0) * (0.01 * i as f32))
+                .to_array()
+        })
+        .collect();
+    // Not placed: nothing moves on the change itself.
+    s.set_rest_shape(&bent, false).unwrap();
+    assert_eq!(s.points(), &straight[..]);
+    for _ in 0..600 {
+        s.step(1.0 / 60.0, &[], &[]).unwrap();
+    }
+    let err = s
+        .points()
+        .iter()
+        .zip(&bent)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(err < 1e-3, "{err} m from the new rest shape");
+    // Placed, it is set_rest: the strand is there at once.
+    let mut t = StrandSim::new(&c, &n, p).unwrap();
+    t.set_rest_shape(&bent, true).unwrap();
+    assert_eq!(t.points(), &bent[..]);
+}
+
+#[test]
 fn fitted_sphere_and_capsule_sit_inside_their_points() {
     let mut sphere = Vec::new();
     let mut cyl = Vec::new();

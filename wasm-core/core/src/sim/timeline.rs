@@ -73,6 +73,16 @@ impl SimTimeline {
         Ok(())
     }
 
+    /// A rest that changes over time: from the next step on the solver
+    /// pulls the strands toward `points` (per groom layer) from where they
+    /// are; the frame and the snapshots stay (each holds the rest it was
+    /// made with, so seeking back replays the rest as it was then, not as
+    /// it changed: a caller that changes the rest per frame starts over
+    /// with [`Self::set_rest_points`] to go back).
+    pub fn restyle(&mut self, points: &[Vec<f32>]) -> Result<(), SimError> {
+        self.sim.set_rest_shapes(points, false)
+    }
+
     /// Sets a layer's solver parameters and starts over at frame 0.
     pub fn set_params(&mut self, layer: usize, params: SimParams) -> Result<(), SimError> {
         params.validate()?;

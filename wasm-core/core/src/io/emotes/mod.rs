@@ -17,10 +17,11 @@ use super::ReadError;
 use crate::curves::CurveSet;
 use crate::emote::{insert_key, Ease, Key};
 use crate::groom::Role;
+use crate::sim::motion::MotionKind;
 use crate::style_mover::Mode;
 
 mod play;
-pub use play::{carry, move_shot, move_with_emotes, nested};
+pub use play::{carry, carry_layer, move_shot, move_with_emotes, nested, nested_layer};
 
 /// A named sculpt: the sculpted points of the style guides of the set it
 /// was made on, one style layer (with `sim_layer` and `source`) per sim
@@ -48,26 +49,30 @@ pub enum Motion {
     /// Nothing: the groom stands still and only the weights animate.
     #[default]
     None,
-    /// The app's demo head motion (a turn and a nod).
-    Demo,
+    /// One of the app's demo head motions, which Tuft's solver simulates.
+    Demo(MotionKind),
     /// The file's own time samples (a simulation or animation cache).
     File,
 }
 
 impl Motion {
+    /// The name in files and in the app: `none`, `file`, or the demo
+    /// motion's (`head-turn`, `nod`, …).
     pub fn name(self) -> &'static str {
         match self {
             Motion::None => "none",
-            Motion::Demo => "demo",
+            Motion::Demo(k) => k.name(),
             Motion::File => "file",
         }
     }
+    /// Reads a name; `demo` (files from before the motions were named) is
+    /// the head turn.
     pub fn parse(s: &str) -> Option<Self> {
         match s {
             "none" => Some(Motion::None),
-            "demo" => Some(Motion::Demo),
+            "demo" => Some(Motion::Demo(MotionKind::HeadTurn)),
             "file" => Some(Motion::File),
-            _ => None,
+            _ => MotionKind::parse(s).map(Motion::Demo),
         }
     }
 }
@@ -145,17 +150,30 @@ impl Document {
     }
 
     pub fn shot(&self, name: &str) -> Result<&DocShot, ReadError> {
-        self.shots.iter().find(|s| s.name == name).ok_or_else(|| {
-            let known: Vec<&str> = self.shots.iter().map(|s| s.name.as_str()).collect();
-            invalid(format!(
-                "no shot '{name}' ({})",
-                if known.is_empty() {
-                    "the groom has none".to_string()
-                } else {
-                    format!("it has {}", known.join(", "))
-                }
-            ))
-        })
+        let i = self.shot_index(name)?;
+        Ok(&self.shots[i])
+    }
+
+    pub fn shot_mut(&mut self, name: &str) -> Result<&mut DocShot, ReadError> {
+        let i = self.shot_index(name)?;
+        Ok(&mut self.shots[i])
+    }
+
+    fn shot_index(&self, name: &str) -> Result<usize, ReadError> {
+        self.shots
+            .iter()
+            .position(|s| s.name == name)
+            .ok_or_else(|| {
+                let known: Vec<&str> = self.shots.iter().map(|s| s.name.as_str()).collect();
+                invalid(format!(
+                    "no shot '{name}' ({})",
+                    if known.is_empty() {
+                        "the groom has none".to_string()
+                    } else {
+                        format!("it has {}", known.join(", "))
+                    }
+                ))
+            })
     }
 }
 
@@ -372,6 +390,21 @@ pub fn add_shot(
     Ok(doc)
 }
 
+/// Sets what moves underneath shot `shot`.
+pub fn set_shot_motion(
+    mut doc: Document,
+    shot: &str,
+    motion: Motion,
+) -> Result<Document, ReadError> {
+    if motion == Motion::File && doc.times.is_empty() {
+        return Err(invalid(format!(
+            "shot '{shot}': the groom has no time samples to move with (motion 'file')"
+        )));
+    }
+    doc.shot_mut(shot)?.motion = motion;
+    Ok(doc)
+}
+
 /// Keys `weights` on shot `shot` at `frame` (see [`insert_key`]).
 pub fn key_shot(
     mut doc: Document,
@@ -385,12 +418,8 @@ pub fn key_shot(
     if !frame.is_finite() {
         return Err(invalid(format!("frame {frame} is not a number")));
     }
-    let i = doc
-        .shots
-        .iter()
-        .position(|s| s.name == shot)
-        .expect("checked");
-    let s = &mut doc.shots[i];
+    let i = doc.shot_index(shot)?;
+    let s = &doc.shots[i];
     if frame < s.start || frame > s.end {
         let w = format!(
             "shot '{shot}': key at frame {frame} is outside its frames {}-{} (it holds the weights beyond them)",

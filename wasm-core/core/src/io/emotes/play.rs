@@ -127,6 +127,78 @@ pub fn carry(
     Ok(out)
 }
 
+/// One layer's sculpt carried between sets, as a session holds it: style
+/// guides `from` (sorted sim-guide indices) with `points` (xyz, `per`
+/// points each) carried to the style guides `to` (sorted), `per_out`
+/// points each (see [`carry`]).
+pub fn carry_layer(
+    groom: &Groom,
+    layer: usize,
+    (from, points, per): (&[u32], &[f32], usize),
+    to: &[u32],
+    per_out: usize,
+) -> Result<Vec<f32>, ReadError> {
+    let nl = groom.layers.len();
+    if layer >= nl {
+        return Err(invalid(format!(
+            "layer {layer} is not one of the groom's {nl} layers"
+        )));
+    }
+    if per < 2 || points.len() != 3 * per * from.len() {
+        return Err(invalid(format!(
+            "{} sculpt numbers for {} style guides of {per} points",
+            points.len(),
+            from.len()
+        )));
+    }
+    let n = groom.layers[layer].curves.len();
+    if let Some(&bad) = from.iter().chain(to).find(|&&s| s as usize >= n) {
+        return Err(invalid(format!(
+            "sim guide {bad} is not one of layer {layer}'s {n}"
+        )));
+    }
+    let sets = |s: &[u32]| -> Sets {
+        (0..nl)
+            .map(|l| if l == layer { s.to_vec() } else { Vec::new() })
+            .collect()
+    };
+    let mut shapes: Shapes = vec![Vec::new(); nl];
+    shapes[layer] = points
+        .chunks_exact(3 * per)
+        .map(|g| {
+            g.chunks_exact(3)
+                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+                .collect()
+        })
+        .collect();
+    if per_out < 2 {
+        return Err(invalid(format!(
+            "{per_out} points per style guide: at least 2"
+        )));
+    }
+    let out = carry(groom, &sets(from), &shapes, &sets(to), &mut NoProgress)?;
+    Ok(out[layer]
+        .iter()
+        .flat_map(|p| resample(p, per_out))
+        .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+        .collect())
+}
+
+/// [`nested`] for one layer: `fine` with each guide of `coarse` swapped in
+/// for the nearest fine guide (all sorted sim-guide indices).
+pub fn nested_layer(groom: &Groom, layer: usize, fine: &[u32], coarse: &[u32]) -> Vec<u32> {
+    let nl = groom.layers.len();
+    let sets = |s: &[u32]| -> Sets {
+        (0..nl)
+            .map(|l| if l == layer { s.to_vec() } else { Vec::new() })
+            .collect()
+    };
+    nested(groom, &sets(fine), &sets(coarse))
+        .into_iter()
+        .nth(layer)
+        .unwrap_or_default()
+}
+
 /// Levels of detail that nest: `fine` (a denser set, e.g. a shot's
 /// on-demand k-means) with each guide of `coarse` (the rig's) swapped in
 /// for the nearest fine guide not yet swapped, so the coarse set is a
@@ -492,9 +564,10 @@ pub fn move_shot(
         style_samples.push(shapes.into_iter().flatten().collect());
     }
     progress.report("playing the shot", 1.0);
-    if s.motion == Motion::Demo {
+    if let Motion::Demo(kind) = s.motion {
         warnings.push(format!(
-            "shot '{shot}' moves with the app's demo motion, which only the app simulates; played here without motion"
+            "shot '{shot}' moves with the app's demo motion '{}', which only the app simulates; played here without motion",
+            kind.name()
         ));
     }
     if held {

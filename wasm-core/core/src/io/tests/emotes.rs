@@ -381,7 +381,18 @@ fn emotes_and_shots_round_trip_through_usda_and_usdc() {
     .unwrap();
     let d = emotes::key_shot(d, "take 1", 40.0, &[("droop".into(), 1.0)], None).unwrap();
     let d = emotes::add_shot(d, "still", (1.0, 1.0), None, Mode::Pre).unwrap();
+    // A demo motion keeps its name; a still groom has no file motion to move with.
+    let d = emotes::set_shot_motion(
+        d,
+        "still",
+        Motion::Demo(crate::sim::motion::MotionKind::Nod),
+    )
+    .unwrap();
+    assert_eq!(d.shot("still").unwrap().motion.name(), "nod");
+    let no_file = emotes::set_shot_motion(d.clone(), "still", Motion::File).unwrap_err();
+    assert!(no_file.to_string().contains("no time samples"), "{no_file}");
     let text = usd::write_usda(&d).unwrap();
+    assert!(text.contains("tuft:motion = \"nod\""));
     assert!(
         text.contains("tuft:weight:bristle.timeSamples"),
         "{}",
@@ -550,4 +561,67 @@ fn a_sessions_emote_layers_become_a_document_emote() {
         err(out.add_emote_layer("grin", "sintel_hair", vec![9999], vec![0.0; 6]))
             .contains("source 9999 is not a sim guide")
     );
+}
+
+#[test]
+fn a_layer_carried_to_a_nested_finer_set_keeps_its_guides_and_comes_back() {
+    let g = crate::demo::small(0.05);
+    let layer = (0..g.layers.len())
+        .find(|&l| g.layers[l].role == Role::Sim && g.layers[l].curves.len() >= 60)
+        .unwrap();
+    let coarse = crate::style_guides::select_style_guides(&g, 5.0, 1).unwrap()[layer].clone();
+    let fine0 = crate::style_guides::select_style_guides(&g, 25.0, 2).unwrap()[layer].clone();
+    let fine = emotes::nested_layer(&g, layer, &fine0, &coarse);
+    assert_eq!(fine.len(), fine0.len(), "nesting keeps the count");
+    assert!(
+        coarse.iter().all(|c| fine.binary_search(c).is_ok()),
+        "the coarse set is inside"
+    );
+    // A comb on the coarse guides: each turned 25° about x at its root (the session's points: the
+    // sim guide's own count).
+    let c = &g.layers[layer].curves;
+    let per = c.curve_len(coarse[0] as usize);
+    let q = DQuat::from_rotation_x(25f64.to_radians());
+    let mut points = Vec::new();
+    for &s in &coarse {
+        let pts: Vec<DVec3> = (0..c.curve_len(s as usize))
+            .map(|k| c.point(s as usize, k))
+            .collect();
+        let root = pts[0];
+        assert_eq!(pts.len(), per);
+        for p in pts {
+            let r = root + q * (p - root);
+            points.extend([r.x as f32, r.y as f32, r.z as f32]);
+        }
+    }
+    let up = emotes::carry_layer(&g, layer, (&coarse, &points, per), &fine, per).unwrap();
+    assert_eq!(up.len(), 3 * per * fine.len());
+    let back = emotes::carry_layer(&g, layer, (&fine, &up, per), &coarse, per).unwrap();
+    // The truth is the sculpt as its own mover carries it (read along the rest's spacing, kept above
+    // the scalp): the first carry at the coarse guides, which the nested set holds.
+    let truth: Vec<f32> = coarse
+        .iter()
+        .flat_map(|c| {
+            let i = fine.binary_search(c).unwrap();
+            up[3 * per * i..3 * per * (i + 1)].to_vec()
+        })
+        .collect();
+    // M1 per guide: the farthest point, in % of the guide's length (the bound: 0.5 %).
+    let mut worst = 0.0f64;
+    for (a, b) in back.chunks_exact(3 * per).zip(truth.chunks_exact(3 * per)) {
+        let p = |x: &[f32], i: usize| {
+            DVec3::new(x[3 * i] as f64, x[3 * i + 1] as f64, x[3 * i + 2] as f64)
+        };
+        let len: f64 = (1..per).map(|i| p(b, i).distance(p(b, i - 1))).sum();
+        let far = (0..per)
+            .map(|i| p(a, i).distance(p(b, i)))
+            .fold(0.0, f64::max);
+        worst = worst.max(100.0 * far / len);
+    }
+    assert!(worst < 0.5, "round trip M1 {worst} %");
+    // Bad input is named.
+    let e = emotes::carry_layer(&g, layer, (&coarse, &points[..9], per), &fine, per).unwrap_err();
+    assert!(e.to_string().contains("sculpt numbers"), "{e}");
+    let e = emotes::carry_layer(&g, 99, (&coarse, &points, per), &fine, per).unwrap_err();
+    assert!(e.to_string().contains("layer 99"), "{e}");
 }

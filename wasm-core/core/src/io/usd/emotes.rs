@@ -325,7 +325,7 @@ impl Gathered {
             None => Motion::None,
             Some(m) => Motion::parse(&m).unwrap_or_else(|| {
                 warnings.push(format!(
-                    "{path}: tuft:motion '{m}' is not none, demo or file; read as none"
+                    "{path}: tuft:motion '{m}' is not none, file or a demo motion (head-turn, nod, shake, jump, still); read as none"
                 ));
                 Motion::None
             }),
