@@ -9,7 +9,8 @@
  */
 import type { MoverMethod, Scope, ExportFormat } from './core/tuft.js';
 import { CoreClient } from './worker/CoreClient.js';
-import type { EditOp, EditReply, EmoteOp, FileBytes, GroomPayload, HistoryInfo } from './worker/protocol.js';
+import type { EditOp, EditReply, EmoteOp, FileBytes, GroomPayload, HistoryInfo, ShotFrameReply, ShotOp } from './worker/protocol.js';
+import type { SessionShot } from './core/session.js';
 import { Timeline } from './ui/Timeline.js';
 import { ProgressBar } from './ui/ProgressBar.js';
 import { StatsReadout } from './ui/StatsReadout.js';
@@ -20,11 +21,13 @@ import { StrokeController } from './sculpt/StrokeController.js';
 import type { GroomRef } from './persist/sessionFile.js';
 import type { AppEnvironment, AppOptions, AppState, BrushSettings, TuftApi, TuftEventMap } from './app/api.js';
 import { EmotesPanel } from './app/EmotesPanel.js';
+import { ShotsPanel } from './app/ShotsPanel.js';
 import { GroomLoader, SAMPLES, type SampleId } from './app/GroomLoader.js';
 import { GroomView } from './app/GroomView.js';
 import { Messages } from './app/Messages.js';
 import { SessionIO } from './app/SessionIO.js';
 import { SettingsPanel, type StyleSettings } from './app/SettingsPanel.js';
+import { boxSelect, pickAt } from './app/picking.js';
 import { makeApi } from './app/testApi.js';
 import { Toolbar } from './app/Toolbar.js';
 import { download, message } from './app/util.js';
@@ -45,6 +48,7 @@ export class App {
   readonly session: SessionIO;
   readonly settings: SettingsPanel;
   readonly emotesPanel: EmotesPanel;
+  readonly shots: ShotsPanel;
   readonly toolbar: Toolbar;
   readonly tool: PointerTool;
   readonly strokes: StrokeController;
@@ -117,6 +121,7 @@ export class App {
       undo: () => void this.undo(),
       redo: () => void this.redo(),
       selectNone: () => this.view.model?.selectNone(),
+      shotKey: (what) => (what === 'key' ? this.timeline.keyAction('key') : void this.timeline.toKey(what === 'prev' ? -1 : 1).catch(() => {})),
     });
     this.timeline = new Timeline(
       root,
@@ -128,6 +133,8 @@ export class App {
           this.view.restoreScalp();
           this.view.applyChange(r.change);
         },
+        shotFrame: (f) => this.shots.frame(f),
+        key: (what, f) => void this.shots.key(what, f).catch(() => {}),
       },
       (e) => this.messages.showError(`Playback failed: ${message(e)}`),
     );
@@ -147,7 +154,8 @@ export class App {
       options.autosave,
     );
     this.settings = this.#buildSettings();
-    this.emotesPanel = new EmotesPanel(this.settings.emotes, (op) => void this.editEmotes(op).catch(() => {}));
+    this.emotesPanel = new EmotesPanel(this.settings.emotes, (op) => void this.editEmotes(op).catch(() => {}), (name, w) => void this.shots.key('key', this.timeline.state.frame, { [name]: w }).catch(() => {}));
+    this.shots = new ShotsPanel(this.settings.shots, this.core, this.timeline, { edit: (op) => this.#edit(op), inOrder: (f) => this.#playback(f), draw: (r) => this.#drawShot(r) });
     // A narrow embed starts with the settings folded, so the groom is visible.
     if (root.clientWidth > 0 && root.clientWidth <= 960) this.settings.close();
     this.viewport.onFrame = () => this.#stats.update(this.view.statsValues());
@@ -228,56 +236,19 @@ export class App {
     if (name) name.textContent = g.source;
     this.timeline.reset(g.animation.frames, g.animation.fps, g.motionFrames);
     this.view.show(g);
-    this.toolbar.refreshHistory(this.#history);
-    this.emotesPanel.refresh(this.#history.emotes);
+    this.#refreshPanels();
     await this.viewport.nextFrame();
     this.messages.hideProgress();
     if (this.options.restore) await this.session.restore();
     this.#emit('tuft-ready', { source: g.source, layers: g.layers });
   }
 
-  // ---- picking -------------------------------------------------------------------------
-
-  async pickAt(x: number, y: number, mode: SelectMode = 'replace'): Promise<CurveRef | null> {
-    const d = this.viewport.groom;
-    const m = this.view.model;
-    if (!d || !m) return null;
-    // Picked on the CPU in the core worker, from its BVHs of what is drawn.
-    const pickable = d.simGuides.layers.map((_, l) => ({
-      renderHairs: m.isPickable('renderHairs', l),
-      simGuides: m.isPickable('simGuides', l),
-      styleGuides: m.isPickable('styleGuides', l),
-    }));
-    const hairsDrawn = d.renderHairs.layers.map((h) => h.geometry.instanceCount);
-    const t0 = performance.now();
-    const r = await this.core.pick(this.viewport.view(), {
-      x,
-      y,
-      radius: 8,
-      scalpOccludes: this.view.showScalp,
-      pickable,
-      hairsDrawn,
-      pointsPerHair: d.renderHairs.pointsPerHair,
-    });
-    this.timings.pickMs = performance.now() - t0;
-    this.timings.pickCoreMs = r.ms;
-    const ref = r.hit ? this.view.hitRef(r.hit) : null;
-    if (ref) m.select([ref], mode);
-    else if (mode === 'replace') m.selectNone();
-    await this.viewport.nextFrame();
-    return ref;
+  pickAt(x: number, y: number, mode: SelectMode = 'replace'): Promise<CurveRef | null> {
+    return pickAt(this, x, y, mode);
   }
 
-  async boxSelect(x0: number, y0: number, x1: number, y1: number, mode: SelectMode = 'replace'): Promise<CurveRef[]> {
-    const p = this.viewport.picker;
-    const m = this.view.model;
-    if (!p || !m) return [];
-    const hits = await p.pickBox(x0, y0, x1, y1, this.viewport.cssSize(), (k, l) => m.isPickable(k, l), this.view.showScalp);
-    this.timings.pickMs = p.lastMs;
-    const refs = hits.map((h) => this.view.hitRef(h));
-    m.select(refs, mode);
-    await this.viewport.nextFrame();
-    return refs;
+  boxSelect(x0: number, y0: number, x1: number, y1: number, mode: SelectMode = 'replace'): Promise<CurveRef[]> {
+    return boxSelect(this, x0, y0, x1, y1, mode);
   }
 
   // ---- edits -------------------------------------------------------------------------
@@ -316,8 +287,7 @@ export class App {
       if (r.groom) this.view.reshow(r.groom);
       this.view.applyChange(r.change);
       this.view.relayer(r.layers);
-      this.toolbar.refreshHistory(this.#history);
-      this.emotesPanel.refresh(this.#history.emotes);
+      this.#refreshPanels();
       if (revised && op.op !== 'strokeBegin' && op.op !== 'state')
         this.#emit('tuft-sculpt-change', {
           label: op.op,
@@ -326,12 +296,12 @@ export class App {
           canUndo: r.history.canUndo,
           canRedo: r.history.canRedo,
         });
-      if (r.change.layers.length || r.groom || op.op === 'strokeEnd' || op.op === 'undo' || op.op === 'redo' || op.op === 'setLayer') this.session.schedule();
+      if (r.change.layers.length || r.groom || ['strokeEnd', 'undo', 'redo', 'setLayer', 'setActiveShot'].includes(op.op)) this.session.schedule();
       return r;
     };
     // Pre-simulation sculpts set the rest the simulation runs from, so they
     // are made at rest; a new mover (method, mode, style guides) starts at rest too.
-    const atRestOnly = op.op === 'setMethod' || op.op === 'regenerate' || (this.#history?.mode === 'pre' && op.op !== 'state');
+    const atRestOnly = op.op === 'setMethod' || op.op === 'regenerate' || (this.#history?.mode === 'pre' && op.op !== 'state' && !op.op.includes('Shot') && op.op !== 'deleteKey');
     if (atRestOnly && this.timeline.posed) void this.timeline.rest();
     const p = this.#editChain.then(run, run);
     this.#editChain = p.catch(() => {});
@@ -340,6 +310,21 @@ export class App {
       this.messages.showError(`Could not ${op.op.replace(/([A-Z])/g, ' $1').toLowerCase()}: ${message(e)}`);
       throw e;
     });
+  }
+
+  #refreshPanels(): void {
+    if (!this.#history) return;
+    this.toolbar.refreshHistory(this.#history);
+    this.emotesPanel.refresh(this.#history.emotes);
+    this.shots.refresh(this.#history);
+  }
+
+  /** Draws a shot's frame (its blend posed, on its motion) and the weights it has. */
+  #drawShot(r: ShotFrameReply): void {
+    if (r.frame) this.view.drawFrame(r.frame);
+    else if (r.change) this.view.applyChange(r.change);
+    this.#history = r.history;
+    this.emotesPanel.refresh(r.history.emotes);
   }
 
   /** Runs a playback request in order with the edits. */
@@ -436,6 +421,14 @@ export class App {
 
   editEmotes(op: EmoteOp): Promise<void> {
     return this.#editAndDraw(op);
+  }
+
+  editShots(op: ShotOp): Promise<void> {
+    return this.#editAndDraw(op);
+  }
+
+  shotList(): { shots: SessionShot[]; active: string | null } {
+    return { shots: this.#history?.shots ?? [], active: this.#history?.shot ?? null };
   }
 
   async setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void> {

@@ -1,6 +1,7 @@
 /**
  * The Emotes folder of the settings panel: save the sculpt on show as a named emote, a weight
- * slider per emote (blended in the core, one undo step per drag) and a Delete button beside it.
+ * slider per emote (blended in the core, one undo step per drag) with Key (on the shot's frame
+ * shown), Rename, Duplicate and Delete beside it.
  */
 import type GUI from 'lil-gui';
 import type { EmoteOp } from '../worker/protocol.js';
@@ -11,7 +12,12 @@ export class EmotesPanel {
   #shown = '';
   readonly #form = { name: '', save: () => this.#save() };
 
-  constructor(folder: GUI, private readonly edit: (op: EmoteOp) => void) {
+  /** `key(name, weight)`: keys that emote's weight on the shot's frame shown (the Key button beside its slider). */
+  constructor(
+    folder: GUI,
+    private readonly edit: (op: EmoteOp) => void,
+    private readonly key: (name: string, weight: number) => void,
+  ) {
     this.#folder = folder;
     this.#folder.add(this.#form, 'name').name('Emote name');
     this.#folder.add(this.#form, 'save').name('Save as emote');
@@ -39,6 +45,7 @@ export class EmotesPanel {
         const o = {
           weight: e.weight,
           remove: () => this.edit({ op: 'removeEmote', name: e.name }),
+          key: () => this.key(e.name, o.weight),
           duplicate: () => this.edit({ op: 'duplicateEmote', name: e.name }),
           // Renames to the text in "Emote name".
           rename: () => {
@@ -51,6 +58,7 @@ export class EmotesPanel {
           .name(e.name)
           .onChange((w: number) => this.edit({ op: 'setEmoteWeights', weights: { [e.name]: w }, commit: false }))
           .onFinishChange((w: number) => this.edit({ op: 'setEmoteWeights', weights: { [e.name]: w }, commit: true }));
+        this.#list.add(o, 'key').name(`Key ${e.name}`);
         this.#list.add(o, 'rename').name(`Rename ${e.name} (to the name above)`);
         this.#list.add(o, 'duplicate').name(`Duplicate ${e.name}`);
         this.#list.add(o, 'remove').name(`Delete ${e.name}`);

@@ -43,6 +43,8 @@ export class SettingsPanel {
   readonly gui: GUI;
   /** The Emotes folder (after Style guides), which `EmotesPanel` fills. */
   readonly emotes: GUI;
+  /** The Shots folder (after Emotes), which `ShotsPanel` fills. */
+  readonly shots: GUI;
 
   constructor(
     container: HTMLElement,
@@ -115,6 +117,7 @@ export class SettingsPanel {
       .onChange(() => a.setMethod());
     style.add(buttons, 'reset').name('Reset sculpt');
     this.emotes = gui.addFolder('Emotes');
+    this.shots = gui.addFolder('Shots');
     const file = gui.addFolder('File');
     file.add(buttons, 'open').name('Open groom…');
     if (a.samples.length) {

@@ -1,7 +1,8 @@
 /**
  * The tool bar (tools, Undo, Redo), the brush menu at the pointer (E) and
  * the keyboard shortcuts: Ctrl+Z / Ctrl+Shift+Z / Ctrl+Y, Escape, Enter,
- * F and Shift+F (radius and strength, as in Blender), E, and 1–7 for the tools.
+ * F and Shift+F (radius and strength, as in Blender), E, 1–7 for the tools,
+ * K to key the emote weights on the shot's frame and Alt+[ / Alt+] between its keys.
  */
 import { PointerTool, TOOL_LABELS, type Tool } from '../sculpt/PointerTool.js';
 import type { HistoryInfo } from '../worker/protocol.js';
@@ -15,6 +16,8 @@ export interface ToolbarActions {
   redo(): void;
   /** Escape with nothing else to close: clear the selection. */
   selectNone(): void;
+  /** K: key the emote weights at the frame shown; Alt+[ / Alt+]: the shot's previous or next key. */
+  shotKey(what: 'key' | 'prev' | 'next'): void;
 }
 
 export class Toolbar {
@@ -99,6 +102,12 @@ export class Toolbar {
       } else if (plain && (e.key === 'e' || e.key === 'E')) {
         e.preventDefault();
         this.openBrushMenu();
+      } else if (plain && (e.key === 'k' || e.key === 'K')) {
+        e.preventDefault();
+        this.actions.shotKey('key');
+      } else if (e.altKey && !mod && (e.code === 'BracketLeft' || e.code === 'BracketRight')) {
+        e.preventDefault();
+        this.actions.shotKey(e.code === 'BracketLeft' ? 'prev' : 'next');
       } else if (plain && /^[1-7]$/.test(e.key)) {
         // Number keys pick the tools in toolbar order.
         this.setTool(TOOLS[Number(e.key) - 1]);

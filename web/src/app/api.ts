@@ -2,7 +2,8 @@
  * The app's public surface: its options, state, events and the `TuftApi`
  * that `window.tuft`, `<tuft-picker>` and the postMessage bridge expose.
  */
-import type { BrushKind, BrushStep, CurveKind, ExportFormat, LayerInfo, Scope } from '../core/tuft.js';
+import type { BrushKind, BrushStep, CurveKind, Ease, ExportFormat, LayerInfo, Scope, ShotMotion } from '../core/tuft.js';
+import type { SessionShot } from '../core/session.js';
 import type { CurveRef, SelectMode, Toggle } from '../picker/PickerModel.js';
 import type { Tool } from '../sculpt/PointerTool.js';
 import type { StatsValues } from '../ui/StatsReadout.js';
@@ -221,6 +222,27 @@ export interface TuftApi {
    * `commit: false` previews (a slider dragging); the default records one undo step.
    */
   setEmoteWeights(weights: Record<string, number>, commit?: boolean): Promise<void>;
+  /** The shots (frames, mode, motion, keys) and the one on the timeline. */
+  shots(): { shots: SessionShot[]; active: string | null };
+  /**
+   * Adds a shot (frames `start`..`end`; mode default `post`, motion default `none`) and puts it on
+   * the timeline; undoable, autosaved, in session files and USD exports (`/Groom/Shots`).
+   */
+  addShot(shot: { name: string; start: number; end: number; mode?: 'pre' | 'post'; motion?: ShotMotion }): Promise<void>;
+  /** Changes a shot's name, frames, mode or motion; undoable. */
+  setShot(name: string, to: Partial<{ name: string; start: number; end: number; mode: 'pre' | 'post'; motion: ShotMotion }>): Promise<void>;
+  /** Copies a shot (with its keys) as `<name> copy` and puts the copy on the timeline; undoable. */
+  duplicateShot(name: string): Promise<void>;
+  removeShot(name: string): Promise<void>;
+  /** Puts a shot on the timeline (null: none); its frames then show its keyed blend. Not an undo step. */
+  setActiveShot(name: string | null): Promise<void>;
+  /**
+   * Keys the shot on the timeline (or `shot`) at the frame shown (or `frame`): `weights` (default:
+   * every emote's weight on show), `ease` (linear or smooth) for the way to the next key; undoable.
+   */
+  keyShot(options?: { frame?: number; weights?: Record<string, number>; ease?: Ease; shot?: string }): Promise<void>;
+  /** Deletes the key at the frame shown (or `frame`) of the shot on the timeline (or `shot`); undoable. */
+  deleteKey(frame?: number, shot?: string): Promise<void>;
   /**
    * Renames a layer (`name`: not empty, not another layer's) or puts it under another `scope`
    * (imported grooms land every layer in head); undoable, autosaved, kept in session files and
@@ -269,6 +291,9 @@ export interface TuftApi {
     play(): Promise<void>;
     pause(): void;
     rest(): Promise<void>;
+    /** The shot's key before (after) the frame shown, drawn; nothing when there is none. */
+    previousKey(): Promise<void>;
+    nextKey(): Promise<void>;
   };
 }
 

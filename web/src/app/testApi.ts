@@ -5,10 +5,11 @@
  */
 import type * as THREE from 'three';
 import type { ExportFormat } from '../core/tuft.js';
+import type { SessionShot } from '../core/session.js';
 import type { StrokeController } from '../sculpt/StrokeController.js';
-import type { Timeline } from '../ui/Timeline.js';
+import type { ShownFrame, Timeline } from '../ui/Timeline.js';
 import type { Viewport } from '../viewport/Viewport.js';
-import type { EmoteOp, FileBytes, FrameReply } from '../worker/protocol.js';
+import type { EmoteOp, FileBytes, ShotOp } from '../worker/protocol.js';
 import type { BrushSettings, FrameInfo, TuftApi } from './api.js';
 import type { GroomLoader } from './GroomLoader.js';
 import type { GroomView } from './GroomView.js';
@@ -35,6 +36,9 @@ type Delegated =
 /** What the API is made from: the app's parts and the methods it passes on as they are (the `App` is one). */
 export interface ApiHost extends Pick<TuftApi, Delegated> {
   editEmotes(op: EmoteOp): Promise<void>;
+  editShots(op: ShotOp): Promise<void>;
+  /** The session's shots and the one on the timeline. */
+  shotList(): { shots: SessionShot[]; active: string | null };
   readonly viewport: Viewport;
   readonly view: GroomView;
   readonly timeline: Timeline;
@@ -48,7 +52,7 @@ export interface ApiHost extends Pick<TuftApi, Delegated> {
   exportBytes(encoding: ExportFormat): Promise<FileBytes>;
 }
 
-const frameInfo = (f: FrameReply): FrameInfo => ({ frame: f.frame, frameCount: f.frameCount, steps: f.steps, ms: f.ms });
+const frameInfo = (f: ShownFrame): FrameInfo => ({ frame: f.frame, frameCount: f.frameCount, steps: f.steps, ms: f.ms });
 
 export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
   const { viewport, view, timeline } = app;
@@ -143,6 +147,22 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     renameEmote: (name, to) => app.editEmotes({ op: 'renameEmote', name, to }),
     duplicateEmote: (name) => app.editEmotes({ op: 'duplicateEmote', name }),
     setEmoteWeights: (weights, commit = true) => app.editEmotes({ op: 'setEmoteWeights', weights, commit }),
+    shots: () => app.shotList(),
+    addShot: (shot) => app.editShots({ op: 'addShot', shot: { mode: 'post', motion: 'none', ...shot } }),
+    setShot: (name, to) => app.editShots({ op: 'setShot', name, to }),
+    duplicateShot: (name) => app.editShots({ op: 'duplicateShot', name }),
+    removeShot: (name) => app.editShots({ op: 'removeShot', name }),
+    setActiveShot: (name) => app.editShots({ op: 'setActiveShot', name }),
+    keyShot: (o = {}) => {
+      const shot = o.shot ?? app.shotList().active;
+      if (!shot) return Promise.reject(new Error('no shot is on the timeline: add one (addShot) or choose one (setActiveShot)'));
+      return app.editShots({ op: 'keyShot', shot, frame: o.frame ?? timeline.state.frame, ...(o.weights ? { weights: o.weights } : {}), ...(o.ease ? { ease: o.ease } : {}) });
+    },
+    deleteKey: (frame, shot) => {
+      const s = shot ?? app.shotList().active;
+      if (!s) return Promise.reject(new Error('no shot is on the timeline'));
+      return app.editShots({ op: 'deleteKey', shot: s, frame: frame ?? timeline.state.frame });
+    },
     setLayer: (l, to) => app.setLayer(l, to),
     splitLayer: (l, to) => app.splitLayer(l, to),
     layerParts: (l) => app.layerParts(l),
@@ -159,6 +179,8 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
       play: () => timeline.play(),
       pause: () => timeline.pause(),
       rest: () => timeline.rest(),
+      previousKey: () => timeline.toKey(-1),
+      nextKey: () => timeline.toKey(1),
     },
   };
 }

@@ -161,6 +161,11 @@ export class GroomDocument {
     return new GroomDocument(this.wasm.withShot(name, shot.start, shot.end, shot.percent, shot.seed ?? 1, shot.mode ?? 'pre'));
   }
 
+  /** A copy with shot `shot` moving with `motion`. */
+  withShotMotion(shot: string, motion: ShotMotion): GroomDocument {
+    return new GroomDocument(this.wasm.withShotMotion(shot, motion));
+  }
+
   /** A copy with a key on shot `shot` at `frame` (emotes not named keep the weight the keys give there). */
   withKey(shot: string, frame: number, weights: Record<string, number>, ease?: Ease): GroomDocument {
     const names = Object.keys(weights);

@@ -174,6 +174,20 @@ export class Groom {
   }
 
   /**
+   * Layer `layer`'s sculpt on style guides `from` (`points`: xyz, `per` points each) carried to the
+   * style guides `to` (`toPer` points each, default `per`): the mover's field on `from` read at
+   * `to`'s sim guides; at a guide of both, the sculpt as the mover carries it.
+   */
+  carrySculpt(layer: number, from: Uint32Array, points: Float32Array, per: number, to: Uint32Array, toPer = per): Float32Array {
+    return this.#g.carrySculpt(layer, from, points, per, to, toPer);
+  }
+
+  /** A style-guide set that nests `coarse`: `fine` with each of `coarse`'s guides swapped in for the nearest fine guide. */
+  nestedStyleGuides(layer: number, fine: Uint32Array, coarse: Uint32Array): Uint32Array {
+    return this.#g.nestedStyleGuides(layer, fine, coarse);
+  }
+
+  /**
    * Prefactors the hair style mover for the current style guides
    * (`selectStyleGuides` first). `method` "mover" is the surface-aware mover;
    * the kernel baselines are "kernel-world" (KB1), "kernel-rotated" (KB2),

@@ -137,6 +137,13 @@ export class Playback {
   setRest(mover: StyleMover): void {
     this.#p.setRest(mover.wasm);
   }
+  /**
+   * Pre-simulation with a rest that changes over time (a shot's keyed emotes): the mover's output
+   * becomes the rest the solver pulls toward from the next step on; the frame stays.
+   */
+  restyle(mover: StyleMover): void {
+    this.#p.restyle(mover.wasm);
+  }
   /** Solver parameters of simulated layer `i`; back to frame 0. */
   setParams(i: number, p: SimParams): void {
     const w = wasmSimParams(p)!;

@@ -10,53 +10,12 @@
  * prior bits.
  */
 import { blendSculpts, unblendSculpts, type SculptPart } from './emotes.js';
-import type { BrushStep, BrushView, Groom, MoverMethod, ProgressFn, Scope, StyleMover } from './tuft.js';
+import { checkedShot, copyShot, keyedEmotes, renamedInKeys, weightsAt, withKey, withoutKey, type SessionShot } from './shots.js';
+import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type LayerSculpt, type SessionEmote, type StyleState } from './sessionState.js';
 
-/** Sculpted style guides of one layer: source sim guides and their points (xyz, concatenated). */
-export interface LayerSculpt {
-  sources: number[];
-  points: Float32Array;
-}
-
-/** Style guides and sculpts: what a session file and the autosave hold. */
-export interface StyleState {
-  /** Per layer, the sim guides that are style guides (sorted). */
-  styleGuides: Uint32Array[];
-  /** Per layer, only the style guides whose sculpt differs from the rest. */
-  sculpts: LayerSculpt[];
-  /** Per layer, its name and scope (as renamed or rescoped; absent in sessions from before). */
-  layers?: { name: string; scope: Scope }[];
-  /** Named sculpts (absent in sessions from before emotes). */
-  emotes?: SessionEmote[];
-  /** Each emote's weight in the sculpt on show (absent: 0). */
-  weights?: Record<string, number>;
-}
-
-/**
- * An emote: a named sculpt, per layer the style guides (source sim guides) of the set it was made
- * on and their points (xyz, concatenated) as saved.
- */
-export interface SessionEmote {
-  name: string;
-  layers: { layer: number; sources: number[]; points: Float32Array }[];
-}
-
-/** What an edit changed in one layer: the moved sim guides and every style guide of the layer. */
-export interface LayerChange {
-  layer: number;
-  /** Sim guides whose points changed, and their points (concatenated, the layer's layout). */
-  rows: Uint32Array;
-  points: Float32Array;
-  /** The layer's style guides (source sim guides) and their current sculpts. */
-  styleSources: Uint32Array;
-  stylePoints: Float32Array;
-}
-
-export interface Change {
-  /** Set when the style-guide sets changed (the UI rebuilds its style-guide drawing). */
-  styleSetsChanged: boolean;
-  layers: LayerChange[];
-}
+export * from './sessionState.js';
+export * from './shots.js';
+import type { BrushStep, BrushView, Ease, Groom, MoverMethod, ProgressFn, Scope, StyleMover } from './tuft.js';
 
 type Entry =
   | { kind: 'sculpt'; label: string; layers: Map<number, { sources: number[]; before: Float32Array; after: Float32Array }> }
@@ -82,8 +41,17 @@ export class SculptSession {
   #stroke: Map<number, Map<number, Float32Array>> | null = null;
   #emotes: SessionEmote[] = [];
   #weights: Record<string, number> = {};
-  /** While a slider drags: the state before it and, per layer, the correction under the blend. */
-  #blend: { revision: number; before: StyleState; base: (Float32Array | null)[]; rest: (Float32Array | null)[] } | null = null;
+  #shots: SessionShot[] = [];
+  #shot: string | null = null;
+  /** While a shot's own style-guide set is in use: the rig's set, and the shot set's choice. */
+  #rig: { styleGuides: Uint32Array[]; percent: number; seed: number } | null = null;
+  /** Emotes carried to other sets (core `carry`), by emote layer and set. */
+  readonly #carriedEmotes = new Map<string, Float32Array>();
+  /**
+   * While a slider drags: the state before it (null after a shot frame posed the weights: taken
+   * when a drag starts) and, per layer, the correction under the blend.
+   */
+  #blend: { revision: number; before: StyleState | null; base: (Float32Array | null)[]; rest: (Float32Array | null)[] } | null = null;
   #strokeLabel = '';
   #strokeId = 0;
   /** Increases with every edit, undo and redo (for autosave and "unsaved changes"). */
@@ -293,6 +261,9 @@ export class SculptSession {
       layers: this.groom.layers.map((l) => ({ name: l.name, scope: l.scope })),
       emotes: this.#emotes.map((e) => copyEmote(e, e.name)),
       weights: { ...this.#weights },
+      shots: this.#shots.map((x) => copyShot(x)),
+      shot: this.#shot,
+      ...(this.#rig ? { rig: { styleGuides: this.#rig.styleGuides.map((x) => x.slice()), percent: this.#rig.percent, seed: this.#rig.seed } } : {}),
     };
   }
 
@@ -321,6 +292,15 @@ export class SculptSession {
     }
     this.#emotes = (s.emotes ?? []).map((e) => copyEmote(e, e.name));
     this.#weights = Object.fromEntries(Object.entries(s.weights ?? {}).filter(([n]) => this.#emotes.some((e) => e.name === n)));
+    // Keys name only emotes the session has (a session file may name others).
+    const known = new Set(this.#emotes.map((e) => e.name));
+    this.#shots = (s.shots ?? []).map((x) => {
+      let keys = x.keys;
+      for (const n of keyedEmotes(keys)) if (!known.has(n)) keys = renamedInKeys(keys, n, null);
+      return copyShot({ ...x, keys });
+    });
+    this.#shot = s.shot && this.#shots.some((x) => x.name === s.shot) ? s.shot : null;
+    this.#rig = s.rig ? { styleGuides: s.rig.styleGuides.map((x) => x.slice()), percent: s.rig.percent, seed: s.rig.seed } : null;
     this.#blend = null;
     return this.#fullChange(setsChanged);
   }
@@ -342,6 +322,7 @@ export class SculptSession {
    * its shape up to what the new, sparser or denser set can express.
    */
   regenerate(percent: number, seed: number, onProgress?: ProgressFn): Change {
+    this.#rigOnly('cannot regenerate style guides');
     const before = this.state();
     const p = this.#preview?.percent === percent && this.#preview.seed === seed ? this.#preview : this.#carried(percent, seed, onProgress);
     this.#preview = null;
@@ -360,6 +341,7 @@ export class SculptSession {
    * `cancelRegenerate` drops it.
    */
   previewRegenerate(percent: number, seed: number, onProgress?: ProgressFn): { layer: number; worstPercent: number }[] {
+    this.#rigOnly('cannot regenerate style guides');
     this.cancelRegenerate();
     const now = this.#results();
     const p = this.#carried(percent, seed, onProgress, now);
@@ -421,6 +403,7 @@ export class SculptSession {
 
   /** Adds sim guides of a layer as style guides. */
   addStyleGuides(layer: number, sims: ArrayLike<number>): Change {
+    this.#rigOnly('cannot add style guides');
     this.cancelRegenerate();
     const set = new Set(this.#sources(layer));
     Array.from(sims).forEach((s) => set.add(s));
@@ -431,6 +414,7 @@ export class SculptSession {
 
   /** Removes style guides (by source sim guide) from a layer. */
   removeStyleGuides(layer: number, sims: ArrayLike<number>): Change {
+    this.#rigOnly('cannot remove style guides');
     this.cancelRegenerate();
     const drop = new Set(Array.from(sims));
     const keep = Array.from(this.#sources(layer)).filter((s) => !drop.has(s));
@@ -486,6 +470,7 @@ export class SculptSession {
     if (n !== name && this.#emotes.some((e) => e.name === n)) throw new Error(`there is already an emote '${n}'`);
     return this.#record(`rename emote '${name}' to '${n}'`, () => {
       for (const e of this.#emotes) if (e.name === name) e.name = n;
+      for (const x of this.#shots) x.keys = renamedInKeys(x.keys, name, n);
       if (name in this.#weights) {
         this.#weights[n] = this.#weights[name];
         if (n !== name) delete this.#weights[name];
@@ -510,6 +495,7 @@ export class SculptSession {
     if (!this.#emotes.some((e) => e.name === name)) throw new Error(`there is no emote '${name}'`);
     return this.#record(`delete emote '${name}'`, () => {
       this.#emotes = this.#emotes.filter((e) => e.name !== name);
+      for (const x of this.#shots) x.keys = renamedInKeys(x.keys, name, null);
       delete this.#weights[name];
     });
   }
@@ -522,17 +508,29 @@ export class SculptSession {
       const w = weights[e.name] ?? 0;
       const saved = e.layers.find((x) => x.layer === l);
       if (w === 0 || !saved) continue;
-      const per = saved.points.length / Math.max(1, saved.sources.length);
-      const at = new Map(saved.sources.map((s, i) => [s, i]));
-      const points = new Float32Array(sources.length * 3 * this.#mover.pointsPerStyleGuide(l));
-      const step = points.length / Math.max(1, sources.length);
-      sources.forEach((s, g) => {
-        const i = at.get(s);
-        points.set(i !== undefined && per === step ? saved.points.subarray(i * per, (i + 1) * per) : this.#mover.styleRest(l, g), g * step);
-      });
-      parts.push({ points, weight: w });
+      parts.push({ points: this.#emoteOn(l, saved, sources), weight: w });
     }
     return parts;
+  }
+
+  /**
+   * An emote's points for style guides `sources` of layer `l`: its own where they are the set it
+   * was made on; else its mover field read at `sources` (the core's `carry`, once per set).
+   */
+  #emoteOn(l: number, saved: SessionEmote['layers'][number], sources: Uint32Array): Float32Array {
+    const per = this.#mover.pointsPerStyleGuide(l);
+    if (equal(saved.sources, sources) && saved.points.length === 3 * per * sources.length) return saved.points;
+    let sum = 0;
+    for (let i = 0; i < saved.points.length; i += 7) sum += saved.points[i] * (i + 1);
+    const key = `${l}|${saved.sources.join(',')}|${sum}|${sources.join(',')}`;
+    let out = this.#carriedEmotes.get(key);
+    if (!out) {
+      const savedPer = saved.points.length / Math.max(1, 3 * saved.sources.length);
+      out = this.groom.carrySculpt(l, Uint32Array.from(saved.sources), saved.points, savedPer, sources, per);
+      if (this.#carriedEmotes.size > 64) this.#carriedEmotes.clear();
+      this.#carriedEmotes.set(key, out);
+    }
+    return out;
   }
 
   /**
@@ -542,11 +540,31 @@ export class SculptSession {
    * entry per drag.
    */
   setEmoteWeights(weights: Record<string, number>, commit = true): Change {
+    const change = this.#blendTo(weights);
+    if (commit) {
+      this.#push({ kind: 'state', label: 'emote weights', before: this.#blend!.before!, after: this.state() });
+      this.#blend = null;
+    }
+    return change;
+  }
+
+  /**
+   * Shows the blend at `weights` without recording it: a shot's frame (the keys give the weights;
+   * what is on show is not an edit). The next slider drag records from here.
+   */
+  poseWeights(weights: Record<string, number>): Change {
+    const change = this.#blendTo(weights);
+    this.#blend!.before = null;
+    return change;
+  }
+
+  #blendTo(weights: Record<string, number>): Change {
     for (const [n, w] of Object.entries(weights)) {
       if (!this.#emotes.some((e) => e.name === n)) throw new Error(`there is no emote '${n}'`);
       if (!Number.isFinite(w)) throw new Error(`emote '${n}': weight ${w} is not a number`);
     }
     this.cancelRegenerate();
+    if (this.#blend && this.#blend.revision === this.revision && this.#blend.before === null) this.#blend.before = this.state();
     if (!this.#blend || this.#blend.revision !== this.revision) {
       const rest = Array.from({ length: this.#layerCount() }, (_, l) => (this.#mover.styleCount(l) && this.#emotes.some((e) => e.layers.some((x) => x.layer === l)) ? this.#restPoints(l) : null));
       const base = rest.map((r, l) => {
@@ -582,12 +600,171 @@ export class SculptSession {
       layers.push(this.#change(l, rows));
     });
     this.#weights = Object.fromEntries(Object.entries(next).filter(([, w]) => w !== 0));
-    if (commit) {
-      const before = this.#blend.before;
-      this.#push({ kind: 'state', label: 'emote weights', before, after: this.state() });
-      this.#blend = null;
-    }
     return { styleSetsChanged: false, layers };
+  }
+
+  // ---- shots -------------------------------------------------------------------
+
+  /** The shots (copies) and the one the timeline plays. */
+  shots(): SessionShot[] {
+    return this.#shots.map((x) => copyShot(x));
+  }
+  get activeShot(): string | null {
+    return this.#shot;
+  }
+
+  #shotNamed(name: string): SessionShot {
+    const x = this.#shots.find((s) => s.name === name);
+    if (!x) throw new Error(`there is no shot '${name}'${this.#shots.length ? ` (the session has ${this.#shots.map((s) => s.name).join(', ')})` : ''}`);
+    return x;
+  }
+
+  /** Adds a shot (undoable); it becomes the one the timeline plays. */
+  addShot(shot: Omit<SessionShot, 'keys'> & { keys?: SessionShot['keys'] }): Change {
+    const s = checkedShot({ keys: [], ...shot });
+    if (this.#shots.some((x) => x.name === s.name)) throw new Error(`there is already a shot '${s.name}'`);
+    return this.#record(`add shot '${s.name}'`, () => {
+      this.#shots.push(s);
+      this.#useShot(s.name);
+    });
+  }
+
+  /** Changes a shot's name, frames, mode or motion (undoable). */
+  setShot(name: string, to: Partial<Omit<SessionShot, 'keys'>>): Change {
+    const s = checkedShot({ ...this.#shotNamed(name), ...to });
+    if (s.name !== name && this.#shots.some((x) => x.name === s.name)) throw new Error(`there is already a shot '${s.name}'`);
+    return this.#record(`change shot '${name}'`, () => {
+      this.#shots = this.#shots.map((x) => (x.name === name ? s : x));
+      if (this.#shot === name) this.#useShot(s.name);
+    });
+  }
+
+  /** Copies a shot as `<name> copy` (or `copy 2`, …) with its keys; returns the copy's name (undoable). */
+  duplicateShot(name: string): { change: Change; name: string } {
+    const s = this.#shotNamed(name);
+    let copy = `${name} copy`;
+    for (let k = 2; this.#shots.some((x) => x.name === copy); k++) copy = `${name} copy ${k}`;
+    const change = this.#record(`duplicate shot '${name}'`, () => {
+      this.#shots.push(copyShot(s, copy));
+      this.#useShot(copy);
+    });
+    return { change, name: copy };
+  }
+
+  removeShot(name: string): Change {
+    this.#shotNamed(name);
+    return this.#record(`delete shot '${name}'`, () => {
+      if (this.#shot === name) this.#useShot(null);
+      this.#shots = this.#shots.filter((x) => x.name !== name);
+    });
+  }
+
+  /**
+   * Chooses the shot the timeline plays (null: none). When that changes the style guides in use (a
+   * shot with its own set, or back to the rig's), the sculpt on show is carried to them and it is
+   * an undoable edit (returns what changed); else it is the view, saved with the session (null).
+   */
+  setActiveShot(name: string | null): Change | null {
+    const want = name === null ? null : (this.#shotNamed(name).set ?? null);
+    if (!this.#setsDiffer(want)) {
+      this.#shot = name;
+      return null;
+    }
+    this.cancelRegenerate();
+    return this.#record(want ? `style guides of shot '${name}' (${want.percent} %)` : "the rig's style guides", () => this.#useShot(name));
+  }
+
+  #setsDiffer(want: SessionShot['set']): boolean {
+    const have = this.#rig ? { percent: this.#rig.percent, seed: this.#rig.seed } : null;
+    return want?.percent !== have?.percent || want?.seed !== have?.seed;
+  }
+
+  /** Puts shot `name` on the timeline, switching to its style guides (or the rig's) with the sculpt on show carried. */
+  #useShot(name: string | null): void {
+    const want = name === null ? null : (this.#shotNamed(name).set ?? null);
+    if (this.#setsDiffer(want)) {
+      const rig = this.#rig?.styleGuides ?? this.groom.layers.map((_, l) => this.#sources(l).slice());
+      const sets = want ? this.#nestedSets(want.percent, want.seed, rig) : rig;
+      this.#rig = want ? { styleGuides: rig, ...want } : null;
+      this.#carryTo(sets);
+    }
+    this.#shot = name;
+  }
+
+  /** The style guides k-means picks at `percent` %, each layer nesting the rig's set (levels of detail round-trip). */
+  #nestedSets(percent: number, seed: number, rig: Uint32Array[]): Uint32Array[] {
+    const now = this.groom.layers.map((_, l) => this.groom.styleGuides(l));
+    const fine = this.groom.selectStyleGuides(percent, seed);
+    now.forEach((x, l) => this.groom.setStyleGuides(l, x));
+    return fine.map((f, l) => (this.groom.layers[l].role === 'sim' ? this.groom.nestedStyleGuides(l, f, rig[l]) : f));
+  }
+
+  /**
+   * A new mover on `sets`: a style guide of both sets keeps its sculpt (so levels of detail that
+   * nest go there and back bit for bit), a new one is sculpted as the result on show has its sim guide.
+   */
+  #carryTo(sets: Uint32Array[]): void {
+    const results = this.#results();
+    const old = this.groom.layers.map((_, l) => ({ sources: this.#sources(l).slice(), points: this.stylePoints(l) }));
+    sets.forEach((x, l) => this.groom.setStyleGuides(l, x));
+    const mover = this.groom.styleMover({ method: this.#method, mode: this.#mode });
+    results.forEach((r, l) => {
+      if (!r || mover.styleCount(l) === 0) return;
+      mover.sculptFrom(l, r);
+      const per = 3 * mover.pointsPerStyleGuide(l);
+      const at = new Map(Array.from(old[l].sources, (x, i) => [x, i]));
+      const shared: number[] = [];
+      const pts: Float32Array[] = [];
+      mover.styleSources(l).forEach((x, g) => {
+        const i = at.get(x);
+        if (i === undefined) return;
+        shared.push(g);
+        pts.push(old[l].points.subarray(i * per, (i + 1) * per));
+      });
+      if (shared.length) mover.setSculpts(l, Uint32Array.from(shared), concat(pts));
+    });
+    this.#mover.dispose();
+    this.#mover = mover;
+    this.#applyAll();
+  }
+
+  /** Refuses to change the style-guide set while a shot's own set is in use (it would be lost on the way back). */
+  #rigOnly(what: string): void {
+    if (this.#rig) throw new Error(`${what}: shot '${this.#shot}' uses its own style guides (${this.#rig.percent} %); take it off the timeline first, to edit the rig's`);
+  }
+
+  /**
+   * Keys shot `shot` at `frame` (undoable): `weights` (default: every emote's weight on show), and
+   * `ease` for the way to the next key when given.
+   */
+  keyShot(shot: string, frame: number, weights?: Record<string, number>, ease?: Ease): Change {
+    const s = this.#shotNamed(shot);
+    const w = weights ?? Object.fromEntries(this.#emotes.map((e) => [e.name, this.#weights[e.name] ?? 0]));
+    for (const n of Object.keys(w)) if (!this.#emotes.some((e) => e.name === n)) throw new Error(`there is no emote '${n}'`);
+    const keys = withKey(s.keys, frame, w, ease);
+    return this.#record(`key shot '${shot}' at frame ${Math.round(frame)}`, () => {
+      this.#shotNamed(shot).keys = keys;
+    });
+  }
+
+  /** Deletes shot `shot`'s key at `frame` (undoable). */
+  deleteKey(shot: string, frame: number): Change {
+    const keys = withoutKey(this.#shotNamed(shot).keys, frame);
+    return this.#record(`delete key at frame ${frame} of shot '${shot}'`, () => {
+      this.#shotNamed(shot).keys = keys;
+    });
+  }
+
+  /**
+   * Poses the sculpt as shot `shot`'s keys give it at `frame` (not an edit; every emote no key
+   * names at 0). Returns what changed; nothing when the shot has no keys.
+   */
+  poseShotFrame(shot: string, frame: number): Change {
+    const s = this.#shotNamed(shot);
+    if (!s.keys.length) return { styleSetsChanged: false, layers: [] };
+    const keyed = weightsAt(s.keys, frame);
+    const w = Object.fromEntries(this.#emotes.map((e) => [e.name, keyed[e.name] ?? 0]));
+    return this.poseWeights(w);
   }
 
   #restPoints(l: number): Float32Array {
@@ -668,93 +845,3 @@ export class SculptSession {
   }
 }
 
-/** A deep copy of an emote under `name` (sessions hand out and take in copies, never their own arrays). */
-function copyEmote(e: SessionEmote, name: string): SessionEmote {
-  return { name, layers: e.layers.map((x) => ({ layer: x.layer, sources: [...x.sources], points: x.points.slice() })) };
-}
-
-function concat(parts: Float32Array[]): Float32Array {
-  const out = new Float32Array(parts.reduce((s, p) => s + p.length, 0));
-  let o = 0;
-  for (const p of parts) {
-    out.set(p, o);
-    o += p.length;
-  }
-  return out;
-}
-
-function equal(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
-  if (a.length !== b.length) return false;
-  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
-  return true;
-}
-
-/**
- * A session state after a layer split: the split layer's style guides and
- * sculpts go with their sim guides (`kept` stay in `layer`, `moved` are the
- * new layer `layer + 1`, both in the layer's old curve indices, in order).
- */
-export function splitState(s: StyleState, split: { layer: number; kept: ArrayLike<number>; moved: ArrayLike<number> }): StyleState {
-  const l = split.layer;
-  const place = new Map<number, [number, number]>();
-  Array.from(split.kept).forEach((c, i) => place.set(c, [0, i]));
-  Array.from(split.moved).forEach((c, i) => place.set(c, [1, i]));
-  const sets: number[][] = [[], []];
-  for (const c of s.styleGuides[l] ?? []) {
-    const p = place.get(c);
-    if (p) sets[p[0]].push(p[1]);
-  }
-  const sc = s.sculpts[l] ?? { sources: [], points: new Float32Array(0) };
-  const per = sc.sources.length ? sc.points.length / sc.sources.length : 0;
-  const sculpts: { sources: number[]; points: Float32Array[] }[] = [
-    { sources: [], points: [] },
-    { sources: [], points: [] },
-  ];
-  sc.sources.forEach((c, g) => {
-    const p = place.get(c);
-    if (!p) return;
-    sculpts[p[0]].sources.push(p[1]);
-    sculpts[p[0]].points.push(sc.points.subarray(g * per, (g + 1) * per));
-  });
-  const styleGuides = s.styleGuides.slice();
-  styleGuides.splice(l, 1, Uint32Array.from(sets[0]), Uint32Array.from(sets[1]));
-  const out = s.sculpts.slice();
-  out.splice(l, 1, ...sculpts.map((x) => ({ sources: x.sources, points: concat(x.points) })));
-  // Emotes go with their style guides: layers after the split move down one, the split layer's
-  // guides go to the side their sim guide went to.
-  const emotes = s.emotes?.map((e) => ({
-    name: e.name,
-    layers: e.layers.flatMap((x) => {
-      if (x.layer !== l) return [{ ...x, layer: x.layer > l ? x.layer + 1 : x.layer }];
-      const n = x.sources.length ? x.points.length / x.sources.length : 0;
-      const sides = [0, 1].map((k) => ({ layer: l + k, sources: [] as number[], points: [] as Float32Array[] }));
-      x.sources.forEach((c, g) => {
-        const p = place.get(c);
-        if (!p) return;
-        sides[p[0]].sources.push(p[1]);
-        sides[p[0]].points.push(x.points.subarray(g * n, (g + 1) * n));
-      });
-      return sides.filter((d) => d.sources.length).map((d) => ({ layer: d.layer, sources: d.sources, points: concat(d.points) }));
-    }),
-  }));
-  // Names and scopes: the split groom's own.
-  return { styleGuides, sculpts: out, ...(emotes ? { emotes, weights: { ...s.weights } } : {}) };
-}
-
-/**
- * M1 per curve: the farthest a point of curve `c` is between `a` and `b`
- * (points in the layout `offsets`), in % of the curve's length in `a`.
- */
-export function curveM1(offsets: ArrayLike<number>, a: ArrayLike<number>, b: ArrayLike<number>): number[] {
-  const out: number[] = [];
-  for (let c = 0; c + 1 < offsets.length; c++) {
-    let len = 0;
-    let far = 0;
-    for (let i = offsets[c]; i < offsets[c + 1]; i++) {
-      if (i > offsets[c]) len += Math.hypot(a[3 * i] - a[3 * i - 3], a[3 * i + 1] - a[3 * i - 2], a[3 * i + 2] - a[3 * i - 1]);
-      far = Math.max(far, Math.hypot(a[3 * i] - b[3 * i], a[3 * i + 1] - b[3 * i + 1], a[3 * i + 2] - b[3 * i + 2]));
-    }
-    out.push((100 * far) / Math.max(len, 1e-12));
-  }
-  return out;
-}

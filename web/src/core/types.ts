@@ -220,8 +220,8 @@ export interface DocumentInfo {
 /** How emote weights go from a key to the next: straight, or easing out of one key and into the next. */
 export type Ease = 'linear' | 'smooth';
 
-/** What moves underneath a shot: nothing, the app's demo motion, or the file's time samples. */
-export type ShotMotion = 'none' | 'demo' | 'file';
+/** What moves underneath a shot: nothing, one of the demo motions (Tuft's solver simulates it), or the file's time samples. */
+export type ShotMotion = 'none' | MotionName | 'file';
 
 /** An emote (a named sculpt): the sim layers it sculpts and how many style guides it holds. */
 export interface EmoteInfo {

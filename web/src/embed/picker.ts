@@ -8,7 +8,7 @@ export { TuftPicker, defineTuftPicker, parseVisible } from './TuftPicker.js';
 export { TuftFrame } from './TuftFrame.js';
 export { BRIDGE_METHODS, BRIDGE_EVENTS, parseOrigins, type BridgeMethod, type BridgeRequest, type BridgeReply, type BridgeEvent } from './bridge.js';
 export type { AppOptions, AppState, TuftApi, TuftEventMap, DrawableKind, PanelName, BrushSettings, StrokeRecord, FrameInfo } from '../App.js';
-export type { TimelineState, TimelineSource } from '../ui/Timeline.js';
+export type { ShownFrame, TimelineShot, TimelineState, TimelineSource } from '../ui/Timeline.js';
 export type { FileBytes, HistoryInfo } from '../worker/protocol.js';
 export type { StatsValues } from '../ui/StatsReadout.js';
 export type { Tool } from '../sculpt/PointerTool.js';

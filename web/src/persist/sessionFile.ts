@@ -4,7 +4,7 @@
  * a double prints and parses back to the same double).
  */
 import { SCOPES, type MoverMethod, type Scope } from '../core/tuft.js';
-import type { SessionEmote, StyleState } from '../core/session.js';
+import { checkedShot, type SessionEmote, type SessionShot, type StyleState } from '../core/session.js';
 import type { SplitRecord } from '../core/workbench.js';
 
 /** Which groom a session belongs to. */
@@ -56,6 +56,8 @@ export function toJson(s: SessionFile): string {
           ? { emotes: s.state.emotes.map((e) => ({ name: e.name, layers: e.layers.map((x) => ({ layer: x.layer, sources: x.sources, points: Array.from(x.points) })) })) }
           : {}),
         ...(s.state.weights && Object.keys(s.state.weights).length ? { weights: s.state.weights } : {}),
+        ...(s.state.shots?.length ? { shots: s.state.shots, shot: s.state.shot ?? null } : {}),
+        ...(s.state.rig ? { rig: { styleGuides: s.state.rig.styleGuides.map((a) => Array.from(a)), percent: s.state.rig.percent, seed: s.state.rig.seed } } : {}),
       },
     },
     null,
@@ -71,7 +73,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   } catch (e) {
     throw new Error(`${name}: not JSON (${e instanceof Error ? e.message : String(e)})`);
   }
-  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown; emotes?: unknown; weights?: unknown } };
+  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown; emotes?: unknown; weights?: unknown; shots?: unknown; shot?: unknown; rig?: unknown } };
   if (!f || typeof f !== 'object' || f.format !== 'tuft-session') throw new Error(`${name}: not a Tuft session file (no "format": "tuft-session")`);
   if (f.version !== 1) throw new Error(`${name}: session version ${String(f.version)} is not supported (expected 1)`);
   if (!f.groom || (f.groom.kind !== 'demo' && f.groom.kind !== 'file')) throw new Error(`${name}: "groom" is missing or unknown`);
@@ -136,6 +138,15 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
     if (!w || typeof w !== 'object' || Object.values(w).some((x) => typeof x !== 'number' || !Number.isFinite(x))) throw new Error(`${name}: "state.weights" must map emote names to numbers`);
     weights = w as Record<string, number>;
   }
+  const shots = st.shots === undefined ? undefined : parseShots(st.shots, name);
+  const shot = typeof st.shot === 'string' && shots?.some((x) => x.name === st.shot) ? st.shot : null;
+  let rig: StyleState['rig'];
+  if (st.rig !== undefined) {
+    const r = st.rig as { styleGuides?: unknown; percent?: unknown; seed?: unknown };
+    if (!r || !Array.isArray(r.styleGuides) || r.styleGuides.length !== count || typeof r.percent !== 'number' || typeof r.seed !== 'number')
+      throw new Error(`${name}: "state.rig" must hold the rig's styleGuides for each of the ${count} layers, a percent and a seed`);
+    rig = { styleGuides: r.styleGuides.map((a, l) => Uint32Array.from(ints(a, `rig styleGuides of layer ${l}`))), percent: r.percent, seed: r.seed };
+  }
   return {
     format: 'tuft-session',
     version: 1,
@@ -143,8 +154,30 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
     layers: f.layers,
     method: f.method ?? 'mover',
     mode: f.mode ?? 'pre',
-    state: { styleGuides, sculpts, ...(layers ? { layers } : {}), ...(emotes ? { emotes } : {}), ...(weights ? { weights } : {}) },
+    state: { styleGuides, sculpts, ...(layers ? { layers } : {}), ...(emotes ? { emotes } : {}), ...(weights ? { weights } : {}), ...(shots ? { shots, shot } : {}), ...(rig ? { rig } : {}) },
     ...(splits?.length ? { splits } : {}),
     savedAt: f.savedAt ?? '',
   };
+}
+
+/** A session file's shots, checked (frames in order, a known mode and motion, keys with numeric weights). */
+function parseShots(v: unknown, name: string): SessionShot[] {
+  if (!Array.isArray(v)) throw new Error(`${name}: "state.shots" must be a list of { name, start, end, mode, motion, keys }`);
+  return v.map((x: Partial<SessionShot>, k) => {
+    const what = `${name}: shot ${typeof x?.name === 'string' ? `'${x.name}'` : k}`;
+    if (!x || typeof x.name !== 'string' || typeof x.start !== 'number' || typeof x.end !== 'number' || !Array.isArray(x.keys))
+      throw new Error(`${what} needs a name, start and end frames and keys`);
+    const keys = x.keys.map((key: Partial<SessionShot['keys'][number]>) => {
+      const w = key?.weights as Record<string, unknown> | undefined;
+      if (!key || !Number.isFinite(key.frame) || !w || typeof w !== 'object' || Object.values(w).some((y) => typeof y !== 'number' || !Number.isFinite(y)))
+        throw new Error(`${what}: a key needs a frame and weights (emote names to numbers)`);
+      return { frame: key.frame as number, weights: w as Record<string, number>, ease: key.ease === 'smooth' ? ('smooth' as const) : ('linear' as const) };
+    });
+    keys.sort((a, b) => a.frame - b.frame);
+    try {
+      return checkedShot({ name: x.name, start: x.start, end: x.end, mode: x.mode ?? 'pre', motion: x.motion ?? 'none', set: x.set ?? null, keys });
+    } catch (e) {
+      throw new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`);
+    }
+  });
 }

@@ -5,7 +5,12 @@
  * Every control's accessible name is the text it shows.
  *
  * The component owns no numerics: it asks its host for frames (the core
- * worker simulates and styles them) and draws nothing itself. Playback
+ * worker simulates and styles them) and draws nothing itself.
+ *
+ * With a shot (`setShot`), the slider runs over the shot's frames, each
+ * frame is the shot's keyed emote blend on its motion (the host poses it),
+ * key diamonds sit on the slider, and Key / Previous key / Next key /
+ * Delete key work on the frame shown. Playback
  * keeps at most one request in flight and paces itself to the frame rate;
  * when the core is slower, frames are shown as fast as they come.
  */
@@ -19,6 +24,27 @@ export interface TimelineHost {
   seek(frame: number): Promise<FrameReply>;
   /** Back to the rest pose (the sculpt as made). */
   stop(): Promise<void>;
+  /** A frame of the shot on the timeline, posed and drawn. */
+  shotFrame(frame: number): Promise<{ ms: number; steps: number }>;
+  /** Keys every emote's weight on show at `frame` of the shot, or deletes the key there. */
+  key(what: 'key' | 'delete', frame: number): void;
+}
+
+/** A frame shown: its number, how many the slider runs over, the solver steps and core time it took. */
+export interface ShownFrame {
+  frame: number;
+  frameCount: number;
+  steps: number;
+  ms: number;
+}
+
+/** A shot as the timeline shows it: its frames, what moves underneath, and its key frames. */
+export interface TimelineShot {
+  name: string;
+  start: number;
+  end: number;
+  motion: string;
+  keys: number[];
 }
 
 /** What the timeline plays: a solver motion, or the file's animation ("file"). */
@@ -43,6 +69,8 @@ export interface TimelineState {
   fps: number;
   /** Core time of the last frame shown (ms). */
   lastMs: number;
+  /** The shot on the timeline (null: the motion alone). */
+  shot: TimelineShot | null;
 }
 
 let instances = 0;
@@ -57,7 +85,9 @@ export class Timeline {
   readonly #label: HTMLSpanElement;
   readonly #start: HTMLInputElement;
   readonly #end: HTMLInputElement;
-  #state: TimelineState = { active: false, playing: false, source: 'head-turn', frame: 0, frameCount: 48, start: 0, end: 47, fps: 24, lastMs: 0 };
+  #state: TimelineState = { active: false, playing: false, source: 'head-turn', frame: 0, frameCount: 48, start: 0, end: 47, fps: 24, lastMs: 0, shot: null };
+  readonly #keys: HTMLDivElement;
+  readonly #keyButtons: HTMLButtonElement[];
   /** The request in flight, and the frame wanted after it (scrubbing coalesces). */
   #inflight: Promise<unknown> | null = null;
   #wanted: number | null = null;
@@ -104,13 +134,34 @@ export class Timeline {
     this.#label.setAttribute('aria-live', 'off');
     this.#start = numberInput(() => this.#setRange(Number(this.#start.value), this.#state.end));
     this.#end = numberInput(() => this.#setRange(this.#state.start, Number(this.#end.value)));
+    // Key diamonds over the slider (each a button that goes to its frame).
+    this.#keys = Object.assign(document.createElement('div'), { className: 'tuft-keys' });
+    this.#keys.setAttribute('role', 'group');
+    this.#keys.setAttribute('aria-label', 'Keys');
+    const frameField = labelled('Frame', this.#slider);
+    const track = Object.assign(document.createElement('span'), { className: 'tuft-track' });
+    track.append(this.#slider, this.#keys);
+    frameField.append(track);
+    const key = button('Key', () => this.keyAction('key'));
+    key.title = 'Key every emote weight at this frame (K)';
+    const prev = button('Previous key', () => void this.#guard(this.toKey(-1)));
+    prev.title = 'Alt+[';
+    const next = button('Next key', () => void this.#guard(this.toKey(1)));
+    next.title = 'Alt+]';
+    const del = button('Delete key', () => this.keyAction('delete'));
+    this.#keyButtons = [key, prev, next, del];
+    const keyRow = Object.assign(document.createElement('span'), { className: 'tuft-key-buttons' });
+    keyRow.append(...this.#keyButtons);
+    const motionField = labelled('Motion', this.#source);
+    motionField.classList.add('tuft-motion-field');
     el.append(
-      labelled('Motion', this.#source),
+      motionField,
       this.#play,
       this.#rest,
       this.#label,
+      keyRow,
       Object.assign(document.createElement('span'), { className: 'tuft-break' }),
-      labelled('Frame', this.#slider),
+      frameField,
       labelled('Start', this.#start),
       labelled('End', this.#end),
     );
@@ -134,13 +185,49 @@ export class Timeline {
     this.#state.source = source;
     this.#source.value = source;
     const frames = fileFrames > 0 ? fileFrames : (motionFrames[source] ?? 48);
-    this.#state = { ...this.#state, frameCount: frames, start: 0, end: frames - 1, fps: fileFrames > 0 ? fileFps : 24 };
+    this.#state = { ...this.#state, frameCount: frames, start: 0, end: frames - 1, fps: fileFrames > 0 ? fileFps : 24, shot: null };
     this.#render();
+  }
+
+  /**
+   * Puts a shot on the timeline (null: none). A new shot, or one whose frames changed, goes to its
+   * first frame; the same shot with new keys stays on its frame.
+   */
+  setShot(shot: TimelineShot | null): void {
+    const was = this.#state.shot;
+    const same = !!shot && !!was && was.name === shot.name && was.start === shot.start && was.end === shot.end && was.motion === shot.motion;
+    this.#state.shot = shot ? { ...shot, keys: [...shot.keys] } : null;
+    if (!same) {
+      this.pause();
+      if (shot) this.#state = { ...this.#state, frame: shot.start, start: shot.start, end: shot.end, active: false };
+      else this.#state = { ...this.#state, frame: 0, start: 0, end: this.#state.frameCount - 1, active: false };
+    }
+    this.#render();
+  }
+
+  /** Keys every emote weight on show at the frame shown, or deletes the key there (a shot must be on the timeline). */
+  keyAction(what: 'key' | 'delete'): void {
+    const s = this.#state;
+    if (!s.shot) return;
+    if (what === 'delete' && !s.shot.keys.includes(s.frame)) return;
+    this.#host.key(what, s.frame);
+  }
+
+  /** Goes to the shot's key before (-1) or after (+1) the frame shown. */
+  async toKey(dir: -1 | 1): Promise<void> {
+    const s = this.#state;
+    if (!s.shot) return;
+    const keys = s.shot.keys;
+    const f = dir < 0 ? keys.filter((k) => k < s.frame).at(-1) : keys.find((k) => k > s.frame);
+    if (f === undefined) return;
+    this.pause();
+    await this.seek(f);
   }
 
   /** Chooses what plays (back to frame 0). */
   async setSource(source: TimelineSource): Promise<FrameReply> {
     this.pause();
+    if (this.#state.shot) throw new Error('a shot is on the timeline: its motion is set in the Shots panel');
     this.#state.source = source;
     this.#source.value = source;
     return this.#begin();
@@ -157,22 +244,45 @@ export class Timeline {
     return r;
   }
 
-  /** Goes to a frame (clamped to the playback); starts a playback if none runs. */
-  async seek(frame: number): Promise<FrameReply> {
+  /** Goes to a frame (clamped to the playback, or to the shot); starts a playback if none runs. */
+  async seek(frame: number): Promise<ShownFrame> {
+    if (this.#state.shot) return this.#coalesced(frame, (f) => this.#shotNow(f));
     if (!this.#state.active) await this.#begin();
-    const f = Math.max(0, Math.min(this.#state.frameCount - 1, Math.round(frame)));
+    return this.#coalesced(frame, (f) => this.#seekNow(f));
+  }
+
+  /** Runs `go` for frame `frame` once the request in flight is done; while one waits, a newer frame replaces it. */
+  async #coalesced<T>(frame: number, go: (f: number) => Promise<T>): Promise<T> {
+    const [lo, hi] = this.#bounds();
+    const f = Math.max(lo, Math.min(hi, Math.round(frame)));
     if (this.#inflight) {
       this.#wanted = f;
       await this.#inflight.catch(() => {});
-      if (this.#wanted === null) return this.#seekNow(this.#state.frame);
+      if (this.#wanted === null) return go(this.#state.frame);
       const w = this.#wanted;
       this.#wanted = null;
-      return this.#seekNow(w);
+      return go(w);
     }
-    return this.#seekNow(f);
+    return go(f);
   }
 
-  async #seekNow(f: number): Promise<FrameReply> {
+  /** The frames the slider runs over. */
+  #bounds(): [number, number] {
+    const s = this.#state;
+    return s.shot ? [s.shot.start, s.shot.end] : [0, s.frameCount - 1];
+  }
+
+  async #shotNow(f: number): Promise<ShownFrame> {
+    const r = await this.#run(() => this.#host.shotFrame(f));
+    this.#state.frame = f;
+    this.#state.lastMs = r.ms;
+    this.#state.active = this.#state.shot?.motion !== 'none';
+    this.#render();
+    const [lo, hi] = this.#bounds();
+    return { frame: f, frameCount: hi - lo + 1, steps: r.steps, ms: r.ms };
+  }
+
+  async #seekNow(f: number): Promise<ShownFrame> {
     const r = await this.#run(() => this.#host.seek(f));
     this.#state.frame = r.frame;
     this.#state.lastMs = r.ms;
@@ -182,7 +292,7 @@ export class Timeline {
 
   async play(): Promise<void> {
     if (this.#state.playing) return;
-    if (!this.#state.active) await this.#begin();
+    if (!this.#state.active && !this.#state.shot) await this.#begin();
     this.#state.playing = true;
     this.#render();
     this.#lastShown = 0;
@@ -192,7 +302,7 @@ export class Timeline {
       if (!this.#inflight && now - this.#lastShown >= 1000 / s.fps - 2) {
         this.#lastShown = now;
         const next = s.frame >= s.end || s.frame < s.start ? s.start : s.frame + 1;
-        await this.#guard(this.#seekNow(next));
+        await this.#guard(s.shot ? this.#shotNow(next) : this.#seekNow(next));
       }
       if (this.#state.playing) this.#raf = requestAnimationFrame((t) => void tick(t));
     };
@@ -247,8 +357,8 @@ export class Timeline {
   }
 
   #setRange(start: number, end: number): void {
-    const last = this.#state.frameCount - 1;
-    const a = Math.max(0, Math.min(last, Number.isFinite(start) ? Math.round(start) : 0));
+    const [first, last] = this.#bounds();
+    const a = Math.max(first, Math.min(last, Number.isFinite(start) ? Math.round(start) : first));
     const b = Math.max(a, Math.min(last, Number.isFinite(end) ? Math.round(end) : last));
     this.#state.start = a;
     this.#state.end = b;
@@ -268,19 +378,49 @@ export class Timeline {
 
   #render(): void {
     const s = this.#state;
+    const [lo, hi] = this.#bounds();
     this.#play.textContent = s.playing ? 'Pause' : 'Play';
     this.#rest.disabled = !s.active;
-    this.#slider.max = String(s.frameCount - 1);
+    this.#source.disabled = !!s.shot;
+    this.#slider.min = String(lo);
+    this.#slider.max = String(hi);
     this.#slider.value = String(s.frame);
-    this.#label.textContent = s.active ? `${s.frame} / ${s.frameCount - 1}` : 'rest';
+    this.#label.textContent = s.shot ? `Shot ${s.shot.name} (${s.shot.motion === 'none' ? 'no motion' : s.shot.motion}): ${s.frame} / ${hi}` : s.active ? `${s.frame} / ${hi}` : 'rest';
     for (const [input, v] of [
       [this.#start, s.start],
       [this.#end, s.end],
     ] as const) {
-      input.max = String(s.frameCount - 1);
+      input.min = String(lo);
+      input.max = String(hi);
       if (document.activeElement !== input) input.value = String(v);
     }
+    for (const b of this.#keyButtons) b.disabled = !s.shot;
+    this.#keyButtons[3].disabled = !s.shot?.keys.includes(s.frame);
+    this.#renderKeys(lo, hi);
     this.el.classList.toggle('tuft-timeline-active', s.active);
+    this.el.classList.toggle('tuft-timeline-shot', !!s.shot);
+  }
+
+  /** One diamond per key of the shot, at its frame along the slider. */
+  #renderKeys(lo: number, hi: number): void {
+    const keys = this.#state.shot?.keys ?? [];
+    const shown = [...this.#keys.children].map((c) => (c as HTMLElement).dataset.frame).join(',');
+    if (shown !== keys.join(',')) {
+      this.#keys.replaceChildren(
+        ...keys.map((k) => {
+          const b = button('', () => {
+            this.pause();
+            void this.#guard(this.seek(k));
+          });
+          b.className = 'tuft-key';
+          b.dataset.frame = String(k);
+          b.setAttribute('aria-label', `Key at frame ${k}`);
+          b.style.left = `${hi > lo ? ((k - lo) / (hi - lo)) * 100 : 0}%`;
+          return b;
+        }),
+      );
+    }
+    for (const c of this.#keys.children) (c as HTMLElement).classList.toggle('tuft-key-current', Number((c as HTMLElement).dataset.frame) === this.#state.frame);
   }
 }
 

@@ -92,6 +92,11 @@ export class CoreClient {
     return this.#request('stopPlayback', {});
   }
 
+  /** Shows frame `frame` of shot `shot`: its keyed emote weights, on its motion. */
+  shotFrame(shot: string, frame: number): Promise<ReplyOf<'shotFrame'>> {
+    return this.#request('shotFrame', { shot, frame });
+  }
+
   /** Picks the curve under the cursor in the worker (the core's BVHs of what is drawn). */
   pick(view: PickBody['view'], request: PickBody['request']): Promise<ReplyOf<'pick'>> {
     return this.#request('pick', { view, request });

@@ -5,7 +5,7 @@
  * rendering or input. It keeps the groom on show, for export.
  */
 import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
-import { SculptSession, type Change } from '../core/session.js';
+import { SculptSession, type Change, type SessionShot } from '../core/session.js';
 import { Workbench } from '../core/workbench.js';
 import { PickSync } from './PickSync.js';
 import {
@@ -61,7 +61,7 @@ const sync = new PickSync(() => current, (pb) => frameLayers(pb));
  * The playback on show (timeline), and for pre-simulation mode the session
  * revision and mover whose output it runs from (a new sculpt restarts it).
  */
-let playback: { pb: Playback; restRevision: number; restMover: unknown } | null = null;
+let playback: { pb: Playback; restRevision: number; restMover: unknown; shot?: string } | null = null;
 
 function stopPlayback(): void {
   sync.dropFrame();
@@ -129,6 +129,77 @@ function playbackOp(req: WorkerRequest<'playback'>): Answer<ReplyOf<'playback'>>
   return { reply, transfer: frameTransferables(reply) };
 }
 
+/**
+ * Frame `f` of a shot: the keys' weights posed on the sculpt, and the shot's motion underneath. A
+ * pre-simulation shot's rest changes frame by frame: the solver steps one frame at a time, each
+ * toward that frame's blend (going back starts over from the shot's first frame); a
+ * post-simulation shot styles each simulated (or cached) frame with the frame's blend.
+ */
+function shotFrame(req: WorkerRequest<'shotFrame'>): Answer<ReplyOf<'shotFrame'>> {
+  if (!current) throw new Error('no groom is loaded');
+  const t0 = performance.now();
+  const { groom } = current;
+  const shot = current.session.shots().find((x) => x.name === req.shot);
+  if (!shot) throw new Error(`there is no shot '${req.shot}'`);
+  const f = Math.max(shot.start, Math.min(shot.end, Math.round(req.frame)));
+  let session = current.session;
+  let restored: Change | null = null;
+  if (session.mode !== shot.mode) {
+    stopPlayback();
+    restored = session.setMethod(session.method, shot.mode);
+  }
+  if (shot.motion === 'none') {
+    if (playback) {
+      stopPlayback();
+      session.mover.atRest(groom);
+      sync.rest();
+      restored = session.fullChange();
+    }
+    const posed = session.poseShotFrame(shot.name, f);
+    const change = restored ? session.fullChange() : posed;
+    sync.change(change);
+    return { reply: { change, history: history(session), ms: performance.now() - t0 }, transfer: changeTransferables(change) };
+  }
+  if (shot.motion === 'file' && groom.animation.times.length === 0) throw new Error(`shot '${shot.name}' moves with the file's animation, and this groom has none (choose another motion)`);
+  const key = `${shot.name}\u0000${shot.motion}\u0000${shot.mode}`;
+  if (!playback || playback.shot !== key) {
+    stopPlayback();
+    const pb = shot.motion === 'file' ? groom.cachePlayback() : groom.playback({ motion: shot.motion, fps: 24 });
+    playback = { pb, restRevision: -1, restMover: null, shot: key };
+  }
+  const p = playback;
+  // The motion's frame: the file's time sample at or before f, or frames from the shot's start.
+  const times = groom.animation.times;
+  const at = shot.motion === 'file' ? Math.max(0, times.filter((t) => t <= f).length - 1) : f - shot.start;
+  const m = Math.max(0, Math.min(p.pb.frameCount - 1, at));
+  const pose = (frame: number) => {
+    if (session.mode === 'post') session.mover.atRest(groom);
+    session.poseShotFrame(shot.name, frame);
+  };
+  let steps = 0;
+  if (session.mode === 'pre' && !p.pb.isCache) {
+    if (p.restMover !== session.mover || p.restRevision !== session.revision || m < p.pb.frame) {
+      pose(shot.start);
+      p.pb.setRest(session.mover);
+      p.restRevision = session.revision;
+      p.restMover = session.mover;
+    }
+    while (p.pb.frame < m) {
+      pose(shot.start + p.pb.frame + 1);
+      p.pb.restyle(session.mover);
+      steps += p.pb.seek(p.pb.frame + 1);
+    }
+    pose(f);
+  } else {
+    pose(f);
+    steps = p.pb.seek(m);
+  }
+  session = current.session;
+  const reply = frameReply(p.pb, steps, t0);
+  sync.framePlayed(p.pb);
+  return { reply: { frame: reply, history: history(session), ms: performance.now() - t0 }, transfer: frameTransferables(reply) };
+}
+
 function history(s: SculptSession): HistoryInfo {
   if (seen.session !== s || seen.revision !== s.revision) {
     revision++;
@@ -145,11 +216,13 @@ function history(s: SculptSession): HistoryInfo {
     method: s.method,
     mode: s.mode,
     emotes: s.emotes(),
+    shots: s.shots(),
+    shot: s.activeShot,
   };
 }
 
 /** Edits that are not undo or redo forget undone splits, as they forget undone edits. */
-const KEEPS_FUTURE = new Set(['undo', 'redo', 'state', 'layerParts', 'previewRegenerate', 'cancelRegenerate', 'strokeStep', 'strokeEnd']);
+const KEEPS_FUTURE = new Set(['undo', 'redo', 'state', 'layerParts', 'previewRegenerate', 'cancelRegenerate', 'strokeStep', 'strokeEnd', 'setActiveShot']);
 
 /** After a split (or its undo or redo): the groom on show is the workbench's; its payload and pick scene are remade. */
 function restructured(id: number): GroomPayload {
@@ -252,6 +325,28 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
       break;
     case 'setEmoteWeights':
       change = s.setEmoteWeights(op.weights, op.commit);
+      break;
+    case 'addShot':
+      change = s.addShot(op.shot);
+      break;
+    case 'setShot':
+      change = s.setShot(op.name, op.to);
+      break;
+    case 'duplicateShot':
+      change = s.duplicateShot(op.name).change;
+      break;
+    case 'removeShot':
+      change = s.removeShot(op.name);
+      break;
+    case 'setActiveShot':
+      change = s.setActiveShot(op.name) ?? none;
+      if (change.styleSetsChanged) stopPlayback();
+      break;
+    case 'keyShot':
+      change = s.keyShot(op.shot, op.frame, op.weights, op.ease);
+      break;
+    case 'deleteKey':
+      change = s.deleteKey(op.shot, op.frame);
       break;
     case 'load':
       if (op.splits && b.resplit(op.splits)) restructure();
@@ -413,6 +508,7 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
   edit: (req) => edit(req.id, req),
   playback: (req) => playbackOp(req),
   stopPlayback: () => backToRest(),
+  shotFrame: (req) => shotFrame(req),
   pick: (req) => {
     if (!current) throw new Error('no groom is loaded');
     const t0 = performance.now();
@@ -429,7 +525,9 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
       for (const e of current.session.state().emotes ?? []) {
         for (const x of e.layers) doc.addEmoteLayer(e.name, current.groom.layers[x.layer].name, Uint32Array.from(x.sources), x.points);
       }
-      const bytes = doc.toFile(req.encoding);
+      const out = req.encoding === 'abc' ? doc : withShots(doc, current.session.shots());
+      const bytes = out.toFile(req.encoding);
+      if (out !== doc) out.dispose();
       const base = current.source.split(' + ')[0].replace(/\.[^.]*$/, '') || 'groom';
       return { reply: { name: `${base}.${req.encoding}`, bytes }, transfer: [bytes.buffer as ArrayBuffer] };
     } finally {
@@ -437,6 +535,23 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
     }
   },
 };
+
+/** `doc` with the session's shots and their keys (USD keeps them as time samples); a new document. */
+function withShots(doc: GroomDocument, shots: SessionShot[]): GroomDocument {
+  // (`doc` itself when there are none.)
+  let d = doc;
+  const step = (next: GroomDocument) => {
+    if (d !== doc) d.dispose();
+    d = next;
+  };
+  // A shot with its own set is written as its choice (percent, seed); tools nest it with the rig's.
+  for (const x of shots) {
+    step(d.withShot(x.name, { start: x.start, end: x.end, mode: x.mode, ...(x.set ? { percent: x.set.percent, seed: x.set.seed } : {}) }));
+    step(d.withShotMotion(x.name, x.motion));
+    for (const k of x.keys) step(d.withKey(x.name, k.frame, k.weights, k.ease));
+  }
+  return d;
+}
 
 function handle<K extends RequestType>(req: WorkerRequest<K>): Answer<ReplyOf<K>> {
   // The table's type pairs each request with its handler; TypeScript cannot follow that through `req.type`.

@@ -4,7 +4,8 @@
  * request's own reply, and the worker's handler table must return it.
  */
 import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
-import type { Change, StyleState } from '../core/session.js';
+import type { Change, SessionShot, StyleState } from '../core/session.js';
+import type { Ease } from '../core/tuft.js';
 import type { SplitRecord } from '../core/workbench.js';
 
 export interface DemoBody {
@@ -63,6 +64,17 @@ export type EmoteOp =
   | { op: 'duplicateEmote'; name: string }
   | { op: 'setEmoteWeights'; weights: Record<string, number>; commit: boolean };
 
+/** Edits of the shots (each undoable but `setActiveShot`, which chooses what the timeline plays). */
+export type ShotOp =
+  | { op: 'addShot'; shot: Omit<SessionShot, 'keys'> }
+  | { op: 'setShot'; name: string; to: Partial<Omit<SessionShot, 'keys'>> }
+  | { op: 'duplicateShot'; name: string }
+  | { op: 'removeShot'; name: string }
+  | { op: 'setActiveShot'; name: string | null }
+  /** Keys `weights` (default: every emote's weight on show) on `shot` at `frame`. */
+  | { op: 'keyShot'; shot: string; frame: number; weights?: Record<string, number>; ease?: Ease }
+  | { op: 'deleteKey'; shot: string; frame: number };
+
 export type EditOp =
   | { op: 'strokeBegin'; label: string }
   | { op: 'strokeStep'; targets: StrokeTargets[]; brush: BrushStep; view: BrushView }
@@ -87,6 +99,7 @@ export type EditOp =
   | { op: 'resetSculpt'; layers?: number[] }
   | { op: 'setMethod'; method: MoverMethod; mode: 'pre' | 'post' }
   | EmoteOp
+  | ShotOp
   /** Loads a session state; `splits` first makes the groom the one they make from the groom as loaded. */
   | { op: 'load'; state: StyleState; label?: string; splits?: SplitRecord[] }
   | { op: 'state' };
@@ -97,6 +110,18 @@ export type PlaybackSource = { kind: 'sim'; motion: MotionName; fps: number; fra
 
 /** Playback of the sim guides over time (timeline): start, or go to a frame (`stopPlayback` ends it). */
 export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek'; frame: number };
+
+/**
+ * Frame `frame` of shot `shot`: the keys' blend posed, on the shot's motion when it has one (a
+ * `frame` to draw), else at rest (a `change` to draw).
+ */
+export interface ShotFrameReply {
+  frame?: FrameReply;
+  change?: Change;
+  history: HistoryInfo;
+  /** Core time in ms (posing, solver and styling). */
+  ms: number;
+}
 
 /** The curve under the cursor, picked on the CPU by the core (BVHs of what is drawn). */
 export interface PickBody {
@@ -141,6 +166,9 @@ export interface HistoryInfo {
   mode: 'pre' | 'post';
   /** The emotes and their weights in the sculpt on show. */
   emotes: { name: string; weight: number }[];
+  /** The shots and the one the timeline plays. */
+  shots: SessionShot[];
+  shot: string | null;
 }
 
 export interface EditReply {
@@ -205,6 +233,8 @@ export interface Protocol {
   playback: { body: PlaybackOp; reply: FrameReply };
   /** Ends the playback: back to the rest pose, every layer to redraw. */
   stopPlayback: { body: Record<never, never>; reply: EditReply };
+  /** Shows a frame of a shot (its keyed emote weights, on its motion). */
+  shotFrame: { body: { shot: string; frame: number }; reply: ShotFrameReply };
   pick: { body: PickBody; reply: PickReply };
 }
 
