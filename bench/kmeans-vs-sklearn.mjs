@@ -1,22 +1,50 @@
-// Benchmark: k-means for all layers of the full demo (5 %, same k per layer,
+// Benchmark: k-means for every sim layer of a groom (the full demo by default; same k per layer,
 // n_init = 1, one thread), Tuft's wasm build against scikit-learn in the same run.
-//   node bench/kmeans-vs-sklearn.mjs [--runs 5]   (needs python3 with scikit-learn and threadpoolctl)
+//   node bench/kmeans-vs-sklearn.mjs [--groom FILE [--scalp MESH]] [--percent P] [--runs 5] [--json]
+//   (needs python3 with scikit-learn and threadpoolctl)
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
-import { join } from 'node:path';
-import { Groom, kmeans } from '../tests/node/helpers.mjs';
+import { basename, join } from 'node:path';
+import { Groom, GroomDocument, kmeans } from '../tests/node/helpers.mjs';
 import { arg, median, report } from './util.mjs';
 
 const runs = arg('runs', 5);
+const percent = arg('percent', 5);
+const text = (k) => {
+  const i = process.argv.indexOf(`--${k}`);
+  return i > 0 ? process.argv[i + 1] : undefined;
+};
 const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
+if (!(percent > 0 && percent <= 100)) {
+  console.error(`bench: --percent ${text('percent')} is not a percentage in (0, 100]`);
+  process.exit(2);
+}
 
-const groom = Groom.demo({ size: 1 });
-const sets = groom.layers.map((l, li) => {
+/** The groom to cluster: `--groom FILE` (with `--scalp MESH` when the file has none), else the full demo. */
+function load() {
+  const file = text('groom');
+  if (!file) return { groom: Groom.demo({ size: 1 }), source: 'full demo' };
+  const doc = GroomDocument.read(readFileSync(file), basename(file));
+  try {
+    const scalp = text('scalp');
+    if (scalp) doc.setScalp(readFileSync(scalp), basename(scalp));
+    const { groom, warnings } = Groom.fromDocument(doc);
+    for (const w of warnings) console.error(`bench: ${w}`);
+    return { groom, source: scalp ? `${basename(file)} + ${basename(scalp)}` : basename(file) };
+  } finally {
+    doc.dispose();
+  }
+}
+
+const { groom, source } = load();
+// Every sim layer's roots, as the style-guide selection clusters them.
+const sets = groom.layers.flatMap((l, li) => {
+  if (l.role !== 'sim' || l.curves === 0) return [];
   const c = groom.curves(li);
   const pts = new Float64Array(3 * l.curves);
   for (let r = 0; r < l.curves; r++) for (let d = 0; d < 3; d++) pts[3 * r + d] = c.points[3 * c.offsets[r] + d];
-  return { name: l.name, k: Math.max(1, Math.round(0.05 * l.curves)), points: pts };
+  return [{ name: l.name, k: Math.max(1, Math.round((percent / 100) * l.curves)), points: pts }];
 });
 groom.dispose();
 
@@ -50,6 +78,8 @@ await report({ tuft_ms: Math.round(ours * 10) / 10, sklearn_ms: Math.round(their
   JSON.stringify(
     {
       machine: `${os.cpus()[0].model}, ${os.cpus().length} cores, Node ${process.version}`,
+      groom: source,
+      percent,
       layers: sets.length,
       points: sets.reduce((a, s) => a + s.points.length / 3, 0),
       k: sets.reduce((a, s) => a + s.k, 0),
