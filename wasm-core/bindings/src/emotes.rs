@@ -187,6 +187,20 @@ impl WasmDocument {
             .map_err(err)
     }
 
+    /// The document with shot `shot`'s style guides on sim layer `simLayer`
+    /// hand-picked: these sim guides replace the set's there.
+    #[wasm_bindgen(js_name = withShotStyleGuides)]
+    pub fn with_shot_style_guides(
+        &self,
+        shot: &str,
+        sim_layer: &str,
+        sources: &[u32],
+    ) -> Result<WasmDocument, JsError> {
+        emotes::pick_shot_style_guides(self.inner.clone(), shot, sim_layer, sources)
+            .map(wrap)
+            .map_err(err)
+    }
+
     /// The document with shot `shot` moving with `motion` (`none`, `file`
     /// or a demo motion's name).
     #[wasm_bindgen(js_name = withShotMotion)]

@@ -109,6 +109,10 @@ pub struct DocShot {
     pub start: f64,
     pub end: f64,
     pub set: Option<SetChoice>,
+    /// Hand-picked style guides of some sim layers (by name: sorted sim-guide
+    /// indices), which replace the set's there (style guides added and
+    /// removed by hand on the shot's set).
+    pub picked: Vec<(String, Vec<u32>)>,
     pub mode: Mode,
     pub motion: Motion,
     pub keys: Vec<Key>,
@@ -383,10 +387,43 @@ pub fn add_shot(
         start,
         end,
         set,
+        picked: Vec::new(),
         mode,
         motion,
         keys: Vec::new(),
     });
+    Ok(doc)
+}
+
+/// Hand-picks shot `shot`'s style guides on sim layer `sim_layer`: these
+/// sim guides (sorted and deduplicated here) replace the set's there.
+pub fn pick_shot_style_guides(
+    mut doc: Document,
+    shot: &str,
+    sim_layer: &str,
+    sources: &[u32],
+) -> Result<Document, ReadError> {
+    let layer = doc
+        .layers
+        .iter()
+        .find(|l| l.name == sim_layer && l.role == Role::Sim)
+        .ok_or_else(|| {
+            invalid(format!(
+                "shot '{shot}': there is no sim layer '{sim_layer}'"
+            ))
+        })?;
+    let n = layer.curves.len();
+    if let Some(&bad) = sources.iter().find(|&&s| s as usize >= n) {
+        return Err(invalid(format!(
+            "shot '{shot}': sim guide {bad} is not one of {sim_layer}'s {n}"
+        )));
+    }
+    let mut list = sources.to_vec();
+    list.sort_unstable();
+    list.dedup();
+    let s = doc.shot_mut(shot)?;
+    s.picked.retain(|(l, _)| l != sim_layer);
+    s.picked.push((sim_layer.to_string(), list));
     Ok(doc)
 }
 

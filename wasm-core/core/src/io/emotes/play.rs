@@ -445,7 +445,12 @@ pub fn move_shot(
         ),
         None => loaded.style_guides.clone(),
     };
-    let rig_set = s.set.is_none();
+    let mut shot_set = shot_set;
+    for (name, list) in &s.picked {
+        let li = layer_index(groom, name)?;
+        shot_set[li].clone_from(list);
+    }
+    let rig_set = s.set.is_none() && s.picked.is_empty();
     let mut blender = Blender::new(groom, &shot_set, &doc);
     for n in crate::emote::keyed_emotes(&s.keys) {
         if doc.emote(&n).is_ok() {

@@ -355,6 +355,18 @@ fn a_shot_is_its_keys_blend_exactly_at_key_frames_and_monotone_between() {
         );
         assert!(d[8] > d[4] && d[4] > 0.0);
     }
+    // Hand-picked style guides replace the set's on their layer: picking the rig's own gives the
+    // same frames; picking fewer changes them.
+    let src: Vec<u32> = style_layer(&d).source.clone().unwrap();
+    let name = d.layers[0].name.clone();
+    let same = emotes::pick_shot_style_guides(d.clone(), "take1", &name, &src).unwrap();
+    let (again, _) =
+        emotes::move_shot(same, "take1", None, Method::Mover, &mut NoProgress).unwrap();
+    assert_eq!(again.layers[0].samples, sim.samples);
+    let fewer = emotes::pick_shot_style_guides(d, "take1", &name, &src[..src.len() / 2]).unwrap();
+    let (other, _) =
+        emotes::move_shot(fewer, "take1", None, Method::Mover, &mut NoProgress).unwrap();
+    assert_ne!(other.layers[0].samples[8], sim.samples[8]);
 }
 
 #[test]
@@ -381,6 +393,21 @@ fn emotes_and_shots_round_trip_through_usda_and_usdc() {
     .unwrap();
     let d = emotes::key_shot(d, "take 1", 40.0, &[("droop".into(), 1.0)], None).unwrap();
     let d = emotes::add_shot(d, "still", (1.0, 1.0), None, Mode::Pre).unwrap();
+    // Hand-picked style guides of a layer travel with the shot.
+    let sim = d
+        .layers
+        .iter()
+        .find(|l| l.role == Role::Sim)
+        .unwrap()
+        .name
+        .clone();
+    let d = emotes::pick_shot_style_guides(d, "take 1", &sim, &[9, 3, 3, 0]).unwrap();
+    assert_eq!(
+        d.shot("take 1").unwrap().picked,
+        vec![(sim.clone(), vec![0, 3, 9])]
+    );
+    let e = emotes::pick_shot_style_guides(d.clone(), "take 1", &sim, &[1 << 30]).unwrap_err();
+    assert!(e.to_string().contains("is not one of"), "{e}");
     // A demo motion keeps its name; a still groom has no file motion to move with.
     let d = emotes::set_shot_motion(
         d,
@@ -411,8 +438,8 @@ fn emotes_and_shots_round_trip_through_usda_and_usdc() {
         assert_eq!(back.shots.len(), 2);
         let (a, b) = (&back.shots[0], &d.shots[0]);
         assert_eq!(
-            (&a.name, a.start, a.end, a.set, a.mode, a.motion),
-            (&b.name, b.start, b.end, b.set, b.mode, b.motion)
+            (&a.name, a.start, a.end, a.set, &a.picked, a.mode, a.motion),
+            (&b.name, b.start, b.end, b.set, &b.picked, b.mode, b.motion)
         );
         assert_eq!(a.keys.len(), 2);
         for (x, y) in a.keys.iter().zip(&b.keys) {

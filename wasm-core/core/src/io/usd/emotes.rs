@@ -152,6 +152,16 @@ impl Writer {
             props.push("tuft:percent".into());
             props.push("tuft:seed".into());
         }
+        if !s.picked.is_empty() {
+            props.extend(
+                [
+                    "tuft:pickedLayers",
+                    "tuft:pickedCounts",
+                    "tuft:pickedGuides",
+                ]
+                .map(String::from),
+            );
+        }
         if !s.keys.is_empty() {
             props.push("tuft:ease".into());
         }
@@ -217,6 +227,43 @@ impl Writer {
                 "tuft:seed",
                 "int64",
                 Value::Int64(c.seed.min(i64::MAX as u64) as i64),
+                true,
+                true,
+                None,
+            )?;
+        }
+        if !s.picked.is_empty() {
+            // Hand-picked style guides: the layers, how many each, and the sim guides in order.
+            let names = s.picked.iter().map(|(l, _)| l.as_str().into()).collect();
+            self.attr(
+                p,
+                "tuft:pickedLayers",
+                "token[]",
+                Value::TokenVec(names),
+                true,
+                true,
+                None,
+            )?;
+            let counts = s.picked.iter().map(|(_, g)| g.len() as i32).collect();
+            self.attr(
+                p,
+                "tuft:pickedCounts",
+                "int[]",
+                Value::IntVec(counts),
+                true,
+                true,
+                None,
+            )?;
+            let guides = s
+                .picked
+                .iter()
+                .flat_map(|(_, g)| g.iter().map(|&x| x as i32))
+                .collect();
+            self.attr(
+                p,
+                "tuft:pickedGuides",
+                "int[]",
+                Value::IntVec(guides),
                 true,
                 true,
                 None,
@@ -337,6 +384,48 @@ impl Gathered {
             }),
             None => None,
         };
+        let picked = {
+            let layers: Vec<String> = match attr(data, path, "tuft:pickedLayers")? {
+                Some((Value::TokenVec(v), _)) => v.iter().map(|t| t.as_str().to_string()).collect(),
+                _ => Vec::new(),
+            };
+            let counts = attr(data, path, "tuft:pickedCounts")?
+                .and_then(|(v, _)| ints(v))
+                .unwrap_or_default();
+            let guides = attr(data, path, "tuft:pickedGuides")?
+                .and_then(|(v, _)| ints(v))
+                .unwrap_or_default();
+            let total: i64 = counts.iter().sum();
+            if layers.len() != counts.len()
+                || counts.iter().any(|&c| c < 0)
+                || total != guides.len() as i64
+                || guides.iter().any(|&g| g < 0 || g > u32::MAX as i64)
+            {
+                if !layers.is_empty() {
+                    warnings.push(format!(
+                        "{path}: its hand-picked style guides do not add up ({} layers, {} counts, {} guides); read as none",
+                        layers.len(),
+                        counts.len(),
+                        guides.len()
+                    ));
+                }
+                Vec::new()
+            } else {
+                let mut at = 0usize;
+                layers
+                    .into_iter()
+                    .zip(counts)
+                    .map(|(l, c)| {
+                        let g: Vec<u32> = guides[at..at + c as usize]
+                            .iter()
+                            .map(|&x| x as u32)
+                            .collect();
+                        at += c as usize;
+                        (l, g)
+                    })
+                    .collect()
+            }
+        };
         // Every `tuft:weight:<emote>` attribute, and the key frames they and
         // `tuft:ease` sample.
         let props = match field(data, path, ChildrenKey::PropertyChildren.as_str())? {
@@ -381,6 +470,7 @@ impl Gathered {
             start: start.min(end),
             end: end.max(start),
             set,
+            picked,
             mode,
             motion,
             keys,
