@@ -156,6 +156,18 @@ test('key two emotes on a shot and scrub it: the keyed blend on every frame, exa
   expect(count(fine)).toBeGreaterThan(2 * count(rigSets));
   rigSets.forEach((r, l) => expect(r.every((x) => fine[l].includes(x))).toBe(true));
   expect(await page.evaluate(() => window.tuft.regenerateStyleGuides(10, 1).then(() => null, (e) => e.message))).toMatch(/uses its own style guides/);
+  // A style guide added by hand on the shot's set stays the shot's, and goes to USD with it.
+  const crownLayer = (await vp.state()).layers.findIndex((x) => x.name === 'crown');
+  const extra = [...Array(300).keys()].find((i) => !fine[crownLayer].includes(i));
+  await page.evaluate(([layer, index]) => window.tuft.select([{ kind: 'simGuides', layer, index }]), [crownLayer, extra]);
+  await page.evaluate(() => window.tuft.addSelectedAsStyleGuides());
+  expect((await page.evaluate(() => window.tuft.shots().shots.find((x) => x.name === 'close-up').set.styleGuides))[crownLayer]).toContain(extra);
+  const picked = await page.evaluate(async () => new TextDecoder().decode(await window.tuft.exportUsd('usda')));
+  expect(picked).toContain('tuft:pickedLayers');
+  const pdoc = GroomDocument.read(new TextEncoder().encode(picked), 'picked.usda');
+  expect(pdoc.shots().map((x) => x.name)).toEqual(['take 1', 'close-up']);
+  expect(pdoc.info().warnings).toEqual([]);
+  pdoc.dispose();
   await page.evaluate(() => window.tuft.setActiveShot('take 1'));
   expect((await vp.state()).styleGuides).toEqual(rigSets);
   expect(maxDiff(await crown(page), before)).toBeLessThan(1e-6);

@@ -246,4 +246,20 @@ test('a shot with its own style guides: a denser set holding the rig’s, emotes
   s.undo();
   assert.ok(s.state().rig);
   assert.equal(s.activeShot, 'close-up');
+  // Hand-picked on the shot's set: the shot keeps its style guides, off the timeline and back.
+  const l0 = layers[0];
+  const now = new Set(s.styleSources(l0));
+  const extra = Array.from({ length: g.layers[l0].curves }, (_, i) => i).find((i) => !now.has(i));
+  s.addStyleGuides(l0, [extra]);
+  assert.ok(s.shots()[0].set.styleGuides[l0].includes(extra));
+  const picked = Array.from(s.styleSources(l0));
+  s.setActiveShot(null);
+  assert.deepEqual(Array.from(s.styleSources(l0)), rigSets[l0]);
+  s.setActiveShot('close-up');
+  assert.deepEqual(Array.from(s.styleSources(l0)), picked);
+  // The session file keeps the hand-picked set and the rig's.
+  const file = { format: 'tuft-session', version: 1, groom: { kind: 'demo', size: 0.05, seed: 2022, stylePercent: 5 }, layers: g.layers.map((l) => l.name), method: 'mover', mode: 'pre', state: s.state(), savedAt: '' };
+  const back = fromJson(toJson(file));
+  assert.deepEqual(back.state.shots[0].set.styleGuides, s.shots()[0].set.styleGuides);
+  assert.deepEqual(back.state.rig.styleGuides.map((x) => Array.from(x)), rigSets);
 });

@@ -161,6 +161,11 @@ export class GroomDocument {
     return new GroomDocument(this.wasm.withShot(name, shot.start, shot.end, shot.percent, shot.seed ?? 1, shot.mode ?? 'pre'));
   }
 
+  /** A copy with shot `shot`'s style guides on sim layer `simLayer` hand-picked (these sim guides replace the set's there). */
+  withShotStyleGuides(shot: string, simLayer: string, sources: Uint32Array): GroomDocument {
+    return new GroomDocument(this.wasm.withShotStyleGuides(shot, simLayer, sources));
+  }
+
   /** A copy with shot `shot` moving with `motion`. */
   withShotMotion(shot: string, motion: ShotMotion): GroomDocument {
     return new GroomDocument(this.wasm.withShotMotion(shot, motion));

@@ -10,7 +10,7 @@
  * prior bits.
  */
 import { blendSculpts, unblendSculpts, type SculptPart } from './emotes.js';
-import { checkedShot, copyShot, keyedEmotes, renamedInKeys, weightsAt, withKey, withoutKey, type SessionShot } from './shots.js';
+import { checkedShot, copyShot, keyedEmotes, renamedInKeys, setKey, weightsAt, withKey, withoutKey, type SessionShot } from './shots.js';
 import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type LayerSculpt, type SessionEmote, type StyleState } from './sessionState.js';
 
 export * from './sessionState.js';
@@ -43,8 +43,8 @@ export class SculptSession {
   #weights: Record<string, number> = {};
   #shots: SessionShot[] = [];
   #shot: string | null = null;
-  /** While a shot's own style-guide set is in use: the rig's set, and the shot set's choice. */
-  #rig: { styleGuides: Uint32Array[]; percent: number; seed: number } | null = null;
+  /** While a shot's own style-guide set is in use: the rig's set, and which set is in use (`setKey`). */
+  #rig: { styleGuides: Uint32Array[]; key: string } | null = null;
   /** Emotes carried to other sets (core `carry`), by emote layer and set. */
   readonly #carriedEmotes = new Map<string, Float32Array>();
   /**
@@ -263,7 +263,7 @@ export class SculptSession {
       weights: { ...this.#weights },
       shots: this.#shots.map((x) => copyShot(x)),
       shot: this.#shot,
-      ...(this.#rig ? { rig: { styleGuides: this.#rig.styleGuides.map((x) => x.slice()), percent: this.#rig.percent, seed: this.#rig.seed } } : {}),
+      ...(this.#rig ? { rig: { styleGuides: this.#rig.styleGuides.map((x) => x.slice()), key: this.#rig.key } } : {}),
     };
   }
 
@@ -300,7 +300,7 @@ export class SculptSession {
       return copyShot({ ...x, keys });
     });
     this.#shot = s.shot && this.#shots.some((x) => x.name === s.shot) ? s.shot : null;
-    this.#rig = s.rig ? { styleGuides: s.rig.styleGuides.map((x) => x.slice()), percent: s.rig.percent, seed: s.rig.seed } : null;
+    this.#rig = s.rig ? { styleGuides: s.rig.styleGuides.map((x) => x.slice()), key: s.rig.key } : null;
     this.#blend = null;
     return this.#fullChange(setsChanged);
   }
@@ -403,23 +403,23 @@ export class SculptSession {
 
   /** Adds sim guides of a layer as style guides. */
   addStyleGuides(layer: number, sims: ArrayLike<number>): Change {
-    this.#rigOnly('cannot add style guides');
     this.cancelRegenerate();
     const set = new Set(this.#sources(layer));
     Array.from(sims).forEach((s) => set.add(s));
     return this.#record(`add ${sims.length} style guide${sims.length === 1 ? '' : 's'}`, () => {
       this.groom.setLayerStyleGuides(this.#mover, layer, Uint32Array.from([...set].sort((a, b) => a - b)));
+      this.#pickedOnShot();
     });
   }
 
   /** Removes style guides (by source sim guide) from a layer. */
   removeStyleGuides(layer: number, sims: ArrayLike<number>): Change {
-    this.#rigOnly('cannot remove style guides');
     this.cancelRegenerate();
     const drop = new Set(Array.from(sims));
     const keep = Array.from(this.#sources(layer)).filter((s) => !drop.has(s));
     return this.#record(`remove ${drop.size} style guide${drop.size === 1 ? '' : 's'}`, () => {
       this.groom.setLayerStyleGuides(this.#mover, layer, Uint32Array.from(keep));
+      this.#pickedOnShot();
     });
   }
 
@@ -675,8 +675,7 @@ export class SculptSession {
   }
 
   #setsDiffer(want: SessionShot['set']): boolean {
-    const have = this.#rig ? { percent: this.#rig.percent, seed: this.#rig.seed } : null;
-    return want?.percent !== have?.percent || want?.seed !== have?.seed;
+    return setKey(want) !== (this.#rig?.key ?? '');
   }
 
   /** Puts shot `name` on the timeline, switching to its style guides (or the rig's) with the sculpt on show carried. */
@@ -684,8 +683,8 @@ export class SculptSession {
     const want = name === null ? null : (this.#shotNamed(name).set ?? null);
     if (this.#setsDiffer(want)) {
       const rig = this.#rig?.styleGuides ?? this.groom.layers.map((_, l) => this.#sources(l).slice());
-      const sets = want ? this.#nestedSets(want.percent, want.seed, rig) : rig;
-      this.#rig = want ? { styleGuides: rig, ...want } : null;
+      const sets = want ? (want.styleGuides?.map((x) => Uint32Array.from(x)) ?? this.#nestedSets(want.percent, want.seed, rig)) : rig;
+      this.#rig = want ? { styleGuides: rig, key: setKey(want) } : null;
       this.#carryTo(sets);
     }
     this.#shot = name;
@@ -728,9 +727,17 @@ export class SculptSession {
     this.#applyAll();
   }
 
-  /** Refuses to change the style-guide set while a shot's own set is in use (it would be lost on the way back). */
+  /** Refuses to regenerate while a shot's own set is in use (change the shot's percentage instead). */
   #rigOnly(what: string): void {
-    if (this.#rig) throw new Error(`${what}: shot '${this.#shot}' uses its own style guides (${this.#rig.percent} %); take it off the timeline first, to edit the rig's`);
+    if (this.#rig) throw new Error(`${what}: shot '${this.#shot}' uses its own style guides; change its percentage in the Shots panel, or take it off the timeline to regenerate the rig's`);
+  }
+
+  /** After style guides were added or removed by hand on a shot's own set: the shot keeps them. */
+  #pickedOnShot(): void {
+    const shot = this.#shots.find((x) => x.name === this.#shot);
+    if (!this.#rig || !shot?.set) return;
+    shot.set = { percent: shot.set.percent, seed: shot.set.seed, styleGuides: this.groom.layers.map((_, l) => Array.from(this.#sources(l))) };
+    this.#rig.key = setKey(shot.set);
   }
 
   /**

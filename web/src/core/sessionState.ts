@@ -2,7 +2,7 @@
  * What a sculpting session's state is made of (style guides, sculpts, emotes, shots) and what an
  * edit changed, with the plain functions over them: copies, a state after a layer split, M1.
  */
-import { copyShot, type SessionShot } from './shots.js';
+import { copyShot, setKey, type SessionShot } from './shots.js';
 import type { Scope } from './types.js';
 
 /** Sculpted style guides of one layer: source sim guides and their points (xyz, concatenated). */
@@ -27,8 +27,8 @@ export interface StyleState {
   shots?: SessionShot[];
   /** The shot the timeline plays (absent or null: none). */
   shot?: string | null;
-  /** While a shot's own style-guide set is in use (`styleGuides` is that set): the rig's set and the choice. */
-  rig?: { styleGuides: Uint32Array[]; percent: number; seed: number };
+  /** While a shot's own style-guide set is in use (`styleGuides` is that set): the rig's set, and which set is in use (`setKey`). */
+  rig?: { styleGuides: Uint32Array[]; key: string };
 }
 
 /**
@@ -105,6 +105,17 @@ export function splitState(s: StyleState, split: { layer: number; kept: ArrayLik
     sculpts[p[0]].sources.push(p[1]);
     sculpts[p[0]].points.push(sc.points.subarray(g * per, (g + 1) * per));
   });
+  // Any per-layer list of style guides (sim-guide indices) splits the same way.
+  const splitSets = (lists: ArrayLike<number>[]): Uint32Array[] => {
+    const sides: number[][] = [[], []];
+    for (const c of Array.from(lists[l] ?? [])) {
+      const p = place.get(c);
+      if (p) sides[p[0]].push(p[1]);
+    }
+    const out = lists.map((x) => Uint32Array.from(x as ArrayLike<number>));
+    out.splice(l, 1, Uint32Array.from(sides[0]), Uint32Array.from(sides[1]));
+    return out;
+  };
   const styleGuides = s.styleGuides.slice();
   styleGuides.splice(l, 1, Uint32Array.from(sets[0]), Uint32Array.from(sets[1]));
   const out = s.sculpts.slice();
@@ -127,7 +138,20 @@ export function splitState(s: StyleState, split: { layer: number; kept: ArrayLik
     }),
   }));
   // Names and scopes: the split groom's own.
-  return { styleGuides, sculpts: out, ...(emotes ? { emotes, weights: { ...s.weights } } : {}), ...(s.shots ? { shots: s.shots.map((x) => copyShot(x)), shot: s.shot ?? null } : {}) };
+  const shots = s.shots?.map((x) => {
+    const c = copyShot(x);
+    if (c.set?.styleGuides) c.set.styleGuides = splitSets(c.set.styleGuides).map((a) => Array.from(a));
+    return c;
+  });
+  const active = shots?.find((x) => x.name === s.shot)?.set;
+  const rig = s.rig ? { styleGuides: splitSets(s.rig.styleGuides), key: active ? setKey(active) : s.rig.key } : undefined;
+  return {
+    styleGuides,
+    sculpts: out,
+    ...(emotes ? { emotes, weights: { ...s.weights } } : {}),
+    ...(shots ? { shots, shot: s.shot ?? null } : {}),
+    ...(rig ? { rig } : {}),
+  };
 }
 
 /**

@@ -15,8 +15,11 @@ export interface SessionShot {
   end: number;
   mode: 'pre' | 'post';
   motion: ShotMotion;
-  /** Its own style guides (k-means at `percent` %, nesting the rig's set), or null: the rig's. */
-  set?: { percent: number; seed: number } | null;
+  /**
+   * Its own style guides (k-means at `percent` %, nesting the rig's set; `styleGuides`, per groom
+   * layer, once style guides were added or removed by hand on it), or null: the rig's.
+   */
+  set?: { percent: number; seed: number; styleGuides?: number[][] } | null;
   /** Keys sorted by frame, at most one per frame. */
   keys: ShotKey[];
 }
@@ -90,7 +93,9 @@ export function checkedShot(s: SessionShot): SessionShot {
   const set = s.set ?? null;
   if (set && !(Number.isFinite(set.percent) && set.percent > 0 && set.percent <= 100 && Number.isInteger(set.seed) && set.seed >= 0))
     throw new Error(`shot '${name}': its style guides need a percentage in (0, 100] and a whole seed (got ${set.percent} %, seed ${set.seed})`);
-  return { name, start, end, mode: s.mode, motion: s.motion, set: set ? { percent: set.percent, seed: set.seed } : null, keys: s.keys.map(copyKey) };
+  if (set?.styleGuides && !set.styleGuides.every((l) => Array.isArray(l) && l.every((x) => Number.isInteger(x) && x >= 0)))
+    throw new Error(`shot '${name}': its hand-picked style guides must be lists of sim-guide indices, one per layer`);
+  return { name, start, end, mode: s.mode, motion: s.motion, set: set ? copySet(set) : null, keys: s.keys.map(copyKey) };
 }
 
 export const SHOT_MOTIONS: readonly ShotMotion[] = ['none', 'head-turn', 'nod', 'shake', 'jump', 'still', 'file'];
@@ -101,7 +106,16 @@ function copyKey(k: ShotKey): ShotKey {
 
 /** A deep copy of a shot under `name`. */
 export function copyShot(s: SessionShot, name = s.name): SessionShot {
-  return { ...s, name, set: s.set ? { ...s.set } : null, keys: s.keys.map(copyKey) };
+  return { ...s, name, set: s.set ? copySet(s.set) : null, keys: s.keys.map(copyKey) };
+}
+
+function copySet(set: NonNullable<SessionShot['set']>): NonNullable<SessionShot['set']> {
+  return { percent: set.percent, seed: set.seed, ...(set.styleGuides ? { styleGuides: set.styleGuides.map((l) => [...l]) } : {}) };
+}
+
+/** Which style-guide set a shot's `set` is ('' for the rig's). */
+export function setKey(set: SessionShot['set']): string {
+  return set ? JSON.stringify([set.percent, set.seed, set.styleGuides ?? null]) : '';
 }
 
 /** The key list with emote `name` renamed to `to`, or removed when `to` is null. */

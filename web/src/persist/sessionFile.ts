@@ -57,7 +57,7 @@ export function toJson(s: SessionFile): string {
           : {}),
         ...(s.state.weights && Object.keys(s.state.weights).length ? { weights: s.state.weights } : {}),
         ...(s.state.shots?.length ? { shots: s.state.shots, shot: s.state.shot ?? null } : {}),
-        ...(s.state.rig ? { rig: { styleGuides: s.state.rig.styleGuides.map((a) => Array.from(a)), percent: s.state.rig.percent, seed: s.state.rig.seed } } : {}),
+        ...(s.state.rig ? { rig: { styleGuides: s.state.rig.styleGuides.map((a) => Array.from(a)), key: s.state.rig.key } } : {}),
       },
     },
     null,
@@ -142,10 +142,10 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   const shot = typeof st.shot === 'string' && shots?.some((x) => x.name === st.shot) ? st.shot : null;
   let rig: StyleState['rig'];
   if (st.rig !== undefined) {
-    const r = st.rig as { styleGuides?: unknown; percent?: unknown; seed?: unknown };
-    if (!r || !Array.isArray(r.styleGuides) || r.styleGuides.length !== count || typeof r.percent !== 'number' || typeof r.seed !== 'number')
-      throw new Error(`${name}: "state.rig" must hold the rig's styleGuides for each of the ${count} layers, a percent and a seed`);
-    rig = { styleGuides: r.styleGuides.map((a, l) => Uint32Array.from(ints(a, `rig styleGuides of layer ${l}`))), percent: r.percent, seed: r.seed };
+    const r = st.rig as { styleGuides?: unknown; key?: unknown };
+    if (!r || !Array.isArray(r.styleGuides) || r.styleGuides.length !== count || typeof r.key !== 'string')
+      throw new Error(`${name}: "state.rig" must hold the rig's styleGuides for each of the ${count} layers and which set is in use`);
+    rig = { styleGuides: r.styleGuides.map((a, l) => Uint32Array.from(ints(a, `rig styleGuides of layer ${l}`))), key: r.key };
   }
   return {
     format: 'tuft-session',

@@ -548,6 +548,10 @@ function withShots(doc: GroomDocument, shots: SessionShot[]): GroomDocument {
   for (const x of shots) {
     step(d.withShot(x.name, { start: x.start, end: x.end, mode: x.mode, ...(x.set ? { percent: x.set.percent, seed: x.set.seed } : {}) }));
     step(d.withShotMotion(x.name, x.motion));
+    x.set?.styleGuides?.forEach((sources, l) => {
+      const layer = current!.groom.layers[l];
+      if (layer?.role === 'sim') step(d.withShotStyleGuides(x.name, layer.name, Uint32Array.from(sources)));
+    });
     for (const k of x.keys) step(d.withKey(x.name, k.frame, k.weights, k.ease));
   }
   return d;
