@@ -26,6 +26,7 @@ import { GroomLoader, SAMPLES, type SampleId } from './app/GroomLoader.js';
 import { GroomView } from './app/GroomView.js';
 import { Messages } from './app/Messages.js';
 import { SessionIO } from './app/SessionIO.js';
+import { ShareIO } from './app/ShareIO.js';
 import { SettingsPanel, type StyleSettings } from './app/SettingsPanel.js';
 import { boxSelect, pickAt } from './app/picking.js';
 import { makeApi } from './app/testApi.js';
@@ -49,6 +50,7 @@ export class App {
   readonly settings: SettingsPanel;
   readonly emotesPanel: EmotesPanel;
   readonly shots: ShotsPanel;
+  readonly share: ShareIO;
   readonly toolbar: Toolbar;
   readonly tool: PointerTool;
   readonly strokes: StrokeController;
@@ -74,7 +76,7 @@ export class App {
    * Builds the screen inside `host` (an element of the page, or a shadow
    * root): the viewport, the picker, the tools and the settings panel.
    */
-  constructor(host: HTMLElement | ShadowRoot, readonly options: AppOptions, env: AppEnvironment = {}) {
+  constructor(host: HTMLElement | ShadowRoot, public options: AppOptions, env: AppEnvironment = {}) {
     const root = document.createElement('div');
     root.className = 'tuft-app';
     const viewportEl = Object.assign(document.createElement('div'), { className: 'tuft-viewport' });
@@ -155,6 +157,8 @@ export class App {
     );
     this.settings = this.#buildSettings();
     this.emotesPanel = new EmotesPanel(this.settings.emotes, (op) => void this.editEmotes(op).catch(() => {}), (name, w) => void this.shots.key('key', this.timeline.state.frame, { [name]: w }).catch(() => {}));
+    const share = { sessionJson: () => this.session.json(), importSession: (j: string, n: string) => this.importSession(j, n), hasWork: () => !!this.#history?.canUndo };
+    this.share = new ShareIO({ ...share, viewport: this.viewport, view: this.view, timeline: this.timeline, messages: this.messages, groom: () => ({ ref: this.session.groom, urls: this.loader.sourceUrls, renderHairs: this.options.renderHairs }) });
     this.shots = new ShotsPanel(this.settings.shots, this.core, this.timeline, { edit: (op) => this.#edit(op), inOrder: (f) => this.#playback(f), draw: (r) => this.#drawShot(r) });
     // A narrow embed starts with the settings folded, so the groom is visible.
     if (root.clientWidth > 0 && root.clientWidth <= 960) this.settings.close();
@@ -240,6 +244,10 @@ export class App {
     await this.viewport.nextFrame();
     this.messages.hideProgress();
     if (this.options.restore) await this.session.restore();
+    // A share link opens once, on the first groom.
+    const [share, src] = [this.options.share ?? null, this.options.sessionSrc ?? null];
+    this.options = { ...this.options, share: undefined, sessionSrc: undefined };
+    await this.share.apply(share, src);
     this.#emit('tuft-ready', { source: g.source, layers: g.layers });
   }
 
@@ -323,8 +331,7 @@ export class App {
   #drawShot(r: ShotFrameReply): void {
     if (r.frame) this.view.drawFrame(r.frame);
     else if (r.change) this.view.applyChange(r.change);
-    this.#history = r.history;
-    this.emotesPanel.refresh(r.history.emotes);
+    this.emotesPanel.refresh((this.#history = r.history).emotes);
   }
 
   /** Runs a playback request in order with the edits. */

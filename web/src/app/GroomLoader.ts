@@ -37,6 +37,8 @@ export interface LoaderHost {
 }
 
 export class GroomLoader {
+  /** The URLs the groom on show was opened from (groom, scalp), or null (the demo, or local files). */
+  sourceUrls: string[] | null = null;
   readonly #files: HTMLInputElement;
   readonly #session: HTMLInputElement;
 
@@ -136,6 +138,7 @@ export class GroomLoader {
         throw e;
       }
       await this.open(files, false);
+      this.sourceUrls = urls;
       return;
     }
     // Reopen the groom edited last when it was a file (its bytes are in the autosave).
@@ -175,6 +178,7 @@ export class GroomLoader {
     const m = this.messages;
     const show = (stage: string, fraction: number) => m.report(stage, fraction);
     m.restart();
+    this.sourceUrls = null;
     let groomFile: FileBytes | null = null;
     try {
       if (files.length === 0 || files.length > 2) throw new Error('open one groom file, and optionally one scalp mesh');

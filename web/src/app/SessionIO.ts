@@ -116,6 +116,18 @@ export class SessionIO {
     if (s.layers.join('\n') !== names.join('\n')) throw new Error(`the session's layers (${s.layers.join(', ')}) are not this groom's (${names.join(', ')})`);
   }
 
+  /** The groom now open (null before the first). */
+  get groom(): GroomRef | null {
+    return this.#ref;
+  }
+
+  /** The session on show as JSON, without counting it as saved (a share link). */
+  async json(): Promise<string> {
+    const s = await this.sessionFile();
+    if (!s) throw new Error('no groom is loaded');
+    return toJson(s);
+  }
+
   /** The session as JSON; what is on show counts as saved. */
   async exportJson(): Promise<string> {
     const s = await this.sessionFile();

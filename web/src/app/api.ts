@@ -9,6 +9,7 @@ import type { Tool } from '../sculpt/PointerTool.js';
 import type { StatsValues } from '../ui/StatsReadout.js';
 import type { TimelineSource, TimelineState } from '../ui/Timeline.js';
 import type { FileBytes, HistoryInfo } from '../worker/protocol.js';
+import { shareFragment } from '../persist/share.js';
 
 export interface AppOptions {
   /** Fraction of the production-size demo (1 = 12,000 sim guides). */
@@ -29,6 +30,10 @@ export interface AppOptions {
   /** Open this groom (and scalp) URL instead of the demo creature. */
   groomUrl?: string;
   scalpUrl?: string;
+  /** A share link's state (the `#tuft=` fragment's value), opened on the first groom. */
+  share?: string;
+  /** A session file to open on the first groom (a share link too large for its URL). */
+  sessionSrc?: string;
   /** Initial visibility per kind (the rest keep their defaults). */
   visible?: Partial<Record<DrawableKind, boolean>>;
   /** Where the sample grooms are (File → Open sample), relative to the page; absent: none are offered. */
@@ -55,7 +60,7 @@ export interface TuftEventMap {
   'tuft-error': { message: string };
 }
 
-export function readOptions(q: URLSearchParams): AppOptions {
+export function readOptions(q: URLSearchParams, hash = ''): AppOptions {
   const num = (k: string, d: number) => {
     const v = q.get(k);
     const x = v === null ? NaN : Number(v);
@@ -74,6 +79,10 @@ export function readOptions(q: URLSearchParams): AppOptions {
     autosave: true,
     confirmLeave: true,
     samplesUrl: 'samples/',
+    ...(q.get('groom') ? { groomUrl: q.get('groom')! } : {}),
+    ...(q.get('scalp') ? { scalpUrl: q.get('scalp')! } : {}),
+    ...(q.get('session-src') ? { sessionSrc: q.get('session-src')! } : {}),
+    ...(shareFragment(hash) ? { share: shareFragment(hash)! } : {}),
   };
 }
 
@@ -222,6 +231,13 @@ export interface TuftApi {
    * `commit: false` previews (a slider dragging); the default records one undo step.
    */
   setEmoteWeights(weights: Record<string, number>, commit?: boolean): Promise<void>;
+  /**
+   * A URL that reopens the view on show in a fresh browser: the groom (the demo's size and seed,
+   * or its URL), the session (style guides, sculpt, emotes, shots), camera, toggles, level of
+   * detail, frame and selection, compressed in the fragment. Over 32 KB the session goes to
+   * `publish` (the dashboard serves it; its URL goes in the link as `session-src`).
+   */
+  shareLink(options?: { publish?: (sessionJson: string) => Promise<string>; base?: string }): Promise<string>;
   /** The shots (frames, mode, motion, keys) and the one on the timeline. */
   shots(): { shots: SessionShot[]; active: string | null };
   /**

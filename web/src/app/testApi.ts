@@ -13,6 +13,7 @@ import type { EmoteOp, FileBytes, ShotOp } from '../worker/protocol.js';
 import type { BrushSettings, FrameInfo, TuftApi } from './api.js';
 import type { GroomLoader } from './GroomLoader.js';
 import type { GroomView } from './GroomView.js';
+import type { ShareIO } from './ShareIO.js';
 import type { SettingsPanel } from './SettingsPanel.js';
 import type { Toolbar } from './Toolbar.js';
 
@@ -37,6 +38,7 @@ type Delegated =
 export interface ApiHost extends Pick<TuftApi, Delegated> {
   editEmotes(op: EmoteOp): Promise<void>;
   editShots(op: ShotOp): Promise<void>;
+  readonly share: ShareIO;
   /** The session's shots and the one on the timeline. */
   shotList(): { shots: SessionShot[]; active: string | null };
   readonly viewport: Viewport;
@@ -148,6 +150,7 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     duplicateEmote: (name) => app.editEmotes({ op: 'duplicateEmote', name }),
     setEmoteWeights: (weights, commit = true) => app.editEmotes({ op: 'setEmoteWeights', weights, commit }),
     shots: () => app.shotList(),
+    shareLink: (o) => app.share.link(o),
     addShot: (shot) => app.editShots({ op: 'addShot', shot: { mode: 'post', motion: 'none', ...shot } }),
     setShot: (name, to) => app.editShots({ op: 'setShot', name, to }),
     duplicateShot: (name) => app.editShots({ op: 'duplicateShot', name }),

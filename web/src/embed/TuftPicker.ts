@@ -160,6 +160,7 @@ export class TuftPicker extends Base {
       confirmLeave: this.hasAttribute('confirm-leave'),
       ...(src ? { groomUrl: src } : {}),
       ...(this.getAttribute('scalp-src') ? { scalpUrl: this.getAttribute('scalp-src')! } : {}),
+      ...(this.getAttribute('session-src') ? { sessionSrc: this.getAttribute('session-src')! } : {}),
       ...(this.hasAttribute('visible') ? { visible: parseVisible(this.getAttribute('visible')!) } : {}),
       ...(panels ? { panels } : {}),
     };
@@ -235,6 +236,10 @@ export class TuftPicker extends Base {
   /** Renames a layer or puts it under another scope (see TuftApi.setLayer). */
   setLayer(...a: Parameters<TuftApi['setLayer']>): Promise<void> {
     return this.#need().setLayer(...a);
+  }
+  /** A URL that reopens the view on show (see TuftApi.shareLink). */
+  shareLink(...a: Parameters<TuftApi['shareLink']>): ReturnType<TuftApi['shareLink']> {
+    return this.#need().shareLink(...a);
   }
   /** Splits sim guides of a layer off to a new layer (see TuftApi.splitLayer). */
   splitLayer(...a: Parameters<TuftApi['splitLayer']>): ReturnType<TuftApi['splitLayer']> {

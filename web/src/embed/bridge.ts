@@ -39,6 +39,7 @@ export const BRIDGE_METHODS = [
   'exportSession',
   'importSession',
   'exportUsd',
+  'shareLink',
 ] as const satisfies readonly (keyof TuftApi)[];
 
 export type BridgeMethod = (typeof BRIDGE_METHODS)[number];
