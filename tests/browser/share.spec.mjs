@@ -42,6 +42,14 @@ test('a share link reopens the same view in a fresh browser; over 32 KB the sess
   const link = await page.evaluate(() => window.tuft.shareLink());
   expect(link).toMatch(/\?size=0\.02&seed=2022&style=5&hairs=20000#tuft=/);
   expect(link.length).toBeLessThan(32 * 1024);
+  // File → Copy link puts the same link on the clipboard.
+  await page.context().grantPermissions(['clipboard-read', 'clipboard-write']);
+  await page.getByRole('button', { name: 'Copy link' }).click();
+  await expect(page.getByText(/Copied a link to this view/)).toBeVisible();
+  // (The same link but for the session's time of saving.)
+  const copied = await page.evaluate(() => navigator.clipboard.readText());
+  expect(copied.split('#')[0]).toBe(link.split('#')[0]);
+  expect(copied).toMatch(/#tuft=[\w-]+$/);
 
   const ctx = await browser.newContext();
   const other = await ctx.newPage();

@@ -198,6 +198,7 @@ export class App {
       openSample: (id) => void this.loader.openSample(id as SampleId).catch(() => {}),
       export: (f) => void this.download(f),
       exportSession: () => void this.session.download(this.#source),
+      copyLink: () => void this.share.copy(),
       importSession: () => this.loader.chooseSession(),
     });
   }

@@ -35,6 +35,8 @@ export interface SettingsActions {
   export(format: ExportFormat): void;
   exportSession(): void;
   importSession(): void;
+  /** Copies a share link of the view on show. */
+  copyLink(): void;
 }
 
 const LABELS: Record<DrawableKind, string> = { scalp: 'Scalp mesh', renderHairs: 'Render hairs', simGuides: 'Sim guides', styleGuides: 'Style guides' };
@@ -101,6 +103,7 @@ export class SettingsPanel {
       abc: () => a.export('abc'),
       exportSession: () => a.exportSession(),
       importSession: () => a.importSession(),
+      copyLink: () => a.copyLink(),
     };
     style.add(settings.style, 'percent', 0.5, 50, 0.5).name('Style guides (%)');
     style.add(settings.style, 'seed', 0, 9999, 1).name('Seed');
@@ -130,6 +133,7 @@ export class SettingsPanel {
     file.add(buttons, 'abc').name('Export Alembic (.abc)');
     file.add(buttons, 'exportSession').name('Export session…');
     file.add(buttons, 'importSession').name('Import session…');
+    file.add(buttons, 'copyLink').name('Copy link');
     // Give every input the accessible name it shows.
     for (const c of gui.controllersRecursive()) {
       for (const input of c.domElement.querySelectorAll('input, select')) input.setAttribute('aria-label', c._name);

@@ -78,6 +78,17 @@ export class ShareIO {
     return url;
   }
 
+  /** Copies a link of the view on show to the clipboard (File → Copy link) and says so, or why not. */
+  async copy(): Promise<void> {
+    try {
+      const url = await this.link();
+      await navigator.clipboard.writeText(url);
+      this.host.messages.showNotice(`Copied a link to this view (${Math.round(url.length / 1024) || 1} KB): it opens the same groom, sculpt, camera and toggles in any browser`);
+    } catch (e) {
+      this.host.messages.showError(`Could not copy a link: ${message(e)}`);
+    }
+  }
+
   /**
    * Opens a link's view on the groom just loaded: its session (from the fragment or `sessionSrc`),
    * then camera, toggles, level of detail, frame and selection.
