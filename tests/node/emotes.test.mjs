@@ -6,7 +6,8 @@ import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { GroomDocument } from './helpers.mjs';
+import { Groom, GroomDocument, SculptSession } from './helpers.mjs';
+import { writeFileSync } from 'node:fs';
 
 const FIX = new URL('../fixtures/grooms/', import.meta.url).pathname;
 const SINTEL = join(FIX, 'sintel/sintel_hair.tfx');
@@ -51,6 +52,9 @@ for prim in stage.Traverse():
             else:
                 v = a.Get()
                 e[n] = v if isinstance(v, (str, int, float)) else list(v)
+    if prim.GetCustomDataByKey("tuftNotes") is not None:
+        plain = lambda v: {k: plain(x) for k, x in v.items()} if isinstance(v, dict) else (v if isinstance(v, (str, int, float, bool)) else [plain(x) for x in v])
+        e["notes"] = plain(prim.GetCustomDataByKey("tuftNotes"))
     if prim.IsA(UsdGeom.Imageable):
         e["visibility"] = UsdGeom.Imageable(prim).ComputeVisibility()
     pa = prim.GetAttribute("points")
@@ -254,4 +258,31 @@ test('emote and shot errors keep the one-line contract', () => {
   const abc = tuft('convert', withEmote, '-o', join(dir, 'x.abc'));
   assert.equal(abc.code, 0, abc.err);
   assert.match(abc.out, /warning: Alembic holds no emotes or shots/);
+});
+
+test('review notes ride on /Groom as customData that usd-core reads, in .usda and .usdc', () => {
+  const g = Groom.demo({ size: 0.02 });
+  g.selectStyleGuides(5, 1);
+  const s = new SculptSession(g);
+  const notes = [{ id: 'n1', text: 'crown reads flat from the left — "lift it"', author: 'Mei', time: '2026-12-21T12:00:00Z', frame: 12, at: { point: [0, 1, 0] }, position: [0, 1, 0] }];
+  const doc = g.toDocument(s.mover);
+  try {
+    doc.setNotes(JSON.stringify(notes));
+    for (const enc of ['usda', 'usdc']) {
+      const file = join(dir, `notes.${enc}`);
+      writeFileSync(file, doc.toFile(enc));
+      const seen = usdCore(file);
+      assert.deepEqual(seen.errors, []);
+      // USD's own dictionary: a note per key in order, its fields typed (text as written).
+      assert.deepEqual(seen.prims['/Groom'].notes, { '0000': { ...notes[0], at: { point: [0, 1, 0] } } });
+      assert.equal(seen.prims['/Groom'].notes['0000'].text, 'crown reads flat from the left — "lift it"');
+      const back = GroomDocument.read(readFileSync(file), file);
+      assert.deepEqual(JSON.parse(back.notes), notes);
+      back.dispose();
+    }
+  } finally {
+    doc.dispose();
+    s.dispose();
+    g.dispose();
+  }
 });

@@ -22,22 +22,20 @@ import type { GroomRef } from './persist/sessionFile.js';
 import type { AppEnvironment, AppOptions, AppState, BrushSettings, TuftApi, TuftEventMap } from './app/api.js';
 import { EmotesPanel } from './app/EmotesPanel.js';
 import { ShotsPanel } from './app/ShotsPanel.js';
+import { NotesPanel } from './app/NotesPanel.js';
 import { GroomLoader, SAMPLES, type SampleId } from './app/GroomLoader.js';
 import { GroomView } from './app/GroomView.js';
 import { Messages } from './app/Messages.js';
 import { SessionIO } from './app/SessionIO.js';
 import { ShareIO } from './app/ShareIO.js';
 import { SettingsPanel, type StyleSettings } from './app/SettingsPanel.js';
-import { boxSelect, pickAt } from './app/picking.js';
+import { askRegenerate, boxSelect, pickAt } from './app/picking.js';
 import { makeApi } from './app/testApi.js';
 import { Toolbar } from './app/Toolbar.js';
 import { download, message } from './app/util.js';
 
 export * from './app/api.js';
 export { localTime } from './app/util.js';
-
-/** Regenerate asks first when a carried sim guide would end farther than this (% of its length) from where it is. */
-const CARRY_WARN_PERCENT = 25;
 
 export class App {
   readonly viewport: Viewport;
@@ -50,6 +48,7 @@ export class App {
   readonly settings: SettingsPanel;
   readonly emotesPanel: EmotesPanel;
   readonly shots: ShotsPanel;
+  readonly notes: NotesPanel;
   readonly share: ShareIO;
   readonly toolbar: Toolbar;
   readonly tool: PointerTool;
@@ -160,9 +159,14 @@ export class App {
     const share = { sessionJson: () => this.session.json(), importSession: (j: string, n: string) => this.importSession(j, n), hasWork: () => !!this.#history?.canUndo };
     this.share = new ShareIO({ ...share, viewport: this.viewport, view: this.view, timeline: this.timeline, messages: this.messages, groom: () => ({ ref: this.session.groom, urls: this.loader.sourceUrls, renderHairs: this.options.renderHairs }) });
     this.shots = new ShotsPanel(this.settings.shots, this.core, this.timeline, { edit: (op) => this.#edit(op), inOrder: (f) => this.#playback(f), draw: (r) => this.#drawShot(r) });
+    const notesHost = { edit: (op: EditOp) => this.#edit(op), selection: () => this.view.model?.selection() ?? [], showError: (t: string) => this.messages.showError(t) };
+    this.notes = new NotesPanel(this.settings.notes, viewportEl, this.viewport, this.timeline, notesHost);
     // A narrow embed starts with the settings folded, so the groom is visible.
     if (root.clientWidth > 0 && root.clientWidth <= 960) this.settings.close();
-    this.viewport.onFrame = () => this.#stats.update(this.view.statsValues());
+    this.viewport.onFrame = () => {
+      this.#stats.update(this.view.statsValues());
+      this.notes.place();
+    };
     this.#cleanup.push(this.toolbar.installKeys(env.keys ?? root));
     if (options.confirmLeave) {
       const leave = (e: BeforeUnloadEvent) => {
@@ -326,6 +330,7 @@ export class App {
     this.toolbar.refreshHistory(this.#history);
     this.emotesPanel.refresh(this.#history.emotes);
     this.shots.refresh(this.#history);
+    this.notes.refresh(this.#history.notes);
   }
 
   /** Draws a shot's frame (its blend posed, on its motion) and the weights it has. */
@@ -371,28 +376,11 @@ export class App {
     return this.#editAndDraw({ op: 'redo' });
   }
 
-  /**
-   * Re-picks the style guides and carries the sculpt to them. With `ask` (the panel's button), when
-   * the new set would keep some layer's sculpt only roughly (a sim guide more than
-   * CARRY_WARN_PERCENT of its length from where it is), it says so and asks before anything changes.
-   */
+  /** Re-picks the style guides and carries the sculpt to them; with `ask` (the panel's button), asks first when the carry is rough. */
   async regenerateStyleGuides(percent: number, seed: number, ask = false): Promise<void> {
-    this.#style.percent = percent;
-    this.#style.seed = seed;
+    Object.assign(this.#style, { percent, seed });
     this.settings.refresh();
-    if (ask) {
-      const r = await this.#edit({ op: 'previewRegenerate', percent, seed });
-      const names = this.view.model?.layerInfo ?? [];
-      const rough = (r.carry ?? []).filter((c) => c.worstPercent > CARRY_WARN_PERCENT);
-      if (rough.length) {
-        const list = rough.map((c) => `${names[c.layer]?.name ?? `layer ${c.layer}`} (a guide up to ${Math.round(c.worstPercent)} % of its length off)`).join(', ');
-        const go = window.confirm(`At ${percent} % the new style guides keep the sculpt only roughly on ${list}. Regenerate anyway? (Undo brings the current sculpt back.)`);
-        if (!go) {
-          await this.#edit({ op: 'cancelRegenerate' });
-          return;
-        }
-      }
-    }
+    if (ask && !(await askRegenerate((op) => this.#edit(op), this.view.model?.layerInfo ?? [], percent, seed))) return;
     await this.#editAndDraw({ op: 'regenerate', percent, seed });
   }
 
@@ -432,6 +420,10 @@ export class App {
   }
 
   editShots(op: ShotOp): Promise<void> {
+    return this.#editAndDraw(op);
+  }
+
+  editNotes(op: EditOp): Promise<void> {
     return this.#editAndDraw(op);
   }
 

@@ -109,6 +109,18 @@ impl WasmDocument {
             .collect()
     }
 
+    /// The review notes the file holds (the app's JSON text), if any.
+    #[wasm_bindgen(getter)]
+    pub fn notes(&self) -> Option<String> {
+        self.inner.notes.clone()
+    }
+
+    /// Sets the review notes (the app's JSON text) written with the document.
+    #[wasm_bindgen(js_name = setNotes)]
+    pub fn set_notes(&mut self, notes: Option<String>) {
+        self.inner.notes = notes;
+    }
+
     /// Adds a session's emote layer: sim layer `simLayer`'s style guides
     /// (`sources`) and their sculpted points.
     #[wasm_bindgen(js_name = addEmoteLayer)]

@@ -47,6 +47,8 @@ export class SettingsPanel {
   readonly emotes: GUI;
   /** The Shots folder (after Emotes), which `ShotsPanel` fills. */
   readonly shots: GUI;
+  /** The Notes folder (after Shots), which `NotesPanel` fills. */
+  readonly notes: GUI;
 
   constructor(
     container: HTMLElement,
@@ -121,6 +123,7 @@ export class SettingsPanel {
     style.add(buttons, 'reset').name('Reset sculpt');
     this.emotes = gui.addFolder('Emotes');
     this.shots = gui.addFolder('Shots');
+    this.notes = gui.addFolder('Notes');
     const file = gui.addFolder('File');
     file.add(buttons, 'open').name('Open groom…');
     if (a.samples.length) {

@@ -3,7 +3,7 @@
  * that `window.tuft`, `<tuft-picker>` and the postMessage bridge expose.
  */
 import type { BrushKind, BrushStep, CurveKind, Ease, ExportFormat, LayerInfo, Scope, ShotMotion } from '../core/tuft.js';
-import type { SessionShot } from '../core/session.js';
+import type { SessionNote, SessionShot } from '../core/session.js';
 import type { CurveRef, SelectMode, Toggle } from '../picker/PickerModel.js';
 import type { Tool } from '../sculpt/PointerTool.js';
 import type { StatsValues } from '../ui/StatsReadout.js';
@@ -238,6 +238,18 @@ export interface TuftApi {
    * `publish` (the dashboard serves it; its URL goes in the link as `session-src`).
    */
   shareLink(options?: { publish?: (sessionJson: string) => Promise<string>; base?: string }): Promise<string>;
+  /** The review notes: text, author, time, frame, where each is pinned and the view it was written in. */
+  notes(): SessionNote[];
+  /**
+   * Pins a review note at `frame` (default: the frame shown) to a point (scene units) or to a sim
+   * or style guide, written by the name in Notes → Your name, with the camera as it is; undoable,
+   * autosaved, in session files, share links and USD (`customData["tuftNotes"]` on `/Groom`).
+   * Resolves with its id.
+   */
+  addNote(note: { text: string; frame?: number; at: { point: number[] } | { curve: CurveRef } }): Promise<string>;
+  removeNote(id: string): Promise<void>;
+  /** Goes to a note: its frame and the view it was written in. */
+  goToNote(id: string): Promise<void>;
   /** The shots (frames, mode, motion, keys) and the one on the timeline. */
   shots(): { shots: SessionShot[]; active: string | null };
   /**

@@ -5,15 +5,16 @@
  */
 import type * as THREE from 'three';
 import type { ExportFormat } from '../core/tuft.js';
-import type { SessionShot } from '../core/session.js';
+import type { SessionNote, SessionShot } from '../core/session.js';
 import type { StrokeController } from '../sculpt/StrokeController.js';
 import type { ShownFrame, Timeline } from '../ui/Timeline.js';
 import type { Viewport } from '../viewport/Viewport.js';
-import type { EmoteOp, FileBytes, ShotOp } from '../worker/protocol.js';
+import type { EditOp, EmoteOp, FileBytes, ShotOp } from '../worker/protocol.js';
 import type { BrushSettings, FrameInfo, TuftApi } from './api.js';
 import type { GroomLoader } from './GroomLoader.js';
 import type { GroomView } from './GroomView.js';
 import type { ShareIO } from './ShareIO.js';
+import type { NotesPanel } from './NotesPanel.js';
 import type { SettingsPanel } from './SettingsPanel.js';
 import type { Toolbar } from './Toolbar.js';
 
@@ -39,6 +40,8 @@ export interface ApiHost extends Pick<TuftApi, Delegated> {
   editEmotes(op: EmoteOp): Promise<void>;
   editShots(op: ShotOp): Promise<void>;
   readonly share: ShareIO;
+  readonly notes: NotesPanel;
+  editNotes(op: EditOp): Promise<void>;
   /** The session's shots and the one on the timeline. */
   shotList(): { shots: SessionShot[]; active: string | null };
   readonly viewport: Viewport;
@@ -151,6 +154,26 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     setEmoteWeights: (weights, commit = true) => app.editEmotes({ op: 'setEmoteWeights', weights, commit }),
     shots: () => app.shotList(),
     shareLink: (o) => app.share.link(o),
+    notes: () => app.state().history?.notes ?? [],
+    addNote: async ({ text, frame, at }) => {
+      let position: [number, number, number];
+      let pin: SessionNote['at'];
+      if ('point' in at) {
+        if (at.point.length !== 3 || !at.point.every(Number.isFinite)) throw new Error('a note point needs three finite coordinates');
+        position = [at.point[0], at.point[1], at.point[2]];
+        pin = { point: position };
+      } else {
+        if (at.curve.kind === 'renderHairs') throw new Error('pin a note to a sim guide or a style guide (or a point)');
+        const p = drawn().simGuides.curvePoints(at.curve.layer, at.curve.index);
+        position = [p[0], p[1], p[2]];
+        pin = { curve: { kind: at.curve.kind, layer: at.curve.layer, index: at.curve.index } };
+      }
+      const note = app.notes.note(text, pin, position, frame);
+      await app.editNotes({ op: 'addNote', note });
+      return note.id;
+    },
+    removeNote: (id) => app.editNotes({ op: 'removeNote', note: id }),
+    goToNote: (id) => app.notes.goTo(id),
     addShot: (shot) => app.editShots({ op: 'addShot', shot: { mode: 'post', motion: 'none', ...shot } }),
     setShot: (name, to) => app.editShots({ op: 'setShot', name, to }),
     duplicateShot: (name) => app.editShots({ op: 'duplicateShot', name }),

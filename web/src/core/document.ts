@@ -131,6 +131,16 @@ export class GroomDocument {
     });
   }
 
+  /** The review notes the file holds (the app's JSON text: see `SessionNote`), or undefined. */
+  get notes(): string | undefined {
+    return this.wasm.notes;
+  }
+
+  /** Sets the review notes written with the document (USD: `customData["tuftNotes"]` on `/Groom`). */
+  setNotes(json: string | undefined): void {
+    this.wasm.setNotes(json);
+  }
+
   /** Adds to emote `emote` (made if missing) sim layer `simLayer`'s style guides (`sources`) and their sculpted points, as a session holds them. */
   addEmoteLayer(emote: string, simLayer: string, sources: Uint32Array, points: Float32Array): void {
     this.wasm.addEmoteLayer(emote, simLayer, sources, points);

@@ -11,7 +11,7 @@
  */
 import { blendSculpts, unblendSculpts, type SculptPart } from './emotes.js';
 import { checkedShot, copyShot, keyedEmotes, renamedInKeys, setKey, weightsAt, withKey, withoutKey, type SessionShot } from './shots.js';
-import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type LayerSculpt, type SessionEmote, type StyleState } from './sessionState.js';
+import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type LayerSculpt, type SessionEmote, type SessionNote, type StyleState } from './sessionState.js';
 
 export * from './sessionState.js';
 export * from './shots.js';
@@ -43,6 +43,7 @@ export class SculptSession {
   #weights: Record<string, number> = {};
   #shots: SessionShot[] = [];
   #shot: string | null = null;
+  #notes: SessionNote[] = [];
   /** While a shot's own style-guide set is in use: the rig's set, and which set is in use (`setKey`). */
   #rig: { styleGuides: Uint32Array[]; key: string } | null = null;
   /** Emotes carried to other sets (core `carry`), by emote layer and set. */
@@ -263,6 +264,7 @@ export class SculptSession {
       weights: { ...this.#weights },
       shots: this.#shots.map((x) => copyShot(x)),
       shot: this.#shot,
+      notes: this.#notes.map((n) => structuredClone(n)),
       ...(this.#rig ? { rig: { styleGuides: this.#rig.styleGuides.map((x) => x.slice()), key: this.#rig.key } } : {}),
     };
   }
@@ -300,6 +302,7 @@ export class SculptSession {
       return copyShot({ ...x, keys });
     });
     this.#shot = s.shot && this.#shots.some((x) => x.name === s.shot) ? s.shot : null;
+    this.#notes = (s.notes ?? []).map((n) => structuredClone(n));
     this.#rig = s.rig ? { styleGuides: s.rig.styleGuides.map((x) => x.slice()), key: s.rig.key } : null;
     this.#blend = null;
     return this.#fullChange(setsChanged);
@@ -601,6 +604,25 @@ export class SculptSession {
     });
     this.#weights = Object.fromEntries(Object.entries(next).filter(([, w]) => w !== 0));
     return { styleSetsChanged: false, layers };
+  }
+
+  // ---- notes -------------------------------------------------------------------
+
+  /** The review notes (copies). */
+  notes(): SessionNote[] {
+    return this.#notes.map((n) => structuredClone(n));
+  }
+
+  /** Pins a review note (undoable); its id must be new. */
+  addNote(note: SessionNote): Change {
+    if (!note.text.trim()) throw new Error('a note needs some text');
+    if (this.#notes.some((n) => n.id === note.id)) throw new Error(`there is already a note '${note.id}'`);
+    return this.#record(`add note '${note.text.slice(0, 24)}'`, () => this.#notes.push(structuredClone(note)));
+  }
+
+  removeNote(id: string): Change {
+    if (!this.#notes.some((n) => n.id === id)) throw new Error(`there is no note '${id}'`);
+    return this.#record('delete note', () => (this.#notes = this.#notes.filter((n) => n.id !== id)));
   }
 
   // ---- shots -------------------------------------------------------------------

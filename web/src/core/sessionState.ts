@@ -27,8 +27,26 @@ export interface StyleState {
   shots?: SessionShot[];
   /** The shot the timeline plays (absent or null: none). */
   shot?: string | null;
+  /** Review notes pinned to the groom (absent in sessions from before notes). */
+  notes?: SessionNote[];
   /** While a shot's own style-guide set is in use (`styleGuides` is that set): the rig's set, and which set is in use (`setKey`). */
   rig?: { styleGuides: Uint32Array[]; key: string };
+}
+
+/** A review note: text, who and when, the frame, where it is pinned, and the view it was written in. */
+export interface SessionNote {
+  id: string;
+  text: string;
+  author: string;
+  /** When it was written (ISO 8601). */
+  time: string;
+  frame: number;
+  /** Pinned to a point (scene units) or to a curve (`index`: its sim guide). */
+  at: { point: [number, number, number] } | { curve: { kind: 'simGuides' | 'styleGuides'; layer: number; index: number } };
+  /** Where the marker is drawn: the point, or the curve's root. */
+  position: [number, number, number];
+  /** The camera it was written with: going to the note goes back there. */
+  view?: { position: number[]; target: number[]; fov: number };
 }
 
 /**
@@ -143,6 +161,14 @@ export function splitState(s: StyleState, split: { layer: number; kept: ArrayLik
     if (c.set?.styleGuides) c.set.styleGuides = splitSets(c.set.styleGuides).map((a) => Array.from(a));
     return c;
   });
+  // Notes pinned to a curve go with it; layers after the split move down one.
+  const notes = s.notes?.map((n) => {
+    if (!('curve' in n.at)) return { ...n };
+    const c = n.at.curve;
+    const p = c.layer === l ? place.get(c.index) : undefined;
+    const curve = c.layer > l ? { ...c, layer: c.layer + 1 } : p ? { ...c, layer: l + p[0], index: p[1] } : { ...c };
+    return { ...n, at: { curve } };
+  });
   const active = shots?.find((x) => x.name === s.shot)?.set;
   const rig = s.rig ? { styleGuides: splitSets(s.rig.styleGuides), key: active ? setKey(active) : s.rig.key } : undefined;
   return {
@@ -151,6 +177,7 @@ export function splitState(s: StyleState, split: { layer: number; kept: ArrayLik
     ...(emotes ? { emotes, weights: { ...s.weights } } : {}),
     ...(shots ? { shots, shot: s.shot ?? null } : {}),
     ...(rig ? { rig } : {}),
+    ...(notes ? { notes } : {}),
   };
 }
 

@@ -4,7 +4,7 @@
  * a double prints and parses back to the same double).
  */
 import { SCOPES, type MoverMethod, type Scope } from '../core/tuft.js';
-import { checkedShot, type SessionEmote, type SessionShot, type StyleState } from '../core/session.js';
+import { checkedShot, type SessionEmote, type SessionNote, type SessionShot, type StyleState } from '../core/session.js';
 import type { SplitRecord } from '../core/workbench.js';
 
 /** Which groom a session belongs to. */
@@ -57,6 +57,7 @@ export function toJson(s: SessionFile): string {
           : {}),
         ...(s.state.weights && Object.keys(s.state.weights).length ? { weights: s.state.weights } : {}),
         ...(s.state.shots?.length ? { shots: s.state.shots, shot: s.state.shot ?? null } : {}),
+        ...(s.state.notes?.length ? { notes: s.state.notes } : {}),
         ...(s.state.rig ? { rig: { styleGuides: s.state.rig.styleGuides.map((a) => Array.from(a)), key: s.state.rig.key } } : {}),
       },
     },
@@ -73,7 +74,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   } catch (e) {
     throw new Error(`${name}: not JSON (${e instanceof Error ? e.message : String(e)})`);
   }
-  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown; emotes?: unknown; weights?: unknown; shots?: unknown; shot?: unknown; rig?: unknown } };
+  const f = o as Partial<SessionFile> & { state?: { styleGuides?: unknown; sculpts?: unknown; layers?: unknown; emotes?: unknown; weights?: unknown; shots?: unknown; shot?: unknown; rig?: unknown; notes?: unknown } };
   if (!f || typeof f !== 'object' || f.format !== 'tuft-session') throw new Error(`${name}: not a Tuft session file (no "format": "tuft-session")`);
   if (f.version !== 1) throw new Error(`${name}: session version ${String(f.version)} is not supported (expected 1)`);
   if (!f.groom || (f.groom.kind !== 'demo' && f.groom.kind !== 'file')) throw new Error(`${name}: "groom" is missing or unknown`);
@@ -140,6 +141,7 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
   }
   const shots = st.shots === undefined ? undefined : parseShots(st.shots, name);
   const shot = typeof st.shot === 'string' && shots?.some((x) => x.name === st.shot) ? st.shot : null;
+  const notes = st.notes === undefined ? undefined : parseNotes(st.notes, name);
   let rig: StyleState['rig'];
   if (st.rig !== undefined) {
     const r = st.rig as { styleGuides?: unknown; key?: unknown };
@@ -154,10 +156,21 @@ export function fromJson(text: string, name = 'session file'): SessionFile {
     layers: f.layers,
     method: f.method ?? 'mover',
     mode: f.mode ?? 'pre',
-    state: { styleGuides, sculpts, ...(layers ? { layers } : {}), ...(emotes ? { emotes } : {}), ...(weights ? { weights } : {}), ...(shots ? { shots, shot } : {}), ...(rig ? { rig } : {}) },
+    state: { styleGuides, sculpts, ...(layers ? { layers } : {}), ...(emotes ? { emotes } : {}), ...(weights ? { weights } : {}), ...(shots ? { shots, shot } : {}), ...(rig ? { rig } : {}), ...(notes ? { notes } : {}) },
     ...(splits?.length ? { splits } : {}),
     savedAt: f.savedAt ?? '',
   };
+}
+
+/** A session file's notes, checked (text, a frame, a position). */
+function parseNotes(v: unknown, name: string): SessionNote[] {
+  if (!Array.isArray(v)) throw new Error(`${name}: "state.notes" must be a list of notes`);
+  return v.map((n: Partial<SessionNote>, k) => {
+    const p = n?.position;
+    if (!n || typeof n.id !== 'string' || typeof n.text !== 'string' || !Number.isFinite(n.frame) || !Array.isArray(p) || p.length !== 3 || !p.every(Number.isFinite) || !n.at)
+      throw new Error(`${name}: note ${k} needs an id, text, a frame, a position and what it is pinned to`);
+    return { id: n.id, text: n.text, author: typeof n.author === 'string' ? n.author : '', time: typeof n.time === 'string' ? n.time : '', frame: n.frame as number, at: n.at, position: [p[0], p[1], p[2]], ...(n.view ? { view: n.view } : {}) };
+  });
 }
 
 /** A session file's shots, checked (frames in order, a known mode and motion, keys with numeric weights). */

@@ -218,6 +218,7 @@ function history(s: SculptSession): HistoryInfo {
     emotes: s.emotes(),
     shots: s.shots(),
     shot: s.activeShot,
+    notes: s.notes(),
   };
 }
 
@@ -347,6 +348,12 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
       break;
     case 'deleteKey':
       change = s.deleteKey(op.shot, op.frame);
+      break;
+    case 'addNote':
+      change = s.addNote(op.note);
+      break;
+    case 'removeNote':
+      change = s.removeNote(op.note);
       break;
     case 'load':
       if (op.splits && b.resplit(op.splits)) restructure();
@@ -525,6 +532,8 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
       for (const e of current.session.state().emotes ?? []) {
         for (const x of e.layers) doc.addEmoteLayer(e.name, current.groom.layers[x.layer].name, Uint32Array.from(x.sources), x.points);
       }
+      const notes = current.session.notes();
+      if (notes.length) doc.setNotes(JSON.stringify(notes));
       const out = req.encoding === 'abc' ? doc : withShots(doc, current.session.shots());
       const bytes = out.toFile(req.encoding);
       if (out !== doc) out.dispose();

@@ -4,7 +4,7 @@
  * request's own reply, and the worker's handler table must return it.
  */
 import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
-import type { Change, SessionShot, StyleState } from '../core/session.js';
+import type { Change, SessionNote, SessionShot, StyleState } from '../core/session.js';
 import type { Ease } from '../core/tuft.js';
 import type { SplitRecord } from '../core/workbench.js';
 
@@ -100,6 +100,9 @@ export type EditOp =
   | { op: 'setMethod'; method: MoverMethod; mode: 'pre' | 'post' }
   | EmoteOp
   | ShotOp
+  /** Pins a review note, or deletes one (undoable). */
+  | { op: 'addNote'; note: SessionNote }
+  | { op: 'removeNote'; note: string }
   /** Loads a session state; `splits` first makes the groom the one they make from the groom as loaded. */
   | { op: 'load'; state: StyleState; label?: string; splits?: SplitRecord[] }
   | { op: 'state' };
@@ -169,6 +172,8 @@ export interface HistoryInfo {
   /** The shots and the one the timeline plays. */
   shots: SessionShot[];
   shot: string | null;
+  /** The review notes. */
+  notes: SessionNote[];
 }
 
 export interface EditReply {

@@ -49,6 +49,9 @@ pub struct Document {
     pub emotes: Vec<super::emotes::DocEmote>,
     /// Shots: frame ranges with keyed emote weights (USD only).
     pub shots: Vec<super::emotes::DocShot>,
+    /// Review notes as the app writes them (JSON text, kept as it is; USD
+    /// only: `customData["tuftNotes"]` on `/Groom`).
+    pub notes: Option<String>,
 }
 
 /// A groom ready for the numerics: the [`Groom`], its style guides per layer
@@ -150,6 +153,7 @@ impl Document {
             time_codes_per_second: None,
             emotes: Vec::new(),
             shots: Vec::new(),
+            notes: None,
         }
     }
 
@@ -174,6 +178,7 @@ impl Document {
             time_codes_per_second: None,
             emotes: Vec::new(),
             shots: Vec::new(),
+            notes: None,
         }
     }
 
@@ -411,6 +416,7 @@ impl Document {
             time_codes_per_second: None,
             emotes: Vec::new(),
             shots: Vec::new(),
+            notes: None,
         })
     }
 }

@@ -201,6 +201,7 @@ pub fn move_groom(
         time_codes_per_second: None,
         emotes: original.emotes.clone(),
         shots: original.shots.clone(),
+        notes: original.notes.clone(),
     };
     if !anim.is_empty() {
         let points = match mode {

@@ -252,6 +252,7 @@ pub fn read(bytes: &[u8]) -> Result<Document, ReadError> {
         time_codes_per_second: animated.then_some(fps),
         emotes: Vec::new(),
         shots: Vec::new(),
+        notes: None,
     };
     doc.drop_empty_layers();
     Ok(doc)

@@ -44,6 +44,7 @@ fn sculpted(d: &Document, f: &dyn Fn(usize, usize, DVec3) -> DVec3) -> Document 
         scalp: None,
         emotes: Vec::new(),
         shots: Vec::new(),
+        notes: None,
         ..d.clone()
     }
 }
@@ -651,4 +652,26 @@ fn a_layer_carried_to_a_nested_finer_set_keeps_its_guides_and_comes_back() {
     assert!(e.to_string().contains("sculpt numbers"), "{e}");
     let e = emotes::carry_layer(&g, 99, (&coarse, &points, per), &fine, per).unwrap_err();
     assert!(e.to_string().contains("layer 99"), "{e}");
+}
+
+#[test]
+fn review_notes_ride_on_the_groom_prim_through_usda_and_usdc() {
+    let (mut d, _, _) = with_emotes();
+    let notes = r#"[{"id":"n1","text":"crown 'too' flat \"here\"\nsee tip","frame":12,"position":[0.5,1.25,-2]},{"id":"n2","text":"ok","frame":3,"at":{"point":[0,1,0]}}]"#;
+    d.notes = Some(notes.to_string());
+    let text = usd::write_usda(&d).unwrap();
+    assert!(
+        text.contains("customData"),
+        "{}",
+        &text[..600.min(text.len())]
+    );
+    for back in [
+        read(text.as_bytes(), "n.usda").unwrap(),
+        read(&usd::write_usdc(&d).unwrap(), "n.usdc").unwrap(),
+    ] {
+        let want: serde_json::Value = serde_json::from_str(notes).unwrap();
+        let got: serde_json::Value = serde_json::from_str(back.notes.as_deref().unwrap()).unwrap();
+        assert_eq!(got, want);
+        assert_eq!(back.layers.len(), d.layers.len());
+    }
 }

@@ -114,6 +114,7 @@ pub(super) fn tuft_document() -> Document {
         time_codes_per_second: None,
         emotes: Vec::new(),
         shots: Vec::new(),
+        notes: None,
     }
 }
 

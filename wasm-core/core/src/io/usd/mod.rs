@@ -28,6 +28,7 @@ use crate::groom::{Role, Scope};
 
 mod cubic;
 mod emotes;
+mod notes;
 mod open;
 mod read;
 mod values;

@@ -157,6 +157,27 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         _ => None,
     };
     let (emotes, shots) = gathered.finish(data, &mut warnings)?;
+    // Review notes: `customData["tuftNotes"]` on /Groom (see `notes`).
+    let notes = match sdf::Path::new("/Groom")
+        .ok()
+        .map(|p| field(data, &p, FieldKey::CustomData.as_str()))
+    {
+        Some(Ok(Some(Value::Dictionary(d)))) => {
+            match d.get("tuftNotes").map(super::notes::from_usd) {
+                Some(Some(json)) => Some(json),
+                Some(None) => {
+                    warnings.push(
+                        "/Groom: customData tuftNotes holds no notes Tuft can read; left out"
+                            .into(),
+                    );
+                    None
+                }
+                None => None,
+            }
+        }
+        Some(Err(e)) => return Err(e),
+        _ => None,
+    };
     Ok(Document {
         format,
         scalp,
@@ -168,6 +189,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         time_codes_per_second,
         emotes,
         shots,
+        notes,
     })
 }
 

@@ -258,6 +258,16 @@ fn build_with(
         children.push("Shots".into());
     }
     w.prim(&groom, "Xform", children, Vec::new());
+    if let Some(notes) = &doc.notes {
+        // Review notes as prim metadata: usd-core reads them with GetCustomDataByKey("tuftNotes").
+        let data = std::collections::HashMap::from([(
+            "tuftNotes".to_string(),
+            super::notes::to_usd(notes)?,
+        )]);
+        if let Some(spec) = w.data.spec_mut(&groom) {
+            spec.add(FieldKey::CustomData, Value::Dictionary(data));
+        }
+    }
     if let Some(m) = &doc.scalp {
         let p = groom.append_path("Scalp").map_err(usd_error)?;
         w.prim(
