@@ -32,3 +32,19 @@ export function frontView(width = 800, height = 600, eye = [0, 0.65, 2.2]) {
   for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) for (let k = 0; k < 4; k++) m[c * 4 + r] += p[k * 4 + r] * t[c * 4 + k];
   return { viewProj: m, width, height };
 }
+
+/** Every layer's style guides, as a brush targets them. */
+export const allStyle = (s) => s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
+
+/** One undoable comb stroke of six steps from (x, y) by (dx, dy) a step, seen from the front. */
+export function comb(s, x, y, dx, dy) {
+  s.beginStroke('comb');
+  for (let i = 0; i < 6; i++) s.strokeStep(allStyle(s), { kind: 'comb', center: [x + dx * i, y + dy * i], delta: [dx, dy], radius: 150, strength: 0.8 }, frontView());
+  s.endStroke();
+}
+
+/** Every layer's style-guide sculpts. */
+export const style = (s) => s.groom.layers.map((_, l) => s.stylePoints(l));
+
+/** The largest coordinate difference between two lists of arrays. */
+export const maxDiff = (a, b) => a.reduce((m, x, i) => Math.max(m, ...x.map((v, k) => Math.abs(v - b[i][k]))), 0);

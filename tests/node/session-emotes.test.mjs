@@ -2,16 +2,8 @@
 // in the core, a stroke kept under a blend, undo, and emotes carried through a layer split.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, SculptSession, Workbench, blendSculpts, frontView } from './helpers.mjs';
+import { Groom, SculptSession, Workbench, blendSculpts, comb, style, maxDiff } from './helpers.mjs';
 
-const allStyle = (s) => s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
-const comb = (s, x, y, dx, dy) => {
-  s.beginStroke('comb');
-  for (let i = 0; i < 6; i++) s.strokeStep(allStyle(s), { kind: 'comb', center: [x + dx * i, y + dy * i], delta: [dx, dy], radius: 150, strength: 0.8 }, frontView());
-  s.endStroke();
-};
-const style = (s) => s.groom.layers.map((_, l) => s.stylePoints(l));
-const maxDiff = (a, b) => a.reduce((m, x, i) => Math.max(m, ...x.map((v, k) => Math.abs(v - b[i][k]))), 0);
 
 test('an emote blends in the core, keeps strokes made on a blend, and undoes by the drag', () => {
   const g = Groom.demo({ size: 0.05 });

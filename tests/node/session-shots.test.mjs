@@ -4,17 +4,9 @@
 // frame by frame.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, SculptSession, curveM1, frontView, weightsAt, withKey } from './helpers.mjs';
+import { Groom, SculptSession, curveM1, weightsAt, withKey, comb, style, maxDiff } from './helpers.mjs';
 import { fromJson, toJson } from '../../build/lib/persist/sessionFile.js';
 
-const allStyle = (s) => s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
-const comb = (s, x, y, dx, dy) => {
-  s.beginStroke('comb');
-  for (let i = 0; i < 6; i++) s.strokeStep(allStyle(s), { kind: 'comb', center: [x + dx * i, y + dy * i], delta: [dx, dy], radius: 150, strength: 0.8 }, frontView());
-  s.endStroke();
-};
-const style = (s) => s.groom.layers.map((_, l) => s.stylePoints(l));
-const maxDiff = (a, b) => a.reduce((m, x, i) => Math.max(m, ...x.map((v, k) => Math.abs(v - b[i][k]))), 0);
 
 /** A session with two emotes (a comb each way), both at weight 0. */
 function twoEmotes() {

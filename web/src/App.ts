@@ -23,6 +23,7 @@ import type { AppEnvironment, AppOptions, AppState, BrushSettings, TuftApi, Tuft
 import { EmotesPanel } from './app/EmotesPanel.js';
 import { ShotsPanel } from './app/ShotsPanel.js';
 import { NotesPanel } from './app/NotesPanel.js';
+import { ComparePanel } from './app/ComparePanel.js';
 import { GroomLoader, SAMPLES, type SampleId } from './app/GroomLoader.js';
 import { GroomView } from './app/GroomView.js';
 import { Messages } from './app/Messages.js';
@@ -49,6 +50,7 @@ export class App {
   readonly emotesPanel: EmotesPanel;
   readonly shots: ShotsPanel;
   readonly notes: NotesPanel;
+  readonly compare: ComparePanel;
   readonly share: ShareIO;
   readonly toolbar: Toolbar;
   readonly tool: PointerTool;
@@ -109,7 +111,7 @@ export class App {
     this.tool = new PointerTool(this.viewport.renderer.domElement, this.viewport.controls as never, {
       pick: (x, y, mode) => void this.pickAt(x, y, mode),
       box: (x0, y0, x1, y1, mode) => void this.boxSelect(x0, y0, x1, y1, mode),
-      strokeBegin: (kind, x, y, invert, pressure) => this.strokes.begin(kind, x, y, invert, pressure),
+      strokeBegin: (kind, x, y, invert, pressure) => (this.compare.end(), this.strokes.begin(kind, x, y, invert, pressure)),
       strokeMove: (x, y, pressure) => this.strokes.move(x, y, pressure),
       strokeEnd: () => void this.strokes.end(),
       brushRadius: () => this.brush.radius,
@@ -145,7 +147,7 @@ export class App {
         layerNames: () => (this.view.payload ? this.view.fileLayerNames : null),
         setMethod: (method, mode) => this.setMethod(method, mode),
         showMethod: (method, mode) => {
-          this.#style.method = method === 'mover' ? 'mover' : 'kernel';
+          this.#style.method = method;
           this.#style.mode = mode;
           refresh();
         },
@@ -161,6 +163,16 @@ export class App {
     this.shots = new ShotsPanel(this.settings.shots, this.core, this.timeline, { edit: (op) => this.#edit(op), inOrder: (f) => this.#playback(f), draw: (r) => this.#drawShot(r) });
     const notesHost = { edit: (op: EditOp) => this.#edit(op), selection: () => this.view.model?.selection() ?? [], showError: (t: string) => this.messages.showError(t) };
     this.notes = new NotesPanel(this.settings.notes, viewportEl, this.viewport, this.timeline, notesHost);
+    this.compare = new ComparePanel(this.settings.compare, viewportEl, this.viewport, {
+      ...notesHost,
+      compare: (body, progress) => this.#playback(() => this.core.compare(body, (s, f) => (this.messages.progress.show(s, f), progress(s, f)))).finally(() => this.messages.hideProgress()),
+      sessionState: async (text) => ((s) => ({ state: s.state, method: s.method }))(this.session.checked(await this.share.sessionText(text), 'the compared session')),
+      method: () => this.#history?.method ?? 'mover',
+      shots: () => this.#history?.shots ?? [],
+      layerName: (l) => this.view.payload?.layers[l]?.name ?? `layer ${l}`,
+      toRest: () => (this.timeline.posed ? this.timeline.rest() : Promise.resolve()),
+      select: (refs) => this.view.model?.select(refs, 'replace'),
+    });
     // A narrow embed starts with the settings folded, so the groom is visible.
     if (root.clientWidth > 0 && root.clientWidth <= 960) this.settings.close();
     this.viewport.onFrame = () => {
@@ -235,6 +247,7 @@ export class App {
 
   /** Puts a loaded groom on screen, with a fresh picker, and restores its autosave. */
   async #show(g: GroomPayload, ref: GroomRef, files: FileBytes[] | null): Promise<void> {
+    this.compare.end();
     this.messages.report('uploading to the GPU', 0.97);
     this.session.setGroom(ref, files);
     this.#source = g.source;
@@ -297,6 +310,8 @@ export class App {
       if (showProgress) this.messages.hideProgress();
       const revised = r.history.revision !== this.#history?.revision;
       this.#history = r.history;
+      // A comparison is of the state it was made on.
+      if (r.groom || r.change.layers.length) this.compare.end();
       if (r.groom) this.view.reshow(r.groom);
       this.view.applyChange(r.change);
       this.view.relayer(r.layers);
@@ -331,6 +346,7 @@ export class App {
     this.emotesPanel.refresh(this.#history.emotes);
     this.shots.refresh(this.#history);
     this.notes.refresh(this.#history.notes);
+    this.compare.refresh();
   }
 
   /** Draws a shot's frame (its blend posed, on its motion) and the weights it has. */
@@ -431,12 +447,12 @@ export class App {
     return { shots: this.#history?.shots ?? [], active: this.#history?.shot ?? null };
   }
 
-  async setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void> {
-    this.#style.method = method;
+  async setMethod(method: MoverMethod | 'kernel', mode: 'pre' | 'post'): Promise<void> {
+    // "kernel" is KB2 with the normal gate (the strongest kernel variant, algorithms.md).
+    const m: MoverMethod = method === 'kernel' ? 'kernel-gated' : method;
+    this.#style.method = m;
     this.#style.mode = mode;
     this.settings.refresh();
-    // The kernel baseline is KB2 with the normal gate (the strongest kernel variant, algorithms.md).
-    const m: MoverMethod = method === 'mover' ? 'mover' : 'kernel-gated';
     await this.#editAndDraw({ op: 'setMethod', method: m, mode });
   }
 

@@ -16,6 +16,7 @@ use tuft_core::style_mover::{Method, Mode, MoverOptions};
 use tuft_core::styled::{GroomMover, StyledGroom};
 use wasm_bindgen::prelude::*;
 
+mod compare;
 mod emotes;
 mod files;
 mod info;

@@ -11,6 +11,7 @@
 //! [`style_mover`]); a timeline plays a [`Playback`] ([`sim`]).
 
 pub mod brush;
+pub mod compare;
 mod curves;
 pub mod demo;
 pub mod emote;

@@ -18,7 +18,7 @@ export interface SessionHost {
   /** The open groom's layer names as its file has them; null when none is open. */
   layerNames(): string[] | null;
   /** Sets the interpolation (as the panel does) before a session is loaded. */
-  setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void>;
+  setMethod(method: MoverMethod | 'kernel', mode: 'pre' | 'post'): Promise<void>;
   /** The panel shows a restored method and mode. */
   showMethod(method: MoverMethod, mode: 'pre' | 'post'): void;
   /** What is on show counts as saved at `revision` (-1: not saved at any). */
@@ -106,6 +106,13 @@ export class SessionIO {
     };
   }
 
+  /** A session file of the groom on show from its JSON (throws, saying why, when it is not one). */
+  checked(json: string, name = 'session file'): SessionFile {
+    const s = fromJson(json, name);
+    this.#check(s);
+    return s;
+  }
+
   /** Throws, saying why, when `s` is not a session of the groom on show. */
   #check(s: SessionFile): void {
     const ref = this.#ref;
@@ -152,7 +159,7 @@ export class SessionIO {
     try {
       const s = fromJson(json, name);
       this.#check(s);
-      await this.host.setMethod(s.method === 'mover' ? 'mover' : 'kernel', s.mode);
+      await this.host.setMethod(s.method, s.mode);
       await this.host.edit({ op: 'load', state: s.state, label: `import ${name}`, splits: s.splits ?? [] });
     } catch (e) {
       this.messages.showError(`Could not import: ${message(e)}`);

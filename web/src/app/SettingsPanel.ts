@@ -4,7 +4,8 @@
  * settings objects it is given in place and calls `actions` for the rest.
  */
 import GUI from 'lil-gui';
-import type { ExportFormat } from '../core/tuft.js';
+import type { ExportFormat, MoverMethod } from '../core/tuft.js';
+import { METHOD_LABELS, MOVER_METHODS } from '../core/types.js';
 import type { FrameBudget } from '../viewport/FrameBudget.js';
 import type { BrushSettings, DrawableKind } from './api.js';
 
@@ -12,7 +13,7 @@ import type { BrushSettings, DrawableKind } from './api.js';
 export interface StyleSettings {
   percent: number;
   seed: number;
-  method: 'mover' | 'kernel';
+  method: MoverMethod;
   mode: 'pre' | 'post';
 }
 
@@ -49,6 +50,7 @@ export class SettingsPanel {
   readonly shots: GUI;
   /** The Notes folder (after Shots), which `NotesPanel` fills. */
   readonly notes: GUI;
+  readonly compare: GUI;
 
   constructor(
     container: HTMLElement,
@@ -113,7 +115,7 @@ export class SettingsPanel {
     style.add(buttons, 'add').name('Add selected sim guides as style guides');
     style.add(buttons, 'remove').name('Remove selected style guides');
     style
-      .add(settings.style, 'method', { 'Hair style mover': 'mover', 'Kernel interpolation': 'kernel' })
+      .add(settings.style, 'method', Object.fromEntries(MOVER_METHODS.map((m) => [METHOD_LABELS[m], m])))
       .name('Interpolation')
       .onChange(() => a.setMethod());
     style
@@ -124,6 +126,7 @@ export class SettingsPanel {
     this.emotes = gui.addFolder('Emotes');
     this.shots = gui.addFolder('Shots');
     this.notes = gui.addFolder('Notes');
+    this.compare = gui.addFolder('Compare');
     const file = gui.addFolder('File');
     file.add(buttons, 'open').name('Open groom…');
     if (a.samples.length) {

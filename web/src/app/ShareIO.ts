@@ -5,7 +5,7 @@
  */
 import { CURVE_KINDS, SCOPES } from '../core/tuft.js';
 import type { GroomRef } from '../persist/sessionFile.js';
-import { decodeShare, encodeShare, SHARE_LIMIT, SHARE_VERSION, type ShareState } from '../persist/share.js';
+import { decodeShare, encodeShare, shareFragment, SHARE_LIMIT, SHARE_VERSION, type ShareState } from '../persist/share.js';
 
 import type { Timeline, TimelineSource } from '../ui/Timeline.js';
 import type { Viewport } from '../viewport/Viewport.js';
@@ -76,6 +76,35 @@ export class ShareIO {
       url = `${base}?${q}#tuft=${await encodeShare({ ...state, session: undefined })}`;
     }
     return url;
+  }
+
+  /**
+   * A session file's JSON from what a reviewer pastes: the JSON itself, a share link (its session,
+   * from the fragment or its `session-src`), or the URL a session file is served at.
+   */
+  async sessionText(text: string): Promise<string> {
+    const t = text.trim();
+    if (t.startsWith('{')) return t;
+    let url: URL;
+    try {
+      url = new URL(t, document.baseURI);
+    } catch {
+      throw new Error(`'${t.slice(0, 60)}' is neither a session file's JSON nor a link`);
+    }
+    const fetched = async (u: string) => {
+      const r = await fetch(u);
+      if (!r.ok) throw new Error(`the session ${u} answered ${r.status} ${r.statusText}`);
+      return r.text();
+    };
+    const src = url.searchParams.get('session-src');
+    if (src) return fetched(new URL(src, url).href);
+    const frag = shareFragment(url.hash);
+    if (frag) {
+      const s = await decodeShare(frag);
+      if (!s.session) throw new Error('the share link holds no session');
+      return s.session;
+    }
+    return fetched(url.href);
   }
 
   /** Copies a link of the view on show to the clipboard (File → Copy link) and says so, or why not. */

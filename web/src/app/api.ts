@@ -2,7 +2,7 @@
  * The app's public surface: its options, state, events and the `TuftApi`
  * that `window.tuft`, `<tuft-picker>` and the postMessage bridge expose.
  */
-import type { BrushKind, BrushStep, CurveKind, Ease, ExportFormat, LayerInfo, Scope, ShotMotion } from '../core/tuft.js';
+import type { BrushKind, BrushStep, CurveKind, Ease, ExportFormat, LayerInfo, MoverMethod, Scope, ShotMotion } from '../core/tuft.js';
 import type { SessionNote, SessionShot } from '../core/session.js';
 import type { CurveRef, SelectMode, Toggle } from '../picker/PickerModel.js';
 import type { Tool } from '../sculpt/PointerTool.js';
@@ -10,6 +10,9 @@ import type { StatsValues } from '../ui/StatsReadout.js';
 import type { TimelineSource, TimelineState } from '../ui/Timeline.js';
 import type { FileBytes, HistoryInfo } from '../worker/protocol.js';
 import { shareFragment } from '../persist/share.js';
+import type { CompareOptions, CompareSummary } from './ComparePanel.js';
+
+export type { CompareOptions, CompareSideInput, CompareSummary } from './ComparePanel.js';
 
 export interface AppOptions {
   /** Fraction of the production-size demo (1 = 12,000 sim guides). */
@@ -238,6 +241,16 @@ export interface TuftApi {
    * `publish` (the dashboard serves it; its URL goes in the link as `session-src`).
    */
   shareLink(options?: { publish?: (sessionJson: string) => Promise<string>; base?: string }): Promise<string>;
+  /**
+   * Compares two sides of the groom on show at rest and shows them with one camera, side by side
+   * or as a wipe, with the difference map (sim guides and scalp coloured by displacement; a colour
+   * bar in scene units) and the guides that differ most. Each side is the sculpt on show
+   * (`current`), a method (`mover`, `kernel`, `kernel-world`, `kernel-rotated`, `kernel-gated`,
+   * `kernel-shape`), or `{ session?, shot?, frame?, method? }`: a session (its JSON, a share link
+   * or a URL serving the file) and/or a shot's frame. Resolves with the core's figures (see
+   * `tuft_core::compare`); `compare(null)` ends the comparison. Sculpting or any edit ends it too.
+   */
+  compare(options?: CompareOptions | null): Promise<CompareSummary | null>;
   /** The review notes: text, author, time, frame, where each is pinned and the view it was written in. */
   notes(): SessionNote[];
   /**
@@ -288,7 +301,12 @@ export interface TuftApi {
   splitLayer(layer: number, to: { name: string; curves?: number[]; part?: number }): Promise<{ layer: number; added: number[] }>;
   /** The connected scalp parts holding roots of `layer`, with how many of its sim guides each holds. */
   layerParts(layer: number): Promise<{ part: number; curves: number; faces: number }[]>;
-  setMethod(method: 'mover' | 'kernel', mode: 'pre' | 'post'): Promise<void>;
+  /**
+   * The interpolation: the hair style mover or a kernel baseline (`kernel-world` KB1,
+   * `kernel-rotated` KB2, `kernel-gated` KB3, `kernel-shape` KB4; `kernel` is `kernel-gated`), and
+   * the mode (pre- or post-simulation). Sculpts are kept.
+   */
+  setMethod(method: MoverMethod | 'kernel', mode: 'pre' | 'post'): Promise<void>;
   /** The session (groom reference, style guides, sculpt) as JSON text. */
   exportSession(): Promise<string>;
   importSession(json: string): Promise<void>;

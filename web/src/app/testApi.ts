@@ -15,6 +15,7 @@ import type { GroomLoader } from './GroomLoader.js';
 import type { GroomView } from './GroomView.js';
 import type { ShareIO } from './ShareIO.js';
 import type { NotesPanel } from './NotesPanel.js';
+import type { ComparePanel } from './ComparePanel.js';
 import type { SettingsPanel } from './SettingsPanel.js';
 import type { Toolbar } from './Toolbar.js';
 
@@ -41,6 +42,7 @@ export interface ApiHost extends Pick<TuftApi, Delegated> {
   editShots(op: ShotOp): Promise<void>;
   readonly share: ShareIO;
   readonly notes: NotesPanel;
+  readonly compare: ComparePanel;
   editNotes(op: EditOp): Promise<void>;
   /** The session's shots and the one on the timeline. */
   shotList(): { shots: SessionShot[]; active: string | null };
@@ -193,6 +195,10 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     splitLayer: (l, to) => app.splitLayer(l, to),
     layerParts: (l) => app.layerParts(l),
     setMethod: (m, mode) => app.setMethod(m, mode),
+    compare: async (o) => {
+      if (o === null) return (app.compare.end(), null);
+      return app.compare.compare(o);
+    },
     exportSession: () => app.exportSession(),
     importSession: (j) => app.importSession(j),
     autosaved: () => app.settled(),

@@ -7,3 +7,4 @@
 export * from './tuft.js';
 export * from './session.js';
 export * from './workbench.js';
+export * from './compare.js';

@@ -10,6 +10,7 @@ import { initTuft as initWith } from './tuft.js';
 export * from './tuft.js';
 export * from './session.js';
 export * from './workbench.js';
+export * from './compare.js';
 
 /**
  * Loads the wasm core; call (and await) once before anything else.

@@ -204,6 +204,19 @@ export interface BrushView {
 
 export type MoverMethod = 'mover' | 'kernel-world' | 'kernel-rotated' | 'kernel-gated' | 'kernel-shape';
 
+/** Every method the core's mover offers: the hair style mover and the four kernel baselines. */
+export const MOVER_METHODS: readonly MoverMethod[] = ['mover', 'kernel-world', 'kernel-rotated', 'kernel-gated', 'kernel-shape'];
+
+/** What a method is called in menus and labels. */
+export const METHOD_LABELS: Record<MoverMethod, string> = {
+  mover: 'Hair style mover',
+  'kernel-world': 'Kernel, world offsets (KB1)',
+  'kernel-rotated': 'Kernel, rotated offsets (KB2)',
+  'kernel-gated': 'Kernel, rotated and gated (KB3)',
+  'kernel-shape': 'Kernel, shape (KB4)',
+};
+
+
 /** Encodings Tuft writes: text, binary crate, and a zip archive of a text layer. */
 export type UsdEncoding = 'usda' | 'usdc' | 'usdz';
 

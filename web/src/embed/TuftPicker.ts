@@ -237,6 +237,10 @@ export class TuftPicker extends Base {
   setLayer(...a: Parameters<TuftApi['setLayer']>): Promise<void> {
     return this.#need().setLayer(...a);
   }
+  /** Compares two sides of the groom on show, with the difference map (see TuftApi.compare). */
+  compare(...a: Parameters<TuftApi['compare']>): ReturnType<TuftApi['compare']> {
+    return this.#need().compare(...a);
+  }
   /** A URL that reopens the view on show (see TuftApi.shareLink). */
   shareLink(...a: Parameters<TuftApi['shareLink']>): ReturnType<TuftApi['shareLink']> {
     return this.#need().shareLink(...a);

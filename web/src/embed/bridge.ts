@@ -40,6 +40,7 @@ export const BRIDGE_METHODS = [
   'importSession',
   'exportUsd',
   'shareLink',
+  'compare',
 ] as const satisfies readonly (keyof TuftApi)[];
 
 export type BridgeMethod = (typeof BRIDGE_METHODS)[number];

@@ -97,25 +97,44 @@ export class GroomTextures {
    * next frame.
    */
   updateGuides(layer: number, rows: Uint32Array, points: Float32Array, offsets: Uint32Array): void {
-    const data = this.guidePoints.image.data as Float32Array;
+    this.#writeGuides(this.guidePoints, layer, rows, points, offsets);
+  }
+
+  #writeGuides(tex: THREE.DataTexture, layer: number, rows: ArrayLike<number>, points: Float32Array, offsets: Uint32Array): void {
+    const data = tex.image.data as Float32Array;
     let src = 0;
-    for (const r of rows) {
+    for (let k = 0; k < rows.length; k++) {
+      const r = rows[k];
       const gi = this.layerBase[layer] + r;
       const count = offsets[r + 1] - offsets[r];
       const row = Math.floor(gi / this.guidesPerRow);
       const col = (gi % this.guidesPerRow) * this.stride;
       // Only the moved guides' texels are uploaded (three merges adjacent ranges).
-      this.guidePoints.addUpdateRange((row * LINEAR_WIDTH + col) * 4, this.stride * 4);
+      tex.addUpdateRange((row * LINEAR_WIDTH + col) * 4, this.stride * 4);
       for (let i = 0; i < this.stride; i++) {
-        const k = src + 3 * Math.min(i, count - 1);
+        const j = src + 3 * Math.min(i, count - 1);
         const dst = (row * LINEAR_WIDTH + col + i) * 4;
-        data[dst] = points[k];
-        data[dst + 1] = points[k + 1];
-        data[dst + 2] = points[k + 2];
+        data[dst] = points[j];
+        data[dst + 1] = points[j + 1];
+        data[dst + 2] = points[j + 2];
       }
       src += 3 * count;
     }
-    if (rows.length) this.guidePoints.needsUpdate = true;
+    if (rows.length) tex.needsUpdate = true;
+  }
+
+  /**
+   * A copy of the guide texture with other sim guides (all points of each layer given; null
+   * layers keep theirs): what the render hairs read to draw another state (a comparison's side).
+   */
+  withGuides(layers: (Float32Array | null)[], offsets: Uint32Array[]): THREE.DataTexture {
+    const t = dataTexture((this.guidePoints.image.data as Float32Array).slice(), LINEAR_WIDTH, this.guidePoints.image.height);
+    layers.forEach((p, l) => {
+      if (p) this.#writeGuides(t, l, Uint32Array.from({ length: offsets[l].length - 1 }, (_, i) => i), p, offsets[l]);
+    });
+    t.clearUpdateRanges();
+    t.needsUpdate = true;
+    return t;
   }
 
   /** Root normals of a layer's guides (a playback frame turns them; the blend rotates offsets by them). */

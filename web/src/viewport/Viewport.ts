@@ -14,6 +14,7 @@ import { Scalp } from './Scalp.js';
 import { SimGuides, StyleGuides } from './Guides.js';
 import { GpuPicker } from './GpuPicker.js';
 import { FrameBudget, GpuFrameTimer } from './FrameBudget.js';
+import type { CompareView } from './CompareView.js';
 
 export type { GroomDrawables } from './drawables.js';
 
@@ -24,6 +25,8 @@ export class Viewport {
   readonly camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
   readonly controls: OrbitControls;
   groom: GroomDrawables | null = null;
+  /** An A/B comparison drawn instead of the groom on show (two sides, one camera). */
+  compare: CompareView | null = null;
   picker: GpuPicker | null = null;
   /** renderer.info of the last frame. */
   lastInfo = { calls: 0, lines: 0, points: 0, triangles: 0 };
@@ -147,6 +150,8 @@ export class Viewport {
   clearGroom(): void {
     const g = this.groom;
     if (!g) return;
+    this.compare?.dispose();
+    this.compare = null;
     this.scene.remove(g.scalp.mesh, g.scalp.highlight, g.renderHairs.group, g.simGuides.group, g.styleGuides.group);
     this.picker?.dispose();
     this.picker = null;
@@ -189,7 +194,8 @@ export class Viewport {
     const t0 = performance.now();
     const scale = this.budget.scale;
     this.groom?.renderHairs.setInteractiveScale(scale);
-    this.renderer.render(this.scene, this.camera);
+    if (this.compare) this.compare.render(this.renderer, this.scene, this.camera);
+    else this.renderer.render(this.scene, this.camera);
     this.#gpuTimer.measure((ms) => this.budget.report(ms, scale));
     const i = this.renderer.info.render;
     this.lastInfo = { calls: i.calls, lines: i.lines, points: i.points, triangles: i.triangles };

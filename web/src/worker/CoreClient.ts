@@ -3,7 +3,7 @@
  * replies. Each method sends one request type of `Protocol` and resolves
  * with that type's reply (the worker's handler table is typed by the same map).
  */
-import type { DemoBody, EditOp, ExportFormat, FileBytes, OpenBody, PickBody, PlaybackOp, Protocol, ReplyOf, RequestType, WorkerRequest, WorkerResponse } from './protocol.js';
+import type { CompareBody, DemoBody, EditOp, ExportFormat, FileBytes, OpenBody, PickBody, PlaybackOp, Protocol, ReplyOf, RequestType, WorkerRequest, WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
@@ -95,6 +95,11 @@ export class CoreClient {
   /** Shows frame `frame` of shot `shot`: its keyed emote weights, on its motion. */
   shotFrame(shot: string, frame: number): Promise<ReplyOf<'shotFrame'>> {
     return this.#request('shotFrame', { shot, frame });
+  }
+
+  /** Compares two sides of the groom on show at rest (methods, sessions, shot frames), with progress. */
+  compare(body: CompareBody, progress: Progress): Promise<ReplyOf<'compare'>> {
+    return this.#request('compare', body, progress);
   }
 
   /** Picks the curve under the cursor in the worker (the core's BVHs of what is drawn). */

@@ -7,9 +7,11 @@
 import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
 import { SculptSession, type Change, type SessionShot } from '../core/session.js';
 import { Workbench } from '../core/workbench.js';
+import { compareGuides, evaluateSide } from '../core/compare.js';
 import { PickSync } from './PickSync.js';
 import {
   changeTransferables,
+  compareTransferables,
   frameTransferables,
   transferables,
   type FrameReply,
@@ -516,6 +518,17 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
   playback: (req) => playbackOp(req),
   stopPlayback: () => backToRest(),
   shotFrame: (req) => shotFrame(req),
+  compare: (req) => {
+    if (!current) throw new Error('no groom is loaded');
+    const t0 = performance.now();
+    const { groom, session } = current;
+    const progress = (lo: number) => (stage: string, f: number) => post({ type: 'progress', id: req.id, stage: `side ${lo ? 'B' : 'A'}: ${stage}`, fraction: lo + 0.45 * f });
+    const a = evaluateSide(session, req.a, progress(0));
+    const b = evaluateSide(session, req.b, progress(0.45));
+    post({ type: 'progress', id: req.id, stage: 'comparing', fraction: 0.92 });
+    const reply = { result: compareGuides(groom, a, b, { largest: req.largest }), a, b, ms: performance.now() - t0 };
+    return { reply, transfer: compareTransferables(reply) };
+  },
   pick: (req) => {
     if (!current) throw new Error('no groom is loaded');
     const t0 = performance.now();

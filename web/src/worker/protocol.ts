@@ -7,6 +7,7 @@ import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMet
 import type { Change, SessionNote, SessionShot, StyleState } from '../core/session.js';
 import type { Ease } from '../core/tuft.js';
 import type { SplitRecord } from '../core/workbench.js';
+import type { CompareResult, SideSpec } from '../core/compare.js';
 
 export interface DemoBody {
   size: number;
@@ -126,6 +127,22 @@ export interface ShotFrameReply {
   ms: number;
 }
 
+/** Two sides to compare (see core/compare.ts) and how many of the most displaced guides to list. */
+export interface CompareBody {
+  a: SideSpec;
+  b: SideSpec;
+  largest?: number;
+}
+
+/** A comparison: the core's figures and maps, and each side's sim guides (per groom layer; null: not a sim layer). */
+export interface CompareReply {
+  result: CompareResult;
+  a: (Float32Array | null)[];
+  b: (Float32Array | null)[];
+  /** Core time in ms (both sides evaluated and compared). */
+  ms: number;
+}
+
 /** The curve under the cursor, picked on the CPU by the core (BVHs of what is drawn). */
 export interface PickBody {
   view: PickView;
@@ -241,6 +258,8 @@ export interface Protocol {
   /** Shows a frame of a shot (its keyed emote weights, on its motion). */
   shotFrame: { body: { shot: string; frame: number }; reply: ShotFrameReply };
   pick: { body: PickBody; reply: PickReply };
+  /** Compares two sides (methods, sessions, shot frames) of the groom on show at rest. */
+  compare: { body: CompareBody; reply: CompareReply };
 }
 
 export type RequestType = keyof Protocol;
@@ -270,6 +289,13 @@ export function transferables(g: GroomPayload): ArrayBuffer[] {
 export function changeTransferables(c: Change): ArrayBuffer[] {
   const set = new Set<ArrayBuffer>();
   for (const l of c.layers) for (const a of [l.rows, l.points, l.styleSources, l.stylePoints]) set.add(a.buffer as ArrayBuffer);
+  return [...set];
+}
+
+/** Every typed-array buffer of a comparison, for a zero-copy transfer. */
+export function compareTransferables(c: CompareReply): ArrayBuffer[] {
+  const set = new Set<ArrayBuffer>([c.result.scalp.buffer as ArrayBuffer]);
+  for (const a of [...c.result.perGuide, ...c.a, ...c.b]) if (a) set.add(a.buffer as ArrayBuffer);
   return [...set];
 }
 
