@@ -192,10 +192,14 @@ test('style-guide actions: add and remove selected, regenerate, reset sculpt and
   await combStroke(page);
   const combed = await allSim(page);
   expect(combed).not.toEqual(rest);
-  await page.getByLabel('Interpolation', { exact: true }).selectOption('Kernel interpolation');
+  await page.getByLabel('Interpolation', { exact: true }).selectOption('Kernel, rotated and gated (KB3)');
   await expect.poll(async () => (await vp.state()).history.method).toBe('kernel-gated');
   const kernel = await allSim(page);
   expect(kernel).not.toEqual(combed);
+  // Every kernel variant the core has is on the menu, and each gives its own result.
+  await page.getByLabel('Interpolation', { exact: true }).selectOption('Kernel, world offsets (KB1)');
+  await expect.poll(async () => (await vp.state()).history.method).toBe('kernel-world');
+  expect(await allSim(page)).not.toEqual(kernel);
   await page.getByLabel('Interpolation', { exact: true }).selectOption('Hair style mover');
   await expect.poll(async () => (await vp.state()).history.method).toBe('mover');
   expect(await allSim(page)).toEqual(combed);
