@@ -24,6 +24,7 @@ import { EmotesPanel } from './app/EmotesPanel.js';
 import { ShotsPanel } from './app/ShotsPanel.js';
 import { NotesPanel } from './app/NotesPanel.js';
 import { ComparePanel } from './app/ComparePanel.js';
+import { Pictures } from './app/Pictures.js';
 import { GroomLoader, SAMPLES, type SampleId } from './app/GroomLoader.js';
 import { GroomView } from './app/GroomView.js';
 import { Messages } from './app/Messages.js';
@@ -51,6 +52,7 @@ export class App {
   readonly shots: ShotsPanel;
   readonly notes: NotesPanel;
   readonly compare: ComparePanel;
+  readonly pictures: Pictures;
   readonly share: ShareIO;
   readonly toolbar: Toolbar;
   readonly tool: PointerTool;
@@ -156,6 +158,7 @@ export class App {
       this.messages,
       options.autosave,
     );
+    this.pictures = new Pictures(this.viewport, this.messages, () => this.#source.split(' + ')[0].replace(/\.[^.]*$/, '').replace(/\s+/g, '-') || 'groom');
     this.settings = this.#buildSettings();
     this.emotesPanel = new EmotesPanel(this.settings.emotes, (op) => void this.editEmotes(op).catch(() => {}), (name, w) => void this.shots.key('key', this.timeline.state.frame, { [name]: w }).catch(() => {}));
     const share = { sessionJson: () => this.session.json(), importSession: (j: string, n: string) => this.importSession(j, n), hasWork: () => !!this.#history?.canUndo };
@@ -200,7 +203,11 @@ export class App {
 
   #buildSettings(): SettingsPanel {
     const v = this.view;
-    return new SettingsPanel(this.#root, { lod: v.lod, brush: this.brush, style: this.#style, budget: this.viewport.budget }, {
+    const look = this.viewport.look;
+    return new SettingsPanel(this.#root, { lod: v.lod, brush: this.brush, style: this.#style, budget: this.viewport.budget, look, pictures: this.pictures.settings }, {
+      setLook: () => this.viewport.setLook(look),
+      saveImage: () => void this.pictures.downloadImage(),
+      recordTurntable: () => void this.pictures.downloadTurntable(),
       setVisible: (k, on) => v.setVisible(k, on),
       visibleScopes: (k) => v.visibleScopes(k),
       setLod: (l) => v.setLod(l),
@@ -497,6 +504,7 @@ export class App {
       history: this.#history,
       unsaved: this.unsaved,
       lod: { ...v.lod },
+      look: { ...this.viewport.look },
       stats: v.statsValues(),
       timings: v.payload ? { ...v.payload.timings, ...this.timings } : null,
       error: this.messages.error,

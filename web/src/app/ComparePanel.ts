@@ -244,7 +244,8 @@ export class ComparePanel {
     v.wipe = this.#form.wipe;
     v.map = this.#form.map;
     const r = this.#region();
-    v.region = r;
+    const width = this.#overlay.clientWidth || 1;
+    v.region = { x0: r.x0 / width, x1: r.x1 / width };
     const o = this.#overlay;
     o.dataset.layout = v.layout;
     o.style.setProperty('--wipe', String(v.wipe));

@@ -7,6 +7,8 @@ import GUI from 'lil-gui';
 import type { ExportFormat, MoverMethod } from '../core/tuft.js';
 import { METHOD_LABELS, MOVER_METHODS } from '../core/types.js';
 import type { FrameBudget } from '../viewport/FrameBudget.js';
+import type { Look } from '../viewport/Viewport.js';
+import type { PictureSettings } from './Pictures.js';
 import type { BrushSettings, DrawableKind } from './api.js';
 
 /** The style-guide and interpolation settings the panel shows. */
@@ -38,6 +40,10 @@ export interface SettingsActions {
   importSession(): void;
   /** Copies a share link of the view on show. */
   copyLink(): void;
+  /** The light rig or background changed (the settings hold the new ones). */
+  setLook(): void;
+  saveImage(): void;
+  recordTurntable(): void;
 }
 
 const LABELS: Record<DrawableKind, string> = { scalp: 'Scalp mesh', renderHairs: 'Render hairs', simGuides: 'Sim guides', styleGuides: 'Style guides' };
@@ -54,7 +60,7 @@ export class SettingsPanel {
 
   constructor(
     container: HTMLElement,
-    settings: { lod: { fraction: number; pointsPerHair: number }; brush: BrushSettings; style: StyleSettings; budget: FrameBudget },
+    settings: { lod: { fraction: number; pointsPerHair: number }; brush: BrushSettings; style: StyleSettings; budget: FrameBudget; look: Look; pictures: PictureSettings },
     a: SettingsActions,
   ) {
     // Styles come with Tuft's own stylesheet (injected into the page or the shadow root), never into <head>.
@@ -75,6 +81,14 @@ export class SettingsPanel {
         return c;
       };
     }
+    const look = gui.addFolder('Look');
+    look.add(settings.look, 'light', { Studio: 'studio', Rim: 'rim', 'Flat (count hairs)': 'flat' }).name('Light rig').onChange(() => a.setLook());
+    look.add(settings.look, 'background', { Dark: 'dark', Grey: 'grey', Light: 'light' }).name('Background').onChange(() => a.setLook());
+    look.add(settings.pictures, 'width', 0, 8192, 1).name('Image width (px, 0 = window)');
+    look.add(settings.pictures, 'height', 0, 8192, 1).name('Image height (px, 0 = window)');
+    look.add({ save: () => a.saveImage() }, 'save').name('Save image (PNG)');
+    look.add(settings.pictures, 'frames', 2, 720, 1).name('Turntable frames');
+    look.add({ rec: () => a.recordTurntable() }, 'rec').name('Record turntable (WebM)');
     const lod = gui.addFolder('Level of detail');
     lod
       .add(settings.lod, 'fraction', 0.001, 1, 0.001)

@@ -11,6 +11,10 @@ import type { TimelineSource, TimelineState } from '../ui/Timeline.js';
 import type { FileBytes, HistoryInfo } from '../worker/protocol.js';
 import { shareFragment } from '../persist/share.js';
 import type { CompareOptions, CompareSummary } from './ComparePanel.js';
+import type { Look } from '../viewport/Viewport.js';
+
+export type { Look, Background } from '../viewport/Viewport.js';
+export type { LightPreset } from '../viewport/RenderHairMaterial.js';
 
 export type { CompareOptions, CompareSideInput, CompareSummary } from './ComparePanel.js';
 
@@ -122,6 +126,8 @@ export interface AppState {
   /** Edits not yet exported (as a session file or USD). */
   unsaved: boolean;
   lod: { fraction: number; pointsPerHair: number };
+  /** The light rig and background. */
+  look: Look;
   stats: StatsValues;
   timings: {
     generateMs: number;
@@ -172,6 +178,20 @@ export interface TuftApi {
   setFrameBudget(b: { enabled?: boolean; budgetMs?: number }): void;
   /** Orbits the camera: azimuth 0 looks at the creature's front; degrees. */
   setView(view: { azimuth: number; elevation: number }): Promise<void>;
+  /**
+   * How the render hairs are lit and what they are seen against: `light` (`studio` key, fill and
+   * rim; `rim` back-lit; `flat`, unlit and full width, for counting hairs) and `background`
+   * (`dark`, `grey`, `light`). Resolves after the next frame.
+   */
+  setLook(look: Partial<Look>): Promise<void>;
+  /** The view as PNG bytes, at the canvas's size or `width` × `height` pixels (16 to 8192, within the GPU's limits). */
+  saveImage(size?: { width?: number; height?: number }): Promise<Uint8Array>;
+  /**
+   * One turn of the camera around the target (`frames`, default 36): PNG frames (`format: 'png'`)
+   * or a WebM recording through MediaRecorder (`webm`, the default; `fps` default 24), at the
+   * canvas's size or `width` × `height`. The camera ends where it started.
+   */
+  turntable(options?: { frames?: number; width?: number; height?: number; format?: 'png' | 'webm'; fps?: number }): Promise<Uint8Array | Uint8Array[]>;
   /** Renders a frame and resolves after it. */
   frame(): Promise<void>;
   /**

@@ -16,6 +16,7 @@ import type { GroomView } from './GroomView.js';
 import type { ShareIO } from './ShareIO.js';
 import type { NotesPanel } from './NotesPanel.js';
 import type { ComparePanel } from './ComparePanel.js';
+import type { Pictures } from './Pictures.js';
 import type { SettingsPanel } from './SettingsPanel.js';
 import type { Toolbar } from './Toolbar.js';
 
@@ -43,6 +44,7 @@ export interface ApiHost extends Pick<TuftApi, Delegated> {
   readonly share: ShareIO;
   readonly notes: NotesPanel;
   readonly compare: ComparePanel;
+  readonly pictures: Pictures;
   editNotes(op: EditOp): Promise<void>;
   /** The session's shots and the one on the timeline. */
   shotList(): { shots: SessionShot[]; active: string | null };
@@ -195,6 +197,13 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     splitLayer: (l, to) => app.splitLayer(l, to),
     layerParts: (l) => app.layerParts(l),
     setMethod: (m, mode) => app.setMethod(m, mode),
+    setLook: async (l) => {
+      app.viewport.setLook(l);
+      app.settings.refresh();
+      await app.viewport.nextFrame();
+    },
+    saveImage: (size) => app.pictures.image(size),
+    turntable: (o) => app.pictures.turntable(o),
     compare: async (o) => {
       if (o === null) return (app.compare.end(), null);
       return app.compare.compare(o);

@@ -237,6 +237,14 @@ export class TuftPicker extends Base {
   setLayer(...a: Parameters<TuftApi['setLayer']>): Promise<void> {
     return this.#need().setLayer(...a);
   }
+  /** Light rig and background (see TuftApi.setLook). */
+  setLook(...a: Parameters<TuftApi['setLook']>): Promise<void> {
+    return this.#need().setLook(...a);
+  }
+  /** The view as PNG bytes (see TuftApi.saveImage). */
+  saveImage(...a: Parameters<TuftApi['saveImage']>): Promise<Uint8Array> {
+    return this.#need().saveImage(...a);
+  }
   /** Compares two sides of the groom on show, with the difference map (see TuftApi.compare). */
   compare(...a: Parameters<TuftApi['compare']>): ReturnType<TuftApi['compare']> {
     return this.#need().compare(...a);

@@ -41,6 +41,9 @@ export const BRIDGE_METHODS = [
   'exportUsd',
   'shareLink',
   'compare',
+  'setLook',
+  'saveImage',
+  'turntable',
 ] as const satisfies readonly (keyof TuftApi)[];
 
 export type BridgeMethod = (typeof BRIDGE_METHODS)[number];

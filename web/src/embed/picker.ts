@@ -7,7 +7,7 @@
 export { TuftPicker, defineTuftPicker, parseVisible } from './TuftPicker.js';
 export { TuftFrame } from './TuftFrame.js';
 export { BRIDGE_METHODS, BRIDGE_EVENTS, parseOrigins, type BridgeMethod, type BridgeRequest, type BridgeReply, type BridgeEvent } from './bridge.js';
-export type { AppOptions, AppState, TuftApi, TuftEventMap, DrawableKind, PanelName, BrushSettings, StrokeRecord, FrameInfo, CompareOptions, CompareSideInput, CompareSummary } from '../App.js';
+export type { AppOptions, AppState, TuftApi, TuftEventMap, DrawableKind, PanelName, BrushSettings, StrokeRecord, FrameInfo, CompareOptions, CompareSideInput, CompareSummary, Look, Background, LightPreset } from '../App.js';
 export type { ShownFrame, TimelineShot, TimelineState, TimelineSource } from '../ui/Timeline.js';
 export type { FileBytes, HistoryInfo } from '../worker/protocol.js';
 export type { StatsValues } from '../ui/StatsReadout.js';

@@ -61,7 +61,7 @@ export class CompareView {
    * the groom shows, in the layers' own colours).
    */
   map = true;
-  /** The part of the canvas no panel covers, CSS px from its left (the halves and the wipe are within it). */
+  /** The part of the canvas no panel covers, as fractions of its width from the left (the halves and the wipe are within it). */
   region: { x0: number; x1: number } | null = null;
 
   constructor(d: GroomDrawables, s: CompareScene) {
@@ -131,8 +131,8 @@ export class CompareView {
     renderer.clear();
     renderer.setScissorTest(true);
     renderer.autoClear = false;
-    const x0 = Math.max(0, Math.min(w - 2, Math.round(this.region?.x0 ?? 0)));
-    const x1 = Math.max(x0 + 2, Math.min(w, Math.round(this.region?.x1 ?? w)));
+    const x0 = Math.max(0, Math.min(w - 2, Math.round(w * (this.region?.x0 ?? 0))));
+    const x1 = Math.max(x0 + 2, Math.min(w, Math.round(w * (this.region?.x1 ?? 1))));
     const wipeX = Math.round(x0 + (x1 - x0) * Math.min(1, Math.max(0, this.wipe)));
     const hairsShown = d.renderHairs.group.visible;
     d.renderHairs.group.visible = hairsShown && !this.map;

@@ -6,7 +6,7 @@
 import * as THREE from 'three';
 import type { GroomPayload } from '../worker/protocol.js';
 import type { GroomTextures } from './GroomTextures.js';
-import { createRenderHairMaterial } from './RenderHairMaterial.js';
+import { applyLightRig, createRenderHairMaterial, LIGHT_RIGS, type LightRig } from './RenderHairMaterial.js';
 
 function strandTemplate(points: number): { position: THREE.BufferAttribute; index: THREE.BufferAttribute } {
   const pos = new Float32Array(points * 3);
@@ -55,6 +55,9 @@ export class RenderHairs {
   /** The frame budget's scale of the level of detail while interacting (1 otherwise). */
   #interactive = 1;
   #points = 16;
+  #rig: LightRig = LIGHT_RIGS.studio;
+  /** Each layer's render density (hairs per guide's area, relative): dense layers shadow their roots more. */
+  readonly #density: number[];
   /** Bytes of per-hair instance attributes uploaded to the GPU. */
   readonly instanceBytes: number;
 
@@ -63,6 +66,7 @@ export class RenderHairs {
     this.#tex = tex;
     const r = g.renderHairs;
     this.#arrays = r;
+    this.#density = g.layers.map((l) => l.renderDensity);
     let bytes = 0;
     const t = strandTemplate(this.#points);
     g.layers.forEach((info, l) => {
@@ -110,11 +114,19 @@ export class RenderHairs {
     });
     const src = this.layers[layer].geometry;
     const geo = hairGeometry(src.getAttribute('position') as THREE.BufferAttribute, src.getIndex()!, tri, uv, guides, weights);
-    const m = new THREE.LineSegments(geo, createRenderHairMaterial(this.#tex, this.#tex.layerBase[layer], new THREE.Color(1, 0.25, 0.8)));
+    const pink = new THREE.Color(1, 0.25, 0.8);
+    const m = new THREE.LineSegments(geo, createRenderHairMaterial(this.#tex, this.#tex.layerBase[layer], pink, undefined, this.#rig, pink));
     m.frustumCulled = false;
     m.renderOrder = 2;
     this.selected[layer] = m;
     this.layers[layer].add(m);
+  }
+
+  /** Lights every layer's render hairs with `rig` (see LIGHT_RIGS). */
+  setLightRig(rig: LightRig): void {
+    this.#rig = rig;
+    this.layers.forEach((m, l) => applyLightRig(m.material, rig, this.#density[l]));
+    this.selected.forEach((m) => m && applyLightRig(m.material, rig));
   }
 
   get fraction(): number {

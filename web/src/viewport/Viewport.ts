@@ -15,6 +15,17 @@ import { SimGuides, StyleGuides } from './Guides.js';
 import { GpuPicker } from './GpuPicker.js';
 import { FrameBudget, GpuFrameTimer } from './FrameBudget.js';
 import type { CompareView } from './CompareView.js';
+import { LIGHT_RIGS, type LightPreset } from './RenderHairMaterial.js';
+
+/** Backgrounds to judge hair against: the app's dark, a mid grey, and light. */
+export type Background = 'dark' | 'grey' | 'light';
+export const BACKGROUNDS: Record<Background, number> = { dark: 0x1d2126, grey: 0x60656c, light: 0xd8dce1 };
+
+/** How the groom is lit and what it is seen against. */
+export interface Look {
+  light: LightPreset;
+  background: Background;
+}
 
 export type { GroomDrawables } from './drawables.js';
 
@@ -25,6 +36,8 @@ export class Viewport {
   readonly camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
   readonly controls: OrbitControls;
   groom: GroomDrawables | null = null;
+  /** The light rig and background (kept across grooms). */
+  readonly look: Look = { light: 'studio', background: 'dark' };
   /** An A/B comparison drawn instead of the groom on show (two sides, one camera). */
   compare: CompareView | null = null;
   picker: GpuPicker | null = null;
@@ -49,7 +62,7 @@ export class Viewport {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
-    this.renderer.setClearColor(0x1d2126);
+    this.renderer.setClearColor(BACKGROUNDS.dark);
     this.renderer.domElement.setAttribute('aria-label', 'Groom viewport');
     this.renderer.domElement.tabIndex = 0;
     container.appendChild(this.renderer.domElement);
@@ -94,10 +107,26 @@ export class Viewport {
     };
     this.scene.add(d.scalp.mesh, d.scalp.highlight, d.renderHairs.group, d.simGuides.group, d.styleGuides.group);
     this.groom = d;
+    d.renderHairs.setLightRig(LIGHT_RIGS[this.look.light]);
     this.picker = new GpuPicker(this.renderer, this.camera, d);
     this.frame(d.scalp.mesh.geometry.boundingSphere!);
     this.requestRender();
     return d;
+  }
+
+  /** Sets the light rig and the background (either or both). */
+  setLook(l: Partial<Look>): void {
+    if (l.light !== undefined) {
+      if (!(l.light in LIGHT_RIGS)) throw new Error(`light '${l.light}' is unknown: expected ${Object.keys(LIGHT_RIGS).join(', ')}`);
+      this.look.light = l.light;
+      this.groom?.renderHairs.setLightRig(LIGHT_RIGS[l.light]);
+    }
+    if (l.background !== undefined) {
+      if (!(l.background in BACKGROUNDS)) throw new Error(`background '${l.background}' is unknown: expected ${Object.keys(BACKGROUNDS).join(', ')}`);
+      this.look.background = l.background;
+      this.renderer.setClearColor(BACKGROUNDS[l.background]);
+    }
+    this.requestRender();
   }
 
   /** The viewport's size in CSS pixels. */
