@@ -409,3 +409,36 @@ test('.usdc written by Tuft opens in usd-core exactly as its .usda: arrays of ev
   assert.deepEqual(back.info().layers, styled.info().layers);
   for (const d of [g, styled, back]) d.dispose();
 });
+
+test('strand colours: primvars:displayColor written by usd-core reads as root and tip colours, and Tuft writes them back per vertex', () => {
+  const groom = join(dir, 'colour-in.usda');
+  assert.equal(tuft('convert', SINTEL, '--scalp', SINTEL_OBJ, '-o', groom).code, 0);
+  execFileSync('python3', ['-c', `
+import sys
+from pxr import Usd, UsdGeom, Sdf, Gf
+stage = Usd.Stage.Open(sys.argv[1])
+prim = stage.GetPrimAtPath('/Groom/head/sintel_hair')
+counts = UsdGeom.BasisCurves(prim).GetCurveVertexCountsAttr().Get()
+cols = []
+for n in counts:
+    for i in range(n):
+        t = i / (n - 1)
+        cols.append(Gf.Vec3f(0.3 + 0.6 * t, 0.15 + 0.65 * t, 0.05 + 0.55 * t))
+pv = UsdGeom.PrimvarsAPI(prim).CreatePrimvar('displayColor', Sdf.ValueTypeNames.Color3fArray, UsdGeom.Tokens.vertex)
+pv.Set(cols)
+stage.GetRootLayer().Export(sys.argv[2])
+`, groom, join(dir, 'coloured.usda')]);
+  const doc = GroomDocument.read(readFileSync(join(dir, 'coloured.usda')), 'coloured.usda');
+  const { groom: g } = Groom.fromDocument(doc);
+  const [layer] = g.layers;
+  const near = (a, b) => a.every((x, i) => Math.abs(x - b[i]) < 1e-5);
+  assert.ok(near(layer.color, [0.3, 0.15, 0.05]), `root ${layer.color}`);
+  assert.ok(near(layer.tipColor, [0.9, 0.8, 0.6]), `tip ${layer.tipColor}`);
+  const out = join(dir, 'coloured-out.usdc');
+  assert.equal(tuft('convert', join(dir, 'coloured.usda'), '-o', out).code, 0);
+  const [seen] = usdCore(out);
+  const sim = seen.prims.find((p) => p.path === '/Groom/head/sintel_hair');
+  assert.equal(sim.displayColor.interpolation, 'vertex');
+  assert.equal(sim.displayColor.count, sim.points);
+  assert.ok(near(sim.displayColor.first, [0.3, 0.15, 0.05]) && near(sim.displayColor.last, [0.9, 0.8, 0.6]), JSON.stringify(sim.displayColor));
+});

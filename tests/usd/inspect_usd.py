@@ -50,6 +50,10 @@ def inspect(path):
             if source:
                 entry["source"] = list(source.Get())
                 entry["sourceInterpolation"] = source.GetInterpolation()
+            color = UsdGeom.PrimvarsAPI(prim).GetPrimvar("displayColor")
+            if color and color.HasAuthoredValue():
+                c = color.Get()
+                entry["displayColor"] = {"interpolation": color.GetInterpolation(), "count": len(c), "first": list(c[0]), "last": list(c[-1])}
         if points is not None:
             entry["points"] = len(points)
             entry["sum"] = float(sum(p[0] + 2 * p[1] + 3 * p[2] for p in points))

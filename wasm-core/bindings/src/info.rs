@@ -22,6 +22,9 @@ pub struct WasmLayerInfo {
     /// Display colour, linear RGB in [0, 1].
     #[wasm_bindgen(readonly)]
     pub color: Vec<f32>,
+    /// The strands' tip colour where the file gives colours (`color` is then the root's).
+    #[wasm_bindgen(readonly, js_name = tipColor)]
+    pub tip_color: Option<Vec<f32>>,
     #[wasm_bindgen(readonly, js_name = renderDensity)]
     pub render_density: f64,
 }
@@ -40,6 +43,7 @@ impl WasmLayerInfo {
             curves: curves.len(),
             points: curves.point_count(),
             color: Vec::new(),
+            tip_color: None,
             render_density: 0.0,
         }
     }
@@ -54,6 +58,7 @@ impl WasmGroom {
             .iter()
             .map(|l| WasmLayerInfo {
                 color: l.color.to_vec(),
+                tip_color: l.tip_color.map(|c| c.to_vec()),
                 render_density: l.render_density as f64,
                 ..WasmLayerInfo::new(&l.name, l.scope, l.role, &l.curves)
             })

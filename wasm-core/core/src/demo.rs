@@ -620,6 +620,7 @@ pub fn generate(params: &DemoParams, progress: &mut dyn Progress) -> Result<Groo
             density: densities[li].clone(),
             render_density: st.render_density,
             color: st.color,
+            tip_color: None,
         });
     }
     progress.report("growing sim guides", 1.0);

@@ -119,8 +119,13 @@ pub struct Layer {
     /// Relative render-hair density of this layer (hairs per unit area, up to
     /// the global scale chosen by the requested render-hair count).
     pub render_density: f32,
-    /// Display colour (linear RGB) for the viewport.
+    /// Display colour (linear RGB) for the viewport; the strands' root colour
+    /// where the file gives colours.
     pub color: [f32; 3],
+    /// The strands' tip colour where the file gives colours (USD
+    /// `primvars:displayColor`); `None`: the viewport derives root and tip
+    /// shades from `color`.
+    pub tip_color: Option<[f32; 3]>,
 }
 
 /// A scalp plus its layers.

@@ -270,11 +270,8 @@ impl Groom {
             density: move_density,
             render_density: src.render_density,
             // Told apart in the viewport: a lighter shade of the same colour.
-            color: [
-                c[0] + 0.35 * (1.0 - c[0]),
-                c[1] + 0.35 * (1.0 - c[1]),
-                c[2] + 0.35 * (1.0 - c[2]),
-            ],
+            color: c.map(|x| x + 0.35 * (1.0 - x)),
+            tip_color: src.tip_color.map(|t| t.map(|x| x + 0.35 * (1.0 - x))),
         };
         let kept_layer = Layer {
             curves: subset_curves(&src.curves, &kept),

@@ -15,8 +15,10 @@ export interface LayerInfo {
   role: Role;
   curves: number;
   points: number;
-  /** Display colour, linear RGB in [0, 1]. */
+  /** Display colour, linear RGB in [0, 1]; the strands' root colour where the file gives colours. */
   color: [number, number, number];
+  /** The strands' tip colour where the file gives colours (USD `primvars:displayColor`). */
+  tipColor?: [number, number, number];
   renderDensity: number;
 }
 

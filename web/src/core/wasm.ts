@@ -50,6 +50,7 @@ export function layerInfos(layers: WasmLayerInfo[]): LayerInfo[] {
   return layers.map((l) => {
     try {
       const c = l.color;
+      const t = l.tipColor;
       return {
         name: l.name,
         scope: l.scope as Scope,
@@ -57,6 +58,7 @@ export function layerInfos(layers: WasmLayerInfo[]): LayerInfo[] {
         curves: l.curves,
         points: l.points,
         color: [c[0] ?? 0, c[1] ?? 0, c[2] ?? 0],
+        ...(t ? { tipColor: [t[0] ?? 0, t[1] ?? 0, t[2] ?? 0] as [number, number, number] } : {}),
         renderDensity: l.renderDensity,
       };
     } finally {

@@ -75,7 +75,9 @@ export class RenderHairs {
       const geo = hairGeometry(t.position, t.index, r.triangle.subarray(s, e), r.uv.subarray(2 * s, 2 * e), r.guides.subarray(4 * s, 4 * e), r.weights.subarray(4 * s, 4 * e));
       bytes += ['aTri', 'aUv', 'aGuides', 'aWeights'].reduce((a, k) => a + (geo.getAttribute(k).array as ArrayBufferView).byteLength, 0);
       const color = new THREE.Color().setRGB(info.color[0], info.color[1], info.color[2], THREE.LinearSRGBColorSpace);
-      const mesh = new THREE.LineSegments(geo, createRenderHairMaterial(tex, tex.layerBase[l], color));
+      // The file's root and tip colours where it has them; else shades of the layer's colour.
+      const tip = info.tipColor ? new THREE.Color().setRGB(info.tipColor[0], info.tipColor[1], info.tipColor[2], THREE.LinearSRGBColorSpace) : undefined;
+      const mesh = new THREE.LineSegments(geo, createRenderHairMaterial(tex, tex.layerBase[l], color, undefined, LIGHT_RIGS.studio, tip));
       mesh.name = `render:${info.name}`;
       mesh.frustumCulled = false;
       mesh.visible = e > s;

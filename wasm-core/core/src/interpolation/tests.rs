@@ -86,6 +86,7 @@ pub(crate) fn fixture_groom_spread(
         density: vec![1.0; v],
         render_density: 1.0,
         color: [1.0; 3],
+        tip_color: None,
     };
     Groom::new(scalp, vec![layer]).unwrap()
 }

@@ -52,6 +52,16 @@ pub struct Document {
     /// Review notes as the app writes them (JSON text, kept as it is; USD
     /// only: `customData["tuftNotes"]` on `/Groom`).
     pub notes: Option<String>,
+    /// Strand colours the file gives, by layer (USD `primvars:displayColor`).
+    pub colors: Vec<StrandColors>,
+}
+
+/// A layer's strand colours as a file gives them: the mean at the roots and at the tips (linear RGB).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrandColors {
+    pub layer: String,
+    pub root: [f32; 3],
+    pub tip: [f32; 3],
 }
 
 /// A groom ready for the numerics: the [`Groom`], its style guides per layer
@@ -154,6 +164,7 @@ impl Document {
             emotes: Vec::new(),
             shots: Vec::new(),
             notes: None,
+            colors: Vec::new(),
         }
     }
 
@@ -179,6 +190,7 @@ impl Document {
             emotes: Vec::new(),
             shots: Vec::new(),
             notes: None,
+            colors: Vec::new(),
         }
     }
 
@@ -211,6 +223,7 @@ impl Document {
             times,
             mut scalp_samples,
             time_codes_per_second,
+            colors,
             ..
         } = self;
         if scalp.is_some() && !scalp_samples.is_empty() {
@@ -244,7 +257,8 @@ impl Document {
                 ));
             }
             let density = density_from_roots(&scalp, &roots);
-            let color = PALETTE[groom_layers.len() % PALETTE.len()];
+            let file = colors.iter().find(|c| c.layer == l.name);
+            let color = file.map_or(PALETTE[groom_layers.len() % PALETTE.len()], |c| c.root);
             layer_samples.push(l.samples);
             groom_layers.push(Layer {
                 name: l.name,
@@ -255,6 +269,7 @@ impl Document {
                 density,
                 render_density: if l.role == Role::Sim { 1.0 } else { 0.0 },
                 color,
+                tip_color: file.map(|c| c.tip),
             });
         }
         let mut style_guides = vec![Vec::new(); groom_layers.len()];
@@ -417,6 +432,17 @@ impl Document {
             emotes: Vec::new(),
             shots: Vec::new(),
             notes: None,
+            colors: groom
+                .layers
+                .iter()
+                .filter_map(|l| {
+                    l.tip_color.map(|tip| StrandColors {
+                        layer: l.name.clone(),
+                        root: l.color,
+                        tip,
+                    })
+                })
+                .collect(),
         })
     }
 }

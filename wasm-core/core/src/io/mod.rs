@@ -38,7 +38,7 @@ mod tests;
 
 use std::fmt;
 
-pub use document::{DocLayer, Document, LoadedGroom};
+pub use document::{DocLayer, Document, LoadedGroom, StrandColors};
 
 use crate::error::{CurveError, GroomError, MeshError};
 

@@ -202,6 +202,7 @@ pub fn move_groom(
         emotes: original.emotes.clone(),
         shots: original.shots.clone(),
         notes: original.notes.clone(),
+        colors: original.colors.clone(),
     };
     if !anim.is_empty() {
         let points = match mode {

@@ -81,6 +81,7 @@ pub(super) fn build(
         density: vec![1.0; v],
         render_density: 1.0,
         color: [1.0; 3],
+        tip_color: None,
     };
     (Groom::new(mesh, vec![layer]).expect("groom"), truth)
 }

@@ -253,6 +253,7 @@ pub fn read(bytes: &[u8]) -> Result<Document, ReadError> {
         emotes: Vec::new(),
         shots: Vec::new(),
         notes: None,
+        colors: Vec::new(),
     };
     doc.drop_empty_layers();
     Ok(doc)

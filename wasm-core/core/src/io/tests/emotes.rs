@@ -45,6 +45,7 @@ fn sculpted(d: &Document, f: &dyn Fn(usize, usize, DVec3) -> DVec3) -> Document 
         emotes: Vec::new(),
         shots: Vec::new(),
         notes: None,
+        colors: Vec::new(),
         ..d.clone()
     }
 }

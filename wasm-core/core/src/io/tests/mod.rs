@@ -115,6 +115,7 @@ pub(super) fn tuft_document() -> Document {
         emotes: Vec::new(),
         shots: Vec::new(),
         notes: None,
+        colors: Vec::new(),
     }
 }
 

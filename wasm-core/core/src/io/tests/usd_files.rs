@@ -376,3 +376,77 @@ fn usdc_writes_and_reads_back_the_same_document() {
         .unwrap();
     }
 }
+
+#[test]
+fn display_colors_give_root_and_tip_colours_and_travel_through_tuft_files() {
+    let text = r#"#usda 1.0
+def Xform "Groom"
+{
+    def Mesh "Skin"
+    {
+        int[] faceVertexCounts = [4]
+        int[] faceVertexIndices = [0, 3, 2, 1]
+        point3f[] points = [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)]
+    }
+    def BasisCurves "mane"
+    {
+        uniform token type = "linear"
+        int[] curveVertexCounts = [3, 2]
+        point3f[] points = [(0.2, 0, 0.2), (0.2, 1, 0.2), (0.2, 2, 0.2), (0.8, 0, 0.8), (0.8, 1, 0.8)]
+        color3f[] primvars:displayColor = [(0.2, 0.1, 0), (0.5, 0.3, 0.1), (0.9, 0.8, 0.6), (0.4, 0.1, 0), (0.7, 0.6, 0.4)] (interpolation = "vertex")
+    }
+    def BasisCurves "fuzz"
+    {
+        uniform token type = "linear"
+        int[] curveVertexCounts = [2]
+        point3f[] points = [(0.5, 0, 0.5), (0.5, 1, 0.5)]
+        color3f[] primvars:displayColor = [(3, 0.5, -1)] (interpolation = "constant")
+    }
+    def BasisCurves "odd"
+    {
+        uniform token type = "linear"
+        int[] curveVertexCounts = [2]
+        point3f[] points = [(0.4, 0, 0.4), (0.4, 1, 0.4)]
+        color3f[] primvars:displayColor = [(1, 0, 0), (0, 1, 0), (0, 0, 1)]
+    }
+}
+"#;
+    let doc = read(text.as_bytes(), "colours.usda").unwrap();
+    let near = |a: [f32; 3], b: [f32; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6);
+    let mane = doc
+        .colors
+        .iter()
+        .find(|c| c.layer == "mane")
+        .unwrap()
+        .clone();
+    assert!(near(mane.root, [0.3, 0.1, 0.0]), "{:?}", mane.root);
+    assert!(near(mane.tip, [0.8, 0.7, 0.5]), "{:?}", mane.tip);
+    let fuzz = doc.colors.iter().find(|c| c.layer == "fuzz").unwrap();
+    assert_eq!(
+        (fuzz.root, fuzz.tip),
+        ([1.0, 0.5, 0.0], [1.0, 0.5, 0.0]),
+        "clamped to [0, 1]"
+    );
+    assert!(doc.colors.iter().all(|c| c.layer != "odd"));
+    assert!(
+        doc.warnings
+            .iter()
+            .any(|w| w.contains("odd: primvars:displayColor has 3 values for 1 curves")),
+        "{:?}",
+        doc.warnings
+    );
+
+    let loaded = doc.into_groom(None).unwrap();
+    let g = &loaded.groom;
+    let layer = |n: &str| g.layers.iter().find(|l| l.name == n).unwrap();
+    assert!(near(layer("mane").color, [0.3, 0.1, 0.0]));
+    assert!(near(layer("mane").tip_color.unwrap(), [0.8, 0.7, 0.5]));
+    assert_eq!(layer("odd").tip_color, None);
+
+    // Tuft writes them per vertex, root to tip; reading its file gives the same colours back.
+    let out = Document::from_groom(g, &loaded.style_guides, None).unwrap();
+    let again = read(usd::write_usda(&out).unwrap().as_bytes(), "again.usda").unwrap();
+    let m = again.colors.iter().find(|c| c.layer == "mane").unwrap();
+    assert!(near(m.root, mane.root) && near(m.tip, mane.tip), "{m:?}");
+    assert_eq!(again.colors.len(), 2);
+}

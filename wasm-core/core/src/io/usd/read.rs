@@ -2,6 +2,7 @@
 //! mesh a scalp candidate; time samples become the animation.
 
 use super::*;
+use crate::io::StrandColors;
 
 pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
     let data = open(bytes, format)?;
@@ -11,6 +12,7 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
     let mut layers: Vec<DocLayer> = Vec::new();
     let mut times = Times::default();
     let mut gathered = super::emotes::Gathered::default();
+    let mut colors: Vec<StrandColors> = Vec::new();
     // Depth-first in authored order, carrying the parent's world transform
     // and the nearest scope-named ancestor.
     let mut stack: Vec<(sdf::Path, DMat4, Scope)> = Vec::new();
@@ -102,6 +104,15 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
                         });
                     }
                 }
+                if role != Role::Style && !emote {
+                    if let Some((root, tip)) = display_color(data, &path, &mut warnings)? {
+                        colors.push(StrandColors {
+                            layer: name.clone(),
+                            root,
+                            tip,
+                        });
+                    }
+                }
                 let layer = DocLayer {
                     name,
                     scope,
@@ -190,7 +201,75 @@ pub fn read(bytes: &[u8], format: Format) -> Result<Document, ReadError> {
         emotes,
         shots,
         notes,
+        colors,
     })
+}
+
+/// A layer's strand colours at the roots and at the tips (linear RGB).
+type RootTip = ([f32; 3], [f32; 3]);
+
+/// A layer's strand colours from `primvars:displayColor`: one for all (constant), one per curve
+/// (uniform), or one per control vertex (vertex, varying) — the mean at the roots and at the
+/// tips, clamped to [0, 1]. `None` (with a warning when it is unreadable) where it has none.
+fn display_color(
+    data: &dyn AbstractData,
+    path: &sdf::Path,
+    warnings: &mut Vec<String>,
+) -> Result<Option<RootTip>, ReadError> {
+    let Some((v, _)) = attr(data, path, "primvars:displayColor")? else {
+        return Ok(None);
+    };
+    let Some(c) = points3(v) else {
+        warnings.push(format!(
+            "{path}: primvars:displayColor is not a colour array; the layer's own colour is used"
+        ));
+        return Ok(None);
+    };
+    if c.is_empty() {
+        return Ok(None);
+    }
+    let counts = int_array(data, path, "curveVertexCounts", "BasisCurves")?;
+    let total: i64 = counts.iter().sum();
+    let mean = |xs: &mut dyn Iterator<Item = DVec3>| {
+        let (s, n) = xs.fold((DVec3::ZERO, 0usize), |(s, n), x| (s + x, n + 1));
+        s / n.max(1) as f64
+    };
+    let (root, tip) = if c.len() == 1 {
+        (c[0], c[0])
+    } else if c.len() == counts.len() {
+        let m = mean(&mut c.iter().copied());
+        (m, m)
+    } else if c.len() as i64 == total {
+        let mut starts = Vec::with_capacity(counts.len());
+        let mut at = 0usize;
+        for &n in &counts {
+            if n > 0 {
+                starts.push((at, at + n as usize - 1));
+            }
+            at += n.max(0) as usize;
+        }
+        (
+            mean(&mut starts.iter().map(|&(s, _)| c[s])),
+            mean(&mut starts.iter().map(|&(_, e)| c[e])),
+        )
+    } else {
+        warnings.push(format!(
+            "{path}: primvars:displayColor has {} values for {} curves of {total} vertices; the layer's own colour is used",
+            c.len(),
+            counts.len()
+        ));
+        return Ok(None);
+    };
+    let rgb = |p: DVec3| {
+        [p.x, p.y, p.z].map(|x| {
+            if x.is_finite() {
+                x.clamp(0.0, 1.0) as f32
+            } else {
+                0.5
+            }
+        })
+    };
+    Ok(Some((rgb(root), rgb(tip))))
 }
 
 pub(super) fn push_children(

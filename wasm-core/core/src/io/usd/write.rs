@@ -170,6 +170,8 @@ pub(super) struct LayerOut<'a> {
     points: Option<&'a [f32]>,
     samples: &'a [Vec<f32>],
     width: f32,
+    /// Root and tip colours (written as `primvars:displayColor` per vertex, root to tip).
+    colors: Option<([f32; 3], [f32; 3])>,
 }
 
 impl<'a> LayerOut<'a> {
@@ -185,6 +187,7 @@ impl<'a> LayerOut<'a> {
             points: Some(c.points()),
             samples: &l.samples,
             width: l.width.unwrap_or_else(|| layer_width(c)),
+            colors: None,
         }
     }
     fn deferred(l: &'a DeferredLayer) -> Self {
@@ -198,6 +201,7 @@ impl<'a> LayerOut<'a> {
             points: None,
             samples: &[],
             width: l.width,
+            colors: None,
         }
     }
 }
@@ -209,12 +213,19 @@ fn build_with(
     doc: &Document,
     deferred: &[DeferredLayer],
 ) -> Result<(sdf::Data, Vec<sdf::Path>), ReadError> {
-    let layers: Vec<LayerOut> = doc
+    let mut layers: Vec<LayerOut> = doc
         .layers
         .iter()
         .map(LayerOut::of)
         .chain(deferred.iter().map(LayerOut::deferred))
         .collect();
+    for l in &mut layers {
+        l.colors = doc
+            .colors
+            .iter()
+            .find(|c| c.layer == l.name)
+            .map(|c| (c.root, c.tip));
+    }
     let mut deferred_paths = vec![sdf::Path::abs_root(); deferred.len()];
     let mut w = Writer {
         data: sdf::Data::new(),
@@ -396,7 +407,33 @@ impl Writer {
         if l.source.is_some() {
             props.push("primvars:tuft:source".into());
         }
+        if l.colors.is_some() {
+            props.push("primvars:displayColor".into());
+        }
         self.prim(lp, "BasisCurves", Vec::new(), props);
+        if let Some((root, tip)) = l.colors {
+            // Per vertex, root to tip, so another tool shows the strands as Tuft does.
+            let mut c = Vec::new();
+            for &n in &l.counts {
+                for i in 0..n.max(0) as usize {
+                    let t = if n > 1 {
+                        i as f32 / (n - 1) as f32
+                    } else {
+                        0.0
+                    };
+                    c.extend((0..3).map(|k| root[k] + (tip[k] - root[k]) * t));
+                }
+            }
+            self.attr(
+                lp,
+                "primvars:displayColor",
+                "color3f[]",
+                vec3f(&c),
+                false,
+                false,
+                Some("vertex"),
+            )?;
+        }
         let counts = l.counts.clone();
         self.attr(
             lp,
