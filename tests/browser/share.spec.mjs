@@ -21,7 +21,7 @@ const view = (page) =>
     const t = window.tuft;
     const s = t.state();
     const crown = s.layers.findIndex((l) => l.name === 'crown');
-    return { camera: t.camera().viewProj, picker: s.picker, lod: s.lod, scalp: s.visible.scalp, selection: s.selection, crown: Array.from(t.styleGuidePoints(crown).points), emotes: t.emotes() };
+    return { camera: t.camera().viewProj, picker: s.picker, lod: s.lod, look: s.look, scalp: s.visible.scalp, selection: s.selection, crown: Array.from(t.styleGuidePoints(crown).points), emotes: t.emotes() };
   });
 
 test('a share link reopens the same view in a fresh browser; over 32 KB the session goes to a served file', async ({ page, browser }) => {
@@ -34,6 +34,7 @@ test('a share link reopens the same view in a fresh browser; over 32 KB the sess
     await t.setScopeToggle('body', 'renderHairs', 'visible', false);
     await t.setVisible('scalp', false);
     await t.setLod({ fraction: 0.5, pointsPerHair: 6 });
+    await t.setLook({ light: 'rim', background: 'grey' });
     const s = t.state();
     const crown = s.layers.findIndex((l) => l.name === 'crown');
     t.select([{ kind: 'styleGuides', layer: crown, index: s.styleGuides[crown][1] }]);
@@ -59,6 +60,7 @@ test('a share link reopens the same view in a fresh browser; over 32 KB the sess
   expect(got.camera.map((x, i) => Math.abs(x - want.camera[i])).reduce((a, b) => Math.max(a, b))).toBeLessThan(1e-6);
   expect(got.picker).toEqual(want.picker);
   expect(got.lod).toEqual(want.lod);
+  expect(got.look).toEqual({ light: 'rim', background: 'grey' });
   expect(got.scalp).toBe(false);
   expect(got.selection).toEqual(want.selection);
   expect(got.crown).toEqual(want.crown);

@@ -8,7 +8,7 @@ import type { GroomRef } from '../persist/sessionFile.js';
 import { decodeShare, encodeShare, shareFragment, SHARE_LIMIT, SHARE_VERSION, type ShareState } from '../persist/share.js';
 
 import type { Timeline, TimelineSource } from '../ui/Timeline.js';
-import type { Viewport } from '../viewport/Viewport.js';
+import type { Look, Viewport } from '../viewport/Viewport.js';
 import type { GroomView } from './GroomView.js';
 import type { Messages } from './Messages.js';
 import { message } from './util.js';
@@ -66,6 +66,7 @@ export class ShareIO {
       lod: { ...h.view.lod },
       timeline: { frame: t.frame, source: t.source, active: t.active },
       selection: m.selection(),
+      look: { ...h.viewport.look },
     };
     const base = options.base ?? `${location.origin}${location.pathname}`;
     let url = `${base}?${q}#tuft=${await encodeShare(state)}`;
@@ -164,6 +165,13 @@ export class ShareIO {
       m.isolated = p.isolated ?? null;
     } else missed.push('the toggles');
     if (s.lod) h.view.setLod(s.lod);
+    if (s.look) {
+      try {
+        h.viewport.setLook(s.look as Partial<Look>);
+      } catch {
+        missed.push(`the look (${s.look.light}, ${s.look.background})`);
+      }
+    }
     if (s.selection) m.select(s.selection.filter((r) => r.layer < m.layers.length), 'replace');
     const t = s.timeline;
     if (t && (t.active || h.timeline.state.shot)) {

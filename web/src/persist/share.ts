@@ -25,6 +25,8 @@ export interface ShareState {
   /** The frame on the timeline: the shot's, or the motion's when `active`. */
   timeline: { frame: number; source: string; active: boolean };
   selection: CurveRef[];
+  /** The light rig and background (absent in links from before them). */
+  look?: { light: string; background: string };
 }
 
 const toBase64Url = (b: Uint8Array): string => {
