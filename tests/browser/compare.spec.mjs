@@ -73,6 +73,11 @@ test('compare the mover with a kernel baseline, a session and a link: figures, m
   const vsFile = await page.evaluate((json) => window.tuft.compare({ a: 'current', b: { session: json } }), before);
   expect(vsFile.b).toBe('session, Hair style mover');
   expect(vsFile.guidesMoved).toBeGreaterThan(0);
+  // The same session file chosen from disk in the panel.
+  const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.getByRole('button', { name: 'Side B session file…' }).click()]);
+  await chooser.setFiles({ name: 'before.tuft-session.json', mimeType: 'application/json', buffer: Buffer.from(before) });
+  await expect(page.locator('.tuft-compare-label')).toHaveText([/^A: /, /^B: session, Hair style mover$/]);
+  await expect(figures).toContainText(`${vsFile.guidesMoved} of ${vsFile.guides}`);
   const link = await page.evaluate(() => window.tuft.shareLink());
   const vsLink = await page.evaluate((url) => window.tuft.compare({ a: 'current', b: { session: url } }), link);
   expect(vsLink.maxDisplacement).toBe(0);

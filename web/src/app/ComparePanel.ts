@@ -105,6 +105,7 @@ export class ComparePanel {
       this.#sideControls.push(folder.add(f, 'what', this.#choices()).name(`Side ${S}`));
       folder.add(f, 'frame', 0, 10000, 1).name(`Side ${S} shot frame`);
       folder.add(f, 'session').name(`Side ${S} session (link or URL)`);
+      folder.add({ choose: () => this.#chooseSession(side) }, 'choose').name(`Side ${S} session file…`);
     }
     folder
       .add(this.#form, 'layout', { 'Side by side': 'side-by-side', Wipe: 'wipe' })
@@ -123,6 +124,21 @@ export class ComparePanel {
     viewportEl.append(this.#overlay);
     new ResizeObserver(() => this.#restyle()).observe(viewportEl);
     this.#label();
+  }
+
+  /** Picks a session file from disk for a side and compares with it. */
+  #chooseSession(side: 'a' | 'b'): void {
+    const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.json,application/json' });
+    input.addEventListener('change', () => {
+      const file = input.files?.[0];
+      if (!file) return;
+      void file.text().then((json) => {
+        Object.assign(this.#form[side], { what: 'session', session: json });
+        this.#folder.controllersRecursive().forEach((c) => c.updateDisplay());
+        return this.run();
+      }).catch(() => {});
+    });
+    input.click();
   }
 
   /** The sides' menu: the sculpt on show, every method, every shot, a session. */
