@@ -168,7 +168,7 @@ export class App {
     this.notes = new NotesPanel(this.settings.notes, viewportEl, this.viewport, this.timeline, notesHost);
     this.compare = new ComparePanel(this.settings.compare, viewportEl, this.viewport, {
       ...notesHost,
-      compare: (body, progress) => this.#playback(() => this.core.compare(body, (s, f) => (this.messages.progress.show(s, f), progress(s, f)))).finally(() => this.messages.hideProgress()),
+      compare: (body) => this.#playback(() => this.core.compare(body, (s, f) => this.messages.progress.show(s, f))).finally(() => this.messages.hideProgress()),
       sessionState: async (text) => ((s) => ({ state: s.state, method: s.method }))(this.session.checked(await this.share.sessionText(text), 'the compared session')),
       method: () => this.#history?.method ?? 'mover',
       shots: () => this.#history?.shots ?? [],

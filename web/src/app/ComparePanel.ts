@@ -13,7 +13,6 @@ import type { CurveRef } from '../picker/PickerModel.js';
 import { CompareView, rampGradient, type CompareLayout } from '../viewport/CompareView.js';
 import type { Viewport } from '../viewport/Viewport.js';
 import type { CompareBody, CompareReply } from '../worker/protocol.js';
-import type { ProgressFn } from '../core/types.js';
 
 /** A side of `compare()`: the sculpt on show, a method, or a session and/or one of its shots' frames. */
 export type CompareSideInput =
@@ -53,7 +52,8 @@ export interface CompareSummary extends CompareFigures {
 }
 
 export interface CompareHost {
-  compare(body: CompareBody, progress: ProgressFn): Promise<CompareReply>;
+  /** Runs the comparison in the worker (in order with edits), showing its progress. */
+  compare(body: CompareBody): Promise<CompareReply>;
   /** A session file's state for the groom on show (throws, saying why, when it is another groom's). */
   sessionState(text: string): Promise<{ state: StyleState; method: MoverMethod }>;
   method(): MoverMethod;
@@ -212,7 +212,7 @@ export class ComparePanel {
       const a = await this.#resolve(o.a ?? 'current');
       const b = await this.#resolve(o.b ?? (this.host.method() === 'mover' ? 'kernel-gated' : 'mover'));
       await this.host.toRest();
-      const r = await this.host.compare({ a: a.spec, b: b.spec, largest: 10 }, () => {});
+      const r = await this.host.compare({ a: a.spec, b: b.spec, largest: 10 });
       const d = this.viewport.groom;
       if (!d) throw new Error('no groom is shown');
       this.#drop();
