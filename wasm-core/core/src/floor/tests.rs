@@ -249,13 +249,114 @@ fn keeping_twice_changes_nothing_and_unmoved_rows_are_untouched() {
         let rows: Vec<u32> = (0..layer.curves.len() as u32).collect();
         let mut again = kept[l].clone();
         m.floor()
-            .keep_rows_above(o, layer.curves.points(), &mut again, &rows);
+            .keep_rows_above(o, layer.curves.points(), &mut again, &rows, None);
         assert_eq!(again, kept[l], "layer {l}: a second pass moved points");
         // Nothing moved: nothing changes.
         let cur = layer.curves.points().to_vec();
         let mut same = cur.clone();
-        let r = m.floor().keep_rows_above(o, &cur, &mut same, &rows);
+        let r = m.floor().keep_rows_above(o, &cur, &mut same, &rows, None);
         assert_eq!(same, cur);
         assert_eq!(r, FloorReport::default());
+    }
+}
+
+/// The floor's contract, with or without anchors: every point of a row it
+/// did not put back is where it was, or above the surface as its normal
+/// tells (at the height [`Floor::keep`] asks), or at least the clearance from
+/// the surface (a point the walk knows it reached without crossing it). The
+/// anchors spare queries; their answer is the walk's physical one, so the
+/// output is the same but for rare rows (a point that moved from above one
+/// sheet to under another without crossing either: a medial point, which the
+/// normal calls below). Small and large turns, a second pass (anchors known),
+/// a `current` off the anchors; the demo and Sintel.
+#[test]
+fn the_floors_contract_holds_with_anchors_and_they_rarely_change_it() {
+    let cases: Vec<(&str, Groom)> = vec![("demo", crate::demo::small(0.05)), ("sintel", sintel())];
+    let at =
+        |b: &[f32], k: usize| DVec3::new(b[3 * k] as f64, b[3 * k + 1] as f64, b[3 * k + 2] as f64);
+    let (mut rows_seen, mut differ) = (0usize, 0usize);
+    for (name, g) in &cases {
+        let cp = ClosestPoint::new(&g.scalp);
+        for angle in [0.05, 0.4, 1.2, -0.8] {
+            let (m, raw, _) = pushed_down(g, angle);
+            let f = m.floor();
+            for (l, layer) in g.layers.iter().enumerate() {
+                let o = layer.curves.offsets();
+                let rows: Vec<u32> = (0..layer.curves.len() as u32).collect();
+                let anchors = Anchors::new(layer.curves.points());
+                let shifted: Vec<f32> = layer
+                    .curves
+                    .points()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| v + if i % 3 == 1 { 0.002 } else { 0.0 })
+                    .collect();
+                for current in [layer.curves.points(), &shifted[..]] {
+                    let mut plain = raw[l].clone();
+                    f.keep_rows_above(o, current, &mut plain, &rows, None);
+                    for pass in 0..3 {
+                        let mut out = raw[l].clone();
+                        let a = (pass > 0).then_some(&anchors);
+                        f.keep_rows_above(o, current, &mut out, &rows, a);
+                        for c in 0..layer.curves.len() {
+                            let (s, e) = (o[c] as usize, o[c + 1] as usize);
+                            if pass > 0 {
+                                rows_seen += 1;
+                                differ += (s..e).any(|k| at(&plain, k) != at(&out, k)) as usize;
+                            }
+                            if (s..e).all(|k| at(&out, k) == at(current, k)) {
+                                continue;
+                            }
+                            let strand: f64 = (s + 1..e)
+                                .map(|k| at(current, k).distance(at(current, k - 1)))
+                                .sum();
+                            let clearance = FLOOR_CLEARANCE * strand;
+                            let need = clearance - f.tolerance;
+                            for k in s + 1..e {
+                                let (p, before) = (at(&out, k), at(current, k));
+                                if p == before {
+                                    continue;
+                                }
+                                let (want, slack) = f.keep(exact_depth(g, &cp, before), clearance);
+                                let depth = exact_depth(g, &cp, p);
+                                let dist = cp.project(p).unwrap().distance;
+                                assert!(
+                                    depth >= want - slack - 1e-6 || dist >= need - 1e-6,
+                                    "{name} angle {angle} layer {l} curve {c} point {k} pass {pass}: depth {depth} (wants {want}), {dist} from the surface (< {need})"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(rows_seen > 1000);
+    assert!(
+        differ * 200 <= rows_seen,
+        "the anchors changed {differ} of {rows_seen} rows (more than the medial cases)"
+    );
+    eprintln!("anchors changed {differ} of {rows_seen} rows");
+}
+
+/// An anchor's clearance is a lower bound of the exact depth wherever it is used.
+#[test]
+fn anchor_clearances_are_lower_bounds() {
+    let g = sintel();
+    let f = Floor::for_groom(&g);
+    let cp = ClosestPoint::new(&g.scalp);
+    for layer in &g.layers {
+        let pts = layer.curves.points();
+        let a = Anchors::new(pts);
+        let n = pts.len() / 3;
+        for k in (0..n).step_by(7) {
+            let c = a.clearance(&f, k);
+            let p = a.point(k).unwrap();
+            let d = exact_depth(&g, &cp, p);
+            assert!(
+                c >= 0.0 && c <= d.max(0.0) + 1e-12,
+                "point {k}: clearance {c}, depth {d}"
+            );
+        }
     }
 }

@@ -138,6 +138,8 @@ pub struct StyleMover {
     pub options: MoverOptions,
     /// The scalp as the floor of the brushes and of the mover's output.
     floor: crate::floor::Floor,
+    /// Per layer: its rest sim guides as the floor's anchors.
+    anchors: Vec<crate::floor::Anchors>,
 }
 
 impl StyleMover {
@@ -176,6 +178,11 @@ impl StyleMover {
             layers,
             options,
             floor: crate::floor::Floor::for_groom(groom),
+            anchors: groom
+                .layers
+                .iter()
+                .map(|l| crate::floor::Anchors::new(l.curves.points()))
+                .collect(),
         })
     }
 
@@ -220,6 +227,7 @@ impl StyleMover {
             }
         }
         self.layers[layer] = fresh;
+        self.anchors[layer] = crate::floor::Anchors::new(l.curves.points());
         Ok(style)
     }
 
@@ -308,7 +316,9 @@ impl StyleMover {
         rows: &[u32],
     ) -> Result<crate::floor::FloorReport, GroomError> {
         self.layer(l)?.apply_rows(offsets, current, out, rows)?;
-        Ok(self.floor.keep_rows_above(offsets, current, out, rows))
+        Ok(self
+            .floor
+            .keep_rows_above(offsets, current, out, rows, self.anchors.get(l)))
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
