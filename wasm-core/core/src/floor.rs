@@ -17,12 +17,16 @@
 //!   it); the centre's side is asked once, the first time a point lands in
 //!   the cell.
 //!
-//! A moved sim guide is mostly near where it rests, so the mover also keeps
-//! [`Anchors`]: the rest points with a lower bound of their clearance (the
-//! first time a point needs it). A point within `c − need` of an anchor `c`
+//! A moved sim guide is mostly near where it rests or where it last was, so
+//! the mover also keeps [`Anchors`]: a point per sim-guide point with a lower
+//! bound of its clearance (the rest points at first, their clearance worked
+//! out the first time a point needs it; then where the floor last found them
+//! clear). A point within `c − need` of an anchor `c`
 //! above is `need` above with no query (the distance is 1-Lipschitz): on a
 //! full update of the demo (every style guide turned 0.3 rad) they spare
-//! four queries in five of the points the walk along the strand could not.
+//! four queries in five of the points the walk along the strand could not
+//! vouch for, and on a comb step of a stroke (2,700 sim guides, 83,000
+//! points) 26,000 of 31,000.
 //!
 //! Everything else (a point in a near cell farther than `h` from every
 //! listed triangle, a point outside the grid) takes the exact query.
@@ -35,7 +39,7 @@
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
-use std::sync::atomic::{AtomicI8, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicI8, Ordering};
 
 use glam::DVec3;
 
@@ -421,61 +425,65 @@ pub struct FloorReport {
     pub kept: usize,
 }
 
-/// Rest points whose clearance over a [`Floor`] is known (worked out the
-/// first time a point needs it): a moved point within `c − need` of a rest
-/// point `c` above the surface is at least `need` above it too (the distance
-/// to the surface is 1-Lipschitz, and the ball of radius `c` about the rest
-/// point holds no surface), so most points of a sculpted strand need no
-/// query at all.
+/// Points whose clearance over a [`Floor`] is known, one per point of a
+/// layer: at first its rest points (their clearance worked out the first time
+/// a point needs it), then wherever the floor last found a point clear by
+/// more than its anchor promised there (a stroke's points move a little a
+/// step). A moved point within `c − need` of an anchor with clearance `c` is
+/// `need` above with no query: the distance to the surface is 1-Lipschitz,
+/// and the ball of radius `c` about the anchor holds no surface.
 pub struct Anchors {
-    points: Vec<f32>,
-    /// Per point: a lower bound of its clearance above the floor (f32 bits);
-    /// NaN not yet worked out, 0 no use (on, below or too near the surface).
-    clear: Vec<AtomicU32>,
+    /// Per point: x, y, z and a lower bound of its clearance (NaN not yet
+    /// worked out, 0 no use: on, below or too near the surface).
+    at: std::sync::Mutex<Vec<[f32; 4]>>,
 }
 
 impl Anchors {
-    /// Anchors at `points` (xyz), none worked out yet.
+    /// Anchors at `points` (xyz), no clearance worked out yet.
     pub fn new(points: &[f32]) -> Self {
         Self {
-            points: points.to_vec(),
-            clear: (0..points.len() / 3)
-                .map(|_| AtomicU32::new(f32::NAN.to_bits()))
-                .collect(),
+            at: std::sync::Mutex::new(
+                points
+                    .chunks_exact(3)
+                    .map(|p| [p[0], p[1], p[2], f32::NAN])
+                    .collect(),
+            ),
         }
     }
+}
 
-    fn point(&self, k: usize) -> Option<DVec3> {
-        let p = self.points.get(3 * k..3 * k + 3)?;
-        Some(DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+/// `c` rounded down to an f32 (so still a lower bound), never negative.
+fn down(c: f64) -> f32 {
+    let c32 = c as f32;
+    if c32 as f64 > c {
+        f32::from_bits(c32.to_bits().saturating_sub(1)).max(0.0)
+    } else {
+        c32.max(0.0)
     }
+}
 
-    /// The clearance of anchor `k` (0 where unknown or of no use), worked
-    /// out the first time it is asked for.
-    fn clearance(&self, floor: &Floor, k: usize) -> f64 {
-        let (Some(slot), Some(p)) = (self.clear.get(k), self.point(k)) else {
-            return 0.0;
-        };
-        let c = f32::from_bits(slot.load(Ordering::Relaxed));
-        if !c.is_nan() {
-            return c as f64;
+fn anchor_point(a: &[f32; 4]) -> DVec3 {
+    DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64)
+}
+
+impl Floor {
+    /// What anchor `a` promises of `q`: a lower bound of its clearance
+    /// (physically above; 0 nothing), working out the anchor's own first.
+    fn anchored(&self, a: &mut [f32; 4], q: DVec3) -> f64 {
+        let p = anchor_point(a);
+        if a[3].is_nan() {
+            let c = match self.bound(p) {
+                Bound::Exact(d) if d.depth > 0.0 => d.depth,
+                Bound::Beyond {
+                    above: true,
+                    at_least,
+                } => at_least,
+                Bound::Unknown => self.probe(p).map_or(0.0, |d| d.depth.max(0.0)),
+                _ => 0.0,
+            };
+            a[3] = down(c);
         }
-        let c = match floor.bound(p) {
-            Bound::Exact(d) if d.depth > 0.0 => d.depth,
-            Bound::Beyond {
-                above: true,
-                at_least,
-            } => at_least,
-            Bound::Unknown => floor.probe(p).map_or(0.0, |d| d.depth.max(0.0)),
-            _ => 0.0,
-        };
-        // Rounded down to f32, so still a lower bound.
-        let mut c32 = c as f32;
-        if c32 as f64 > c {
-            c32 = f32::from_bits(c32.to_bits().saturating_sub(1)).max(0.0);
-        }
-        slot.store(c32.to_bits(), Ordering::Relaxed);
-        c32 as f64
+        (a[3] as f64 - q.distance(p)).max(0.0)
     }
 }
 
@@ -501,6 +509,7 @@ impl Floor {
             DVec3::new(b[3 * k] as f64, b[3 * k + 1] as f64, b[3 * k + 2] as f64)
         };
         let mut report = FloorReport::default();
+        let mut anchors = anchors.map(|a| a.at.lock().unwrap_or_else(|e| e.into_inner()));
         for &r in rows {
             let r = r as usize;
             let (Some(&s), Some(&e)) = (offsets.get(r), offsets.get(r + 1)) else {
@@ -532,11 +541,12 @@ impl Floor {
                     free -= step;
                 } else if q == before {
                     free = 0.0;
-                } else if let Some(c) = anchors.and_then(|a| {
-                    let d = q.distance(a.point(k)?);
-                    let c = a.clearance(self, k) - d;
-                    (c > 0.0 && c >= need).then_some(c)
-                }) {
+                } else if let Some(c) = anchors
+                    .as_deref_mut()
+                    .and_then(|a| a.get_mut(k))
+                    .map(|a| self.anchored(a, q))
+                    .filter(|&c| c > 0.0 && c >= need)
+                {
                     free = c;
                 } else {
                     let b = self.bound(q);
@@ -567,8 +577,25 @@ impl Floor {
                         }
                     }
                 }
+                let stored = [q.x as f32, q.y as f32, q.z as f32];
                 if q != moved {
-                    out[3 * k..3 * k + 3].copy_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
+                    out[3 * k..3 * k + 3].copy_from_slice(&stored);
+                }
+                // Known clear here by more than the anchor promises: the anchor
+                // moves here (at the stored point, less its rounding).
+                if free > 0.0 {
+                    if let Some(a) = anchors.as_deref_mut().and_then(|a| a.get_mut(k)) {
+                        let p = DVec3::new(stored[0] as f64, stored[1] as f64, stored[2] as f64);
+                        let c = free - p.distance(q);
+                        let promised = if a[3].is_nan() {
+                            0.0
+                        } else {
+                            a[3] as f64 - p.distance(anchor_point(a))
+                        };
+                        if c > 0.0 && c > promised {
+                            *a = [stored[0], stored[1], stored[2], down(c)];
+                        }
+                    }
                 }
                 prev = q;
             }

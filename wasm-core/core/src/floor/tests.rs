@@ -267,8 +267,9 @@ fn keeping_twice_changes_nothing_and_unmoved_rows_are_untouched() {
 /// anchors spare queries; their answer is the walk's physical one, so the
 /// output is the same but for rare rows (a point that moved from above one
 /// sheet to under another without crossing either: a medial point, which the
-/// normal calls below). Small and large turns, a second pass (anchors known),
-/// a `current` off the anchors; the demo and Sintel.
+/// normal calls below). One set of anchors per layer goes through small and
+/// large turns one after another (moving where the floor found points clear),
+/// from rest and from a `current` off them; the demo and Sintel.
 #[test]
 fn the_floors_contract_holds_with_anchors_and_they_rarely_change_it() {
     let cases: Vec<(&str, Groom)> = vec![("demo", crate::demo::small(0.05)), ("sintel", sintel())];
@@ -277,13 +278,17 @@ fn the_floors_contract_holds_with_anchors_and_they_rarely_change_it() {
     let (mut rows_seen, mut differ) = (0usize, 0usize);
     for (name, g) in &cases {
         let cp = ClosestPoint::new(&g.scalp);
-        for angle in [0.05, 0.4, 1.2, -0.8] {
+        let anchors: Vec<Anchors> = g
+            .layers
+            .iter()
+            .map(|l| Anchors::new(l.curves.points()))
+            .collect();
+        for angle in [0.05, 0.1, 0.4, 0.45, 1.2, -0.8, -0.7] {
             let (m, raw, _) = pushed_down(g, angle);
             let f = m.floor();
             for (l, layer) in g.layers.iter().enumerate() {
                 let o = layer.curves.offsets();
                 let rows: Vec<u32> = (0..layer.curves.len() as u32).collect();
-                let anchors = Anchors::new(layer.curves.points());
                 let shifted: Vec<f32> = layer
                     .curves
                     .points()
@@ -296,7 +301,7 @@ fn the_floors_contract_holds_with_anchors_and_they_rarely_change_it() {
                     f.keep_rows_above(o, current, &mut plain, &rows, None);
                     for pass in 0..3 {
                         let mut out = raw[l].clone();
-                        let a = (pass > 0).then_some(&anchors);
+                        let a = (pass > 0).then_some(&anchors[l]);
                         f.keep_rows_above(o, current, &mut out, &rows, a);
                         for c in 0..layer.curves.len() {
                             let (s, e) = (o[c] as usize, o[c + 1] as usize);
@@ -330,6 +335,20 @@ fn the_floors_contract_holds_with_anchors_and_they_rarely_change_it() {
                 }
             }
         }
+        // Every anchor still promises no more than the exact distance.
+        for (l, a) in anchors.iter().enumerate() {
+            for (k, x) in a.at.lock().unwrap().iter().enumerate() {
+                if x[3].is_nan() {
+                    continue;
+                }
+                let d = cp.project(anchor_point(x)).unwrap().distance;
+                assert!(
+                    x[3] as f64 <= d + 1e-12,
+                    "{name} layer {l} anchor {k}: {} > {d}",
+                    x[3]
+                );
+            }
+        }
     }
     assert!(rows_seen > 1000);
     assert!(
@@ -339,7 +358,7 @@ fn the_floors_contract_holds_with_anchors_and_they_rarely_change_it() {
     eprintln!("anchors changed {differ} of {rows_seen} rows");
 }
 
-/// An anchor's clearance is a lower bound of the exact depth wherever it is used.
+/// A rest anchor's clearance is a lower bound of the exact depth.
 #[test]
 fn anchor_clearances_are_lower_bounds() {
     let g = sintel();
@@ -347,12 +366,11 @@ fn anchor_clearances_are_lower_bounds() {
     let cp = ClosestPoint::new(&g.scalp);
     for layer in &g.layers {
         let pts = layer.curves.points();
-        let a = Anchors::new(pts);
-        let n = pts.len() / 3;
-        for k in (0..n).step_by(7) {
-            let c = a.clearance(&f, k);
-            let p = a.point(k).unwrap();
-            let d = exact_depth(&g, &cp, p);
+        for (k, p) in pts.chunks_exact(3).enumerate().step_by(7) {
+            let mut a = [p[0], p[1], p[2], f32::NAN];
+            let q = anchor_point(&a);
+            let c = f.anchored(&mut a, q);
+            let d = exact_depth(&g, &cp, q);
             assert!(
                 c >= 0.0 && c <= d.max(0.0) + 1e-12,
                 "point {k}: clearance {c}, depth {d}"
