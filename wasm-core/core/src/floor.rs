@@ -21,12 +21,13 @@
 //! the mover also keeps [`Anchors`]: a point per sim-guide point with a lower
 //! bound of its clearance (the rest points at first, their clearance worked
 //! out the first time a point needs it; then where the floor last found them
-//! clear). A point within `c − need` of an anchor `c`
-//! above is `need` above with no query (the distance is 1-Lipschitz): on a
-//! full update of the demo (every style guide turned 0.3 rad) they spare
-//! four queries in five of the points the walk along the strand could not
-//! vouch for, and on a comb step of a stroke (2,700 sim guides, 83,000
-//! points) 26,000 of 31,000.
+//! clear). A point within `c − need` of an anchor `c` above is `need` above
+//! with no query (the distance is 1-Lipschitz): on a full update of the demo
+//! (every style guide turned 0.3 rad) they spare four queries in five of the
+//! points the walk along the strand could not vouch for, and on a comb step
+//! of a stroke (2,700 sim guides, 83,000 points) 26,000 of 31,000. Like the
+//! walk and the far cells, they answer with the physical side, which differs
+//! from the closest normal's only at a medial point between two sheets.
 //!
 //! Everything else (a point in a near cell farther than `h` from every
 //! listed triangle, a point outside the grid) takes the exact query.
@@ -495,8 +496,10 @@ impl Floor {
     /// would end below turns about the previous point (its segment keeps its
     /// length) and the rest of the strand follows rigidly; a strand that no
     /// turn clears keeps its `current` shape. `anchors` (in the same layout)
-    /// spare the queries of points that stayed near them; they never change
-    /// the answer.
+    /// spare the queries of points that stayed near them, and move to where
+    /// points are found clear; they change the answer only at a medial point
+    /// (one that went from above one sheet to under another without crossing
+    /// either, which they call above).
     pub fn keep_rows_above(
         &self,
         offsets: &[u32],
