@@ -230,6 +230,21 @@ pub enum Bound {
     Unknown,
 }
 
+impl Bound {
+    /// How far above the surface this says the point is, at least (0 where
+    /// it says nothing of the kind: below, on it, or unknown).
+    fn clearance(&self) -> f64 {
+        match *self {
+            Bound::Exact(d) => d.depth.max(0.0),
+            Bound::Beyond {
+                above: true,
+                at_least,
+            } => at_least,
+            _ => 0.0,
+        }
+    }
+}
+
 /// What the grid knows about a point.
 enum Near<'a> {
     /// The exact closest point (within `h`).
@@ -474,13 +489,8 @@ impl Floor {
         let p = anchor_point(a);
         if a[3].is_nan() {
             let c = match self.bound(p) {
-                Bound::Exact(d) if d.depth > 0.0 => d.depth,
-                Bound::Beyond {
-                    above: true,
-                    at_least,
-                } => at_least,
                 Bound::Unknown => self.probe(p).map_or(0.0, |d| d.depth.max(0.0)),
-                _ => 0.0,
+                b => b.clearance(),
             };
             a[3] = down(c);
         }
@@ -540,6 +550,7 @@ impl Floor {
                 let mut q = moved + shift;
                 let before = at(current, k);
                 let step = q.distance(prev);
+                let mut vouched = false;
                 if free - step >= need {
                     free -= step;
                 } else if q == before {
@@ -550,17 +561,15 @@ impl Floor {
                     .map(|a| self.anchored(a, q))
                     .filter(|&c| c > 0.0 && c >= need)
                 {
+                    // The anchor vouched for it (and stays where it is).
                     free = c;
+                    vouched = true;
                 } else {
                     let b = self.bound(q);
-                    free = match b {
-                        Bound::Exact(d) if d.depth >= need => d.depth,
-                        Bound::Beyond {
-                            above: true,
-                            at_least,
-                        } if at_least >= need => at_least,
-                        _ => 0.0,
-                    };
+                    free = b.clearance();
+                    if free < need {
+                        free = 0.0;
+                    }
                     let depth = match b {
                         _ if free > 0.0 => None,
                         Bound::Exact(d) => Some(d),
@@ -586,7 +595,7 @@ impl Floor {
                 }
                 // Known clear here by more than the anchor promises: the anchor
                 // moves here (at the stored point, less its rounding).
-                if free > 0.0 {
+                if free > 0.0 && !vouched {
                     if let Some(a) = anchors.as_deref_mut().and_then(|a| a.get_mut(k)) {
                         let p = DVec3::new(stored[0] as f64, stored[1] as f64, stored[2] as f64);
                         let c = free - p.distance(q);

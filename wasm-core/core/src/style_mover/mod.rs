@@ -138,7 +138,8 @@ pub struct StyleMover {
     pub options: MoverOptions,
     /// The scalp as the floor of the brushes and of the mover's output.
     floor: crate::floor::Floor,
-    /// Per layer: its rest sim guides as the floor's anchors.
+    /// Per layer: the floor's anchors (the rest sim guides at first; they
+    /// hold for any style-guide set, the floor being the same scalp).
     anchors: Vec<crate::floor::Anchors>,
 }
 
@@ -227,7 +228,6 @@ impl StyleMover {
             }
         }
         self.layers[layer] = fresh;
-        self.anchors[layer] = crate::floor::Anchors::new(l.curves.points());
         Ok(style)
     }
 
