@@ -1,7 +1,10 @@
 // Browser benchmark of the hair picker and sculpting on the full-size demo
 // (12,000 sim guides, 2,000,000 render hairs) in headless Chromium.
 //
-//   node bench/browser.mjs [--size 1] [--repeat 5]
+//   node bench/browser.mjs [--size 1] [--repeat 5] [--loads 1] [--load-only]
+//
+// `--loads N` opens the app N times and reports the median load to first
+// frame; `--load-only` stops there (no picks, no stroke).
 //
 // Needs the built app (npm run build) and Debian's chromium. WebGL runs on
 // SwiftShader (the CPU) here, so GPU-bound figures are the CPU renderer's;
@@ -14,24 +17,40 @@ const size = arg('size', 1);
 const repeat = arg('repeat', 5);
 /** Fraction of render hairs drawn (and pickable) for the render-hair pick. */
 const hairLod = arg('hair-lod', 0.25);
+const loads = Math.max(1, arg('loads', 1));
+const loadOnly = process.argv.includes('--load-only');
 const port = 4180;
 const server = await previewServer(port);
 const base = server.base;
 
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
 try {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  page.on('pageerror', (e) => console.error('pageerror:', e.message));
-  page.on('console', (m) => console.error(`[page] ${m.text()}`));
-  await page.addInitScript(() => {
-    window.__longTasks = [];
-    new PerformanceObserver((l) => l.getEntries().forEach((e) => window.__longTasks.push({ start: e.startTime, ms: e.duration }))).observe({ type: 'longtask', buffered: true });
-  });
-  const t0 = Date.now();
-  await page.goto(`${base}?size=${size}&restore=0`);
-  await page.evaluate(() => window.tuft.ready);
-  const readyMs = Date.now() - t0;
-  console.error(`ready after ${readyMs} ms`);
+  // Each load in a fresh page (the app asks before leaving unsaved work);
+  // the last one goes on to the picks and the stroke.
+  const loadMs = [];
+  let page = null;
+  for (let i = 0; i < loads; i++) {
+    await page?.close();
+    page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    page.on('pageerror', (e) => console.error('pageerror:', e.message));
+    page.on('console', (m) => console.error(`[page] ${m.text()}`));
+    await page.addInitScript(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((l) => l.getEntries().forEach((e) => window.__longTasks.push({ start: e.startTime, ms: e.duration }))).observe({ type: 'longtask', buffered: true });
+    });
+    const t0 = Date.now();
+    await page.goto(`${base}?size=${size}&restore=0`);
+    await page.evaluate(() => window.tuft.ready);
+    loadMs.push(Date.now() - t0);
+    console.error(`ready after ${loadMs.at(-1)} ms`);
+  }
+  const readyMs = [...loadMs].sort((a, b) => a - b)[Math.floor(loadMs.length / 2)];
+  if (loadOnly) {
+    await report({ load_first_frame_ms: readyMs, loads: loadMs }, () => console.log(`load to first frame: median ${readyMs} ms of ${loads} (${loadMs.join(', ')} ms)`));
+    await browser.close();
+    server.stop();
+    process.exit(0);
+  }
   const r = await page.evaluate(async ([repeat, hairLod]) => {
     const t = window.tuft;
     const canvas = document.querySelector('.tuft-viewport canvas');

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Groom, GroomDocument, SculptSession, frontView } from './helpers.mjs';
+import { Groom, GroomDocument, SculptSession, frontView, openSession } from './helpers.mjs';
 
 function allStyle(s) {
   return s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
@@ -260,4 +260,55 @@ test('a layer is renamed and put under another scope: undoable, in the session s
   assert.deepEqual({ name: t.groom.layers[0].name, scope: t.groom.layers[0].scope }, { name: 'fringe', scope: 'face' });
   s.dispose();
   t.dispose();
+});
+
+test('a groom is drawn before its mover is set up: restStylePoints are what a new session holds, on the demo and on a file with strands of every length', async () => {
+  const { readFileSync } = await import('node:fs');
+  const fix = new URL('../fixtures/grooms/sintel/', import.meta.url).pathname;
+  const demo = Groom.demo({ size: 0.05 });
+  demo.selectStyleGuides(10, 1);
+  const doc = GroomDocument.read(readFileSync(`${fix}sintel_hair.tfx`), 'sintel_hair.tfx');
+  doc.setScalp(readFileSync(`${fix}sintel.obj`), 'sintel.obj');
+  const { groom: sintel } = Groom.fromDocument(doc);
+  doc.dispose();
+  sintel.selectStyleGuides(20, 3);
+  for (const g of [demo, sintel]) {
+    const rest = g.layers.map((_, l) => g.restStylePoints(l));
+    const s = new SculptSession(g);
+    g.layers.forEach((_, l) => {
+      assert.deepEqual(rest[l], s.stylePoints(l), `layer ${l}`);
+      assert.deepEqual(g.styleGuides(l), s.styleSources(l));
+    });
+    assert.ok(rest.some((r) => r.length > 0));
+    s.mover.dispose();
+  }
+  assert.throws(() => demo.restStylePoints(99), /layer/);
+  sintel.dispose();
+});
+
+test('openSession: the hair style mover where it sets up; the kernel baseline, with a message naming why, where it does not', () => {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(10, 1);
+  const said = [];
+  const s = openSession(g, (m) => said.push(m));
+  assert.equal(s.method, 'mover');
+  assert.deepEqual(said, []);
+  let tries = 0;
+  const fallback = openSession(g, (m) => said.push(m), (o) => {
+    tries++;
+    if (!o.method || o.method === 'mover') throw new Error('style-mover solve: connection Laplacian is not positive definite');
+    return new SculptSession(g, o);
+  });
+  assert.equal(tries, 2);
+  assert.equal(fallback.method, 'kernel-gated');
+  assert.equal(said.length, 1);
+  assert.match(said[0], /could not be set up on this groom \(style-mover solve: connection Laplacian is not positive definite\); sculpting uses the kernel baseline/);
+  // The fallback sculpts: a comb moves sim guides.
+  fallback.beginStroke('comb');
+  const moved = comb(fallback, 400, 260, 30, 0).layers.reduce((a, l) => a + l.rows.length, 0);
+  fallback.endStroke();
+  assert.ok(moved > 0);
+  // A groom with no style guides at all is refused by both: the error is the core's.
+  const bare = Groom.demo({ size: 0.05 });
+  assert.throws(() => openSession(bare, () => {}), /no style guides/);
 });

@@ -93,6 +93,7 @@ export class App {
     this.#events = env.events ?? root;
     this.viewport = new Viewport(viewportEl);
     this.messages = new Messages(root, new ProgressBar(root), (text) => this.#emit('tuft-error', { message: text }));
+    this.core.onNotice = (text) => this.messages.showError(text);
     this.#stats = new StatsReadout(root);
     this.#style.percent = options.stylePercent;
     this.#style.seed = options.seed;

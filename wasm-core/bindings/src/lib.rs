@@ -297,6 +297,13 @@ impl WasmGroom {
         Ok(self.styled.style_guides(layer).map_err(err)?.to_vec())
     }
 
+    /// A layer's style guides at rest, as a new mover holds them (xyz,
+    /// concatenated; empty without style guides): drawn before the mover is set up.
+    #[wasm_bindgen(js_name = restStylePoints)]
+    pub fn rest_style_points(&self, layer: usize) -> Result<Vec<f32>, JsError> {
+        self.styled.rest_style_points(layer).map_err(err)
+    }
+
     /// Prefactors the hair style mover for the current style guides.
     /// `method`: "mover", "kernel-world" (KB1), "kernel-rotated" (KB2),
     /// "kernel-gated" (KB2 + normal gate), "kernel-shape" (KB3);
@@ -461,6 +468,12 @@ pub struct WasmStyleMover {
 
 #[wasm_bindgen]
 impl WasmStyleMover {
+    /// Builds the scalp's floor now, if no edit has yet (the mover builds it
+    /// the first time a brush or a sculpt needs it): idle work after load.
+    #[wasm_bindgen(js_name = prepareFloor)]
+    pub fn prepare_floor(&self) {
+        self.inner.mover.floor();
+    }
     /// Style guides of a layer (0 for layers without).
     #[wasm_bindgen(js_name = styleCount)]
     pub fn style_count(&self, layer: usize) -> usize {

@@ -66,6 +66,67 @@ pub struct Floor {
     pub tolerance: f64,
 }
 
+/// How far out from the scalp a floor for `groom`'s hair reaches: one and a
+/// half times its longest curve.
+fn reach_for(groom: &crate::Groom) -> f64 {
+    let longest = groom
+        .layers
+        .iter()
+        .flat_map(|l| (0..l.curves.len()).map(|c| l.curves.length(c)))
+        .fold(0.0, f64::max);
+    1.5 * longest
+}
+
+/// A groom's floor, built the first time it is asked for
+/// ([`LazyFloor::get`]), and shared by every mover made over the same groom
+/// (a new method, a new style-guide set): building one is most of a mover's
+/// set-up, and an app can show the groom before it is needed.
+pub struct LazyFloor {
+    scalp: PolyMesh,
+    reach: f64,
+    built: std::sync::OnceLock<Floor>,
+}
+
+impl LazyFloor {
+    /// [`Floor::for_groom`], not built yet.
+    pub fn for_groom(groom: &crate::Groom) -> Self {
+        Self {
+            scalp: groom.scalp.clone(),
+            reach: reach_for(groom),
+            built: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// The floor, built now if it is not yet.
+    pub fn get(&self) -> &Floor {
+        self.built
+            .get_or_init(|| Floor::new(&self.scalp, self.reach))
+    }
+
+    /// Whether [`Self::get`] has built it.
+    pub fn is_built(&self) -> bool {
+        self.built.get().is_some()
+    }
+
+    /// Whether this is `groom`'s floor: the same scalp, the same reach.
+    pub fn serves(&self, groom: &crate::Groom) -> bool {
+        let (a, b) = (&self.scalp, &groom.scalp);
+        a.positions() == b.positions()
+            && a.topology().face_offsets() == b.topology().face_offsets()
+            && a.topology().face_vertices() == b.topology().face_vertices()
+            && self.reach == reach_for(groom)
+    }
+}
+
+impl std::fmt::Debug for LazyFloor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LazyFloor")
+            .field("reach", &self.reach)
+            .field("built", &self.is_built())
+            .finish()
+    }
+}
+
 /// Where a point is over the floor.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Depth {
@@ -97,12 +158,7 @@ impl Floor {
     /// A floor for `groom`'s hair: reaching one and a half times its longest
     /// curve out from the scalp.
     pub fn for_groom(groom: &crate::Groom) -> Self {
-        let longest = groom
-            .layers
-            .iter()
-            .flat_map(|l| (0..l.curves.len()).map(|c| l.curves.length(c)))
-            .fold(0.0, f64::max);
-        Self::new(&groom.scalp, 1.5 * longest)
+        Self::new(&groom.scalp, reach_for(groom))
     }
 
     /// The scalp the floor was built from.

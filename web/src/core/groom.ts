@@ -168,6 +168,14 @@ export class Groom {
     return this.#g.styleGuides(layer);
   }
 
+  /**
+   * A layer's style guides at rest (xyz, concatenated in `styleGuides` order), exactly as a new
+   * mover holds them before any sculpt: what a viewer draws before the mover is set up.
+   */
+  restStylePoints(layer: number): Float32Array {
+    return this.#g.restStylePoints(layer);
+  }
+
   /** Sets a layer's style guides (sim-guide indices) without a mover; build one afterwards. */
   setStyleGuides(layer: number, simGuides: Uint32Array): Uint32Array {
     return this.#g.setStyleGuides(layer, simGuides);

@@ -21,6 +21,15 @@ export class StyleMover {
     return this.#inner;
   }
 
+  /**
+   * Builds the scalp's floor now (idle work after load). The mover builds it
+   * the first time a brush or a sculpt needs it, and shares it with every
+   * other mover of the same groom, so this only moves when it is paid for.
+   */
+  prepareFloor(): void {
+    this.#m.prepareFloor();
+  }
+
   styleCount(layer: number): number {
     return this.#m.styleCount(layer);
   }

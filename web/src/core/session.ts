@@ -29,6 +29,23 @@ export interface SessionOptions {
   onProgress?: ProgressFn;
 }
 
+/**
+ * A session over `groom` with the hair style mover; where the mover cannot be set up on it (its
+ * Poisson solve fails on the scalp), one with the kernel baseline (KB2 + normal gate, which has no
+ * solve to fail) instead, and `onFallback` says why. Sculpting stays possible on any groom that
+ * opens; the method can be changed later like any other.
+ */
+export function openSession(groom: Groom, onFallback: (message: string) => void, make: (options: SessionOptions) => SculptSession = (o) => new SculptSession(groom, o)): SculptSession {
+  try {
+    return make({});
+  } catch (e) {
+    const why = e instanceof Error ? e.message : String(e);
+    const s = make({ method: 'kernel-gated' });
+    onFallback(`The hair style mover could not be set up on this groom (${why}); sculpting uses the kernel baseline (KB2 + normal gate) instead.`);
+    return s;
+  }
+}
+
 export class SculptSession {
   #mover: StyleMover;
   /** A regenerated set `previewRegenerate` made, waiting for `regenerate` or `cancelRegenerate`. */

@@ -22,11 +22,14 @@ export class CoreClient {
   #worker: Worker;
   #next = 1;
   #pending = new Map<number, { resolve: (r: ReplyOf<RequestType>) => void; reject: (e: Error) => void; progress: Progress }>();
+  /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
+  onNotice: (message: string) => void = () => {};
 
   constructor() {
     this.#worker = new Worker(new URL('./core.worker.ts', import.meta.url), { type: 'module' });
     this.#worker.onmessage = (ev: MessageEvent<WorkerResponse>) => {
       const m = ev.data;
+      if (m.type === 'notice') return this.onNotice(m.message);
       const p = this.#pending.get(m.id);
       if (!p) return;
       if (m.type === 'progress') return p.progress(m.stage, m.fraction);

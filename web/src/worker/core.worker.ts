@@ -5,7 +5,7 @@
  * rendering or input. It keeps the groom on show, for export.
  */
 import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
-import { SculptSession, type Change, type SessionShot } from '../core/session.js';
+import { openSession, type Change, type SculptSession, type SessionShot } from '../core/session.js';
 import { Workbench } from '../core/workbench.js';
 import { compareGuides, evaluateSide } from '../core/compare.js';
 import { PickSync } from './PickSync.js';
@@ -235,7 +235,7 @@ function restructured(id: number): GroomPayload {
   c.session = c.bench.session;
   const { payload, pick } = build(id, c.groom, c.session, c.source, c.warnings, c.generateMs, c.req, false);
   c.pick.dispose();
-  c.pick = pick();
+  c.pick = pick(c.session);
   return payload;
 }
 
@@ -373,10 +373,19 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
   return { reply, transfer: [...changeTransferables(change), ...(groom ? transferables(groom) : [])] };
 }
 
+/** The history of a session not set up yet: a new one's (`show` sets it up after the first frame). */
+function freshHistory(): HistoryInfo {
+  revision++;
+  seen = { session: null, revision: 0 };
+  return { canUndo: false, canRedo: false, undoLabel: null, redoLabel: null, length: 0, revision, method: 'mover', mode: 'pre', emotes: [], shots: [], shot: null, notes: [] };
+}
+
 /**
  * The payload the UI draws of a groom, and its pick scene (indexed from a
  * copy of the render hairs, which the post transfers). `choose`: pick style
- * guides where the groom has none.
+ * guides where the groom has none. With no `session` the payload is a new
+ * session's (the style guides at rest, an empty history), so the groom can
+ * be drawn before its mover is set up.
  */
 function build(
   id: number,
@@ -387,7 +396,7 @@ function build(
   generateMs: number,
   req: { seed: number; renderHairs: number; stylePercent?: number },
   choose: boolean,
-): { payload: GroomPayload; session: SculptSession; pick: () => PickScene } {
+): { payload: GroomPayload; pick: (s: SculptSession) => PickScene } {
   const progress = (stage: string, f: number, lo: number, hi: number) => post({ type: 'progress', id, stage, fraction: lo + (hi - lo) * f });
   const t1 = performance.now();
   let styleGuides = groom.layers.map((_, i) => groom.styleGuides(i));
@@ -395,9 +404,11 @@ function build(
     post({ type: 'progress', id, stage: 'choosing style guides', fraction: 0.5 });
     styleGuides = groom.selectStyleGuides(req.stylePercent ?? 5, req.seed);
   }
-  const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.85));
-  const s = session ?? new SculptSession(groom, { onProgress: (st, f) => progress(st, f, 0.85, 0.95) });
-  styleGuides = groom.layers.map((_, i) => s.styleSources(i));
+  // A groom with no style guides at all (no sim layer) cannot be sculpted: refused, as the mover refuses it.
+  if (!session && styleGuides.every((x) => x.length === 0)) groom.styleMover().dispose();
+  const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.95));
+  const s = session;
+  styleGuides = groom.layers.map((_, i) => (s ? s.styleSources(i) : groom.styleGuides(i)));
   const t2 = performance.now();
   const payload: GroomPayload = {
     source,
@@ -405,9 +416,9 @@ function build(
     scalp: groom.scalp(),
     curves: groom.layers.map((_, i) => groom.curves(i)),
     styleGuides,
-    stylePoints: groom.layers.map((_, i) => s.stylePoints(i)),
+    stylePoints: groom.layers.map((_, i) => (s ? s.stylePoints(i) : groom.restStylePoints(i))),
     renderHairs,
-    history: history(s),
+    history: s ? history(s) : freshHistory(),
     warnings,
     timings: { generateMs, renderHairsMs: t2 - t1 },
     animation: { frames: groom.animation.times.length, fps: groom.animation.fps },
@@ -415,16 +426,16 @@ function build(
   };
   const r = renderHairs;
   const hairs = { ...r, layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice() };
-  const pick = () => {
+  const pick = (s: SculptSession) => {
     const p = groom.pickScene(hairs);
     groom.layers.forEach((_, i) => p.setStyle(i, s.styleSources(i).length, s.stylePoints(i)));
     return p;
   };
-  return { payload, session: s, pick };
+  return { payload, pick };
 }
 
 function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }): Answer<ReplyOf<'open'>> {
-  const { payload, session, pick } = build(id, groom, null, source, warnings, generateMs, req, true);
+  const { payload, pick } = build(id, groom, null, source, warnings, generateMs, req, true);
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
   stopPlayback();
@@ -434,11 +445,26 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   return {
     reply: payload,
     transfer: transferables(payload),
-    // The pick scene is indexed after the groom is posted: the first frame
-    // does not wait on it, and a pick request waits in the queue behind it.
+    // The sculpting session (the mover's set-up) and the pick scene are made
+    // after the groom is posted: the first frame does not wait on them, and
+    // a request waits in the queue behind them.
     after: () => {
-      current = { groom, source, session, pick: pick(), bench: new Workbench(groom, session), req, warnings, generateMs };
+      let session: SculptSession;
+      try {
+        session = openSession(groom, (message) => post({ type: 'notice', id: 0, message }));
+      } catch (e) {
+        post({ type: 'notice', id: 0, message: `${source}: sculpting cannot be set up on this groom (${e instanceof Error ? e.message : String(e)}); open another groom.` });
+        return;
+      }
+      // The payload's history was this new session's.
+      seen = { session, revision: session.revision };
+      current = { groom, source, session, pick: pick(session), bench: new Workbench(groom, session), req, warnings, generateMs };
       sync.refitWhenIdle(300);
+      // The scalp's floor (brushes, sculpts) builds after the first frame too,
+      // unless an edit in the queue needs it first.
+      setTimeout(() => {
+        if (current?.groom === groom) current.session.mover.prepareFloor();
+      }, 0);
     },
   };
 }

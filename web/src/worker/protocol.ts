@@ -269,6 +269,8 @@ export type WorkerRequest<K extends RequestType = RequestType> = K extends Reque
 
 export type WorkerResponse =
   | { type: 'progress'; id: number; stage: string; fraction: number }
+  /** Not an answer to a request (id 0): what the user should know about the groom on show. */
+  | { type: 'notice'; id: 0; message: string }
   | { type: 'reply'; id: number; reply: ReplyOf<RequestType> }
   | { type: 'error'; id: number; message: string };
 

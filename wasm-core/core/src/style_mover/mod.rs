@@ -136,8 +136,10 @@ pub struct LayerMover {
 pub struct StyleMover {
     pub layers: Vec<Option<LayerMover>>,
     pub options: MoverOptions,
-    /// The scalp as the floor of the brushes and of the mover's output.
-    floor: crate::floor::Floor,
+    /// The scalp as the floor of the brushes and of the mover's output
+    /// (built the first time it is needed; shared with other movers of the
+    /// same groom).
+    floor: std::sync::Arc<crate::floor::LazyFloor>,
     /// Per layer: the floor's anchors (the rest sim guides at first; they
     /// hold for any style-guide set, the floor being the same scalp).
     anchors: Vec<crate::floor::Anchors>,
@@ -152,6 +154,24 @@ impl StyleMover {
         options: MoverOptions,
         progress: &mut dyn Progress,
     ) -> Result<Self, GroomError> {
+        let floor = std::sync::Arc::new(crate::floor::LazyFloor::for_groom(groom));
+        Self::with_floor(groom, style_sets, options, floor, progress)
+    }
+
+    /// [`Self::new`] with `floor` as the scalp's floor: it must be `groom`'s
+    /// ([`crate::floor::LazyFloor::serves`]; checked, a new one is made if not).
+    pub fn with_floor(
+        groom: &Groom,
+        style_sets: &[Vec<u32>],
+        options: MoverOptions,
+        floor: std::sync::Arc<crate::floor::LazyFloor>,
+        progress: &mut dyn Progress,
+    ) -> Result<Self, GroomError> {
+        let floor = if floor.serves(groom) {
+            floor
+        } else {
+            std::sync::Arc::new(crate::floor::LazyFloor::for_groom(groom))
+        };
         if style_sets.len() != groom.layers.len() {
             return Err(GroomError::LengthMismatch {
                 what: "style-guide sets (one per layer)",
@@ -178,7 +198,7 @@ impl StyleMover {
         Ok(Self {
             layers,
             options,
-            floor: crate::floor::Floor::for_groom(groom),
+            floor,
             anchors: groom
                 .layers
                 .iter()
@@ -285,12 +305,17 @@ impl StyleMover {
         brush: &crate::brush::Brush,
     ) -> Result<crate::brush::SculptStep, GroomError> {
         let layer = slot(&mut self.layers, l)?;
-        crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(&self.floor))
+        crate::brush::sculpt(groom, l, layer, guides, view, brush, Some(self.floor.get()))
     }
 
     /// The scalp as a floor (brushes and the mover's output).
     pub fn floor(&self) -> &crate::floor::Floor {
-        &self.floor
+        self.floor.get()
+    }
+
+    /// The floor as shared with other movers of the same groom (built or not).
+    pub fn shared_floor(&self) -> std::sync::Arc<crate::floor::LazyFloor> {
+        self.floor.clone()
     }
 
     /// Moves every sim guide of layer `l` ([`LayerMover::apply`]) and keeps
@@ -316,9 +341,26 @@ impl StyleMover {
         rows: &[u32],
     ) -> Result<crate::floor::FloorReport, GroomError> {
         self.layer(l)?.apply_rows(offsets, current, out, rows)?;
+        // A row the mover left where it was is the floor's already (its
+        // contract: where it was, or above): only moved rows need the floor,
+        // so an unsculpted groom never builds it.
+        let span = |r: u32| -> Option<std::ops::Range<usize>> {
+            let (s, e) = (*offsets.get(r as usize)?, *offsets.get(r as usize + 1)?);
+            let range = 3 * s as usize..3 * e as usize;
+            (range.end <= current.len().min(out.len())).then_some(range)
+        };
+        let moved: Vec<u32> = rows
+            .iter()
+            .copied()
+            .filter(|&r| span(r).is_none_or(|x| out[x.clone()] != current[x]))
+            .collect();
+        if moved.is_empty() {
+            return Ok(crate::floor::FloorReport::default());
+        }
         Ok(self
             .floor
-            .keep_rows_above(offsets, current, out, rows, self.anchors.get(l)))
+            .get()
+            .keep_rows_above(offsets, current, out, &moved, self.anchors.get(l)))
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {
@@ -397,10 +439,7 @@ impl LayerMover {
             }
         };
         let m = style.len();
-        let mut rest_pts = Vec::with_capacity(m * points);
-        for &s in style {
-            rest_pts.extend(resample(&curve_points(&layer.curves, s as usize), points));
-        }
+        let rest_pts = rest_style_points(&layer.curves, style);
         let mut lm = LayerMover {
             weights,
             style: style.to_vec(),
@@ -441,6 +480,18 @@ impl LayerMover {
 /// log length ratio 0.
 fn unsculpted(rest: &[Enc]) -> Vec<Enc> {
     rest.iter().map(|e| [e[0], e[1], e[2], 0.0]).collect()
+}
+
+/// The rest points of style guides `style` (sim-guide indices) of a layer
+/// with sim guides `curves`, as a mover holds them before any sculpt: each
+/// resampled to the layer's most points per curve, concatenated.
+pub fn rest_style_points(curves: &crate::curves::CurveSet, style: &[u32]) -> Vec<DVec3> {
+    let points = curves.max_points();
+    let mut out = Vec::with_capacity(style.len() * points);
+    for &s in style {
+        out.extend(resample(&curve_points(curves, s as usize), points));
+    }
+    out
 }
 
 fn curve_points(c: &crate::curves::CurveSet, i: usize) -> Vec<DVec3> {

@@ -12,7 +12,10 @@ mod tests;
 pub use mover::{Buffers, GroomMover};
 
 use crate::brush::{Brush, ScreenView, SculptStep};
+use std::sync::Arc;
+
 use crate::error::GroomError;
+use crate::floor::LazyFloor;
 use crate::groom::Groom;
 use crate::io::document::GroomAnimation;
 use crate::progress::Progress;
@@ -26,6 +29,9 @@ pub struct StyledGroom {
     pub groom: Groom,
     style_guides: Vec<Vec<u32>>,
     pub animation: GroomAnimation,
+    /// The scalp's floor, shared by every mover made here (and by the
+    /// grooms a split makes, which keep the scalp); built when first needed.
+    floor: Arc<LazyFloor>,
 }
 
 impl StyledGroom {
@@ -33,6 +39,7 @@ impl StyledGroom {
     pub fn new(groom: Groom) -> Self {
         let n = groom.layers.len();
         Self {
+            floor: Arc::new(LazyFloor::for_groom(&groom)),
             groom,
             style_guides: vec![Vec::new(); n],
             animation: GroomAnimation::default(),
@@ -44,6 +51,7 @@ impl StyledGroom {
     pub fn with(groom: Groom, mut style_guides: Vec<Vec<u32>>, animation: GroomAnimation) -> Self {
         style_guides.resize(groom.layers.len(), Vec::new());
         Self {
+            floor: Arc::new(LazyFloor::for_groom(&groom)),
             groom,
             style_guides,
             animation,
@@ -59,6 +67,21 @@ impl StyledGroom {
     pub fn style_guides(&self, layer: usize) -> Result<&[u32], GroomError> {
         self.groom.layer(layer)?;
         Ok(&self.style_guides[layer])
+    }
+
+    /// Layer `layer`'s style guides at rest as a new mover holds them (xyz,
+    /// [`crate::style_mover::rest_style_points`]): what a viewer draws
+    /// before the mover is set up. Empty for a layer that is not a sim layer.
+    pub fn rest_style_points(&self, layer: usize) -> Result<Vec<f32>, GroomError> {
+        let l = self.groom.layer(layer)?;
+        let set = &self.style_guides[layer];
+        if l.role != crate::groom::Role::Sim || l.curves.is_empty() || set.is_empty() {
+            return Ok(Vec::new());
+        }
+        Ok(crate::style_mover::rest_style_points(&l.curves, set)
+            .iter()
+            .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
+            .collect())
     }
 
     /// Picks style guides by k-means at `percent` of each sim layer's sim
@@ -101,7 +124,13 @@ impl StyledGroom {
         if self.style_guides.iter().all(|s| s.is_empty()) {
             return Err(GroomError::NoStyleGuides);
         }
-        let mover = StyleMover::new(&self.groom, &self.style_guides, options, progress)?;
+        let mover = StyleMover::with_floor(
+            &self.groom,
+            &self.style_guides,
+            options,
+            self.floor.clone(),
+            progress,
+        )?;
         Ok(GroomMover::new(&self.groom, mover))
     }
 
@@ -150,6 +179,7 @@ impl StyledGroom {
         let styled = StyledGroom {
             style_guides: split.split_lists(&self.style_guides),
             animation: self.animation.split(&split, offsets),
+            floor: self.floor.clone(),
             groom,
         };
         Ok((styled, split))

@@ -166,3 +166,93 @@ fn errors_name_what_is_wrong() {
     assert!(st.set_style_guides(l, &[u32::MAX]).is_err());
     assert_eq!(st.set_style_guides(l, &[5, 3, 5]).unwrap(), vec![3, 5]);
 }
+
+#[test]
+fn a_grooms_movers_share_one_floor_built_only_when_first_needed() {
+    let s = demo();
+    let mut a = mover(&s, Mode::Pre);
+    let floor = a.mover.shared_floor();
+    assert!(
+        !floor.is_built(),
+        "setting up a mover does not build the floor"
+    );
+    for l in 0..s.groom.layers.len() {
+        if a.style_count(l) > 0 {
+            a.apply(l).unwrap();
+        }
+    }
+    assert!(!floor.is_built(), "nor does moving an unsculpted groom");
+    let b = mover(&s, Mode::Post);
+    assert!(
+        Arc::ptr_eq(&floor, &b.mover.shared_floor()),
+        "a second mover (another mode) shares the floor"
+    );
+    let l = sim_layer(&s);
+    let (split, _) = s.split_layer(l, &[0, 1, 2], "split off").unwrap();
+    let c = mover(&split, Mode::Pre);
+    assert!(
+        Arc::ptr_eq(&floor, &c.mover.shared_floor()),
+        "a split keeps the scalp, so the floor"
+    );
+    // Asked for once, it is built for every mover sharing it.
+    let exact = crate::floor::Floor::for_groom(&s.groom);
+    let _ = b.mover.floor();
+    assert!(floor.is_built());
+    let p = glam::DVec3::new(0.0, 2.0, 0.3);
+    assert_eq!(a.mover.floor().probe(p), exact.probe(p));
+    // A floor handed to a mover of another scalp is not used.
+    let mut other = demo();
+    let mut g = other.groom.clone();
+    let moved: Vec<f32> = g.scalp.positions().iter().map(|x| x * 1.5).collect();
+    let t = g.scalp.topology();
+    g.scalp =
+        crate::PolyMesh::new(t.face_offsets().to_vec(), t.face_vertices().to_vec(), moved).unwrap();
+    other.groom = g;
+    let d = StyleMover::with_floor(
+        &other.groom,
+        other.style_sets(),
+        MoverOptions::default(),
+        floor.clone(),
+        &mut NoProgress,
+    )
+    .unwrap();
+    assert!(!Arc::ptr_eq(&floor, &d.shared_floor()));
+    assert_eq!(d.floor().scalp().positions(), other.groom.scalp.positions());
+}
+
+#[test]
+fn rest_style_points_are_what_a_new_mover_holds() {
+    let s = demo();
+    let m = mover(&s, Mode::Pre);
+    for l in 0..s.groom.layers.len() {
+        let all: Vec<u32> = (0..m.style_count(l) as u32).collect();
+        let held = if all.is_empty() {
+            Vec::new()
+        } else {
+            m.sculpts(l, &all).unwrap()
+        };
+        assert_eq!(s.rest_style_points(l).unwrap(), held, "layer {l}");
+    }
+    // Curves of different lengths are resampled to the layer's longest, as
+    // the mover does.
+    let mut g = s.groom.clone();
+    let l = sim_layer(&s);
+    let c = &g.layers[l].curves;
+    let mut offsets = vec![0u32];
+    let mut pts = Vec::new();
+    for i in 0..c.len() {
+        let root = c.root(i);
+        for k in 0..2 + i % 7 {
+            let (y, z) = (0.01 * k as f64, 0.002 * (k * k) as f64);
+            pts.extend([root.x as f32, (root.y + y) as f32, (root.z + z) as f32]);
+        }
+        offsets.push((pts.len() / 3) as u32);
+    }
+    g.layers[l].curves = crate::curves::CurveSet::new(offsets, pts).unwrap();
+    let mut t = StyledGroom::new(g);
+    t.select_style_guides(10.0, 1).unwrap();
+    let m = mover(&t, Mode::Pre);
+    let all: Vec<u32> = (0..m.style_count(l) as u32).collect();
+    assert_eq!(t.rest_style_points(l).unwrap(), m.sculpts(l, &all).unwrap());
+    assert!(s.rest_style_points(99).is_err());
+}
