@@ -79,8 +79,8 @@ fn reach_for(groom: &crate::Groom) -> f64 {
 
 /// A groom's floor, built the first time it is asked for
 /// ([`LazyFloor::get`]), and shared by every mover made over the same groom
-/// (a new method, a new style-guide set): building one is most of a mover's
-/// set-up, and an app can show the groom before it is needed.
+/// (a new method, a new style-guide set): building one was a third of a
+/// mover's set-up, and an app can show the groom before it is needed.
 pub struct LazyFloor {
     scalp: PolyMesh,
     reach: f64,

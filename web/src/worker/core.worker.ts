@@ -376,7 +376,6 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
 /** The history of a session not set up yet: a new one's (`show` sets it up after the first frame). */
 function freshHistory(): HistoryInfo {
   revision++;
-  seen = { session: null, revision: 0 };
   return { canUndo: false, canRedo: false, undoLabel: null, redoLabel: null, length: 0, revision, method: 'mover', mode: 'pre', emotes: [], shots: [], shot: null, notes: [] };
 }
 

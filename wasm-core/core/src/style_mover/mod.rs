@@ -341,26 +341,27 @@ impl StyleMover {
         rows: &[u32],
     ) -> Result<crate::floor::FloorReport, GroomError> {
         self.layer(l)?.apply_rows(offsets, current, out, rows)?;
-        // A row the mover left where it was is the floor's already (its
-        // contract: where it was, or above): only moved rows need the floor,
-        // so an unsculpted groom never builds it.
-        let span = |r: u32| -> Option<std::ops::Range<usize>> {
-            let (s, e) = (*offsets.get(r as usize)?, *offsets.get(r as usize + 1)?);
-            let range = 3 * s as usize..3 * e as usize;
-            (range.end <= current.len().min(out.len())).then_some(range)
-        };
-        let moved: Vec<u32> = rows
-            .iter()
-            .copied()
-            .filter(|&r| span(r).is_none_or(|x| out[x.clone()] != current[x]))
-            .collect();
-        if moved.is_empty() {
-            return Ok(crate::floor::FloorReport::default());
+        // The floor leaves a row the mover left where it was as it is (its
+        // contract: where it was, or above), so until the floor is built,
+        // rows that did not move do not build it: an unsculpted groom never
+        // does. Once built, it takes every row (the same answer, no scan).
+        if !self.floor.is_built() {
+            let unmoved = |r: u32| {
+                let (Some(&s), Some(&e)) = (offsets.get(r as usize), offsets.get(r as usize + 1))
+                else {
+                    return true;
+                };
+                let x = 3 * s as usize..3 * e as usize;
+                x.end > current.len().min(out.len()) || out[x.clone()] == current[x]
+            };
+            if rows.iter().all(|&r| unmoved(r)) {
+                return Ok(crate::floor::FloorReport::default());
+            }
         }
         Ok(self
             .floor
             .get()
-            .keep_rows_above(offsets, current, out, &moved, self.anchors.get(l)))
+            .keep_rows_above(offsets, current, out, rows, self.anchors.get(l)))
     }
 
     pub fn layer_mut(&mut self, l: usize) -> Result<&mut LayerMover, GroomError> {

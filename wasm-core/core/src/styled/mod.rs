@@ -11,9 +11,9 @@ mod tests;
 
 pub use mover::{Buffers, GroomMover};
 
-use crate::brush::{Brush, ScreenView, SculptStep};
 use std::sync::Arc;
 
+use crate::brush::{Brush, ScreenView, SculptStep};
 use crate::error::GroomError;
 use crate::floor::LazyFloor;
 use crate::groom::Groom;
