@@ -1,10 +1,13 @@
 // Browser benchmark of the hair picker and sculpting on the full-size demo
 // (12,000 sim guides, 2,000,000 render hairs) in headless Chromium.
 //
-//   node bench/browser.mjs [--size 1] [--repeat 5] [--loads 1] [--load-only]
+//   node bench/browser.mjs [--size 1] [--repeat 5] [--loads 1] [--load-only] [--workers N[,M…]]
 //
 // `--loads N` opens the app N times and reports the median load to first
-// frame; `--load-only` stops there (no picks, no stroke).
+// frame; `--load-only` stops there (no picks, no stroke). `--workers` sets the
+// app's worker pool (`?workers=`; default: the browser's cores); with several
+// counts the loads alternate between them in the same run and each gets its
+// median (the last count goes on to the picks and the stroke).
 //
 // Needs the built app (npm run build) and Debian's chromium. WebGL runs on
 // SwiftShader (the CPU) here, so GPU-bound figures are the CPU renderer's;
@@ -19,6 +22,9 @@ const repeat = arg('repeat', 5);
 const hairLod = arg('hair-lod', 0.25);
 const loads = Math.max(1, arg('loads', 1));
 const loadOnly = process.argv.includes('--load-only');
+const wi = process.argv.indexOf('--workers');
+/** Worker counts to load with (null: the app's default). */
+const workerCounts = wi > 0 ? process.argv[wi + 1].split(',').map(Number) : [null];
 const port = 4180;
 const server = await previewServer(port);
 const base = server.base;
@@ -28,8 +34,11 @@ try {
   // Each load in a fresh page (the app asks before leaving unsaved work);
   // the last one goes on to the picks and the stroke.
   const loadMs = [];
+  const byWorkers = new Map(workerCounts.map((w) => [w, []]));
   let page = null;
-  for (let i = 0; i < loads; i++) {
+  let workers = null;
+  for (let i = 0; i < loads * workerCounts.length; i++) {
+    const w = workerCounts[i % workerCounts.length];
     await page?.close();
     page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     page.on('pageerror', (e) => console.error('pageerror:', e.message));
@@ -39,14 +48,22 @@ try {
       new PerformanceObserver((l) => l.getEntries().forEach((e) => window.__longTasks.push({ start: e.startTime, ms: e.duration }))).observe({ type: 'longtask', buffered: true });
     });
     const t0 = Date.now();
-    await page.goto(`${base}?size=${size}&restore=0`);
+    await page.goto(`${base}?size=${size}&restore=0${w ? `&workers=${w}` : ''}`);
     await page.evaluate(() => window.tuft.ready);
-    loadMs.push(Date.now() - t0);
-    console.error(`ready after ${loadMs.at(-1)} ms`);
+    const ms = Date.now() - t0;
+    workers = await page.evaluate(() => window.tuft.state().workers);
+    byWorkers.get(w).push(ms);
+    if (w === workerCounts.at(-1)) loadMs.push(ms);
+    console.error(`workers ${workers}: ready after ${ms} ms`);
   }
-  const readyMs = [...loadMs].sort((a, b) => a - b)[Math.floor(loadMs.length / 2)];
+  const med = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+  const readyMs = med(loadMs);
+  const perWorkers = workerCounts.length > 1 ? Object.fromEntries([...byWorkers].map(([w, xs]) => [w, { load_first_frame_ms: med(xs), loads: xs }])) : undefined;
   if (loadOnly) {
-    await report({ load_first_frame_ms: readyMs, loads: loadMs }, () => console.log(`load to first frame: median ${readyMs} ms of ${loads} (${loadMs.join(', ')} ms)`));
+    await report({ load_first_frame_ms: readyMs, workers, loads: loadMs, ...(perWorkers ? { by_workers: perWorkers } : {}) }, () => {
+      if (perWorkers) for (const [w, x] of Object.entries(perWorkers)) console.log(`workers ${w}: load to first frame: median ${x.load_first_frame_ms} ms of ${loads} (${x.loads.join(', ')} ms)`);
+      else console.log(`load to first frame (workers ${workers}): median ${readyMs} ms of ${loads} (${loadMs.join(', ')} ms)`);
+    });
     await browser.close();
     server.stop();
     process.exit(0);
@@ -172,7 +189,7 @@ try {
     const e = gl.getExtension('WEBGL_debug_renderer_info');
     return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
   });
-  const figures = { load_first_frame_ms: readyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, wasm_memory_bytes: null };
+  const figures = { load_first_frame_ms: readyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
   await report(figures, () => {
     console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
     console.log(`

@@ -185,8 +185,8 @@ test('removing a <tuft-picker> frees its GPU resources, its worker and its liste
     await customElements.whenDefined('tuft-picker');
     await Promise.all([...document.querySelectorAll('tuft-picker')].map((e) => e.ready));
   });
-  const workersBefore = page.workers().length;
-  expect(workersBefore).toBe(2);
+  // One worker per element once loaded (the pool's others live only while a load binds its render hairs).
+  await expect.poll(() => page.workers().length).toBe(2);
   const r = await page.evaluate(async () => {
     const el = document.getElementById('overview');
     const api = el.api;

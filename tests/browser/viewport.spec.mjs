@@ -123,3 +123,51 @@ test('the frame budget: during a stroke a slow frame draws fewer render hairs, a
   await page.mouse.up();
   await expect(page.evaluate(() => window.tuft.setFrameBudget({ budgetMs: -1 }))).rejects.toThrow(/positive number of ms/);
 });
+
+test('a pool of workers draws the same render hairs as one worker, bit for bit, and picks the same hair', async ({ browser }) => {
+  const q = 'size=0.02&hairs=20000&lod=1&points=8';
+  const load = async (extra) => {
+    const page = await (await browser.newContext()).newPage();
+    const vp = new ViewportPage(page);
+    await vp.open(`${q}${extra}`);
+    const data = await page.evaluate(async () => {
+      const r = window.tuft.renderHairData();
+      const arrays = [r.layerStart, r.triangle, r.uv, r.guides, r.weights];
+      const bytes = new Uint8Array(arrays.reduce((n, a) => n + a.byteLength, 0));
+      let at = 0;
+      for (const a of arrays) {
+        bytes.set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength), at);
+        at += a.byteLength;
+      }
+      const hash = Array.from(new Uint8Array(await crypto.subtle.digest('SHA-256', bytes)), (b) => b.toString(16).padStart(2, '0')).join('');
+      return { hash, count: r.triangle.length, layerStart: Array.from(r.layerStart), dropped: r.dropped };
+    });
+    // A click on the fur picks a render hair: the pick scene is indexed from the joined render hairs.
+    const hit = await page.evaluate(async () => {
+      for (const s of ['head', 'eye', 'face', 'body']) await window.tuft.setScopeToggle(s, 'renderHairs', 'pickable', true);
+      const v = document.querySelector('.tuft-viewport');
+      return window.tuft.pickAt(v.clientWidth / 2, v.clientHeight * 0.7);
+    });
+    return { page, data, hit, state: await vp.state() };
+  };
+  const one = await load('&workers=1');
+  expect(one.state.workers).toBe(1);
+  expect(one.data.count).toBeGreaterThan(19000);
+  const three = await load('&workers=3');
+  expect(three.state.workers).toBe(3);
+  expect(three.data).toEqual(one.data);
+  expect(three.hit).toEqual(one.hit);
+  expect(one.hit?.kind).toBe('renderHairs');
+  // A brush stroke on the pooled load sculpts (the session is the main worker's alone).
+  const box = await new ViewportPage(three.page).canvas.boundingBox();
+  const [cx, cy] = [box.width / 2, box.height * 0.3];
+  const steps = await three.page.evaluate(([x, y]) => window.tuft.stroke('comb', [[x - 40, y], [x, y], [x + 40, y]]), [cx, cy]);
+  expect(steps.length).toBe(2);
+  expect((await new ViewportPage(three.page).state()).history.canUndo).toBe(true);
+  // The setting is remembered in this browser: a page without ?workers takes it.
+  await three.page.evaluate(() => window.tuft.setWorkers(2));
+  const again = await three.page.context().newPage();
+  const vp = new ViewportPage(again);
+  await vp.open(q);
+  expect((await vp.state()).workers).toBe(2);
+});

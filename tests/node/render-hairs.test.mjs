@@ -70,3 +70,52 @@ test('tuft render-hairs streams .usdc and .usda to disk: the same bytes as the i
   assert.match(f.stderr, /^tuft: error: .*x\.usdc: cannot write/);
   assert.equal(existsSync(bad), false);
 });
+
+test('a pool\'s parts of the render hairs, each from its own wasm instance, join into the whole build bit for bit', async () => {
+  const { Worker } = await import('node:worker_threads');
+  const { readFileSync } = await import('node:fs');
+  const { GroomDocument, joinRenderHairs } = await import('./helpers.mjs');
+  const fix = new URL('../fixtures/grooms/sintel/', import.meta.url).pathname;
+  const sources = [
+    { name: 'demo', source: { kind: 'demo', size: 0.05, seed: 2022 }, count: 40000, seed: 7 },
+    { name: 'sintel', source: { kind: 'files', groom: `${fix}sintel_hair.tfx`, scalp: `${fix}sintel.obj` }, count: 30000, seed: 3 },
+  ];
+  const same = (a, b, what) => {
+    for (const k of ['layerStart', 'triangle', 'uv', 'guides', 'weights']) assert.ok(Buffer.from(a[k].buffer, a[k].byteOffset, a[k].byteLength).equals(Buffer.from(b[k].buffer, b[k].byteOffset, b[k].byteLength)), `${what}: ${k} differs`);
+    assert.equal(a.count, b.count, what);
+    assert.equal(a.dropped, b.dropped, what);
+  };
+  for (const { name, source, count, seed } of sources) {
+    let groom;
+    if (source.kind === 'demo') groom = Groom.demo({ size: source.size, seed: source.seed });
+    else {
+      const doc = GroomDocument.read(readFileSync(source.groom), 'sintel_hair.tfx');
+      doc.setScalp(readFileSync(source.scalp), 'sintel.obj');
+      groom = Groom.fromDocument(doc).groom;
+      doc.dispose();
+    }
+    const whole = groom.renderHairs(count, seed);
+    assert.ok(whole.count > 1000, `${name}: ${whole.count}`);
+    for (const of of [1, 2, 3, groom.layers.length + 1]) {
+      // In this instance: every part is the same bits as its layers' range of the whole.
+      const local = Array.from({ length: of }, (_, index) => groom.renderHairs(count, seed, undefined, { index, of }));
+      same(joinRenderHairs(local), whole, `${name}, ${of} parts in one instance`);
+    }
+    // Across instances, as the app's pool runs them: two workers of three, this instance the third.
+    const of = 3;
+    const parts = await Promise.all(
+      [1, 2].map(
+        (index) =>
+          new Promise((resolve, reject) => {
+            const w = new Worker(new URL('./workers/render-hairs-share.mjs', import.meta.url), { workerData: { source, count, seed, share: { index, of } } });
+            w.once('message', (m) => (resolve(m), w.terminate()));
+            w.once('error', reject);
+          }),
+      ),
+    );
+    same(joinRenderHairs([groom.renderHairs(count, seed, undefined, { index: 0, of }), ...parts]), whole, `${name}, 3 wasm instances`);
+    assert.throws(() => groom.renderHairs(count, seed, undefined, { index: 3, of: 3 }), /share/);
+    assert.throws(() => joinRenderHairs([whole, whole]), /in 2 parts/);
+    groom.dispose();
+  }
+});

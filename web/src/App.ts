@@ -8,7 +8,7 @@
  * chain into the core worker) and the undo history.
  */
 import type { MoverMethod, Scope, ExportFormat } from './core/tuft.js';
-import { CoreClient } from './worker/CoreClient.js';
+import { clampWorkers, CoreClient, defaultWorkers } from './worker/CoreClient.js';
 import type { EditOp, EditReply, EmoteOp, FileBytes, GroomPayload, HistoryInfo, ShotFrameReply, ShotOp } from './worker/protocol.js';
 import type { SessionShot } from './core/session.js';
 import { Timeline } from './ui/Timeline.js';
@@ -42,7 +42,9 @@ export { localTime } from './app/util.js';
 export class App {
   readonly viewport: Viewport;
   readonly api: TuftApi;
-  readonly core = new CoreClient();
+  readonly core: CoreClient;
+  /** The Performance settings: workers sharing whole-groom work (from the next load). */
+  readonly #performance: { workers: number };
   readonly view: GroomView;
   readonly messages: Messages;
   readonly loader: GroomLoader;
@@ -93,6 +95,8 @@ export class App {
     this.#events = env.events ?? root;
     this.viewport = new Viewport(viewportEl);
     this.messages = new Messages(root, new ProgressBar(root), (text) => this.#emit('tuft-error', { message: text }));
+    this.#performance = { workers: clampWorkers(options.workers ?? storedWorkers() ?? defaultWorkers()) };
+    this.core = new CoreClient({ workers: this.#performance.workers });
     this.core.onNotice = (text) => this.messages.showError(text);
     this.#stats = new StatsReadout(root);
     this.#style.percent = options.stylePercent;
@@ -205,7 +209,8 @@ export class App {
   #buildSettings(): SettingsPanel {
     const v = this.view;
     const look = this.viewport.look;
-    return new SettingsPanel(this.#root, { lod: v.lod, brush: this.brush, style: this.#style, budget: this.viewport.budget, look, pictures: this.pictures.settings }, {
+    return new SettingsPanel(this.#root, { lod: v.lod, brush: this.brush, style: this.#style, budget: this.viewport.budget, look, pictures: this.pictures.settings, performance: this.#performance }, {
+      setWorkers: (n) => this.setWorkers(n),
       setLook: () => this.viewport.setLook(look),
       saveImage: () => void this.pictures.downloadImage(),
       recordTurntable: () => void this.pictures.downloadTurntable(),
@@ -512,6 +517,31 @@ export class App {
       progress: [...this.messages.progressLog],
       notice: this.messages.notice,
       highlightedScope: this.viewport.groom?.scalp.highlighted ?? null,
+      workers: this.core.workers,
     };
+  }
+
+  /** Workers that share whole-groom work from the next load; remembered in this browser. */
+  setWorkers(n: number): void {
+    if (!Number.isFinite(n) || n < 1) throw new Error(`workers must be a number of at least 1, got ${n}`);
+    this.core.workers = this.#performance.workers = clampWorkers(n);
+    try {
+      localStorage.setItem(WORKERS_KEY, String(this.core.workers));
+    } catch {
+      // Storage refused (a sandboxed embed): the setting holds for this page only.
+    }
+    this.settings.refresh();
+  }
+}
+
+const WORKERS_KEY = 'tuft.workers';
+
+/** The worker count the user chose last in this browser, if any. */
+function storedWorkers(): number | undefined {
+  try {
+    const v = Number(localStorage.getItem(WORKERS_KEY) ?? NaN);
+    return Number.isFinite(v) && v >= 1 ? v : undefined;
+  } catch {
+    return undefined;
   }
 }

@@ -392,6 +392,28 @@ impl WasmGroom {
         .map_err(err)?;
         Ok(WasmRenderHairs { inner })
     }
+
+    /// Part `index` of `of` of [`Self::render_hairs`]: the layers it owns, the others empty.
+    #[wasm_bindgen(js_name = renderHairsShare)]
+    pub fn render_hairs_share(
+        &self,
+        count: f64,
+        seed: f64,
+        index: usize,
+        of: usize,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmRenderHairs, JsError> {
+        let share = tuft_core::share::Share::new(index, of).map_err(err)?;
+        let inner = render_hairs::build_share(
+            self.groom(),
+            seed_from("count", count)?,
+            seed_from("seed", seed)?,
+            share,
+            &mut JsProgress(progress.as_ref()),
+        )
+        .map_err(err)?;
+        Ok(WasmRenderHairs { inner })
+    }
 }
 
 /// Packed render-hair instance data (24 bytes per hair).

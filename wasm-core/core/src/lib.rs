@@ -32,6 +32,7 @@ pub mod render_hairs;
 mod rng;
 mod rotation;
 mod scatter;
+pub mod share;
 pub mod sim;
 pub mod split;
 pub mod style_guides;

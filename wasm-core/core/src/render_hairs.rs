@@ -22,7 +22,8 @@ use crate::groom::Groom;
 use crate::kernel_interpolation::{quantize_weights, GuideIndex, K};
 use crate::progress::{Progress, SubProgress};
 use crate::rotation::rotate_capped;
-use crate::scatter::scatter_in_triangle_order;
+use crate::scatter::{layer_weights, scatter_layers};
+use crate::share::{assign, Share};
 use glam::DVec3;
 
 /// GPU bytes per render hair (beyond the shared guide and scalp textures).
@@ -118,10 +119,34 @@ pub fn build(
     seed: u64,
     progress: &mut dyn Progress,
 ) -> Result<RenderHairs, GroomError> {
-    let roots = scatter_in_triangle_order(
+    build_share(groom, count, seed, Share::WHOLE, progress)
+}
+
+/// What each part of a pool scatters and binds: layers assigned by their
+/// expected hair count (see [`crate::share::assign`]).
+pub fn owners(groom: &Groom, of: usize) -> Vec<usize> {
+    assign(&layer_weights(groom), of)
+}
+
+/// Part `share` of [`build`]: the render hairs of the layers it owns (see
+/// [`owners`]), every other layer's range empty. A layer's hairs are the
+/// same bits as in the whole build, so laying each layer's range from its
+/// owner's part in layer order gives [`build`]'s result exactly (and the
+/// parts' `dropped` add up to its).
+pub fn build_share(
+    groom: &Groom,
+    count: u64,
+    seed: u64,
+    share: Share,
+    progress: &mut dyn Progress,
+) -> Result<RenderHairs, GroomError> {
+    let share = Share::new(share.index, share.of)?;
+    let owner = owners(groom, share.of);
+    let roots = scatter_layers(
         groom,
         count,
         seed,
+        &|li| share.owns(&owner, li),
         &mut SubProgress {
             parent: progress,
             start: 0.0,
@@ -470,3 +495,6 @@ mod tests {
 
 #[cfg(test)]
 mod follow_tests;
+
+#[cfg(test)]
+mod share_tests;

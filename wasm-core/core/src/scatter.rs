@@ -82,10 +82,24 @@ pub fn scatter(
 
 /// [`scatter`] without the final sort: roots come in triangle order, which
 /// keeps per-triangle work (binding) cache-friendly.
+#[cfg(test)]
 pub fn scatter_in_triangle_order(
     groom: &Groom,
     count: u64,
     seed: u64,
+    progress: &mut dyn Progress,
+) -> Result<Vec<Vec<ScatteredRoot>>, GroomError> {
+    scatter_layers(groom, count, seed, &|_| true, progress)
+}
+
+/// As [`scatter_in_triangle_order`], for the layers `wanted` only (the others
+/// get no roots). A layer's roots are the same whichever others are wanted:
+/// the scale comes from every layer's weight.
+pub fn scatter_layers(
+    groom: &Groom,
+    count: u64,
+    seed: u64,
+    wanted: &dyn Fn(usize) -> bool,
     progress: &mut dyn Progress,
 ) -> Result<Vec<Vec<ScatteredRoot>>, GroomError> {
     if count > MAX_RENDER_HAIRS {
@@ -126,7 +140,7 @@ pub fn scatter_in_triangle_order(
             "scattering render hairs",
             li as f32 / groom.layers.len() as f32,
         );
-        if weights[li] > 0.0 {
+        if weights[li] > 0.0 && wanted(li) {
             let r = layer.render_density as f64 * scale;
             out.push(scatter_layer(
                 mesh,

@@ -42,6 +42,8 @@ export interface SettingsActions {
   copyLink(): void;
   /** The light rig or background changed (the settings hold the new ones). */
   setLook(): void;
+  /** Workers sharing whole-groom work, from the next load. */
+  setWorkers(n: number): void;
   saveImage(): void;
   recordTurntable(): void;
 }
@@ -60,7 +62,7 @@ export class SettingsPanel {
 
   constructor(
     container: HTMLElement,
-    settings: { lod: { fraction: number; pointsPerHair: number }; brush: BrushSettings; style: StyleSettings; budget: FrameBudget; look: Look; pictures: PictureSettings },
+    settings: { lod: { fraction: number; pointsPerHair: number }; brush: BrushSettings; style: StyleSettings; budget: FrameBudget; look: Look; pictures: PictureSettings; performance: { workers: number } },
     a: SettingsActions,
   ) {
     // Styles come with Tuft's own stylesheet (injected into the page or the shadow root), never into <head>.
@@ -101,6 +103,13 @@ export class SettingsPanel {
     // While a stroke or an orbit runs, fewer render hairs are drawn when a full frame would miss the budget.
     lod.add(settings.budget, 'enabled').name('Fewer hairs while interacting');
     lod.add(settings.budget, 'budgetMs', 8, 200, 1).name('Interactive frame budget (ms)');
+    const performance = gui.addFolder('Performance');
+    // Loads share the render hairs' binding by layer between this many workers (the same result with any number).
+    const cores = Math.max(1, (typeof navigator !== 'undefined' && navigator.hardwareConcurrency) || 1);
+    performance
+      .add(settings.performance, 'workers', 1, Math.max(cores, settings.performance.workers, 2), 1)
+      .name('Workers (from the next load)')
+      .onFinishChange((v: number) => a.setWorkers(v));
     const brush = gui.addFolder('Brush');
     brush.add(settings.brush, 'radius', 5, 300, 1).name('Radius (px)');
     brush.add(settings.brush, 'strength', 0, 1, 0.01).name('Strength');

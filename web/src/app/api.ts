@@ -47,6 +47,11 @@ export interface AppOptions {
   samplesUrl?: string;
   /** Which panels show (all by default); a viewport-only embed turns them off. */
   panels?: Partial<Record<PanelName, boolean>>;
+  /**
+   * Workers that share whole-groom work (`?workers=N`); absent: the Performance setting the user
+   * chose last, else one per core (`navigator.hardwareConcurrency`).
+   */
+  workers?: number;
 }
 
 export type PanelName = 'picker' | 'tools' | 'settings' | 'stats' | 'timeline';
@@ -89,6 +94,7 @@ export function readOptions(q: URLSearchParams, hash = ''): AppOptions {
     ...(q.get('groom') ? { groomUrl: q.get('groom')! } : {}),
     ...(q.get('scalp') ? { scalpUrl: q.get('scalp')! } : {}),
     ...(q.get('session-src') ? { sessionSrc: q.get('session-src')! } : {}),
+    ...(q.get('workers') ? { workers: num('workers', 1) } : {}),
     ...(shareFragment(hash) ? { share: shareFragment(hash)! } : {}),
   };
 }
@@ -146,6 +152,8 @@ export interface AppState {
   notice: string | null;
   /** The scope highlighted in the viewport (hovering the silhouette or a scope row). */
   highlightedScope: Scope | null;
+  /** Workers that share whole-groom work from the next load (the Performance setting). */
+  workers: number;
 }
 
 /** One recorded brush step, as sent to the core (to replay it elsewhere). */
@@ -233,6 +241,10 @@ export interface TuftApi {
   scalpPoints(): Float32Array;
   /** A layer's style guides and their sculpts as drawn. */
   styleGuidePoints(layer: number): { sources: number[]; points: Float32Array };
+  /** The render hairs as drawn: layer ranges and the instance data (triangle, uv, guides, weights), copies. */
+  renderHairData(): { layerStart: Uint32Array; triangle: Uint32Array; uv: Uint16Array; guides: Uint16Array; weights: Uint16Array; dropped: number } | null;
+  /** Workers that share whole-groom work (loads' render hairs); applies from the next load and is remembered in this browser. */
+  setWorkers(n: number): void;
   undo(): Promise<void>;
   redo(): Promise<void>;
   regenerateStyleGuides(percent: number, seed: number): Promise<void>;

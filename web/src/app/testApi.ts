@@ -22,6 +22,7 @@ import type { Toolbar } from './Toolbar.js';
 
 type Delegated =
   | 'state'
+  | 'setWorkers'
   | 'pickAt'
   | 'boxSelect'
   | 'undo'
@@ -144,6 +145,11 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
       const s = drawn().styleGuides.layers[l];
       return { sources: Array.from(s.sources), points: s.points.slice() };
     },
+    renderHairData: () => {
+      const r = view.payload?.renderHairs;
+      return r ? { layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice(), dropped: r.dropped } : null;
+    },
+    setWorkers: (n) => app.setWorkers(n),
     undo: () => app.undo(),
     redo: () => app.redo(),
     regenerateStyleGuides: (p, s) => app.regenerateStyleGuides(p, s),

@@ -6,6 +6,7 @@ import { PickScene } from './pick.js';
 import { GroomSimulation, Playback, motionFrames, wasmSimParams } from './playback.js';
 import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type ProgressFn, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
 import { layerInfos, requireReady, wasmView } from './wasm.js';
+import type { Share } from './shares.js';
 
 /** Validates a polygon mesh given as flat arrays; throws an Error naming what is wrong. */
 export function meshSummary(faceOffsets: Uint32Array, faceVertices: Uint32Array, positions: Float32Array): MeshSummary {
@@ -250,9 +251,13 @@ export class Groom {
     }
   }
 
-  /** Scatters about `count` render hairs over the layers' density maps and binds them to sim guides. */
-  renderHairs(count: number, seed = 1, onProgress?: ProgressFn): RenderHairArrays {
-    const r = this.#g.renderHairs(count, seed, onProgress);
+  /**
+   * Scatters about `count` render hairs over the layers' density maps and binds them to sim guides.
+   * With `share`, only part `index` of `of` (a worker pool's): the layers that part owns, every
+   * other layer's range empty; {@link joinRenderHairs} lays the parts into the whole, bit for bit.
+   */
+  renderHairs(count: number, seed = 1, onProgress?: ProgressFn, share?: Share): RenderHairArrays {
+    const r = share ? this.#g.renderHairsShare(count, seed, share.index, share.of, onProgress) : this.#g.renderHairs(count, seed, onProgress);
     try {
       return {
         count: r.count,

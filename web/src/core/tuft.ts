@@ -12,3 +12,4 @@ export * from './pick.js';
 export * from './mover.js';
 export * from './document.js';
 export * from './emotes.js';
+export * from './shares.js';

@@ -1,13 +1,36 @@
 /**
- * UI-side handle on the core worker: requests with ids, progress, and
+ * UI-side handle on the core workers: requests with ids, progress, and
  * replies. Each method sends one request type of `Protocol` and resolves
  * with that type's reply (the worker's handler table is typed by the same map).
+ *
+ * One worker holds the groom on show and its session: every edit, brush
+ * step, pick and playback goes to it. Whole-groom work that layers split is
+ * shared with a pool of other workers (each its own wasm instance), and the
+ * parts are joined here: today the render hairs of a groom being loaded, the
+ * largest part of a load. Layers are independent, so the result is the same
+ * bits with one worker or many.
  */
-import type { CompareBody, DemoBody, EditOp, ExportFormat, FileBytes, OpenBody, PickBody, PlaybackOp, Protocol, ReplyOf, RequestType, WorkerRequest, WorkerResponse } from './protocol.js';
+import { joinRenderHairs } from '../core/shares.js';
+import type { RenderHairArrays } from '../core/types.js';
+import { copyHairs, hairTransferables, type CompareBody, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type OpenBody, type PickBody, type PlaybackOp, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
 const quiet: Progress = () => {};
+
+/** The most workers a pool takes (a setting above it is lowered to it). */
+export const MAX_WORKERS = 64;
+
+/** Workers by default: one per core the browser reports. */
+export function defaultWorkers(): number {
+  const n = typeof navigator === 'undefined' ? 1 : navigator.hardwareConcurrency;
+  return clampWorkers(n || 1);
+}
+
+/** A worker count as the pool uses it: a whole number from 1 to {@link MAX_WORKERS}. */
+export function clampWorkers(n: number): number {
+  return Number.isFinite(n) ? Math.min(MAX_WORKERS, Math.max(1, Math.round(n))) : 1;
+}
 
 /** The typed arrays' buffers of a groom file and its scalp, transferred (not copied) to the worker. */
 function openTransfer(o: OpenBody): Transferable[] {
@@ -18,18 +41,24 @@ function openTransfer(o: OpenBody): Transferable[] {
   return transfer;
 }
 
-export class CoreClient {
-  #worker: Worker;
-  #next = 1;
-  #pending = new Map<number, { resolve: (r: ReplyOf<RequestType>) => void; reject: (e: Error) => void; progress: Progress }>();
-  /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
-  onNotice: (message: string) => void = () => {};
+/** The files of `o` in buffers of their own (kept for the pool while the originals are transferred). */
+function copyOpen(o: OpenBody): OpenBody {
+  const s = o.scalp;
+  const scalp = !s ? undefined : 'bytes' in s ? { name: s.name, bytes: s.bytes.slice() } : { name: s.name, mesh: { faceOffsets: s.mesh.faceOffsets.slice(), faceVertices: s.mesh.faceVertices.slice(), positions: s.mesh.positions.slice() } };
+  return { ...o, groom: { name: o.groom.name, bytes: o.groom.bytes.slice() }, ...(scalp ? { scalp } : {}) };
+}
 
-  constructor() {
+/** One core worker: its requests in flight, their progress and replies. */
+class Channel {
+  readonly #worker: Worker;
+  #next = 1;
+  readonly #pending = new Map<number, { resolve: (r: ReplyOf<RequestType>) => void; reject: (e: Error) => void; progress: Progress }>();
+
+  constructor(onNotice: (message: string) => void) {
     this.#worker = new Worker(new URL('./core.worker.ts', import.meta.url), { type: 'module' });
     this.#worker.onmessage = (ev: MessageEvent<WorkerResponse>) => {
       const m = ev.data;
-      if (m.type === 'notice') return this.onNotice(m.message);
+      if (m.type === 'notice') return onNotice(m.message);
       const p = this.#pending.get(m.id);
       if (!p) return;
       if (m.type === 'progress') return p.progress(m.stage, m.fraction);
@@ -44,7 +73,7 @@ export class CoreClient {
   }
 
   /** Sends a request of type `type`; resolves with that type's reply. */
-  #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
+  request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
     const id = this.#next++;
     return new Promise<ReplyOf<K>>((resolve, reject) => {
       this.#pending.set(id, { resolve: resolve as (r: ReplyOf<RequestType>) => void, reject, progress });
@@ -52,27 +81,115 @@ export class CoreClient {
     });
   }
 
+  terminate(): void {
+    this.#worker.terminate();
+    for (const p of this.#pending.values()) p.reject(new Error('core worker stopped'));
+    this.#pending.clear();
+  }
+}
+
+export class CoreClient {
+  readonly #main: Channel;
+  /** The pool's other workers: they live for one shared job (their wasm memory goes with them). */
+  #helpers: Channel[] = [];
+  /** A copy of the files `check` read: the pool's other workers read them at `commit`. */
+  #checked: OpenBody | null = null;
+  /**
+   * How many workers share whole-groom work, this one included (1: the worker showing the groom
+   * does all of it). A change applies from the next load.
+   */
+  workers: number;
+  /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
+  onNotice: (message: string) => void = () => {};
+
+  constructor(options: { workers?: number } = {}) {
+    this.workers = clampWorkers(options.workers ?? defaultWorkers());
+    this.#main = new Channel((m) => this.onNotice(m));
+  }
+
+  #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
+    return this.#main.request(type, body, progress, transfer);
+  }
+
+  /** `n` other workers for one shared job (started alongside the main worker's part). */
+  #pool(n: number): Channel[] {
+    const made = Array.from({ length: n }, () => new Channel(() => {}));
+    this.#helpers.push(...made);
+    return made;
+  }
+
+  /** Stops the other workers of a job (a worker still busy is stopped too: its part is no longer wanted). */
+  #release(pool: Channel[]): void {
+    pool.forEach((h) => h.terminate());
+    this.#helpers = this.#helpers.filter((h) => !pool.includes(h));
+  }
+
+  /**
+   * Shows a groom: `type` to the worker that keeps it, with its part of the render hairs when
+   * the pool shares them; the other workers make the rest from `source` (posted first, so that
+   * the files are copied to them before they are transferred to the main worker).
+   */
+  async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
+    const n = source ? this.workers : 1;
+    if (n <= 1 || !source) return this.#main.request(type, body as never, progress, transfer);
+    const pool = this.#pool(n - 1);
+    const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n } }).catch(() => null));
+    let payload: GroomPayload;
+    try {
+      payload = await this.#main.request(type, { ...body, share: { index: 0, of: n } } as never, progress, transfer);
+    } catch (e) {
+      this.#release(pool);
+      throw e;
+    }
+    progress('binding render hairs (other workers)', 0.97);
+    const got = await Promise.all(parts);
+    this.#release(pool);
+    let hairs: RenderHairArrays | null = null;
+    if (got.every((x) => x !== null)) {
+      try {
+        hairs = joinRenderHairs([payload.renderHairs, ...(got as RenderHairArrays[])]);
+      } catch {
+        hairs = null;
+      }
+    }
+    if (hairs) {
+      // The main worker indexes its pick scene from a copy; requests after this wait behind it.
+      const copy = copyHairs(hairs);
+      void this.#main.request('adoptHairs', { hairs: copy }, quiet, hairTransferables(copy)).catch(() => {});
+      payload.renderHairs = hairs;
+    } else {
+      // A part failed: the main worker makes them all.
+      const r = await this.#main.request('adoptHairs', { hairs: null });
+      payload.renderHairs = r.hairs!;
+    }
+    return payload;
+  }
+
   demo(opts: DemoBody, progress: Progress): Promise<ReplyOf<'demo'>> {
-    return this.#request('demo', opts, progress);
+    return this.#show('demo', opts, { kind: 'demo', demo: opts }, progress);
   }
 
   /** Opens a groom file (and optionally a scalp); the bytes are transferred. */
   open(opts: OpenBody, progress: Progress): Promise<ReplyOf<'open'>> {
-    return this.#request('open', opts, progress, openTransfer(opts));
+    return this.#show('open', opts, { kind: 'files', files: opts }, progress, openTransfer(opts));
   }
 
   /** Reads and checks a groom file (as `open`) without showing it: `commit` shows it, `discard` drops it. */
   check(opts: OpenBody, progress: Progress): Promise<ReplyOf<'check'>> {
+    this.#checked = this.workers > 1 ? copyOpen(opts) : null;
     return this.#request('check', opts, progress, openTransfer(opts));
   }
 
   /** Shows the groom `check` read. */
   commit(progress: Progress): Promise<ReplyOf<'commit'>> {
-    return this.#request('commit', {}, progress);
+    const files = this.#checked;
+    this.#checked = null;
+    return this.#show('commit', {}, files && { kind: 'files', files }, progress);
   }
 
   /** Drops the groom `check` read. */
   async discard(): Promise<void> {
+    this.#checked = null;
     await this.#request('discard', {});
   }
 
@@ -111,7 +228,8 @@ export class CoreClient {
   }
 
   dispose(): void {
-    this.#worker.terminate();
-    this.#pending.clear();
+    this.#main.terminate();
+    this.#helpers.forEach((h) => h.terminate());
+    this.#helpers = [];
   }
 }

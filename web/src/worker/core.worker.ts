@@ -4,7 +4,7 @@
  * receives typed arrays (transferred, not copied), so the core never blocks
  * rendering or input. It keeps the groom on show, for export.
  */
-import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback } from '../core/tuft.js';
+import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback, type RenderHairArrays, type Share } from '../core/tuft.js';
 import { openSession, type Change, type SculptSession, type SessionShot } from '../core/session.js';
 import { Workbench } from '../core/workbench.js';
 import { compareGuides, evaluateSide } from '../core/compare.js';
@@ -12,7 +12,9 @@ import { PickSync } from './PickSync.js';
 import {
   changeTransferables,
   compareTransferables,
+  copyHairs,
   frameTransferables,
+  hairTransferables,
   transferables,
   type FrameReply,
   type EditOp,
@@ -235,7 +237,8 @@ function restructured(id: number): GroomPayload {
   c.session = c.bench.session;
   const { payload, pick } = build(id, c.groom, c.session, c.source, c.warnings, c.generateMs, c.req, false);
   c.pick.dispose();
-  c.pick = pick(c.session);
+  // `c.req` has no share: this worker made every render hair, so the pick scene is ready.
+  c.pick = pick!(c.session);
   return payload;
 }
 
@@ -393,9 +396,9 @@ function build(
   source: string,
   warnings: string[],
   generateMs: number,
-  req: { seed: number; renderHairs: number; stylePercent?: number },
+  req: { seed: number; renderHairs: number; stylePercent?: number; share?: Share },
   choose: boolean,
-): { payload: GroomPayload; pick: (s: SculptSession) => PickScene } {
+): { payload: GroomPayload; pick: ((s: SculptSession) => PickScene) | null } {
   const progress = (stage: string, f: number, lo: number, hi: number) => post({ type: 'progress', id, stage, fraction: lo + (hi - lo) * f });
   const t1 = performance.now();
   let styleGuides = groom.layers.map((_, i) => groom.styleGuides(i));
@@ -405,7 +408,8 @@ function build(
   }
   // A groom with no style guides at all (no sim layer) cannot be sculpted: refused, as the mover refuses it.
   if (!session && styleGuides.every((x) => x.length === 0)) groom.styleMover().dispose();
-  const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.95));
+  const share = req.share && req.share.of > 1 ? req.share : undefined;
+  const renderHairs = groom.renderHairs(req.renderHairs, req.seed, (s, f) => progress(s, f, 0.5, 0.95), share);
   const s = session;
   styleGuides = groom.layers.map((_, i) => (s ? s.styleSources(i) : groom.styleGuides(i)));
   const t2 = performance.now();
@@ -423,17 +427,44 @@ function build(
     animation: { frames: groom.animation.times.length, fps: groom.animation.fps },
     motionFrames: Object.fromEntries(MOTIONS.map((m) => [m, motionFrames(m, 24)])),
   };
-  const r = renderHairs;
-  const hairs = { ...r, layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice() };
-  const pick = (s: SculptSession) => {
-    const p = groom.pickScene(hairs);
-    groom.layers.forEach((_, i) => p.setStyle(i, s.styleSources(i).length, s.stylePoints(i)));
-    return p;
-  };
-  return { payload, pick };
+  // A share's pick scene waits for every part (`adoptHairs`).
+  const hairs = share ? null : copyHairs(renderHairs);
+  return { payload, pick: hairs && ((s: SculptSession) => pickScene(groom, hairs, s)) };
 }
 
-function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number }): Answer<ReplyOf<'open'>> {
+/** The pick scene of `groom` with these render hairs, and the session's style guides. */
+function pickScene(groom: Groom, hairs: RenderHairArrays, s: SculptSession): PickScene {
+  const p = groom.pickScene(hairs);
+  groom.layers.forEach((_, i) => p.setStyle(i, s.styleSources(i).length, s.stylePoints(i)));
+  return p;
+}
+
+/**
+ * A groom shown with a share of its render hairs, its session set up (or null where that failed),
+ * until `adoptHairs` brings the other parts: only then is it the groom on show.
+ */
+let awaiting: { groom: Groom; source: string; session: SculptSession | null; req: { seed: number; renderHairs: number }; warnings: string[]; generateMs: number } | null = null;
+
+/** `groom` becomes the groom on show, with its session and pick scene; its floor builds once the worker is free. */
+function settle(groom: Groom, source: string, session: SculptSession, pick: PickScene, req: { seed: number; renderHairs: number }, warnings: string[], generateMs: number): void {
+  // The payload's history was this new session's.
+  seen = { session, revision: session.revision };
+  current = { groom, source, session, pick, bench: new Workbench(groom, session), req, warnings, generateMs };
+  sync.refitWhenIdle(300);
+  // The scalp's floor (brushes, sculpts) builds after the first frame too,
+  // unless an edit in the queue needs it first.
+  setTimeout(() => {
+    if (current?.groom === groom) current.session.mover.prepareFloor();
+  }, 0);
+}
+
+function dropAwaiting(): void {
+  awaiting?.session?.dispose();
+  awaiting?.groom.dispose();
+  awaiting = null;
+}
+
+function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number; share?: Share }): Answer<ReplyOf<'open'>> {
   const { payload, pick } = build(id, groom, null, source, warnings, generateMs, req, true);
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
@@ -441,6 +472,9 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
   current?.bench.dispose();
   current?.pick.dispose();
   current = null;
+  dropAwaiting();
+  // What a layer split remakes the render hairs with (all of them, here).
+  const made = { seed: req.seed, renderHairs: req.renderHairs };
   return {
     reply: payload,
     transfer: transferables(payload),
@@ -448,6 +482,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     // after the groom is posted: the first frame does not wait on them, and
     // a request waits in the queue behind them.
     after: () => {
+      if (!pick) awaiting = { groom, source, session: null, req: made, warnings, generateMs };
       let session: SculptSession;
       try {
         session = openSession(groom, (message) => post({ type: 'notice', id: 0, message }));
@@ -455,17 +490,35 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
         post({ type: 'notice', id: 0, message: `${source}: sculpting cannot be set up on this groom (${e instanceof Error ? e.message : String(e)}); open another groom.` });
         return;
       }
-      // The payload's history was this new session's.
-      seen = { session, revision: session.revision };
-      current = { groom, source, session, pick: pick(session), bench: new Workbench(groom, session), req, warnings, generateMs };
-      sync.refitWhenIdle(300);
-      // The scalp's floor (brushes, sculpts) builds after the first frame too,
-      // unless an edit in the queue needs it first.
-      setTimeout(() => {
-        if (current?.groom === groom) current.session.mover.prepareFloor();
-      }, 0);
+      if (pick) settle(groom, source, session, pick(session), made, warnings, generateMs);
+      else awaiting!.session = session;
     },
   };
+}
+
+/** The joined render hairs of the groom shown with a share (or, where a part failed, all of them made here). */
+function adoptHairs(req: WorkerRequest<'adoptHairs'>): Answer<ReplyOf<'adoptHairs'>> {
+  const w = awaiting;
+  if (!w) throw new Error('no groom is waiting for its render hairs');
+  awaiting = null;
+  const made = req.hairs ? null : w.groom.renderHairs(w.req.renderHairs, w.req.seed);
+  const hairs = req.hairs ?? copyHairs(made!);
+  if (w.session) settle(w.groom, w.source, w.session, pickScene(w.groom, hairs, w.session), w.req, w.warnings, w.generateMs);
+  else w.groom.dispose();
+  return { reply: { hairs: made }, transfer: made ? hairTransferables(made) : [] };
+}
+
+/** Part `share` of the render hairs of the groom `source` makes (a pool's other worker; the groom is dropped after). */
+function renderHairsShare(req: WorkerRequest<'renderHairsShare'>): Answer<ReplyOf<'renderHairsShare'>> {
+  const src = req.source;
+  const groom = src.kind === 'demo' ? Groom.demo({ size: src.demo.size, seed: src.demo.seed }) : read({ ...src.files, type: 'open', id: req.id }).groom;
+  try {
+    const body = src.kind === 'demo' ? src.demo : src.files;
+    const r = groom.renderHairs(body.renderHairs, body.seed, undefined, req.share);
+    return { reply: r, transfer: hairTransferables(r) };
+  } finally {
+    groom.dispose();
+  }
 }
 
 /** A groom `check` read, waiting for `commit` or `discard`. */
@@ -532,7 +585,7 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
     if (!held) throw new Error('no checked groom to open');
     const h = held;
     held = null;
-    return show(req.id, h.groom, h.source, h.warnings, h.ms, h.req);
+    return show(req.id, h.groom, h.source, h.warnings, h.ms, { ...h.req, share: req.share });
   },
   discard: () => {
     held?.groom.dispose();
@@ -562,6 +615,8 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
     const r = current.pick.pick(req.view, req.request);
     return { reply: { ...r, ms: performance.now() - t0 } };
   },
+  adoptHairs: (req) => adoptHairs(req),
+  renderHairsShare: (req) => renderHairsShare(req),
   export: (req) => {
     if (!current) throw new Error('no groom is loaded');
     const doc = current.groom.toDocument(current.session.mover);

@@ -8,12 +8,15 @@ import type { Change, SessionNote, SessionShot, StyleState } from '../core/sessi
 import type { Ease } from '../core/tuft.js';
 import type { SplitRecord } from '../core/workbench.js';
 import type { CompareResult, SideSpec } from '../core/compare.js';
+import type { Share } from '../core/shares.js';
 
 export interface DemoBody {
   size: number;
   seed: number;
   renderHairs: number;
   stylePercent: number;
+  /** This worker's part of the render hairs where a pool shares them (absent: all of them). */
+  share?: Share;
 }
 
 export type { ExportFormat };
@@ -40,7 +43,12 @@ export interface OpenBody {
   renderHairs: number;
   /** Style guides to pick where the file has none. */
   stylePercent: number;
+  /** This worker's part of the render hairs where a pool shares them (absent: all of them). */
+  share?: Share;
 }
+
+/** Where a pool's other workers get the groom whose render hairs they share: the demo, or the same files. */
+export type GroomSource = { kind: 'demo'; demo: DemoBody } | { kind: 'files'; files: OpenBody };
 
 /** What a held (checked, not yet shown) groom holds. */
 export interface CheckedGroom {
@@ -245,7 +253,7 @@ export interface Protocol {
    * before replacing work, once it knows the file opens.
    */
   check: { body: OpenBody; reply: CheckedGroom };
-  commit: { body: Record<never, never>; reply: GroomPayload };
+  commit: { body: { share?: Share }; reply: GroomPayload };
   discard: { body: Record<never, never>; reply: null };
   /** The groom on show as file bytes. */
   export: { body: { encoding: ExportFormat }; reply: FileBytes };
@@ -258,6 +266,16 @@ export interface Protocol {
   /** Shows a frame of a shot (its keyed emote weights, on its motion). */
   shotFrame: { body: { shot: string; frame: number }; reply: ShotFrameReply };
   pick: { body: PickBody; reply: PickReply };
+  /**
+   * A pool's other worker: part `share` of the render hairs of the groom `source` makes (which it
+   * then drops). The worker showing the groom made part 0; `adoptHairs` hands it the parts joined.
+   */
+  renderHairsShare: { body: { source: GroomSource; share: Share }; reply: RenderHairArrays };
+  /**
+   * The render hairs of the groom just shown with a `share`, joined from every part: its pick scene
+   * is indexed from them. `null`: a part failed, and this worker makes them all (`hairs` in the reply).
+   */
+  adoptHairs: { body: { hairs: RenderHairArrays | null }; reply: { hairs: RenderHairArrays | null } };
   /** Compares two sides (methods, sessions, shot frames) of the groom on show at rest. */
   compare: { body: CompareBody; reply: CompareReply };
 }
@@ -282,9 +300,18 @@ export function transferables(g: GroomPayload): ArrayBuffer[] {
   g.curves.forEach((c) => Object.values(c).forEach(add));
   g.styleGuides.forEach(add);
   g.stylePoints.forEach(add);
-  const r = g.renderHairs;
-  [r.layerStart, r.triangle, r.uv, r.guides, r.weights].forEach(add);
+  out.push(...hairTransferables(g.renderHairs));
   return out;
+}
+
+/** The typed-array buffers of render hairs, for a zero-copy transfer. */
+export function hairTransferables(r: RenderHairArrays): ArrayBuffer[] {
+  return [r.layerStart, r.triangle, r.uv, r.guides, r.weights].map((a) => a.buffer as ArrayBuffer);
+}
+
+/** Render hairs with buffers of their own (one copy can be transferred while the other is kept). */
+export function copyHairs(r: RenderHairArrays): RenderHairArrays {
+  return { ...r, layerStart: r.layerStart.slice(), triangle: r.triangle.slice(), uv: r.uv.slice(), guides: r.guides.slice(), weights: r.weights.slice() };
 }
 
 /** Every typed-array buffer of a change, for a zero-copy transfer. */
