@@ -11,7 +11,7 @@ const KIND_TOKENS: Record<string, DrawableKind> = {
 };
 const PANELS: PanelName[] = ['picker', 'tools', 'settings', 'stats', 'timeline'];
 /** Attributes that need a fresh groom when they change. */
-const RELOAD = ['src', 'scalp-src', 'size', 'seed', 'hairs', 'style-percent', 'autosave', 'panels'];
+const RELOAD = ['src', 'scalp-src', 'size', 'seed', 'hairs', 'style-percent', 'autosave', 'panels', 'workers'];
 
 /** Parses `visible="scalp style-guides"`: listed kinds shown, the others hidden. Throws on an unknown word. */
 export function parseVisible(v: string): Record<DrawableKind, boolean> {
@@ -41,7 +41,8 @@ const Base = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement) as ty
  * without `src`), `visible` (the kinds shown: `scalp render-hairs sim-guides
  * style-guides`), `lod` (fraction of render hairs drawn), `points-per-hair`,
  * `panels` (`picker tools settings stats timeline`, or `none`), `size`, `seed`,
- * `hairs`, `style-percent` (the demo), `autosave` (restore and keep an
+ * `hairs`, `style-percent` (the demo), `workers` (the pool sharing a load's
+ * render hairs; default: the Performance setting, else one per core), `autosave` (restore and keep an
  * IndexedDB autosave; on unless `autosave="off"`), `confirm-leave` (warn before leaving with unexported
  * edits), `allowed-origins` (turns on the postMessage API for these exact
  * origins).
@@ -163,6 +164,7 @@ export class TuftPicker extends Base {
       ...(this.getAttribute('session-src') ? { sessionSrc: this.getAttribute('session-src')! } : {}),
       ...(this.hasAttribute('visible') ? { visible: parseVisible(this.getAttribute('visible')!) } : {}),
       ...(panels ? { panels } : {}),
+      ...(this.hasAttribute('workers') ? { workers: Math.max(1, Math.round(this.#num('workers', 1))) } : {}),
     };
   }
 

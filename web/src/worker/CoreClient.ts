@@ -21,6 +21,12 @@ const quiet: Progress = () => {};
 /** The most workers a pool takes (a setting above it is lowered to it). */
 export const MAX_WORKERS = 64;
 
+/**
+ * The pool's other workers alive on this page, across every Tuft on it: a dashboard with several
+ * `<tuft-picker>`s loading at once shares the cores instead of starting a pool each.
+ */
+let helpersOnPage = 0;
+
 /** Workers by default: one per core the browser reports. */
 export function defaultWorkers(): number {
   const n = typeof navigator === 'undefined' ? 1 : navigator.hardwareConcurrency;
@@ -111,9 +117,14 @@ export class CoreClient {
     return this.#main.request(type, body, progress, transfer);
   }
 
-  /** `n` other workers for one shared job (started alongside the main worker's part). */
+  /**
+   * Up to `n` other workers for one shared job (started alongside the main worker's part): no
+   * more than the page's cores leave, one being this main worker's (and none when others hold them).
+   */
   #pool(n: number): Channel[] {
-    const made = Array.from({ length: n }, () => new Channel(() => {}));
+    const free = Math.max(0, Math.max(this.workers, defaultWorkers()) - 1 - helpersOnPage);
+    const made = Array.from({ length: Math.min(n, free) }, () => new Channel(() => {}));
+    helpersOnPage += made.length;
     this.#helpers.push(...made);
     return made;
   }
@@ -121,6 +132,7 @@ export class CoreClient {
   /** Stops the other workers of a job (a worker still busy is stopped too: its part is no longer wanted). */
   #release(pool: Channel[]): void {
     pool.forEach((h) => h.terminate());
+    helpersOnPage -= pool.length;
     this.#helpers = this.#helpers.filter((h) => !pool.includes(h));
   }
 
@@ -130,9 +142,9 @@ export class CoreClient {
    * the files are copied to them before they are transferred to the main worker).
    */
   async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
-    const n = source ? this.workers : 1;
+    const pool = source && this.workers > 1 ? this.#pool(this.workers - 1) : [];
+    const n = pool.length + 1;
     if (n <= 1 || !source) return this.#main.request(type, body as never, progress, transfer);
-    const pool = this.#pool(n - 1);
     const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n } }).catch(() => null));
     let payload: GroomPayload;
     try {
@@ -229,7 +241,6 @@ export class CoreClient {
 
   dispose(): void {
     this.#main.terminate();
-    this.#helpers.forEach((h) => h.terminate());
-    this.#helpers = [];
+    this.#release([...this.#helpers]);
   }
 }
