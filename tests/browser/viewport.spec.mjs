@@ -171,3 +171,32 @@ test('a pool of workers draws the same render hairs as one worker, bit for bit, 
   await vp.open(q);
   expect((await vp.state()).workers).toBe(2);
 });
+
+test('a pool worker that fails leaves the load whole: the main worker binds every render hair', async ({ browser }) => {
+  const q = 'size=0.02&hairs=20000&lod=1&points=8';
+  const digest = (page) =>
+    page.evaluate(() => {
+      const r = window.tuft.renderHairData();
+      let h = 0;
+      for (const a of [r.layerStart, r.triangle, r.uv, r.guides, r.weights]) for (let i = 0; i < a.length; i++) h = (Math.imul(h, 31) + a[i]) | 0;
+      return { h, count: r.triangle.length };
+    });
+  const whole = await (await browser.newContext()).newPage();
+  await new ViewportPage(whole).open(`${q}&workers=1`);
+  const expected = await digest(whole);
+  // The main worker's script loads first; every worker script after it answers each request with an error.
+  const context = await browser.newContext();
+  let scripts = 0;
+  await context.route(/core\.worker[^/]*\.js/, (route) => {
+    if (++scripts === 1) return route.continue();
+    return route.fulfill({ contentType: 'text/javascript', body: "self.onmessage = (e) => postMessage({ type: 'error', id: e.data.id, message: 'a broken pool worker' });" });
+  });
+  const page = await context.newPage();
+  const vp = new ViewportPage(page);
+  await vp.open(`${q}&workers=3`);
+  expect(scripts).toBeGreaterThanOrEqual(2);
+  expect(await digest(page)).toEqual(expected);
+  const s = await vp.state();
+  expect(s.error).toBeNull();
+  expect(s.stats.renderHairsTotal).toBe(expected.count);
+});
