@@ -204,3 +204,54 @@ test('a head that is not manifold nor consistently oriented opens, is styled and
   expect(abcCurves.length).toBe(a.prims.filter((p) => p.type === 'BasisCurves').length);
   expect(abcCurves.every((o) => o.arb.groom_version_major.values[0] === 1)).toBe(true);
 });
+
+test('two grooms opened at once on a pool of workers: the one shown has its own render hairs and pick scene', async ({ browser }) => {
+  const tfx = Array.from(readFileSync(FIXTURES + 'sintel/sintel_hair.tfx'));
+  const obj = Array.from(readFileSync(FIXTURES + 'sintel/sintel.obj'));
+  const abc = Array.from(readFileSync('tests/fixtures/alembic/static.abc'));
+  const grooms = {
+    'sintel_hair.tfx + sintel.obj': [
+      { name: 'sintel_hair.tfx', bytes: tfx },
+      { name: 'sintel.obj', bytes: obj },
+    ],
+    'static.abc': [{ name: 'static.abc', bytes: abc }],
+  };
+  const open = (files) => window.tuft.open(files.map((f) => ({ name: f.name, bytes: new Uint8Array(f.bytes) })));
+  /** The drawn render hairs' hash, and the first render hair a grid of clicks picks. */
+  const seen = (page) =>
+    page.evaluate(async () => {
+      const r = window.tuft.renderHairData();
+      let h = 0;
+      for (const a of [r.layerStart, r.triangle, r.uv, r.guides, r.weights]) for (let i = 0; i < a.length; i++) h = (Math.imul(h, 31) + a[i]) | 0;
+      for (const s of ['head', 'eye', 'face', 'body']) await window.tuft.setScopeToggle(s, 'renderHairs', 'pickable', true);
+      const v = document.querySelector('.tuft-viewport');
+      let hit = null;
+      for (let y = 0.2; y < 0.9 && !hit; y += 0.1)
+        for (let x = 0.2; x < 0.9 && !hit; x += 0.1) {
+          const p = await window.tuft.pickAt(v.clientWidth * x, v.clientHeight * y);
+          if (p?.kind === 'renderHairs') hit = { ...p, x, y };
+        }
+      return { h, count: r.triangle.length, hit };
+    });
+  const expected = {};
+  for (const [source, files] of Object.entries(grooms)) {
+    const alone = await (await browser.newContext()).newPage();
+    await new ViewportPage(alone).open(`${small}&workers=1`);
+    await alone.evaluate(open, files);
+    expected[source] = await seen(alone);
+    expect(expected[source].hit, source).not.toBeNull();
+  }
+  const page = await (await browser.newContext()).newPage();
+  const vp = new ViewportPage(page);
+  await vp.open(`${small}&workers=2`);
+  // Both loads' requests reach the main worker before either's render hairs are joined.
+  const settled = await page.evaluate(
+    ([a, b]) => Promise.allSettled([a, b].map((files) => window.tuft.open(files.map((f) => ({ name: f.name, bytes: new Uint8Array(f.bytes) }))))),
+    Object.values(grooms),
+  );
+  expect(settled.map((x) => x.status)).toEqual(['fulfilled', 'fulfilled']);
+  const s = await vp.state();
+  expect(s.error).toBeNull();
+  expect(Object.keys(grooms)).toContain(s.source);
+  expect(await seen(page)).toEqual(expected[s.source]);
+});

@@ -100,6 +100,10 @@ export class CoreClient {
   #helpers: Channel[] = [];
   /** A copy of the files `check` read: the pool's other workers read them at `commit`. */
   #checked: OpenBody | null = null;
+  /** Numbers the loads (each `adoptHairs` names the load it completes; a later one supersedes it). */
+  #loads = 0;
+  /** The latest load's answer: loads resolve in the order they were asked for, the main worker's order. */
+  #lastShow: Promise<unknown> = Promise.resolve();
   /**
    * How many workers share whole-groom work, this one included (1: the worker showing the groom
    * does all of it). A change applies from the next load.
@@ -142,13 +146,25 @@ export class CoreClient {
    * the files are copied to them before they are transferred to the main worker).
    */
   async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
+    // A shared load's parts can come in after a later load's reply; the UI must show the groom
+    // the main worker holds, which is the one asked for last.
+    const before = this.#lastShow;
+    const mine = this.#shared(type, body, source, progress, transfer);
+    this.#lastShow = mine.catch(() => {});
+    const payload = await mine;
+    await before;
+    return payload;
+  }
+
+  async #shared(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[]): Promise<GroomPayload> {
+    const load = ++this.#loads;
     const pool = source && this.workers > 1 ? this.#pool(this.workers - 1) : [];
     const n = pool.length + 1;
     if (n <= 1 || !source) return this.#main.request(type, body as never, progress, transfer);
     const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n } }).catch(() => null));
     let payload: GroomPayload;
     try {
-      payload = await this.#main.request(type, { ...body, share: { index: 0, of: n } } as never, progress, transfer);
+      payload = await this.#main.request(type, { ...body, share: { index: 0, of: n }, load } as never, progress, transfer);
     } catch (e) {
       this.#release(pool);
       throw e;
@@ -164,14 +180,16 @@ export class CoreClient {
         hairs = null;
       }
     }
+    // Superseded by a later load: the main worker has dropped this groom, and the UI replaces it next.
+    if (load !== this.#loads) return { ...payload, renderHairs: hairs ?? payload.renderHairs };
     if (hairs) {
       // The main worker indexes its pick scene from a copy; requests after this wait behind it.
       const copy = copyHairs(hairs);
-      void this.#main.request('adoptHairs', { hairs: copy }, quiet, hairTransferables(copy)).catch(() => {});
+      void this.#main.request('adoptHairs', { hairs: copy, load }, quiet, hairTransferables(copy)).catch(() => {});
       payload.renderHairs = hairs;
     } else {
       // A part failed: the main worker makes them all.
-      const r = await this.#main.request('adoptHairs', { hairs: null });
+      const r = await this.#main.request('adoptHairs', { hairs: null, load });
       payload.renderHairs = r.hairs!;
     }
     return payload;
