@@ -16,6 +16,22 @@ export class ViewportPage {
     return this.page.evaluate(() => window.tuft.state());
   }
 
+  /** The drawn render hairs: the SHA-256 of their instance data, their count, layer starts and dropped roots. */
+  renderHairsHash() {
+    return this.page.evaluate(async () => {
+      const r = window.tuft.renderHairData();
+      const arrays = [r.layerStart, r.triangle, r.uv, r.guides, r.weights];
+      const bytes = new Uint8Array(arrays.reduce((n, a) => n + a.byteLength, 0));
+      let at = 0;
+      for (const a of arrays) {
+        bytes.set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength), at);
+        at += a.byteLength;
+      }
+      const hash = Array.from(new Uint8Array(await crypto.subtle.digest('SHA-256', bytes)), (b) => b.toString(16).padStart(2, '0')).join('');
+      return { hash, count: r.triangle.length, layerStart: Array.from(r.layerStart), dropped: r.dropped };
+    });
+  }
+
   toggle(name) {
     return this.page.getByRole('checkbox', { name, exact: true });
   }

@@ -218,11 +218,9 @@ test('two grooms opened at once on a pool of workers: the one shown has its own 
   };
   const open = (files) => window.tuft.open(files.map((f) => ({ name: f.name, bytes: new Uint8Array(f.bytes) })));
   /** The drawn render hairs' hash, and the first render hair a grid of clicks picks. */
-  const seen = (page) =>
-    page.evaluate(async () => {
-      const r = window.tuft.renderHairData();
-      let h = 0;
-      for (const a of [r.layerStart, r.triangle, r.uv, r.guides, r.weights]) for (let i = 0; i < a.length; i++) h = (Math.imul(h, 31) + a[i]) | 0;
+  const seen = async (page) => {
+    const hairs = await new ViewportPage(page).renderHairsHash();
+    const hit = await page.evaluate(async () => {
       for (const s of ['head', 'eye', 'face', 'body']) await window.tuft.setScopeToggle(s, 'renderHairs', 'pickable', true);
       const v = document.querySelector('.tuft-viewport');
       let hit = null;
@@ -231,8 +229,10 @@ test('two grooms opened at once on a pool of workers: the one shown has its own 
           const p = await window.tuft.pickAt(v.clientWidth * x, v.clientHeight * y);
           if (p?.kind === 'renderHairs') hit = { ...p, x, y };
         }
-      return { h, count: r.triangle.length, hit };
+      return hit;
     });
+    return { hairs, hit };
+  };
   const expected = {};
   for (const [source, files] of Object.entries(grooms)) {
     const alone = await (await browser.newContext()).newPage();

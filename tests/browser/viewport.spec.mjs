@@ -130,18 +130,7 @@ test('a pool of workers draws the same render hairs as one worker, bit for bit, 
     const page = await (await browser.newContext()).newPage();
     const vp = new ViewportPage(page);
     await vp.open(`${q}${extra}`);
-    const data = await page.evaluate(async () => {
-      const r = window.tuft.renderHairData();
-      const arrays = [r.layerStart, r.triangle, r.uv, r.guides, r.weights];
-      const bytes = new Uint8Array(arrays.reduce((n, a) => n + a.byteLength, 0));
-      let at = 0;
-      for (const a of arrays) {
-        bytes.set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength), at);
-        at += a.byteLength;
-      }
-      const hash = Array.from(new Uint8Array(await crypto.subtle.digest('SHA-256', bytes)), (b) => b.toString(16).padStart(2, '0')).join('');
-      return { hash, count: r.triangle.length, layerStart: Array.from(r.layerStart), dropped: r.dropped };
-    });
+    const data = await vp.renderHairsHash();
     // A click on the fur picks a render hair: the pick scene is indexed from the joined render hairs.
     const hit = await page.evaluate(async () => {
       for (const s of ['head', 'eye', 'face', 'body']) await window.tuft.setScopeToggle(s, 'renderHairs', 'pickable', true);
@@ -174,13 +163,7 @@ test('a pool of workers draws the same render hairs as one worker, bit for bit, 
 
 test('a pool worker that fails leaves the load whole: the main worker binds every render hair', async ({ browser }) => {
   const q = 'size=0.02&hairs=20000&lod=1&points=8';
-  const digest = (page) =>
-    page.evaluate(() => {
-      const r = window.tuft.renderHairData();
-      let h = 0;
-      for (const a of [r.layerStart, r.triangle, r.uv, r.guides, r.weights]) for (let i = 0; i < a.length; i++) h = (Math.imul(h, 31) + a[i]) | 0;
-      return { h, count: r.triangle.length };
-    });
+  const digest = (page) => new ViewportPage(page).renderHairsHash();
   const whole = await (await browser.newContext()).newPage();
   await new ViewportPage(whole).open(`${q}&workers=1`);
   const expected = await digest(whole);

@@ -403,12 +403,12 @@ impl WasmGroom {
         of: usize,
         progress: Option<js_sys::Function>,
     ) -> Result<WasmRenderHairs, JsError> {
-        let share = tuft_core::share::Share::new(index, of).map_err(err)?;
+        // `build_share` refuses a part outside its parts.
         let inner = render_hairs::build_share(
             self.groom(),
             seed_from("count", count)?,
             seed_from("seed", seed)?,
-            share,
+            tuft_core::share::Share { index, of },
             &mut JsProgress(progress.as_ref()),
         )
         .map_err(err)?;
