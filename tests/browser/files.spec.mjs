@@ -205,7 +205,7 @@ test('a head that is not manifold nor consistently oriented opens, is styled and
   expect(abcCurves.every((o) => o.arb.groom_version_major.values[0] === 1)).toBe(true);
 });
 
-test('two grooms opened at once on a pool of workers: the one shown has its own render hairs and pick scene', async ({ browser }) => {
+test('two grooms opened at once on a pool of workers open in turn: the last one stays on show, with its own render hairs and pick scene', async ({ browser }) => {
   const tfx = Array.from(readFileSync(FIXTURES + 'sintel/sintel_hair.tfx'));
   const obj = Array.from(readFileSync(FIXTURES + 'sintel/sintel.obj'));
   const abc = Array.from(readFileSync('tests/fixtures/alembic/static.abc'));
@@ -244,7 +244,8 @@ test('two grooms opened at once on a pool of workers: the one shown has its own 
   const page = await (await browser.newContext()).newPage();
   const vp = new ViewportPage(page);
   await vp.open(`${small}&workers=2`);
-  // Both loads' requests reach the main worker before either's render hairs are joined.
+  // Asked together: the second waits for the first to be on show (a slow load's parts must not
+  // land on the groom that replaced it), then replaces it.
   const settled = await page.evaluate(
     ([a, b]) => Promise.allSettled([a, b].map((files) => window.tuft.open(files.map((f) => ({ name: f.name, bytes: new Uint8Array(f.bytes) }))))),
     Object.values(grooms),
@@ -252,6 +253,6 @@ test('two grooms opened at once on a pool of workers: the one shown has its own 
   expect(settled.map((x) => x.status)).toEqual(['fulfilled', 'fulfilled']);
   const s = await vp.state();
   expect(s.error).toBeNull();
-  expect(Object.keys(grooms)).toContain(s.source);
+  expect(s.source).toBe('static.abc');
   expect(await seen(page)).toEqual(expected[s.source]);
 });

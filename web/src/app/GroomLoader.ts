@@ -41,6 +41,11 @@ export class GroomLoader {
   sourceUrls: string[] | null = null;
   readonly #files: HTMLInputElement;
   readonly #session: HTMLInputElement;
+  /**
+   * The latest load, settled. Loads run one at a time in the order asked: each is on screen, its
+   * autosave restored, before the next is sent, so the groom shown is always the one the worker holds.
+   */
+  #turn: Promise<unknown> = Promise.resolve();
 
   constructor(
     root: HTMLElement,
@@ -156,7 +161,18 @@ export class GroomLoader {
     await this.#loadDemo();
   }
 
-  async #loadDemo(): Promise<void> {
+  /** Runs one load (asking the core and showing what it made) after every load asked before it. */
+  #inTurn(load: () => Promise<void>): Promise<void> {
+    const mine = this.#turn.then(load);
+    this.#turn = mine.catch(() => {});
+    return mine;
+  }
+
+  #loadDemo(): Promise<void> {
+    return this.#inTurn(() => this.#demo());
+  }
+
+  async #demo(): Promise<void> {
     const o = this.options;
     const show = (stage: string, fraction: number) => this.messages.report(stage, fraction);
     show('generating demo creature', 0);
@@ -171,10 +187,15 @@ export class GroomLoader {
     }
   }
 
-  /** Opens a groom (and optionally its scalp); see TuftApi.open. */
-  async open(files: (File | FileBytes)[], askIfUnsaved = true): Promise<void> {
-    const read = async (f: File | FileBytes): Promise<FileBytes> =>
-      f instanceof File ? { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) } : { name: f.name, bytes: f.bytes.slice() };
+  /** Opens a groom (and optionally its scalp); see TuftApi.open. Loads asked together open in turn: the last one stays on show. */
+  open(files: (File | FileBytes)[], askIfUnsaved = true): Promise<void> {
+    // The caller's bytes are copied now: it may reuse them before this load's turn.
+    const own = files.map((f) => (f instanceof File ? f : { name: f.name, bytes: f.bytes.slice() }));
+    return this.#inTurn(() => this.#open(own, askIfUnsaved));
+  }
+
+  async #open(files: (File | FileBytes)[], askIfUnsaved: boolean): Promise<void> {
+    const read = async (f: File | FileBytes): Promise<FileBytes> => (f instanceof File ? { name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) } : f);
     const m = this.messages;
     const show = (stage: string, fraction: number) => m.report(stage, fraction);
     m.restart();

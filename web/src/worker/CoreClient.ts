@@ -100,9 +100,9 @@ export class CoreClient {
   #helpers: Channel[] = [];
   /** A copy of the files `check` read: the pool's other workers read them at `commit`. */
   #checked: OpenBody | null = null;
-  /** Numbers the loads (each `adoptHairs` names the load it completes; a later one supersedes it). */
+  /** Numbers the loads (each `adoptHairs` names the load it completes, which the worker checks). */
   #loads = 0;
-  /** The latest load's answer: loads resolve in the order they were asked for, the main worker's order. */
+  /** The latest load, settled: each load is sent once the one before it has settled in the main worker. */
   #lastShow: Promise<unknown> = Promise.resolve();
   /**
    * How many workers share whole-groom work, this one included (1: the worker showing the groom
@@ -145,15 +145,12 @@ export class CoreClient {
    * the pool shares them; the other workers make the rest from `source` (posted first, so that
    * the files are copied to them before they are transferred to the main worker).
    */
-  async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
-    // A shared load's parts can come in after a later load's reply; the UI must show the groom
-    // the main worker holds, which is the one asked for last.
-    const before = this.#lastShow;
-    const mine = this.#shared(type, body, source, progress, transfer);
+  #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
+    // One load at a time: the main worker settles a shared load (its joined render hairs adopted)
+    // before the next one replaces it, and loads resolve in the order they were asked for.
+    const mine = this.#lastShow.then(() => this.#shared(type, body, source, progress, transfer));
     this.#lastShow = mine.catch(() => {});
-    const payload = await mine;
-    await before;
-    return payload;
+    return mine;
   }
 
   async #shared(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[]): Promise<GroomPayload> {
@@ -180,8 +177,6 @@ export class CoreClient {
         hairs = null;
       }
     }
-    // Superseded by a later load: the main worker has dropped this groom, and the UI replaces it next.
-    if (load !== this.#loads) return { ...payload, renderHairs: hairs ?? payload.renderHairs };
     if (hairs) {
       // The main worker indexes its pick scene from a copy; requests after this wait behind it.
       const copy = copyHairs(hairs);
