@@ -348,7 +348,8 @@ export interface TuftApi {
    * Opens a groom file, optionally with a separate scalp mesh (.obj, .ply,
    * .tfxmesh, .gltf/.glb or a USD groom). Which file is the scalp is decided
    * by extension. Rejects with the error shown to the user; the groom on
-   * show stays if a file is bad.
+   * show stays if a file is bad. Grooms opened before the last one has
+   * loaded open in turn, in the order asked: the last one stays on show.
    */
   open(files: (File | FileBytes)[]): Promise<void>;
   /**
