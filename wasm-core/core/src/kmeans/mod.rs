@@ -80,6 +80,19 @@ pub struct KMeans {
 /// skipped when `|c − c_j| ≥ 2 R_j`; a candidate's potential is
 /// `φ − Σ (D²_i − |x_i − c|²)` over the points that improve.
 pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
+    seed_centres(x, k, rng).chosen
+}
+
+/// What k-means++ leaves: the chosen points, and each point's closest chosen
+/// one (the first of equals, as a scan in centre order finds it) with its
+/// squared distance — Lloyd's first assignment, already made.
+struct Seeding {
+    chosen: Vec<usize>,
+    labels: Vec<u32>,
+    closest: Vec<f64>,
+}
+
+fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
     let n = x.len();
     let mut chosen = Vec::with_capacity(k);
     let first = ((rng.uniform() * n as f64) as usize).min(n - 1);
@@ -158,7 +171,19 @@ pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
         chosen.push(c);
         debug_assert_eq!(groups.len(), new_group + 1);
     }
-    chosen
+    // A point moves to a new centre only when strictly nearer, so its group
+    // is its first closest centre.
+    let mut labels = vec![0u32; n];
+    for (j, members) in groups.iter().enumerate() {
+        for &i in members {
+            labels[i as usize] = j as u32;
+        }
+    }
+    Seeding {
+        chosen,
+        labels,
+        closest,
+    }
 }
 
 /// scikit-learn's `_tolerance`: `tol` times the mean over features of the
@@ -282,15 +307,19 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
 /// the same iterations as [`lloyd`] (same assignments, centres and stopping
 /// rule), skipping distance computations with one upper bound (to the
 /// assigned centre) and one lower bound (to the second closest) per point.
-pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
+pub fn hamerly(x: &Points, centers: Points) -> KMeans {
+    hamerly_from(x, centers, None)
+}
+
+/// [`hamerly`], from the first assignment when it is known (labels, and
+/// squared distances to the assigned centres): no second-closest distances
+/// then, so the lower bounds start at 0 (valid, only weaker).
+fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f64>)>) -> KMeans {
     let (n, dim, k) = (x.len(), x.dim, centers.len());
     if k < 2 {
         return lloyd(x, centers);
     }
     let tol = tolerance(x);
-    let mut labels = vec![0u32; n];
-    let mut upper = vec![0.0f64; n];
-    let mut lower = vec![0.0f64; n];
     // Full assignment: closest and second-closest distances.
     let full = |xi: &[f64], centers: &Points| {
         let (mut b1, mut b2, mut a) = (f64::INFINITY, f64::INFINITY, 0u32);
@@ -306,15 +335,24 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
         }
         (a, b1.sqrt(), b2.sqrt())
     };
-    for i in 0..n {
-        let (a, u, l) = full(x.row(i), &centers);
-        labels[i] = a;
-        upper[i] = u;
-        lower[i] = l;
-    }
+    let (mut labels, mut upper, mut lower) = match first {
+        Some((labels, d2s)) if labels.len() == n && d2s.len() == n => {
+            let upper = d2s.iter().map(|d| d.sqrt()).collect();
+            (labels, upper, vec![0.0f64; n])
+        }
+        _ => {
+            let (mut labels, mut upper, mut lower) =
+                (vec![0u32; n], vec![0.0f64; n], vec![0.0f64; n]);
+            for i in 0..n {
+                (labels[i], upper[i], lower[i]) = full(x.row(i), &centers);
+            }
+            (labels, upper, lower)
+        }
+    };
     let mut sums = vec![0.0; k * dim];
     let mut counts = vec![0usize; k];
     let mut half = vec![0.0f64; k];
+    let mut near_sq = vec![f64::INFINITY; k];
     let mut iterations = 0;
     for it in 0..MAX_ITER {
         iterations = it + 1;
@@ -351,12 +389,15 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
             upper[i] += moved[a];
             lower[i] -= if a == m1c { m2 } else { m1 };
         }
+        // Each pair once (the distance is symmetric; `d2` of the pair either way is the same bits).
+        near_sq.iter_mut().for_each(|b| *b = f64::INFINITY);
         for c in 0..k {
-            let mut best = f64::INFINITY;
-            for o in 0..k {
-                if o != c {
-                    best = best.min(d2(centers.row(c), centers.row(o)));
-                }
+            let cr = centers.row(c);
+            let mut best = near_sq[c];
+            for o in c + 1..k {
+                let d = d2(cr, centers.row(o));
+                best = best.min(d);
+                near_sq[o] = near_sq[o].min(d);
             }
             half[c] = 0.5 * best.sqrt();
         }
@@ -396,12 +437,16 @@ pub fn hamerly(x: &Points, mut centers: Points) -> KMeans {
 /// k-means++ then Lloyd (accelerated by Hamerly's bounds).
 pub fn kmeans(x: &Points, k: usize, seed: u64) -> KMeans {
     let mut rng = Rng::new(seed);
-    let init = kmeans_plusplus(x, k, &mut rng);
+    let seeding = seed_centres(x, k, &mut rng);
     let mut c = Vec::with_capacity(k * x.dim);
-    for &i in &init {
+    for &i in &seeding.chosen {
         c.extend_from_slice(x.row(i));
     }
-    hamerly(x, Points::new(c, x.dim))
+    hamerly_from(
+        x,
+        Points::new(c, x.dim),
+        Some((seeding.labels, seeding.closest)),
+    )
 }
 
 /// For each cluster, the member nearest its centre (ties: smallest index).

@@ -112,3 +112,45 @@ fn hamerly_gives_lloyds_labels_and_centres() {
         );
     }
 }
+
+/// `kmeans` starts Hamerly from the assignment k-means++ leaves (no full
+/// first pass): the same result, bit for bit, as from a full first pass —
+/// on a demo layer and on a messy set (duplicate points, ties between
+/// centres, a far outlier, more centres than distinct points in a corner).
+#[test]
+fn the_seeding_assignment_gives_the_same_kmeans_as_a_full_first_pass() {
+    let g = generate(
+        &DemoParams {
+            size: 0.1,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
+    let l = &g.layers[0];
+    let demo: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
+    let mut messy = Vec::new();
+    for i in 0..400 {
+        let t = i as f64;
+        // A lattice (many exact ties), repeated points, and one outlier.
+        messy.push(DVec3::new((i % 7) as f64, ((i / 7) % 5) as f64, 0.0));
+        if i % 3 == 0 {
+            messy.push(DVec3::new((i % 7) as f64, ((i / 7) % 5) as f64, 0.0));
+        }
+        messy.push(DVec3::new(0.5 * (t * 0.37).sin(), 0.5 * (t * 0.11).cos(), 1.0));
+    }
+    messy.push(DVec3::new(1e4, -1e4, 3e3));
+    messy.extend(std::iter::repeat_n(DVec3::splat(-2.0), 9));
+    for (name, pts, ks) in [("demo", demo, vec![2, 20, 60]), ("messy", messy, vec![2, 7, 35, 120])] {
+        let x = Points::from_vec3(&pts);
+        for k in ks {
+            for seed in 0..4 {
+                let got = kmeans(&x, k, seed);
+                let init = kmeans_plusplus(&x, k, &mut Rng::new(seed));
+                let c: Vec<f64> = init.iter().flat_map(|&i| x.row(i).to_vec()).collect();
+                let want = hamerly(&x, Points::new(c, 3));
+                assert_eq!(got, want, "{name}, k {k}, seed {seed}");
+            }
+        }
+    }
+}
