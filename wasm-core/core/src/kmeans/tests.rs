@@ -137,11 +137,18 @@ fn the_seeding_assignment_gives_the_same_kmeans_as_a_full_first_pass() {
         if i % 3 == 0 {
             messy.push(DVec3::new((i % 7) as f64, ((i / 7) % 5) as f64, 0.0));
         }
-        messy.push(DVec3::new(0.5 * (t * 0.37).sin(), 0.5 * (t * 0.11).cos(), 1.0));
+        messy.push(DVec3::new(
+            0.5 * (t * 0.37).sin(),
+            0.5 * (t * 0.11).cos(),
+            1.0,
+        ));
     }
     messy.push(DVec3::new(1e4, -1e4, 3e3));
     messy.extend(std::iter::repeat_n(DVec3::splat(-2.0), 9));
-    for (name, pts, ks) in [("demo", demo, vec![2, 20, 60]), ("messy", messy, vec![2, 7, 35, 120])] {
+    for (name, pts, ks) in [
+        ("demo", demo, vec![2, 20, 60]),
+        ("messy", messy, vec![2, 7, 35, 120]),
+    ] {
         let x = Points::from_vec3(&pts);
         for k in ks {
             for seed in 0..4 {
