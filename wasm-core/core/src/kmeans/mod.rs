@@ -352,7 +352,8 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
     let mut sums = vec![0.0; k * dim];
     let mut counts = vec![0usize; k];
     let mut half = vec![0.0f64; k];
-    let mut near_sq = vec![f64::INFINITY; k];
+    // The centres along the data's longest axis (the searches prune by it).
+    let axis = sweep::widest_axis(x);
     let mut iterations = 0;
     for it in 0..MAX_ITER {
         iterations = it + 1;
@@ -389,17 +390,9 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
             upper[i] += moved[a];
             lower[i] -= if a == m1c { m2 } else { m1 };
         }
-        // Each pair once (the distance is symmetric; `d2` of the pair either way is the same bits).
-        near_sq.iter_mut().for_each(|b| *b = f64::INFINITY);
-        for c in 0..k {
-            let cr = centers.row(c);
-            let mut best = near_sq[c];
-            for o in c + 1..k {
-                let d = d2(cr, centers.row(o));
-                best = best.min(d);
-                near_sq[o] = near_sq[o].min(d);
-            }
-            half[c] = 0.5 * best.sqrt();
+        let along = sweep::Sweep::new(&centers, axis);
+        for (h, d) in half.iter_mut().zip(along.nearest_others()) {
+            *h = 0.5 * d.sqrt();
         }
         let mut changed = false;
         for i in 0..n {
@@ -413,7 +406,9 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
             if upper[i] < m {
                 continue;
             }
-            let (na, u, l) = full(x.row(i), &centers);
+            let (na, u, l) = along
+                .two_closest(x.row(i))
+                .unwrap_or_else(|| full(x.row(i), &centers));
             if na as usize != a {
                 changed = true;
             }
@@ -468,5 +463,6 @@ pub fn representatives(x: &Points, km: &KMeans) -> Vec<u32> {
     reps
 }
 
+mod sweep;
 #[cfg(test)]
 mod tests;

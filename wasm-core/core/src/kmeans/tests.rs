@@ -155,9 +155,87 @@ fn the_seeding_assignment_gives_the_same_kmeans_as_a_full_first_pass() {
                 let got = kmeans(&x, k, seed);
                 let init = kmeans_plusplus(&x, k, &mut Rng::new(seed));
                 let c: Vec<f64> = init.iter().flat_map(|&i| x.row(i).to_vec()).collect();
-                let want = hamerly(&x, Points::new(c, 3));
+                let want = hamerly(&x, Points::new(c.clone(), 3));
                 assert_eq!(got, want, "{name}, k {k}, seed {seed}");
+                // Lloyd scans every centre for every point: the independent reference.
+                let plain = lloyd(&x, Points::new(c, 3));
+                assert_eq!(got.labels, plain.labels, "{name}, k {k}, seed {seed}");
+                assert!((got.inertia - plain.inertia).abs() <= 1e-9 * plain.inertia.max(1e-300));
             }
         }
+    }
+}
+
+/// The axis sweep finds what a scan of every centre in index order finds:
+/// the same closest centre (the first of equals), the same two distances,
+/// and each centre's nearest other — on lattices full of ties, repeated
+/// centres, and along every axis.
+#[test]
+fn the_sweep_answers_as_a_scan_of_every_centre() {
+    let mut rng = Rng::new(7);
+    for case in 0..6 {
+        let mut c = Vec::new();
+        for i in 0..60 {
+            let p = match case % 3 {
+                // A lattice: many points equidistant from several centres.
+                0 => [(i % 4) as f64, ((i / 4) % 5) as f64, (i / 20) as f64],
+                // Random, with every fifth centre repeated.
+                1 => [
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                ],
+                // All on one plane across the sweep's axis (every key equal).
+                _ => [0.0, rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)],
+            };
+            c.extend_from_slice(&p);
+            if i % 5 == 0 {
+                c.extend_from_slice(&p);
+            }
+        }
+        let centres = Points::new(c, 3);
+        let k = centres.len();
+        let along = sweep::Sweep::new(&centres, case % 3);
+        let near = along.nearest_others();
+        for a in 0..k {
+            let want = (0..k)
+                .filter(|&o| o != a)
+                .map(|o| d2(centres.row(a), centres.row(o)))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(near[a].to_bits(), want.to_bits(), "case {case}, centre {a}");
+        }
+        for q in 0..400 {
+            let x = if q < k {
+                centres.row(q).to_vec()
+            } else {
+                vec![
+                    (rng.range(-1.0, 4.0) * 2.0).round() / 2.0,
+                    rng.range(-1.0, 5.0),
+                    (rng.range(-1.0, 3.0) * 2.0).round() / 2.0,
+                ]
+            };
+            let (mut b1, mut b2, mut best) = (f64::INFINITY, f64::INFINITY, 0u32);
+            for o in 0..k {
+                let d = d2(&x, centres.row(o));
+                if d < b1 {
+                    (b2, b1, best) = (b1, d, o as u32);
+                } else if d < b2 {
+                    b2 = d;
+                }
+            }
+            let got = along.two_closest(&x).expect("finite");
+            assert_eq!(got.0, best, "case {case}, query {q}");
+            assert_eq!(
+                got.1.to_bits(),
+                b1.sqrt().to_bits(),
+                "case {case}, query {q}"
+            );
+            assert_eq!(
+                got.2.to_bits(),
+                b2.sqrt().to_bits(),
+                "case {case}, query {q}"
+            );
+        }
+        assert!(along.two_closest(&[f64::NAN, 0.0, 0.0]).is_none());
     }
 }
