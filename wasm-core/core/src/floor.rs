@@ -239,9 +239,27 @@ impl Floor {
         want: f64,
         slack: f64,
     ) -> bool {
+        match probe(*p) {
+            Some(first) => Self::lift_from(probe, first, prev, p, len, want, slack),
+            None => true,
+        }
+    }
+
+    /// [`Self::lift`] for a point whose depth `first` (what `probe` gives
+    /// there) is known already: the same turns, one query fewer.
+    pub fn lift_from(
+        probe: impl Fn(DVec3) -> Option<Depth>,
+        first: Depth,
+        prev: DVec3,
+        p: &mut DVec3,
+        len: f64,
+        want: f64,
+        slack: f64,
+    ) -> bool {
         let len = len.max(f64::MIN_POSITIVE);
+        let mut known = Some(first);
         for _ in 0..4 {
-            let Some(Depth { depth, normal: n }) = probe(*p) else {
+            let Some(Depth { depth, normal: n }) = known.take().or_else(|| probe(*p)) else {
                 return true;
             };
             if depth >= want - slack {
@@ -635,7 +653,15 @@ impl Floor {
                         let want = self.probe(before).map(|d| self.keep(d.depth, clearance));
                         if let Some((want, slack)) = want {
                             if dq.depth < want - slack {
-                                if !Self::lift(|x| self.probe(x), prev, &mut q, step, want, slack) {
+                                if !Self::lift_from(
+                                    |x| self.probe(x),
+                                    dq,
+                                    prev,
+                                    &mut q,
+                                    step,
+                                    want,
+                                    slack,
+                                ) {
                                     cleared = false;
                                     break;
                                 }
