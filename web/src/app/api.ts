@@ -137,6 +137,7 @@ export interface AppState {
   stats: StatsValues;
   timings: {
     generateMs: number;
+    /** Scattering and binding the render hairs in the worker that shows the groom: with a pool of workers, its own share of the layers. */
     renderHairsMs: number;
     /** The last pick (click): round trip to the core worker; and the core's own time in it. */
     pickMs?: number;
