@@ -113,6 +113,8 @@ pub struct Bvh {
     prims: Vec<u32>,
     /// The leaf holding each primitive.
     leaf_of: Vec<u32>,
+    /// Each node's parent (the root's is itself).
+    parent: Vec<u32>,
 }
 
 impl Bvh {
@@ -123,6 +125,7 @@ impl Bvh {
             nodes: Vec::with_capacity(2 * n.div_ceil(LEAF) + 1),
             prims: (0..n as u32).collect(),
             leaf_of: vec![0; n],
+            parent: Vec::with_capacity(2 * n.div_ceil(LEAF) + 1),
         };
         if n == 0 {
             return bvh;
@@ -133,6 +136,7 @@ impl Bvh {
             start: 0,
             count: n as u32,
         });
+        bvh.parent.push(0);
         // Children are pushed after their parent, in pairs: a reverse sweep
         // over the nodes visits every child before its parent (see refit).
         let mut stack = vec![0usize];
@@ -174,6 +178,7 @@ impl Bvh {
                 start: (s + mid) as u32,
                 count: (c - mid) as u32,
             });
+            bvh.parent.extend([i as u32, i as u32]);
             bvh.nodes[i].start = first;
             bvh.nodes[i].count = 0;
             stack.push(first as usize);
@@ -189,6 +194,11 @@ impl Bvh {
     /// The root's box (empty for an empty tree).
     pub fn bounds(&self) -> Aabb {
         self.nodes.first().map_or(Aabb::EMPTY, |n| n.bounds)
+    }
+
+    /// How many nodes the tree has (inner and leaves).
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
     }
 
     /// A node's box, and either its children or its primitives.
@@ -237,13 +247,55 @@ impl Bvh {
             }
             self.nodes[i as usize].bounds = b;
         }
-        for i in (0..self.nodes.len()).rev() {
-            let n = self.nodes[i];
-            if n.count == 0 {
-                let mut b = self.nodes[n.start as usize].bounds;
-                b.union(&self.nodes[n.start as usize + 1].bounds);
-                self.nodes[i].bounds = b;
+        self.refit_above(leaves.iter().copied());
+    }
+
+    /// Grows each leaf `leaves[i].0` by `leaves[i].1` on every side (and its
+    /// own rounding), then every inner node from its children: boxes that
+    /// still hold what moved by at most that much.
+    pub fn grow_leaves(&mut self, leaves: &[(u32, f32)]) {
+        for &(i, by) in leaves {
+            let b = self.nodes[i as usize].bounds;
+            let scale = b.min.abs().max(b.max.abs()).max_element();
+            if !scale.is_finite() {
+                // An empty leaf: nothing in it to hold.
+                continue;
             }
+            self.nodes[i as usize].bounds = b.inflated(by * 1.001 + 1e-6 * scale + 1e-7);
+        }
+        self.refit_above(leaves.iter().map(|x| x.0));
+    }
+
+    /// The box of every ancestor of `changed` nodes from its children's (the
+    /// same boxes a pass over every inner node gives: the others' children
+    /// did not change). Children come after their parent, so a reverse sweep
+    /// over the marked nodes sees every child first.
+    fn refit_above(&mut self, changed: impl Iterator<Item = u32>) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut marked = vec![false; self.nodes.len()];
+        let mut lowest = self.nodes.len();
+        for i in changed {
+            let mut i = i as usize;
+            while i != 0 {
+                let p = self.parent[i] as usize;
+                if marked[p] {
+                    break;
+                }
+                marked[p] = true;
+                lowest = lowest.min(p);
+                i = p;
+            }
+        }
+        for i in (lowest..self.nodes.len()).rev() {
+            if !marked[i] {
+                continue;
+            }
+            let n = self.nodes[i];
+            let mut b = self.nodes[n.start as usize].bounds;
+            b.union(&self.nodes[n.start as usize + 1].bounds);
+            self.nodes[i].bounds = b;
         }
     }
 

@@ -13,7 +13,10 @@ pub(super) struct Curves {
     /// (curve, first point) per chunk.
     pub(super) chunks: Vec<(u32, u32)>,
     pub(super) bvh: Bvh,
+    /// Every chunk's box is stale.
     pub(super) dirty: bool,
+    /// Curves whose points changed since the last refit (their chunks alone are refitted).
+    pub(super) dirty_rows: Vec<u32>,
 }
 
 pub(super) fn to_vec3(xyz: &[f32]) -> Vec<Vec3> {
@@ -39,6 +42,7 @@ impl Curves {
             chunks,
             bvh: Bvh::default(),
             dirty: false,
+            dirty_rows: Vec::new(),
         };
         let boxes: Vec<Aabb> = (0..out.chunks.len() as u32)
             .map(|i| out.chunk_box(i))
@@ -73,6 +77,25 @@ impl Curves {
             bvh.refit(|i| self.chunk_box(i));
             self.bvh = bvh;
             self.dirty = false;
+            self.dirty_rows.clear();
+        } else if !self.dirty_rows.is_empty() {
+            // A brush step's rows: the leaves of their chunks (chunks are in curve order).
+            let mut leaves = Vec::new();
+            for &c in &self.dirty_rows {
+                let first = self.chunks.partition_point(|&(k, _)| k < c);
+                for i in first..self.chunks.len() {
+                    if self.chunks[i].0 != c {
+                        break;
+                    }
+                    leaves.push(self.bvh.leaf_of(i as u32));
+                }
+            }
+            leaves.sort_unstable();
+            leaves.dedup();
+            let mut bvh = std::mem::take(&mut self.bvh);
+            bvh.refit_leaves(&leaves, |i| self.chunk_box(i));
+            self.bvh = bvh;
+            self.dirty_rows.clear();
         }
     }
 

@@ -49,9 +49,12 @@ pub(super) struct Hairs {
     /// Every box is stale (points of the whole layer, the scalp or the
     /// level of detail changed).
     pub(super) dirty: bool,
-    /// Sim guides moved since the last refit (a brush step's rows): only
-    /// the clusters bound to them are refitted.
+    /// Sim guides moved since the boxes were last made exact (a brush
+    /// step's rows): only the clusters bound to them are refitted.
     pub(super) dirty_guides: Vec<u32>,
+    /// Per sim guide: how far its points moved relative to its root since
+    /// the boxes last held them (0 none), for a refit that only grows boxes.
+    pub(super) moved_by: Vec<f32>,
     /// The clusters bound to each sim guide (CSR: `guide_clusters_start[g]..[g + 1]`).
     pub(super) guide_clusters_start: Vec<u32>,
     pub(super) guide_clusters: Vec<u32>,
@@ -213,12 +216,29 @@ pub(super) fn build_hairs(
 }
 
 impl Hairs {
-    pub(super) fn refit(&mut self, sim: &Curves, normals: &[Vec3], scalp: &Scalp, points: u32) {
+    /// Brings the boxes up to date for hairs of `points` points. After a
+    /// brush step that is all `exact` asks for: without it, the boxes bound
+    /// to the moved guides are only grown by how far those guides moved (a
+    /// pick stays exact; its boxes are a little looser until an exact refit,
+    /// which the worker makes when idle).
+    pub(super) fn refit(
+        &mut self,
+        sim: &Curves,
+        normals: &[Vec3],
+        scalp: &Scalp,
+        points: u32,
+        exact: bool,
+    ) {
         if self.clusters.is_empty() {
             return;
         }
         let full = self.dirty || self.normals_dirty || self.bounds_points != points;
+        if !full && !exact {
+            self.grow_for_moved();
+            return;
+        }
         if !full {
+            self.moved_by.iter_mut().for_each(|m| *m = 0.0);
             if self.dirty_guides.is_empty() {
                 return;
             }
@@ -249,6 +269,7 @@ impl Hairs {
             return;
         }
         self.dirty_guides.clear();
+        self.moved_by.iter_mut().for_each(|m| *m = 0.0);
         // Per guide and chunk: the box of G(t) − G(0) over the chunk's parameters.
         let n = sim.curve_count();
         self.guide_chunks
@@ -303,6 +324,66 @@ impl Hairs {
         self.bounds_points = points;
         self.dirty = false;
         self.normals_dirty = false;
+    }
+
+    /// Grows the leaves holding clusters bound to guides that moved since
+    /// the boxes last held them. A hair point is `x + Σ w_k Q_k (G_k(t) −
+    /// G_k(0))` with `Q_k` a rotation and `G_k(t)` a blend of the guide's
+    /// points, so a guide whose points moved by at most `δ` relative to its
+    /// root moves it by at most `w δ`: a cluster's chunks by `Σ w_max δ` over
+    /// its moved guides.
+    fn grow_for_moved(&mut self) {
+        self.dirty_guides.sort_unstable();
+        self.dirty_guides.dedup();
+        // Per cluster, how far its hairs may have moved (dense, with the touched ones listed).
+        let mut by_cluster = vec![0.0f32; self.clusters.len()];
+        let mut touched: Vec<u32> = Vec::new();
+        for &g in &self.dirty_guides {
+            // Taken: the boxes hold it from here.
+            let d = self
+                .moved_by
+                .get_mut(g as usize)
+                .map_or(0.0, std::mem::take);
+            if d <= 0.0 {
+                continue;
+            }
+            let (a, b) = (
+                self.guide_clusters_start[g as usize],
+                self.guide_clusters_start[g as usize + 1],
+            );
+            for &ci in &self.guide_clusters[a as usize..b as usize] {
+                let c = &self.clusters[ci as usize];
+                let w: f32 = (c.guides_start..c.guides_end)
+                    .filter(|&e| u32::from(self.cluster_guides[e as usize]) == g)
+                    .map(|e| self.cluster_weights[e as usize][1].max(0.0))
+                    .sum();
+                let by = w * d;
+                if by > 0.0 {
+                    if by_cluster[ci as usize] == 0.0 {
+                        touched.push(ci);
+                    }
+                    by_cluster[ci as usize] += by;
+                }
+            }
+        }
+        if touched.is_empty() {
+            return;
+        }
+        // A leaf grows by the most any of its clusters' chunks moved.
+        let mut by_leaf = vec![0.0f32; self.bvh.node_count()];
+        let mut leaves: Vec<u32> = Vec::new();
+        for &ci in &touched {
+            let by = by_cluster[ci as usize];
+            for c in 0..HAIR_CHUNKS {
+                let leaf = self.bvh.leaf_of(ci * HAIR_CHUNKS as u32 + c as u32) as usize;
+                if by_leaf[leaf] == 0.0 {
+                    leaves.push(leaf as u32);
+                }
+                by_leaf[leaf] = by_leaf[leaf].max(by);
+            }
+        }
+        let grow: Vec<(u32, f32)> = leaves.iter().map(|&l| (l, by_leaf[l as usize])).collect();
+        self.bvh.grow_leaves(&grow);
     }
 
     /// Guide `g`'s chunk boxes (of `G(t) − G(0)`) for hairs of `points` points.

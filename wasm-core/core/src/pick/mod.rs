@@ -279,15 +279,31 @@ impl PickScene {
         }
         check_finite(points, "sim-guide points")?;
         let mut src = points.chunks_exact(3);
+        let moved_by = &mut l.hairs.moved_by;
+        moved_by.resize(n, 0.0);
         for &r in rows {
             let (a, b) = (l.sim.offsets[r as usize], l.sim.offsets[r as usize + 1]);
-            for p in &mut l.sim.points[a as usize..b as usize] {
-                let q = src.next().expect("counted above");
-                *p = Vec3::new(q[0], q[1], q[2]);
+            let guide = &mut l.sim.points[a as usize..b as usize];
+            let new: Vec<Vec3> = guide
+                .iter()
+                .map(|_| {
+                    let q = src.next().expect("counted above");
+                    Vec3::new(q[0], q[1], q[2])
+                })
+                .collect();
+            // How far the guide moved relative to its root (what the hairs' boxes must allow).
+            if let (Some(&r0), Some(&r1)) = (guide.first(), new.first()) {
+                let d = guide
+                    .iter()
+                    .zip(&new)
+                    .map(|(p, q)| ((*q - r1) - (*p - r0)).length())
+                    .fold(0.0f32, f32::max);
+                moved_by[r as usize] += d;
             }
+            guide.copy_from_slice(&new);
         }
         if !rows.is_empty() {
-            l.sim.dirty = true;
+            l.sim.dirty_rows.extend_from_slice(rows);
             l.hairs.dirty_guides.extend_from_slice(rows);
         }
         Ok(())
@@ -433,20 +449,24 @@ impl PickScene {
             });
         }
         let n = self.layers.len();
-        self.refit(&PickRequest {
-            x: 0.0,
-            y: 0.0,
-            radius: 0.0,
-            scalp_occludes: true,
-            pickable: vec![[true; 3]; n],
-            hairs_drawn: vec![u32::MAX; n],
-            points_per_hair,
-        });
+        self.refit(
+            &PickRequest {
+                x: 0.0,
+                y: 0.0,
+                radius: 0.0,
+                scalp_occludes: true,
+                pickable: vec![[true; 3]; n],
+                hairs_drawn: vec![u32::MAX; n],
+                points_per_hair,
+            },
+            true,
+        );
         Ok(())
     }
 
-    /// Brings every box the request can read up to date.
-    fn refit(&mut self, req: &PickRequest) {
+    /// Brings every box the request can read up to date: `exact`ly, or
+    /// after a brush step only grown to hold what moved (see `Hairs::refit`).
+    fn refit(&mut self, req: &PickRequest, exact: bool) {
         self.scalp.refit();
         let scalp = &self.scalp;
         for (li, l) in self.layers.iter_mut().enumerate() {
@@ -460,7 +480,7 @@ impl PickScene {
             if hair && req.hairs_drawn[li] > 0 {
                 l.sim.refit();
                 l.hairs
-                    .refit(&l.sim, &l.root_normals, scalp, req.points_per_hair);
+                    .refit(&l.sim, &l.root_normals, scalp, req.points_per_hair, exact);
             }
         }
     }

@@ -138,7 +138,9 @@ impl PickScene {
         req: &PickRequest,
     ) -> Result<(Option<PickHit>, PickStats), GroomError> {
         self.check(req, view)?;
-        self.refit(req);
+        // After a brush step the boxes only grow to hold what moved: the pick is as exact, and the
+        // worker makes them tight again when idle (`prepare`).
+        self.refit(req, false);
         let mut stats = PickStats::default();
         let core = Probe::new(view, req.x, req.y, ON_CURSOR.min(req.radius.max(0.0)));
         if let Some(hit) = self.front_most(&core, req, &mut stats) {

@@ -520,7 +520,7 @@ fn bad_input_gets_named_errors() {
 }
 
 #[test]
-fn a_brush_step_refits_only_its_clusters_and_every_box_still_holds_its_hairs() {
+fn a_brush_step_grows_only_its_clusters_boxes_then_the_idle_refit_makes_them_exact() {
     let (g, rh) = demo();
     let mut s = PickScene::new(&g, &rh).unwrap();
     let b = groom_box(&g);
@@ -530,44 +530,69 @@ fn a_brush_step_refits_only_its_clusters_and_every_box_still_holds_its_hairs() {
         view_around(&b, 2.0, 0.4, 0.6),
     ];
     s.pick(&views[0], &req).unwrap();
-    // A strong comb of 30 sim guides of the largest layer.
+    // A strong comb of 30 sim guides of the largest layer, in two steps.
     let li = (0..g.layers.len())
         .max_by_key(|&l| g.layers[l].curves.len())
         .unwrap();
     let l = &g.layers[li];
     let rows: Vec<u32> = (0..30).map(|i| (i * 7 % l.curves.len()) as u32).collect();
-    let mut pts = Vec::new();
-    for &c in &rows {
-        let root = l.curves.root(c as usize).as_vec3();
-        let rot = Mat3::from_axis_angle(Vec3::X, 1.2);
-        for i in 0..l.curves.curve_len(c as usize) {
-            pts.extend((root + rot * (l.curves.point(c as usize, i).as_vec3() - root)).to_array());
+    let combed = |angle: f32| {
+        let mut pts = Vec::new();
+        for &c in &rows {
+            let root = l.curves.root(c as usize).as_vec3();
+            let rot = Mat3::from_axis_angle(Vec3::X, angle);
+            for i in 0..l.curves.curve_len(c as usize) {
+                pts.extend(
+                    (root + rot * (l.curves.point(c as usize, i).as_vec3() - root)).to_array(),
+                );
+            }
         }
-    }
-    s.set_rows(li, &rows, &pts).unwrap();
-    s.pick(&views[0], &req).unwrap();
-    assert!(
-        s.layers[li].hairs.dirty_guides.is_empty() && !s.layers[li].hairs.dirty,
-        "a partial refit ran"
-    );
-    let hairs = &s.layers[li].hairs;
-    let mut out = Vec::new();
-    for (ci, c) in hairs.clusters.iter().enumerate() {
-        for chunk in 0..HAIR_CHUNKS {
-            let bx = hairs.chunk_box((ci * HAIR_CHUNKS + chunk) as u32, &s.scalp);
-            let node = hairs.bvh.leaf_of((ci * HAIR_CHUNKS + chunk) as u32);
-            let leaf = hairs.bvh.node(node).0;
-            let (j0, j1) = chunk_segments(chunk, 16);
-            for pos in c.start..c.end {
-                out.clear();
-                hairs.points(pos, j0, j1, 16, &s.layers[li], &s.scalp, &mut out);
-                for q in &out {
-                    assert!(
-                        bx.contains(*q) && leaf.contains(*q),
-                        "cluster {ci} chunk {chunk}: {q} outside"
-                    );
+        pts
+    };
+    // Every hair point of the layer inside its leaf's box (and, once exact, its chunk's box).
+    let holds = |s: &PickScene, exact: bool| {
+        let hairs = &s.layers[li].hairs;
+        let mut out = Vec::new();
+        for (ci, c) in hairs.clusters.iter().enumerate() {
+            for chunk in 0..HAIR_CHUNKS {
+                let prim = (ci * HAIR_CHUNKS + chunk) as u32;
+                let bx = hairs.chunk_box(prim, &s.scalp);
+                let leaf = hairs.bvh.node(hairs.bvh.leaf_of(prim)).0;
+                let (j0, j1) = chunk_segments(chunk, 16);
+                for pos in c.start..c.end {
+                    out.clear();
+                    hairs.points(pos, j0, j1, 16, &s.layers[li], &s.scalp, &mut out);
+                    for q in &out {
+                        assert!(
+                            leaf.contains(*q),
+                            "cluster {ci} chunk {chunk}: {q} outside its leaf"
+                        );
+                        assert!(
+                            !exact || bx.contains(*q),
+                            "cluster {ci} chunk {chunk}: {q} outside its box"
+                        );
+                    }
                 }
             }
+        }
+    };
+    let pts = combed(0.6);
+    s.set_rows(li, &rows, &pts).unwrap();
+    s.pick(&views[0], &req).unwrap();
+    let pts = combed(1.2);
+    s.set_rows(li, &rows, &pts).unwrap();
+    s.pick(&views[1], &req).unwrap();
+    // Picks only grew the boxes; the exact refit waits.
+    assert!(!s.layers[li].hairs.dirty_guides.is_empty() && !s.layers[li].hairs.dirty);
+    holds(&s, false);
+    // The sim guides' own tree refitted the moved rows' chunks only, exactly.
+    let sim = &s.layers[li].sim;
+    assert!(sim.dirty_rows.is_empty() && !sim.dirty);
+    for i in 0..sim.chunks.len() as u32 {
+        let leaf = sim.bvh.node(sim.bvh.leaf_of(i)).0;
+        let (a, b) = sim.chunk_range(i);
+        for p in &sim.points[a..=b] {
+            assert!(leaf.contains(*p), "sim chunk {i}: {p} outside its leaf");
         }
     }
     let mut g2 = g.clone();
@@ -578,6 +603,28 @@ fn a_brush_step_refits_only_its_clusters_and_every_box_still_holds_its_hairs() {
         for i in o[c as usize] as usize..o[c as usize + 1] as usize {
             dst[3 * i..3 * i + 3].copy_from_slice(&pts[3 * k..3 * k + 3]);
             k += 1;
+        }
+    }
+    let grown: Vec<_> = (0..s.layers[li].hairs.bvh.node_count())
+        .map(|n| s.layers[li].hairs.bvh.node(n as u32).0)
+        .collect();
+    // On grown boxes the picks are the scan's.
+    assert_bvh_equals_scan(&mut s, &g2, &req, &views, 30);
+    // The idle refit: exact again, only the moved guides' clusters remade, every box inside the grown one.
+    s.prepare(16).unwrap();
+    assert!(
+        s.layers[li].hairs.dirty_guides.is_empty(),
+        "the exact refit ran"
+    );
+    assert!(s.layers[li].hairs.moved_by.iter().all(|&m| m == 0.0));
+    holds(&s, true);
+    for (n, was) in grown.iter().enumerate() {
+        let now = s.layers[li].hairs.bvh.node(n as u32).0;
+        if now.min.is_finite() {
+            assert!(
+                was.contains(now.min) && was.contains(now.max),
+                "node {n}: {now:?} outside the grown {was:?}"
+            );
         }
     }
     assert_bvh_equals_scan(&mut s, &g2, &req, &views, 30);
