@@ -100,10 +100,6 @@ export class CoreClient {
   #helpers: Channel[] = [];
   /** A copy of the files `check` read: the pool's other workers read them at `commit`. */
   #checked: OpenBody | null = null;
-  /** Numbers the loads (each `adoptHairs` names the load it completes, which the worker checks). */
-  #loads = 0;
-  /** The latest load, settled: each load is sent once the one before it has settled in the main worker. */
-  #lastShow: Promise<unknown> = Promise.resolve();
   /**
    * How many workers share whole-groom work, this one included (1: the worker showing the groom
    * does all of it). A change applies from the next load.
@@ -143,25 +139,18 @@ export class CoreClient {
   /**
    * Shows a groom: `type` to the worker that keeps it, with its part of the render hairs when
    * the pool shares them; the other workers make the rest from `source` (posted first, so that
-   * the files are copied to them before they are transferred to the main worker).
+   * the files are copied to them before they are transferred to the main worker). The caller
+   * asks for one load at a time (`GroomLoader` shows each before it asks for the next), so the
+   * main worker settles a shared load before another replaces it.
    */
-  #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
-    // One load at a time: the main worker settles a shared load (its joined render hairs adopted)
-    // before the next one replaces it, and loads resolve in the order they were asked for.
-    const mine = this.#lastShow.then(() => this.#shared(type, body, source, progress, transfer));
-    this.#lastShow = mine.catch(() => {});
-    return mine;
-  }
-
-  async #shared(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[]): Promise<GroomPayload> {
-    const load = ++this.#loads;
+  async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
     const pool = source && this.workers > 1 ? this.#pool(this.workers - 1) : [];
     const n = pool.length + 1;
     if (n <= 1 || !source) return this.#main.request(type, body as never, progress, transfer);
     const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n } }).catch(() => null));
     let payload: GroomPayload;
     try {
-      payload = await this.#main.request(type, { ...body, share: { index: 0, of: n }, load } as never, progress, transfer);
+      payload = await this.#main.request(type, { ...body, share: { index: 0, of: n } } as never, progress, transfer);
     } catch (e) {
       this.#release(pool);
       throw e;
@@ -180,11 +169,11 @@ export class CoreClient {
     if (hairs) {
       // The main worker indexes its pick scene from a copy; requests after this wait behind it.
       const copy = copyHairs(hairs);
-      void this.#main.request('adoptHairs', { hairs: copy, load }, quiet, hairTransferables(copy)).catch(() => {});
+      void this.#main.request('adoptHairs', { hairs: copy }, quiet, hairTransferables(copy)).catch(() => {});
       payload.renderHairs = hairs;
     } else {
       // A part failed: the main worker makes them all.
-      const r = await this.#main.request('adoptHairs', { hairs: null, load });
+      const r = await this.#main.request('adoptHairs', { hairs: null });
       payload.renderHairs = r.hairs!;
     }
     return payload;

@@ -443,7 +443,7 @@ function pickScene(groom: Groom, hairs: RenderHairArrays, s: SculptSession): Pic
  * A groom shown with a share of its render hairs, its session set up (or null where that failed),
  * until `adoptHairs` brings the other parts: only then is it the groom on show.
  */
-let awaiting: { load: number; groom: Groom; source: string; session: SculptSession | null; req: { seed: number; renderHairs: number }; warnings: string[]; generateMs: number } | null = null;
+let awaiting: { groom: Groom; source: string; session: SculptSession | null; req: { seed: number; renderHairs: number }; warnings: string[]; generateMs: number } | null = null;
 
 /** `groom` becomes the groom on show, with its session and pick scene; its floor builds once the worker is free. */
 function settle(groom: Groom, source: string, session: SculptSession, pick: PickScene, req: { seed: number; renderHairs: number }, warnings: string[], generateMs: number): void {
@@ -464,7 +464,7 @@ function dropAwaiting(): void {
   awaiting = null;
 }
 
-function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number; share?: Share; load?: number }): Answer<ReplyOf<'open'>> {
+function show(id: number, groom: Groom, source: string, warnings: string[], generateMs: number, req: { seed: number; renderHairs: number; stylePercent: number; share?: Share }): Answer<ReplyOf<'open'>> {
   const { payload, pick } = build(id, groom, null, source, warnings, generateMs, req, true);
   // The new groom replaces the old only once it has loaded: a bad file
   // leaves what the user had.
@@ -482,7 +482,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     // after the groom is posted: the first frame does not wait on them, and
     // a request waits in the queue behind them.
     after: () => {
-      if (!pick) awaiting = { load: req.load ?? 0, groom, source, session: null, req: made, warnings, generateMs };
+      if (!pick) awaiting = { groom, source, session: null, req: made, warnings, generateMs };
       let session: SculptSession;
       try {
         session = openSession(groom, (message) => post({ type: 'notice', id: 0, message }));
@@ -499,8 +499,7 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
 /** The joined render hairs of the groom shown with a share (or, where a part failed, all of them made here). */
 function adoptHairs(req: WorkerRequest<'adoptHairs'>): Answer<ReplyOf<'adoptHairs'>> {
   const w = awaiting;
-  // Loads can overlap (a file opened while the demo loads): a load's hairs go to its own groom only.
-  if (!w || w.load !== req.load) throw new Error('the groom these render hairs were made for is no longer being shown');
+  if (!w) throw new Error('no groom is waiting for its render hairs');
   awaiting = null;
   const made = req.hairs ? null : w.groom.renderHairs(w.req.renderHairs, w.req.seed);
   const hairs = req.hairs ?? copyHairs(made!);
@@ -586,7 +585,7 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
     if (!held) throw new Error('no checked groom to open');
     const h = held;
     held = null;
-    return show(req.id, h.groom, h.source, h.warnings, h.ms, { ...h.req, share: req.share, load: req.load });
+    return show(req.id, h.groom, h.source, h.warnings, h.ms, { ...h.req, share: req.share });
   },
   discard: () => {
     held?.groom.dispose();

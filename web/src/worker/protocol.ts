@@ -17,8 +17,6 @@ export interface DemoBody {
   stylePercent: number;
   /** This worker's part of the render hairs where a pool shares them (absent: all of them). */
   share?: Share;
-  /** With `share`: names this load to its `adoptHairs` (a later load's hairs are never adopted by this one). */
-  load?: number;
 }
 
 export type { ExportFormat };
@@ -47,8 +45,6 @@ export interface OpenBody {
   stylePercent: number;
   /** This worker's part of the render hairs where a pool shares them (absent: all of them). */
   share?: Share;
-  /** With `share`: names this load to its `adoptHairs`. */
-  load?: number;
 }
 
 /** Where a pool's other workers get the groom whose render hairs they share: the demo, or the same files. */
@@ -257,7 +253,7 @@ export interface Protocol {
    * before replacing work, once it knows the file opens.
    */
   check: { body: OpenBody; reply: CheckedGroom };
-  commit: { body: { share?: Share; load?: number }; reply: GroomPayload };
+  commit: { body: { share?: Share }; reply: GroomPayload };
   discard: { body: Record<never, never>; reply: null };
   /** The groom on show as file bytes. */
   export: { body: { encoding: ExportFormat }; reply: FileBytes };
@@ -279,7 +275,7 @@ export interface Protocol {
    * The render hairs of the groom just shown with a `share`, joined from every part: its pick scene
    * is indexed from them. `null`: a part failed, and this worker makes them all (`hairs` in the reply).
    */
-  adoptHairs: { body: { hairs: RenderHairArrays | null; load: number }; reply: { hairs: RenderHairArrays | null } };
+  adoptHairs: { body: { hairs: RenderHairArrays | null }; reply: { hairs: RenderHairArrays | null } };
   /** Compares two sides (methods, sessions, shot frames) of the groom on show at rest. */
   compare: { body: CompareBody; reply: CompareReply };
 }
