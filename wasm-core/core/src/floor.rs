@@ -2,8 +2,8 @@
 //! (signed by the surface normal at its closest point), cheaply enough to ask
 //! for every moved point of a brush step or a mover update.
 //!
-//! The exact answer is a closest-point query ([`ClosestPoint`], an R*-tree
-//! over the scalp's triangles). Most hair points are far from the scalp, and
+//! The exact answer is a closest-point query ([`ClosestPoint`], a bounding-
+//! volume hierarchy over the scalp's triangles). Most hair points are far from the scalp, and
 //! the rest close to a few of its triangles, so [`Floor`] puts a grid over
 //! the scalp's surroundings with cell size `h`:
 //!
@@ -38,8 +38,6 @@
 //! each other (an ear and the head behind it), where the physical side is the
 //! one that matters for hair.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicI8, Ordering};
 
 use glam::DVec3;
@@ -293,6 +291,23 @@ impl Floor {
     }
 }
 
+impl Floor {
+    /// [`Self::keep`] for a point at `before`: from the grid where it
+    /// settles it (a point clear by more than `clearance` keeps `clearance`,
+    /// whatever its exact depth), else from the exact query. `None` where
+    /// the floor has no surface.
+    fn keep_at(&self, before: DVec3, clearance: f64) -> Option<(f64, f64)> {
+        match self.bound(before) {
+            Bound::Exact(d) => Some(self.keep(d.depth, clearance)),
+            Bound::Beyond {
+                above: true,
+                at_least,
+            } if at_least >= clearance => Some(self.keep(at_least, clearance)),
+            _ => self.probe(before).map(|d| self.keep(d.depth, clearance)),
+        }
+    }
+}
+
 /// What the floor knows of a point cheaply.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Bound {
@@ -338,37 +353,23 @@ enum Near<'a> {
     },
 }
 
-/// A hasher for cell indices (already well spread; std's SipHash is slow here).
-#[derive(Default)]
-struct CellHasher(u64);
-
-impl Hasher for CellHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    fn write_u32(&mut self, i: u32) {
-        self.0 = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 16;
-    }
-}
-
 struct Grid {
     lo: DVec3,
     h: f64,
     dims: [usize; 3],
     /// Per cell: the centre's side, 0 not yet asked, 1 above, -1 below.
     side: Vec<AtomicI8>,
-    /// Near cells: their range in `tris`.
-    near: HashMap<u32, (u32, u32), BuildHasherDefault<CellHasher>>,
+    /// Per cell, and one past the last: where its list starts in `tris`
+    /// (a far cell's is empty). Dense, not hashed: one load finds a list.
+    first: Vec<u32>,
     tris: Vec<u32>,
     /// Beside `tris`: each triangle's distance from the cell's centre (a lower bound).
     dist: Vec<f32>,
     /// Triangle corners, by fan-triangle index.
     corners: Vec<[DVec3; 3]>,
+    /// Per triangle: a ball holding it (centre, radius), whose distance
+    /// from a point bounds the triangle's from below.
+    balls: Vec<(DVec3, f64)>,
 }
 
 impl Grid {
@@ -417,32 +418,35 @@ impl Grid {
             }
         }
         pairs.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-        let mut near = HashMap::default();
-        let (mut tris, mut dist) = (
-            Vec::with_capacity(pairs.len()),
-            Vec::with_capacity(pairs.len()),
-        );
-        let mut i = 0;
-        while i < pairs.len() {
-            let cell = pairs[i].0;
-            let start = tris.len() as u32;
-            while i < pairs.len() && pairs[i].0 == cell {
-                tris.push(pairs[i].2);
-                dist.push(pairs[i].1);
-                i += 1;
-            }
-            near.insert(cell, (start, tris.len() as u32));
-        }
         let cells = dims[0] * dims[1] * dims[2];
+        let mut first = vec![0u32; cells + 1];
+        for &(cell, _, _) in &pairs {
+            first[cell as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            first[c + 1] += first[c];
+        }
+        let tris = pairs.iter().map(|p| p.2).collect();
+        let dist = pairs.iter().map(|p| p.1).collect();
+        let balls = corners
+            .iter()
+            .map(|&[a, b, c]| {
+                let m = (a + b + c) / 3.0;
+                let r = m.distance(a).max(m.distance(b)).max(m.distance(c));
+                // Grown a little, so rounding cannot make it a strict bound.
+                (m, r * (1.0 + 1e-9) + 1e-12 * m.abs().max_element())
+            })
+            .collect();
         Self {
             lo,
             h,
             dims,
             side: (0..cells).map(|_| AtomicI8::new(0)).collect(),
-            near,
+            first,
             tris,
             dist,
             corners,
+            balls,
         }
     }
 
@@ -470,9 +474,10 @@ impl Grid {
             side: &self.side[cell],
             at_least,
         };
-        let Some(&(s, e)) = self.near.get(&(cell as u32)) else {
+        let (s, e) = (self.first[cell], self.first[cell + 1]);
+        if s == e {
             return Some(far(unlisted));
-        };
+        }
         // Listed nearest to the centre first: a triangle `d` from the centre
         // is at least `d − |p − c|` from `p`, so the search stops early.
         let mut best = f64::INFINITY;
@@ -482,6 +487,12 @@ impl Grid {
                 break;
             }
             let t = self.tris[i];
+            // A triangle whose ball is farther than the best cannot be nearer.
+            let (m, r) = self.balls[t as usize];
+            let reach = best + r;
+            if reach < f64::INFINITY && m.distance_squared(p) > reach * reach {
+                continue;
+            }
             let [a, b, c] = self.corners[t as usize];
             let (q, u, v) = closest_on_triangle(p, a, b, c);
             let d = q.distance(p);
@@ -650,7 +661,7 @@ impl Floor {
                         _ => self.probe(q),
                     };
                     if let Some(dq) = depth.filter(|d| d.depth < need) {
-                        let want = self.probe(before).map(|d| self.keep(d.depth, clearance));
+                        let want = self.keep_at(before, clearance);
                         if let Some((want, slack)) = want {
                             if dq.depth < want - slack {
                                 if !Self::lift_from(

@@ -1,13 +1,13 @@
 //! Closest-point projection onto a polygon mesh (through its fan triangles),
-//! accelerated by an R*-tree (`rstar`).
+//! accelerated by a bounding-volume hierarchy.
 //!
 //! Every root binding in Tuft (sim guides, style guides, render hairs) goes
 //! through [`ClosestPoint::project`], so all of them locate points on the
 //! surface the same way.
 
 use super::PolyMesh;
-use glam::DVec3;
-use rstar::{PointDistance, RTree, RTreeObject, AABB};
+use crate::pick::bvh::{Aabb, Bvh};
+use glam::{DVec3, Vec3};
 
 /// Where a point lands on the mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,29 +21,6 @@ pub struct SurfacePoint {
     pub point: DVec3,
     /// Distance from the query to `point`.
     pub distance: f64,
-}
-
-struct Tri {
-    index: u32,
-    a: DVec3,
-    b: DVec3,
-    c: DVec3,
-}
-
-impl RTreeObject for Tri {
-    type Envelope = AABB<[f64; 3]>;
-    fn envelope(&self) -> Self::Envelope {
-        let lo = self.a.min(self.b).min(self.c);
-        let hi = self.a.max(self.b).max(self.c);
-        AABB::from_corners(lo.to_array(), hi.to_array())
-    }
-}
-
-impl PointDistance for Tri {
-    fn distance_2(&self, p: &[f64; 3]) -> f64 {
-        let (q, _, _) = closest_on_triangle(DVec3::from_array(*p), self.a, self.b, self.c);
-        q.distance_squared(DVec3::from_array(*p))
-    }
 }
 
 /// Closest point of triangle `abc` to `p`, with barycentric `(u, v)` of `b`, `c`
@@ -90,35 +67,76 @@ pub fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f6
     (a + ab * v + ac * w, v, w)
 }
 
-/// A prebuilt closest-point structure over a mesh.
+/// A prebuilt closest-point structure over a mesh: a bounding-volume
+/// hierarchy over its fan triangles ([`Bvh`], built once), searched nearer
+/// boxes first. It answers exactly the nearest triangle; it replaced an
+/// R*-tree (`rstar`'s nearest neighbour, a heap of boxes), which took four
+/// times as long per query in the wasm build, where the floor's queries for
+/// points pushed deep under the scalp made a third of a mover update.
 pub struct ClosestPoint {
-    tree: RTree<Tri>,
+    bvh: Bvh,
+    corners: Vec<[DVec3; 3]>,
+}
+
+/// `x` as an f32 no greater (`up`: no less) than it: moved out by a
+/// millionth first, far more than an f32's rounding.
+fn to_f32(x: f64, up: bool) -> f32 {
+    let margin = x.abs() * 1e-6 + 1e-30;
+    (if up { x + margin } else { x - margin }) as f32
+}
+
+/// The squared distance from `p` to box `b` (0 inside), a lower bound of
+/// the squared distance to anything in it.
+fn box_distance_2(b: &Aabb, p: DVec3) -> f64 {
+    let (lo, hi) = (b.min.as_dvec3(), b.max.as_dvec3());
+    let d = (lo - p).max(p - hi).max(DVec3::ZERO);
+    d.length_squared()
 }
 
 impl ClosestPoint {
     pub fn new(mesh: &PolyMesh) -> Self {
-        let tris = mesh
+        let corners: Vec<[DVec3; 3]> = mesh
             .triangles()
             .iter()
-            .enumerate()
-            .map(|(i, &[a, b, c])| Tri {
-                index: i as u32,
-                a: mesh.position(a),
-                b: mesh.position(b),
-                c: mesh.position(c),
+            .map(|&[a, b, c]| [mesh.position(a), mesh.position(b), mesh.position(c)])
+            .collect();
+        // Boxes in f32 rounded outward, so each still holds its triangle.
+        let boxes: Vec<Aabb> = corners
+            .iter()
+            .map(|&[a, b, c]| {
+                let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+                Aabb {
+                    min: Vec3::new(
+                        to_f32(lo.x, false),
+                        to_f32(lo.y, false),
+                        to_f32(lo.z, false),
+                    ),
+                    max: Vec3::new(to_f32(hi.x, true), to_f32(hi.y, true), to_f32(hi.z, true)),
+                }
             })
             .collect();
         Self {
-            tree: RTree::bulk_load(tris),
+            bvh: Bvh::build(&boxes),
+            corners,
         }
     }
 
     /// Projects `p` onto the closest point of the mesh.
     pub fn project(&self, p: DVec3) -> Option<SurfacePoint> {
-        let tri = self.tree.nearest_neighbor(p.to_array())?;
-        let (q, u, v) = closest_on_triangle(p, tri.a, tri.b, tri.c);
+        if !p.is_finite() {
+            return None;
+        }
+        let (t, _) = self.bvh.nearest(
+            |b| box_distance_2(b, p),
+            |t| {
+                let [a, b, c] = self.corners[t as usize];
+                closest_on_triangle(p, a, b, c).0.distance_squared(p)
+            },
+        )?;
+        let [a, b, c] = self.corners[t as usize];
+        let (q, u, v) = closest_on_triangle(p, a, b, c);
         Some(SurfacePoint {
-            triangle: tri.index,
+            triangle: t,
             u,
             v,
             point: q,
@@ -167,6 +185,45 @@ mod tests {
             let q = mesh.triangle_point(s.triangle as usize, s.u, s.v);
             assert!(q.distance(s.point) < 1e-12);
             assert!(s.u >= -1e-12 && s.v >= -1e-12 && s.u + s.v <= 1.0 + 1e-12);
+        }
+    }
+
+    #[test]
+    fn matches_brute_force_on_nasty_meshes_near_deep_and_far() {
+        use crate::mesh::nasty::{nasty_head, Defect};
+        for seed in 0..4u64 {
+            let r = nasty_head(20, 14, &Defect::ALL, 40 + seed);
+            let (mesh, _) = PolyMesh::repaired(r.offsets, r.vertices, r.positions).unwrap();
+            let cp = ClosestPoint::new(&mesh);
+            let (lo, hi) = mesh.bounds();
+            let mut rng = Rng::new(seed);
+            let mut points: Vec<DVec3> = Vec::new();
+            // Inside and around the head, far outside it, on its vertices
+            // (ties between the triangles that share one) and its edges' midpoints.
+            for _ in 0..300 {
+                let t = DVec3::new(rng.uniform(), rng.uniform(), rng.uniform());
+                points.push(lo + (hi - lo) * (t * 1.4 - 0.2));
+                points.push(lo + (hi - lo) * (t * 40.0 - 20.0));
+            }
+            for i in (0..mesh.vertex_count()).step_by(7) {
+                points.push(mesh.position(i as u32));
+            }
+            for &[a, b, _] in mesh.triangles().iter().step_by(5) {
+                points.push(0.5 * (mesh.position(a) + mesh.position(b)));
+            }
+            for p in points {
+                let s = cp.project(p).unwrap();
+                let b = brute(&mesh, p);
+                assert!(
+                    (s.distance - b).abs() <= 1e-12 * (1.0 + b),
+                    "seed {seed}: {p}: {} vs {b}",
+                    s.distance
+                );
+                let q = mesh.triangle_point(s.triangle as usize, s.u, s.v);
+                assert!(q.distance(s.point) < 1e-9, "seed {seed}: {p}");
+            }
+            assert_eq!(cp.project(DVec3::NAN), None);
+            assert_eq!(cp.project(DVec3::new(f64::INFINITY, 0.0, 0.0)), None);
         }
     }
 

@@ -299,6 +299,59 @@ impl Bvh {
         }
     }
 
+    /// The primitive with the least `dist`, and that distance, searched
+    /// nearer boxes first: `bound` must give, for a box, a lower bound of
+    /// `dist` over whatever lies in it. A box no nearer than the best found
+    /// so far is never opened, so a query near the primitives opens a few
+    /// leaves. `None` for an empty tree (or where every `dist` is NaN).
+    pub fn nearest(
+        &self,
+        bound: impl Fn(&Aabb) -> f64,
+        mut dist: impl FnMut(u32) -> f64,
+    ) -> Option<(u32, f64)> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let mut best = f64::INFINITY;
+        let mut hit = None;
+        // (node, its bound): the nearer child is pushed last, so opened first.
+        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        stack.push((0, bound(&self.nodes[0].bounds)));
+        while let Some((i, lb)) = stack.pop() {
+            if lb >= best {
+                continue;
+            }
+            let n = &self.nodes[i as usize];
+            if n.count > 0 {
+                for &p in &self.prims[n.start as usize..(n.start + n.count) as usize] {
+                    let d = dist(p);
+                    if d < best {
+                        best = d;
+                        hit = Some(p);
+                    }
+                }
+            } else {
+                let (a, b) = (n.start, n.start + 1);
+                let (la, lb) = (
+                    bound(&self.nodes[a as usize].bounds),
+                    bound(&self.nodes[b as usize].bounds),
+                );
+                let (near, far) = if la <= lb {
+                    ((a, la), (b, lb))
+                } else {
+                    ((b, lb), (a, la))
+                };
+                if far.1 < best {
+                    stack.push(far);
+                }
+                if near.1 < best {
+                    stack.push(near);
+                }
+            }
+        }
+        hit.map(|p| (p, best))
+    }
+
     /// Calls `visit` for every primitive in a leaf whose box, and whose
     /// ancestors' boxes, pass `test`; stops early when `visit` returns false.
     /// Returns false when it stopped early.
@@ -346,6 +399,27 @@ mod tests {
                 }
             })
             .collect()
+    }
+
+    #[test]
+    fn the_nearest_search_finds_what_a_scan_finds() {
+        let boxes = random_boxes(3_000, 11);
+        let bvh = Bvh::build(&boxes);
+        let gap = |b: &Aabb, p: Vec3| (b.min - p).max(p - b.max).max(Vec3::ZERO).length() as f64;
+        let mut r = Rng::new(12);
+        for _ in 0..500 {
+            let p = Vec3::new(r.uniform() as f32, r.uniform() as f32, r.uniform() as f32) * 14.0
+                - Vec3::splat(2.0);
+            // The distance to a box's centre: boxes bound it from below by their gap.
+            let dist = |i: u32| boxes[i as usize].centre().distance(p) as f64;
+            let (i, d) = bvh.nearest(|b| gap(b, p) - 1e-6, dist).unwrap();
+            let scan = (0..boxes.len() as u32)
+                .map(dist)
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(d, scan, "{p}");
+            assert_eq!(dist(i), d);
+        }
+        assert_eq!(Bvh::build(&[]).nearest(|_| 0.0, |_| 0.0), None);
     }
 
     #[test]
