@@ -70,9 +70,9 @@ pub fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f6
 /// A prebuilt closest-point structure over a mesh: a bounding-volume
 /// hierarchy over its fan triangles ([`Bvh`], built once), searched nearer
 /// boxes first. It answers exactly the nearest triangle; it replaced an
-/// R*-tree (`rstar`'s nearest neighbour, a heap of boxes), which took four
-/// times as long per query in the wasm build, where the floor's queries for
-/// points pushed deep under the scalp made a third of a mover update.
+/// R*-tree (`rstar`'s nearest neighbour, a heap of boxes), which took 2.7
+/// times as long in the wasm build, where the floor's exact queries were
+/// two fifths of a mover update.
 pub struct ClosestPoint {
     bvh: Bvh,
     corners: Vec<[DVec3; 3]>,
