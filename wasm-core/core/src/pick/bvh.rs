@@ -315,9 +315,15 @@ impl Bvh {
         let mut best = f64::INFINITY;
         let mut hit = None;
         // (node, its bound): the nearer child is pushed last, so opened first.
-        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
-        stack.push((0, bound(&self.nodes[0].bounds)));
-        while let Some((i, lb)) = stack.pop() {
+        // Median splits over at most 2^32 primitives (u32 ids) make the tree
+        // at most 32 levels deep, and the stack holds at most one entry a
+        // level plus one: no allocation per query.
+        let mut stack = [(0u32, 0.0f64); 64];
+        stack[0] = (0, bound(&self.nodes[0].bounds));
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (i, lb) = stack[top];
             if lb >= best {
                 continue;
             }
@@ -341,11 +347,11 @@ impl Bvh {
                 } else {
                     ((b, lb), (a, la))
                 };
-                if far.1 < best {
-                    stack.push(far);
-                }
-                if near.1 < best {
-                    stack.push(near);
+                for child in [far, near] {
+                    if child.1 < best {
+                        stack[top] = child;
+                        top += 1;
+                    }
                 }
             }
         }
