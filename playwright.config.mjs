@@ -6,13 +6,15 @@ export default defineConfig({
   testDir: 'tests/browser',
   testMatch: '**/*.spec.mjs',
   workers: 1,
-  timeout: 60_000,
+  // Hang guards, not speed checks: a test waits as long as a loaded two-core machine needs (a
+  // compile beside it triples SwiftShader's frame time), so it never fails for being slow.
+  timeout: 180_000,
   retries: process.env.CI ? 1 : 0,
   reporter: [['list'], ['json', { outputFile: 'test-results/playwright.json' }]],
   // Screenshot baselines (toHaveScreenshot) live beside the specs, one file per name: this machine's
   // Chromium on SwiftShader is the reference renderer.
   snapshotPathTemplate: '{testDir}/screenshots/{arg}{ext}',
-  expect: { toHaveScreenshot: { maxDiffPixelRatio: 0.01, threshold: 0.15 } },
+  expect: { timeout: 30_000, toHaveScreenshot: { maxDiffPixelRatio: 0.01, threshold: 0.15 } },
   use: {
     baseURL: `http://127.0.0.1:${port}/`,
     viewport: { width: 1280, height: 800 },

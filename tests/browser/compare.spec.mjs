@@ -20,7 +20,7 @@ async function combStroke(page, dx = 6) {
 }
 
 test('compare the mover with a kernel baseline, a session and a link: figures, map, wipe, largest differences', async ({ page }) => {
-  test.setTimeout(150_000);
+  test.setTimeout(450_000);
   const vp = new ViewportPage(page);
   await vp.open(QUERY);
   await combStroke(page);

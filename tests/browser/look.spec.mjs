@@ -44,7 +44,7 @@ async function hairLight(page, bg) {
 }
 
 test('light rigs and backgrounds: the studio rig lights strands along their tangent, flat counts hairs; fixed views match their screenshots', async ({ page }) => {
-  test.setTimeout(120_000);
+  test.setTimeout(360_000);
   const vp = await open(page);
   await page.evaluate(() => window.tuft.setView({ azimuth: 0, elevation: 5 }));
   const studio = await hairLight(page, [0x1d, 0x21, 0x26]);
@@ -74,7 +74,7 @@ test('light rigs and backgrounds: the studio rig lights strands along their tang
 });
 
 test('Save image at the window size and at a chosen size; a turntable as PNG frames and as WebM; the camera comes back', async ({ page }) => {
-  test.setTimeout(120_000);
+  test.setTimeout(360_000);
   const vp = await open(page);
   const size = await page.evaluate(() => {
     const c = document.querySelector('.tuft-viewport canvas');

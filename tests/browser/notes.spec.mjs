@@ -8,7 +8,7 @@ import { GroomDocument, initTuftNode } from '../../build/lib/core/node.js';
 const QUERY = 'size=0.02&seed=2022&style=5&hairs=20000&lod=1&points=8';
 
 test('notes are pinned, listed and marked, go back to their view, and survive reload, session, link and USD', async ({ page, browser }) => {
-  test.setTimeout(150_000);
+  test.setTimeout(450_000);
   const vp = new ViewportPage(page);
   await vp.open(`${QUERY}&restore=1`);
   const crown = (await vp.state()).layers.findIndex((l) => l.name === 'crown');

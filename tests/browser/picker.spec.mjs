@@ -219,7 +219,7 @@ test('every control has an accessible name equal to the text it shows', async ({
 });
 
 test('picks are the core\'s (CPU, in the worker) and follow what is drawn: the rest pose, a playback frame, and back', async ({ page }) => {
-  test.setTimeout(120_000);
+  test.setTimeout(360_000);
   await open(page);
   // Sim guides only and no scalp, so a guide's own point is what lies under the cursor.
   await page.evaluate(async () => {
