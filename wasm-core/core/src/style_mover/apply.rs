@@ -281,9 +281,16 @@ impl LayerMover {
     #[inline]
     pub(super) fn segment_scale(b: Enc, wsum: f64) -> f64 {
         if b[3] == 0.0 || !(wsum > 0.0) {
-            1.0
+            return 1.0;
+        }
+        let x = b[3] / wsum;
+        if x.abs() < 1e-4 {
+            // A length kept to rounding (any rotation of a style guide): the
+            // series to x³, whose remainder (< x⁴/24 < 5e-18) is below half
+            // an ulp of 1, saves the call.
+            1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0)))
         } else {
-            (b[3] / wsum).exp()
+            x.exp()
         }
     }
 
@@ -295,14 +302,14 @@ impl LayerMover {
         }
         let va = DVec3::new(a[0], a[1], a[2]);
         let vb = DVec3::new(b[0], b[1], b[2]);
-        let (la, lb) = (va.length(), vb.length());
-        let (ah, bh) = (va / la, vb / lb);
         let s = if self.length_channel {
             s
         } else {
             // The interpolated vectors' ratio, held within a factor 2.
-            (lb / la).clamp(0.5, 2.0)
+            (vb.length_squared() / va.length_squared())
+                .sqrt()
+                .clamp(0.5, 2.0)
         };
-        upref_xf(ah, bh, s)
+        upref_xf(va, vb, s)
     }
 }

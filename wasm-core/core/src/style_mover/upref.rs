@@ -102,13 +102,12 @@ pub fn upref_rotation(a: DVec3, b: DVec3) -> DMat3 {
 pub(super) enum SegXf {
     /// Rest and sculpt agree: exactly the identity.
     Identity,
-    /// `R = F_b F_aᵀ` with `F_x = [x̂, û_x, x̂ × û_x]` (the UpRef rotation when
-    /// the twist weight is 1): no trigonometry.
-    LookAt {
-        a: [DVec3; 3],
-        b: [DVec3; 3],
-        s: f64,
-    },
+    /// `s R = Σᵢ bᵢ aᵢᵀ`: `R = F_b F_aᵀ` with the look-at frames
+    /// `F_x = [x̂, û_x, x̂ × û_x]` (the UpRef rotation when the twist weight
+    /// is 1; [`upref_xf`]), the columns of `F_a` left unnormalised and their
+    /// lengths and `s` folded into those of `F_b`: no trigonometry, two
+    /// square roots.
+    LookAt { a: [DVec3; 3], b: [DVec3; 3] },
     /// The general UpRef rotation (twist faded near the normal).
     Matrix { r: DMat3, s: f64 },
 }
@@ -118,34 +117,42 @@ impl SegXf {
     pub(super) fn apply(&self, e: DVec3) -> DVec3 {
         match self {
             SegXf::Identity => e,
-            SegXf::LookAt { a, b, s } => {
-                (b[0] * a[0].dot(e) + b[1] * a[1].dot(e) + b[2] * a[2].dot(e)) * *s
-            }
+            SegXf::LookAt { a, b } => b[0] * a[0].dot(e) + b[1] * a[1].dot(e) + b[2] * a[2].dot(e),
             SegXf::Matrix { r, s } => (*r * e) * *s,
         }
     }
 }
 
-/// The look-at frame `[x̂, û, x̂ × û]` of a unit segment direction (up = local z).
-#[inline]
-pub(super) fn look_at(x: DVec3) -> Option<[DVec3; 3]> {
-    let u = DVec3::Z - x * x.z;
-    let su = u.length();
-    if su < 20f64.to_radians().sin() {
-        return None;
-    }
-    let u = u / su;
-    Some([x, u, x.cross(u)])
-}
+/// The sine of the angle to the up axis from which the twist weight is 1 (20°).
+const LOOK_AT_MIN_SIN: f64 = 0.342_020_143_325_668_7;
 
-/// [`upref_rotation`] as a [`SegXf`] with scale `s`.
+/// [`upref_rotation`] between the directions of `a` and `b` (any non-zero
+/// lengths) as a [`SegXf`] with scale `s`. Where both directions are at least
+/// 20° from the up axis the rotation is `F_b F_aᵀ` of their look-at frames.
+/// For `v` with `q = |v|²` and `k = q − v_z²` (`q` times the squared sine of
+/// its angle to up), `x̂ = v/√q` and `û = (q ẑ − v v_z)/√(q k)`; so
+/// `s R = Σ bᵢ aᵢᵀ` with `a = [v_a, u_a, v_a × u_a]` unnormalised and the
+/// columns of `b` scaled by `s/√(q_a q_b)`, `s/√(q_a k_a q_b k_b)` and `s`
+/// over the product of both roots (one division).
 pub(super) fn upref_xf(a: DVec3, b: DVec3, s: f64) -> SegXf {
-    match (look_at(a), look_at(b)) {
-        (Some(fa), Some(fb)) => SegXf::LookAt { a: fa, b: fb, s },
-        _ => SegXf::Matrix {
-            r: upref_rotation(a, b),
+    let (qa, qb) = (a.length_squared(), b.length_squared());
+    let (ka, kb) = (qa - a.z * a.z, qb - b.z * b.z);
+    let lim = LOOK_AT_MIN_SIN * LOOK_AT_MIN_SIN;
+    if ka >= lim * qa && kb >= lim * qb {
+        let up = |v: DVec3, q: f64| DVec3::new(-v.x * v.z, -v.y * v.z, q - v.z * v.z);
+        let (ua, ub) = (up(a, qa), up(b, qb));
+        let r0 = (qa * qb).sqrt();
+        let r1 = (qa * ka * qb * kb).sqrt();
+        let t = s / (r0 * r1);
+        SegXf::LookAt {
+            a: [a, ua, a.cross(ua)],
+            b: [b * (t * r1), ub * (t * r0), b.cross(ub) * t],
+        }
+    } else {
+        SegXf::Matrix {
+            r: upref_rotation(a / qa.sqrt(), b / qb.sqrt()),
             s,
-        },
+        }
     }
 }
 
@@ -164,4 +171,99 @@ pub(super) fn skew(v: DVec3) -> DMat3 {
         DVec3::new(-v.z, 0.0, v.x),
         DVec3::new(v.y, -v.x, 0.0),
     )
+}
+
+#[cfg(test)]
+mod xf_tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    /// A direction at `polar` from up (local z), at azimuth `azimuth`, of length `len`.
+    fn dir(polar: f64, azimuth: f64, len: f64) -> DVec3 {
+        DVec3::new(
+            polar.sin() * azimuth.cos(),
+            polar.sin() * azimuth.sin(),
+            polar.cos(),
+        ) * len
+    }
+
+    #[test]
+    fn the_folded_look_at_form_is_the_upref_rotation_at_any_lengths() {
+        let mut rng = Rng::new(7);
+        let deg = |d: f64| d.to_radians();
+        // Polar angles on and around the 20° switch, near up and down, and anywhere.
+        let polar = |rng: &mut Rng, i: usize| match i % 6 {
+            0 => deg(20.0),
+            1 => deg(160.0),
+            2 => deg(20.0) + rng.range(-1e-9, 1e-9),
+            3 => rng.range(0.0, deg(20.0)),
+            _ => rng.range(0.0, std::f64::consts::PI),
+        };
+        let (mut look_at, mut matrix) = (0, 0);
+        for i in 0..4000 {
+            let la = 10f64.powf(rng.range(-5.0, 3.0));
+            let lb = la * rng.range(0.2, 5.0);
+            let a = dir(polar(&mut rng, i), rng.range(-3.2, 3.2), la);
+            let b = dir(polar(&mut rng, i / 6), rng.range(-3.2, 3.2), lb);
+            let s = rng.range(0.5, 2.0);
+            let xf = upref_xf(a, b, s);
+            match xf {
+                SegXf::LookAt { .. } => look_at += 1,
+                SegXf::Matrix { .. } => matrix += 1,
+                SegXf::Identity => unreachable!("never the identity"),
+            }
+            // The reference's minimal arc loses digits as the directions turn
+            // opposite (its axis `a × b` vanishes); the folded form does not.
+            let r = upref_rotation(a / la, b / lb);
+            let tol = 1e-13 / (1.0 + (a / la).dot(b / lb)).max(1e-6);
+            for e in [DVec3::X, DVec3::Y, DVec3::Z, a / la] {
+                let (got, want) = (xf.apply(e), r * e * s);
+                assert!(
+                    (got - want).length() <= tol * s,
+                    "a {a}, b {b}, s {s}, e {e}: {got} against {want}"
+                );
+            }
+            // The folded form is a rotation times `s` to rounding, whatever the
+            // reference's accuracy (which is looser where it fades the twist).
+            let m = DMat3::from_cols(
+                xf.apply(DVec3::X) / s,
+                xf.apply(DVec3::Y) / s,
+                xf.apply(DVec3::Z) / s,
+            );
+            let dev = (m.transpose() * m - DMat3::IDENTITY)
+                .to_cols_array()
+                .iter()
+                .fold(0f64, |d, x| d.max(x.abs()));
+            if matches!(xf, SegXf::LookAt { .. }) {
+                assert!(dev <= 1e-14, "{xf:?}: off a rotation by {dev}");
+                assert!((m.determinant() - 1.0).abs() <= 1e-14);
+            }
+            // The direction of `a` goes to that of `b`, scaled by `s`.
+            let ab = xf.apply(a / la);
+            assert!((ab - b / lb * s).length() <= tol * s);
+        }
+        assert!(look_at > 1000 && matrix > 1000, "{look_at} / {matrix}");
+    }
+
+    #[test]
+    fn the_length_channel_is_exp_of_the_mean_log_ratio_to_rounding() {
+        let mut rng = Rng::new(11);
+        for i in 0..20000 {
+            let x = match i % 4 {
+                0 => rng.range(-1e-4, 1e-4),
+                1 => rng.range(-1e-7, 1e-7),
+                2 => (1e-4 - 1e-12) * if i % 8 == 2 { 1.0 } else { -1.0 },
+                _ => rng.range(-2.0, 2.0),
+            };
+            let w = rng.range(0.1, 3.0);
+            let got = LayerMover::segment_scale([0.0, 0.0, 0.0, x * w], w);
+            let want = (x * w / w).exp();
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON * want,
+                "x {x}: {got} against {want}"
+            );
+        }
+        assert_eq!(LayerMover::segment_scale([0.0; 4], 1.0), 1.0);
+        assert_eq!(LayerMover::segment_scale([0.0, 0.0, 0.0, 0.3], 0.0), 1.0);
+    }
 }
