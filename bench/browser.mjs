@@ -46,6 +46,18 @@ try {
     await page.addInitScript(() => {
       window.__longTasks = [];
       new PerformanceObserver((l) => l.getEntries().forEach((e) => window.__longTasks.push({ start: e.startTime, ms: e.duration }))).observe({ type: 'longtask', buffered: true });
+      // A 4 ms heartbeat on the UI thread: a beat later than asked is a stretch the thread could
+      // not run it (the Long Tasks API only reports tasks over 50 ms). Recorded once
+      // `__blockedFrom` is set.
+      window.__blocked = [];
+      let last = performance.now();
+      const beat = () => {
+        const t = performance.now();
+        if (window.__blockedFrom !== undefined && last >= window.__blockedFrom) window.__blocked.push(Math.max(0, t - last - 4));
+        last = t;
+        setTimeout(beat, 4);
+      };
+      setTimeout(beat, 4);
     });
     const t0 = Date.now();
     await page.goto(`${base}?size=${size}&restore=0${w ? `&workers=${w}` : ''}`);
@@ -157,11 +169,14 @@ try {
     // long tasks below are the app's own).
     drain();
     const strokePhase = performance.now();
+    window.__blockedFrom = strokePhase;
     console.log('stroke');
     const layer = s0.layers.findIndex((l) => l.name === 'back');
     const sp = t.screenPoint({ kind: 'styleGuides', layer, index: s0.styleGuides[layer][0] }, 16) ?? { x: w / 2, y: h / 2 };
     const steps = await t.stroke('comb', Array.from({ length: repeat * 4 + 1 }, (_, i) => [sp.x + 4 * i, sp.y + i]), { radius: 80, strength: 0.6 });
     const longTasks = window.__longTasks.filter((e) => e.start >= strokePhase).map((e) => e.ms);
+    const blocked = [...window.__blocked].sort((a, b) => a - b);
+    window.__blockedFrom = undefined;
     return {
       simGuides,
       renderHairs: s0.stats.renderHairsTotal,
@@ -182,6 +197,9 @@ try {
       brushSteps: steps.length,
       longTasks: longTasks.length,
       longestTaskMs: longTasks.length ? Math.max(...longTasks) : 0,
+      longestBlockMs: blocked.length ? blocked.at(-1) : 0,
+      blockP99Ms: blocked.length ? blocked[Math.floor(0.99 * (blocked.length - 1))] : 0,
+      beats: blocked.length,
     };
   }, [repeat, hairLod]);
   const ua = await page.evaluate(() => {
@@ -189,7 +207,7 @@ try {
     const e = gl.getExtension('WEBGL_debug_renderer_info');
     return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
   });
-  const figures = { load_first_frame_ms: readyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
+  const figures = { load_first_frame_ms: readyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, longest_block_ms: +r.longestBlockMs.toFixed(1), workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
   await report(figures, () => {
     console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
     console.log(`
@@ -203,6 +221,7 @@ try {
 | brush step, core time in the worker (median of ${r.brushSteps}) | ${r.brushCoreMs.toFixed(1)} ms |
 | brush step, pointer to the frame that shows it (render hairs hidden) | ${r.brushFrameMs.toFixed(0)} ms |
 | main-thread long tasks (> 50 ms) during the stroke | ${r.longTasks} (longest ${r.longestTaskMs.toFixed(0)} ms) |
+| UI thread blocked during the stroke (a 4 ms heartbeat's lateness, ${r.beats} beats) | longest ${r.longestBlockMs.toFixed(1)} ms, 99th percentile ${r.blockP99Ms.toFixed(1)} ms |
 `);
   });
 } finally {
