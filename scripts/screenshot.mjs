@@ -12,5 +12,6 @@ await page.evaluate(() => window.tuft.ready);
 console.log(`ready after ${Date.now() - t0} ms`, JSON.stringify(await page.evaluate(() => window.tuft.state().stats)));
 if (az !== undefined) await page.evaluate((v) => window.tuft.setView(v), { azimuth: Number(az), elevation: Number(el ?? 10) });
 await page.evaluate(() => window.tuft.frame());
-await page.screenshot({ path: out });
+// The full demo (2 M render hairs) takes SwiftShader longer than the default 30 s to draw.
+await page.screenshot({ path: out, timeout: 180_000 });
 await browser.close();
