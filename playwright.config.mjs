@@ -6,8 +6,8 @@ export default defineConfig({
   testDir: 'tests/browser',
   testMatch: '**/*.spec.mjs',
   workers: 1,
-  // Hang guards, not speed checks: a test waits as long as a loaded two-core machine needs (a
-  // compile beside it triples SwiftShader's frame time), so it never fails for being slow.
+  // Hang guards, not speed checks: a test waits as long as a loaded two-core machine needs (with a
+  // compile beside them, three tests ran past the old 60 s), so it never fails for being slow.
   timeout: 180_000,
   retries: process.env.CI ? 1 : 0,
   reporter: [['list'], ['json', { outputFile: 'test-results/playwright.json' }]],

@@ -289,9 +289,7 @@ impl Floor {
         };
         (want, if below { 0.0 } else { self.tolerance })
     }
-}
 
-impl Floor {
     /// [`Self::keep`] for a point at `before`: from the grid where it
     /// settles it (a point clear by more than `clearance` keeps `clearance`,
     /// whatever its exact depth), else from the exact query. `None` where
