@@ -36,6 +36,8 @@ test('a scripted comb stroke moves the sim guides exactly as the core predicts, 
   const after = await allSim(page);
   const moved = after.reduce((n, l, i) => n + l.filter((x, k) => x !== before[i][k]).length, 0);
   expect(moved).toBeGreaterThan(10);
+  // The style guides' drawn lines (written in place each step).
+  const drawnStyle = await page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.styleGuidePoints(l).points)));
   // The same steps through the core in Node, on the same groom.
   await initTuftNode();
   const g = Groom.demo({ size: SIZE, seed: SEED });
@@ -44,6 +46,7 @@ test('a scripted comb stroke moves the sim guides exactly as the core predicts, 
   for (const st of steps) session.strokeStep(st.targets.map((t) => ({ layer: t.layer, sources: Uint32Array.from(t.sources) })), st.brush, st.view);
   const predicted = g.layers.map((_, l) => Array.from(session.simPoints(l)));
   expect(after).toEqual(predicted);
+  expect(drawnStyle).toEqual(g.layers.map((_, l) => Array.from(session.stylePoints(l))));
   session.dispose();
   g.dispose();
   // Undo by the toolbar button: the exact prior points.

@@ -142,6 +142,7 @@ export class App {
           const r = await this.#playback(() => this.core.stopPlayback());
           this.view.restoreScalp();
           this.view.applyChange(r.change);
+          this.view.fitBounds();
         },
         shotFrame: (f) => this.shots.frame(f),
         key: (what, f) => void this.shots.key(what, f).catch(() => {}),
@@ -328,7 +329,10 @@ export class App {
       if (r.groom) this.view.reshow(r.groom);
       this.view.applyChange(r.change);
       this.view.relayer(r.layers);
-      this.#refreshPanels();
+      // A brush step changes no panel (the stroke's end does, once): refreshing them every step
+      // cost the UI thread a layout each.
+      if (op.op !== 'strokeStep') this.#refreshPanels();
+      if (op.op !== 'strokeStep') this.view.fitBounds();
       if (revised && op.op !== 'strokeBegin' && op.op !== 'state')
         this.#emit('tuft-sculpt-change', {
           label: op.op,

@@ -264,6 +264,11 @@ export class GroomView {
     this.viewport.requestRender();
   }
 
+  /** Tightens the guides' bounds again (brush steps only grow them). */
+  fitBounds(): void {
+    this.viewport.groom?.simGuides.fitBounds();
+  }
+
   /** Follows the core's layer names and scopes (after a rename, a rescope or their undo). */
   relayer(layers: { name: string; scope: Scope }[]): void {
     const m = this.model;

@@ -142,8 +142,8 @@ export function makeApi(app: ApiHost, ready: Promise<void>): TuftApi {
     simGuidePoints: (l) => drawn().simGuides.curvePointsAll(l),
     scalpPoints: () => ((drawn().scalp.mesh.geometry.getAttribute('position') as THREE.BufferAttribute).array as Float32Array).slice(),
     styleGuidePoints: (l) => {
-      const s = drawn().styleGuides.layers[l];
-      return { sources: Array.from(s.sources), points: s.points.slice() };
+      const s = drawn().styleGuides;
+      return { sources: Array.from(s.layers[l].sources), points: s.drawnPoints(l) };
     },
     renderHairData: () => {
       const r = view.payload?.renderHairs;

@@ -102,6 +102,9 @@ export class GroomTextures {
 
   #writeGuides(tex: THREE.DataTexture, layer: number, rows: ArrayLike<number>, points: Float32Array, offsets: Uint32Array): void {
     const data = tex.image.data as Float32Array;
+    // Only the moved guides' texels are uploaded: one span per texture row, from its first moved
+    // guide to its last (a call costs more than the unmoved guides' bytes between them).
+    const spans = new Map<number, [number, number]>();
     let src = 0;
     for (let k = 0; k < rows.length; k++) {
       const r = rows[k];
@@ -109,8 +112,11 @@ export class GroomTextures {
       const count = offsets[r + 1] - offsets[r];
       const row = Math.floor(gi / this.guidesPerRow);
       const col = (gi % this.guidesPerRow) * this.stride;
-      // Only the moved guides' texels are uploaded (three merges adjacent ranges).
-      tex.addUpdateRange((row * LINEAR_WIDTH + col) * 4, this.stride * 4);
+      const span = spans.get(row);
+      if (span) {
+        span[0] = Math.min(span[0], col);
+        span[1] = Math.max(span[1], col + this.stride);
+      } else spans.set(row, [col, col + this.stride]);
       for (let i = 0; i < this.stride; i++) {
         const j = src + 3 * Math.min(i, count - 1);
         const dst = (row * LINEAR_WIDTH + col + i) * 4;
@@ -120,6 +126,7 @@ export class GroomTextures {
       }
       src += 3 * count;
     }
+    for (const [row, [a, b]] of spans) tex.addUpdateRange((row * LINEAR_WIDTH + a) * 4, (b - a) * 4);
     if (rows.length) tex.needsUpdate = true;
   }
 

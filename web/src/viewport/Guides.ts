@@ -41,6 +41,9 @@ function uniformOffsets(count: number, per: number): Uint32Array {
 
 const SELECTED = 0xff5cc8;
 
+/** Floats between two moved rows below which one upload span covers both (16 KiB). */
+const SPAN_GAP = 4096;
+
 export class SimGuides {
   readonly group = new THREE.Group();
   readonly layers: THREE.LineSegments[] = [];
@@ -50,6 +53,8 @@ export class SimGuides {
   readonly counts: number[];
   readonly offsets: Uint32Array[];
   readonly #selMaterial = new THREE.LineBasicMaterial({ color: SELECTED });
+  /** Layers whose points moved since their bounds were last fitted (drawn unculled meanwhile). */
+  readonly #unfitted = new Set<number>();
 
   constructor(g: GroomPayload) {
     this.group.name = 'sim-guides';
@@ -82,22 +87,47 @@ export class SimGuides {
     });
   }
 
-  /** Writes moved rows of a layer (their points concatenated). */
+  /**
+   * Writes moved rows of a layer (their points concatenated). The upload is a few spans, not one
+   * per row: rows closer than {@link SPAN_GAP} floats share a span (a gap's bytes cost less than
+   * a call). The layer's bounds are not remade from every point of it each brush step: it is
+   * drawn unculled until {@link fitBounds} fits them again.
+   */
   updateRows(layer: number, rows: Uint32Array, points: Float32Array): void {
-    const attr = this.layers[layer].geometry.getAttribute('position') as THREE.BufferAttribute;
+    if (!rows.length) return;
+    const lines = this.layers[layer];
+    const attr = lines.geometry.getAttribute('position') as THREE.BufferAttribute;
     const off = this.offsets[layer];
     const dst = attr.array as Float32Array;
     let src = 0;
-    for (const r of rows) {
+    let spanStart = -1;
+    let spanEnd = -1;
+    for (let k = 0; k < rows.length; k++) {
+      const r = rows[k];
+      const a = 3 * off[r];
       const n = 3 * (off[r + 1] - off[r]);
-      dst.set(points.subarray(src, src + n), 3 * off[r]);
-      attr.addUpdateRange(3 * off[r], n);
+      dst.set(points.subarray(src, src + n), a);
       src += n;
+      if (spanStart >= 0 && a >= spanEnd && a - spanEnd <= SPAN_GAP) spanEnd = a + n;
+      else {
+        if (spanStart >= 0) attr.addUpdateRange(spanStart, spanEnd - spanStart);
+        spanStart = a;
+        spanEnd = a + n;
+      }
     }
-    if (rows.length) {
-      attr.needsUpdate = true;
-      this.layers[layer].geometry.computeBoundingSphere();
+    attr.addUpdateRange(spanStart, spanEnd - spanStart);
+    attr.needsUpdate = true;
+    lines.frustumCulled = false;
+    this.#unfitted.add(layer);
+  }
+
+  /** Fits the bounds of the layers moved since the last fit again, and culls them by it. */
+  fitBounds(): void {
+    for (const l of this.#unfitted) {
+      this.layers[l].geometry.computeBoundingSphere();
+      this.layers[l].frustumCulled = true;
     }
+    this.#unfitted.clear();
   }
 
   /** Points of one sim guide (a copy). */
@@ -139,6 +169,15 @@ interface StyleLayer {
   per: number;
   pick: THREE.LineSegments | null;
   selected: LineSegments2 | null;
+  /** The wide lines and root dots drawn (null while the layer has no style guides). */
+  lines: LineSegments2 | null;
+  roots: THREE.Points | null;
+}
+
+function sameList(a: Uint32Array, b: Uint32Array): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
 }
 
 export class StyleGuides {
@@ -157,7 +196,7 @@ export class StyleGuides {
     g.curves.forEach((_, l) => {
       const group = new THREE.Group();
       group.name = `style:${g.layers[l].name}`;
-      const layer: StyleLayer = { group, sources: new Uint32Array(0), points: new Float32Array(0), per: 0, pick: null, selected: null };
+      const layer: StyleLayer = { group, sources: new Uint32Array(0), points: new Float32Array(0), per: 0, pick: null, selected: null, lines: null, roots: null };
       this.layers.push(layer);
       this.group.add(group);
       this.setLayer(l, g.styleGuides[l], g.stylePoints[l]);
@@ -171,6 +210,12 @@ export class StyleGuides {
   /** Replaces a layer's style guides and their sculpts (`points` concatenated, same count each). */
   setLayer(l: number, sources: Uint32Array, points: Float32Array, selection: Iterable<number> = []): void {
     const layer = this.layers[l];
+    if (layer.lines && layer.roots && layer.pick && sameList(layer.sources, sources) && points.length === layer.points.length) {
+      // The same style guides moved (a brush step): their points are written into the buffers drawn.
+      this.#move(layer, sources, points);
+      this.setSelection(l, selection);
+      return;
+    }
     this.#clear(layer);
     layer.sources = sources;
     layer.points = points;
@@ -180,24 +225,78 @@ export class StyleGuides {
     const seg = this.#segments(layer, Uint32Array.from({ length: sources.length }, (_, i) => i));
     const geo = new LineSegmentsGeometry();
     geo.setPositions(seg);
-    layer.group.add(new LineSegments2(geo, this.material));
-    const roots = new Float32Array(sources.length * 3);
-    for (let i = 0; i < sources.length; i++) roots.set(points.subarray(i * layer.per * 3, i * layer.per * 3 + 3), i * 3);
+    layer.lines = new LineSegments2(geo, this.material);
+    layer.group.add(layer.lines);
     const pg = new THREE.BufferGeometry();
-    pg.setAttribute('position', new THREE.BufferAttribute(roots, 3));
-    layer.group.add(new THREE.Points(pg, this.rootMaterial));
+    pg.setAttribute('position', new THREE.BufferAttribute(this.#roots(layer), 3));
+    layer.roots = new THREE.Points(pg, this.rootMaterial);
+    layer.group.add(layer.roots);
     const pick = new THREE.BufferGeometry();
-    pick.setAttribute('position', new THREE.BufferAttribute(points, 3));
+    pick.setAttribute('position', new THREE.BufferAttribute(points.slice(), 3));
     pick.setAttribute('aCurve', new THREE.BufferAttribute(curveIds(offsets), 1));
     pick.setIndex(new THREE.BufferAttribute(segmentIndices(offsets), 1));
     layer.pick = new THREE.LineSegments(pick);
     this.setSelection(l, selection);
   }
 
+  /** Writes the moved points of a layer's same style guides into its buffers (no new geometry). */
+  #move(layer: StyleLayer, sources: Uint32Array, points: Float32Array): void {
+    layer.sources = sources;
+    layer.points = points;
+    const all = Uint32Array.from({ length: sources.length }, (_, i) => i);
+    const geo = layer.lines!.geometry;
+    const buf = (geo.getAttribute('instanceStart') as THREE.InterleavedBufferAttribute).data;
+    (buf.array as Float32Array).set(this.#segments(layer, all));
+    buf.needsUpdate = true;
+    geo.computeBoundingBox();
+    geo.computeBoundingSphere();
+    const roots = layer.roots!.geometry.getAttribute('position') as THREE.BufferAttribute;
+    (roots.array as Float32Array).set(this.#roots(layer));
+    roots.needsUpdate = true;
+    layer.roots!.geometry.computeBoundingSphere();
+    const pick = layer.pick!.geometry.getAttribute('position') as THREE.BufferAttribute;
+    (pick.array as Float32Array).set(points);
+    pick.needsUpdate = true;
+  }
+
+  /**
+   * A layer's style-guide points as its drawn lines hold them (each guide's segment starts, then
+   * its last segment's end): what tests compare with the core.
+   */
+  drawnPoints(l: number): Float32Array {
+    const layer = this.layers[l];
+    const per = layer.per;
+    if (!layer.lines || per < 2) return layer.points.slice();
+    const seg = (layer.lines.geometry.getAttribute('instanceStart') as THREE.InterleavedBufferAttribute).data.array as Float32Array;
+    const out = new Float32Array(layer.sources.length * per * 3);
+    for (let g = 0; g < layer.sources.length; g++) {
+      for (let p = 0; p < per; p++) {
+        // Point p starts segment p; the last point ends the last segment.
+        const at = (g * (per - 1) + Math.min(p, per - 2)) * 6 + (p === per - 1 ? 3 : 0);
+        out.set(seg.subarray(at, at + 3), (g * per + p) * 3);
+      }
+    }
+    return out;
+  }
+
+  /** The root point of each of a layer's style guides. */
+  #roots(layer: StyleLayer): Float32Array {
+    const roots = new Float32Array(layer.sources.length * 3);
+    for (let i = 0; i < layer.sources.length; i++) roots.set(layer.points.subarray(i * layer.per * 3, i * layer.per * 3 + 3), i * 3);
+    return roots;
+  }
+
+  /** The segments (start xyz, end xyz) of some of a layer's style guides, which all have `per` points. */
   #segments(layer: StyleLayer, guides: Uint32Array): Float32Array {
-    const idx = segmentIndices(uniformOffsets(layer.sources.length, layer.per), guides);
-    const seg = new Float32Array(idx.length * 3);
-    for (let i = 0; i < idx.length; i++) seg.set(layer.points.subarray(idx[i] * 3, idx[i] * 3 + 3), i * 3);
+    const per = layer.per;
+    const pts = layer.points;
+    const seg = new Float32Array(guides.length * Math.max(0, per - 1) * 6);
+    let k = 0;
+    for (let i = 0; i < guides.length; i++) {
+      const base = guides[i] * per * 3;
+      // Segment p runs from point p to point p + 1: six floats in a row of the points.
+      for (let p = 0; p + 1 < per; p++) for (let c = 0, a = base + 3 * p; c < 6; c++) seg[k++] = pts[a + c];
+    }
     return seg;
   }
 
@@ -227,6 +326,8 @@ export class StyleGuides {
     layer.pick?.geometry.dispose();
     layer.pick = null;
     layer.selected = null;
+    layer.lines = null;
+    layer.roots = null;
   }
 
   setResolution(v: THREE.Vector2): void {

@@ -56,6 +56,7 @@ export class Viewport {
   #frameWaiters: (() => void)[] = [];
   #raf = 0;
   #resizeObserver: ResizeObserver;
+  readonly #css = new THREE.Vector2(1, 1);
   #disposed = false;
 
   constructor(readonly container: HTMLElement) {
@@ -87,6 +88,7 @@ export class Viewport {
   resize(): void {
     const w = Math.max(1, this.container.clientWidth);
     const h = Math.max(1, this.container.clientHeight);
+    this.#css.set(w, h);
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
@@ -129,9 +131,12 @@ export class Viewport {
     this.requestRender();
   }
 
-  /** The viewport's size in CSS pixels. */
+  /**
+   * The viewport's size in CSS pixels, as the camera was last fitted to it (the resize observer
+   * keeps it): reading the container's size would force a layout on every brush step.
+   */
   cssSize(): THREE.Vector2 {
-    return new THREE.Vector2(Math.max(1, this.container.clientWidth), Math.max(1, this.container.clientHeight));
+    return this.#css.clone();
   }
 
   /** Scratch for the camera's projection × view (each pick and brush step), allocated once. */
