@@ -329,10 +329,12 @@ export class App {
       if (r.groom) this.view.reshow(r.groom);
       this.view.applyChange(r.change);
       this.view.relayer(r.layers);
-      // A brush step changes no panel (the stroke's end does, once): refreshing them every step
-      // cost the UI thread a layout each.
-      if (op.op !== 'strokeStep') this.#refreshPanels();
-      if (op.op !== 'strokeStep') this.view.fitBounds();
+      // A brush step changes no panel and leaves the moved layers unculled: the stroke's end
+      // refreshes the panels and fits the bounds once (each step cost the UI thread a layout).
+      if (op.op !== 'strokeStep') {
+        this.#refreshPanels();
+        this.view.fitBounds();
+      }
       if (revised && op.op !== 'strokeBegin' && op.op !== 'state')
         this.#emit('tuft-sculpt-change', {
           label: op.op,

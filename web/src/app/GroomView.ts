@@ -264,7 +264,7 @@ export class GroomView {
     this.viewport.requestRender();
   }
 
-  /** Tightens the guides' bounds again (brush steps only grow them). */
+  /** Fits the bounds of the sim-guide layers moved since the last fit (drawn unculled meanwhile). */
   fitBounds(): void {
     this.viewport.groom?.simGuides.fitBounds();
   }

@@ -8,6 +8,7 @@ import * as THREE from 'three';
 import { LineSegments2 } from 'three/examples/jsm/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/examples/jsm/lines/LineSegmentsGeometry.js';
 import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
+import { equal } from '../core/sessionState.js';
 import type { GroomPayload } from '../worker/protocol.js';
 
 /** Segment indices of the given curves (all when omitted). */
@@ -174,11 +175,6 @@ interface StyleLayer {
   roots: THREE.Points | null;
 }
 
-function sameList(a: Uint32Array, b: Uint32Array): boolean {
-  if (a.length !== b.length) return false;
-  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
-  return true;
-}
 
 export class StyleGuides {
   readonly group = new THREE.Group();
@@ -210,7 +206,7 @@ export class StyleGuides {
   /** Replaces a layer's style guides and their sculpts (`points` concatenated, same count each). */
   setLayer(l: number, sources: Uint32Array, points: Float32Array, selection: Iterable<number> = []): void {
     const layer = this.layers[l];
-    if (layer.lines && layer.roots && layer.pick && sameList(layer.sources, sources) && points.length === layer.points.length) {
+    if (layer.lines && layer.roots && layer.pick && equal(layer.sources, sources) && points.length === layer.points.length) {
       // The same style guides moved (a brush step): their points are written into the buffers drawn.
       this.#move(layer, sources, points);
       this.setSelection(l, selection);
@@ -222,7 +218,7 @@ export class StyleGuides {
     layer.per = sources.length ? points.length / 3 / sources.length : 0;
     if (!sources.length) return;
     const offsets = uniformOffsets(sources.length, layer.per);
-    const seg = this.#segments(layer, Uint32Array.from({ length: sources.length }, (_, i) => i));
+    const seg = this.#segments(layer);
     const geo = new LineSegmentsGeometry();
     geo.setPositions(seg);
     layer.lines = new LineSegments2(geo, this.material);
@@ -243,10 +239,9 @@ export class StyleGuides {
   #move(layer: StyleLayer, sources: Uint32Array, points: Float32Array): void {
     layer.sources = sources;
     layer.points = points;
-    const all = Uint32Array.from({ length: sources.length }, (_, i) => i);
     const geo = layer.lines!.geometry;
     const buf = (geo.getAttribute('instanceStart') as THREE.InterleavedBufferAttribute).data;
-    (buf.array as Float32Array).set(this.#segments(layer, all));
+    this.#segments(layer, undefined, buf.array as Float32Array);
     buf.needsUpdate = true;
     geo.computeBoundingBox();
     geo.computeBoundingSphere();
@@ -286,14 +281,18 @@ export class StyleGuides {
     return roots;
   }
 
-  /** The segments (start xyz, end xyz) of some of a layer's style guides, which all have `per` points. */
-  #segments(layer: StyleLayer, guides: Uint32Array): Float32Array {
+  /**
+   * The segments (start xyz, end xyz) of some of a layer's style guides (all when omitted), which
+   * all have `per` points; written into `out` when given (the drawn buffer, sized for them).
+   */
+  #segments(layer: StyleLayer, guides?: Uint32Array, out?: Float32Array): Float32Array {
     const per = layer.per;
     const pts = layer.points;
-    const seg = new Float32Array(guides.length * Math.max(0, per - 1) * 6);
+    const count = guides ? guides.length : layer.sources.length;
+    const seg = out ?? new Float32Array(count * Math.max(0, per - 1) * 6);
     let k = 0;
-    for (let i = 0; i < guides.length; i++) {
-      const base = guides[i] * per * 3;
+    for (let i = 0; i < count; i++) {
+      const base = (guides ? guides[i] : i) * per * 3;
       // Segment p runs from point p to point p + 1: six floats in a row of the points.
       for (let p = 0; p + 1 < per; p++) for (let c = 0, a = base + 3 * p; c < 6; c++) seg[k++] = pts[a + c];
     }
