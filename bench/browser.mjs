@@ -4,7 +4,8 @@
 //   node bench/browser.mjs [--size 1] [--repeat 5] [--loads 1] [--load-only] [--workers N[,M…]]
 //
 // `--loads N` opens the app N times and reports the median load to first
-// frame; `--load-only` stops there (no picks, no stroke). `--workers` sets the
+// frame, and to sculpting (`sculpt_ready_ms`: the session set up, which the
+// pool shares); `--load-only` stops there (no picks, no stroke). `--workers` sets the
 // app's worker pool (`?workers=`; default: the browser's cores); with several
 // counts the loads alternate between them in the same run and each gets its
 // median (the last count goes on to the picks and the stroke).
@@ -34,6 +35,7 @@ try {
   // Each load in a fresh page (the app asks before leaving unsaved work);
   // the last one goes on to the picks and the stroke.
   const loadMs = [];
+  const sculptReady = [];
   const byWorkers = new Map(workerCounts.map((w) => [w, []]));
   let page = null;
   let workers = null;
@@ -63,18 +65,33 @@ try {
     await page.goto(`${base}?size=${size}&restore=0${w ? `&workers=${w}` : ''}`);
     await page.evaluate(() => window.tuft.ready);
     const ms = Date.now() - t0;
+    // Ready to sculpt: a request to the core worker answers once the session is set up (a click
+    // in the corner picks nothing).
+    await page.evaluate(() => window.tuft.pickAt(1, 1));
+    const sculptMs = Date.now() - t0;
     workers = await page.evaluate(() => window.tuft.state().workers);
-    byWorkers.get(w).push(ms);
-    if (w === workerCounts.at(-1)) loadMs.push(ms);
-    console.error(`workers ${workers}: ready after ${ms} ms`);
+    byWorkers.get(w).push([ms, sculptMs]);
+    if (w === workerCounts.at(-1)) loadMs.push(ms), sculptReady.push(sculptMs);
+    console.error(`workers ${workers}: first frame after ${ms} ms, ready to sculpt after ${sculptMs} ms`);
   }
   const med = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
   const readyMs = med(loadMs);
-  const perWorkers = workerCounts.length > 1 ? Object.fromEntries([...byWorkers].map(([w, xs]) => [w, { load_first_frame_ms: med(xs), loads: xs }])) : undefined;
+  const sculptReadyMs = med(sculptReady);
+  const perWorkers =
+    workerCounts.length > 1
+      ? Object.fromEntries(
+          [...byWorkers].map(([w, xs]) => [
+            w,
+            { load_first_frame_ms: med(xs.map((x) => x[0])), sculpt_ready_ms: med(xs.map((x) => x[1])), loads: xs.map((x) => x[0]), ready: xs.map((x) => x[1]) },
+          ]),
+        )
+      : undefined;
   if (loadOnly) {
-    await report({ load_first_frame_ms: readyMs, workers, loads: loadMs, ...(perWorkers ? { by_workers: perWorkers } : {}) }, () => {
-      if (perWorkers) for (const [w, x] of Object.entries(perWorkers)) console.log(`workers ${w}: load to first frame: median ${x.load_first_frame_ms} ms of ${loads} (${x.loads.join(', ')} ms)`);
-      else console.log(`load to first frame (workers ${workers}): median ${readyMs} ms of ${loads} (${loadMs.join(', ')} ms)`);
+    await report({ load_first_frame_ms: readyMs, sculpt_ready_ms: sculptReadyMs, workers, loads: loadMs, ...(perWorkers ? { by_workers: perWorkers } : {}) }, () => {
+      if (perWorkers) {
+        for (const [w, x] of Object.entries(perWorkers))
+          console.log(`workers ${w}: load to first frame: median ${x.load_first_frame_ms} ms of ${loads} (${x.loads.join(', ')} ms); to sculpt: median ${x.sculpt_ready_ms} ms (${x.ready.join(', ')} ms)`);
+      } else console.log(`load to first frame (workers ${workers}): median ${readyMs} ms of ${loads} (${loadMs.join(', ')} ms); to sculpt: median ${sculptReadyMs} ms (${sculptReady.join(', ')} ms)`);
     });
     await browser.close();
     server.stop();
@@ -207,7 +224,7 @@ try {
     const e = gl.getExtension('WEBGL_debug_renderer_info');
     return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
   });
-  const figures = { load_first_frame_ms: readyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, longest_block_ms: +r.longestBlockMs.toFixed(1), workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
+  const figures = { load_first_frame_ms: readyMs, sculpt_ready_ms: sculptReadyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, longest_block_ms: +r.longestBlockMs.toFixed(1), workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
   await report(figures, () => {
     console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
     console.log(`

@@ -1,12 +1,20 @@
 // Benchmark (wasm build in Node, one thread): style guides and the hair style
 // mover on the full demo (12,000 sim guides × 32 points, 13 layers, 19,570-vertex
 // quad-dominant scalp), 5 % style guides.
-//   node bench/style-mover.mjs [--runs 5]
+//   node bench/style-mover.mjs [--runs 5] [--workers 1,2] [--json]
+// `--workers`: also set the mover up on pools of that many (as the app's pool
+// does: this thread makes part 0 of the surface weights while the other
+// threads, each its own wasm instance holding the demo, make the rest; then
+// the mover is made from them here, checked equal to the one-thread mover),
+// the counts alternating run by run.
 import os from 'node:os';
+import { Worker } from 'node:worker_threads';
 import { Groom } from '../tests/node/helpers.mjs';
 import { arg, median, report, time } from './util.mjs';
 
 const runs = arg('runs', 5);
+const wi = process.argv.indexOf('--workers');
+const pools = wi > 0 ? process.argv[wi + 1].split(',').map(Number) : [];
 const bar = (stage, f) => {
   if (process.stderr.isTTY) process.stderr.write(`\r${stage.padEnd(28)} [${'#'.repeat(Math.round(f * 30)).padEnd(30)}] ${(f * 100).toFixed(0)}%${f >= 1 ? '\n' : ''}`);
 };
@@ -38,6 +46,7 @@ for (let i = 0; i < Math.min(runs, 3); i++) {
   mover = m;
 }
 const layers = groom.layers.map((_, l) => l);
+
 const rests = layers.map((l) => Array.from({ length: mover.styleCount(l) }, (_, g) => mover.styleRest(l, g)));
 
 // Full update: every style guide moved, then every layer's sim guides.
@@ -81,8 +90,61 @@ for (let i = 0; i < runs * 4; i++) {
   brushMs.push(performance.now() - t0);
   touched = rows.length;
 }
+/** A pool of `n` (this thread and `n - 1` others holding the demo); `setUp()` makes a mover from its parts (wall time). */
+async function pool(n) {
+  const others = await Promise.all(
+    Array.from({ length: n - 1 }, () => new Promise((res, rej) => {
+      const w = new Worker(new URL('./workers/mover-part.mjs', import.meta.url), { workerData: { size: 1 } });
+      w.once('message', () => res(w));
+      w.once('error', rej);
+    })),
+  );
+  const ask = (w, i) => new Promise((res) => {
+    w.once('message', res);
+    w.postMessage({ styleGuides: sel, share: { index: i + 1, of: n } });
+  });
+  return {
+    setUp: async () => {
+      const t = performance.now();
+      const parts = others.map(ask);
+      const own = groom.moverWeights({ index: 0, of: n });
+      const weights = [...own, ...(await Promise.all(parts)).flat()];
+      const m = groom.styleMover({ weights });
+      return [performance.now() - t, m];
+    },
+    close: () => Promise.all(others.map((w) => w.terminate())),
+  };
+}
+const bytes = (a) => Buffer.from(a.buffer, a.byteOffset, a.byteLength);
+const byWorkers = {};
+if (pools.length) {
+  // The same sculpt on both movers must give the same bits (every style guide of the back layer turned).
+  const check = (m) => {
+    const l = groom.layers.findIndex((x) => x.name === 'back');
+    const n = m.styleCount(l);
+    const per = m.styleRest(l, 0).length;
+    const pts = new Float32Array(n * per);
+    for (let g = 0; g < n; g++) pts.set(rotY(m.styleRest(l, g), 0.3), g * per);
+    m.setSculpts(l, Uint32Array.from({ length: n }, (_, g) => g), pts);
+    return bytes(m.apply(l)).toString('base64');
+  };
+  const want = check(mover);
+  const made = {};
+  for (const n of pools) made[n] = await pool(n);
+  for (const n of pools) byWorkers[n] = [];
+  for (let i = 0; i < Math.min(runs, 3); i++) {
+    for (const n of pools) {
+      const [ms, m] = await made[n].setUp();
+      if (i === 0 && check(m) !== want) throw new Error(`${n} workers: the mover from the pool's parts moves other bits than one thread's`);
+      m.dispose();
+      byWorkers[n].push(ms);
+    }
+  }
+  for (const n of pools) await made[n].close();
+}
 const round = (x) => Math.round(x * 10) / 10;
-await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)) }, () =>
+const scaling = Object.fromEntries(Object.entries(byWorkers).map(([n, xs]) => [n, { setup_ms: round(median(xs)), runs: xs.map(round) }]));
+await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
   console.log(
   JSON.stringify(
     {
@@ -93,6 +155,7 @@ await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fu
       setupMs: { median: round(median(setupMs)), target: 3000 },
       fullUpdateMs: { median: round(median(fullMs)), applyOnlyMs: round(median(applyMs)), target: 16 },
       brushStep30Ms: { median: round(median(brushMs)), simGuidesTouched: touched, target: 4 },
+      ...(pools.length ? { setupByWorkers: scaling } : {}),
     },
     null,
     2,

@@ -124,7 +124,30 @@ test('the frame budget: during a stroke a slow frame draws fewer render hairs, a
   await expect(page.evaluate(() => window.tuft.setFrameBudget({ budgetMs: -1 }))).rejects.toThrow(/positive number of ms/);
 });
 
-test('a pool of workers draws the same render hairs as one worker, bit for bit, and picks the same hair', async ({ browser }) => {
+/** A SHA-256 of every layer's drawn sim guides before and after a comb across the back of the head, and the comb's targets. */
+async function combAndDigest(page) {
+  const box = await new ViewportPage(page).canvas.boundingBox();
+  const [cx, cy] = [box.width / 2, box.height * 0.3];
+  const before = await simGuidesDigest(page);
+  const steps = await page.evaluate(([x, y]) => window.tuft.stroke('comb', [[x - 40, y], [x, y], [x + 40, y]]), [cx, cy]);
+  return { targets: steps.map((s) => s.targets), before, after: await simGuidesDigest(page) };
+}
+
+function simGuidesDigest(page) {
+  return page.evaluate(async () => {
+    const layers = window.tuft.state().layers.length;
+    const parts = Array.from({ length: layers }, (_, l) => window.tuft.simGuidePoints(l));
+    const bytes = new Uint8Array(parts.reduce((n, a) => n + a.byteLength, 0));
+    let at = 0;
+    for (const a of parts) {
+      bytes.set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength), at);
+      at += a.byteLength;
+    }
+    return Array.from(new Uint8Array(await crypto.subtle.digest('SHA-256', bytes)), (b) => b.toString(16).padStart(2, '0')).join('');
+  });
+}
+
+test('a pool of workers draws the same render hairs and sculpts the same sim guides as one worker, bit for bit, and picks the same hair', async ({ browser }) => {
   const q = 'size=0.02&hairs=20000&lod=1&points=8';
   const load = async (extra) => {
     const page = await (await browser.newContext()).newPage();
@@ -137,22 +160,26 @@ test('a pool of workers draws the same render hairs as one worker, bit for bit, 
       const v = document.querySelector('.tuft-viewport');
       return window.tuft.pickAt(v.clientWidth / 2, v.clientHeight * 0.7);
     });
-    return { page, data, hit, state: await vp.state() };
+    // The mover was set up across the pool (its surface weights by layer): a stroke moves the same bits.
+    const comb = await combAndDigest(page);
+    return { page, data, hit, comb, state: await vp.state() };
   };
   const one = await load('&workers=1');
   expect(one.state.workers).toBe(1);
   expect(one.data.count).toBeGreaterThan(19000);
+  expect(one.comb.targets.length).toBe(2);
+  expect(one.comb.after).not.toBe(one.comb.before);
   const three = await load('&workers=3');
   expect(three.state.workers).toBe(3);
   expect(three.data).toEqual(one.data);
   expect(three.hit).toEqual(one.hit);
   expect(one.hit?.kind).toBe('renderHairs');
-  // A brush stroke on the pooled load sculpts (the session is the main worker's alone).
-  const box = await new ViewportPage(three.page).canvas.boundingBox();
-  const [cx, cy] = [box.width / 2, box.height * 0.3];
-  const steps = await three.page.evaluate(([x, y]) => window.tuft.stroke('comb', [[x - 40, y], [x, y], [x + 40, y]]), [cx, cy]);
-  expect(steps.length).toBe(2);
-  expect((await new ViewportPage(three.page).state()).history.canUndo).toBe(true);
+  expect(three.comb).toEqual(one.comb);
+  // The other two workers set up some of the layers' movers (the demo's 13 layers, by cost).
+  expect(one.state.pool).toBeNull();
+  expect(three.state.pool.workers).toBe(3);
+  expect(three.state.pool.moverLayers).toBeGreaterThan(0);
+  expect(three.state.history.canUndo).toBe(true);
   // The setting is remembered in this browser: a page without ?workers takes it.
   await three.page.evaluate(() => window.tuft.setWorkers(2));
   const again = await three.page.context().newPage();
@@ -182,4 +209,7 @@ test('a pool worker that fails leaves the load whole: the main worker binds ever
   const s = await vp.state();
   expect(s.error).toBeNull();
   expect(s.stats.renderHairsTotal).toBe(expected.count);
+  // Their parts of the mover's set-up failed too: the main worker set up every layer, and sculpts.
+  expect(await combAndDigest(page)).toEqual(await combAndDigest(whole));
+  expect((await vp.state()).pool).toEqual({ workers: 3, moverLayers: 0 });
 });

@@ -1,5 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { Worker } from 'node:worker_threads';
 import { Groom } from './helpers.mjs';
 
 // A sculpt that stands a guide up: a rigid turn about its root by `angle`
@@ -85,5 +86,52 @@ test('manual add and remove of a style guide refactors one layer', () => {
   assert.deepEqual([...removed], [...sel[l]]);
   assert.throws(() => g.setLayerStyleGuides(m, l, Uint32Array.from([n + 5])), /style guide source/);
   m.dispose();
+  g.dispose();
+});
+
+test('the mover set up from parts made in other wasm instances is the mover set up in one, bit for bit', async () => {
+  const [size, seed] = [0.05, 2022];
+  const g = Groom.demo({ size, seed });
+  const sets = g.selectStyleGuides(5, 1);
+  // Every style guide of every layer turned about its root, then every layer applied.
+  const sculpted = (m) =>
+    g.layers.map((_, l) => {
+      const n = m.styleCount(l);
+      if (n === 0) return new Uint8Array(0);
+      for (let k = 0; k < n; k++) {
+        const rest = m.styleRest(l, k);
+        const normal = g.curves(l).rootNormals.slice(3 * sets[l][k], 3 * sets[l][k] + 3);
+        m.setSculpt(l, k, raised(rest, normal, 0.3 + 0.01 * k));
+      }
+      const out = m.apply(l);
+      return new Uint8Array(out.buffer.slice(out.byteOffset, out.byteOffset + out.byteLength));
+    });
+  const whole = g.styleMover();
+  const want = sculpted(whole);
+  whole.dispose();
+  const of = 3;
+  const others = await Promise.all(
+    [1, 2].map(
+      (index) =>
+        new Promise((resolve, reject) => {
+          const w = new Worker(new URL('./workers/mover-share.mjs', import.meta.url), { workerData: { size, seed, styleGuides: sets, share: { index, of } } });
+          w.once('message', (m) => (resolve(m), w.terminate()));
+          w.once('error', reject);
+        }),
+    ),
+  );
+  const weights = [...g.moverWeights({ index: 0, of }), ...others.flat()];
+  // Each sim layer with style guides is made by exactly one part.
+  const layers = weights.map((w) => w.layer).sort((a, b) => a - b);
+  assert.deepEqual(layers, g.layers.flatMap((l, i) => (l.role === 'sim' && sets[i].length ? [i] : [])));
+  assert.ok(others.every((p) => p.length > 0), 'every worker has some layers');
+  const m = g.styleMover({ weights });
+  const got = sculpted(m);
+  m.dispose();
+  got.forEach((b, l) => assert.ok(Buffer.from(b).equals(Buffer.from(want[l])), `layer ${l} differs`));
+  // Weights made for other style guides are refused by name; the groom is untouched.
+  const wrong = weights.map((w) => ({ ...w, style: w.style.map((s) => s + 1) }));
+  assert.throws(() => g.styleMover({ weights: wrong }), /mover weights/);
+  assert.throws(() => g.moverWeights({ index: 3, of: 3 }), /share/);
   g.dispose();
 });

@@ -524,6 +524,7 @@ export class App {
       notice: this.messages.notice,
       highlightedScope: this.viewport.groom?.scalp.highlighted ?? null,
       workers: this.core.workers,
+      pool: this.core.lastPool && { ...this.core.lastPool },
     };
   }
 

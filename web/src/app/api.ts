@@ -155,6 +155,8 @@ export interface AppState {
   highlightedScope: Scope | null;
   /** Workers that share whole-groom work from the next load (the Performance setting). */
   workers: number;
+  /** What the pool made of the groom on show: its workers, and the layers whose mover set-up other workers made (null: one worker). */
+  pool: { workers: number; moverLayers: number } | null;
 }
 
 /** One recorded brush step, as sent to the core (to replay it elsewhere). */

@@ -1,10 +1,10 @@
 /** A groom held by the wasm core (`Groom`), mesh checks and k-means. */
-import { demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmBrush, WasmGroom, type WasmSculptStep } from './pkg/tuft_wasm.js';
+import { demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmBrush, WasmGroom, WasmMoverWeights, type WasmSculptStep } from './pkg/tuft_wasm.js';
 import { GroomDocument } from './document.js';
 import { StyleMover } from './mover.js';
 import { PickScene } from './pick.js';
 import { GroomSimulation, Playback, motionFrames, wasmSimParams } from './playback.js';
-import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type ProgressFn, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
+import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type MoverWeights, type ProgressFn, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
 import { layerInfos, requireReady, wasmView } from './wasm.js';
 import type { Share } from './shares.js';
 
@@ -202,8 +202,41 @@ export class Groom {
    * the kernel baselines are "kernel-world" (KB1), "kernel-rotated" (KB2),
    * "kernel-gated" (KB2 with a normal gate) and "kernel-shape" (KB3).
    */
-  styleMover(options: { method?: MoverMethod; mode?: 'pre' | 'post'; onProgress?: ProgressFn } = {}): StyleMover {
-    return new StyleMover(this.#g.styleMover(options.method ?? 'mover', options.mode ?? 'pre', options.onProgress));
+  styleMover(options: { method?: MoverMethod; mode?: 'pre' | 'post'; onProgress?: ProgressFn; weights?: MoverWeights[] } = {}): StyleMover {
+    const [method, mode] = [options.method ?? 'mover', options.mode ?? 'pre'];
+    if (!options.weights?.length) return new StyleMover(this.#g.styleMover(method, mode, options.onProgress));
+    const w = new WasmMoverWeights(this.#g.layerCount());
+    try {
+      for (const x of options.weights) w.set(x.layer, x.style, x.offsets, x.indices, x.real, x.complex, x.identity, x.report);
+    } catch (e) {
+      w.free();
+      throw e;
+    }
+    // `styleMoverWith` takes the weights (their wasm object is spent).
+    return new StyleMover(this.#g.styleMoverWith(method, mode, w, options.onProgress));
+  }
+
+  /**
+   * Part `share` of the style mover's set-up for the current style guides and `method` (a worker
+   * pool's): the surface weights of the layers that part owns, which {@link Groom.styleMover}
+   * takes as `weights` in another worker holding the same groom. None for the kernel baselines.
+   */
+  moverWeights(share: Share, method: MoverMethod = 'mover', onProgress?: ProgressFn): MoverWeights[] {
+    const w = this.#g.moverWeightsShare(method, share.index, share.of, onProgress);
+    try {
+      return Array.from(w.layers(), (layer) => ({
+        layer,
+        style: w.style(layer),
+        offsets: w.offsets(layer),
+        indices: w.indices(layer),
+        real: w.real(layer),
+        complex: w.complex(layer),
+        identity: w.identity(layer),
+        report: w.report(layer),
+      }));
+    } finally {
+      w.free();
+    }
   }
 
   /**

@@ -15,7 +15,7 @@ import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type 
 
 export * from './sessionState.js';
 export * from './shots.js';
-import type { BrushStep, BrushView, Ease, Groom, MoverMethod, ProgressFn, Scope, StyleMover } from './tuft.js';
+import type { BrushStep, BrushView, Ease, Groom, MoverMethod, MoverWeights, ProgressFn, Scope, StyleMover } from './tuft.js';
 
 type Entry =
   | { kind: 'sculpt'; label: string; layers: Map<number, { sources: number[]; before: Float32Array; after: Float32Array }> }
@@ -27,6 +27,8 @@ export interface SessionOptions {
   /** Undo steps kept (oldest dropped first); default 2000. */
   historyLimit?: number;
   onProgress?: ProgressFn;
+  /** Some layers' mover weights made already (a worker pool's parts: {@link Groom.moverWeights}). */
+  weights?: MoverWeights[];
 }
 
 /**
@@ -79,7 +81,7 @@ export class SculptSession {
     this.#method = options.method ?? 'mover';
     this.#mode = options.mode ?? 'pre';
     this.#limit = Math.max(1, options.historyLimit ?? 2000);
-    this.#mover = groom.styleMover({ method: this.#method, mode: this.#mode, onProgress: options.onProgress });
+    this.#mover = groom.styleMover({ method: this.#method, mode: this.#mode, onProgress: options.onProgress, weights: options.weights });
     this.#applyAll();
   }
 

@@ -60,6 +60,29 @@ export interface RenderHairArrays {
   weights: Uint16Array;
 }
 
+/**
+ * One layer's surface weights for the hair style mover: what its set-up solves for, made in one
+ * worker of a pool ({@link Groom.moverWeights}) and handed to the worker that sculpts
+ * ({@link Groom.styleMover}'s `weights`), where the mover is the same bits as one set up there.
+ */
+export interface MoverWeights {
+  layer: number;
+  /** The style guides (sim-guide indices) they were made for. */
+  style: Uint32Array;
+  /** Row offsets over the layer's sim roots (sim roots + 1). */
+  offsets: Uint32Array;
+  /** Each influence's style guide (an index into `style`). */
+  indices: Uint32Array;
+  /** Each influence's real weight. */
+  real: Float64Array;
+  /** Each influence's complex weight, (re, im) pairs. */
+  complex: Float64Array;
+  /** 1 for each sim root without any influence. */
+  identity: Uint8Array;
+  /** The domain's vertices, faces, inserted vertices, edge splits, merged duplicates and identity roots. */
+  report: Float64Array;
+}
+
 export interface MeshSummary {
   vertices: number;
   faces: number;

@@ -6,13 +6,14 @@
  * One worker holds the groom on show and its session: every edit, brush
  * step, pick and playback goes to it. Whole-groom work that layers split is
  * shared with a pool of other workers (each its own wasm instance), and the
- * parts are joined here: today the render hairs of a groom being loaded, the
- * largest part of a load. Layers are independent, so the result is the same
- * bits with one worker or many.
+ * parts are joined here: a groom being loaded has its render hairs and its
+ * style mover's set-up (the surface weights) made by layer across the pool.
+ * Layers are independent, so the result is the same bits with one worker or
+ * many.
  */
 import { joinRenderHairs } from '../core/shares.js';
-import type { RenderHairArrays } from '../core/types.js';
-import { copyHairs, hairTransferables, type CompareBody, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type OpenBody, type PickBody, type PlaybackOp, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
+import type { MoverWeights, RenderHairArrays } from '../core/types.js';
+import { copyHairs, hairTransferables, weightTransferables, type CompareBody, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type OpenBody, type PickBody, type PlaybackOp, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
@@ -105,6 +106,11 @@ export class CoreClient {
    * does all of it). A change applies from the next load.
    */
   workers: number;
+  /**
+   * What the pool made of the last load shown with one: the workers, and the layers whose mover
+   * set-up other workers made (known once the session is set up). Null after a load on one worker.
+   */
+  lastPool: { workers: number; moverLayers: number } | null = null;
   /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
   onNotice: (message: string) => void = () => {};
 
@@ -146,8 +152,11 @@ export class CoreClient {
   async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
     const pool = source && this.workers > 1 ? this.#pool(this.workers - 1) : [];
     const n = pool.length + 1;
-    if (n <= 1 || !source) return this.#main.request(type, body as never, progress, transfer);
-    const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n } }).catch(() => null));
+    if (n <= 1 || !source) {
+      this.lastPool = null;
+      return this.#main.request(type, body as never, progress, transfer);
+    }
+    const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n }, keep: true }).catch(() => null));
     let payload: GroomPayload;
     try {
       payload = await this.#main.request(type, { ...body, share: { index: 0, of: n } } as never, progress, transfer);
@@ -155,9 +164,22 @@ export class CoreClient {
       this.#release(pool);
       throw e;
     }
+    // Each other worker sets up its layers' mover once its render hairs are made, with the main
+    // worker's style guides; the main worker, its own part done, holds its next requests until
+    // `adoptMover` brings the rest (a part that fails leaves its layers to the main worker).
+    const styleGuides = payload.styleGuides;
+    const movers = pool.map((h, i) => h.request('moverShare', { share: { index: i + 1, of: n }, styleGuides }).catch(() => [] as MoverWeights[]));
+    this.lastPool = { workers: n, moverLayers: 0 };
+    void Promise.all(movers).then((w) => {
+      this.#release(pool);
+      const weights = w.flat();
+      this.#main
+        .request('adoptMover', { weights }, quiet, weightTransferables(weights))
+        .then((r) => (this.lastPool = { workers: n, moverLayers: r.layers }))
+        .catch(() => {});
+    });
     progress('binding render hairs (other workers)', 0.97);
     const got = await Promise.all(parts);
-    this.#release(pool);
     let hairs: RenderHairArrays | null = null;
     if (got.every((x) => x !== null)) {
       try {

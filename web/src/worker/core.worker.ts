@@ -4,8 +4,8 @@
  * receives typed arrays (transferred, not copied), so the core never blocks
  * rendering or input. It keeps the groom on show, for export.
  */
-import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type PickScene, type Playback, type RenderHairArrays, type Share } from '../core/tuft.js';
-import { openSession, type Change, type SculptSession, type SessionShot } from '../core/session.js';
+import { Groom, GroomDocument, initTuft, MOTIONS, motionFrames, type MoverWeights, type PickScene, type Playback, type RenderHairArrays, type Share } from '../core/tuft.js';
+import { openSession, SculptSession, type Change, type SessionShot } from '../core/session.js';
 import { Workbench } from '../core/workbench.js';
 import { compareGuides, evaluateSide } from '../core/compare.js';
 import { PickSync } from './PickSync.js';
@@ -16,6 +16,7 @@ import {
   frameTransferables,
   hairTransferables,
   transferables,
+  weightTransferables,
   type FrameReply,
   type EditOp,
   type EditReply,
@@ -440,10 +441,26 @@ function pickScene(groom: Groom, hairs: RenderHairArrays, s: SculptSession): Pic
 }
 
 /**
- * A groom shown with a share of its render hairs, its session set up (or null where that failed),
- * until `adoptHairs` brings the other parts: only then is it the groom on show.
+ * A groom shown with a share of the pool's work, until `adoptHairs` brings the other parts of its
+ * render hairs and `adoptMover` those of its mover's set-up: only then is it the groom on show.
  */
-let awaiting: { groom: Groom; source: string; session: SculptSession | null; req: { seed: number; renderHairs: number }; warnings: string[]; generateMs: number } | null = null;
+let awaiting: {
+  groom: Groom;
+  source: string;
+  req: { seed: number; renderHairs: number };
+  warnings: string[];
+  generateMs: number;
+  /** The joined render hairs, once `adoptHairs` brought them. */
+  hairs: RenderHairArrays | null;
+  /** This worker's part of the mover's set-up, until `adoptMover` brings the others (then null). */
+  own: MoverWeights[] | null;
+  /** Whether `adoptMover` came; `session` is then the session (or null where it could not be set up). */
+  moverIn: boolean;
+  session: SculptSession | null;
+} | null = null;
+
+/** Requests that came while the groom just shown waits for its mover's parts: run once they are in. */
+const waiting: WorkerRequest[] = [];
 
 /** `groom` becomes the groom on show, with its session and pick scene; its floor builds once the worker is free. */
 function settle(groom: Groom, source: string, session: SculptSession, pick: PickScene, req: { seed: number; renderHairs: number }, warnings: string[], generateMs: number): void {
@@ -482,40 +499,95 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
     // after the groom is posted: the first frame does not wait on them, and
     // a request waits in the queue behind them.
     after: () => {
-      if (!pick) awaiting = { groom, source, session: null, req: made, warnings, generateMs };
-      let session: SculptSession;
-      try {
-        session = openSession(groom, (message) => post({ type: 'notice', id: 0, message }));
-      } catch (e) {
-        post({ type: 'notice', id: 0, message: `${source}: sculpting cannot be set up on this groom (${e instanceof Error ? e.message : String(e)}); open another groom.` });
+      if (pick) {
+        const session = sessionOf(groom, source, []);
+        if (session) settle(groom, source, session, pick(session), made, warnings, generateMs);
         return;
       }
-      if (pick) settle(groom, source, session, pick(session), made, warnings, generateMs);
-      else awaiting!.session = session;
+      // This worker's part of the mover's set-up; the others come with `adoptMover`.
+      let own: MoverWeights[] = [];
+      try {
+        own = groom.moverWeights(req.share!);
+      } catch {
+        // A layer whose solve fails here fails again with the session, which says why.
+      }
+      awaiting = { groom, source, req: made, warnings, generateMs, hairs: null, own, moverIn: false, session: null };
     },
   };
+}
+
+/** The sculpting session on `groom`, with some layers' mover weights made already (null, said, where none can be set up). */
+function sessionOf(groom: Groom, source: string, weights: MoverWeights[]): SculptSession | null {
+  try {
+    // A fallback method (`o.method`) has no use for the mover's weights.
+    return openSession(groom, (message) => post({ type: 'notice', id: 0, message }), (o) => new SculptSession(groom, { ...o, weights: o.method ? undefined : weights }));
+  } catch (e) {
+    post({ type: 'notice', id: 0, message: `${source}: sculpting cannot be set up on this groom (${e instanceof Error ? e.message : String(e)}); open another groom.` });
+    return null;
+  }
+}
+
+/** The groom awaited becomes the groom on show once its render hairs and its session are in. */
+function settleAwaiting(): void {
+  const w = awaiting;
+  if (!w || !w.hairs || !w.moverIn) return;
+  awaiting = null;
+  if (w.session) settle(w.groom, w.source, w.session, pickScene(w.groom, w.hairs, w.session), w.req, w.warnings, w.generateMs);
+  else w.groom.dispose();
 }
 
 /** The joined render hairs of the groom shown with a share (or, where a part failed, all of them made here). */
 function adoptHairs(req: WorkerRequest<'adoptHairs'>): Answer<ReplyOf<'adoptHairs'>> {
   const w = awaiting;
-  if (!w) throw new Error('no groom is waiting for its render hairs');
-  awaiting = null;
+  if (!w || w.hairs) throw new Error('no groom is waiting for its render hairs');
   const made = req.hairs ? null : w.groom.renderHairs(w.req.renderHairs, w.req.seed);
-  const hairs = req.hairs ?? copyHairs(made!);
-  if (w.session) settle(w.groom, w.source, w.session, pickScene(w.groom, hairs, w.session), w.req, w.warnings, w.generateMs);
-  else w.groom.dispose();
+  w.hairs = req.hairs ?? copyHairs(made!);
+  settleAwaiting();
   return { reply: { hairs: made }, transfer: made ? hairTransferables(made) : [] };
 }
 
+/** The other parts of the awaited groom's mover set-up: its session is made from them and this worker's part. */
+function adoptMover(req: WorkerRequest<'adoptMover'>): Answer<ReplyOf<'adoptMover'>> {
+  const w = awaiting;
+  if (!w || w.moverIn) throw new Error('no groom is waiting for its mover');
+  const t0 = performance.now();
+  const weights = [...(w.own ?? []), ...req.weights];
+  w.own = null;
+  w.session = sessionOf(w.groom, w.source, weights);
+  w.moverIn = true;
+  settleAwaiting();
+  return { reply: { layers: req.weights.length, ms: performance.now() - t0 } };
+}
+
+/** The groom a pool's other worker kept from `renderHairsShare` for its `moverShare`. */
+let kept: Groom | null = null;
+
 /** Part `share` of the render hairs of the groom `source` makes (a pool's other worker; the groom is dropped after). */
 function renderHairsShare(req: WorkerRequest<'renderHairsShare'>): Answer<ReplyOf<'renderHairsShare'>> {
+  kept?.dispose();
+  kept = null;
   const src = req.source;
   const groom = src.kind === 'demo' ? Groom.demo({ size: src.demo.size, seed: src.demo.seed }) : read({ ...src.files, type: 'open', id: req.id }).groom;
   try {
     const body = src.kind === 'demo' ? src.demo : src.files;
     const r = groom.renderHairs(body.renderHairs, body.seed, undefined, req.share);
+    if (req.keep) kept = groom;
     return { reply: r, transfer: hairTransferables(r) };
+  } finally {
+    if (kept !== groom) groom.dispose();
+  }
+}
+
+/** Part `share` of the mover's set-up of the groom `renderHairsShare` kept, with the main worker's style guides (the groom is dropped after). */
+function moverShare(req: WorkerRequest<'moverShare'>): Answer<ReplyOf<'moverShare'>> {
+  const groom = kept;
+  kept = null;
+  if (!groom) throw new Error('no groom kept for the mover\'s set-up');
+  try {
+    if (req.styleGuides.length !== groom.layers.length) throw new Error(`style guides for ${req.styleGuides.length} layers; the groom has ${groom.layers.length}`);
+    req.styleGuides.forEach((s, l) => groom.setStyleGuides(l, s));
+    const w = groom.moverWeights(req.share);
+    return { reply: w, transfer: weightTransferables(w) };
   } finally {
     groom.dispose();
   }
@@ -616,7 +688,9 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
     return { reply: { ...r, ms: performance.now() - t0 } };
   },
   adoptHairs: (req) => adoptHairs(req),
+  adoptMover: (req) => adoptMover(req),
   renderHairsShare: (req) => renderHairsShare(req),
+  moverShare: (req) => moverShare(req),
   export: (req) => {
     if (!current) throw new Error('no groom is loaded');
     const doc = current.groom.toDocument(current.session.mover);
@@ -664,16 +738,31 @@ function handle<K extends RequestType>(req: WorkerRequest<K>): Answer<ReplyOf<K>
   return (handlers[req.type] as unknown as (r: WorkerRequest<K>) => Answer<ReplyOf<K>>)(req);
 }
 
-self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
-  const req = ev.data;
-  sync.hold();
+/** Requests that a groom waiting for its pool's parts does not hold back (they bring the parts). */
+const PARTS: ReadonlySet<RequestType> = new Set(['adoptHairs', 'adoptMover', 'renderHairsShare', 'moverShare']);
+
+function run(req: WorkerRequest): void {
   try {
-    await initTuft();
     const a = handle(req);
     post({ type: 'reply', id: req.id, reply: a.reply }, a.transfer ?? []);
     a.after?.();
   } catch (e) {
     post({ type: 'error', id: req.id, message: e instanceof Error ? e.message : String(e) });
+  }
+}
+
+self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
+  const req = ev.data;
+  sync.hold();
+  try {
+    await initTuft();
+    // An edit, a pick or a load sent once the groom was on screen waits for its session.
+    if (awaiting && !awaiting.moverIn && !PARTS.has(req.type)) {
+      waiting.push(req);
+      return;
+    }
+    run(req);
+    while (waiting.length && !(awaiting && !awaiting.moverIn)) run(waiting.shift()!);
   } finally {
     sync.schedule();
   }

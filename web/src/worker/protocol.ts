@@ -3,7 +3,7 @@
  * request type to its body and its reply: `CoreClient` can only ask for a
  * request's own reply, and the worker's handler table must return it.
  */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, MoverWeights, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
 import type { Change, SessionNote, SessionShot, StyleState } from '../core/session.js';
 import type { Ease } from '../core/tuft.js';
 import type { SplitRecord } from '../core/workbench.js';
@@ -270,7 +270,20 @@ export interface Protocol {
    * A pool's other worker: part `share` of the render hairs of the groom `source` makes (which it
    * then drops). The worker showing the groom made part 0; `adoptHairs` hands it the parts joined.
    */
-  renderHairsShare: { body: { source: GroomSource; share: Share }; reply: RenderHairArrays };
+  renderHairsShare: { body: { source: GroomSource; share: Share; keep?: boolean }; reply: RenderHairArrays };
+  /**
+   * A pool's other worker, after `renderHairsShare` with `keep`: part `share` of the style mover's
+   * set-up for the groom it kept, with the style guides the main worker chose (its surface weights;
+   * the groom is dropped after). The main worker made part 0; `adoptMover` hands it the others.
+   */
+  moverShare: { body: { share: Share; styleGuides: Uint32Array[] }; reply: MoverWeights[] };
+  /**
+   * The other parts of the mover's set-up of the groom just shown with a `share`: its session is
+   * made from them and its own part (layers without weights, where a part failed, are set up here).
+   * Requests that come before it wait for it. Replies with the layers the other parts set up and
+   * the time the session's set-up took here.
+   */
+  adoptMover: { body: { weights: MoverWeights[] }; reply: { layers: number; ms: number } };
   /**
    * The render hairs of the groom just shown with a `share`, joined from every part: its pick scene
    * is indexed from them. `null`: a part failed, and this worker makes them all (`hairs` in the reply).
@@ -291,6 +304,11 @@ export type WorkerResponse =
   | { type: 'notice'; id: 0; message: string }
   | { type: 'reply'; id: number; reply: ReplyOf<RequestType> }
   | { type: 'error'; id: number; message: string };
+
+/** Every typed-array buffer of some mover weights, for a zero-copy transfer. */
+export function weightTransferables(w: MoverWeights[]): ArrayBuffer[] {
+  return w.flatMap((x) => [x.style, x.offsets, x.indices, x.real, x.complex, x.identity, x.report].map((a) => a.buffer as ArrayBuffer));
+}
 
 /** Every typed-array buffer in a payload, for a zero-copy transfer. */
 export function transferables(g: GroomPayload): ArrayBuffer[] {

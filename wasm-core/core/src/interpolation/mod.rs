@@ -22,7 +22,8 @@ use crate::mesh::PolyMesh;
 use crate::operators::frames::{tangent_from, transport, Frames};
 use crate::operators::{connection_laplacian, scalar_laplacian, Surface};
 use domain::Domain;
-use faer::c64;
+/// The complex weights' type (faer's), for callers that build [`Influences`].
+pub use faer::c64;
 
 /// One style vertex's influence on a point: its index, real weight `W` and complex weight `Ω`.
 pub type Influence = (u32, f64, c64);
@@ -127,6 +128,48 @@ pub struct DomainReport {
     pub identity_roots: usize,
 }
 
+/// What [`SurfaceInterpolation::new`] solves for, without the domain and
+/// factors it solved with: one layer's weights made in another wasm instance
+/// (a worker of the app's pool) and handed to the one that sculpts.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SurfaceWeights {
+    /// The style guides (sim-guide indices) the weights were made for.
+    pub style: Vec<u32>,
+    pub influences: Influences,
+    /// Sim roots without any influence (identity).
+    pub identity: Vec<bool>,
+    pub report: DomainReport,
+}
+
+/// The sim roots' frames and the style guides' (each its sim root's); a
+/// style guide must be one of the layer's sim guides.
+fn root_and_style_frames(
+    scalp: &PolyMesh,
+    roots: &RootBindings,
+    style: &[u32],
+) -> Result<(Vec<Frame>, Vec<Frame>), GroomError> {
+    let n_sim = roots.len();
+    if let Some(&s) = style.iter().find(|&&s| s as usize >= n_sim) {
+        return Err(GroomError::InvalidParameter {
+            name: "style guide source",
+            value: s as f64,
+            expected: "an index of a sim guide of the layer",
+        });
+    }
+    let sim_frames: Vec<Frame> = (0..n_sim)
+        .map(|i| {
+            root_frame(
+                scalp,
+                roots.triangle[i] as usize,
+                roots.uv[2 * i] as f64,
+                roots.uv[2 * i + 1] as f64,
+            )
+        })
+        .collect();
+    let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
+    Ok((sim_frames, style_frames))
+}
+
 /// The surface interpolator of one layer.
 #[derive(Debug)]
 pub struct SurfaceInterpolation {
@@ -165,23 +208,7 @@ impl SurfaceInterpolation {
         max_influences: usize,
     ) -> Result<Self, GroomError> {
         let n_sim = roots.len();
-        let frame_of = |i: usize| {
-            root_frame(
-                scalp,
-                roots.triangle[i] as usize,
-                roots.uv[2 * i] as f64,
-                roots.uv[2 * i + 1] as f64,
-            )
-        };
-        let sim_frames: Vec<Frame> = (0..n_sim).map(frame_of).collect();
-        let style_frames: Vec<Frame> = style.iter().map(|&s| sim_frames[s as usize]).collect();
-        if let Some(&s) = style.iter().find(|&&s| s as usize >= n_sim) {
-            return Err(GroomError::InvalidParameter {
-                name: "style guide source",
-                value: s as f64,
-                expected: "an index of a sim guide of the layer",
-            });
-        }
+        let (sim_frames, style_frames) = root_and_style_frames(scalp, roots, style)?;
         let dom = Domain::build(scalp, scalp_frames, roots, style, &style_frames)?;
         let report = dom.report.clone();
         let m = style.len();
@@ -286,6 +313,99 @@ impl SurfaceInterpolation {
                 free_index,
                 style_of_vertex,
             }),
+        })
+    }
+
+    /// The weights alone, for the style guides `style` they were built for
+    /// (the domain and its factors are dropped).
+    pub fn into_weights(self, style: &[u32]) -> SurfaceWeights {
+        SurfaceWeights {
+            style: style.to_vec(),
+            influences: self.influences,
+            identity: self.identity,
+            report: self.report,
+        }
+    }
+
+    /// The interpolator [`Self::new`] builds for `style`, from the weights it
+    /// solved for (made elsewhere, e.g. in another worker): the same bits,
+    /// the frames being recomputed here. Checked against the layer and the
+    /// style guides; without the domain, [`Self::weights_at`] answers `None`.
+    pub fn from_weights(
+        scalp: &PolyMesh,
+        roots: &RootBindings,
+        style: &[u32],
+        w: SurfaceWeights,
+    ) -> Result<Self, GroomError> {
+        let n_sim = roots.len();
+        let m = style.len();
+        if w.style != style {
+            return Err(GroomError::InvalidParameter {
+                name: "mover weights",
+                value: w.style.len() as f64,
+                expected: "weights made for the layer's style guides",
+            });
+        }
+        let inf = &w.influences;
+        let count = |what, expected, got| {
+            if expected == got {
+                Ok(())
+            } else {
+                Err(GroomError::LengthMismatch {
+                    what,
+                    expected,
+                    got,
+                })
+            }
+        };
+        count(
+            "mover weights: row offsets (sim roots + 1)",
+            n_sim + 1,
+            inf.offsets.len(),
+        )?;
+        count(
+            "mover weights: identity flags (sim roots)",
+            n_sim,
+            w.identity.len(),
+        )?;
+        let total = inf.offsets.last().map_or(0, |&o| o as usize);
+        count("mover weights: style indices", total, inf.style.len())?;
+        count("mover weights: real weights", total, inf.w.len())?;
+        count("mover weights: complex weights", total, inf.omega.len())?;
+        if inf.offsets[0] != 0 || inf.offsets.windows(2).any(|p| p[0] > p[1]) {
+            return Err(GroomError::InvalidParameter {
+                name: "mover weights: row offsets",
+                value: inf.offsets[0] as f64,
+                expected: "offsets from 0 that never decrease",
+            });
+        }
+        if let Some(&g) = inf.style.iter().find(|&&g| g as usize >= m) {
+            return Err(GroomError::InvalidParameter {
+                name: "mover weights: style index",
+                value: g as f64,
+                expected: "an index of one of the layer's style guides",
+            });
+        }
+        if let Some(&x) = inf
+            .w
+            .iter()
+            .chain(inf.omega.iter().flat_map(|c| [&c.re, &c.im]))
+            .find(|x| !x.is_finite())
+        {
+            return Err(GroomError::InvalidParameter {
+                name: "mover weights: weight",
+                value: x,
+                expected: "a finite number",
+            });
+        }
+        let (sim_frames, style_frames) = root_and_style_frames(scalp, roots, style)?;
+        Ok(Self {
+            influences: w.influences,
+            sim_frames,
+            style_frames,
+            identity: w.identity,
+            report: w.report,
+            query: None,
         })
     }
 

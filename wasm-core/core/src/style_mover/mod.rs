@@ -18,7 +18,9 @@
 use crate::error::GroomError;
 use crate::groom::{Groom, Role};
 use crate::interpolation::kernel::{KernelVariant, KernelWeights};
-use crate::interpolation::{DomainReport, Frame, SurfaceInterpolation, DEFAULT_INFLUENCES};
+use crate::interpolation::{
+    DomainReport, Frame, SurfaceInterpolation, SurfaceWeights, DEFAULT_INFLUENCES,
+};
 use crate::operators::Frames;
 use crate::progress::Progress;
 use crate::rotation::rotate_min_arc;
@@ -34,6 +36,77 @@ use encode::*;
 pub use tracking::warp_to_pose;
 use upref::*;
 pub use upref::{along_rest, resample, upref_rotation};
+
+/// Whether layer `li` has a mover with the style guides `style`: a sim layer
+/// with curves and at least one style guide.
+fn sets_up(groom: &Groom, li: usize, style: &[u32]) -> bool {
+    let layer = &groom.layers[li];
+    layer.role == Role::Sim && !style.is_empty() && !layer.curves.is_empty()
+}
+
+/// Which part of `of` sets up each layer's mover for `style_sets` (see
+/// [`crate::share::assign`]). The cost is sim guides × style guides, which the
+/// Poisson solves and the weight rows grow with (the demo's layers: within
+/// 3× of it per unit, where the layers' costs span 300×).
+pub fn weight_owners(groom: &Groom, style_sets: &[Vec<u32>], of: usize) -> Vec<usize> {
+    let costs: Vec<f64> = (0..groom.layers.len())
+        .map(|li| match style_sets.get(li) {
+            Some(s) if sets_up(groom, li, s) => {
+                groom.layers[li].curves.len() as f64 * s.len() as f64
+            }
+            _ => 0.0,
+        })
+        .collect();
+    crate::share::assign(&costs, of)
+}
+
+/// Part `share` of the mover's set-up for `style_sets` (the app's worker
+/// pool): the surface weights of the layers [`weight_owners`] gives it, `None`
+/// for the others (and for every layer of a kernel baseline, whose set-up is
+/// cheap). [`StyleMover::with_weights`] takes the parts joined by layer.
+pub fn weights_share(
+    groom: &Groom,
+    style_sets: &[Vec<u32>],
+    options: &MoverOptions,
+    share: crate::share::Share,
+    progress: &mut dyn Progress,
+) -> Result<Vec<Option<SurfaceWeights>>, GroomError> {
+    let share = crate::share::Share::new(share.index, share.of)?;
+    if style_sets.len() != groom.layers.len() {
+        return Err(GroomError::LengthMismatch {
+            what: "style-guide sets (one per layer)",
+            expected: groom.layers.len(),
+            got: style_sets.len(),
+        });
+    }
+    let owner = weight_owners(groom, style_sets, share.of);
+    let frames = Frames::of_polymesh(&groom.scalp);
+    let mut out = Vec::with_capacity(groom.layers.len());
+    for (li, style) in style_sets.iter().enumerate() {
+        progress.report(
+            "setting up the style mover",
+            li as f32 / groom.layers.len() as f32,
+        );
+        let mine =
+            options.method == Method::Mover && share.owns(&owner, li) && sets_up(groom, li, style);
+        out.push(if mine {
+            Some(
+                SurfaceInterpolation::new(
+                    &groom.scalp,
+                    &frames,
+                    &groom.layers[li].roots,
+                    style,
+                    options.max_influences,
+                )?
+                .into_weights(style),
+            )
+        } else {
+            None
+        });
+    }
+    progress.report("setting up the style mover", 1.0);
+    Ok(out)
+}
 
 /// How sculpts travel from style guides to sim guides.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -167,6 +240,22 @@ impl StyleMover {
         floor: std::sync::Arc<crate::floor::LazyFloor>,
         progress: &mut dyn Progress,
     ) -> Result<Self, GroomError> {
+        Self::with_weights(groom, style_sets, options, floor, Vec::new(), progress)
+    }
+
+    /// [`Self::with_floor`] with some layers' surface weights made already
+    /// (by [`weights_share`], in other workers): `given[l]`, where present,
+    /// takes the place of layer `l`'s Poisson solves (the same bits; checked
+    /// against the layer's style guides). Layers without given weights, and
+    /// every layer of a kernel baseline, are set up here.
+    pub fn with_weights(
+        groom: &Groom,
+        style_sets: &[Vec<u32>],
+        options: MoverOptions,
+        floor: std::sync::Arc<crate::floor::LazyFloor>,
+        mut given: Vec<Option<SurfaceWeights>>,
+        progress: &mut dyn Progress,
+    ) -> Result<Self, GroomError> {
         let floor = if floor.serves(groom) {
             floor
         } else {
@@ -186,12 +275,14 @@ impl StyleMover {
                 "setting up the style mover",
                 li as f32 / groom.layers.len() as f32,
             );
+            let made = given.get_mut(li).and_then(Option::take);
             layers.push(LayerMover::build(
                 groom,
                 li,
                 &style_sets[li],
                 &options,
                 &frames,
+                made,
             )?);
         }
         progress.report("setting up the style mover", 1.0);
@@ -227,7 +318,7 @@ impl StyleMover {
         style.sort_unstable();
         style.dedup();
         let frames = Frames::of_polymesh(&groom.scalp);
-        let mut fresh = LayerMover::build(groom, layer, &style, &self.options, &frames)?;
+        let mut fresh = LayerMover::build(groom, layer, &style, &self.options, &frames, None)?;
         if let (Some(new), Some(old)) = (fresh.as_mut(), self.layers[layer].as_ref()) {
             let mut keep = Vec::new();
             let mut pts = Vec::new();
@@ -391,9 +482,10 @@ impl LayerMover {
         style: &[u32],
         options: &MoverOptions,
         frames: &Frames,
+        given: Option<SurfaceWeights>,
     ) -> Result<Option<Self>, GroomError> {
         let layer = &groom.layers[li];
-        if layer.role != Role::Sim || style.is_empty() || layer.curves.is_empty() {
+        if !sets_up(groom, li, style) {
             return Ok(None);
         }
         let points = layer.curves.max_points();
@@ -407,13 +499,18 @@ impl LayerMover {
         }
         let mean_seg = (total / count.max(1) as f64).max(f64::MIN_POSITIVE);
         let weights = match options.method {
-            Method::Mover => Weights::Surface(SurfaceInterpolation::new(
-                &groom.scalp,
-                frames,
-                &layer.roots,
-                style,
-                options.max_influences,
-            )?),
+            Method::Mover => Weights::Surface(match given {
+                Some(w) => {
+                    SurfaceInterpolation::from_weights(&groom.scalp, &layer.roots, style, w)?
+                }
+                None => SurfaceInterpolation::new(
+                    &groom.scalp,
+                    frames,
+                    &layer.roots,
+                    style,
+                    options.max_influences,
+                )?,
+            }),
             Method::Kernel(variant) => {
                 let sim_frames: Vec<Frame> = (0..n)
                     .map(|i| {
@@ -567,6 +664,8 @@ pub const CANCELLATION: f64 = 0.1;
 mod nasty_tests;
 #[cfg(test)]
 mod protocol;
+#[cfg(test)]
+mod share_tests;
 #[cfg(test)]
 pub(crate) mod tests;
 #[cfg(test)]

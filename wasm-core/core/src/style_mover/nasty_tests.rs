@@ -25,7 +25,7 @@ fn defect_sets() -> Vec<(String, Vec<Defect>)> {
 }
 
 /// The ground-truth fixture of the curved head on a broken mesh.
-fn nasty_fixture(defects: &[Defect], roots: usize) -> Fixture {
+pub(super) fn nasty_fixture(defects: &[Defect], roots: usize) -> Fixture {
     let raw = nasty_head(64, 40, defects, 11);
     let (mesh, _) = PolyMesh::repaired(raw.offsets, raw.vertices, raw.positions).expect("repaired");
     let mut rng = Rng::new(32);

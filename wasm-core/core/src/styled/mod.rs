@@ -17,10 +17,12 @@ use crate::brush::{Brush, ScreenView, SculptStep};
 use crate::error::GroomError;
 use crate::floor::LazyFloor;
 use crate::groom::Groom;
+use crate::interpolation::SurfaceWeights;
 use crate::io::document::GroomAnimation;
 use crate::progress::Progress;
+use crate::share::Share;
 use crate::split::LayerSplit;
-use crate::style_mover::{MoverOptions, StyleMover};
+use crate::style_mover::{weights_share, MoverOptions, StyleMover};
 
 /// A groom, the style guides chosen on each layer (sim-guide indices, sorted),
 /// and its file's animation (empty when still).
@@ -121,17 +123,40 @@ impl StyledGroom {
         options: MoverOptions,
         progress: &mut dyn Progress,
     ) -> Result<GroomMover, GroomError> {
+        self.mover_with(options, Vec::new(), progress)
+    }
+
+    /// [`Self::mover`] with some layers' surface weights made already, by
+    /// [`Self::weights_share`] in other workers (see [`StyleMover::with_weights`]).
+    pub fn mover_with(
+        &self,
+        options: MoverOptions,
+        given: Vec<Option<SurfaceWeights>>,
+        progress: &mut dyn Progress,
+    ) -> Result<GroomMover, GroomError> {
         if self.style_guides.iter().all(|s| s.is_empty()) {
             return Err(GroomError::NoStyleGuides);
         }
-        let mover = StyleMover::with_floor(
+        let mover = StyleMover::with_weights(
             &self.groom,
             &self.style_guides,
             options,
             self.floor.clone(),
+            given,
             progress,
         )?;
         Ok(GroomMover::new(&self.groom, mover))
+    }
+
+    /// Part `share` of the mover's set-up for the current style guides: the
+    /// surface weights of the layers that part owns ([`weights_share`]).
+    pub fn weights_share(
+        &self,
+        options: &MoverOptions,
+        share: Share,
+        progress: &mut dyn Progress,
+    ) -> Result<Vec<Option<SurfaceWeights>>, GroomError> {
+        weights_share(&self.groom, &self.style_guides, options, share, progress)
     }
 
     /// Manual add/remove: sets layer `layer`'s style guides and updates
