@@ -50,12 +50,17 @@ impl LayerMover {
         out.iter_mut().for_each(|x| *x = [0.0; 4]);
         if let Weights::Surface(s) = &self.weights {
             let inf = &s.influences;
-            for k in inf.row(r) {
-                let g = inf.style[k] as usize;
-                let (w, or, oi) = (inf.w[k], inf.omega[k].re, inf.omega[k].im);
-                let src = &enc[g * self.segs..(g + 1) * self.segs];
-                accumulate(out, src, or, oi, w);
-            }
+            let segs = self.segs;
+            accumulate_all(
+                out,
+                inf.row(r).map(|k| {
+                    let g = inf.style[k] as usize;
+                    (
+                        &enc[g * segs..(g + 1) * segs],
+                        (inf.omega[k].re, inf.omega[k].im, inf.w[k]),
+                    )
+                }),
+            );
         }
     }
 
@@ -336,13 +341,58 @@ pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64)
     let vw = F2::new(w, w.abs());
     for (o, e) in out.iter_mut().zip(src) {
         let z = F2::new(e[0], e[1]);
-        let zs = F2::new(e[1], e[0]);
+        let zs = z.swap();
         let h = F2::new(e[2], e[3]);
         let r01 = F2::new(o[0], o[1]).add(vor.mul(z).add(voi.mul(zs)));
         let r23 = F2::new(o[2], o[3]).add(vw.mul(h));
         let (a, b) = r01.lanes();
         let (c, d) = r23.lanes();
         *o = [a, b, c, d];
+    }
+}
+
+/// [`accumulate`] of two influences in one pass over `out`: each element
+/// gets the first's terms and then the second's, the same operations in the
+/// same order as two calls (so the same bits), with `out` loaded and stored
+/// once for both.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn accumulate2(
+    out: &mut [Enc],
+    a: &[Enc],
+    (ar, ai, aw): (f64, f64, f64),
+    b: &[Enc],
+    (br, bi, bw): (f64, f64, f64),
+) {
+    use lanes::F2;
+    let (var, vai, vaw) = (F2::splat(ar), F2::new(-ai, ai), F2::new(aw, aw.abs()));
+    let (vbr, vbi, vbw) = (F2::splat(br), F2::new(-bi, bi), F2::new(bw, bw.abs()));
+    for ((o, ea), eb) in out.iter_mut().zip(a).zip(b) {
+        let (za, zb) = (F2::new(ea[0], ea[1]), F2::new(eb[0], eb[1]));
+        let r01 = F2::new(o[0], o[1])
+            .add(var.mul(za).add(vai.mul(za.swap())))
+            .add(vbr.mul(zb).add(vbi.mul(zb.swap())));
+        let r23 = F2::new(o[2], o[3])
+            .add(vaw.mul(F2::new(ea[2], ea[3])))
+            .add(vbw.mul(F2::new(eb[2], eb[3])));
+        let (x, y) = r01.lanes();
+        let (z, w) = r23.lanes();
+        *o = [x, y, z, w];
+    }
+}
+
+/// `Σ_k` [`accumulate`] over the influences `(source, (Re Ω, Im Ω, W))` in
+/// order, two per pass ([`accumulate2`]): the same bits as one call each.
+#[inline(always)]
+pub(super) fn accumulate_all<'a>(
+    out: &mut [Enc],
+    mut influences: impl Iterator<Item = (&'a [Enc], (f64, f64, f64))>,
+) {
+    while let Some((a, wa)) = influences.next() {
+        match influences.next() {
+            Some((b, wb)) => accumulate2(out, a, wa, b, wb),
+            None => accumulate(out, a, wa.0, wa.1, wa.2),
+        }
     }
 }
 
@@ -380,6 +430,11 @@ mod lanes {
                     f64x2_extract_lane::<1>(self.0),
                 )
             }
+            /// The lanes exchanged.
+            #[inline(always)]
+            pub fn swap(self) -> Self {
+                F2(i64x2_shuffle::<1, 0>(self.0, self.0))
+            }
         }
     }
 
@@ -408,6 +463,11 @@ mod lanes {
             #[inline(always)]
             pub fn lanes(self) -> (f64, f64) {
                 (self.0[0], self.0[1])
+            }
+            /// The lanes exchanged.
+            #[inline(always)]
+            pub fn swap(self) -> Self {
+                F2([self.0[1], self.0[0]])
             }
         }
     }
@@ -485,6 +545,51 @@ mod kernel_tests {
                     assert!(
                         x[k].to_bits() == y[k].to_bits() || (x[k].is_nan() && y[k].is_nan()),
                         "{x:?} vs {y:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn influences_two_per_pass_give_the_bits_of_one_pass_each() {
+        let mut r = Rng::new(22);
+        let wild = |r: &mut Rng| match r.next_u64() % 8 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => r.normal() * 1e-300,
+            3 => r.normal() * 1e300,
+            _ => r.normal(),
+        };
+        for _ in 0..200 {
+            let n = 1 + (r.next_u64() % 40) as usize;
+            let m = (r.next_u64() % 7) as usize;
+            let srcs: Vec<Vec<Enc>> = (0..m)
+                .map(|_| {
+                    (0..n)
+                        .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
+                        .collect()
+                })
+                .collect();
+            let ws: Vec<(f64, f64, f64)> = (0..m)
+                .map(|_| (wild(&mut r), wild(&mut r), wild(&mut r)))
+                .collect();
+            let start: Vec<Enc> = (0..n)
+                .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
+                .collect();
+            let (mut a, mut b) = (start.clone(), start);
+            accumulate_all(
+                &mut a,
+                srcs.iter().map(|s| s.as_slice()).zip(ws.iter().copied()),
+            );
+            for (s, w) in srcs.iter().zip(&ws) {
+                accumulate_scalar(&mut b, s, w.0, w.1, w.2);
+            }
+            for (x, y) in a.iter().zip(&b) {
+                for k in 0..4 {
+                    assert!(
+                        x[k].to_bits() == y[k].to_bits() || (x[k].is_nan() && y[k].is_nan()),
+                        "{m} influences: {x:?} vs {y:?}"
                     );
                 }
             }

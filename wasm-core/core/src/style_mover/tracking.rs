@@ -139,22 +139,26 @@ impl LayerMover {
         for &r in rows {
             let r = r as usize;
             ra.iter_mut().for_each(|x| *x = [0.0; 4]);
-            for k in inf.row(r) {
-                let g = inf.style[k] as usize;
-                let src = &self.rest_enc[g * segs..(g + 1) * segs];
-                accumulate(&mut ra, src, inf.omega[k].re, inf.omega[k].im, inf.w[k]);
-            }
+            let weight = |k: usize| (inf.omega[k].re, inf.omega[k].im, inf.w[k]);
+            let rest_enc = &self.rest_enc;
+            accumulate_all(
+                &mut ra,
+                inf.row(r).map(|k| {
+                    let g = inf.style[k] as usize;
+                    (&rest_enc[g * segs..(g + 1) * segs], weight(k))
+                }),
+            );
             let rb = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
             for (b, a) in rb.iter_mut().zip(&ra) {
                 *b = [a[0], a[1], a[2], 0.0];
             }
-            for k in inf.row(r) {
-                let d = delta_at[inf.style[k] as usize];
-                if d != u32::MAX {
-                    let src = &delta[d as usize * segs..(d as usize + 1) * segs];
-                    accumulate(rb, src, inf.omega[k].re, inf.omega[k].im, inf.w[k]);
-                }
-            }
+            accumulate_all(
+                rb,
+                inf.row(r).filter_map(|k| {
+                    let d = delta_at[inf.style[k] as usize] as usize;
+                    (d != u32::MAX as usize).then(|| (&delta[d * segs..(d + 1) * segs], weight(k)))
+                }),
+            );
             self.rest_at_sim[r * segs..(r + 1) * segs].copy_from_slice(&ra);
             self.stale[r] = false;
         }
