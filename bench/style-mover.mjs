@@ -2,11 +2,12 @@
 // mover on the full demo (12,000 sim guides × 32 points, 13 layers, 19,570-vertex
 // quad-dominant scalp), 5 % style guides.
 //   node bench/style-mover.mjs [--runs 5] [--workers 1,2] [--json]
-// `--workers`: also set the mover up on pools of that many (as the app's pool
-// does: this thread makes part 0 of the surface weights while the other
-// threads, each its own wasm instance holding the demo, make the rest; then
-// the mover is made from them here, checked equal to the one-thread mover),
-// the counts alternating run by run.
+// `--workers`: also set the mover up on pools of that many (this thread makes
+// part 0 of the surface weights while the other threads, each its own wasm
+// instance holding the demo, make the rest; then the mover is made from them
+// here, checked equal to the one-thread mover), the counts alternating run by
+// run. (The app leaves the set-up to its other workers while the main worker
+// indexes the pick scene; this measures how the set-up itself scales.)
 import os from 'node:os';
 import { Worker } from 'node:worker_threads';
 import { Groom } from '../tests/node/helpers.mjs';

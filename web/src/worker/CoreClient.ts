@@ -164,11 +164,12 @@ export class CoreClient {
       this.#release(pool);
       throw e;
     }
-    // Each other worker sets up its layers' mover once its render hairs are made, with the main
-    // worker's style guides; the main worker, its own part done, holds its next requests until
-    // `adoptMover` brings the rest (a part that fails leaves its layers to the main worker).
+    // The other workers share the mover's set-up (each once its render hairs are made, with the
+    // main worker's style guides) while the main worker indexes the pick scene, the other long
+    // step after the first frame; it holds its next requests until `adoptMover` brings the set-up
+    // (a part that fails leaves its layers to the main worker).
     const styleGuides = payload.styleGuides;
-    const movers = pool.map((h, i) => h.request('moverShare', { share: { index: i + 1, of: n }, styleGuides }).catch(() => [] as MoverWeights[]));
+    const movers = pool.map((h, i) => h.request('moverShare', { share: { index: i, of: pool.length }, styleGuides }).catch(() => [] as MoverWeights[]));
     this.lastPool = { workers: n, moverLayers: 0 };
     void Promise.all(movers).then((w) => {
       this.#release(pool);

@@ -435,14 +435,19 @@ function build(
 
 /** The pick scene of `groom` with these render hairs, and the session's style guides. */
 function pickScene(groom: Groom, hairs: RenderHairArrays, s: SculptSession): PickScene {
-  const p = groom.pickScene(hairs);
+  return withStyle(groom, groom.pickScene(hairs), s);
+}
+
+/** `p` with the session's style guides. */
+function withStyle(groom: Groom, p: PickScene, s: SculptSession): PickScene {
   groom.layers.forEach((_, i) => p.setStyle(i, s.styleSources(i).length, s.stylePoints(i)));
   return p;
 }
 
 /**
  * A groom shown with a share of the pool's work, until `adoptHairs` brings the other parts of its
- * render hairs and `adoptMover` those of its mover's set-up: only then is it the groom on show.
+ * render hairs and `adoptMover` its mover's set-up from the other workers: only then is it the
+ * groom on show.
  */
 let awaiting: {
   groom: Groom;
@@ -450,10 +455,8 @@ let awaiting: {
   req: { seed: number; renderHairs: number };
   warnings: string[];
   generateMs: number;
-  /** The joined render hairs, once `adoptHairs` brought them. */
-  hairs: RenderHairArrays | null;
-  /** This worker's part of the mover's set-up, until `adoptMover` brings the others (then null). */
-  own: MoverWeights[] | null;
+  /** The pick scene of the joined render hairs, once `adoptHairs` brought them (the style guides' part waits for the session). */
+  pick: PickScene | null;
   /** Whether `adoptMover` came; `session` is then the session (or null where it could not be set up). */
   moverIn: boolean;
   session: SculptSession | null;
@@ -477,6 +480,7 @@ function settle(groom: Groom, source: string, session: SculptSession, pick: Pick
 
 function dropAwaiting(): void {
   awaiting?.session?.dispose();
+  awaiting?.pick?.dispose();
   awaiting?.groom.dispose();
   awaiting = null;
 }
@@ -504,14 +508,9 @@ function show(id: number, groom: Groom, source: string, warnings: string[], gene
         if (session) settle(groom, source, session, pick(session), made, warnings, generateMs);
         return;
       }
-      // This worker's part of the mover's set-up; the others come with `adoptMover`.
-      let own: MoverWeights[] = [];
-      try {
-        own = groom.moverWeights(req.share!);
-      } catch {
-        // A layer whose solve fails here fails again with the session, which says why.
-      }
-      awaiting = { groom, source, req: made, warnings, generateMs, hairs: null, own, moverIn: false, session: null };
+      // The other workers make the mover's set-up (`adoptMover` brings it) while this one
+      // indexes the pick scene from the joined render hairs (`adoptHairs`).
+      awaiting = { groom, source, req: made, warnings, generateMs, pick: null, moverIn: false, session: null };
     },
   };
 }
@@ -530,30 +529,32 @@ function sessionOf(groom: Groom, source: string, weights: MoverWeights[]): Sculp
 /** The groom awaited becomes the groom on show once its render hairs and its session are in. */
 function settleAwaiting(): void {
   const w = awaiting;
-  if (!w || !w.hairs || !w.moverIn) return;
+  if (!w || !w.pick || !w.moverIn) return;
   awaiting = null;
-  if (w.session) settle(w.groom, w.source, w.session, pickScene(w.groom, w.hairs, w.session), w.req, w.warnings, w.generateMs);
-  else w.groom.dispose();
+  if (w.session) settle(w.groom, w.source, w.session, withStyle(w.groom, w.pick, w.session), w.req, w.warnings, w.generateMs);
+  else {
+    w.pick.dispose();
+    w.groom.dispose();
+  }
 }
 
 /** The joined render hairs of the groom shown with a share (or, where a part failed, all of them made here). */
 function adoptHairs(req: WorkerRequest<'adoptHairs'>): Answer<ReplyOf<'adoptHairs'>> {
   const w = awaiting;
-  if (!w || w.hairs) throw new Error('no groom is waiting for its render hairs');
+  if (!w || w.pick) throw new Error('no groom is waiting for its render hairs');
   const made = req.hairs ? null : w.groom.renderHairs(w.req.renderHairs, w.req.seed);
-  w.hairs = req.hairs ?? copyHairs(made!);
+  // Indexed now, while the other workers set up the mover.
+  w.pick = w.groom.pickScene(req.hairs ?? copyHairs(made!));
   settleAwaiting();
   return { reply: { hairs: made }, transfer: made ? hairTransferables(made) : [] };
 }
 
-/** The other parts of the awaited groom's mover set-up: its session is made from them and this worker's part. */
+/** The other workers' parts of the awaited groom's mover set-up: its session is made from them (any layer they lack is set up here). */
 function adoptMover(req: WorkerRequest<'adoptMover'>): Answer<ReplyOf<'adoptMover'>> {
   const w = awaiting;
   if (!w || w.moverIn) throw new Error('no groom is waiting for its mover');
   const t0 = performance.now();
-  const weights = [...(w.own ?? []), ...req.weights];
-  w.own = null;
-  w.session = sessionOf(w.groom, w.source, weights);
+  w.session = sessionOf(w.groom, w.source, req.weights);
   w.moverIn = true;
   settleAwaiting();
   return { reply: { layers: req.weights.length, ms: performance.now() - t0 } };

@@ -274,12 +274,13 @@ export interface Protocol {
   /**
    * A pool's other worker, after `renderHairsShare` with `keep`: part `share` of the style mover's
    * set-up for the groom it kept, with the style guides the main worker chose (its surface weights;
-   * the groom is dropped after). The main worker made part 0; `adoptMover` hands it the others.
+   * the groom is dropped after). The other workers share the set-up among themselves (the main
+   * worker indexes the pick scene meanwhile); `adoptMover` hands it their parts.
    */
   moverShare: { body: { share: Share; styleGuides: Uint32Array[] }; reply: MoverWeights[] };
   /**
-   * The other parts of the mover's set-up of the groom just shown with a `share`: its session is
-   * made from them and its own part (layers without weights, where a part failed, are set up here).
+   * The other workers' parts of the mover's set-up of the groom just shown with a `share`: its
+   * session is made from them (layers without weights, where a part failed, are set up here).
    * Requests that come before it wait for it. Replies with the layers the other parts set up and
    * the time the session's set-up took here.
    */
