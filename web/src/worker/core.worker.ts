@@ -742,6 +742,9 @@ function handle<K extends RequestType>(req: WorkerRequest<K>): Answer<ReplyOf<K>
 /** Requests that a groom waiting for its pool's parts does not hold back (they bring the parts). */
 const PARTS: ReadonlySet<RequestType> = new Set(['adoptHairs', 'adoptMover', 'renderHairsShare', 'moverShare']);
 
+/** Whether the groom just shown still waits for its mover's set-up (requests other than its parts wait too). */
+const holding = () => !!awaiting && !awaiting.moverIn;
+
 function run(req: WorkerRequest): void {
   try {
     const a = handle(req);
@@ -758,12 +761,12 @@ self.onmessage = async (ev: MessageEvent<WorkerRequest>) => {
   try {
     await initTuft();
     // An edit, a pick or a load sent once the groom was on screen waits for its session.
-    if (awaiting && !awaiting.moverIn && !PARTS.has(req.type)) {
+    if (holding() && !PARTS.has(req.type)) {
       waiting.push(req);
       return;
     }
     run(req);
-    while (waiting.length && !(awaiting && !awaiting.moverIn)) run(waiting.shift()!);
+    while (waiting.length && !holding()) run(waiting.shift()!);
   } finally {
     sync.schedule();
   }

@@ -156,16 +156,7 @@ fn root_and_style_frames(
             expected: "an index of a sim guide of the layer",
         });
     }
-    let sim_frames: Vec<Frame> = (0..n_sim)
-        .map(|i| {
-            root_frame(
-                scalp,
-                roots.triangle[i] as usize,
-                roots.uv[2 * i] as f64,
-                roots.uv[2 * i + 1] as f64,
-            )
-        })
-        .collect();
+    let sim_frames = root_frames(scalp, roots);
     let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
     Ok((sim_frames, style_frames))
 }

@@ -516,67 +516,64 @@ mod kernel_tests {
     use super::*;
     use crate::rng::Rng;
 
-    #[test]
-    fn the_lane_kernel_agrees_with_the_scalar_reference_bit_for_bit() {
-        let mut r = Rng::new(21);
-        let wild = |r: &mut Rng| match r.next_u64() % 8 {
+    /// A value of every kind the kernel must keep exact: zeros of both signs, subnormal-sized and huge.
+    fn wild(r: &mut Rng) -> f64 {
+        match r.next_u64() % 8 {
             0 => 0.0,
             1 => -0.0,
             2 => r.normal() * 1e-300,
             3 => r.normal() * 1e300,
             _ => r.normal(),
-        };
+        }
+    }
+
+    /// `n` encoded segments of wild values.
+    fn row(r: &mut Rng, n: usize) -> Vec<Enc> {
+        (0..n)
+            .map(|_| [wild(r), wild(r), wild(r), wild(r)])
+            .collect()
+    }
+
+    /// Every channel the same bits (any NaN matching any NaN).
+    fn assert_same_bits(a: &[Enc], b: &[Enc], what: &str) {
+        for (x, y) in a.iter().zip(b) {
+            for k in 0..4 {
+                assert!(
+                    x[k].to_bits() == y[k].to_bits() || (x[k].is_nan() && y[k].is_nan()),
+                    "{what}: {x:?} vs {y:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_lane_kernel_agrees_with_the_scalar_reference_bit_for_bit() {
+        let mut r = Rng::new(21);
         for _ in 0..200 {
             let n = 1 + (r.next_u64() % 40) as usize;
-            let src: Vec<Enc> = (0..n)
-                .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
-                .collect();
-            let start: Vec<Enc> = (0..n)
-                .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
-                .collect();
+            let src = row(&mut r, n);
+            let start = row(&mut r, n);
             let (or, oi, w) = (wild(&mut r), wild(&mut r), wild(&mut r));
             let (mut a, mut b) = (start.clone(), start);
             for _ in 0..3 {
                 accumulate(&mut a, &src, or, oi, w);
                 accumulate_scalar(&mut b, &src, or, oi, w);
             }
-            for (x, y) in a.iter().zip(&b) {
-                for k in 0..4 {
-                    assert!(
-                        x[k].to_bits() == y[k].to_bits() || (x[k].is_nan() && y[k].is_nan()),
-                        "{x:?} vs {y:?}"
-                    );
-                }
-            }
+            assert_same_bits(&a, &b, "one influence");
         }
     }
 
     #[test]
     fn influences_two_per_pass_give_the_bits_of_one_pass_each() {
         let mut r = Rng::new(22);
-        let wild = |r: &mut Rng| match r.next_u64() % 8 {
-            0 => 0.0,
-            1 => -0.0,
-            2 => r.normal() * 1e-300,
-            3 => r.normal() * 1e300,
-            _ => r.normal(),
-        };
         for _ in 0..200 {
             let n = 1 + (r.next_u64() % 40) as usize;
             let m = (r.next_u64() % 7) as usize;
-            let srcs: Vec<Vec<Enc>> = (0..m)
-                .map(|_| {
-                    (0..n)
-                        .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
-                        .collect()
-                })
-                .collect();
+            let srcs: Vec<Vec<Enc>> = (0..m).map(|_| row(&mut r, n)).collect();
             let ws: Vec<(f64, f64, f64)> = (0..m)
                 .map(|_| (wild(&mut r), wild(&mut r), wild(&mut r)))
                 .collect();
-            let start: Vec<Enc> = (0..n)
-                .map(|_| [wild(&mut r), wild(&mut r), wild(&mut r), wild(&mut r)])
-                .collect();
+            let start = row(&mut r, n);
             let (mut a, mut b) = (start.clone(), start);
             accumulate_all(
                 &mut a,
@@ -585,14 +582,7 @@ mod kernel_tests {
             for (s, w) in srcs.iter().zip(&ws) {
                 accumulate_scalar(&mut b, s, w.0, w.1, w.2);
             }
-            for (x, y) in a.iter().zip(&b) {
-                for k in 0..4 {
-                    assert!(
-                        x[k].to_bits() == y[k].to_bits() || (x[k].is_nan() && y[k].is_nan()),
-                        "{m} influences: {x:?} vs {y:?}"
-                    );
-                }
-            }
+            assert_same_bits(&a, &b, &format!("{m} influences"));
         }
     }
 }

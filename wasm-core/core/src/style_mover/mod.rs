@@ -512,16 +512,7 @@ impl LayerMover {
                 )?,
             }),
             Method::Kernel(variant) => {
-                let sim_frames: Vec<Frame> = (0..n)
-                    .map(|i| {
-                        crate::interpolation::root_frame(
-                            &groom.scalp,
-                            layer.roots.triangle[i] as usize,
-                            layer.roots.uv[2 * i] as f64,
-                            layer.roots.uv[2 * i + 1] as f64,
-                        )
-                    })
-                    .collect();
+                let sim_frames = crate::interpolation::root_frames(&groom.scalp, &layer.roots);
                 let style_frames = style.iter().map(|&s| sim_frames[s as usize]).collect();
                 let sim_roots: Vec<DVec3> = (0..n).map(|c| layer.curves.root(c)).collect();
                 let weights = KernelWeights::new(
