@@ -12,6 +12,7 @@
 
 use crate::rng::Rng;
 use glam::DVec3;
+use sweep::{larger, smaller};
 
 pub const MAX_ITER: usize = 300;
 pub const TOL: f64 = 1e-4;
@@ -74,11 +75,11 @@ pub struct KMeans {
 /// Greedy k-means++ (scikit-learn's `_kmeans_plusplus`): the indices of the
 /// chosen initial centres.
 ///
-/// Exact, with triangle-inequality pruning: a point `i` whose closest centre
-/// is `j` can only get nearer to a candidate `c` if `|c − c_j| < 2 √D²_i`, so
-/// whole groups of points (those of centre `j`, with `R_j = max √D²_i`) are
-/// skipped when `|c − c_j| ≥ 2 R_j`; a candidate's potential is
-/// `φ − Σ (D²_i − |x_i − c|²)` over the points that improve.
+/// With triangle-inequality pruning: a point `i` whose closest centre is `j`
+/// can only get nearer to a candidate `c` if `|c − c_j| < 2 √D²_i`. Each
+/// centre's points are kept farthest first, so the ones a candidate can reach
+/// are a prefix of them, and the rest are never visited; a candidate's
+/// potential is `φ − Σ (D²_i − |x_i − c|²)` over the points that improve.
 pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
     seed_centres(x, k, rng).chosen
 }
@@ -100,13 +101,31 @@ fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
     let mut closest: Vec<f64> = (0..n).map(|i| d2(x.row(i), x.row(first))).collect();
     let trials = 2 + (k as f64).ln().floor() as usize;
     let mut cum = vec![0.0; n];
-    // Members of each chosen centre and their largest distance.
-    let mut groups: Vec<Vec<u32>> = vec![(0..n as u32).collect()];
-    let mut radius: Vec<f64> = vec![closest.iter().fold(0.0f64, |m, &d| m.max(d)).sqrt()];
-    let mut near_groups: Vec<usize> = Vec::new();
+    // The members of each chosen centre, farthest first (then by index).
+    let farthest_first = |closest: &[f64], a: &u32, b: &u32| {
+        closest[*b as usize]
+            .total_cmp(&closest[*a as usize])
+            .then(a.cmp(b))
+    };
+    let mut everyone: Vec<u32> = (0..n as u32).collect();
+    everyone.sort_unstable_by(|a, b| farthest_first(&closest, a, b));
+    let mut groups: Vec<Vec<u32>> = vec![everyone];
+    // How many of a group's members a point `c` at squared distance `dc2`
+    // from the group's centre can bring nearer: those with `D²_i > dc2 / 4`,
+    // a prefix of the group.
+    let reach = |members: &[u32], closest: &[f64], dc2: f64| match members.first() {
+        Some(&i) if 4.0 * closest[i as usize] > dc2 => {
+            members.partition_point(|&i| 4.0 * closest[i as usize] > dc2)
+        }
+        _ => 0,
+    };
+    // The cumulative sums are made again from the first point that moved
+    // (the same additions in the same order as from the start).
+    let mut from = 0;
+    let mut moved = Vec::new();
     for _ in 1..k {
-        let mut acc = 0.0;
-        for i in 0..n {
+        let mut acc = if from == 0 { 0.0 } else { cum[from - 1] };
+        for i in from..n {
             acc += closest[i];
             cum[i] = acc;
         }
@@ -119,14 +138,15 @@ fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
             let cx = x.row(c);
             let mut gain = 0.0;
             for (j, members) in groups.iter().enumerate() {
-                let dc = d2(cx, x.row(chosen[j])).sqrt();
-                if dc >= 2.0 * radius[j] {
-                    continue;
-                }
+                let dc2 = d2(cx, x.row(chosen[j]));
                 for &i in members {
+                    let di = closest[i as usize];
+                    if !(4.0 * di > dc2) {
+                        break;
+                    }
                     let d = d2(x.row(i as usize), cx);
-                    if d < closest[i as usize] {
-                        gain += closest[i as usize] - d;
+                    if d < di {
+                        gain += di - d;
                     }
                 }
             }
@@ -135,41 +155,33 @@ fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
                 best = (p, c);
             }
         }
-        // Accept the best candidate: move the points it is nearest to.
+        // Accept the best candidate: move the points it is nearest to. What
+        // stays keeps its order, so every group stays farthest first.
         let c = best.1;
-        let cx = x.row(c).to_vec();
-        let new_group = groups.len();
-        near_groups.clear();
+        let cx = x.row(c);
+        moved.clear();
         for j in 0..groups.len() {
-            if d2(&cx, x.row(chosen[j])).sqrt() < 2.0 * radius[j] {
-                near_groups.push(j);
-            }
-        }
-        let mut moved = Vec::new();
-        for &j in &near_groups {
-            let mut keep = Vec::with_capacity(groups[j].len());
-            let mut rmax = 0.0f64;
-            for &i in &groups[j] {
-                let d = d2(x.row(i as usize), &cx);
+            let dc2 = d2(cx, x.row(chosen[j]));
+            let members = &mut groups[j];
+            let end = reach(members, &closest, dc2);
+            let mut kept = 0;
+            for r in 0..end {
+                let i = members[r];
+                let d = d2(x.row(i as usize), cx);
                 if d < closest[i as usize] {
                     closest[i as usize] = d;
                     moved.push(i);
                 } else {
-                    rmax = rmax.max(closest[i as usize]);
-                    keep.push(i);
+                    members[kept] = i;
+                    kept += 1;
                 }
             }
-            groups[j] = keep;
-            radius[j] = rmax.sqrt();
+            members.drain(kept..end);
         }
-        let r_new = moved
-            .iter()
-            .fold(0.0f64, |m, &i| m.max(closest[i as usize]))
-            .sqrt();
-        groups.push(moved);
-        radius.push(r_new);
+        from = moved.iter().min().map_or(n, |&i| i as usize);
+        moved.sort_unstable_by(|a, b| farthest_first(&closest, a, b));
+        groups.push(moved.clone());
         chosen.push(c);
-        debug_assert_eq!(groups.len(), new_group + 1);
     }
     // A point moves to a new centre only when strictly nearer, so its group
     // is its first closest centre.
@@ -305,8 +317,13 @@ pub fn lloyd(x: &Points, mut centers: Points) -> KMeans {
 
 /// Hamerly's accelerated Lloyd (Hamerly 2010, "Making k-means even faster"):
 /// the same iterations as [`lloyd`] (same assignments, centres and stopping
-/// rule), skipping distance computations with one upper bound (to the
-/// assigned centre) and one lower bound (to the second closest) per point.
+/// rule), skipping distance computations with bounds per point: an upper
+/// bound to the assigned centre; a lower bound to the second closest, which
+/// drops by that centre's own move; and a lower bound to every other centre,
+/// which drops by the largest move among the centres near the cluster
+/// ([`sweep::Sweep::lower_drops`]) rather than among all, as Hamerly's one
+/// lower bound does. A point whose second's bound alone fails is settled by
+/// one distance to it; only then are the centres searched.
 pub fn hamerly(x: &Points, centers: Points) -> KMeans {
     hamerly_from(x, centers, None)
 }
@@ -320,40 +337,36 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
         return lloyd(x, centers);
     }
     let tol = tolerance(x);
-    // Full assignment: closest and second-closest distances.
-    let full = |xi: &[f64], centers: &Points| {
-        let (mut b1, mut b2, mut a) = (f64::INFINITY, f64::INFINITY, 0u32);
-        for c in 0..k {
-            let d = d2(xi, centers.row(c));
-            if d < b1 {
-                b2 = b1;
-                b1 = d;
-                a = c as u32;
-            } else if d < b2 {
-                b2 = d;
-            }
-        }
-        (a, b1.sqrt(), b2.sqrt())
-    };
-    let (mut labels, mut upper, mut lower) = match first {
-        Some((labels, d2s)) if labels.len() == n && d2s.len() == n => {
-            let upper = d2s.iter().map(|d| d.sqrt()).collect();
-            (labels, upper, vec![0.0f64; n])
+    // Per point: an upper bound on the distance to its centre, the second
+    // closest centre and a lower bound on the distance to it, and a lower
+    // bound on the distance to every other centre.
+    let (mut labels, mut upper, mut second, mut lower2, mut lower3);
+    match first {
+        Some((l, d2s)) if l.len() == n && d2s.len() == n => {
+            upper = d2s.iter().map(|d| d.sqrt()).collect::<Vec<f64>>();
+            second = l.clone();
+            labels = l;
+            (lower2, lower3) = (vec![0.0f64; n], vec![0.0f64; n]);
         }
         _ => {
-            let (mut labels, mut upper, mut lower) =
-                (vec![0u32; n], vec![0.0f64; n], vec![0.0f64; n]);
+            (labels, upper, second) = (vec![0u32; n], vec![0.0f64; n], vec![0u32; n]);
+            (lower2, lower3) = (vec![0.0f64; n], vec![0.0f64; n]);
             for i in 0..n {
-                (labels[i], upper[i], lower[i]) = full(x.row(i), &centers);
+                let t = sweep::three_closest_scan(x.row(i), &centers);
+                (labels[i], upper[i], second[i], lower2[i], lower3[i]) = t;
             }
-            (labels, upper, lower)
         }
-    };
+    }
     let mut sums = vec![0.0; k * dim];
     let mut counts = vec![0usize; k];
-    let mut half = vec![0.0f64; k];
-    // The centres along the data's longest axis (the searches prune by it).
+    // The centres along the data's longest axis (the searches prune by it),
+    // each centre's distance to its nearest other, and per centre the
+    // largest upper bound among its points.
     let axis = sweep::widest_axis(x);
+    let mut along = sweep::Sweep::new(&centers, axis);
+    let mut near: Vec<f64> = along.nearest_others().iter().map(|d| d.sqrt()).collect();
+    let mut reach = vec![0.0f64; k];
+    let mut drop = vec![0.0f64; k];
     let mut iterations = 0;
     for it in 0..MAX_ITER {
         iterations = it + 1;
@@ -373,48 +386,51 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
             .map(|c| d2(centers.row(c), new_centers.row(c)).sqrt())
             .collect();
         let shift: f64 = moved.iter().map(|m| m * m).sum();
-        centers = new_centers;
-        // Bounds follow the centres.
-        let (mut m1, mut m1c, mut m2) = (0.0f64, 0usize, 0.0f64);
-        for (c, &m) in moved.iter().enumerate() {
-            if m > m1 {
-                m2 = m1;
-                m1 = m;
-                m1c = c;
-            } else if m > m2 {
-                m2 = m;
-            }
+        // Bounds follow the centres. The second closest's by its own move;
+        // how far the others' can drop is found among the centres near each
+        // cluster, before they move (for bounds within `u + near`).
+        reach.iter_mut().for_each(|r| *r = 0.0);
+        for i in 0..n {
+            let a = labels[i] as usize;
+            lower3[i] = smaller(lower3[i], upper[i] + near[a]);
+            reach[a] = larger(reach[a], upper[i]);
         }
+        along.lower_drops(&moved, &near, &reach, &mut drop);
+        centers = new_centers;
         for i in 0..n {
             let a = labels[i] as usize;
             upper[i] += moved[a];
-            lower[i] -= if a == m1c { m2 } else { m1 };
+            lower2[i] -= moved[second[i] as usize];
+            lower3[i] -= drop[a];
         }
-        let along = sweep::Sweep::new(&centers, axis);
-        for (h, d) in half.iter_mut().zip(along.nearest_others()) {
-            *h = 0.5 * d.sqrt();
-        }
+        along = sweep::Sweep::new(&centers, axis);
+        near = along.nearest_others().iter().map(|d| d.sqrt()).collect();
         let mut changed = false;
         for i in 0..n {
             let a = labels[i] as usize;
-            let m = half[a].max(lower[i]);
+            let half = 0.5 * near[a];
             // Strict: a tie could prefer a smaller index in Lloyd's scan.
-            if upper[i] < m {
+            if upper[i] < larger(half, smaller(lower2[i], lower3[i])) {
                 continue;
             }
             upper[i] = d2(x.row(i), centers.row(a)).sqrt();
-            if upper[i] < m {
+            if upper[i] < larger(half, smaller(lower2[i], lower3[i])) {
                 continue;
             }
-            let (na, u, l) = along
-                .two_closest(x.row(i))
-                .unwrap_or_else(|| full(x.row(i), &centers));
-            if na as usize != a {
+            let s = second[i] as usize;
+            if s != a && upper[i] < larger(half, lower3[i]) {
+                lower2[i] = d2(x.row(i), centers.row(s)).sqrt();
+                if upper[i] < lower2[i] {
+                    continue;
+                }
+            }
+            let t = along
+                .three_closest(x.row(i))
+                .unwrap_or_else(|| sweep::three_closest_scan(x.row(i), &centers));
+            if t.0 as usize != a {
                 changed = true;
             }
-            labels[i] = na;
-            upper[i] = u;
-            lower[i] = l;
+            (labels[i], upper[i], second[i], lower2[i], lower3[i]) = t;
         }
         if !changed || shift <= tol {
             break;

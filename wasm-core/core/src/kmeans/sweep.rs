@@ -9,6 +9,67 @@
 
 use super::{d2, Points};
 
+/// A point's closest centre and its distance, its second closest and its
+/// distance, and the distance to the third closest.
+pub(super) type Three = (u32, f64, u32, f64, f64);
+
+/// The three smallest squared distances offered, in (distance, index)
+/// order for the first two.
+struct Best {
+    d1: f64,
+    c1: u32,
+    d2: f64,
+    c2: u32,
+    d3: f64,
+}
+
+impl Best {
+    fn new() -> Self {
+        Self {
+            d1: f64::INFINITY,
+            c1: u32::MAX,
+            d2: f64::INFINITY,
+            c2: u32::MAX,
+            d3: f64::INFINITY,
+        }
+    }
+
+    #[inline]
+    fn offer(&mut self, d: f64, c: u32) {
+        if d < self.d1 || (d == self.d1 && c < self.c1) {
+            (self.d3, self.d2, self.c2) = (self.d2, self.d1, self.c1);
+            (self.d1, self.c1) = (d, c);
+        } else if d < self.d2 || (d == self.d2 && c < self.c2) {
+            self.d3 = self.d2;
+            (self.d2, self.c2) = (d, c);
+        } else if d < self.d3 {
+            self.d3 = d;
+        }
+    }
+
+    fn done(&self) -> Option<Three> {
+        (self.c1 != u32::MAX).then(|| {
+            // One centre only: no second; its bound then never binds.
+            let c2 = if self.c2 == u32::MAX {
+                self.c1
+            } else {
+                self.c2
+            };
+            (self.c1, self.d1.sqrt(), c2, self.d2.sqrt(), self.d3.sqrt())
+        })
+    }
+}
+
+/// [`Sweep::three_closest`] by a scan of every centre (where a distance is
+/// NaN, the first centre and infinite bounds).
+pub(super) fn three_closest_scan(xi: &[f64], centers: &Points) -> Three {
+    let mut best = Best::new();
+    for c in 0..centers.len() {
+        best.offer(d2(xi, centers.row(c)), c as u32);
+    }
+    best.done().unwrap_or((0, f64::INFINITY, 0, 0.0, 0.0))
+}
+
 pub(super) struct Sweep {
     axis: usize,
     dim: usize,
@@ -18,6 +79,42 @@ pub(super) struct Sweep {
     order: Vec<u32>,
     /// The centres' rows in that order (for locality).
     rows: Vec<f64>,
+}
+
+/// The larger of two numbers that are not NaN, by one comparison (`f64::max`
+/// is a call with NaN cases on wasm).
+#[inline(always)]
+pub(super) fn larger(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The smaller of two numbers that are not NaN, by one comparison.
+#[inline(always)]
+pub(super) fn smaller(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The room a centre `d` away from a cluster's centre leaves its points'
+/// lower bounds (none below 0), with a margin for the rounding of the
+/// distances it is made of: [`Sweep::lower_drops`].
+#[inline(always)]
+fn room(d: f64, base: f64) -> f64 {
+    larger(d - base - 1e-12 * (d + base), 0.0)
+}
+
+/// Whether every centre at least `gap` away along the axis, moving at most
+/// `most`, leaves the drop as it is.
+#[inline(always)]
+fn covers(gap: f64, base: f64, most: f64, drop: f64) -> bool {
+    most - room(gap * (1.0 - 1e-15), base) <= drop
 }
 
 /// The axis along which `x` spreads the most (any axis is exact; a long one prunes most).
@@ -65,15 +162,16 @@ impl Sweep {
         &self.rows[place * self.dim..(place + 1) * self.dim]
     }
 
-    /// The closest centre to `xi` (the smallest index among equals), and the
-    /// distances to it and to the second closest, as a scan of every centre
-    /// in index order finds them. `None` where no distance compares (NaN).
-    pub(super) fn two_closest(&self, xi: &[f64]) -> Option<(u32, f64, f64)> {
+    /// The closest centre to `xi` (the smallest index among equals), the
+    /// second (the next in distance, then index), and the distances to them
+    /// and to the third closest, as a scan of every centre in index order
+    /// finds them. `None` where no distance compares (NaN).
+    pub(super) fn three_closest(&self, xi: &[f64]) -> Option<Three> {
         let key = xi[self.axis];
         let k = self.keys.len();
         let mut right = self.keys.partition_point(|&v| v < key);
         let mut left = right;
-        let (mut b1, mut b2, mut a) = (f64::INFINITY, f64::INFINITY, u32::MAX);
+        let mut best = Best::new();
         while left > 0 || right < k {
             let gl = if left > 0 {
                 key - self.keys[left - 1]
@@ -85,13 +183,13 @@ impl Sweep {
             } else {
                 f64::INFINITY
             };
-            // The nearer side next; past `b2` on both sides no centre can enter.
+            // The nearer side next; past `b3` on both sides no centre can enter.
             let (gap, place) = if gl <= gr {
                 (gl, left.wrapping_sub(1))
             } else {
                 (gr, right)
             };
-            if !(gap * gap <= b2) {
+            if !(gap * gap <= best.d3) {
                 break;
             }
             if gl <= gr {
@@ -99,17 +197,9 @@ impl Sweep {
             } else {
                 right += 1;
             }
-            let c = self.order[place];
-            let d = d2(xi, self.row(place));
-            if d < b1 || (d == b1 && c < a) {
-                b2 = b1;
-                b1 = d;
-                a = c;
-            } else if d < b2 {
-                b2 = d;
-            }
+            best.offer(d2(xi, self.row(place)), self.order[place]);
         }
-        (a != u32::MAX).then(|| (a, b1.sqrt(), b2.sqrt()))
+        best.done()
     }
 
     /// Per centre (by index), the squared distance to its nearest other centre.
@@ -136,5 +226,55 @@ impl Sweep {
             out[self.order[p] as usize] = best;
         }
         out
+    }
+
+    /// Per centre `a` (by index), how far the lower bounds of its points can
+    /// drop when the centres move by `moved` — Hamerly's bound with the
+    /// largest move among the centres that can matter to those points, not
+    /// among all. For a point `x` of `a` with upper bound `u ≤ reach[a]` and
+    /// lower bound `l ≤ u + near[a]` (the nearest other centre is a second),
+    /// any other centre `c` is at least `max(l, |c − c_a| − u)` away, so its
+    /// move lowers the bound by at most `m_c − max(0, |c − c_a| − 2 reach[a]
+    /// − near[a])`; centres farther along the axis cannot matter at all.
+    /// These are the centres the bounds were made with (before they move).
+    pub(super) fn lower_drops(&self, moved: &[f64], near: &[f64], reach: &[f64], out: &mut [f64]) {
+        let k = self.keys.len();
+        // The moves in the sweep's order, and the largest of them from each
+        // place to either end.
+        let step: Vec<f64> = self.order.iter().map(|&c| moved[c as usize]).collect();
+        let (mut to_end, mut to_start) = (step.clone(), step.clone());
+        for q in (0..k.saturating_sub(1)).rev() {
+            to_end[q] = larger(to_end[q], to_end[q + 1]);
+        }
+        for q in 1..k {
+            to_start[q] = larger(to_start[q], to_start[q - 1]);
+        }
+        for p in 0..k {
+            let a = self.order[p] as usize;
+            let (key, row) = (self.keys[p], self.row(p));
+            let base = 2.0 * reach[a] + near[a];
+            let mut drop = 0.0f64;
+            // Outwards on each side until a gap along the axis whose room
+            // covers the largest move still ahead (a centre is at least the
+            // gap away, less a rounding); only a centre moving more than the
+            // drop so far can add to it.
+            for q in p + 1..k {
+                if covers(self.keys[q] - key, base, to_end[q], drop) {
+                    break;
+                }
+                if step[q] > drop {
+                    drop = larger(drop, step[q] - room(d2(row, self.row(q)).sqrt(), base));
+                }
+            }
+            for q in (0..p).rev() {
+                if covers(key - self.keys[q], base, to_start[q], drop) {
+                    break;
+                }
+                if step[q] > drop {
+                    drop = larger(drop, step[q] - room(d2(row, self.row(q)).sqrt(), base));
+                }
+            }
+            out[a] = drop;
+        }
     }
 }

@@ -214,28 +214,120 @@ fn the_sweep_answers_as_a_scan_of_every_centre() {
                     (rng.range(-1.0, 3.0) * 2.0).round() / 2.0,
                 ]
             };
-            let (mut b1, mut b2, mut best) = (f64::INFINITY, f64::INFINITY, 0u32);
-            for o in 0..k {
-                let d = d2(&x, centres.row(o));
-                if d < b1 {
-                    (b2, b1, best) = (b1, d, o as u32);
-                } else if d < b2 {
-                    b2 = d;
-                }
-            }
-            let got = along.two_closest(&x).expect("finite");
-            assert_eq!(got.0, best, "case {case}, query {q}");
-            assert_eq!(
-                got.1.to_bits(),
-                b1.sqrt().to_bits(),
-                "case {case}, query {q}"
+            // Every centre by (distance, index): the first two, and the third distance.
+            let mut all: Vec<(f64, u32)> =
+                (0..k).map(|o| (d2(&x, centres.row(o)), o as u32)).collect();
+            all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let want = (
+                all[0].1,
+                all[0].0.sqrt(),
+                all[1].1,
+                all[1].0.sqrt(),
+                all[2].0.sqrt(),
             );
+            let got = along.three_closest(&x).expect("finite");
+            let bits = |t: sweep::Three| (t.0, t.1.to_bits(), t.2, t.3.to_bits(), t.4.to_bits());
+            assert_eq!(bits(got), bits(want), "case {case}, query {q}");
             assert_eq!(
-                got.2.to_bits(),
-                b2.sqrt().to_bits(),
+                bits(sweep::three_closest_scan(&x, &centres)),
+                bits(want),
                 "case {case}, query {q}"
             );
         }
-        assert!(along.two_closest(&[f64::NAN, 0.0, 0.0]).is_none());
+        assert!(along.three_closest(&[f64::NAN, 0.0, 0.0]).is_none());
+    }
+}
+
+/// How far a cluster's lower bounds may drop: the sweep finds the largest
+/// term `m_c − max(0, |c − c_a| − 2 reach − near)` over every other centre,
+/// bit for bit as a scan of them all — with moves of every size (one centre
+/// moving far, many not at all), clusters of every reach, and centres that
+/// coincide.
+#[test]
+fn the_lower_bound_drops_are_the_largest_term_over_every_centre() {
+    let mut rng = Rng::new(11);
+    for case in 0..8 {
+        let k = [2, 3, 17, 60][case % 4];
+        let mut c = Vec::new();
+        for i in 0..k {
+            let p = if i % 7 == 3 {
+                // A repeat of the centre before it.
+                c[c.len() - 3..].to_vec()
+            } else {
+                vec![
+                    rng.range(-4.0, 4.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                ]
+            };
+            c.extend(p);
+        }
+        let centres = Points::new(c, 3);
+        let moved: Vec<f64> = (0..k)
+            .map(|i| match i % 5 {
+                0 => 0.0,
+                1 => rng.range(0.0, 3.0),
+                _ => rng.range(0.0, 0.05),
+            })
+            .collect();
+        let reach: Vec<f64> = (0..k).map(|_| rng.range(0.0, 0.6)).collect();
+        let along = sweep::Sweep::new(&centres, case % 3);
+        let near: Vec<f64> = along.nearest_others().iter().map(|d| d.sqrt()).collect();
+        let mut got = vec![f64::NAN; k];
+        along.lower_drops(&moved, &near, &reach, &mut got);
+        for a in 0..k {
+            let base = 2.0 * reach[a] + near[a];
+            let want = (0..k).filter(|&o| o != a).fold(0.0f64, |m, o| {
+                let d = d2(centres.row(a), centres.row(o)).sqrt();
+                let room = (d - base - 1e-12 * (d + base)).max(0.0);
+                m.max(moved[o] - room)
+            });
+            assert_eq!(got[a].to_bits(), want.to_bits(), "case {case}, centre {a}");
+        }
+    }
+}
+
+/// Hamerly's iterations with the second closest's own bound and the local
+/// drops give Lloyd's labels, centres and iteration count exactly: points
+/// spread evenly (every point near a boundary somewhere), in three and in
+/// six dimensions (the normal-augmented features), from k-means++ centres.
+#[test]
+fn hamerly_with_its_bounds_gives_lloyds_result_on_even_spreads() {
+    let mut rng = Rng::new(3);
+    for dim in [3usize, 6] {
+        for (n, k) in [(500usize, 9usize), (2000, 70), (300, 150)] {
+            let data: Vec<f64> = (0..n * dim)
+                .map(|j| {
+                    let v = rng.range(-1.0, 1.0);
+                    // A lattice in the first coordinate: many exact ties.
+                    if j % dim == 0 {
+                        (v * 8.0).round() / 8.0
+                    } else {
+                        v
+                    }
+                })
+                .collect();
+            let x = Points::new(data, dim);
+            for seed in 0..3 {
+                let init = kmeans_plusplus(&x, k, &mut Rng::new(seed));
+                let c: Vec<f64> = init.iter().flat_map(|&i| x.row(i).to_vec()).collect();
+                let want = lloyd(&x, Points::new(c.clone(), dim));
+                let got = hamerly(&x, Points::new(c, dim));
+                assert_eq!(
+                    got.labels, want.labels,
+                    "dim {dim}, n {n}, k {k}, seed {seed}"
+                );
+                assert_eq!(
+                    got.centers, want.centers,
+                    "dim {dim}, n {n}, k {k}, seed {seed}"
+                );
+                assert_eq!(got.iterations, want.iterations, "dim {dim}, n {n}, k {k}");
+                let seeded = kmeans(&x, k, seed);
+                assert_eq!(
+                    seeded.labels, want.labels,
+                    "dim {dim}, n {n}, k {k}, seed {seed}"
+                );
+            }
+        }
     }
 }
