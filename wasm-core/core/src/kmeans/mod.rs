@@ -403,7 +403,7 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
             lower2[i] -= moved[second[i] as usize];
             lower3[i] -= drop[a];
         }
-        along = sweep::Sweep::new(&centers, axis);
+        along = along.after(&centers);
         near = along.nearest_others().iter().map(|d| d.sqrt()).collect();
         let mut changed = false;
         for i in 0..n {

@@ -134,8 +134,18 @@ pub(super) fn widest_axis(x: &Points) -> usize {
 
 impl Sweep {
     pub(super) fn new(centers: &Points, axis: usize) -> Self {
+        Self::sorted(centers, axis, (0..centers.len() as u32).collect())
+    }
+
+    /// The sweep of `centers` after they moved from the ones of `self`: the
+    /// old order is nearly sorted, which the sort makes quick work of.
+    pub(super) fn after(&self, centers: &Points) -> Self {
+        Self::sorted(centers, self.axis, self.order.clone())
+    }
+
+    fn sorted(centers: &Points, axis: usize, mut order: Vec<u32>) -> Self {
         let dim = centers.dim;
-        let mut order: Vec<u32> = (0..centers.len() as u32).collect();
+        // A total order (ties by index), so the same whatever the start.
         order.sort_by(|&a, &b| {
             centers.row(a as usize)[axis]
                 .total_cmp(&centers.row(b as usize)[axis])
@@ -145,10 +155,10 @@ impl Sweep {
             .iter()
             .map(|&c| centers.row(c as usize)[axis])
             .collect();
-        let rows = order
-            .iter()
-            .flat_map(|&c| centers.row(c as usize).to_vec())
-            .collect();
+        let mut rows = Vec::with_capacity(order.len() * dim);
+        for &c in &order {
+            rows.extend_from_slice(centers.row(c as usize));
+        }
         Self {
             axis,
             dim,
