@@ -12,7 +12,6 @@
 
 use crate::rng::Rng;
 use glam::DVec3;
-use sweep::{larger, smaller};
 
 pub const MAX_ITER: usize = 300;
 pub const TOL: f64 = 1e-4;
@@ -63,6 +62,35 @@ fn d2(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
+/// The larger of two numbers that are not NaN, by one comparison (`f64::max`
+/// is a sequence with NaN cases on wasm).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The smaller of two numbers that are not NaN, by one comparison.
+#[inline(always)]
+fn smaller(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+/// Whether a candidate at squared distance `dc2` from a point's closest
+/// chosen centre can bring the point (at squared distance `d`) nearer: by
+/// the triangle inequality only when `|c − c_j| < 2 √D²`.
+#[inline(always)]
+fn reaches(d: f64, dc2: f64) -> bool {
+    4.0 * d > dc2
+}
+
 /// k-means result on one point set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KMeans {
@@ -111,21 +139,17 @@ fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
     everyone.sort_unstable_by(|a, b| farthest_first(&closest, a, b));
     let mut groups: Vec<Vec<u32>> = vec![everyone];
     // How many of a group's members a point `c` at squared distance `dc2`
-    // from the group's centre can bring nearer: those with `D²_i > dc2 / 4`,
-    // a prefix of the group.
+    // from the group's centre can bring nearer: a prefix of the group.
     let reach = |members: &[u32], closest: &[f64], dc2: f64| match members.first() {
-        Some(&i) if 4.0 * closest[i as usize] > dc2 => {
-            members.partition_point(|&i| 4.0 * closest[i as usize] > dc2)
+        Some(&i) if reaches(closest[i as usize], dc2) => {
+            members.partition_point(|&i| reaches(closest[i as usize], dc2))
         }
         _ => 0,
     };
-    // The cumulative sums are made again from the first point that moved
-    // (the same additions in the same order as from the start).
-    let mut from = 0;
     let mut moved = Vec::new();
     for _ in 1..k {
-        let mut acc = if from == 0 { 0.0 } else { cum[from - 1] };
-        for i in from..n {
+        let mut acc = 0.0;
+        for i in 0..n {
             acc += closest[i];
             cum[i] = acc;
         }
@@ -141,7 +165,7 @@ fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
                 let dc2 = d2(cx, x.row(chosen[j]));
                 for &i in members {
                     let di = closest[i as usize];
-                    if !(4.0 * di > dc2) {
+                    if !reaches(di, dc2) {
                         break;
                     }
                     let d = d2(x.row(i as usize), cx);
@@ -178,9 +202,8 @@ fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
             }
             members.drain(kept..end);
         }
-        from = moved.iter().min().map_or(n, |&i| i as usize);
         moved.sort_unstable_by(|a, b| farthest_first(&closest, a, b));
-        groups.push(moved.clone());
+        groups.push(std::mem::take(&mut moved));
         chosen.push(c);
     }
     // A point moves to a new centre only when strictly nearer, so its group

@@ -1,13 +1,13 @@
-//! The centres in order along one axis, for Hamerly's two searches over all
-//! of them: a point's two closest centres, and each centre's nearest other.
-//! A centre `|c_axis − x_axis|` away along the axis is at least that far in
+//! The centres in order along one axis, for Hamerly's searches over all of
+//! them: a point's three closest centres, each centre's nearest other, and
+//! how far each cluster's lower bounds can drop. A centre `|c_axis − x_axis|` away along the axis is at least that far in
 //! all (and in floating point: `d2` adds non-negative squares to the axis's,
 //! and rounding is monotone), so a search outwards from `x_axis` stops once
 //! the gap alone exceeds the best distance it must beat. The answers are the
 //! full scans' exactly — values, and the first index among equal distances —
 //! at a cost that grows with the centres in a slab, not with all `k`.
 
-use super::{d2, Points};
+use super::{d2, larger, Points};
 
 /// A point's closest centre and its distance, its second closest and its
 /// distance, and the distance to the third closest.
@@ -60,8 +60,9 @@ impl Best {
     }
 }
 
-/// [`Sweep::three_closest`] by a scan of every centre (where a distance is
-/// NaN, the first centre and infinite bounds).
+/// [`Sweep::three_closest`] by a scan of every centre (where no distance
+/// compares, NaN: the first centre, an infinite upper bound and zero lower
+/// bounds, so the point is looked at again).
 pub(super) fn three_closest_scan(xi: &[f64], centers: &Points) -> Three {
     let mut best = Best::new();
     for c in 0..centers.len() {
@@ -79,27 +80,6 @@ pub(super) struct Sweep {
     order: Vec<u32>,
     /// The centres' rows in that order (for locality).
     rows: Vec<f64>,
-}
-
-/// The larger of two numbers that are not NaN, by one comparison (`f64::max`
-/// is a call with NaN cases on wasm).
-#[inline(always)]
-pub(super) fn larger(a: f64, b: f64) -> f64 {
-    if b > a {
-        b
-    } else {
-        a
-    }
-}
-
-/// The smaller of two numbers that are not NaN, by one comparison.
-#[inline(always)]
-pub(super) fn smaller(a: f64, b: f64) -> f64 {
-    if b < a {
-        b
-    } else {
-        a
-    }
 }
 
 /// The room a centre `d` away from a cluster's centre leaves its points'

@@ -167,7 +167,7 @@ fn the_seeding_assignment_gives_the_same_kmeans_as_a_full_first_pass() {
 }
 
 /// The axis sweep finds what a scan of every centre in index order finds:
-/// the same closest centre (the first of equals), the same two distances,
+/// the same closest and second closest (the first of equals), the same three distances,
 /// and each centre's nearest other — on lattices full of ties, repeated
 /// centres, and along every axis.
 #[test]
