@@ -8,6 +8,8 @@
 // here, checked equal to the one-thread mover), the counts alternating run by
 // run. (The app leaves the set-up to its other workers while the main worker
 // indexes the pick scene; this measures how the set-up itself scales.)
+// Keys: `brush_step_ms` is a dragged step (the app's, within a stroke),
+// `brush_step_exact_ms` the same step set in full, `settle_ms` the stroke's end.
 import os from 'node:os';
 import { Worker } from 'node:worker_threads';
 import { Groom } from '../tests/node/helpers.mjs';
@@ -78,18 +80,31 @@ const near = rests[back]
   .sort((a, b) => a[0] - b[0])
   .slice(0, 30)
   .map((x) => x[1]);
-const brushMs = [];
-let touched = 0;
-for (let i = 0; i < runs * 4; i++) {
+// Each step turns them a little further, as a stroke does: first set in full
+// (`setSculpts`, every influence of each touched sim root), then dragged
+// (`dragSculpts`, the app's steps within a stroke: only the brushed style
+// guides' change) and settled at the end (`settle`: the exact interpolation
+// of every row the drag touched, moved again).
+const per = rests[back][0].length;
+const step = (set, i) => {
   const a = 0.3 + 0.01 * i;
   const t0 = performance.now();
-  const per = rests[back][0].length;
   const pts = new Float32Array(near.length * per);
   near.forEach((g, k) => pts.set(rotY(rests[back][g], a), k * per));
-  const rows = mover.setSculpts(back, Uint32Array.from(near), pts);
+  const rows = set(back, Uint32Array.from(near), pts);
   mover.applyRows(back, rows);
-  brushMs.push(performance.now() - t0);
-  touched = rows.length;
+  return [performance.now() - t0, rows.length];
+};
+const exactMs = [];
+let touched = 0;
+for (let i = 0; i < runs * 4; i++) [exactMs[i], touched] = step((l, g, p) => mover.setSculpts(l, g, p), i);
+const brushMs = [];
+const settleMs = [];
+for (let s = 0; s < runs; s++) {
+  for (let i = 0; i < 4; i++) brushMs.push(step((l, g, p) => mover.dragSculpts(l, g, p), 4 * s + i)[0]);
+  const t0 = performance.now();
+  mover.settle(back);
+  settleMs.push(performance.now() - t0);
 }
 /** A pool of `n` (this thread and `n - 1` others holding the demo); `setUp()` makes a mover from its parts (wall time). */
 async function pool(n) {
@@ -145,7 +160,7 @@ if (pools.length) {
 }
 const round = (x) => Math.round(x * 10) / 10;
 const scaling = Object.fromEntries(Object.entries(byWorkers).map(([n, xs]) => [n, { setup_ms: round(median(xs)), runs: xs.map(round) }]));
-await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
+await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), brush_step_exact_ms: round(median(exactMs)), settle_ms: round(median(settleMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
   console.log(
   JSON.stringify(
     {
@@ -155,7 +170,7 @@ await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fu
       kmeansAllLayersMs: round(median(kmeansMs)),
       setupMs: { median: round(median(setupMs)), target: 3000 },
       fullUpdateMs: { median: round(median(fullMs)), applyOnlyMs: round(median(applyMs)), target: 16 },
-      brushStep30Ms: { median: round(median(brushMs)), simGuidesTouched: touched, target: 4 },
+      brushStep30Ms: { median: round(median(brushMs)), exact: round(median(exactMs)), settleAtStrokeEnd: round(median(settleMs)), simGuidesTouched: touched, target: 4 },
       ...(pools.length ? { setupByWorkers: scaling } : {}),
     },
     null,

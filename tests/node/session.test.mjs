@@ -35,6 +35,34 @@ test('a comb stroke moves style guides and sim guides; undo restores the exact p
   g.dispose();
 });
 
+test("a stroke's dragged steps end, settled, with the bits of the same steps each made in full", () => {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(10, 1);
+  const dragged = new SculptSession(g);
+  const exact = new SculptSession(g);
+  const sims = (s) => s.groom.layers.map((_, l) => s.simPoints(l));
+  dragged.beginStroke('comb');
+  let drift = 0;
+  for (let i = 0; i < 6; i++) {
+    const a = comb(dragged, 400 + 10 * i, 260, 10, 0);
+    // A lone step is a stroke of its own, made in full at once.
+    const b = comb(exact, 400 + 10 * i, 260, 10, 0);
+    assert.deepEqual(a.layers.map((c) => [c.layer, [...c.rows]]), b.layers.map((c) => [c.layer, [...c.rows]]), `step ${i}: the same sim guides`);
+    const [sa, sb] = [sims(dragged), sims(exact)];
+    for (let l = 0; l < sa.length; l++) for (let k = 0; k < sa[l].length; k++) drift = Math.max(drift, Math.abs(sa[l][k] - sb[l][k]));
+  }
+  assert.ok(drift < 1e-5, `while dragging, within rounding of the full refresh: ${drift}`);
+  const settled = dragged.settleStroke();
+  assert.ok(settled.layers.length > 0, 'the settled sim guides come back, to redraw');
+  for (const c of settled.layers) assert.deepEqual(c.points, exact.mover.movedRows(c.layer, c.rows), `layer ${c.layer}: the settled points`);
+  assert.ok(dragged.endStroke());
+  assert.deepEqual(snapshot(dragged), snapshot(exact), 'every bit of the full refresh');
+  assert.equal(dragged.settleStroke().layers.length, 0, 'nothing left to settle');
+  dragged.dispose();
+  exact.dispose();
+  g.dispose();
+});
+
 test('more than 1000 strokes undo back to the start and redo to the end, exactly', () => {
   const g = Groom.demo({ size: 0.02 });
   g.selectStyleGuides(10, 1);

@@ -699,6 +699,18 @@ impl WasmStyleMover {
         let l = self.inner.mover.layer_mut(layer).map_err(err)?;
         l.set_sculpts(guides, points).map_err(err)
     }
+    /// `setSculpts` for a step of a stroke still being dragged: the sim guides
+    /// get only these style guides' change, exact after `settle`.
+    #[wasm_bindgen(js_name = dragSculpts)]
+    pub fn drag_sculpts(
+        &mut self,
+        layer: usize,
+        guides: &[u32],
+        points: &[f32],
+    ) -> Result<Vec<u32>, JsError> {
+        let l = self.inner.mover.layer_mut(layer).map_err(err)?;
+        l.drag_sculpts(guides, points).map_err(err)
+    }
     /// Sculpts every style guide of `layer` as `points` (a moved result in
     /// the layer's layout) has its source sim guide; returns the rows changed.
     #[wasm_bindgen(js_name = sculptFrom)]
@@ -718,6 +730,12 @@ impl WasmStyleMover {
     #[wasm_bindgen(js_name = applyRows)]
     pub fn apply_rows(&mut self, layer: usize, rows: &[u32]) -> Result<(), JsError> {
         self.inner.apply_rows(layer, rows).map_err(err)
+    }
+    /// Ends a dragged stroke on `layer` (brush steps with `drag`): the sim
+    /// guides it left off the exact interpolation are refreshed; returns
+    /// those that changed by it, moved again.
+    pub fn settle(&mut self, layer: usize) -> Result<Vec<u32>, JsError> {
+        self.inner.settle(layer).map_err(err)
     }
     /// The last moved points of `layer`.
     pub fn moved(&self, layer: usize) -> Result<Vec<f32>, JsError> {

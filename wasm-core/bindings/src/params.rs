@@ -79,6 +79,8 @@ pub struct WasmBrush {
     pub lie_flat: bool,
     /// The stroke this step belongs to (an integer from 0 to 2^53).
     pub stroke: f64,
+    /// A step of a stroke still being dragged (settled at its end: `settle`).
+    pub drag: bool,
 }
 
 #[wasm_bindgen]
@@ -104,6 +106,7 @@ impl WasmBrush {
             ignore_radius: false,
             symmetry: false,
             lie_flat: false,
+            drag: false,
             stroke: 0.0,
         })
     }
@@ -122,6 +125,7 @@ impl WasmBrush {
             ignore_radius: self.ignore_radius,
             symmetry: self.symmetry,
             lie_flat: self.lie_flat,
+            drag: self.drag,
             stroke: seed_from("brush stroke", self.stroke)?,
         })
     }

@@ -106,6 +106,7 @@ fn bench(c: &mut Criterion) {
         ignore_radius: false,
         symmetry: false,
         lie_flat: false,
+        drag: false,
         stroke,
     };
     let floor = tuft_core::floor::Floor::for_groom(&groom);
@@ -168,6 +169,40 @@ fn bench(c: &mut Criterion) {
             .expect("apply");
         })
     });
+    // The same step with the scalp as the floor, as a stroke makes it (each
+    // step turned a little further): set in full, then dragged.
+    for (name, drag) in [
+        ("brush_step_30_style_guides_with_floor", false),
+        ("brush_step_30_style_guides_dragged_with_floor", true),
+    ] {
+        let mut step = 0u32;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                step += 1;
+                let lm = mover.layers[back].as_mut().expect("back mover");
+                let a = 0.3 + 0.01 * (step % 20) as f64;
+                let pts: Vec<f32> = near
+                    .iter()
+                    .flat_map(|&k| rotated(lm.rest(k as usize), a))
+                    .collect();
+                let rows = if drag {
+                    lm.drag_sculpts(&near, &pts)
+                } else {
+                    lm.set_sculpts(&near, &pts)
+                }
+                .expect("sculpt");
+                mover
+                    .apply_rows(
+                        back,
+                        layer.curves.offsets(),
+                        layer.curves.points(),
+                        &mut outs[back],
+                        &rows,
+                    )
+                    .expect("apply");
+            })
+        });
+    }
     g.finish();
 }
 

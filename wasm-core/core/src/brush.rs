@@ -184,6 +184,10 @@ pub struct Brush {
     pub lie_flat: bool,
     /// The stroke this step belongs to (grow's bounds are per stroke); 0: none.
     pub stroke: u64,
+    /// A step of a stroke still being dragged: the sim roots get only the
+    /// brushed style guides' change ([`crate::style_mover::LayerMover::drag_sculpts`]),
+    /// exact once the stroke is settled ([`crate::style_mover::LayerMover::settle`]).
+    pub drag: bool,
 }
 
 impl Brush {
@@ -721,7 +725,11 @@ pub fn sculpt(
         .flat_map(|&k| &points[k as usize * per..(k as usize + 1) * per])
         .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32])
         .collect();
-    let rows = layer.set_sculpts(&style, &flat)?;
+    let rows = if brush.drag {
+        layer.drag_sculpts(&style, &flat)?
+    } else {
+        layer.set_sculpts(&style, &flat)?
+    };
     Ok(SculptStep { style, rows })
 }
 

@@ -169,6 +169,14 @@ impl Floor {
         if let Some(Near::Exact { tri, u, v, dist, q }) = self.grid.near(p) {
             return Some(self.signed(p, q, dist, tri, u, v));
         }
+        self.past_grid(p)
+    }
+
+    /// [`Self::probe`] for a point the grid has just failed to answer
+    /// exactly ([`Self::bound`] gave no [`Bound::Exact`]): the hierarchy's
+    /// query alone, since asking the grid again would fail again. A failing
+    /// grid lookup is its most expensive kind (it reads the whole list).
+    fn past_grid(&self, p: DVec3) -> Option<Depth> {
         let s = self.closest.project(p)?;
         Some(self.signed(p, s.point, s.distance, s.triangle, s.u, s.v))
     }
@@ -179,8 +187,9 @@ impl Floor {
         match self.bound(p) {
             Bound::Exact(d) => d.depth >= height,
             Bound::Beyond { above, at_least } if height.abs() < at_least => above,
-            Bound::Unknown => self.probe(p).is_none_or(|d| d.depth >= height),
-            Bound::Beyond { .. } => self.probe(p).is_none_or(|d| d.depth >= height),
+            Bound::Unknown | Bound::Beyond { .. } => {
+                self.past_grid(p).is_none_or(|d| d.depth >= height)
+            }
         }
     }
 
@@ -293,15 +302,48 @@ impl Floor {
     /// [`Self::keep`] for a point at `before`: from the grid where it
     /// settles it (a point clear by more than `clearance` keeps `clearance`,
     /// whatever its exact depth), else from the exact query. `None` where
-    /// the floor has no surface.
-    fn keep_at(&self, before: DVec3, clearance: f64) -> Option<(f64, f64)> {
+    /// the floor has no surface. `known`: what an earlier call found of the
+    /// same point, used instead of asking again, and updated.
+    fn keep_at(&self, before: DVec3, clearance: f64, known: &mut Found) -> Option<(f64, f64)> {
+        match *known {
+            Found::Depth(d) => return Some(self.keep(d, clearance)),
+            Found::Above(at_least) if at_least >= clearance => {
+                return Some(self.keep(at_least, clearance));
+            }
+            Found::NoSurface => return None,
+            Found::Above(_) | Found::Nothing => {}
+        }
+        let exact = |found: &mut Found| match self.past_grid(before) {
+            Some(d) => {
+                *found = Found::Depth(d.depth);
+                Some(self.keep(d.depth, clearance))
+            }
+            None => {
+                *found = Found::NoSurface;
+                None
+            }
+        };
+        if let Found::Above(_) = *known {
+            // The grid said no more than this: only the exact query can.
+            return exact(known);
+        }
         match self.bound(before) {
-            Bound::Exact(d) => Some(self.keep(d.depth, clearance)),
+            Bound::Exact(d) => {
+                *known = Found::Depth(d.depth);
+                Some(self.keep(d.depth, clearance))
+            }
             Bound::Beyond {
                 above: true,
                 at_least,
-            } if at_least >= clearance => Some(self.keep(at_least, clearance)),
-            _ => self.probe(before).map(|d| self.keep(d.depth, clearance)),
+            } => {
+                *known = Found::Above(at_least);
+                if at_least >= clearance {
+                    Some(self.keep(at_least, clearance))
+                } else {
+                    exact(known)
+                }
+            }
+            _ => exact(known),
         }
     }
 }
@@ -535,6 +577,31 @@ pub struct Anchors {
     /// Per point: x, y, z and a lower bound of its clearance (NaN not yet
     /// worked out, 0 no use: on, below or too near the surface).
     at: std::sync::Mutex<Vec<[f32; 4]>>,
+    /// Per point: what the floor found of the last `current` point it kept a
+    /// moved point to ([`Floor::keep_at`]), and that point. A stroke's steps
+    /// keep the same points (the rest, or one simulated frame) step after
+    /// step; asking again would give the same answer. Empty until first used.
+    kept: std::sync::Mutex<Vec<Kept>>,
+}
+
+/// What [`Floor::keep_at`] found of a point `p` (bits as given).
+#[derive(Clone, Copy)]
+struct Kept {
+    p: [f32; 3],
+    found: Found,
+}
+
+/// How deep a point is, as far as the floor looked.
+#[derive(Clone, Copy, PartialEq)]
+enum Found {
+    /// Not looked at yet.
+    Nothing,
+    /// Its exact depth.
+    Depth(f64),
+    /// Above by at least this much (the grid's far cell; the exact depth not asked).
+    Above(f64),
+    /// No surface: the exact query had no answer.
+    NoSurface,
 }
 
 impl Anchors {
@@ -547,6 +614,7 @@ impl Anchors {
                     .map(|p| [p[0], p[1], p[2], f32::NAN])
                     .collect(),
             ),
+            kept: std::sync::Mutex::new(Vec::new()),
         }
     }
 }
@@ -572,7 +640,7 @@ impl Floor {
         let p = anchor_point(a);
         if a[3].is_nan() {
             let c = match self.bound(p) {
-                Bound::Unknown => self.probe(p).map_or(0.0, |d| d.depth.max(0.0)),
+                Bound::Unknown => self.past_grid(p).map_or(0.0, |d| d.depth.max(0.0)),
                 b => b.clearance(),
             };
             a[3] = down(c);
@@ -605,6 +673,20 @@ impl Floor {
             DVec3::new(b[3 * k] as f64, b[3 * k + 1] as f64, b[3 * k + 2] as f64)
         };
         let mut report = FloorReport::default();
+        let mut kept = anchors.map(|a| {
+            let mut kept = a.kept.lock().unwrap_or_else(|e| e.into_inner());
+            if kept.len() * 3 != current.len() {
+                kept.clear();
+                kept.resize(
+                    current.len() / 3,
+                    Kept {
+                        p: [0.0; 3],
+                        found: Found::Nothing,
+                    },
+                );
+            }
+            kept
+        });
         let mut anchors = anchors.map(|a| a.at.lock().unwrap_or_else(|e| e.into_inner()));
         for &r in rows {
             let r = r as usize;
@@ -656,10 +738,24 @@ impl Floor {
                     let depth = match b {
                         _ if free > 0.0 => None,
                         Bound::Exact(d) => Some(d),
-                        _ => self.probe(q),
+                        _ => self.past_grid(q),
                     };
                     if let Some(dq) = depth.filter(|d| d.depth < need) {
-                        let want = self.keep_at(before, clearance);
+                        let p = [current[3 * k], current[3 * k + 1], current[3 * k + 2]];
+                        let mut none = Found::Nothing;
+                        let known = match kept.as_deref_mut().and_then(|c| c.get_mut(k)) {
+                            Some(c) => {
+                                if c.p.map(f32::to_bits) != p.map(f32::to_bits) {
+                                    *c = Kept {
+                                        p,
+                                        found: Found::Nothing,
+                                    };
+                                }
+                                &mut c.found
+                            }
+                            None => &mut none,
+                        };
+                        let want = self.keep_at(before, clearance, known);
                         if let Some((want, slack)) = want {
                             if dq.depth < want - slack {
                                 if !Self::lift_from(

@@ -272,6 +272,7 @@ export class Groom {
       b.symmetry = !!brush.symmetry;
       b.lieFlat = !!brush.lieFlat;
       b.stroke = brush.stroke ?? 0;
+      b.drag = !!brush.drag;
       r = this.#g.brushStep(mover.wasm, layer, guides, v, b);
     } finally {
       v.free();

@@ -46,6 +46,21 @@ export class StyleMover {
     return this.#m.setSculpts(layer, guides, points);
   }
   /**
+   * {@link setSculpts} for a step of a stroke still being dragged: the sim guides get only these
+   * style guides' change (cheaper; equal to a full refresh up to rounding) until {@link settle}.
+   */
+  dragSculpts(layer: number, guides: Uint32Array, points: Float32Array): Uint32Array {
+    return this.#m.dragSculpts(layer, guides, points);
+  }
+  /**
+   * Ends a dragged stroke on `layer` (brush steps with `drag`, {@link dragSculpts}): the sim guides
+   * it left off the exact interpolation are refreshed, the bits of a full update; those that changed
+   * by it are moved again and returned (empty when none did).
+   */
+  settle(layer: number): Uint32Array {
+    return this.#m.settle(layer);
+  }
+  /**
    * Sculpts every style guide of `layer` as `points` (a moved result in the
    * layer's curve layout, e.g. another mover's) has its source sim guide;
    * returns the sim guides changed. Carries a sculpt to new style guides.

@@ -217,7 +217,8 @@ export class SculptSession {
       const rows = new Set<number>();
       let touched = false;
       for (let k = 0; k < Math.max(1, Math.min(16, Math.floor(brush.repeat ?? 1))); k++) {
-        const r = this.groom.brush(this.#mover, t.layer, guides, { ...brush, stroke: brush.stroke ?? this.#strokeId }, view);
+        // Dragged within a stroke (settled exact at `endStroke`); a lone step is exact at once.
+        const r = this.groom.brush(this.#mover, t.layer, guides, { ...brush, stroke: brush.stroke ?? this.#strokeId, drag: !implicit }, view);
         r.rows.forEach((x) => rows.add(x));
         touched ||= r.rows.length > 0 || r.style.length > 0;
       }
@@ -227,22 +228,24 @@ export class SculptSession {
     return { styleSetsChanged: false, layers };
   }
 
-  /** Ends the stroke; returns whether it changed anything (and so became an undo entry). */
+  /** The stroke's dragged sim guides made exact (`BrushStep.drag`): those that changed, to redraw. */
+  settleStroke(): Change {
+    const settled = [...(this.#stroke?.keys() ?? [])].map((l) => [l, this.#mover.settle(l)] as const);
+    return { styleSetsChanged: false, layers: settled.filter(([, r]) => r.length).map(([l, r]) => this.#change(l, r)) };
+  }
+
+  /** Ends the stroke (settled first); returns whether it changed anything (and so became an undo entry). */
   endStroke(): boolean {
+    this.settleStroke();
     const stroke = this.#stroke;
     this.#stroke = null;
     if (!stroke) return false;
     const layers = new Map<number, { sources: number[]; before: Float32Array; after: Float32Array }>();
     for (const [layer, before] of stroke) {
-      const sources: number[] = [];
-      const b: Float32Array[] = [];
-      for (const [s, pts] of before) {
-        sources.push(s);
-        b.push(pts);
-      }
-      if (!sources.length) continue;
+      if (!before.size) continue;
+      const sources = [...before.keys()];
+      const beforeFlat = concat([...before.values()]);
       const after = this.#mover.sculpts(layer, this.#indices(layer, sources));
-      const beforeFlat = concat(b);
       if (!equal(beforeFlat, after)) layers.set(layer, { sources, before: beforeFlat, after });
     }
     if (layers.size === 0) return false;

@@ -212,6 +212,12 @@ export interface BrushStep {
    */
   stroke?: number;
   /**
+   * A step of a stroke still being dragged: the sim guides get only the brushed style guides'
+   * change, equal to the full refresh up to rounding, until `StyleMover.settle` (the stroke's end)
+   * makes them exact. `SculptSession` sets it within a stroke and settles at `endStroke`.
+   */
+  drag?: boolean;
+  /**
    * Steps to apply here at once (1–16, default 1): a stroke of the brushes
    * that act where they are (grow, puff, smooth) sends one step per fixed
    * distance the pointer travels, so a fast drag does as much as a slow one.

@@ -275,6 +275,8 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
       change = s.strokeStep(op.targets, op.brush, op.view);
       break;
     case 'strokeEnd':
+      // The stroke's steps were dragged: its sim guides, exact now, are redrawn.
+      change = s.settleStroke();
       s.endStroke();
       break;
     case 'undo':

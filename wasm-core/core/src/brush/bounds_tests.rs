@@ -113,6 +113,7 @@ fn stroke(
             ignore_radius: false,
             symmetry: false,
             lie_flat: false,
+            drag: false,
             stroke: id,
         };
         m.brush_step(g, li, &guides, v, &b).unwrap();
@@ -255,6 +256,7 @@ fn bounds_hold(g: &Groom, name: &str) {
                 ignore_radius: true,
                 symmetry: false,
                 lie_flat: false,
+                drag: false,
                 stroke: 99,
             };
             for li in 0..g.layers.len() {
@@ -345,6 +347,7 @@ fn a_second_smooth_changes_less_than_the_first() {
             ignore_radius: true,
             symmetry: false,
             lie_flat: false,
+            drag: false,
             stroke: 1,
         };
         let mut change = Vec::new();

@@ -54,6 +54,7 @@ fn brush(kind: BrushKind, center: DVec2, delta: DVec2) -> Brush {
         ignore_radius: false,
         symmetry: false,
         lie_flat: false,
+        drag: false,
         stroke: 0,
     }
 }

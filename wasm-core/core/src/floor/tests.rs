@@ -378,3 +378,71 @@ fn anchor_clearances_are_lower_bounds() {
         }
     }
 }
+
+/// What the anchors remember of the `current` points that moved points were
+/// kept to gives the answers of asking the floor again: one set of anchors
+/// keeps its memory through a run of turns and two alternating `current`s
+/// (a stroke's steps, then a simulated frame), the other forgets it before
+/// each call; the outputs and the anchors agree bit for bit.
+#[test]
+fn remembering_the_kept_points_gives_the_answers_of_asking_again() {
+    let g = crate::demo::small(0.05);
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let (mut remembering, mut forgetting): (Vec<Anchors>, Vec<Anchors>) = (
+        g.layers
+            .iter()
+            .map(|l| Anchors::new(l.curves.points()))
+            .collect(),
+        g.layers
+            .iter()
+            .map(|l| Anchors::new(l.curves.points()))
+            .collect(),
+    );
+    let mut hits = 0;
+    for (step, angle) in [0.3, 0.32, 0.34, 0.36, 0.8, 0.82].into_iter().enumerate() {
+        let (m, raw, _) = pushed_down(&g, angle);
+        let f = m.floor();
+        for (l, layer) in g.layers.iter().enumerate() {
+            let o = layer.curves.offsets();
+            let rows: Vec<u32> = (0..layer.curves.len() as u32).collect();
+            let shifted: Vec<f32> = layer
+                .curves
+                .points()
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v + if i % 3 == 2 { 0.001 } else { 0.0 })
+                .collect();
+            let current = if step < 4 {
+                layer.curves.points()
+            } else {
+                &shifted[..]
+            };
+            forgetting[l].kept.lock().unwrap().clear();
+            let (mut a, mut b) = (raw[l].clone(), raw[l].clone());
+            let ra = f.keep_rows_above(o, current, &mut a, &rows, Some(&remembering[l]));
+            let rb = f.keep_rows_above(o, current, &mut b, &rows, Some(&forgetting[l]));
+            assert_eq!(ra, rb, "step {step} layer {l}: reports");
+            assert_eq!(bits(&a), bits(&b), "step {step} layer {l}: outputs");
+            let anchor_bits = |x: &mut Anchors| {
+                x.at.get_mut()
+                    .unwrap()
+                    .iter()
+                    .flat_map(|p| p.map(f32::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(
+                anchor_bits(&mut remembering[l]),
+                anchor_bits(&mut forgetting[l]),
+                "step {step} layer {l}: anchors"
+            );
+            hits += remembering[l]
+                .kept
+                .get_mut()
+                .unwrap()
+                .iter()
+                .filter(|k| k.found != Found::Nothing)
+                .count();
+        }
+    }
+    assert!(hits > 100, "the memory was used ({hits} points remembered)");
+}

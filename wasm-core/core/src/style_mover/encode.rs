@@ -77,6 +77,108 @@ impl LayerMover {
     /// points concatenated, `points_per_style_guide()` each) and refreshes
     /// each affected sim root once. Returns the affected sim roots (sorted).
     pub fn set_sculpts(&mut self, guides: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        let per = self.check_sculpts(guides, points)?;
+        for (k, &g) in guides.iter().enumerate() {
+            self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
+        }
+        let rows = self.rows_of(guides);
+        self.refresh_rows(&rows);
+        Ok(rows)
+    }
+
+    /// [`Self::set_sculpts`] for a step of a stroke still being dragged: each
+    /// affected sim root gets only the change of the style guides set here,
+    /// `Σ Ω (new − old)` over their influences (about a third of a root's
+    /// influences on a brush step), instead of every influence again. The
+    /// sums differ from a full refresh only by rounding; such roots are
+    /// marked, and [`Self::settle`] (the stroke's end) brings them to the
+    /// exact interpolation, the bits of [`Self::set_sculpts`].
+    pub fn drag_sculpts(&mut self, guides: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
+        let per = self.check_sculpts(guides, points)?;
+        if !matches!(self.weights, Weights::Surface(_)) {
+            return self.set_sculpts(guides, points);
+        }
+        let segs = self.segs;
+        // Each style guide's encoding before this step (the first time it
+        // appears, should it appear twice), then the change.
+        let mut delta_at = vec![u32::MAX; self.style.len()];
+        let mut delta: Vec<Enc> = Vec::with_capacity(guides.len() * segs);
+        for &g in guides {
+            let at = &mut delta_at[g as usize];
+            if *at == u32::MAX {
+                *at = (delta.len() / segs) as u32;
+                let g = g as usize;
+                delta.extend_from_slice(&self.sculpt_enc[g * segs..(g + 1) * segs]);
+            }
+        }
+        for (k, &g) in guides.iter().enumerate() {
+            self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
+        }
+        for (g, &at) in delta_at.iter().enumerate() {
+            if at != u32::MAX {
+                let d = &mut delta[at as usize * segs..(at as usize + 1) * segs];
+                for (d, e) in d.iter_mut().zip(&self.sculpt_enc[g * segs..(g + 1) * segs]) {
+                    *d = [e[0] - d[0], e[1] - d[1], e[2] - d[2], e[3] - d[3]];
+                }
+            }
+        }
+        let rows = self.rows_of(guides);
+        // Roots not refreshed since the last tracked frame are made in full.
+        let (stale, drag): (Vec<u32>, Vec<u32>) =
+            rows.iter().partition(|&&r| self.stale[r as usize]);
+        self.refresh_rows(&stale);
+        let Weights::Surface(s) = &self.weights else {
+            unreachable!("kernel weights took set_sculpts above");
+        };
+        let inf = &s.influences;
+        for &r in &drag {
+            let r = r as usize;
+            accumulate_all(
+                &mut self.sculpt_at_sim[r * segs..(r + 1) * segs],
+                inf.row(r).filter_map(|k| {
+                    let at = delta_at[inf.style[k] as usize];
+                    (at != u32::MAX).then(|| {
+                        (
+                            &delta[at as usize * segs..(at as usize + 1) * segs],
+                            (inf.omega[k].re, inf.omega[k].im, inf.w[k]),
+                        )
+                    })
+                }),
+            );
+            self.drifted[r] = true;
+        }
+        Ok(rows)
+    }
+
+    /// The sim roots that [`Self::drag_sculpts`] left off the exact
+    /// interpolation, refreshed in full now (the bits of a full update).
+    /// Returns those whose interpolation changed by it (sorted), for the
+    /// caller to move again; the others already hold the exact bits.
+    pub fn settle(&mut self) -> Vec<u32> {
+        let segs = self.segs;
+        let mut buf = vec![[0.0; 4]; segs];
+        let mut rows = Vec::new();
+        for r in 0..self.drifted.len() {
+            if !std::mem::take(&mut self.drifted[r]) {
+                continue;
+            }
+            // Never stale: a drag refreshes a stale root in full, unmarked.
+            self.interpolate_row(&self.sculpt_enc, r, &mut buf);
+            let row = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
+            if row
+                .iter()
+                .zip(&buf)
+                .any(|(a, b)| a.map(f64::to_bits) != b.map(f64::to_bits))
+            {
+                row.copy_from_slice(&buf);
+                rows.push(r as u32);
+            }
+        }
+        rows
+    }
+
+    /// Checks a batch of sculpts; returns the floats per style guide.
+    fn check_sculpts(&self, guides: &[u32], points: &[f32]) -> Result<usize, GroomError> {
         let per = 3 * self.points;
         if points.len() != guides.len() * per {
             return Err(GroomError::LengthMismatch {
@@ -85,23 +187,25 @@ impl LayerMover {
                 got: points.len(),
             });
         }
+        if let Some(&g) = guides.iter().find(|&&g| g as usize >= self.style.len()) {
+            return Err(GroomError::InvalidParameter {
+                name: "style guide",
+                value: g as f64,
+                expected: "an index of the layer's style guides",
+            });
+        }
+        Ok(per)
+    }
+
+    /// The sim roots that style guides `guides` influence (sorted, once each).
+    fn rows_of(&self, guides: &[u32]) -> Vec<u32> {
         let mut hit = vec![false; self.sim_count()];
-        for (k, &g) in guides.iter().enumerate() {
-            if g as usize >= self.style.len() {
-                return Err(GroomError::InvalidParameter {
-                    name: "style guide",
-                    value: g as f64,
-                    expected: "an index of the layer's style guides",
-                });
-            }
-            self.store_sculpt(g as usize, &points[k * per..(k + 1) * per])?;
+        for &g in guides {
             for &r in &self.inverse[g as usize] {
                 hit[r as usize] = true;
             }
         }
-        let rows: Vec<u32> = (0..hit.len() as u32).filter(|&r| hit[r as usize]).collect();
-        self.refresh_rows(&rows);
-        Ok(rows)
+        (0..hit.len() as u32).filter(|&r| hit[r as usize]).collect()
     }
 
     /// Sets the sculpted shape of style guide `g` (`points` xyz, world space).
@@ -177,6 +281,7 @@ impl LayerMover {
             }
             self.interpolate_row(&self.sculpt_enc, r, &mut buf);
             self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
+            self.drifted[r] = false;
         }
     }
 
@@ -222,6 +327,7 @@ impl LayerMover {
         self.sculpt_pts.copy_from_slice(&self.rest_pts);
         self.sculpt_enc = unsculpted(&self.rest_enc);
         self.sculpt_at_sim = unsculpted(&self.rest_at_sim);
+        self.drifted.iter_mut().for_each(|d| *d = false);
         self.transforms.iter_mut().for_each(|t| {
             *t = SegTransform {
                 r: DMat3::IDENTITY,

@@ -201,6 +201,10 @@ pub struct LayerMover {
     /// refreshed by the last tracked frame because no sculpted style guide
     /// influences them (so they are the identity); refreshed on demand.
     stale: Vec<bool>,
+    /// Sim roots whose interpolated sculpt a dragged stroke updated by
+    /// differences ([`LayerMover::drag_sculpts`]) and [`LayerMover::settle`]
+    /// has not yet refreshed in full.
+    drifted: Vec<bool>,
     /// Brushing: each style guide's length when the current stroke first touched it.
     pub stroke: crate::brush::StrokeMemory,
 }
@@ -554,6 +558,7 @@ impl LayerMover {
             degenerate_segments: std::cell::Cell::new(0),
             pose: None,
             stale: vec![false; n],
+            drifted: vec![false; n],
             stroke: Default::default(),
         };
         lm.build_inverse(n);
@@ -651,6 +656,8 @@ impl LayerMover {
 /// noise, so the segment borrows the nearest usable one.
 pub const CANCELLATION: f64 = 0.1;
 
+#[cfg(test)]
+mod drag_tests;
 #[cfg(test)]
 mod nasty_tests;
 #[cfg(test)]

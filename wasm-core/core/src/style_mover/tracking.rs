@@ -96,6 +96,7 @@ impl LayerMover {
         // Every row is out of date; the hit rows are brought up to date (the
         // others are the identity, and refresh on demand).
         self.stale.iter_mut().for_each(|s| *s = true);
+        self.drifted.iter_mut().for_each(|d| *d = false);
         self.refresh_tracked(&rows);
         Ok(rows)
     }

@@ -161,6 +161,22 @@ impl GroomMover {
         Ok(())
     }
 
+    /// Ends a dragged stroke on `layer` ([`crate::style_mover::LayerMover::settle`]):
+    /// the sim guides it left off the exact interpolation are refreshed in
+    /// full, and those whose interpolation that changed are moved again;
+    /// returns these (sorted; empty when none changed).
+    pub fn settle(&mut self, layer: usize) -> Result<Vec<u32>, GroomError> {
+        self.check_layer(layer)?;
+        let Some(lm) = self.mover.layers.get_mut(layer).and_then(|l| l.as_mut()) else {
+            return Ok(Vec::new());
+        };
+        let rows = lm.settle();
+        if !rows.is_empty() {
+            self.apply_rows(layer, &rows)?;
+        }
+        Ok(rows)
+    }
+
     /// Back to the rest pose after a playback: the sim guides are `groom`'s
     /// again (post-simulation: the style guides track them) and every layer
     /// is moved.

@@ -64,6 +64,7 @@ fn a_new_mover_shows_the_rest_and_a_brush_step_moves_only_the_rows_it_names() {
         ignore_radius: true,
         symmetry: false,
         lie_flat: false,
+        drag: false,
         stroke: 1,
     };
     let step = s
