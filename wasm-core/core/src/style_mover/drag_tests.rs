@@ -151,6 +151,16 @@ fn a_refused_drag_changes_nothing() {
         lm.drag_sculpts(&[0], &vec![0.5; per - 3]),
         Err(GroomError::LengthMismatch { .. })
     ));
+    // A bad point in the second guide: the first is not stored either.
+    let mut pts = vec![0.5; 2 * per];
+    pts[per + 4] = f32::NAN;
+    for set in [LayerMover::drag_sculpts, LayerMover::set_sculpts] {
+        assert!(matches!(
+            set(lm, &[0, 1], &pts),
+            Err(GroomError::InvalidParameter { .. })
+        ));
+        assert_eq!(lm.sculpt(0), lm.rest(0), "nothing stored");
+    }
     assert!(lm.settle().is_empty());
     assert_eq!(moved(lm, &g, g.layers[0].curves.points()), before);
 }

@@ -177,7 +177,8 @@ impl LayerMover {
         rows
     }
 
-    /// Checks a batch of sculpts; returns the floats per style guide.
+    /// Checks a batch of sculpts (lengths, indices, finite points); returns
+    /// the floats per style guide.
     fn check_sculpts(&self, guides: &[u32], points: &[f32]) -> Result<usize, GroomError> {
         let per = 3 * self.points;
         if points.len() != guides.len() * per {
@@ -192,6 +193,15 @@ impl LayerMover {
                 name: "style guide",
                 value: g as f64,
                 expected: "an index of the layer's style guides",
+            });
+        }
+        // Checked for the whole batch before any is stored, so a refused
+        // batch changes nothing.
+        if let Some(k) = points.iter().position(|x| !x.is_finite()) {
+            return Err(GroomError::InvalidParameter {
+                name: "sculpt point",
+                value: (k / 3) as f64,
+                expected: "finite coordinates",
             });
         }
         Ok(per)
