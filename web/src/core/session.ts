@@ -236,7 +236,7 @@ export class SculptSession {
 
   /** Ends the stroke (settled first); returns whether it changed anything (and so became an undo entry). */
   endStroke(): boolean {
-    this.settleStroke();
+    for (const l of this.#stroke?.keys() ?? []) this.#mover.settle(l);
     const stroke = this.#stroke;
     this.#stroke = null;
     if (!stroke) return false;

@@ -94,10 +94,10 @@ impl LayerMover {
     /// marked, and [`Self::settle`] (the stroke's end) brings them to the
     /// exact interpolation, the bits of [`Self::set_sculpts`].
     pub fn drag_sculpts(&mut self, guides: &[u32], points: &[f32]) -> Result<Vec<u32>, GroomError> {
-        let per = self.check_sculpts(guides, points)?;
         if !matches!(self.weights, Weights::Surface(_)) {
             return self.set_sculpts(guides, points);
         }
+        let per = self.check_sculpts(guides, points)?;
         let segs = self.segs;
         // Each style guide's encoding before this step (the first time it
         // appears, should it appear twice), then the change.
@@ -130,21 +130,10 @@ impl LayerMover {
         let Weights::Surface(s) = &self.weights else {
             unreachable!("kernel weights took set_sculpts above");
         };
-        let inf = &s.influences;
         for &r in &drag {
             let r = r as usize;
-            accumulate_all(
-                &mut self.sculpt_at_sim[r * segs..(r + 1) * segs],
-                inf.row(r).filter_map(|k| {
-                    let at = delta_at[inf.style[k] as usize];
-                    (at != u32::MAX).then(|| {
-                        (
-                            &delta[at as usize * segs..(at as usize + 1) * segs],
-                            (inf.omega[k].re, inf.omega[k].im, inf.w[k]),
-                        )
-                    })
-                }),
-            );
+            let row = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
+            accumulate_changes(row, &s.influences, r, &delta_at, &delta);
             self.drifted[r] = true;
         }
         Ok(rows)
@@ -495,6 +484,32 @@ pub(super) fn accumulate2(
         let (z, w) = r23.lanes();
         *o = [x, y, z, w];
     }
+}
+
+/// Adds to sim root `r`'s interpolated row `out` the changed style guides'
+/// terms, `Σ Ω Δ_g` over the root's influences: `delta_at[g]` is style guide
+/// `g`'s place in `delta` (rows as long as `out`), `u32::MAX` for none. The
+/// influences in the row's order, as a full interpolation takes them.
+pub(super) fn accumulate_changes(
+    out: &mut [Enc],
+    inf: &crate::interpolation::Influences,
+    r: usize,
+    delta_at: &[u32],
+    delta: &[Enc],
+) {
+    let n = out.len();
+    accumulate_all(
+        out,
+        inf.row(r).filter_map(|k| {
+            let at = delta_at[inf.style[k] as usize] as usize;
+            (at != u32::MAX as usize).then(|| {
+                (
+                    &delta[at * n..(at + 1) * n],
+                    (inf.omega[k].re, inf.omega[k].im, inf.w[k]),
+                )
+            })
+        }),
+    );
 }
 
 /// `Σ_k` [`accumulate`] over the influences `(source, (Re Ω, Im Ω, W))` in

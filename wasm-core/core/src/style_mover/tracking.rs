@@ -153,13 +153,7 @@ impl LayerMover {
             for (b, a) in rb.iter_mut().zip(&ra) {
                 *b = [a[0], a[1], a[2], 0.0];
             }
-            accumulate_all(
-                rb,
-                inf.row(r).filter_map(|k| {
-                    let d = delta_at[inf.style[k] as usize] as usize;
-                    (d != u32::MAX as usize).then(|| (&delta[d * segs..(d + 1) * segs], weight(k)))
-                }),
-            );
+            accumulate_changes(rb, inf, r, &delta_at, &delta);
             self.rest_at_sim[r * segs..(r + 1) * segs].copy_from_slice(&ra);
             self.stale[r] = false;
         }
