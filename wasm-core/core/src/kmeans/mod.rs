@@ -83,14 +83,6 @@ fn smaller(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Whether a candidate at squared distance `dc2` from a point's closest
-/// chosen centre can bring the point (at squared distance `d`) nearer: by
-/// the triangle inequality only when `|c − c_j| < 2 √D²`.
-#[inline(always)]
-fn reaches(d: f64, dc2: f64) -> bool {
-    4.0 * d > dc2
-}
-
 /// k-means result on one point set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KMeans {
@@ -109,116 +101,7 @@ pub struct KMeans {
 /// are a prefix of them, and the rest are never visited; a candidate's
 /// potential is `φ − Σ (D²_i − |x_i − c|²)` over the points that improve.
 pub fn kmeans_plusplus(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
-    seed_centres(x, k, rng).chosen
-}
-
-/// What k-means++ leaves: the chosen points, and each point's closest chosen
-/// one (the first of equals, as a scan in centre order finds it) with its
-/// squared distance — Lloyd's first assignment, already made.
-struct Seeding {
-    chosen: Vec<usize>,
-    labels: Vec<u32>,
-    closest: Vec<f64>,
-}
-
-fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
-    let n = x.len();
-    let mut chosen = Vec::with_capacity(k);
-    let first = ((rng.uniform() * n as f64) as usize).min(n - 1);
-    chosen.push(first);
-    let mut closest: Vec<f64> = (0..n).map(|i| d2(x.row(i), x.row(first))).collect();
-    let trials = 2 + (k as f64).ln().floor() as usize;
-    let mut cum = vec![0.0; n];
-    // The members of each chosen centre, farthest first (then by index).
-    let farthest_first = |closest: &[f64], a: &u32, b: &u32| {
-        closest[*b as usize]
-            .total_cmp(&closest[*a as usize])
-            .then(a.cmp(b))
-    };
-    let mut everyone: Vec<u32> = (0..n as u32).collect();
-    everyone.sort_unstable_by(|a, b| farthest_first(&closest, a, b));
-    let mut groups: Vec<Vec<u32>> = vec![everyone];
-    // How many of a group's members a point `c` at squared distance `dc2`
-    // from the group's centre can bring nearer: a prefix of the group.
-    let reach = |members: &[u32], closest: &[f64], dc2: f64| match members.first() {
-        Some(&i) if reaches(closest[i as usize], dc2) => {
-            members.partition_point(|&i| reaches(closest[i as usize], dc2))
-        }
-        _ => 0,
-    };
-    let mut moved = Vec::new();
-    for _ in 1..k {
-        let mut acc = 0.0;
-        for i in 0..n {
-            acc += closest[i];
-            cum[i] = acc;
-        }
-        let pot = acc;
-        let mut best = (f64::INFINITY, 0usize);
-        for _ in 0..trials {
-            let r = rng.uniform() * pot;
-            // numpy searchsorted(side="left"): first index with cum >= r.
-            let c = cum.partition_point(|&v| v < r).min(n - 1);
-            let cx = x.row(c);
-            let mut gain = 0.0;
-            for (j, members) in groups.iter().enumerate() {
-                let dc2 = d2(cx, x.row(chosen[j]));
-                for &i in members {
-                    let di = closest[i as usize];
-                    if !reaches(di, dc2) {
-                        break;
-                    }
-                    let d = d2(x.row(i as usize), cx);
-                    if d < di {
-                        gain += di - d;
-                    }
-                }
-            }
-            let p = pot - gain;
-            if p < best.0 {
-                best = (p, c);
-            }
-        }
-        // Accept the best candidate: move the points it is nearest to. What
-        // stays keeps its order, so every group stays farthest first.
-        let c = best.1;
-        let cx = x.row(c);
-        moved.clear();
-        for j in 0..groups.len() {
-            let dc2 = d2(cx, x.row(chosen[j]));
-            let members = &mut groups[j];
-            let end = reach(members, &closest, dc2);
-            let mut kept = 0;
-            for r in 0..end {
-                let i = members[r];
-                let d = d2(x.row(i as usize), cx);
-                if d < closest[i as usize] {
-                    closest[i as usize] = d;
-                    moved.push(i);
-                } else {
-                    members[kept] = i;
-                    kept += 1;
-                }
-            }
-            members.drain(kept..end);
-        }
-        moved.sort_unstable_by(|a, b| farthest_first(&closest, a, b));
-        groups.push(std::mem::take(&mut moved));
-        chosen.push(c);
-    }
-    // A point moves to a new centre only when strictly nearer, so its group
-    // is its first closest centre.
-    let mut labels = vec![0u32; n];
-    for (j, members) in groups.iter().enumerate() {
-        for &i in members {
-            labels[i as usize] = j as u32;
-        }
-    }
-    Seeding {
-        chosen,
-        labels,
-        closest,
-    }
+    seeding::seed_centres(x, k, rng).chosen
 }
 
 /// scikit-learn's `_tolerance`: `tol` times the mean over features of the
@@ -471,7 +354,7 @@ fn hamerly_from(x: &Points, mut centers: Points, first: Option<(Vec<u32>, Vec<f6
 /// k-means++ then Lloyd (accelerated by Hamerly's bounds).
 pub fn kmeans(x: &Points, k: usize, seed: u64) -> KMeans {
     let mut rng = Rng::new(seed);
-    let seeding = seed_centres(x, k, &mut rng);
+    let seeding = seeding::seed_centres(x, k, &mut rng);
     let mut c = Vec::with_capacity(k * x.dim);
     for &i in &seeding.chosen {
         c.extend_from_slice(x.row(i));
@@ -502,6 +385,8 @@ pub fn representatives(x: &Points, km: &KMeans) -> Vec<u32> {
     reps
 }
 
+mod draw;
+mod seeding;
 mod sweep;
 #[cfg(test)]
 mod tests;

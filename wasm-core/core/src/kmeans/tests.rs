@@ -113,6 +113,74 @@ fn hamerly_gives_lloyds_labels_and_centres() {
     }
 }
 
+/// Greedy k-means++ without pruning: every candidate's potential summed over
+/// every point, and every point's distance kept up to date.
+fn seeding_by_full_scans(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
+    let n = x.len();
+    let first = ((rng.uniform() * n as f64) as usize).min(n - 1);
+    let mut chosen = vec![first];
+    let mut closest: Vec<f64> = (0..n).map(|i| d2(x.row(i), x.row(first))).collect();
+    let trials = 2 + (k as f64).ln().floor() as usize;
+    for _ in 1..k {
+        // The same draws (draw.rs is tested against numpy's rule on its own).
+        let draw = draw::Draw::new(&closest);
+        let pot = draw.potential();
+        let mut best = (f64::INFINITY, 0);
+        for _ in 0..trials {
+            let c = draw.pick(&closest, rng.uniform() * pot);
+            let p: f64 = (0..n).map(|i| closest[i].min(d2(x.row(i), x.row(c)))).sum();
+            if p < best.0 {
+                best = (p, c);
+            }
+        }
+        for i in 0..n {
+            closest[i] = closest[i].min(d2(x.row(i), x.row(best.1)));
+        }
+        chosen.push(best.1);
+    }
+    chosen
+}
+
+/// The pruned seeding (members farthest first, only the reachable prefix
+/// visited) chooses the centres a scan of every point chooses — on a demo
+/// layer and on scattered points in 3 and 6 dimensions. (Two candidates
+/// whose potentials tie may be told apart by rounding, as the two sum them
+/// in different orders: the demo's layer, a regular scatter, has such ties
+/// once most of its points are centres, so it stops at 40 centres.)
+#[test]
+fn the_pruned_seeding_chooses_what_full_scans_choose() {
+    let g = generate(
+        &DemoParams {
+            size: 0.1,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
+    let l = &g.layers[0];
+    let demo: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
+    let mut r = Rng::new(9);
+    let blobs: Vec<f64> = (0..3000)
+        .map(|i| r.normal() + if i % 12 < 6 { 4.0 } else { 0.0 })
+        .collect();
+    for (name, x) in [
+        ("demo", Points::from_vec3(&demo)),
+        ("3-d", Points::new(blobs.clone(), 3)),
+        ("6-d", Points::new(blobs, 6)),
+    ] {
+        for (k, seed) in [(2, 0), (9, 1), (40, 2), (120, 3)] {
+            if name == "demo" && k > 40 {
+                continue;
+            }
+            assert_eq!(
+                kmeans_plusplus(&x, k, &mut Rng::new(seed)),
+                seeding_by_full_scans(&x, k, &mut Rng::new(seed)),
+                "{name}, k {k}, seed {seed}"
+            );
+        }
+    }
+}
+
 /// `kmeans` starts Hamerly from the assignment k-means++ leaves (no full
 /// first pass): the same result, bit for bit, as from a full first pass —
 /// on a demo layer and on a messy set (duplicate points, ties between
