@@ -148,8 +148,13 @@ impl Sweep {
         }
     }
 
-    fn row(&self, place: usize) -> &[f64] {
-        &self.rows[place * self.dim..(place + 1) * self.dim]
+    /// The row at `place`, of `D` coordinates when `D > 0` (then known
+    /// when compiled: each distance is a few operations without checks),
+    /// else of `dim`.
+    #[inline(always)]
+    fn row<const D: usize>(&self, place: usize) -> &[f64] {
+        let dim = if D == 0 { self.dim } else { D };
+        &self.rows[place * dim..(place + 1) * dim]
     }
 
     /// The closest centre to `xi` (the smallest index among equals), the
@@ -157,6 +162,15 @@ impl Sweep {
     /// and to the third closest, as a scan of every centre in index order
     /// finds them. `None` where no distance compares (NaN).
     pub(super) fn three_closest(&self, xi: &[f64]) -> Option<Three> {
+        match (self.dim, xi.len()) {
+            (3, 3) => self.three_closest_in::<3>(xi),
+            (6, 6) => self.three_closest_in::<6>(xi),
+            _ => self.three_closest_in::<0>(xi),
+        }
+    }
+
+    fn three_closest_in<const D: usize>(&self, xi: &[f64]) -> Option<Three> {
+        let xi = if D == 0 { xi } else { &xi[..D] };
         let key = xi[self.axis];
         let k = self.keys.len();
         let mut right = self.keys.partition_point(|&v| v < key);
@@ -187,31 +201,39 @@ impl Sweep {
             } else {
                 right += 1;
             }
-            best.offer(d2(xi, self.row(place)), self.order[place]);
+            best.offer(d2(xi, self.row::<D>(place)), self.order[place]);
         }
         best.done()
     }
 
     /// Per centre (by index), the squared distance to its nearest other centre.
     pub(super) fn nearest_others(&self) -> Vec<f64> {
+        match self.dim {
+            3 => self.nearest_others_in::<3>(),
+            6 => self.nearest_others_in::<6>(),
+            _ => self.nearest_others_in::<0>(),
+        }
+    }
+
+    fn nearest_others_in<const D: usize>(&self) -> Vec<f64> {
         let k = self.keys.len();
         let mut out = vec![f64::INFINITY; k];
         for p in 0..k {
-            let (key, row) = (self.keys[p], self.row(p));
+            let (key, row) = (self.keys[p], self.row::<D>(p));
             let mut best = f64::INFINITY;
             for q in p + 1..k {
                 let gap = self.keys[q] - key;
                 if gap * gap > best {
                     break;
                 }
-                best = best.min(d2(row, self.row(q)));
+                best = best.min(d2(row, self.row::<D>(q)));
             }
             for q in (0..p).rev() {
                 let gap = key - self.keys[q];
                 if gap * gap > best {
                     break;
                 }
-                best = best.min(d2(row, self.row(q)));
+                best = best.min(d2(row, self.row::<D>(q)));
             }
             out[self.order[p] as usize] = best;
         }
@@ -228,6 +250,20 @@ impl Sweep {
     /// − near[a])`; centres farther along the axis cannot matter at all.
     /// These are the centres the bounds were made with (before they move).
     pub(super) fn lower_drops(&self, moved: &[f64], near: &[f64], reach: &[f64], out: &mut [f64]) {
+        match self.dim {
+            3 => self.lower_drops_in::<3>(moved, near, reach, out),
+            6 => self.lower_drops_in::<6>(moved, near, reach, out),
+            _ => self.lower_drops_in::<0>(moved, near, reach, out),
+        }
+    }
+
+    fn lower_drops_in<const D: usize>(
+        &self,
+        moved: &[f64],
+        near: &[f64],
+        reach: &[f64],
+        out: &mut [f64],
+    ) {
         let k = self.keys.len();
         // The moves in the sweep's order, and the largest of them from each
         // place to either end.
@@ -241,7 +277,7 @@ impl Sweep {
         }
         for p in 0..k {
             let a = self.order[p] as usize;
-            let (key, row) = (self.keys[p], self.row(p));
+            let (key, row) = (self.keys[p], self.row::<D>(p));
             let base = 2.0 * reach[a] + near[a];
             let mut drop = 0.0f64;
             // Outwards on each side until a gap along the axis whose room
@@ -253,7 +289,7 @@ impl Sweep {
                     break;
                 }
                 if step[q] > drop {
-                    drop = larger(drop, step[q] - room(d2(row, self.row(q)).sqrt(), base));
+                    drop = larger(drop, step[q] - room(d2(row, self.row::<D>(q)).sqrt(), base));
                 }
             }
             for q in (0..p).rev() {
@@ -261,7 +297,7 @@ impl Sweep {
                     break;
                 }
                 if step[q] > drop {
-                    drop = larger(drop, step[q] - room(d2(row, self.row(q)).sqrt(), base));
+                    drop = larger(drop, step[q] - room(d2(row, self.row::<D>(q)).sqrt(), base));
                 }
             }
             out[a] = drop;
