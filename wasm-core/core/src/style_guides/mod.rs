@@ -173,7 +173,12 @@ fn scan_near(all: &rstar::RTree<Root>, x: DVec3, n: DVec3, r2: f64) -> Option<bo
 }
 
 /// Roots within the spacing looked at directly before the binned search.
-const SCAN_FIRST: usize = 512;
+/// At a percentage `p` a root has about `π / p` roots within one spacing
+/// (`π · n / k`): 63 at 5 %, so 5 % and more are scanned, and below it the
+/// binned search starts after 96 roots rather than after 512 (which made a
+/// 48,000-root layer cost 1.3× more at 0.2 % than at 5 %; the answer does
+/// not depend on it).
+const SCAN_FIRST: usize = 96;
 
 /// Cells per cube-face side for [`NormalBins`].
 const NORMAL_GRID: usize = 4;
