@@ -119,27 +119,38 @@ pub(super) fn seed_centres(x: &Points, k: usize, rng: &mut Rng) -> Seeding {
     let mut centres: Vec<f64> = x.row(first).to_vec();
     let mut far = vec![groups[0].farthest()];
     let mut moved = Vec::new();
+    let (mut cands, mut gains, mut rows) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 1..k {
         let pot = draw.potential();
-        let mut best = (f64::INFINITY, 0usize);
-        for _ in 0..trials {
-            // numpy's searchsorted(cumsum(D²), r): the first point whose
-            // running sum reaches r.
-            let c = draw.pick(&closest, rng.uniform() * pot);
-            let cx = x.row(c);
-            let mut gain = 0.0;
-            for (j, g) in groups.iter().enumerate() {
-                let dc2 = d2(cx, &centres[j * dim..(j + 1) * dim]);
+        // numpy's searchsorted(cumsum(D²), r): the first point whose running
+        // sum reaches r. The draws do not depend on the gains, so every
+        // candidate is drawn first and all are weighed in one pass over the
+        // groups (each candidate's sum in the same order as alone).
+        cands.clear();
+        cands.extend((0..trials).map(|_| draw.pick(&closest, rng.uniform() * pot)));
+        gains.clear();
+        gains.resize(trials, 0.0);
+        rows.clear();
+        for &c in &cands {
+            rows.extend_from_slice(x.row(c));
+        }
+        for (j, g) in groups.iter().enumerate() {
+            let cj = &centres[j * dim..(j + 1) * dim];
+            for (t, cx) in rows.chunks_exact(dim).enumerate() {
+                let dc2 = d2(cx, cj);
                 if !reaches(far[j], dc2) {
                     continue;
                 }
                 let end = g.reach(dc2);
-                gain = match dim {
-                    3 => g.gain::<3>(end, cx, gain),
-                    6 => g.gain::<6>(end, cx, gain),
-                    _ => g.gain_any(end, cx, gain),
+                gains[t] = match dim {
+                    3 => g.gain::<3>(end, cx, gains[t]),
+                    6 => g.gain::<6>(end, cx, gains[t]),
+                    _ => g.gain_any(end, cx, gains[t]),
                 };
             }
+        }
+        let mut best = (f64::INFINITY, 0usize);
+        for (&c, &gain) in cands.iter().zip(&gains) {
             let p = pot - gain;
             if p < best.0 {
                 best = (p, c);
