@@ -112,8 +112,8 @@ pub fn layer_regions(scalp: &PolyMesh, layer: &Layer) -> (Vec<u32>, usize) {
 /// (both sides of a thin part in one layer): more than 2 % of the roots
 /// have a root within `spacing` whose normal `n_j` has `n_i · n_j < −0.5`.
 ///
-/// A root first looks at the roots within `spacing`; when more than a few
-/// hundred lie there (a low style-guide percentage), it searches instead by
+/// A root first looks at the roots within `spacing`; when more than
+/// `SCAN_FIRST` lie there (a percentage below 5 %), it searches instead by
 /// normal: the roots are binned by normal direction (96 cells of a cube's
 /// faces), one R*-tree per bin, and only the bins whose members' normals can
 /// face it are searched (bounds from each bin's normal cone and normal
