@@ -20,6 +20,20 @@ fn separated_blobs_are_found() {
     assert!(km.inertia < 300.0 * 0.1 * 0.1 * 3.0 * 1.5);
 }
 
+/// The roots of the first layer of the demo at size 0.1.
+fn demo_roots() -> Vec<DVec3> {
+    let g = generate(
+        &DemoParams {
+            size: 0.1,
+            ..DemoParams::default()
+        },
+        &mut NoProgress,
+    )
+    .unwrap();
+    let l = &g.layers[0];
+    (0..l.curves.len()).map(|c| l.curves.root(c)).collect()
+}
+
 /// Fixtures from tests/fixtures/kmeans/generate.py (scikit-learn).
 fn sklearn_sets() -> Vec<serde_json::Value> {
     let text = include_str!("../../../../tests/fixtures/kmeans/fixtures.json");
@@ -90,16 +104,7 @@ fn hamerly_gives_lloyds_labels_and_centres() {
         assert_eq!(a.labels, b.labels, "{}", set["name"]);
         assert!((a.inertia - b.inertia).abs() <= 1e-9 * a.inertia);
     }
-    let g = generate(
-        &DemoParams {
-            size: 0.1,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
-    let l = &g.layers[0];
-    let pts: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
+    let pts = demo_roots();
     let x = Points::from_vec3(&pts);
     for seed in 0..5 {
         let mut rng = Rng::new(seed);
@@ -149,16 +154,7 @@ fn seeding_by_full_scans(x: &Points, k: usize, rng: &mut Rng) -> Vec<usize> {
 /// once most of its points are centres, so it stops at 40 centres.)
 #[test]
 fn the_pruned_seeding_chooses_what_full_scans_choose() {
-    let g = generate(
-        &DemoParams {
-            size: 0.1,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
-    let l = &g.layers[0];
-    let demo: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
+    let demo = demo_roots();
     let mut r = Rng::new(9);
     let blobs: Vec<f64> = (0..3000)
         .map(|i| r.normal() + if i % 12 < 6 { 4.0 } else { 0.0 })
@@ -187,16 +183,7 @@ fn the_pruned_seeding_chooses_what_full_scans_choose() {
 /// centres, a far outlier, more centres than distinct points in a corner).
 #[test]
 fn the_seeding_assignment_gives_the_same_kmeans_as_a_full_first_pass() {
-    let g = generate(
-        &DemoParams {
-            size: 0.1,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
-    let l = &g.layers[0];
-    let demo: Vec<DVec3> = (0..l.curves.len()).map(|c| l.curves.root(c)).collect();
+    let demo = demo_roots();
     let mut messy = Vec::new();
     for i in 0..400 {
         let t = i as f64;
