@@ -7,7 +7,11 @@
 // instance holding the demo, make the rest; then the mover is made from them
 // here, checked equal to the one-thread mover), the counts alternating run by
 // run. (The app leaves the set-up to its other workers while the main worker
-// indexes the pick scene; this measures how the set-up itself scales.)
+// indexes the pick scene; this measures how the set-up itself scales.) The same
+// pools then time a regenerate's whole-groom work at 2 % (`regenerate_ms`: each
+// part's k-means and surface weights, this thread making part 0, then the mover
+// made here from the joined parts, checked to move the bits of the one-thread
+// regenerate's), as the app shares it with the workers that kept the groom.
 // Keys: `brush_step_ms` is a dragged step (the app's, within a stroke),
 // `brush_step_exact_ms` the same step set in full, `settle_ms` the stroke's end.
 import os from 'node:os';
@@ -128,6 +132,24 @@ async function pool(n) {
       const m = groom.styleMover({ weights });
       return [performance.now() - t, m];
     },
+    /** A regenerate at `percent` % in parts; the groom's style guides are `sel` again after. */
+    regenerate: async (percent, seed) => {
+      const t = performance.now();
+      const parts = others.map(
+        (w, i) =>
+          new Promise((res) => {
+            w.once('message', res);
+            w.postMessage({ regenerate: { percent, seed }, share: { index: i + 1, of: n } });
+          }),
+      );
+      const own = groom.regenerateShare(percent, seed, { index: 0, of: n });
+      const all = [own, ...(await Promise.all(parts))];
+      for (const p of all) for (const x of p.styleGuides) groom.setStyleGuides(x.layer, x.sources);
+      const m = groom.styleMover({ weights: all.flatMap((p) => p.weights) });
+      const ms = performance.now() - t;
+      sel.forEach((x, l) => groom.setStyleGuides(l, x));
+      return [ms, m];
+    },
     close: () => Promise.all(others.map((w) => w.terminate())),
   };
 }
@@ -147,19 +169,25 @@ if (pools.length) {
   const want = check(mover);
   const made = {};
   for (const n of pools) made[n] = await pool(n);
-  for (const n of pools) byWorkers[n] = [];
+  for (const n of pools) byWorkers[n] = { setup: [], regenerate: [] };
+  let regenerated = null;
   for (let i = 0; i < Math.min(runs, 3); i++) {
     for (const n of pools) {
       const [ms, m] = await made[n].setUp();
       if (i === 0 && check(m) !== want) throw new Error(`${n} workers: the mover from the pool's parts moves other bits than one thread's`);
       m.dispose();
-      byWorkers[n].push(ms);
+      byWorkers[n].setup.push(ms);
+      const [rms, r] = await made[n].regenerate(2, 7);
+      regenerated ??= check(r);
+      if (i === 0 && check(r) !== regenerated) throw new Error(`${n} workers: the regenerate from the pool's parts moves other bits than ${pools[0]} workers'`);
+      r.dispose();
+      byWorkers[n].regenerate.push(rms);
     }
   }
   for (const n of pools) await made[n].close();
 }
 const round = (x) => Math.round(x * 10) / 10;
-const scaling = Object.fromEntries(Object.entries(byWorkers).map(([n, xs]) => [n, { setup_ms: round(median(xs)), runs: xs.map(round) }]));
+const scaling = Object.fromEntries(Object.entries(byWorkers).map(([n, x]) => [n, { setup_ms: round(median(x.setup)), runs: x.setup.map(round), regenerate_ms: round(median(x.regenerate)), regenerate_runs: x.regenerate.map(round) }]));
 await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), brush_step_exact_ms: round(median(exactMs)), settle_ms: round(median(settleMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
   console.log(
   JSON.stringify(

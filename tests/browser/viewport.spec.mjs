@@ -162,7 +162,12 @@ test('a pool of workers draws the same render hairs and sculpts the same sim gui
     });
     // The mover was set up across the pool (its surface weights by layer): a stroke moves the same bits.
     const comb = await combAndDigest(page);
-    return { page, data, hit, comb, state: await vp.state() };
+    const state = await vp.state();
+    // A regenerate's k-means and set-up are shared with the workers that kept the groom: the same
+    // style guides, the same carried sculpt, and a stroke after it moves the same bits.
+    await page.evaluate(() => window.tuft.regenerateStyleGuides(12, 3));
+    const regenerated = { style: await page.evaluate(() => window.tuft.state().layers.map((_, l) => window.tuft.styleGuidePoints(l).sources)), sim: await simGuidesDigest(page), comb: await combAndDigest(page) };
+    return { page, data, hit, comb, state, regenerated, regenerate: (await vp.state()).regenerate };
   };
   const one = await load('&workers=1');
   expect(one.state.workers).toBe(1);
@@ -175,6 +180,9 @@ test('a pool of workers draws the same render hairs and sculpts the same sim gui
   expect(three.hit).toEqual(one.hit);
   expect(one.hit?.kind).toBe('renderHairs');
   expect(three.comb).toEqual(one.comb);
+  expect(three.regenerated).toEqual(one.regenerated);
+  expect(one.regenerate.workers).toBe(1);
+  expect(three.regenerate.workers).toBe(3);
   // The other two workers set up some of the layers' movers (the demo's 13 layers, by cost).
   expect(one.state.pool).toBeNull();
   expect(three.state.pool.workers).toBe(3);

@@ -1,5 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { Worker } from 'node:worker_threads';
 import { Groom, GroomDocument, SculptSession, frontView, openSession } from './helpers.mjs';
 
 function allStyle(s) {
@@ -245,6 +246,69 @@ test('regenerate says first what it would lose: a preview changes nothing, a can
   assert.deepEqual(snapshot(s), snapshot(t));
   s.dispose();
   t.dispose();
+});
+
+test('a regenerate made in parts by other wasm instances is the regenerate made in one, bit for bit; a part changes nothing, and parts that do not fit are refused', async () => {
+  const size = 0.05;
+  const sculpted = () => {
+    const g = Groom.demo({ size });
+    g.selectStyleGuides(10, 1);
+    const s = new SculptSession(g);
+    s.beginStroke('comb');
+    for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
+    s.endStroke();
+    return s;
+  };
+  const [percent, seed, of] = [20, 7, 3];
+  const one = sculpted();
+  const carryOne = one.previewRegenerate(percent, seed);
+  one.regenerate(percent, seed);
+  const want = snapshot(one);
+  const s = sculpted();
+  const before = snapshot(s);
+  const sets = s.groom.layers.map((_, l) => s.groom.styleGuides(l));
+  // Part 0 here (on the session's groom), parts 1 and 2 in worker threads on their own demo.
+  const mine = s.groom.regenerateShare(percent, seed, { index: 0, of });
+  assert.deepEqual(snapshot(s), before, 'a part changes nothing');
+  s.groom.layers.forEach((_, l) => assert.deepEqual(s.groom.styleGuides(l), sets[l]));
+  const others = await Promise.all(
+    [1, 2].map(
+      (index) =>
+        new Promise((resolve, reject) => {
+          const w = new Worker(new URL('./workers/regenerate-share.mjs', import.meta.url), { workerData: { size, percent, seed, share: { index, of } } });
+          w.once('message', (m) => (resolve(m), w.terminate()));
+          w.once('error', reject);
+        }),
+    ),
+  );
+  const parts = [mine, ...others];
+  assert.ok(parts.every((p) => p.styleGuides.length > 0 && p.weights.length > 0), 'every part has some layers');
+  const styleGuides = s.groom.layers.map((_, l) => {
+    const picked = parts.flatMap((p) => p.styleGuides.filter((x) => x.layer === l));
+    assert.equal(picked.length, 1, `layer ${l}: picked by one part`);
+    return picked[0].sources;
+  });
+  const weights = parts.flatMap((p) => p.weights);
+  const made = { styleGuides, weights };
+  assert.deepEqual(s.previewRegenerate(percent, seed, undefined, made), carryOne);
+  s.regenerate(percent, seed);
+  assert.deepEqual(snapshot(s), want);
+  // A regenerate given the parts without a preview, and one given only the style guides (the set-up made here).
+  for (const m of [made, { styleGuides, weights: [] }]) {
+    const t = sculpted();
+    t.regenerate(percent, seed, undefined, m);
+    assert.deepEqual(snapshot(t), want);
+    t.dispose();
+  }
+  // Parts that do not fit: refused by name, and the session and the groom's style guides are as they were.
+  const t = sculpted();
+  const was = snapshot(t);
+  assert.throws(() => t.previewRegenerate(percent, seed, undefined, { styleGuides: styleGuides.slice(1), weights }), /style guides for 12 layers; the groom has 13/);
+  const shifted = styleGuides.map((x, l) => (weights.some((w) => w.layer === l) ? x.slice(0, -1) : x));
+  assert.throws(() => t.previewRegenerate(percent, seed, undefined, { styleGuides: shifted, weights }), /mover weights/);
+  assert.deepEqual(snapshot(t), was);
+  t.groom.layers.forEach((_, l) => assert.deepEqual(t.groom.styleGuides(l), sets[l]));
+  for (const x of [one, s, t]) x.dispose();
 });
 
 test('a layer is renamed and put under another scope: undoable, in the session state, and in the USD it exports', () => {

@@ -525,6 +525,7 @@ export class App {
       highlightedScope: this.viewport.groom?.scalp.highlighted ?? null,
       workers: this.core.workers,
       pool: this.core.lastPool && { ...this.core.lastPool },
+      regenerate: this.core.lastRegenerate && { ...this.core.lastRegenerate },
     };
   }
 

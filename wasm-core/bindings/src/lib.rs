@@ -361,6 +361,39 @@ impl WasmGroom {
         Ok(WasmMoverWeights { inner })
     }
 
+    /// Part `index` of `of` of a regenerate at `percent` % with `method`
+    /// (the worker pool's): the style guides k-means picks on the layers the
+    /// part owns and their mover's surface weights. This groom's own style
+    /// guides do not change.
+    #[wasm_bindgen(js_name = regenerateShare)]
+    pub fn regenerate_share(
+        &self,
+        percent: f64,
+        seed: f64,
+        method: &str,
+        index: usize,
+        of: usize,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmRegenerateShare, JsError> {
+        let seed = seed_from("seed", seed)?;
+        let options = mover_options(method, "pre")?;
+        let share = tuft_core::share::Share { index, of };
+        let r = self
+            .styled
+            .regenerate_share(
+                percent,
+                seed,
+                &options,
+                share,
+                &mut JsProgress(progress.as_ref()),
+            )
+            .map_err(err)?;
+        Ok(WasmRegenerateShare {
+            style: r.style,
+            weights: Some(WasmMoverWeights { inner: r.weights }),
+        })
+    }
+
     /// Sets the style guides of one layer (sim-guide indices, sorted and
     /// deduplicated) without a mover, e.g. to restore a saved session; build
     /// the mover afterwards.
@@ -501,6 +534,43 @@ impl WasmRenderHairs {
 /// Some layers' surface weights (`tuft_core::interpolation::SurfaceWeights`):
 /// made by `moverWeightsShare` in one worker, read out as typed arrays, and
 /// set again in the worker that sculpts, for `styleMoverWith`.
+/// One part of a regenerate: the style guides of the layers it picked, and
+/// their weights (taken once, for `styleMoverWith`).
+#[wasm_bindgen]
+pub struct WasmRegenerateShare {
+    style: Vec<Option<Vec<u32>>>,
+    weights: Option<WasmMoverWeights>,
+}
+
+#[wasm_bindgen]
+impl WasmRegenerateShare {
+    /// The layers whose style guides this part picked.
+    pub fn layers(&self) -> Vec<u32> {
+        (0..self.style.len() as u32)
+            .filter(|&l| self.style[l as usize].is_some())
+            .collect()
+    }
+    /// The style guides the part picked on `layer` (sim-guide indices, sorted).
+    #[wasm_bindgen(js_name = styleGuides)]
+    pub fn style_guides(&self, layer: usize) -> Result<Vec<u32>, JsError> {
+        self.style
+            .get(layer)
+            .and_then(Option::clone)
+            .ok_or_else(|| {
+                JsError::new(&format!(
+                    "this part picked no style guides on layer {layer}"
+                ))
+            })
+    }
+    /// The part's mover weights (once: they are moved out).
+    #[wasm_bindgen(js_name = takeWeights)]
+    pub fn take_weights(&mut self) -> Result<WasmMoverWeights, JsError> {
+        self.weights
+            .take()
+            .ok_or_else(|| JsError::new("this part's mover weights were taken already"))
+    }
+}
+
 #[wasm_bindgen]
 pub struct WasmMoverWeights {
     inner: Vec<Option<SurfaceWeights>>,

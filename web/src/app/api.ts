@@ -157,6 +157,8 @@ export interface AppState {
   workers: number;
   /** What the pool made of the groom on show: its workers, and the layers whose mover set-up other workers made (null: one worker). */
   pool: { workers: number; moverLayers: number } | null;
+  /** The workers that made the last regenerate's style guides and set-up, and its time to the reply in ms (null: none yet). */
+  regenerate: { workers: number; ms: number } | null;
 }
 
 /** One recorded brush step, as sent to the core (to replay it elsewhere). */

@@ -4,7 +4,7 @@ import { GroomDocument } from './document.js';
 import { StyleMover } from './mover.js';
 import { PickScene } from './pick.js';
 import { GroomSimulation, Playback, motionFrames, wasmSimParams } from './playback.js';
-import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type MoverWeights, type ProgressFn, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
+import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type MoverWeights, type ProgressFn, type RegenerateParts, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
 import { layerInfos, requireReady, wasmView } from './wasm.js';
 import type { Share } from './shares.js';
 
@@ -222,20 +222,23 @@ export class Groom {
    * takes as `weights` in another worker holding the same groom. None for the kernel baselines.
    */
   moverWeights(share: Share, method: MoverMethod = 'mover', onProgress?: ProgressFn): MoverWeights[] {
-    const w = this.#g.moverWeightsShare(method, share.index, share.of, onProgress);
+    return takeWeights(this.#g.moverWeightsShare(method, share.index, share.of, onProgress));
+  }
+
+  /**
+   * Part `share` of a regenerate at `percent` % with `method` (a worker pool's): the style guides
+   * {@link selectStyleGuides} picks on the layers that part owns (by sim guides × style guides),
+   * and their mover's surface weights (none for the kernel baselines). This groom's style guides do
+   * not change. A session's regenerate takes every part's (`made`): the same style guides and mover
+   * as one worker's, bit for bit.
+   */
+  regenerateShare(percent: number, seed: number, share: Share, method: MoverMethod = 'mover', onProgress?: ProgressFn): RegenerateParts {
+    const r = this.#g.regenerateShare(percent, seed, method, share.index, share.of, onProgress);
     try {
-      return Array.from(w.layers(), (layer) => ({
-        layer,
-        style: w.style(layer),
-        offsets: w.offsets(layer),
-        indices: w.indices(layer),
-        real: w.real(layer),
-        complex: w.complex(layer),
-        identity: w.identity(layer),
-        report: w.report(layer),
-      }));
+      const styleGuides = Array.from(r.layers(), (layer) => ({ layer, sources: r.styleGuides(layer) }));
+      return { styleGuides, weights: takeWeights(r.takeWeights()) };
     } finally {
-      w.free();
+      r.free();
     }
   }
 
@@ -348,5 +351,23 @@ export class Groom {
   dispose(): void {
     this.#inner?.free();
     this.#inner = null;
+  }
+}
+
+/** Plain arrays of the layers' weights in `w` (which is freed). */
+function takeWeights(w: WasmMoverWeights): MoverWeights[] {
+  try {
+    return Array.from(w.layers(), (layer) => ({
+      layer,
+      style: w.style(layer),
+      offsets: w.offsets(layer),
+      indices: w.indices(layer),
+      real: w.real(layer),
+      complex: w.complex(layer),
+      identity: w.identity(layer),
+      report: w.report(layer),
+    }));
+  } finally {
+    w.free();
   }
 }

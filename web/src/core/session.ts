@@ -15,7 +15,7 @@ import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type 
 
 export * from './sessionState.js';
 export * from './shots.js';
-import type { BrushStep, BrushView, Ease, Groom, MoverMethod, MoverWeights, ProgressFn, Scope, StyleMover } from './tuft.js';
+import type { BrushStep, BrushView, Ease, Groom, MoverMethod, MoverWeights, ProgressFn, RegenerateMade, Scope, StyleMover } from './tuft.js';
 
 type Entry =
   | { kind: 'sculpt'; label: string; layers: Map<number, { sources: number[]; before: Float32Array; after: Float32Array }> }
@@ -346,10 +346,10 @@ export class SculptSession {
    * has its sim guide (the mover's own field at its root), so the groom keeps
    * its shape up to what the new, sparser or denser set can express.
    */
-  regenerate(percent: number, seed: number, onProgress?: ProgressFn): Change {
+  regenerate(percent: number, seed: number, onProgress?: ProgressFn, made?: RegenerateMade): Change {
     this.#rigOnly('cannot regenerate style guides');
     const before = this.state();
-    const p = this.#preview?.percent === percent && this.#preview.seed === seed ? this.#preview : this.#carried(percent, seed, onProgress);
+    const p = this.#preview?.percent === percent && this.#preview.seed === seed ? this.#preview : this.#carried(percent, seed, onProgress, undefined, made);
     this.#preview = null;
     this.#mover.dispose();
     this.#mover = p.mover;
@@ -363,22 +363,16 @@ export class SculptSession {
    * What regenerating at `percent` % would keep of the sculpt, before anything changes: per sculpted
    * layer, the farthest a sim guide's point would end from where it is now, in % of the guide's length
    * (M1). The new set is kept ready, so a `regenerate` with the same arguments that follows reuses it;
-   * `cancelRegenerate` drops it.
+   * `cancelRegenerate` drops it. `made`: the new style guides and weights a worker pool made for
+   * `percent` and `seed` (`Groom.regenerateShare`: the same bits as those made here).
    */
-  previewRegenerate(percent: number, seed: number, onProgress?: ProgressFn): { layer: number; worstPercent: number }[] {
+  previewRegenerate(percent: number, seed: number, onProgress?: ProgressFn, made?: RegenerateMade): { layer: number; worstPercent: number }[] {
     this.#rigOnly('cannot regenerate style guides');
     this.cancelRegenerate();
     const now = this.#results();
-    const p = this.#carried(percent, seed, onProgress, now);
+    const p = this.#carried(percent, seed, onProgress, now, made);
     this.#preview = p;
-    const out: { layer: number; worstPercent: number }[] = [];
-    now.forEach((a, l) => {
-      if (!a) return;
-      const b = p.mover.apply(l);
-      const worst = Math.max(0, ...curveM1(this.groom.curves(l).offsets, a, b));
-      out.push({ layer: l, worstPercent: worst });
-    });
-    return out;
+    return now.flatMap((a, l) => (a ? [{ layer: l, worstPercent: Math.max(0, ...curveM1(this.groom.curves(l).offsets, a, p.mover.apply(l))) }] : []));
   }
 
   /** Drops what `previewRegenerate` prepared (the groom's style guides go back to the current ones). */
@@ -392,17 +386,21 @@ export class SculptSession {
 
   /**
    * A mover on the style guides k-means picks at `percent` %, each sculpted as the current result has
-   * its sim guide; the groom's style guides become the new ones (`sets`: the ones before).
+   * its sim guide; the groom's style guides become the new ones (`sets`: the ones before, put back
+   * where no mover can be made). `made`: the same made for `percent` and `seed` by a worker pool.
    */
-  #carried(
-    percent: number,
-    seed: number,
-    onProgress?: ProgressFn,
-    results = this.#results(),
-  ): { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } {
+  #carried(percent: number, seed: number, onProgress?: ProgressFn, results = this.#results(), made?: RegenerateMade): { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } {
     const sets = this.groom.layers.map((_, l) => this.groom.styleGuides(l));
-    this.groom.selectStyleGuides(percent, seed);
-    const mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress });
+    let mover: StyleMover;
+    try {
+      if (made && made.styleGuides.length !== sets.length) throw new Error(`regenerate: style guides for ${made.styleGuides.length} layers; the groom has ${sets.length}`);
+      if (made) made.styleGuides.forEach((x, l) => this.groom.setStyleGuides(l, x));
+      else this.groom.selectStyleGuides(percent, seed);
+      mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, onProgress, weights: made?.weights });
+    } catch (e) {
+      sets.forEach((x, l) => this.groom.setStyleGuides(l, x));
+      throw e;
+    }
     results.forEach((r, l) => {
       if (r && mover.styleCount(l) > 0) mover.sculptFrom(l, r);
     });

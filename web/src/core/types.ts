@@ -65,6 +65,25 @@ export interface RenderHairArrays {
  * worker of a pool ({@link Groom.moverWeights}) and handed to the worker that sculpts
  * ({@link Groom.styleMover}'s `weights`), where the mover is the same bits as one set up there.
  */
+/**
+ * Some layers' part of a regenerate (a worker pool's, {@link Groom.regenerateShare}): the style guides
+ * k-means picked on them, and their mover's surface weights.
+ */
+export interface RegenerateParts {
+  styleGuides: { layer: number; sources: Uint32Array }[];
+  weights: MoverWeights[];
+}
+
+/**
+ * A regenerate's whole-groom work made by a worker pool (every part's {@link RegenerateParts}
+ * joined): every layer's new style guides, in layer order, and the mover weights of the layers
+ * whose set-up was made (the others are set up where the session is).
+ */
+export interface RegenerateMade {
+  styleGuides: Uint32Array[];
+  weights: MoverWeights[];
+}
+
 export interface MoverWeights {
   layer: number;
   /** The style guides (sim-guide indices) they were made for. */

@@ -8,12 +8,14 @@
  * shared with a pool of other workers (each its own wasm instance), and the
  * parts are joined here: a groom being loaded has its render hairs and its
  * style mover's set-up (the surface weights) made by layer across the pool.
- * Layers are independent, so the result is the same bits with one worker or
- * many.
+ * The other workers then keep the groom (not its render hairs), and a
+ * regenerate's whole-groom work (k-means and the new mover's set-up) is
+ * shared by layer among them and the main worker. Layers are independent, so
+ * the result is the same bits with one worker or many.
  */
 import { joinRenderHairs } from '../core/shares.js';
-import type { MoverWeights, RenderHairArrays } from '../core/types.js';
-import { copyHairs, hairTransferables, weightTransferables, type CompareBody, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type OpenBody, type PickBody, type PlaybackOp, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
+import type { MoverMethod, MoverWeights, RegenerateMade, RenderHairArrays } from '../core/types.js';
+import { copyHairs, hairTransferables, weightTransferables, type CompareBody, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type LayerKey, type OpenBody, type PickBody, type PlaybackOp, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
@@ -27,6 +29,9 @@ export const MAX_WORKERS = 64;
  * `<tuft-picker>`s loading at once shares the cores instead of starting a pool each.
  */
 let helpersOnPage = 0;
+
+/** Every client on this page: a load short of free cores takes them from other clients' idle keepers. */
+const clients = new Set<CoreClient>();
 
 /** Workers by default: one per core the browser reports. */
 export function defaultWorkers(): number {
@@ -111,12 +116,25 @@ export class CoreClient {
    * set-up other workers made (known once the session is set up). Null after a load on one worker.
    */
   lastPool: { workers: number; moverLayers: number } | null = null;
+  /** The workers that made the last regenerate's style guides and set-up (1: the main worker alone). */
+  lastRegenerate: { workers: number; ms: number } | null = null;
+  /**
+   * The load's other workers once its parts are in: each keeps the groom (not its render hairs) for
+   * the whole-groom work of a regenerate. Dropped at the next load, when their groom no longer is the
+   * one on show (a layer split), or when another client on the page needs the cores for a load.
+   */
+  #keepers: Channel[] = [];
+  /** The session's method as the last reply said (what the keepers set up for). */
+  #method: MoverMethod = 'mover';
+  /** The regenerate the main worker has ready (`previewRegenerate` made it; a `regenerate` with the same arguments reuses it). */
+  #previewed: { percent: number; seed: number } | null = null;
   /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
   onNotice: (message: string) => void = () => {};
 
   constructor(options: { workers?: number } = {}) {
     this.workers = clampWorkers(options.workers ?? defaultWorkers());
     this.#main = new Channel((m) => this.onNotice(m));
+    clients.add(this);
   }
 
   #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
@@ -128,7 +146,9 @@ export class CoreClient {
    * more than the page's cores leave, one being this main worker's (and none when others hold them).
    */
   #pool(n: number): Channel[] {
-    const free = Math.max(0, Math.max(this.workers, defaultWorkers()) - 1 - helpersOnPage);
+    const cap = Math.max(this.workers, defaultWorkers()) - 1;
+    for (const c of clients) if (c !== this && cap - helpersOnPage < n) c.#dropKeepers();
+    const free = Math.max(0, cap - helpersOnPage);
     const made = Array.from({ length: Math.min(n, free) }, () => new Channel(() => {}));
     helpersOnPage += made.length;
     this.#helpers.push(...made);
@@ -140,6 +160,12 @@ export class CoreClient {
     pool.forEach((h) => h.terminate());
     helpersOnPage -= pool.length;
     this.#helpers = this.#helpers.filter((h) => !pool.includes(h));
+    this.#keepers = this.#keepers.filter((h) => !pool.includes(h));
+  }
+
+  /** Stops the workers that kept the groom for regenerates. */
+  #dropKeepers(): void {
+    this.#release([...this.#keepers]);
   }
 
   /**
@@ -150,11 +176,13 @@ export class CoreClient {
    * main worker settles a shared load before another replaces it.
    */
   async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
+    this.#dropKeepers();
+    this.#previewed = null;
     const pool = source && this.workers > 1 ? this.#pool(this.workers - 1) : [];
     const n = pool.length + 1;
     if (n <= 1 || !source) {
       this.lastPool = null;
-      return this.#main.request(type, body as never, progress, transfer);
+      return this.#seen(await this.#main.request(type, body as never, progress, transfer));
     }
     const parts = pool.map((h, i) => h.request('renderHairsShare', { source, share: { index: i + 1, of: n }, keep: true }).catch(() => null));
     let payload: GroomPayload;
@@ -169,11 +197,14 @@ export class CoreClient {
     // step after the first frame; it holds its next requests until `adoptMover` brings the set-up
     // (a part that fails leaves its layers to the main worker).
     const styleGuides = payload.styleGuides;
-    const movers = pool.map((h, i) => h.request('moverShare', { share: { index: i, of: pool.length }, styleGuides }).catch(() => [] as MoverWeights[]));
+    const movers = pool.map((h, i) => h.request('moverShare', { share: { index: i, of: pool.length }, styleGuides, keep: true }).catch(() => null));
     this.lastPool = { workers: n, moverLayers: 0 };
+    this.#seen(payload);
     void Promise.all(movers).then((w) => {
-      this.#release(pool);
-      const weights = w.flat();
+      // A worker whose part failed is stopped; the others keep the groom for regenerates.
+      this.#release(pool.filter((_, i) => !w[i]));
+      this.#keepers = pool.filter((_, i) => w[i]);
+      const weights = w.flatMap((x) => x ?? []);
       this.#main
         .request('adoptMover', { weights }, quiet, weightTransferables(weights))
         .then((r) => (this.lastPool = { workers: n, moverLayers: r.layers }))
@@ -234,9 +265,48 @@ export class CoreClient {
     return this.#request('export', { encoding });
   }
 
-  /** A sculpting-session edit (stroke step, undo, style-guide change…); resolves with what changed. */
-  edit(op: EditOp, progress: Progress = quiet): Promise<ReplyOf<'edit'>> {
-    return this.#request('edit', op, progress);
+  /** What a reply says of the session: its method (a payload's or an edit's history). */
+  #seen<T extends { history: { method: MoverMethod } }>(r: T): T {
+    this.#method = r.history.method;
+    return r;
+  }
+
+  /**
+   * A sculpting-session edit (stroke step, undo, style-guide change…); resolves with what changed. A
+   * regenerate's style guides and set-up are shared with the workers that kept the groom, when there
+   * are any.
+   */
+  async edit(op: EditOp, progress: Progress = quiet): Promise<ReplyOf<'edit'>> {
+    const ready = op.op === 'regenerate' && this.#previewed?.percent === op.percent && this.#previewed.seed === op.seed;
+    this.#previewed = null;
+    if ((op.op === 'previewRegenerate' || (op.op === 'regenerate' && !ready)) && !op.made) {
+      const t0 = performance.now();
+      const n = this.#keepers.length + 1;
+      const made = n > 1 ? await this.#regenerateParts(op.percent, op.seed, progress) : null;
+      const transfer = made ? [...new Set([...made.styleGuides.map((x) => x.buffer as ArrayBuffer), ...weightTransferables(made.weights)])] : [];
+      const r = await this.#request('edit', made ? { ...op, made } : op, progress, transfer);
+      this.lastRegenerate = { workers: made ? n : 1, ms: performance.now() - t0 };
+      if (op.op === 'previewRegenerate') this.#previewed = { percent: op.percent, seed: op.seed };
+      return this.#seen(r);
+    }
+    return this.#seen(await this.#request('edit', op, progress));
+  }
+
+  /**
+   * Every part of a regenerate at `percent` % (the main worker makes part 0 on the groom on show,
+   * each keeper its own on the groom it kept), joined by layer; null when a part failed or was of
+   * another groom (the keepers are then dropped, and the main worker makes it all).
+   */
+  async #regenerateParts(percent: number, seed: number, progress: Progress): Promise<RegenerateMade | null> {
+    const keepers = [...this.#keepers];
+    const of = keepers.length + 1;
+    const body = { percent, seed, method: this.#method };
+    const theirs = keepers.map((k, i) => k.request('regenerateShare', { ...body, share: { index: i + 1, of } }).catch(() => null));
+    const mine = await this.#main.request('regenerateShare', { ...body, share: { index: 0, of } }, progress).catch(() => null);
+    const parts = [mine, ...(await Promise.all(theirs))];
+    const made = mine && joinRegenerate(parts, mine.layers, mine.method);
+    if (!made) this.#dropKeepers();
+    return made;
   }
 
   /** Starts a playback or goes to a frame (resolves with the frame to draw). */
@@ -267,5 +337,27 @@ export class CoreClient {
   dispose(): void {
     this.#main.terminate();
     this.#release([...this.#helpers]);
+    clients.delete(this);
   }
+}
+
+/**
+ * A regenerate's parts joined by layer: every layer's style guides from the one part that picked
+ * them, and the weights made with the session's `method`. Null when a part is missing, names other
+ * layers than `layers` (the groom on show), or a layer was picked by none or by two.
+ */
+function joinRegenerate(parts: ({ styleGuides: { layer: number; sources: Uint32Array }[]; weights: MoverWeights[]; method: MoverMethod; layers: LayerKey } | null)[], layers: LayerKey, method: MoverMethod): RegenerateMade | null {
+  const key = JSON.stringify(layers);
+  const styleGuides: (Uint32Array | undefined)[] = layers.map(() => undefined);
+  const weights: MoverWeights[] = [];
+  for (const p of parts) {
+    if (!p || JSON.stringify(p.layers) !== key) return null;
+    for (const s of p.styleGuides) {
+      if (s.layer >= layers.length || styleGuides[s.layer]) return null;
+      styleGuides[s.layer] = s.sources;
+    }
+    // Weights made for another method are left out (those layers are set up by the session).
+    if (p.method === method) weights.push(...p.weights);
+  }
+  return styleGuides.every((s) => s) ? { styleGuides: styleGuides as Uint32Array[], weights } : null;
 }

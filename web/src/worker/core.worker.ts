@@ -297,10 +297,10 @@ function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
       parts = current.groom.layerParts(op.layer);
       break;
     case 'regenerate':
-      change = s.regenerate(op.percent, op.seed, progress);
+      change = s.regenerate(op.percent, op.seed, progress, op.made);
       break;
     case 'previewRegenerate':
-      carry = s.previewRegenerate(op.percent, op.seed, progress);
+      carry = s.previewRegenerate(op.percent, op.seed, progress, op.made);
       break;
     case 'cancelRegenerate':
       s.cancelRegenerate();
@@ -581,10 +581,13 @@ function renderHairsShare(req: WorkerRequest<'renderHairsShare'>): Answer<ReplyO
   }
 }
 
-/** Part `share` of the mover's set-up of the groom `renderHairsShare` kept, with the main worker's style guides (the groom is dropped after). */
+/**
+ * Part `share` of the mover's set-up of the groom `renderHairsShare` kept, with the main worker's
+ * style guides (the groom is dropped after, unless `keep`: it stays for `regenerateShare`).
+ */
 function moverShare(req: WorkerRequest<'moverShare'>): Answer<ReplyOf<'moverShare'>> {
   const groom = kept;
-  kept = null;
+  if (!req.keep) kept = null;
   if (!groom) throw new Error('no groom kept for the mover\'s set-up');
   try {
     if (req.styleGuides.length !== groom.layers.length) throw new Error(`style guides for ${req.styleGuides.length} layers; the groom has ${groom.layers.length}`);
@@ -592,8 +595,22 @@ function moverShare(req: WorkerRequest<'moverShare'>): Answer<ReplyOf<'moverShar
     const w = groom.moverWeights(req.share);
     return { reply: w, transfer: weightTransferables(w) };
   } finally {
-    groom.dispose();
+    if (kept !== groom) groom.dispose();
   }
+}
+
+/**
+ * Part `share` of a regenerate: on the groom on show (the session's method; nothing changes), or in
+ * a pool's other worker on the groom it kept.
+ */
+function regenerateShare(req: WorkerRequest<'regenerateShare'>): Answer<ReplyOf<'regenerateShare'>> {
+  const groom = current?.groom ?? kept;
+  if (!groom) throw new Error('no groom to regenerate style guides on');
+  const method = current ? current.session.method : req.method;
+  const progress = (stage: string, f: number) => post({ type: 'progress', id: req.id, stage, fraction: f });
+  const r = groom.regenerateShare(req.percent, req.seed, req.share, method, current ? progress : undefined);
+  const layers = groom.layers.map((l) => ({ name: l.name, curves: l.curves }));
+  return { reply: { ...r, method, layers }, transfer: [...r.styleGuides.map((x) => x.sources.buffer as ArrayBuffer), ...weightTransferables(r.weights)] };
 }
 
 /** A groom `check` read, waiting for `commit` or `discard`. */
@@ -694,6 +711,7 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
   adoptMover: (req) => adoptMover(req),
   renderHairsShare: (req) => renderHairsShare(req),
   moverShare: (req) => moverShare(req),
+  regenerateShare: (req) => regenerateShare(req),
   export: (req) => {
     if (!current) throw new Error('no groom is loaded');
     const doc = current.groom.toDocument(current.session.mover);

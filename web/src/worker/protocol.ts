@@ -3,7 +3,7 @@
  * request type to its body and its reply: `CoreClient` can only ask for a
  * request's own reply, and the worker's handler table must return it.
  */
-import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, MoverWeights, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
+import type { BrushStep, BrushView, CurveArrays, LayerInfo, MotionName, MoverMethod, MoverWeights, RegenerateMade, RegenerateParts, Scope, PickRequest, PickResult, PickStats, PickView, RenderHairArrays, ScalpArrays, ExportFormat, ScalpPart } from '../core/tuft.js';
 import type { Change, SessionNote, SessionShot, StyleState } from '../core/session.js';
 import type { Ease } from '../core/tuft.js';
 import type { SplitRecord } from '../core/workbench.js';
@@ -90,9 +90,10 @@ export type EditOp =
   | { op: 'strokeEnd' }
   | { op: 'undo' }
   | { op: 'redo' }
-  | { op: 'regenerate'; percent: number; seed: number }
+  /** `made`: the new style guides and mover weights a worker pool made (`regenerateShare`); else made here. */
+  | { op: 'regenerate'; percent: number; seed: number; made?: RegenerateMade }
   /** What a regenerate would keep of the sculpt (`carry` in the reply); nothing changes yet. */
-  | { op: 'previewRegenerate'; percent: number; seed: number }
+  | { op: 'previewRegenerate'; percent: number; seed: number; made?: RegenerateMade }
   | { op: 'cancelRegenerate' }
   /** Renames a layer or moves it to another scope (undoable). */
   | { op: 'setLayer'; layer: number; name?: string; scope?: Scope }
@@ -241,6 +242,9 @@ export interface GroomPayload {
   motionFrames: Record<string, number>;
 }
 
+/** A groom's layers as a pool's parts name them: parts of one regenerate must be of the same groom. */
+export type LayerKey = { name: string; curves: number }[];
+
 /** Every request: its body (what is sent besides `type` and `id`) and the reply it gets. */
 export interface Protocol {
   /** Generates the demo creature and shows it. */
@@ -274,10 +278,17 @@ export interface Protocol {
   /**
    * A pool's other worker, after `renderHairsShare` with `keep`: part `share` of the style mover's
    * set-up for the groom it kept, with the style guides the main worker chose (its surface weights;
-   * the groom is dropped after). The other workers share the set-up among themselves (the main
+   * the groom is dropped after, unless `keep`: then it stays for `regenerateShare`). The other workers share the set-up among themselves (the main
    * worker indexes the pick scene meanwhile); `adoptMover` hands it their parts.
    */
-  moverShare: { body: { share: Share; styleGuides: Uint32Array[] }; reply: MoverWeights[] };
+  moverShare: { body: { share: Share; styleGuides: Uint32Array[]; keep?: boolean }; reply: MoverWeights[] };
+  /**
+   * Part `share` of a regenerate at `percent` % (a pool's: the worker showing the groom makes part 0
+   * on it, the others on the groom they kept): the style guides k-means picks on the layers the part
+   * owns and, for `method` "mover", their surface weights. Changes nothing. The reply names the
+   * groom's layers and the method the part used (the worker showing the groom: its session's).
+   */
+  regenerateShare: { body: { percent: number; seed: number; method: MoverMethod; share: Share }; reply: RegenerateParts & { method: MoverMethod; layers: LayerKey } };
   /**
    * The other workers' parts of the mover's set-up of the groom just shown with a `share`: its
    * session is made from them (layers without weights, where a part failed, are set up here).

@@ -319,75 +319,132 @@ pub fn select_style_guides_with(
     seed: u64,
     features: Features,
 ) -> Result<Vec<Vec<u32>>, GroomError> {
+    let p = fraction(percent)?;
+    Ok((0..groom.layers.len())
+        .map(|li| select_layer(groom, li, p, seed, features))
+        .collect())
+}
+
+/// `percent` as a fraction, checked to be a percentage in (0, 100].
+fn fraction(percent: f64) -> Result<f64, GroomError> {
     check_range("percent", percent, 1e-9, 100.0, "a percentage in (0, 100]")?;
-    let p = percent / 100.0;
+    Ok(percent / 100.0)
+}
+
+/// How many style guides a layer of `n` sim guides gets at fraction `p`.
+fn count_at(p: f64, n: usize) -> usize {
+    ((p * n as f64).round() as usize).clamp(1, n.max(1))
+}
+
+/// Which part of `of` selects each layer's style guides at `percent` (the
+/// app's worker pool; see [`crate::share::assign`]). The cost is sim guides ×
+/// the style guides the layer gets, which k-means and the mover's set-up
+/// after it grow with: the same cost [`crate::style_mover::weight_owners`]
+/// reads once the style guides are known.
+pub fn selection_owners(groom: &Groom, percent: f64, of: usize) -> Result<Vec<usize>, GroomError> {
+    let p = fraction(percent)?;
+    let costs: Vec<f64> = groom
+        .layers
+        .iter()
+        .map(|l| {
+            let n = l.curves.len();
+            if l.role == Role::Sim && n > 0 {
+                n as f64 * count_at(p, n) as f64
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    Ok(crate::share::assign(&costs, of))
+}
+
+/// Part `share` of [`select_style_guides`]: the style guides of the layers
+/// [`selection_owners`] gives it (the same bits as the whole selection's),
+/// `None` for the others.
+pub fn select_style_guides_share(
+    groom: &Groom,
+    percent: f64,
+    seed: u64,
+    share: crate::share::Share,
+) -> Result<Vec<Option<Vec<u32>>>, GroomError> {
+    let share = crate::share::Share::new(share.index, share.of)?;
+    let p = fraction(percent)?;
+    let owners = selection_owners(groom, percent, share.of)?;
+    Ok((0..groom.layers.len())
+        .map(|li| {
+            share
+                .owns(&owners, li)
+                .then(|| select_layer(groom, li, p, seed, Features::Auto))
+        })
+        .collect())
+}
+
+/// Layer `li`'s style guides at fraction `p` (none for a layer that is not a
+/// sim layer or has no curves).
+fn select_layer(groom: &Groom, li: usize, p: f64, seed: u64, features: Features) -> Vec<u32> {
     let scalp = &groom.scalp;
-    let mut out = Vec::with_capacity(groom.layers.len());
-    for (li, l) in groom.layers.iter().enumerate() {
-        if l.role != Role::Sim || l.curves.is_empty() {
-            out.push(Vec::new());
+    let l = &groom.layers[li];
+    if l.role != Role::Sim || l.curves.is_empty() {
+        return Vec::new();
+    }
+    let n = l.curves.len();
+    let roots: Vec<DVec3> = (0..n).map(|c| l.curves.root(c)).collect();
+    let normals: Vec<DVec3> = (0..n)
+        .map(|c| {
+            scalp.triangle_normal(
+                l.roots.triangle[c] as usize,
+                l.roots.uv[2 * c] as f64,
+                l.roots.uv[2 * c + 1] as f64,
+            )
+        })
+        .collect();
+    let k = count_at(p, n);
+    let (region, regions) = layer_regions(scalp, l);
+    let mut sizes = vec![0usize; regions];
+    for &r in &region {
+        sizes[r as usize] += 1;
+    }
+    let ks = split_count(k, &sizes);
+    // Expected spacing s̄ = √(A_ℓ / k) with A_ℓ the area of the faces holding roots.
+    let mut seen = vec![false; scalp.face_count()];
+    let mut area = 0.0;
+    for &t in &l.roots.triangle {
+        let f = scalp.triangle_face(t as usize) as usize;
+        if !seen[f] {
+            seen[f] = true;
+            area += scalp.face_area(f);
+        }
+    }
+    let spacing = (area / k as f64).sqrt();
+    let augment = match features {
+        Features::Positions => false,
+        Features::NormalAugmented => true,
+        Features::Auto => covers_thin_part(&roots, &normals, spacing),
+    };
+    let mut chosen = Vec::with_capacity(k);
+    for (r, &kr) in ks.iter().enumerate() {
+        if kr == 0 {
             continue;
         }
-        let n = l.curves.len();
-        let roots: Vec<DVec3> = (0..n).map(|c| l.curves.root(c)).collect();
-        let normals: Vec<DVec3> = (0..n)
-            .map(|c| {
-                scalp.triangle_normal(
-                    l.roots.triangle[c] as usize,
-                    l.roots.uv[2 * c] as f64,
-                    l.roots.uv[2 * c + 1] as f64,
-                )
-            })
-            .collect();
-        let k = ((p * n as f64).round() as usize).clamp(1, n);
-        let (region, regions) = layer_regions(scalp, l);
-        let mut sizes = vec![0usize; regions];
-        for &r in &region {
-            sizes[r as usize] += 1;
-        }
-        let ks = split_count(k, &sizes);
-        // Expected spacing s̄ = √(A_ℓ / k) with A_ℓ the area of the faces holding roots.
-        let mut seen = vec![false; scalp.face_count()];
-        let mut area = 0.0;
-        for &t in &l.roots.triangle {
-            let f = scalp.triangle_face(t as usize) as usize;
-            if !seen[f] {
-                seen[f] = true;
-                area += scalp.face_area(f);
+        let members: Vec<usize> = (0..n).filter(|&i| region[i] as usize == r).collect();
+        let dim = if augment { 6 } else { 3 };
+        let mut data = Vec::with_capacity(members.len() * dim);
+        for &i in &members {
+            data.extend(roots[i].to_array());
+            if augment {
+                data.extend((normals[i] * spacing).to_array());
             }
         }
-        let spacing = (area / k as f64).sqrt();
-        let augment = match features {
-            Features::Positions => false,
-            Features::NormalAugmented => true,
-            Features::Auto => covers_thin_part(&roots, &normals, spacing),
-        };
-        let mut chosen = Vec::with_capacity(k);
-        for (r, &kr) in ks.iter().enumerate() {
-            if kr == 0 {
-                continue;
-            }
-            let members: Vec<usize> = (0..n).filter(|&i| region[i] as usize == r).collect();
-            let dim = if augment { 6 } else { 3 };
-            let mut data = Vec::with_capacity(members.len() * dim);
-            for &i in &members {
-                data.extend(roots[i].to_array());
-                if augment {
-                    data.extend((normals[i] * spacing).to_array());
-                }
-            }
-            let x = Points::new(data, dim);
-            let km = kmeans(&x, kr, hash3(seed, li as u64, r as u64));
-            chosen.extend(
-                representatives(&x, &km)
-                    .into_iter()
-                    .map(|j| members[j as usize] as u32),
-            );
-        }
-        chosen.sort_unstable();
-        out.push(chosen);
+        let x = Points::new(data, dim);
+        let km = kmeans(&x, kr, hash3(seed, li as u64, r as u64));
+        chosen.extend(
+            representatives(&x, &km)
+                .into_iter()
+                .map(|j| members[j as usize] as u32),
+        );
     }
-    Ok(out)
+    chosen.sort_unstable();
+    chosen
 }
 
 #[cfg(test)]

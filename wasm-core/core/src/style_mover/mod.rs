@@ -80,17 +80,39 @@ pub fn weights_share(
         });
     }
     let owner = weight_owners(groom, style_sets, share.of);
+    let sets: Vec<Option<&[u32]>> = style_sets
+        .iter()
+        .enumerate()
+        .map(|(li, s)| share.owns(&owner, li).then_some(s.as_slice()))
+        .collect();
+    weights_of(groom, &sets, options, progress)
+}
+
+/// The surface weights of the layers `sets` gives style guides for (`None`
+/// for the others, for layers without a mover, and for every layer of a
+/// kernel baseline): the same bits as [`StyleMover::new`] makes for them.
+pub fn weights_of(
+    groom: &Groom,
+    sets: &[Option<&[u32]>],
+    options: &MoverOptions,
+    progress: &mut dyn Progress,
+) -> Result<Vec<Option<SurfaceWeights>>, GroomError> {
+    if sets.len() != groom.layers.len() {
+        return Err(GroomError::LengthMismatch {
+            what: "style-guide sets (one per layer)",
+            expected: groom.layers.len(),
+            got: sets.len(),
+        });
+    }
     let frames = Frames::of_polymesh(&groom.scalp);
     let mut out = Vec::with_capacity(groom.layers.len());
-    for (li, style) in style_sets.iter().enumerate() {
+    for (li, style) in sets.iter().enumerate() {
         progress.report(
             "setting up the style mover",
             li as f32 / groom.layers.len() as f32,
         );
-        let mine =
-            options.method == Method::Mover && share.owns(&owner, li) && sets_up(groom, li, style);
-        out.push(if mine {
-            Some(
+        out.push(match style {
+            Some(style) if options.method == Method::Mover && sets_up(groom, li, style) => Some(
                 SurfaceInterpolation::new(
                     &groom.scalp,
                     &frames,
@@ -99,9 +121,8 @@ pub fn weights_share(
                     options.max_influences,
                 )?
                 .into_weights(style),
-            )
-        } else {
-            None
+            ),
+            _ => None,
         });
     }
     progress.report("setting up the style mover", 1.0);

@@ -238,3 +238,84 @@ fn the_parts_share_the_set_up_by_cost() {
         assert!(hi - lo <= largest, "{of} parts: {load:?}");
     }
 }
+
+#[test]
+fn a_regenerate_made_in_parts_picks_the_style_guides_and_makes_the_mover_of_one_worker() {
+    use crate::styled::{RegenerateShare, StyledGroom};
+    let demo = crate::demo::small(0.05);
+    let nasty = nasty_fixture(&Defect::ALL, 900).groom;
+    for (name, g) in [("demo", demo), ("broken head", nasty)] {
+        let styled = StyledGroom::new(g.clone());
+        for (percent, seed) in [(5.0, 1), (2.0, 7)] {
+            let want_style = select_style_guides(&g, percent, seed).unwrap();
+            let o = options(Mode::Pre);
+            let mut whole =
+                StyleMover::with_floor(&g, &want_style, o.clone(), floor(&g), &mut NoProgress)
+                    .unwrap();
+            let want = bits(&sculpted(&mut whole, &g));
+            for of in [1, 2, 3, g.layers.len() + 1] {
+                let parts: Vec<RegenerateShare> = (0..of)
+                    .map(|index| {
+                        styled
+                            .regenerate_share(
+                                percent,
+                                seed,
+                                &o,
+                                Share { index, of },
+                                &mut NoProgress,
+                            )
+                            .unwrap()
+                    })
+                    .collect();
+                let mut style = vec![Vec::new(); g.layers.len()];
+                let mut given = vec![None; g.layers.len()];
+                for l in 0..g.layers.len() {
+                    let owners: Vec<&RegenerateShare> =
+                        parts.iter().filter(|p| p.style[l].is_some()).collect();
+                    assert_eq!(
+                        owners.len(),
+                        1,
+                        "{name}, layer {l}: one of {of} parts picks it"
+                    );
+                    let mut weighed = parts.iter().filter(|p| p.weights[l].is_some());
+                    assert!(
+                        weighed.all(|p| p.style[l].is_some()),
+                        "{name}, layer {l}: weights only where picked"
+                    );
+                    style[l] = owners[0].style[l].clone().unwrap();
+                    given[l] = owners[0].weights[l].clone();
+                    assert_eq!(
+                        given[l].is_some(),
+                        sets_up(&g, l, &style[l]),
+                        "{name}, layer {l}"
+                    );
+                }
+                assert_eq!(style, want_style, "{name}, {percent} %, {of} parts");
+                let mut m = StyleMover::with_weights(
+                    &g,
+                    &style,
+                    o.clone(),
+                    floor(&g),
+                    given,
+                    &mut NoProgress,
+                )
+                .unwrap();
+                assert_eq!(
+                    bits(&sculpted(&mut m, &g)),
+                    want,
+                    "{name}, {percent} %, {of} parts"
+                );
+            }
+        }
+        // The groom's own style guides are not touched by its parts.
+        assert!(styled.style_sets().iter().all(Vec::is_empty), "{name}");
+    }
+    let g = StyledGroom::new(crate::demo::small(0.05));
+    let o = MoverOptions::default();
+    assert!(g
+        .regenerate_share(5.0, 1, &o, Share { index: 2, of: 2 }, &mut NoProgress)
+        .is_err());
+    assert!(g
+        .regenerate_share(0.0, 1, &o, Share::WHOLE, &mut NoProgress)
+        .is_err());
+}

@@ -22,7 +22,15 @@ use crate::io::document::GroomAnimation;
 use crate::progress::Progress;
 use crate::share::Share;
 use crate::split::LayerSplit;
-use crate::style_mover::{weights_share, MoverOptions, StyleMover};
+use crate::style_mover::{weights_of, weights_share, MoverOptions, StyleMover};
+
+/// One part of a regenerate ([`StyledGroom::regenerate_share`]), by layer:
+/// the new style guides of the layers the part owns, and their weights.
+#[derive(Clone, Debug)]
+pub struct RegenerateShare {
+    pub style: Vec<Option<Vec<u32>>>,
+    pub weights: Vec<Option<SurfaceWeights>>,
+}
 
 /// A groom, the style guides chosen on each layer (sim-guide indices, sorted),
 /// and its file's animation (empty when still).
@@ -157,6 +165,28 @@ impl StyledGroom {
         progress: &mut dyn Progress,
     ) -> Result<Vec<Option<SurfaceWeights>>, GroomError> {
         weights_share(&self.groom, &self.style_guides, options, share, progress)
+    }
+
+    /// Part `share` of a regenerate at `percent` % (the app's worker pool),
+    /// without changing this groom's style guides: the style guides k-means
+    /// picks on the layers [`crate::style_guides::selection_owners`] gives
+    /// it, and their mover's surface weights (none for a kernel baseline).
+    /// Each is the same bits as the whole regenerate makes for that layer, so
+    /// the style guides set from every part and [`Self::mover_with`] on the
+    /// parts' weights make the mover one worker would.
+    pub fn regenerate_share(
+        &self,
+        percent: f64,
+        seed: u64,
+        options: &MoverOptions,
+        share: Share,
+        progress: &mut dyn Progress,
+    ) -> Result<RegenerateShare, GroomError> {
+        let style =
+            crate::style_guides::select_style_guides_share(&self.groom, percent, seed, share)?;
+        let sets: Vec<Option<&[u32]>> = style.iter().map(|s| s.as_deref()).collect();
+        let weights = weights_of(&self.groom, &sets, options, progress)?;
+        Ok(RegenerateShare { style, weights })
     }
 
     /// Manual add/remove: sets layer `layer`'s style guides and updates
