@@ -167,7 +167,14 @@ test('a pool of workers draws the same render hairs and sculpts the same sim gui
     // style guides, the same carried sculpt, and a stroke after it moves the same bits.
     await page.evaluate(() => window.tuft.regenerateStyleGuides(12, 3));
     const regenerated = { style: await page.evaluate(() => window.tuft.state().layers.map((_, l) => window.tuft.styleGuidePoints(l).sources)), sim: await simGuidesDigest(page), comb: await combAndDigest(page) };
-    return { page, data, hit, comb, state, regenerated, regenerate: (await vp.state()).regenerate };
+    const regenerate = (await vp.state()).regenerate;
+    // A layer split makes the groom on show another than the one the other workers kept: their
+    // parts are not used (and they stop), the main worker makes the regenerate alone, the same.
+    await page.evaluate(() => window.tuft.select([0, 1, 2, 3, 4].map((index) => ({ kind: 'simGuides', layer: 0, index }))));
+    await page.evaluate(() => window.tuft.splitLayer(0, { name: 'fringe' }));
+    await page.evaluate(() => window.tuft.regenerateStyleGuides(8, 5));
+    const split = { style: await page.evaluate(() => window.tuft.state().layers.map((_, l) => window.tuft.styleGuidePoints(l).sources)), sim: await simGuidesDigest(page), regenerate: (await vp.state()).regenerate.workers };
+    return { page, data, hit, comb, state, regenerated, regenerate, split };
   };
   const one = await load('&workers=1');
   expect(one.state.workers).toBe(1);
@@ -183,6 +190,9 @@ test('a pool of workers draws the same render hairs and sculpts the same sim gui
   expect(three.regenerated).toEqual(one.regenerated);
   expect(one.regenerate.workers).toBe(1);
   expect(three.regenerate.workers).toBe(3);
+  expect(three.split).toEqual(one.split);
+  expect(three.split.regenerate).toBe(1);
+  expect(three.split.style.length).toBe(one.state.layers.length + 1);
   // The other two workers set up some of the layers' movers (the demo's 13 layers, by cost).
   expect(one.state.pool).toBeNull();
   expect(three.state.pool.workers).toBe(3);

@@ -124,6 +124,8 @@ export class CoreClient {
    * one on show (a layer split), or when another client on the page needs the cores for a load.
    */
   #keepers: Channel[] = [];
+  /** Loads asked so far: a load's workers are kept only while it is the last. */
+  #loads = 0;
   /** The session's method as the last reply said (what the keepers set up for). */
   #method: MoverMethod = 'mover';
   /** The regenerate the main worker has ready (`previewRegenerate` made it; a `regenerate` with the same arguments reuses it). */
@@ -178,6 +180,7 @@ export class CoreClient {
   async #show(type: 'demo' | 'open' | 'commit', body: Protocol['demo' | 'open' | 'commit']['body'], source: GroomSource | null, progress: Progress, transfer: Transferable[] = []): Promise<GroomPayload> {
     this.#dropKeepers();
     this.#previewed = null;
+    const load = ++this.#loads;
     const pool = source && this.workers > 1 ? this.#pool(this.workers - 1) : [];
     const n = pool.length + 1;
     if (n <= 1 || !source) {
@@ -201,9 +204,11 @@ export class CoreClient {
     this.lastPool = { workers: n, moverLayers: 0 };
     this.#seen(payload);
     void Promise.all(movers).then((w) => {
-      // A worker whose part failed is stopped; the others keep the groom for regenerates.
-      this.#release(pool.filter((_, i) => !w[i]));
-      this.#keepers = pool.filter((_, i) => w[i]);
+      // A worker whose part failed is stopped; the others keep the groom for regenerates, unless
+      // another load was asked meanwhile (their groom is no longer the one on show).
+      const keep = pool.filter((_, i) => w[i] && load === this.#loads);
+      this.#release(pool.filter((h) => !keep.includes(h)));
+      this.#keepers = keep;
       const weights = w.flatMap((x) => x ?? []);
       this.#main
         .request('adoptMover', { weights }, quiet, weightTransferables(weights))
@@ -295,7 +300,7 @@ export class CoreClient {
   /**
    * Every part of a regenerate at `percent` % (the main worker makes part 0 on the groom on show,
    * each keeper its own on the groom it kept), joined by layer; null when a part failed or was of
-   * another groom (the keepers are then dropped, and the main worker makes it all).
+   * another groom (the main worker then makes it all; the keepers are dropped when theirs did).
    */
   async #regenerateParts(percent: number, seed: number, progress: Progress): Promise<RegenerateMade | null> {
     const keepers = [...this.#keepers];
@@ -303,8 +308,9 @@ export class CoreClient {
     const body = { percent, seed, method: this.#method };
     const theirs = keepers.map((k, i) => k.request('regenerateShare', { ...body, share: { index: i + 1, of } }).catch(() => null));
     const mine = await this.#main.request('regenerateShare', { ...body, share: { index: 0, of } }, progress).catch(() => null);
-    const parts = [mine, ...(await Promise.all(theirs))];
-    const made = mine && joinRegenerate(parts, mine.layers, mine.method);
+    const others = await Promise.all(theirs);
+    if (!mine) return null;
+    const made = joinRegenerate([mine, ...others], mine.layers, mine.method);
     if (!made) this.#dropKeepers();
     return made;
   }
