@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { Worker } from 'node:worker_threads';
-import { Groom, GroomDocument, SculptSession, frontView, openSession } from './helpers.mjs';
+import { Groom, GroomDocument, SculptSession, evaluateSide, frontView, openSession } from './helpers.mjs';
 
 function allStyle(s) {
   return s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
@@ -309,6 +309,30 @@ test('a regenerate made in parts by other wasm instances is the regenerate made 
   assert.deepEqual(snapshot(t), was);
   t.groom.layers.forEach((_, l) => assert.deepEqual(t.groom.styleGuides(l), sets[l]));
   for (const x of [one, s, t]) x.dispose();
+});
+
+test('a method or mode switch reuses the surface weights it can: the same bits as a session set up afresh in that method and mode', () => {
+  const demo = () => {
+    const g = Groom.demo({ size: 0.05 });
+    g.selectStyleGuides(10, 1);
+    return g;
+  };
+  const s = new SculptSession(demo());
+  s.beginStroke('comb');
+  for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
+  s.endStroke();
+  const state = s.state();
+  for (const [method, mode] of [['mover', 'post'], ['kernel-gated', 'post'], ['kernel', 'pre'], ['mover', 'pre'], ['mover', 'post']]) {
+    s.setMethod(method, mode);
+    const t = new SculptSession(demo(), { method, mode });
+    t.adopt(state);
+    assert.deepEqual(snapshot(s), snapshot(t), `${method}, ${mode}`);
+    t.dispose();
+  }
+  // A comparison's side of another mode reuses the session's weights too: the same as a session of its own.
+  const side = evaluateSide(s, { method: 'mover', state });
+  s.groom.layers.forEach((_, l) => side[l] && assert.deepEqual(side[l], s.simPoints(l), `layer ${l}`));
+  s.dispose();
 });
 
 test('a layer is renamed and put under another scope: undoable, in the session state, and in the USD it exports', () => {

@@ -342,6 +342,26 @@ impl WasmGroom {
         Ok(WasmStyleMover { inner })
     }
 
+    /// `styleMover`, reusing the surface weights `from` (a mover of this
+    /// groom) solved for layers whose style guides are the same: a mode
+    /// switch, or the mover again after a kernel baseline, without the
+    /// Poisson solves (the same bits).
+    #[wasm_bindgen(js_name = styleMoverFrom)]
+    pub fn style_mover_from(
+        &self,
+        method: &str,
+        mode: &str,
+        from: &WasmStyleMover,
+        progress: Option<js_sys::Function>,
+    ) -> Result<WasmStyleMover, JsError> {
+        let options = mover_options(method, mode)?;
+        let inner = self
+            .styled
+            .mover_from(options, &from.inner, &mut JsProgress(progress.as_ref()))
+            .map_err(err)?;
+        Ok(WasmStyleMover { inner })
+    }
+
     /// Part `index` of `of` of the mover's set-up for the current style
     /// guides and `method`: the surface weights of the layers it owns.
     #[wasm_bindgen(js_name = moverWeightsShare)]

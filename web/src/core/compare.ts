@@ -60,7 +60,7 @@ export function evaluateSide(base: SculptSession, side: SideSpec, onProgress?: P
   const out = (s: SculptSession) => groom.layers.map((_, l) => (layers.includes(l) ? s.simPoints(l).slice() : null));
   if (!side.state && side.method === base.method && side.shot === undefined) return out(base);
   const sets = groom.layers.map((_, l) => groom.styleGuides(l).slice());
-  const s = new SculptSession(groom, { method: side.method, mode: base.mode, onProgress });
+  const s = new SculptSession(groom, { method: side.method, mode: base.mode, onProgress, from: base });
   try {
     s.adopt(side.state ?? base.state());
     if (side.shot !== undefined) {

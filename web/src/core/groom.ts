@@ -200,10 +200,13 @@ export class Groom {
    * Prefactors the hair style mover for the current style guides
    * (`selectStyleGuides` first). `method` "mover" is the surface-aware mover;
    * the kernel baselines are "kernel-world" (KB1), "kernel-rotated" (KB2),
-   * "kernel-gated" (KB2 with a normal gate) and "kernel-shape" (KB3).
+   * "kernel-gated" (KB2 with a normal gate) and "kernel-shape" (KB3). `from`: a mover of this groom
+   * whose surface weights the new one reuses on layers with the same style guides (a switch between
+   * pre- and post-simulation, or back to the mover after a kernel baseline, solves nothing again).
    */
-  styleMover(options: { method?: MoverMethod; mode?: 'pre' | 'post'; onProgress?: ProgressFn; weights?: MoverWeights[] } = {}): StyleMover {
+  styleMover(options: { method?: MoverMethod; mode?: 'pre' | 'post'; onProgress?: ProgressFn; weights?: MoverWeights[]; from?: StyleMover } = {}): StyleMover {
     const [method, mode] = [options.method ?? 'mover', options.mode ?? 'pre'];
+    if (options.from) return new StyleMover(this.#g.styleMoverFrom(method, mode, options.from.wasm, options.onProgress));
     if (!options.weights?.length) return new StyleMover(this.#g.styleMover(method, mode, options.onProgress));
     const w = new WasmMoverWeights(this.#g.layerCount());
     try {

@@ -11,7 +11,8 @@
  */
 import { blendSculpts, unblendSculpts, type SculptPart } from './emotes.js';
 import { checkedShot, copyShot, keyedEmotes, renamedInKeys, setKey, weightsAt, withKey, withoutKey, type SessionShot } from './shots.js';
-import { concat, copyEmote, curveM1, equal, type Change, type LayerChange, type LayerSculpt, type SessionEmote, type SessionNote, type StyleState } from './sessionState.js';
+import { History } from './history.js';
+import { concat, copyEmote, curveM1, equal, keptSculpts, type Change, type LayerChange, type LayerSculpt, type SessionEmote, type SessionNote, type StyleState } from './sessionState.js';
 
 export * from './sessionState.js';
 export * from './shots.js';
@@ -29,6 +30,8 @@ export interface SessionOptions {
   onProgress?: ProgressFn;
   /** Some layers' mover weights made already (a worker pool's parts: {@link Groom.moverWeights}). */
   weights?: MoverWeights[];
+  /** A session on the same groom whose mover's surface weights this one's reuses where the style guides are the same. */
+  from?: SculptSession;
 }
 
 /**
@@ -54,9 +57,7 @@ export class SculptSession {
   #preview: { percent: number; seed: number; mover: StyleMover; sets: Uint32Array[] } | null = null;
   #method: MoverMethod;
   #mode: 'pre' | 'post';
-  readonly #undo: Entry[] = [];
-  readonly #redo: Entry[] = [];
-  readonly #limit: number;
+  readonly #history: History<Entry>;
   #stroke: Map<number, Map<number, Float32Array>> | null = null;
   #emotes: SessionEmote[] = [];
   #weights: Record<string, number> = {};
@@ -72,6 +73,8 @@ export class SculptSession {
    * when a drag starts) and, per layer, the correction under the blend.
    */
   #blend: { revision: number; before: StyleState | null; base: (Float32Array | null)[]; rest: (Float32Array | null)[] } | null = null;
+  /** While a kernel baseline is in use: the mover it replaced, whose surface weights a switch back reuses. */
+  #surface: StyleMover | null = null;
   #strokeLabel = '';
   #strokeId = 0;
   /** Increases with every edit, undo and redo (for autosave and "unsaved changes"). */
@@ -80,8 +83,9 @@ export class SculptSession {
   constructor(readonly groom: Groom, options: SessionOptions = {}) {
     this.#method = options.method ?? 'mover';
     this.#mode = options.mode ?? 'pre';
-    this.#limit = Math.max(1, options.historyLimit ?? 2000);
-    this.#mover = groom.styleMover({ method: this.#method, mode: this.#mode, onProgress: options.onProgress, weights: options.weights });
+    this.#history = new History(Math.max(1, options.historyLimit ?? 2000));
+    const from = options.from && options.from.groom === groom ? (options.from.#surface ?? options.from.#mover) : undefined;
+    this.#mover = groom.styleMover({ method: this.#method, mode: this.#mode, onProgress: options.onProgress, weights: options.weights, from });
     this.#applyAll();
   }
 
@@ -95,19 +99,19 @@ export class SculptSession {
     return this.#mode;
   }
   get canUndo(): boolean {
-    return this.#undo.length > 0;
+    return this.#history.canUndo;
   }
   get canRedo(): boolean {
-    return this.#redo.length > 0;
+    return this.#history.canRedo;
   }
   get undoLabel(): string | null {
-    return this.#undo.at(-1)?.label ?? null;
+    return this.#history.undoLabel;
   }
   get redoLabel(): string | null {
-    return this.#redo.at(-1)?.label ?? null;
+    return this.#history.redoLabel;
   }
   get historyLength(): number {
-    return this.#undo.length;
+    return this.#history.length;
   }
 
   #layerCount(): number {
@@ -174,9 +178,7 @@ export class SculptSession {
   }
 
   #push(e: Entry): void {
-    this.#undo.push(e);
-    if (this.#undo.length > this.#limit) this.#undo.shift();
-    this.#redo.length = 0;
+    this.#history.push(e);
     this.revision++;
   }
 
@@ -748,21 +750,13 @@ export class SculptSession {
     const results = this.#results();
     const old = this.groom.layers.map((_, l) => ({ sources: this.#sources(l).slice(), points: this.stylePoints(l) }));
     sets.forEach((x, l) => this.groom.setStyleGuides(l, x));
-    const mover = this.groom.styleMover({ method: this.#method, mode: this.#mode });
+    // Layers whose set did not change keep their weights (no solve).
+    const mover = this.groom.styleMover({ method: this.#method, mode: this.#mode, from: this.#mover });
     results.forEach((r, l) => {
       if (!r || mover.styleCount(l) === 0) return;
       mover.sculptFrom(l, r);
-      const per = 3 * mover.pointsPerStyleGuide(l);
-      const at = new Map(Array.from(old[l].sources, (x, i) => [x, i]));
-      const shared: number[] = [];
-      const pts: Float32Array[] = [];
-      mover.styleSources(l).forEach((x, g) => {
-        const i = at.get(x);
-        if (i === undefined) return;
-        shared.push(g);
-        pts.push(old[l].points.subarray(i * per, (i + 1) * per));
-      });
-      if (shared.length) mover.setSculpts(l, Uint32Array.from(shared), concat(pts));
+      const kept = keptSculpts(old[l], mover.styleSources(l), 3 * mover.pointsPerStyleGuide(l));
+      if (kept) mover.setSculpts(l, kept.indices, kept.points);
     });
     this.#mover.dispose();
     this.#mover = mover;
@@ -841,7 +835,7 @@ export class SculptSession {
 
   /** Forgets what could be redone (a structural edit was made on top). */
   dropRedo(): void {
-    this.#redo.length = 0;
+    this.#history.dropRedo();
   }
 
   /** Switches the method (mover or a kernel baseline) or mode; sculpts are kept. Not an edit. */
@@ -849,9 +843,15 @@ export class SculptSession {
     this.cancelRegenerate();
     if (method === this.#method && mode === this.#mode) return { styleSetsChanged: false, layers: [] };
     const s = this.state();
-    const next = this.groom.styleMover({ method, mode, onProgress });
-    this.#mover.dispose();
-    this.#mover = next;
+    // The surface weights are the same in either mode and stay right for the same style guides: the
+    // mover on show or the one a kernel baseline replaced lends them (layers changed since solve anew).
+    const next = this.groom.styleMover({ method, mode, onProgress, from: method === 'mover' ? (this.#surface ?? this.#mover) : undefined });
+    if (this.#method === 'mover' && method !== 'mover') [this.#surface, this.#mover] = [this.#mover, next];
+    else {
+      this.#mover.dispose();
+      this.#mover = next;
+    }
+    if (method === 'mover') this.#dropSurface();
     this.#method = method;
     this.#mode = mode;
     return this.#setState(s);
@@ -861,18 +861,16 @@ export class SculptSession {
 
   undo(): Change | null {
     this.cancelRegenerate();
-    const e = this.#undo.pop();
+    const e = this.#history.undo();
     if (!e) return null;
-    this.#redo.push(e);
     this.revision++;
     return this.#replay(e, 'before');
   }
 
   redo(): Change | null {
     this.cancelRegenerate();
-    const e = this.#redo.pop();
+    const e = this.#history.redo();
     if (!e) return null;
-    this.#undo.push(e);
     this.revision++;
     return this.#replay(e, 'after');
   }
@@ -888,9 +886,15 @@ export class SculptSession {
     return { styleSetsChanged: false, layers };
   }
 
+  #dropSurface(): void {
+    this.#surface?.dispose();
+    this.#surface = null;
+  }
+
   dispose(): void {
     this.cancelRegenerate();
     this.#mover.dispose();
+    this.#dropSurface();
   }
 }
 

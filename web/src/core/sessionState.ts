@@ -80,6 +80,24 @@ export function copyEmote(e: SessionEmote, name: string): SessionEmote {
   return { name, layers: e.layers.map((x) => ({ layer: x.layer, sources: [...x.sources], points: x.points.slice() })) };
 }
 
+/**
+ * The sculpts of an old set that a new set keeps: for each style guide of `sources` (sim-guide
+ * indices) that `old.sources` has too, its index in the new set and its old points (`per` floats
+ * each). Null when none is kept.
+ */
+export function keptSculpts(old: { sources: Uint32Array; points: Float32Array }, sources: Uint32Array, per: number): { indices: Uint32Array; points: Float32Array } | null {
+  const at = new Map(Array.from(old.sources, (x, i) => [x, i]));
+  const indices: number[] = [];
+  const pts: Float32Array[] = [];
+  sources.forEach((x, g) => {
+    const i = at.get(x);
+    if (i === undefined) return;
+    indices.push(g);
+    pts.push(old.points.subarray(i * per, (i + 1) * per));
+  });
+  return indices.length ? { indices: Uint32Array.from(indices), points: concat(pts) } : null;
+}
+
 export function concat(parts: Float32Array[]): Float32Array {
   const out = new Float32Array(parts.reduce((s, p) => s + p.length, 0));
   let o = 0;

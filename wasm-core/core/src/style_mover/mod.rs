@@ -323,6 +323,30 @@ impl StyleMover {
         })
     }
 
+    /// The surface weights of every layer this mover solved for, as
+    /// [`Self::with_weights`] takes them: a mover of another mode (or one
+    /// after a kernel baseline) on the same groom and style guides is made
+    /// from them without the Poisson solves, the same bits. `None` for the
+    /// layers of a kernel baseline and for layers without a mover.
+    pub fn surface_weights(&self) -> Vec<Option<SurfaceWeights>> {
+        self.layers
+            .iter()
+            .map(|l| match l {
+                Some(LayerMover {
+                    weights: Weights::Surface(s),
+                    style,
+                    ..
+                }) => Some(SurfaceWeights {
+                    style: style.clone(),
+                    influences: s.influences.clone(),
+                    identity: s.identity.clone(),
+                    report: s.report.clone(),
+                }),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Replaces the style guides of one layer (manual add and remove): only
     /// that layer is refactored; style guides kept from the old set keep
     /// their sculpts. Returns the layer's new style-guide list.

@@ -319,3 +319,65 @@ fn a_regenerate_made_in_parts_picks_the_style_guides_and_makes_the_mover_of_one_
         .regenerate_share(0.0, 1, &o, Share::WHOLE, &mut NoProgress)
         .is_err());
 }
+
+#[test]
+fn a_mover_made_from_another_reuses_its_weights_and_is_the_mover_set_up_afresh() {
+    use crate::styled::StyledGroom;
+    let g = crate::demo::small(0.05);
+    let style = select_style_guides(&g, 5.0, 1).unwrap();
+    let mut styled = StyledGroom::with(g.clone(), style.clone(), Default::default());
+    let kernel = MoverOptions {
+        method: Method::Kernel(KernelVariant::RotatedDelta { gate: true }),
+        ..MoverOptions::default()
+    };
+    let fresh = |s: &StyledGroom, o: MoverOptions| {
+        let mut m = s.mover(o, &mut NoProgress).unwrap();
+        bits(&sculpted(&mut m.mover, &s.groom))
+    };
+    let pre = styled.mover(options(Mode::Pre), &mut NoProgress).unwrap();
+    assert!(pre.mover.surface_weights().iter().any(Option::is_some));
+    let k = styled.mover(kernel.clone(), &mut NoProgress).unwrap();
+    assert!(
+        k.mover.surface_weights().iter().all(Option::is_none),
+        "a kernel baseline solves for none"
+    );
+    for (from, o, what) in [
+        (&pre, options(Mode::Post), "pre to post"),
+        (&pre, options(Mode::Pre), "pre to pre"),
+        (&k, options(Mode::Pre), "kernel to the mover"),
+        (&pre, kernel.clone(), "the mover to a kernel"),
+    ] {
+        let mut m = styled.mover_from(o.clone(), from, &mut NoProgress).unwrap();
+        assert_eq!(
+            bits(&sculpted(&mut m.mover, &g)),
+            fresh(&styled, o),
+            "{what}"
+        );
+    }
+    // A layer whose style guides changed since is set up afresh; the others reuse theirs.
+    let l = (0..g.layers.len()).max_by_key(|&l| style[l].len()).unwrap();
+    let mut fewer = style[l].clone();
+    fewer.pop();
+    styled.set_style_guides(l, &fewer).unwrap();
+    let mut m = styled
+        .mover_from(options(Mode::Post), &pre, &mut NoProgress)
+        .unwrap();
+    assert_eq!(
+        bits(&sculpted(&mut m.mover, &g)),
+        fresh(&styled, options(Mode::Post)),
+        "one layer changed"
+    );
+    // Another influence cap: nothing is reused.
+    let capped = MoverOptions {
+        max_influences: 4,
+        ..options(Mode::Pre)
+    };
+    let mut m = styled
+        .mover_from(capped.clone(), &pre, &mut NoProgress)
+        .unwrap();
+    assert_eq!(
+        bits(&sculpted(&mut m.mover, &g)),
+        fresh(&styled, capped),
+        "another cap"
+    );
+}

@@ -156,6 +156,29 @@ impl StyledGroom {
         Ok(GroomMover::new(&self.groom, mover))
     }
 
+    /// [`Self::mover`] reusing what `from` (a mover of this groom, of any
+    /// method and mode) solved: each layer whose style guides and influence
+    /// cap are the same takes `from`'s surface weights instead of its Poisson
+    /// solves (the same bits); the others are set up here. A switch between
+    /// pre- and post-simulation, or back to the mover from a kernel baseline
+    /// that kept it, costs no solve.
+    pub fn mover_from(
+        &self,
+        options: MoverOptions,
+        from: &GroomMover,
+        progress: &mut dyn Progress,
+    ) -> Result<GroomMover, GroomError> {
+        let same_cap = from.mover.options.max_influences == options.max_influences;
+        let given = from
+            .mover
+            .surface_weights()
+            .into_iter()
+            .zip(&self.style_guides)
+            .map(|(w, set)| w.filter(|w| same_cap && w.style == *set))
+            .collect();
+        self.mover_with(options, given, progress)
+    }
+
     /// Part `share` of the mover's set-up for the current style guides: the
     /// surface weights of the layers that part owns ([`weights_share`]).
     pub fn weights_share(
