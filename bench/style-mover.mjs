@@ -13,7 +13,8 @@
 // made here from the joined parts, checked to move the bits of the one-thread
 // regenerate's), as the app shares it with the workers that kept the groom.
 // Keys: `brush_step_ms` is a dragged step (the app's, within a stroke),
-// `brush_step_exact_ms` the same step set in full, `settle_ms` the stroke's end.
+// `brush_step_exact_ms` the same step set in full, `settle_ms` the stroke's end,
+// `mode_switch_ms` a switch to post-simulation (the mover's weights reused).
 import os from 'node:os';
 import { Worker } from 'node:worker_threads';
 import { Groom } from '../tests/node/helpers.mjs';
@@ -53,6 +54,14 @@ for (let i = 0; i < Math.min(runs, 3); i++) {
   mover = m;
 }
 const layers = groom.layers.map((_, l) => l);
+// A switch to post-simulation (a new mover of the other mode on the same style guides): it reuses
+// the mover's surface weights, where a set-up afresh solves them again (`setup_ms`).
+const modeSwitchMs = [];
+for (let i = 0; i < runs; i++) {
+  const [ms, m] = time(() => groom.styleMover({ mode: 'post', from: mover }));
+  modeSwitchMs.push(ms);
+  m.dispose();
+}
 
 const rests = layers.map((l) => Array.from({ length: mover.styleCount(l) }, (_, g) => mover.styleRest(l, g)));
 
@@ -188,7 +197,7 @@ if (pools.length) {
 }
 const round = (x) => Math.round(x * 10) / 10;
 const scaling = Object.fromEntries(Object.entries(byWorkers).map(([n, x]) => [n, { setup_ms: round(median(x.setup)), runs: x.setup.map(round), regenerate_ms: round(median(x.regenerate)), regenerate_runs: x.regenerate.map(round) }]));
-await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), brush_step_exact_ms: round(median(exactMs)), settle_ms: round(median(settleMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
+await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), brush_step_exact_ms: round(median(exactMs)), settle_ms: round(median(settleMs)), mode_switch_ms: round(median(modeSwitchMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
   console.log(
   JSON.stringify(
     {
@@ -197,6 +206,7 @@ await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fu
       styleGuides: sel.reduce((s, x) => s + x.length, 0),
       kmeansAllLayersMs: round(median(kmeansMs)),
       setupMs: { median: round(median(setupMs)), target: 3000 },
+      modeSwitchMs: round(median(modeSwitchMs)),
       fullUpdateMs: { median: round(median(fullMs)), applyOnlyMs: round(median(applyMs)), target: 16 },
       brushStep30Ms: { median: round(median(brushMs)), exact: round(median(exactMs)), settleAtStrokeEnd: round(median(settleMs)), simGuidesTouched: touched, target: 4 },
       ...(pools.length ? { setupByWorkers: scaling } : {}),

@@ -96,7 +96,7 @@ export class App {
     this.viewport = new Viewport(viewportEl);
     this.messages = new Messages(root, new ProgressBar(root), (text) => this.#emit('tuft-error', { message: text }));
     this.#performance = { workers: clampWorkers(options.workers ?? storedWorkers() ?? defaultWorkers()) };
-    this.core = new CoreClient({ workers: this.#performance.workers });
+    this.core = new CoreClient({ workers: this.#performance.workers, keep: env.keepPool });
     this.core.onNotice = (text) => this.messages.showError(text);
     this.#stats = new StatsReadout(root);
     this.#style.percent = options.stylePercent;

@@ -62,6 +62,12 @@ export interface AppEnvironment {
   events?: EventTarget;
   /** Where Ctrl+Z and friends listen: the page for the standalone app, the element when embedded. */
   keys?: EventTarget;
+  /**
+   * Whether the pool's other workers keep the groom after a load, for the whole-groom work of a
+   * regenerate: the standalone app's do; an embedded picker's do not (a dashboard's many pickers
+   * would each hold an idle wasm instance for an edit they rarely make).
+   */
+  keepPool?: boolean;
 }
 
 /** The events an app dispatches, with their `detail`. */

@@ -8,9 +8,10 @@
  * shared with a pool of other workers (each its own wasm instance), and the
  * parts are joined here: a groom being loaded has its render hairs and its
  * style mover's set-up (the surface weights) made by layer across the pool.
- * The other workers then keep the groom (not its render hairs), and a
- * regenerate's whole-groom work (k-means and the new mover's set-up) is
- * shared by layer among them and the main worker. Layers are independent, so
+ * Where the client keeps them (the standalone app), the other workers then
+ * keep the groom (not its render hairs), and a regenerate's whole-groom work
+ * (k-means and the new mover's set-up) is shared by layer among them and the
+ * main worker. Layers are independent, so
  * the result is the same bits with one worker or many.
  */
 import { joinRenderHairs } from '../core/shares.js';
@@ -133,8 +134,13 @@ export class CoreClient {
   /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
   onNotice: (message: string) => void = () => {};
 
-  constructor(options: { workers?: number } = {}) {
+  /** Whether a load's other workers stay as keepers (see {@link CoreClient.constructor}). */
+  readonly #keep: boolean;
+
+  /** `keep`: a load's other workers keep its groom for regenerates (else they stop once its parts are in). */
+  constructor(options: { workers?: number; keep?: boolean } = {}) {
     this.workers = clampWorkers(options.workers ?? defaultWorkers());
+    this.#keep = options.keep ?? false;
     this.#main = new Channel((m) => this.onNotice(m));
     clients.add(this);
   }
@@ -204,9 +210,9 @@ export class CoreClient {
     this.lastPool = { workers: n, moverLayers: 0 };
     this.#seen(payload);
     void Promise.all(movers).then((w) => {
-      // A worker whose part failed is stopped; the others keep the groom for regenerates, unless
-      // another load was asked meanwhile (their groom is no longer the one on show).
-      const keep = pool.filter((_, i) => w[i] && load === this.#loads);
+      // A worker whose part failed is stopped; the others keep the groom for regenerates (where this
+      // client keeps them), unless another load was asked meanwhile (their groom is no longer on show).
+      const keep = pool.filter((_, i) => this.#keep && w[i] && load === this.#loads);
       this.#release(pool.filter((h) => !keep.includes(h)));
       this.#keepers = keep;
       const weights = w.flatMap((x) => x ?? []);
