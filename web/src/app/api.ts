@@ -163,8 +163,11 @@ export interface AppState {
   workers: number;
   /** What the pool made of the groom on show: its workers, and the layers whose mover set-up other workers made (null: one worker). */
   pool: { workers: number; moverLayers: number } | null;
-  /** The workers that made the last regenerate's style guides and set-up, and its time to the reply in ms (null: none yet). */
-  regenerate: { workers: number; ms: number } | null;
+  /**
+   * The last regenerate (null: none yet): the workers that made its style guides and set-up, its time
+   * to the reply, the time the pool's parts took (0 on one worker) and the edit's core time, in ms.
+   */
+  regenerate: { workers: number; ms: number; partsMs: number; editMs: number } | null;
 }
 
 /** One recorded brush step, as sent to the core (to replay it elsewhere). */

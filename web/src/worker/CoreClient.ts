@@ -117,8 +117,11 @@ export class CoreClient {
    * set-up other workers made (known once the session is set up). Null after a load on one worker.
    */
   lastPool: { workers: number; moverLayers: number } | null = null;
-  /** The workers that made the last regenerate's style guides and set-up (1: the main worker alone). */
-  lastRegenerate: { workers: number; ms: number } | null = null;
+  /**
+   * The last regenerate: the workers that made its style guides and set-up (1: the main worker
+   * alone), its time to the reply, the time its parts took (0 on one worker), and the edit's core time.
+   */
+  lastRegenerate: { workers: number; ms: number; partsMs: number; editMs: number } | null = null;
   /**
    * The load's other workers once its parts are in: each keeps the groom (not its render hairs) for
    * the whole-groom work of a regenerate. Dropped at the next load, when their groom no longer is the
@@ -294,9 +297,10 @@ export class CoreClient {
       const t0 = performance.now();
       const n = this.#keepers.length + 1;
       const made = n > 1 ? await this.#regenerateParts(op.percent, op.seed, progress) : null;
+      const partsMs = performance.now() - t0;
       const transfer = made ? [...new Set([...made.styleGuides.map((x) => x.buffer as ArrayBuffer), ...weightTransferables(made.weights)])] : [];
       const r = await this.#request('edit', made ? { ...op, made } : op, progress, transfer);
-      this.lastRegenerate = { workers: made ? n : 1, ms: performance.now() - t0 };
+      this.lastRegenerate = { workers: made ? n : 1, ms: performance.now() - t0, partsMs: made ? partsMs : 0, editMs: r.ms };
       if (op.op === 'previewRegenerate') this.#previewed = { percent: op.percent, seed: op.seed };
       return this.#seen(r);
     }
