@@ -31,9 +31,6 @@ export const MAX_WORKERS = 64;
  */
 let helpersOnPage = 0;
 
-/** Every client on this page: a load short of free cores takes them from other clients' idle keepers. */
-const clients = new Set<CoreClient>();
-
 /** Workers by default: one per core the browser reports. */
 export function defaultWorkers(): number {
   const n = typeof navigator === 'undefined' ? 1 : navigator.hardwareConcurrency;
@@ -124,8 +121,8 @@ export class CoreClient {
   lastRegenerate: { workers: number; ms: number; partsMs: number; editMs: number } | null = null;
   /**
    * The load's other workers once its parts are in: each keeps the groom (not its render hairs) for
-   * the whole-groom work of a regenerate. Dropped at the next load, when their groom no longer is the
-   * one on show (a layer split), or when another client on the page needs the cores for a load.
+   * the whole-groom work of a regenerate. Dropped at the next load, or when their groom no longer is
+   * the one on show (a layer split).
    */
   #keepers: Channel[] = [];
   /** Loads asked so far: a load's workers are kept only while it is the last. */
@@ -145,7 +142,6 @@ export class CoreClient {
     this.workers = clampWorkers(options.workers ?? defaultWorkers());
     this.#keep = options.keep ?? false;
     this.#main = new Channel((m) => this.onNotice(m));
-    clients.add(this);
   }
 
   #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
@@ -157,9 +153,7 @@ export class CoreClient {
    * more than the page's cores leave, one being this main worker's (and none when others hold them).
    */
   #pool(n: number): Channel[] {
-    const cap = Math.max(this.workers, defaultWorkers()) - 1;
-    for (const c of clients) if (c !== this && cap - helpersOnPage < n) c.#dropKeepers();
-    const free = Math.max(0, cap - helpersOnPage);
+    const free = Math.max(0, Math.max(this.workers, defaultWorkers()) - 1 - helpersOnPage);
     const made = Array.from({ length: Math.min(n, free) }, () => new Channel(() => {}));
     helpersOnPage += made.length;
     this.#helpers.push(...made);
@@ -353,7 +347,6 @@ export class CoreClient {
   dispose(): void {
     this.#main.terminate();
     this.#release([...this.#helpers]);
-    clients.delete(this);
   }
 }
 
