@@ -112,16 +112,17 @@ pub fn layer_regions(scalp: &PolyMesh, layer: &Layer) -> (Vec<u32>, usize) {
 /// (both sides of a thin part in one layer): more than 2 % of the roots
 /// have a root within `spacing` whose normal `n_j` has `n_i · n_j < −0.5`.
 ///
-/// A root first looks at the roots within `spacing`; when more than
-/// `SCAN_FIRST` lie there (a percentage below 5 %), it searches instead by
-/// normal: the roots are binned by normal direction (96 cells of a cube's
-/// faces), one R*-tree per bin, and only the bins whose members' normals can
-/// face it are searched (bounds from each bin's normal cone and normal
-/// lengths), most opposed first, stopping at the first opposed root; in a bin
-/// whose every member faces it, any root within `spacing` is one. So the cost does not grow with the spacing (a low
-/// style-guide percentage): the other side is found at its distance, not
-/// after every root within the spacing. The same answer as the scan of
-/// every root within `spacing` for finite normals (a test compares them).
+/// The roots are binned by normal direction (96 cells of a cube's faces),
+/// one R*-tree per bin. A root searches only the bins whose members' normals
+/// can face it (bounds from each bin's normal cone and normal lengths) and
+/// whose box of roots comes within `spacing` of it, most opposed first,
+/// stopping at the first opposed root; in a bin whose every member faces
+/// it, any root within `spacing` is one. On a layer without a thin part the
+/// bins that could face a root lie across the body, so most roots search
+/// none; and the cost does not grow with the spacing (a low style-guide
+/// percentage): the other side is found at its distance, not after every
+/// root within the spacing. The same answer as the scan of every root within
+/// `spacing` for finite normals (a test compares them).
 pub fn covers_thin_part(roots: &[DVec3], normals: &[DVec3], spacing: f64) -> bool {
     // More than 2 % of the roots see the other side within one spacing.
     roots.len() >= 2 && thin_part_hits(roots, normals, spacing) * 50 >= roots.len()
@@ -129,27 +130,10 @@ pub fn covers_thin_part(roots: &[DVec3], normals: &[DVec3], spacing: f64) -> boo
 
 /// How many roots have an opposed root within `spacing` ([`covers_thin_part`]).
 fn thin_part_hits(roots: &[DVec3], normals: &[DVec3], spacing: f64) -> usize {
-    let usable: Vec<usize> = (0..roots.len())
-        .filter(|&i| faces_anything(normals[i]))
-        .collect();
-    let all = rstar::RTree::bulk_load(
-        usable
-            .iter()
-            .map(|&i| Root::new(roots[i].to_array(), normals[i]))
-            .collect(),
-    );
-    // Built only when some root has too many others within the spacing to look at them all.
-    let bins = std::cell::OnceCell::new();
     let r2 = spacing * spacing;
-    usable
-        .iter()
-        .filter(|&&i| {
-            let (x, n) = (roots[i], normals[i]);
-            scan_near(&all, x, n, r2).unwrap_or_else(|| {
-                bins.get_or_init(|| NormalBins::new(roots, normals))
-                    .sees_opposite(x, n, r2)
-            })
-        })
+    let bins = NormalBins::new(roots, normals, r2);
+    (0..roots.len())
+        .filter(|&i| faces_anything(normals[i]) && bins.sees_opposite(roots[i], normals[i], r2))
         .count()
 }
 
@@ -158,27 +142,19 @@ fn faces_anything(n: DVec3) -> bool {
     n.is_finite() && n.length_squared() > 0.0
 }
 
-/// Whether a root within squared distance `r2` of `x` faces `n`, by looking
-/// at them all; `None` when more than [`SCAN_FIRST`] lie there.
-fn scan_near(all: &rstar::RTree<Root>, x: DVec3, n: DVec3, r2: f64) -> Option<bool> {
-    for (k, g) in all.locate_within_distance(x.to_array(), r2).enumerate() {
-        if g.data.dot(n) < -0.5 {
-            return Some(true);
-        }
-        if k >= SCAN_FIRST {
-            return None;
-        }
-    }
-    Some(false)
+/// The squared distance from `x` to the box `(lo, hi)`: never more than
+/// the squared distance to a point in it as [`rstar`] computes it (each
+/// rounded step is monotonic), so a box farther than `r2` holds none within.
+fn box_distance2(x: DVec3, (lo, hi): (DVec3, DVec3)) -> f64 {
+    let d = (lo - x).max(x - hi).max(DVec3::ZERO);
+    d.x * d.x + d.y * d.y + d.z * d.z
 }
 
-/// Roots within the spacing looked at directly before the binned search.
-/// At a percentage `p` a root has about `π / p` roots within one spacing
-/// (`π · n / k`): 63 at 5 %, so 5 % and more are scanned, and below it the
-/// binned search starts after 96 roots rather than after 512 (which made a
-/// 48,000-root layer cost 1.3× more at 0.2 % than at 5 %; the answer does
-/// not depend on it).
-const SCAN_FIRST: usize = 96;
+/// The same for two boxes.
+fn boxes_distance2((lo_a, hi_a): (DVec3, DVec3), (lo_b, hi_b): (DVec3, DVec3)) -> f64 {
+    let d = (lo_b - hi_a).max(lo_a - hi_b).max(DVec3::ZERO);
+    d.x * d.x + d.y * d.y + d.z * d.z
+}
 
 /// Cells per cube-face side for [`NormalBins`].
 const NORMAL_GRID: usize = 4;
@@ -190,8 +166,11 @@ type Root = rstar::primitives::GeomWithData<[f64; 3], DVec3>;
 /// of the other (`n_i · n_j < −0.5`), and whether every pair does.
 struct NormalBins {
     trees: Vec<rstar::RTree<Root>>,
-    /// Per bin: the bins that can face it, most opposed first, each with
-    /// whether all their members face all of this bin's.
+    /// Per bin: the box of its roots.
+    boxes: Vec<(DVec3, DVec3)>,
+    /// Per bin: the bins that can face it and come within the distance it
+    /// was made for, most opposed first, each with whether all their members
+    /// face all of this bin's.
     facing: Vec<Vec<(usize, bool)>>,
 }
 
@@ -210,7 +189,8 @@ impl NormalBins {
         face * NORMAL_GRID * NORMAL_GRID + cell(u) * NORMAL_GRID + cell(v)
     }
 
-    fn new(roots: &[DVec3], normals: &[DVec3]) -> Self {
+    /// The bins of the roots with usable normals, for searches within squared distance `r2`.
+    fn new(roots: &[DVec3], normals: &[DVec3], r2: f64) -> Self {
         let nb = 6 * NORMAL_GRID * NORMAL_GRID;
         let mut members: Vec<Vec<usize>> = vec![Vec::new(); nb];
         for (i, n) in normals.iter().enumerate() {
@@ -219,6 +199,15 @@ impl NormalBins {
             }
         }
         let root = |i: usize| Root::new(roots[i].to_array(), normals[i]);
+        let boxes: Vec<(DVec3, DVec3)> = members
+            .iter()
+            .map(|m| {
+                m.iter()
+                    .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &i| {
+                        (lo.min(roots[i]), hi.max(roots[i]))
+                    })
+            })
+            .collect();
         // Each bin's cone: centre, angular radius, shortest and longest normal.
         let cones: Vec<Option<(DVec3, f64, f64, f64)>> = members
             .iter()
@@ -253,6 +242,10 @@ impl NormalBins {
                 let Some((cb, rb, lo_b, hi_b)) = *cb else {
                     continue;
                 };
+                // No pair within the distance: nothing to search there.
+                if boxes_distance2(boxes[a], boxes[b]) > r2 {
+                    continue;
+                }
                 let between = ca.dot(cb).clamp(-1.0, 1.0).acos();
                 // The widest and narrowest angles between a member of a and one of b.
                 let widest = (between + ra + rb).min(pi).cos();
@@ -271,15 +264,22 @@ impl NormalBins {
             .iter()
             .map(|m| rstar::RTree::bulk_load(m.iter().map(|&i| root(i)).collect()))
             .collect();
-        Self { trees, facing }
+        Self {
+            trees,
+            boxes,
+            facing,
+        }
     }
 
     /// Whether a root at `x` with a usable normal `n` has an opposed root
     /// (`n · n_j < −0.5`) within squared distance `r2`.
     fn sees_opposite(&self, x: DVec3, n: DVec3, r2: f64) -> bool {
         let q = x.to_array();
-        // Many: only the bins whose normals can face this one, most opposed first.
+        // Only the bins whose normals can face this one and whose roots can be near, most opposed first.
         for &(b, all_face) in &self.facing[Self::bin_of(n)] {
+            if box_distance2(x, self.boxes[b]) > r2 {
+                continue;
+            }
             let mut near = self.trees[b].locate_within_distance(q, r2);
             let hit = if all_face {
                 near.next().is_some()
