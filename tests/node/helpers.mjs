@@ -1,4 +1,5 @@
 // Loads the built TypeScript facade (build/lib) with the wasm core, once.
+import { Worker } from 'node:worker_threads';
 import { initTuftNode } from '../../build/lib/core/node.js';
 export * from '../../build/lib/core/node.js';
 await initTuftNode();
@@ -48,3 +49,15 @@ export const style = (s) => s.groom.layers.map((_, l) => s.stylePoints(l));
 
 /** The largest coordinate difference between two lists of arrays. */
 export const maxDiff = (a, b) => a.reduce((m, x, i) => Math.max(m, ...x.map((v, k) => Math.abs(v - b[i][k]))), 0);
+
+/**
+ * The first message of `tests/node/workers/<script>` run in a worker thread (its own wasm instance,
+ * as a worker of the app's pool) with `workerData`; the thread is stopped after it.
+ */
+export function inOtherInstance(script, workerData) {
+  return new Promise((resolve, reject) => {
+    const w = new Worker(new URL(`./workers/${script}`, import.meta.url), { workerData });
+    w.once('message', (m) => (resolve(m), w.terminate()));
+    w.once('error', reject);
+  });
+}

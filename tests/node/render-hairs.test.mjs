@@ -72,9 +72,8 @@ test('tuft render-hairs streams .usdc and .usda to disk: the same bytes as the i
 });
 
 test('a pool\'s parts of the render hairs, each from its own wasm instance, join into the whole build bit for bit', async () => {
-  const { Worker } = await import('node:worker_threads');
   const { readFileSync } = await import('node:fs');
-  const { GroomDocument, joinRenderHairs } = await import('./helpers.mjs');
+  const { GroomDocument, inOtherInstance, joinRenderHairs } = await import('./helpers.mjs');
   const fix = new URL('../fixtures/grooms/sintel/', import.meta.url).pathname;
   const sources = [
     { name: 'demo', source: { kind: 'demo', size: 0.05, seed: 2022 }, count: 40000, seed: 7 },
@@ -103,16 +102,7 @@ test('a pool\'s parts of the render hairs, each from its own wasm instance, join
     }
     // Across instances, as the app's pool runs them: two workers of three, this instance the third.
     const of = 3;
-    const parts = await Promise.all(
-      [1, 2].map(
-        (index) =>
-          new Promise((resolve, reject) => {
-            const w = new Worker(new URL('./workers/render-hairs-share.mjs', import.meta.url), { workerData: { source, count, seed, share: { index, of } } });
-            w.once('message', (m) => (resolve(m), w.terminate()));
-            w.once('error', reject);
-          }),
-      ),
-    );
+    const parts = await Promise.all([1, 2].map((index) => inOtherInstance('render-hairs-share.mjs', { source, count, seed, share: { index, of } })));
     same(joinRenderHairs([groom.renderHairs(count, seed, undefined, { index: 0, of }), ...parts]), whole, `${name}, 3 wasm instances`);
     assert.throws(() => groom.renderHairs(count, seed, undefined, { index: 3, of: 3 }), /share/);
     assert.throws(() => joinRenderHairs([whole, whole]), /in 2 parts/);

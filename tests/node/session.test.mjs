@@ -1,7 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Worker } from 'node:worker_threads';
-import { Groom, GroomDocument, SculptSession, evaluateSide, frontView, openSession } from './helpers.mjs';
+import { Groom, GroomDocument, SculptSession, evaluateSide, frontView, inOtherInstance, openSession } from './helpers.mjs';
 
 function allStyle(s) {
   return s.groom.layers.map((_, layer) => ({ layer, sources: s.styleSources(layer) }));
@@ -13,6 +12,17 @@ function snapshot(s) {
 
 function comb(s, x, y, dx, dy) {
   return s.strokeStep(allStyle(s), { kind: 'comb', center: [x, y], delta: [dx, dy], radius: 150, strength: 0.8 }, frontView());
+}
+
+/** A session on the small demo (10 % style guides) after one six-step comb stroke seen from the front. */
+function combedSession() {
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(10, 1);
+  const s = new SculptSession(g);
+  s.beginStroke('comb');
+  for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
+  s.endStroke();
+  return s;
 }
 
 test('a comb stroke moves style guides and sim guides; undo restores the exact prior points, redo the result', () => {
@@ -218,16 +228,7 @@ test('regenerate carries the sculpt to the new style guides: the sim guides keep
 });
 
 test('regenerate says first what it would lose: a preview changes nothing, a cancel restores the set, and the regenerate that follows is the preview', () => {
-  const sculpted = () => {
-    const g = Groom.demo({ size: 0.05 });
-    g.selectStyleGuides(10, 1);
-    const s = new SculptSession(g);
-    s.beginStroke('comb');
-    for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
-    s.endStroke();
-    return s;
-  };
-  const s = sculpted();
+  const s = combedSession();
   const before = snapshot(s);
   const sets = s.groom.layers.map((_, l) => s.groom.styleGuides(l));
   // Coarser: the carry is rough somewhere, and says how rough.
@@ -241,7 +242,7 @@ test('regenerate says first what it would lose: a preview changes nothing, a can
   // Preview then regenerate gives what a plain regenerate gives, bit for bit.
   s.previewRegenerate(20, 7);
   s.regenerate(20, 7);
-  const t = sculpted();
+  const t = combedSession();
   t.regenerate(20, 7);
   assert.deepEqual(snapshot(s), snapshot(t));
   s.dispose();
@@ -249,38 +250,21 @@ test('regenerate says first what it would lose: a preview changes nothing, a can
 });
 
 test('a regenerate made in parts by other wasm instances is the regenerate made in one, bit for bit; a part changes nothing, and parts that do not fit are refused', async () => {
+  // The worker threads make the same demo as combedSession().
   const size = 0.05;
-  const sculpted = () => {
-    const g = Groom.demo({ size });
-    g.selectStyleGuides(10, 1);
-    const s = new SculptSession(g);
-    s.beginStroke('comb');
-    for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
-    s.endStroke();
-    return s;
-  };
   const [percent, seed, of] = [20, 7, 3];
-  const one = sculpted();
+  const one = combedSession();
   const carryOne = one.previewRegenerate(percent, seed);
   one.regenerate(percent, seed);
   const want = snapshot(one);
-  const s = sculpted();
+  const s = combedSession();
   const before = snapshot(s);
   const sets = s.groom.layers.map((_, l) => s.groom.styleGuides(l));
   // Part 0 here (on the session's groom), parts 1 and 2 in worker threads on their own demo.
   const mine = s.groom.regenerateShare(percent, seed, { index: 0, of });
   assert.deepEqual(snapshot(s), before, 'a part changes nothing');
   s.groom.layers.forEach((_, l) => assert.deepEqual(s.groom.styleGuides(l), sets[l]));
-  const others = await Promise.all(
-    [1, 2].map(
-      (index) =>
-        new Promise((resolve, reject) => {
-          const w = new Worker(new URL('./workers/regenerate-share.mjs', import.meta.url), { workerData: { size, percent, seed, share: { index, of } } });
-          w.once('message', (m) => (resolve(m), w.terminate()));
-          w.once('error', reject);
-        }),
-    ),
-  );
+  const others = await Promise.all([1, 2].map((index) => inOtherInstance('regenerate-share.mjs', { size, percent, seed, share: { index, of } })));
   const parts = [mine, ...others];
   assert.ok(parts.every((p) => p.styleGuides.length > 0 && p.weights.length > 0), 'every part has some layers');
   const styleGuides = s.groom.layers.map((_, l) => {
@@ -295,13 +279,13 @@ test('a regenerate made in parts by other wasm instances is the regenerate made 
   assert.deepEqual(snapshot(s), want);
   // A regenerate given the parts without a preview, and one given only the style guides (the set-up made here).
   for (const m of [made, { styleGuides, weights: [] }]) {
-    const t = sculpted();
+    const t = combedSession();
     t.regenerate(percent, seed, undefined, m);
     assert.deepEqual(snapshot(t), want);
     t.dispose();
   }
   // Parts that do not fit: refused by name, and the session and the groom's style guides are as they were.
-  const t = sculpted();
+  const t = combedSession();
   const was = snapshot(t);
   assert.throws(() => t.previewRegenerate(percent, seed, undefined, { styleGuides: styleGuides.slice(1), weights }), /style guides for 12 layers; the groom has 13/);
   const shifted = styleGuides.map((x, l) => (weights.some((w) => w.layer === l) ? x.slice(0, -1) : x));
@@ -317,10 +301,7 @@ test('a method or mode switch reuses the surface weights it can: the same bits a
     g.selectStyleGuides(10, 1);
     return g;
   };
-  const s = new SculptSession(demo());
-  s.beginStroke('comb');
-  for (let i = 0; i < 6; i++) comb(s, 380 + 12 * i, 260, 12, 4);
-  s.endStroke();
+  const s = combedSession();
   const state = s.state();
   for (const [method, mode] of [['mover', 'post'], ['kernel-gated', 'post'], ['kernel', 'pre'], ['mover', 'pre'], ['mover', 'post']]) {
     s.setMethod(method, mode);

@@ -1,7 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Worker } from 'node:worker_threads';
-import { Groom } from './helpers.mjs';
+import { Groom, inOtherInstance } from './helpers.mjs';
 
 // A sculpt that stands a guide up: a rigid turn about its root by `angle`
 // towards the root normal n (lengths kept, and the scalp's floor leaves it
@@ -110,16 +109,7 @@ test('the mover set up from parts made in other wasm instances is the mover set 
   const want = sculpted(whole);
   whole.dispose();
   const of = 3;
-  const others = await Promise.all(
-    [1, 2].map(
-      (index) =>
-        new Promise((resolve, reject) => {
-          const w = new Worker(new URL('./workers/mover-share.mjs', import.meta.url), { workerData: { size, seed, styleGuides: sets, share: { index, of } } });
-          w.once('message', (m) => (resolve(m), w.terminate()));
-          w.once('error', reject);
-        }),
-    ),
-  );
+  const others = await Promise.all([1, 2].map((index) => inOtherInstance('mover-share.mjs', { size, seed, styleGuides: sets, share: { index, of } })));
   const weights = [...g.moverWeights({ index: 0, of }), ...others.flat()];
   // Each sim layer with style guides is made by exactly one part.
   const layers = weights.map((w) => w.layer).sort((a, b) => a - b);

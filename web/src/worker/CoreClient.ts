@@ -11,8 +11,8 @@
  * Where the client keeps them (the standalone app), the other workers then
  * keep the groom (not its render hairs), and a regenerate's whole-groom work
  * (k-means and the new mover's set-up) is shared by layer among them and the
- * main worker. Layers are independent, so
- * the result is the same bits with one worker or many.
+ * main worker. Layers are independent, so the result is the same bits with
+ * one worker or many.
  */
 import { joinRenderHairs } from '../core/shares.js';
 import type { MoverMethod, MoverWeights, RegenerateMade, RenderHairArrays } from '../core/types.js';
@@ -355,7 +355,7 @@ export class CoreClient {
  * them, and the weights made with the session's `method`. Null when a part is missing, names other
  * layers than `layers` (the groom on show), or a layer was picked by none or by two.
  */
-function joinRegenerate(parts: ({ styleGuides: { layer: number; sources: Uint32Array }[]; weights: MoverWeights[]; method: MoverMethod; layers: LayerKey } | null)[], layers: LayerKey, method: MoverMethod): RegenerateMade | null {
+function joinRegenerate(parts: (ReplyOf<'regenerateShare'> | null)[], layers: LayerKey, method: MoverMethod): RegenerateMade | null {
   const key = JSON.stringify(layers);
   const styleGuides: (Uint32Array | undefined)[] = layers.map(() => undefined);
   const weights: MoverWeights[] = [];

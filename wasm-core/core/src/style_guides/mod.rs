@@ -142,15 +142,10 @@ fn faces_anything(n: DVec3) -> bool {
     n.is_finite() && n.length_squared() > 0.0
 }
 
-/// The squared distance from `x` to the box `(lo, hi)`: never more than
-/// the squared distance to a point in it as [`rstar`] computes it (each
-/// rounded step is monotonic), so a box farther than `r2` holds none within.
-fn box_distance2(x: DVec3, (lo, hi): (DVec3, DVec3)) -> f64 {
-    let d = (lo - x).max(x - hi).max(DVec3::ZERO);
-    d.x * d.x + d.y * d.y + d.z * d.z
-}
-
-/// The same for two boxes.
+/// The squared distance between two boxes `(lo, hi)` (a point is the box
+/// `(x, x)`): never more than the squared distance between a point of each as
+/// [`rstar`] computes it (each rounded step is monotonic), so boxes farther
+/// apart than `r2` hold no pair within it.
 fn boxes_distance2((lo_a, hi_a): (DVec3, DVec3), (lo_b, hi_b): (DVec3, DVec3)) -> f64 {
     let d = (lo_b - hi_a).max(lo_a - hi_b).max(DVec3::ZERO);
     d.x * d.x + d.y * d.y + d.z * d.z
@@ -272,12 +267,14 @@ impl NormalBins {
     }
 
     /// Whether a root at `x` with a usable normal `n` has an opposed root
-    /// (`n · n_j < −0.5`) within squared distance `r2`.
+    /// (`n · n_j < −0.5`) within squared distance `r2`: one of the roots the
+    /// bins were made of, and the `r2` they were made for (each bin keeps only
+    /// the bins that come within it of its own box).
     fn sees_opposite(&self, x: DVec3, n: DVec3, r2: f64) -> bool {
         let q = x.to_array();
         // Only the bins whose normals can face this one and whose roots can be near, most opposed first.
         for &(b, all_face) in &self.facing[Self::bin_of(n)] {
-            if box_distance2(x, self.boxes[b]) > r2 {
+            if boxes_distance2((x, x), self.boxes[b]) > r2 {
                 continue;
             }
             let mut near = self.trees[b].locate_within_distance(q, r2);
