@@ -14,7 +14,9 @@
 // regenerate's), as the app shares it with the workers that kept the groom.
 // Keys: `brush_step_ms` is a dragged step (the app's, within a stroke),
 // `brush_step_exact_ms` the same step set in full, `settle_ms` the stroke's end,
-// `mode_switch_ms` a switch to post-simulation (the mover's weights reused).
+// `mode_switch_ms` a switch to post-simulation (the mover's weights reused),
+// `setup_again_ms` a mover on a set made before (the groom's memo of weights;
+// `setup_ms` clears it before each run, so that every run solves).
 import os from 'node:os';
 import { Worker } from 'node:worker_threads';
 import { Groom } from '../tests/node/helpers.mjs';
@@ -49,9 +51,18 @@ const setupMs = [];
 let mover;
 for (let i = 0; i < Math.min(runs, 3); i++) {
   mover?.dispose();
+  // Each run solves: the memo would give a set-up after the first the weights it made.
+  groom.clearWeightsMemo();
   const [ms, m] = time(() => groom.styleMover({ onProgress: i === 0 ? bar : undefined }));
   setupMs.push(ms);
   mover = m;
+}
+// A set that comes back (an undone regenerate, a shot's set again): the memo's weights, no solve.
+const againMs = [];
+for (let i = 0; i < runs; i++) {
+  const [ms, m] = time(() => groom.styleMover({}));
+  againMs.push(ms);
+  m.dispose();
 }
 const layers = groom.layers.map((_, l) => l);
 // A switch to post-simulation (a new mover of the other mode on the same style guides): it reuses
@@ -151,6 +162,7 @@ async function pool(n) {
             w.postMessage({ regenerate: { percent, seed }, share: { index: i + 1, of: n } });
           }),
       );
+      groom.clearWeightsMemo();
       const own = groom.regenerateShare(percent, seed, { index: 0, of: n });
       const all = [own, ...(await Promise.all(parts))];
       for (const p of all) for (const x of p.styleGuides) groom.setStyleGuides(x.layer, x.sources);
@@ -197,7 +209,7 @@ if (pools.length) {
 }
 const round = (x) => Math.round(x * 10) / 10;
 const scaling = Object.fromEntries(Object.entries(byWorkers).map(([n, x]) => [n, { setup_ms: round(median(x.setup)), runs: x.setup.map(round), regenerate_ms: round(median(x.regenerate)), regenerate_runs: x.regenerate.map(round) }]));
-await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), brush_step_exact_ms: round(median(exactMs)), settle_ms: round(median(settleMs)), mode_switch_ms: round(median(modeSwitchMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
+await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fullMs)), brush_step_ms: round(median(brushMs)), brush_step_exact_ms: round(median(exactMs)), settle_ms: round(median(settleMs)), mode_switch_ms: round(median(modeSwitchMs)), setup_again_ms: round(median(againMs)), ...(pools.length ? { by_workers: scaling } : {}) }, () =>
   console.log(
   JSON.stringify(
     {
@@ -207,6 +219,7 @@ await report({ setup_ms: round(median(setupMs)), full_update_ms: round(median(fu
       kmeansAllLayersMs: round(median(kmeansMs)),
       setupMs: { median: round(median(setupMs)), target: 3000 },
       modeSwitchMs: round(median(modeSwitchMs)),
+      setupAgainMs: round(median(againMs)),
       fullUpdateMs: { median: round(median(fullMs)), applyOnlyMs: round(median(applyMs)), target: 16 },
       brushStep30Ms: { median: round(median(brushMs)), exact: round(median(exactMs)), settleAtStrokeEnd: round(median(settleMs)), simGuidesTouched: touched, target: 4 },
       ...(pools.length ? { setupByWorkers: scaling } : {}),

@@ -9,6 +9,8 @@ const groom = Groom.demo({ size: workerData.size });
 parentPort.postMessage({ ready: true });
 parentPort.on('message', ({ styleGuides, share, regenerate }) => {
   if (regenerate) {
+    // Each run solves, as a regenerate to a new choice does (not from the memo of the run before).
+    groom.clearWeightsMemo();
     const r = groom.regenerateShare(regenerate.percent, regenerate.seed, share);
     parentPort.postMessage(r, [...r.styleGuides.map((x) => x.sources.buffer), ...buffers(r.weights)]);
     return;

@@ -316,6 +316,51 @@ test('a method or mode switch reuses the surface weights it can: the same bits a
   s.dispose();
 });
 
+test('an undone regenerate or manual add takes back the weights it had (the memo), in either mode, with the same bits', () => {
+  const s = combedSession();
+  const layersOf = () => s.groom.layers.map((_, l) => Array.from(s.groom.styleGuides(l)));
+  const sets = layersOf();
+  const before = snapshot(s);
+  const memo = () => s.groom.weightsMemo();
+  assert.ok(memo().layers > 0 && memo().bytes > 0, JSON.stringify(memo()));
+  s.regenerate(3, 7);
+  const regenerated = snapshot(s);
+  const changed = layersOf().filter((x, l) => x.join() !== sets[l].join() && x.length).length;
+  assert.ok(changed >= 3, `${changed} layers changed their set`);
+  // Undo: every changed layer's weights from the memo, and the exact prior points.
+  let h = memo().hits;
+  s.undo();
+  assert.equal(memo().hits - h, changed, 'undo solves nothing again');
+  assert.deepEqual(snapshot(s), before);
+  h = memo().hits;
+  s.redo();
+  assert.equal(memo().hits - h, changed, 'redo solves nothing again');
+  assert.deepEqual(snapshot(s), regenerated);
+  // Undone in the other mode (the weights are the same in either), and a manual add undone.
+  s.setMethod('mover', 'post');
+  h = memo().hits;
+  s.undo();
+  assert.equal(memo().hits - h, changed, 'undo in post-simulation solves nothing again');
+  s.setMethod('mover', 'pre');
+  assert.deepEqual(snapshot(s), before);
+  const l = sets.reduce((b, x, i) => (x.length > sets[b].length ? i : b), 0);
+  const extra = [...Array(s.groom.layers[l].curves).keys()].find((c) => !sets[l].includes(c));
+  s.addStyleGuides(l, [extra]);
+  h = memo().hits;
+  s.undo();
+  assert.equal(memo().hits - h, 1);
+  assert.deepEqual(snapshot(s), before);
+  // A fresh session on the same choice: the same bits, solved afresh.
+  const g = Groom.demo({ size: 0.05 });
+  g.selectStyleGuides(10, 1);
+  const t = new SculptSession(g);
+  t.adopt(s.state());
+  assert.equal(g.weightsMemo().hits, 0);
+  assert.deepEqual(snapshot(t), snapshot(s));
+  t.dispose();
+  s.dispose();
+});
+
 test('a layer is renamed and put under another scope: undoable, in the session state, and in the USD it exports', () => {
   const g = Groom.demo({ size: 0.03 });
   g.selectStyleGuides(10, 1);

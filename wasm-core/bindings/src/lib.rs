@@ -118,6 +118,31 @@ impl WasmLayerSplit {
     }
 }
 
+/// What a groom's memo of surface weights holds (`StyledGroom::memo`).
+#[wasm_bindgen]
+pub struct WasmWeightsMemo {
+    held: (usize, usize),
+    hits: usize,
+}
+
+#[wasm_bindgen]
+impl WasmWeightsMemo {
+    #[wasm_bindgen(getter)]
+    pub fn bytes(&self) -> usize {
+        self.held.0
+    }
+    /// Layers' weights kept.
+    #[wasm_bindgen(getter)]
+    pub fn layers(&self) -> usize {
+        self.held.1
+    }
+    /// Set-ups of a layer it spared, since the groom was made.
+    #[wasm_bindgen(getter)]
+    pub fn hits(&self) -> usize {
+        self.hits
+    }
+}
+
 /// A connected part of the scalp holding roots of a layer.
 #[wasm_bindgen]
 pub struct WasmScalpPart(tuft_core::split::ScalpPart);
@@ -420,6 +445,22 @@ impl WasmGroom {
     #[wasm_bindgen(js_name = setStyleGuides)]
     pub fn set_style_guides(&mut self, layer: usize, indices: &[u32]) -> Result<Vec<u32>, JsError> {
         self.styled.set_style_guides(layer, indices).map_err(err)
+    }
+
+    /// What the memo of surface weights the groom's movers share holds.
+    #[wasm_bindgen(js_name = weightsMemo)]
+    pub fn weights_memo(&self) -> WasmWeightsMemo {
+        let memo = self.styled.memo();
+        WasmWeightsMemo {
+            held: memo.held(),
+            hits: memo.hits(),
+        }
+    }
+
+    /// Forgets the memo's weights (a benchmark's set-up solving again).
+    #[wasm_bindgen(js_name = clearWeightsMemo)]
+    pub fn clear_weights_memo(&self) {
+        self.styled.memo().clear();
     }
 
     /// Manual add/remove: sets the style guides of one layer (sim-guide

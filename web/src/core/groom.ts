@@ -4,7 +4,7 @@ import { GroomDocument } from './document.js';
 import { StyleMover } from './mover.js';
 import { PickScene } from './pick.js';
 import { GroomSimulation, Playback, motionFrames, wasmSimParams } from './playback.js';
-import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type MoverWeights, type ProgressFn, type RegenerateParts, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams } from './types.js';
+import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type MoverWeights, type ProgressFn, type RegenerateParts, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams, type WeightsMemoInfo } from './types.js';
 import { layerInfos, requireReady, wasmView } from './wasm.js';
 import type { Share } from './shares.js';
 
@@ -175,6 +175,24 @@ export class Groom {
    */
   restStylePoints(layer: number): Float32Array {
     return this.#g.restStylePoints(layer);
+  }
+
+  /**
+   * What the memo of surface weights holds: the Poisson solves of every style-guide set this
+   * groom's movers made, kept (up to 64 MiB, the least recently used dropped first) so that a set
+   * that comes back (an undone regenerate, method switch or manual add, a shot's set again) is not
+   * solved again; `hits` counts the layers' set-ups it spared.
+   */
+  weightsMemo(): WeightsMemoInfo {
+    const m = this.#g.weightsMemo();
+    const info = { bytes: m.bytes, layers: m.layers, hits: m.hits };
+    m.free();
+    return info;
+  }
+
+  /** Forgets what the memo of surface weights holds (its memory): the next set-up of any set solves. */
+  clearWeightsMemo(): void {
+    this.#g.clearWeightsMemo();
   }
 
   /** Sets a layer's style guides (sim-guide indices) without a mover; build one afterwards. */

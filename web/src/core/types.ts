@@ -131,6 +131,15 @@ export interface ScalpPart {
   faces: number;
 }
 
+/** What a groom's memo of surface weights holds ({@link Groom.weightsMemo}). */
+export interface WeightsMemoInfo {
+  bytes: number;
+  /** Layers' weights kept. */
+  layers: number;
+  /** Layers' set-ups it spared since the groom was made. */
+  hits: number;
+}
+
 /** The demo's scalp motions. */
 export type MotionName = 'still' | 'head-turn' | 'nod' | 'shake' | 'jump';
 

@@ -329,22 +329,26 @@ impl StyleMover {
     /// from them without the Poisson solves, the same bits. `None` for the
     /// layers of a kernel baseline and for layers without a mover.
     pub fn surface_weights(&self) -> Vec<Option<SurfaceWeights>> {
-        self.layers
-            .iter()
-            .map(|l| match l {
-                Some(LayerMover {
-                    weights: Weights::Surface(s),
-                    style,
-                    ..
-                }) => Some(SurfaceWeights {
-                    style: style.clone(),
-                    influences: s.influences.clone(),
-                    identity: s.identity.clone(),
-                    report: s.report.clone(),
-                }),
-                _ => None,
-            })
+        (0..self.layers.len())
+            .map(|l| self.layer_surface_weights(l))
             .collect()
+    }
+
+    /// Layer `l`'s part of [`Self::surface_weights`].
+    pub fn layer_surface_weights(&self, l: usize) -> Option<SurfaceWeights> {
+        match self.layers.get(l)? {
+            Some(LayerMover {
+                weights: Weights::Surface(s),
+                style,
+                ..
+            }) => Some(SurfaceWeights {
+                style: style.clone(),
+                influences: s.influences.clone(),
+                identity: s.identity.clone(),
+                report: s.report.clone(),
+            }),
+            _ => None,
+        }
     }
 
     /// Replaces the style guides of one layer (manual add and remove): only
@@ -354,7 +358,20 @@ impl StyleMover {
         &mut self,
         groom: &Groom,
         layer: usize,
+        style: Vec<u32>,
+    ) -> Result<Vec<u32>, GroomError> {
+        self.set_style_guides_with(groom, layer, style, None)
+    }
+
+    /// [`Self::set_style_guides`] with the layer's surface weights for the
+    /// new set made already (`given`: the same bits as its Poisson solves,
+    /// checked against the set), as [`Self::with_weights`] takes them.
+    pub fn set_style_guides_with(
+        &mut self,
+        groom: &Groom,
+        layer: usize,
         mut style: Vec<u32>,
+        given: Option<SurfaceWeights>,
     ) -> Result<Vec<u32>, GroomError> {
         let l = groom.layer(layer)?;
         if let Some(&s) = style.iter().find(|&&s| s as usize >= l.curves.len()) {
@@ -367,7 +384,7 @@ impl StyleMover {
         style.sort_unstable();
         style.dedup();
         let frames = Frames::of_polymesh(&groom.scalp);
-        let mut fresh = LayerMover::build(groom, layer, &style, &self.options, &frames, None)?;
+        let mut fresh = LayerMover::build(groom, layer, &style, &self.options, &frames, given)?;
         if let (Some(new), Some(old)) = (fresh.as_mut(), self.layers[layer].as_ref()) {
             let mut keep = Vec::new();
             let mut pts = Vec::new();
@@ -708,7 +725,7 @@ mod nasty_tests;
 #[cfg(test)]
 mod protocol;
 #[cfg(test)]
-mod share_tests;
+pub(crate) mod share_tests;
 #[cfg(test)]
 pub(crate) mod tests;
 #[cfg(test)]

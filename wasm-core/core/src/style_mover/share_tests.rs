@@ -45,7 +45,7 @@ fn joined(
 }
 
 /// Every style guide turned about its root, then every layer applied.
-fn sculpted(m: &mut StyleMover, g: &Groom) -> Vec<Vec<f32>> {
+pub(crate) fn sculpted(m: &mut StyleMover, g: &Groom) -> Vec<Vec<f32>> {
     for l in 0..g.layers.len() {
         let Some(lm) = m.layers[l].as_mut() else {
             continue;
@@ -71,7 +71,7 @@ fn sculpted(m: &mut StyleMover, g: &Groom) -> Vec<Vec<f32>> {
         .collect()
 }
 
-fn bits(v: &[Vec<f32>]) -> Vec<Vec<u32>> {
+pub(crate) fn bits(v: &[Vec<f32>]) -> Vec<Vec<u32>> {
     v.iter()
         .map(|l| l.iter().map(|x| x.to_bits()).collect())
         .collect()

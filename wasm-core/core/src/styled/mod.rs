@@ -5,10 +5,14 @@
 //! the logic (which buffers a brush step refreshes, what "at rest" means in
 //! post-simulation mode) lives here and is tested natively.
 
+mod memo;
+#[cfg(test)]
+mod memo_tests;
 mod mover;
 #[cfg(test)]
 mod tests;
 
+pub use memo::{WeightsMemo, MEMO_BUDGET};
 pub use mover::{Buffers, GroomMover};
 
 use std::sync::Arc;
@@ -22,7 +26,7 @@ use crate::io::document::GroomAnimation;
 use crate::progress::Progress;
 use crate::share::Share;
 use crate::split::LayerSplit;
-use crate::style_mover::{weights_of, weights_share, MoverOptions, StyleMover};
+use crate::style_mover::{weights_of, weights_share, Method, MoverOptions, StyleMover};
 
 /// One part of a regenerate ([`StyledGroom::regenerate_share`]), by layer:
 /// the new style guides of the layers the part owns, and their weights.
@@ -42,6 +46,9 @@ pub struct StyledGroom {
     /// The scalp's floor, shared by every mover made here (and by the
     /// grooms a split makes, which keep the scalp); built when first needed.
     floor: Arc<LazyFloor>,
+    /// The surface weights movers made here solved, for when a set comes
+    /// back (shared with the grooms a split makes, as the floor is).
+    memo: Arc<WeightsMemo>,
 }
 
 impl StyledGroom {
@@ -50,6 +57,7 @@ impl StyledGroom {
         let n = groom.layers.len();
         Self {
             floor: Arc::new(LazyFloor::for_groom(&groom)),
+            memo: Arc::default(),
             groom,
             style_guides: vec![Vec::new(); n],
             animation: GroomAnimation::default(),
@@ -62,6 +70,7 @@ impl StyledGroom {
         style_guides.resize(groom.layers.len(), Vec::new());
         Self {
             floor: Arc::new(LazyFloor::for_groom(&groom)),
+            memo: Arc::default(),
             groom,
             style_guides,
             animation,
@@ -145,6 +154,24 @@ impl StyledGroom {
         if self.style_guides.iter().all(|s| s.is_empty()) {
             return Err(GroomError::NoStyleGuides);
         }
+        let mut given = given;
+        given.resize(self.groom.layers.len(), None);
+        // Layers solved before for the same set take those weights; the
+        // others, once solved (or given), are kept for next time.
+        let mut remembered = vec![false; given.len()];
+        if options.method == Method::Mover {
+            for (l, w) in given.iter_mut().enumerate() {
+                if w.is_none() {
+                    *w = self.memo.get(
+                        &self.groom,
+                        l,
+                        options.max_influences,
+                        &self.style_guides[l],
+                    );
+                    remembered[l] = w.is_some();
+                }
+            }
+        }
         let mover = StyleMover::with_weights(
             &self.groom,
             &self.style_guides,
@@ -153,7 +180,25 @@ impl StyledGroom {
             given,
             progress,
         )?;
+        for (l, &r) in remembered.iter().enumerate() {
+            if !r {
+                self.remember(&mover, l);
+            }
+        }
         Ok(GroomMover::new(&self.groom, mover))
+    }
+
+    /// Keeps `mover`'s surface weights of layer `l` in the memo.
+    fn remember(&self, mover: &StyleMover, l: usize) {
+        if let Some(w) = mover.layer_surface_weights(l) {
+            self.memo
+                .keep(&self.groom, l, mover.options.max_influences, &w);
+        }
+    }
+
+    /// The memo of surface weights this groom's movers share.
+    pub fn memo(&self) -> &WeightsMemo {
+        &self.memo
     }
 
     /// [`Self::mover`] reusing what `from` (a mover of this groom, of any
@@ -207,8 +252,32 @@ impl StyledGroom {
     ) -> Result<RegenerateShare, GroomError> {
         let style =
             crate::style_guides::select_style_guides_share(&self.groom, percent, seed, share)?;
-        let sets: Vec<Option<&[u32]>> = style.iter().map(|s| s.as_deref()).collect();
-        let weights = weights_of(&self.groom, &sets, options, progress)?;
+        // A set solved before here (a regenerate to an earlier choice) is not solved again.
+        let cap = options.max_influences;
+        let mut known: Vec<Option<SurfaceWeights>> = style
+            .iter()
+            .enumerate()
+            .map(|(l, s)| {
+                let s = s.as_deref().filter(|_| options.method == Method::Mover)?;
+                self.memo.get(&self.groom, l, cap, s)
+            })
+            .collect();
+        let sets: Vec<Option<&[u32]>> = style
+            .iter()
+            .zip(&known)
+            .map(|(s, k)| s.as_deref().filter(|_| k.is_none()))
+            .collect();
+        let mut weights = weights_of(&self.groom, &sets, options, progress)?;
+        for (l, w) in weights.iter_mut().enumerate() {
+            match known[l].take() {
+                Some(k) => *w = Some(k),
+                None => {
+                    if let Some(w) = w {
+                        self.memo.keep(&self.groom, l, cap, w);
+                    }
+                }
+            }
+        }
         Ok(RegenerateShare { style, weights })
     }
 
@@ -221,7 +290,21 @@ impl StyledGroom {
         layer: usize,
         indices: &[u32],
     ) -> Result<Vec<u32>, GroomError> {
-        let set = mover.set_style_guides(&self.groom, layer, indices)?;
+        let mut style = indices.to_vec();
+        style.sort_unstable();
+        style.dedup();
+        let options = &mover.mover.options;
+        let known = (options.method == Method::Mover)
+            .then(|| {
+                self.memo
+                    .get(&self.groom, layer, options.max_influences, &style)
+            })
+            .flatten();
+        let remembered = known.is_some();
+        let set = mover.set_style_guides(&self.groom, layer, style, known)?;
+        if !remembered {
+            self.remember(&mover.mover, layer);
+        }
         self.style_guides[layer].clone_from(&set);
         Ok(set)
     }
@@ -258,6 +341,7 @@ impl StyledGroom {
             style_guides: split.split_lists(&self.style_guides),
             animation: self.animation.split(&split, offsets),
             floor: self.floor.clone(),
+            memo: self.memo.clone(),
             groom,
         };
         Ok((styled, split))

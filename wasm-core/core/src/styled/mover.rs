@@ -236,17 +236,19 @@ impl GroomMover {
         Ok(())
     }
 
-    /// Sets `layer`'s style guides (see [`StyleMover::set_style_guides`]);
-    /// a layer left without any shows its sim guides as they are.
+    /// Sets `layer`'s style guides (see [`StyleMover::set_style_guides_with`]:
+    /// `given`, the new set's weights where made already); a layer left
+    /// without any shows its sim guides as they are.
     pub(super) fn set_style_guides(
         &mut self,
         groom: &Groom,
         layer: usize,
-        indices: &[u32],
+        indices: Vec<u32>,
+        given: Option<crate::interpolation::SurfaceWeights>,
     ) -> Result<Vec<u32>, GroomError> {
         let set = self
             .mover
-            .set_style_guides(groom, layer, indices.to_vec())?;
+            .set_style_guides_with(groom, layer, indices, given)?;
         if self.mover.layers[layer].is_none() {
             self.out[layer].clone_from(&self.current[layer]);
         }
