@@ -111,3 +111,35 @@ test('a playback seeks to the frames that playing gives; post-simulation with no
   assert.throws(() => groom.playback({ motion: 'head-turn', fps: 5 }), /frame rate = 5 is outside \[10, 480\]/);
   for (const x of [pb, mover, pre, groom]) x.dispose();
 });
+
+test('a post-simulation playback shared by layer between wasm instances styles every layer with the bits of one playback', async () => {
+  const { inOtherInstance } = await import('./helpers.mjs');
+  const { playShare } = await import('./workers/playback-part.mjs');
+  const size = 0.03;
+  const frames = [4, 12, 6, 15];
+  const here = (share) => {
+    const g = Groom.demo({ size });
+    const r = playShare(g, frames, share);
+    g.dispose();
+    return r;
+  };
+  const whole = here(undefined);
+  const of = 3;
+  const parts = [here({ index: 0, of }), ...(await Promise.all([1, 2].map((index) => inOtherInstance('playback-share.mjs', { size, frames, share: { index, of } }))))];
+  // Every sim layer in exactly one part, and each part some.
+  assert.deepEqual(parts.flatMap((p) => p.layers).sort((a, b) => a - b), whole.layers);
+  assert.ok(parts.every((p) => p.layers.length > 0), JSON.stringify(parts.map((p) => p.layers)));
+  for (const p of parts) {
+    frames.forEach((f, i) => {
+      for (const l of p.layers) assert.ok(Buffer.from(p.styled[i][l]).equals(Buffer.from(whole.styled[i][l])), `frame ${f}, layer ${l}`);
+    });
+  }
+  // Another part's layer is refused by name.
+  const g = Groom.demo({ size });
+  const pb = g.playback({ motion: 'head-turn', share: { index: 0, of } });
+  const theirs = parts[1].layers[0];
+  assert.throws(() => pb.points(theirs), /another part of the pool plays this one/);
+  assert.throws(() => g.playback({ motion: 'nod', share: { index: 3, of } }), /share/);
+  pb.dispose();
+  g.dispose();
+});

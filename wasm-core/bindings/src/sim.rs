@@ -4,6 +4,7 @@
 
 use crate::params::WasmSimParams;
 use crate::{err, WasmGroom, WasmStyleMover};
+use tuft_core::share::Share;
 use tuft_core::sim::motion::MotionKind;
 use tuft_core::sim::{GroomSim, Playback};
 use wasm_bindgen::prelude::*;
@@ -126,11 +127,40 @@ impl WasmGroom {
         Ok(WasmPlayback { inner })
     }
 
+    /// Part `index` of `of` of [`Self::playback`]: the sim layers that part
+    /// plays (`tuft_core::sim::Playback::solver_share`).
+    #[wasm_bindgen(js_name = playbackShare)]
+    pub fn playback_share(
+        &self,
+        motion_name: &str,
+        fps: f32,
+        frames: usize,
+        params: Option<WasmSimParams>,
+        index: usize,
+        of: usize,
+    ) -> Result<WasmPlayback, JsError> {
+        let share = Share::new(index, of).map_err(err)?;
+        let (motion, params) = (motion(motion_name)?, params_of(params));
+        let inner = Playback::solver_share(&self.styled, motion, fps, frames, params, share);
+        Ok(WasmPlayback {
+            inner: inner.map_err(err)?,
+        })
+    }
+
     /// A playback of the file's time samples (error when it has none).
     #[wasm_bindgen(js_name = cachePlayback)]
     pub fn cache_playback(&self) -> Result<WasmPlayback, JsError> {
         Ok(WasmPlayback {
             inner: Playback::cache(&self.styled).map_err(err)?,
+        })
+    }
+
+    /// Part `index` of `of` of [`Self::cache_playback`].
+    #[wasm_bindgen(js_name = cachePlaybackShare)]
+    pub fn cache_playback_share(&self, index: usize, of: usize) -> Result<WasmPlayback, JsError> {
+        let share = Share::new(index, of).map_err(err)?;
+        Ok(WasmPlayback {
+            inner: Playback::cache_share(&self.styled, share).map_err(err)?,
         })
     }
 
@@ -170,6 +200,10 @@ impl WasmPlayback {
     pub fn is_cache(&self) -> bool {
         self.inner.is_cache()
     }
+    /// The groom layers this playback plays (every sim layer, or a share's).
+    pub fn layers(&self) -> Vec<u32> {
+        self.inner.layers().into_iter().map(|l| l as u32).collect()
+    }
     /// Goes to `frame` (clamped); returns the solver steps it took.
     pub fn seek(&mut self, frame: usize) -> Result<usize, JsError> {
         self.inner.seek(frame).map_err(err)
@@ -203,8 +237,14 @@ impl WasmPlayback {
     }
     /// Sets the solver parameters of simulated layer `i` and starts over at frame 0.
     #[wasm_bindgen(js_name = setParams)]
-    pub fn set_params(&mut self, i: usize, params: &WasmSimParams) -> Result<(), JsError> {
-        self.inner.set_params(i, params.0).map_err(err)
+    pub fn set_params(
+        &mut self,
+        groom: &WasmGroom,
+        i: usize,
+        params: &WasmSimParams,
+    ) -> Result<(), JsError> {
+        let r = self.inner.set_params(&groom.styled, i, params.0);
+        r.map_err(err)
     }
     /// Post-simulation mode: styles the current frame into `mover` (see
     /// `Playback::apply_to`); returns how many sim guides the sculpt moved.

@@ -341,17 +341,25 @@ export class Groom {
   /**
    * A playback of Tuft's solver: `frames` frames of `motion` at `fps`
    * (frame 0 is the rest), seekable in any order with the same result.
+   * `share`: part of a playback a worker pool shares by layer (each worker its own wasm
+   * instance holding this groom): it plays only the sim layers that part owns
+   * ({@link Playback.layers}), each with the bits the whole playback gives it.
    */
-  playback(options: { motion: MotionName; fps?: number; frames?: number; params?: SimParams }): Playback {
+  playback(options: { motion: MotionName; fps?: number; frames?: number; params?: SimParams; share?: Share }): Playback {
     const fps = options.fps ?? 24;
     // Default: the motion and half a second for the hair to settle.
     const frames = options.frames ?? motionFrames(options.motion, fps);
-    return new Playback(this, this.#g.playback(options.motion, fps, frames, wasmSimParams(options.params)));
+    const params = wasmSimParams(options.params);
+    const s = options.share;
+    return new Playback(this, s ? this.#g.playbackShare(options.motion, fps, frames, params, s.index, s.of) : this.#g.playback(options.motion, fps, frames, params));
   }
 
-  /** A playback of the file's time samples (a simulation cache from another tool); throws when it has none. */
-  cachePlayback(): Playback {
-    return new Playback(this, this.#g.cachePlayback());
+  /**
+   * A playback of the file's time samples (a simulation cache from another tool); throws when it
+   * has none. `share`: part of one a worker pool shares, as {@link Groom.playback}'s.
+   */
+  cachePlayback(share?: Share): Playback {
+    return new Playback(this, share ? this.#g.cachePlaybackShare(share.index, share.of) : this.#g.cachePlayback());
   }
 
   /**

@@ -112,12 +112,16 @@ export class Playback {
   get isCache(): boolean {
     return this.#p.isCache;
   }
+  /** The groom layers this playback plays: every sim layer, or a share's ({@link Groom.playback}). */
+  get layers(): number[] {
+    return Array.from(this.#p.layers());
+  }
   /** Goes to `frame` (clamped to the range); returns the solver steps it took. */
   seek(frame: number): number {
     if (!Number.isInteger(frame) || frame < 0) throw new Error(`frame ${frame} is not a whole number ≥ 0`);
     return this.#p.seek(frame);
   }
-  /** Sim guides of groom layer `layer` at this frame (xyz, the layer's layout). */
+  /** Sim guides of groom layer `layer` at this frame (xyz, the layer's layout; a share throws for another part's layer). */
   points(layer: number): Float32Array {
     return this.#p.points(this.#groom.wasm, layer);
   }
@@ -144,11 +148,11 @@ export class Playback {
   restyle(mover: StyleMover): void {
     this.#p.restyle(mover.wasm);
   }
-  /** Solver parameters of simulated layer `i`; back to frame 0. */
+  /** Solver parameters of simulated layer `i` (of the whole groom's; a share that does not play it only goes back); back to frame 0. */
   setParams(i: number, p: SimParams): void {
     const w = wasmSimParams(p)!;
     try {
-      this.#p.setParams(i, w);
+      this.#p.setParams(this.#groom.wasm, i, w);
     } finally {
       w.free();
     }
@@ -156,7 +160,8 @@ export class Playback {
   /**
    * Post-simulation: the style guides track this frame's sim guides and the
    * sculpt rides on them; read the result with `mover.moved(layer)`.
-   * Returns the sim guides the sculpt moved (0 for a pre-simulation mover).
+   * Returns the sim guides the sculpt moved (0 for a pre-simulation mover). A share styles only
+   * the layers it plays.
    */
   applyTo(mover: StyleMover): number {
     return this.#p.applyTo(this.#groom.wasm, mover.wasm);

@@ -9,6 +9,7 @@ use crate::error::GroomError;
 use crate::groom::{Groom, Role, Scope};
 use crate::interpolation::Frame;
 use crate::mesh::PolyMesh;
+use crate::share::Share;
 use crate::sim::motion::{self, MotionKind, Rigid};
 use crate::sim::{fit_capsule, fit_sphere, Collider, SimError, SimParams, StrandSim};
 use crate::style_mover::StyleMover;
@@ -41,15 +42,40 @@ fn v(p: DVec3) -> Vec3A {
     Vec3A::new(p.x as f32, p.y as f32, p.z as f32)
 }
 
+/// The part that simulates each groom layer when `of` workers share a
+/// playback ([`GroomSim::new_share`]): by the layers' points, which a solver
+/// step and a post-simulation frame both go over.
+pub fn sim_owners(groom: &Groom, of: usize) -> Vec<usize> {
+    let costs: Vec<f64> = groom
+        .layers
+        .iter()
+        .map(|l| match l.role {
+            Role::Sim => l.curves.points().len() as f64,
+            _ => 0.0,
+        })
+        .collect();
+    crate::share::assign(&costs, of)
+}
+
 impl GroomSim {
     /// Sets up every sim layer at rest with `params` (per layer later via `layers[i].sim.params`).
     pub fn new(groom: &Groom, params: SimParams) -> Result<Self, SimError> {
+        Self::new_share(groom, params, Share::WHOLE)
+    }
+
+    /// Part `share` of the simulation: the sim layers that part owns
+    /// ([`sim_owners`]), under the colliders of the whole groom (fitted to
+    /// every layer's roots), so each layer moves with the same bits as in
+    /// the whole simulation: layers do not touch each other.
+    pub fn new_share(groom: &Groom, params: SimParams, share: Share) -> Result<Self, SimError> {
+        let owners = sim_owners(groom, share.of);
         let mut layers = Vec::new();
         let (mut head_pts, mut body_pts) = (Vec::new(), Vec::new());
         for (li, l) in groom.layers.iter().enumerate() {
             if l.role != Role::Sim || l.curves.is_empty() {
                 continue;
             }
+            let mine = share.owns(&owners, li);
             let n = l.curves.len();
             let mut normals = Vec::with_capacity(3 * n);
             let mut roots = Vec::with_capacity(3 * n);
@@ -68,6 +94,9 @@ impl GroomSim {
                 } else {
                     body_pts.push(v(r));
                 }
+            }
+            if !mine {
+                continue;
             }
             layers.push(SimLayer {
                 layer: li,

@@ -37,7 +37,7 @@ mod timeline;
 
 pub use colliders::{fit_capsule, fit_sphere, Collider};
 pub use groom::{
-    posed_root_frames, posed_scalp, post_sim_frame, rotate_frames, GroomSim, SimLayer,
+    posed_root_frames, posed_scalp, post_sim_frame, rotate_frames, sim_owners, GroomSim, SimLayer,
 };
 pub use playback::{Playback, PlaybackError};
 pub use strand::StrandSim;
@@ -172,6 +172,8 @@ impl SimParams {
     }
 }
 
+#[cfg(test)]
+mod share_tests;
 #[cfg(test)]
 mod simulation_tests;
 #[cfg(test)]

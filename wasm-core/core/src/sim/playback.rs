@@ -5,11 +5,13 @@
 
 use super::motion::{follows_head, MotionKind};
 use super::{
-    posed_root_frames, posed_scalp, rotate_frames, GroomSim, SimError, SimParams, SimTimeline,
+    posed_root_frames, posed_scalp, rotate_frames, sim_owners, GroomSim, SimError, SimParams,
+    SimTimeline,
 };
 use crate::error::GroomError;
 use crate::groom::Role;
 use crate::mesh::PolyMesh;
+use crate::share::Share;
 use crate::style_mover::Mode;
 use crate::styled::{GroomMover, StyledGroom};
 use std::cell::RefCell;
@@ -69,11 +71,17 @@ enum Source {
 }
 
 /// Frames of a groom's sim guides over time, seekable in any order with the
-/// same result, and the styling of each frame (post-simulation mode).
+/// same result, and the styling of each frame (post-simulation mode). A
+/// playback can be part of one shared by a worker pool
+/// ([`Self::solver_share`], [`Self::cache_share`]): it plays only the sim
+/// layers its part owns, each with the bits the whole playback gives it.
 pub struct Playback {
     source: Source,
     frames: usize,
     fps: f32,
+    /// Per groom layer: whether this playback plays it (every sim layer
+    /// but the other parts' in a share).
+    plays: Vec<bool>,
     /// A file's posed scalp at the frame it was built for (one build per
     /// frame, shared by the root normals, the scalp normals and the styling).
     posed: RefCell<Option<(usize, Rc<PolyMesh>)>>,
@@ -88,18 +96,38 @@ impl Playback {
         frames: usize,
         params: SimParams,
     ) -> Result<Self, PlaybackError> {
-        let sim = GroomSim::new(&styled.groom, params)?;
+        Self::solver_share(styled, motion, fps, frames, params, Share::WHOLE)
+    }
+
+    /// Part `share` of [`Self::solver`]: the sim layers that part owns
+    /// ([`sim_owners`]: every worker of a pool computes the same), simulated
+    /// and styled with the bits the whole playback gives them.
+    pub fn solver_share(
+        styled: &StyledGroom,
+        motion: MotionKind,
+        fps: f32,
+        frames: usize,
+        params: SimParams,
+        share: Share,
+    ) -> Result<Self, PlaybackError> {
+        let sim = GroomSim::new_share(&styled.groom, params, share)?;
         let t = SimTimeline::new(sim, motion, fps, frames)?;
         Ok(Self {
             source: Source::Sim(Box::new(t)),
             frames,
             fps,
+            plays: plays(styled, share),
             posed: RefCell::new(None),
         })
     }
 
     /// The file's time samples; [`PlaybackError::NoAnimation`] when it has none.
     pub fn cache(styled: &StyledGroom) -> Result<Self, PlaybackError> {
+        Self::cache_share(styled, Share::WHOLE)
+    }
+
+    /// Part `share` of [`Self::cache`] (the same layers as [`Self::solver_share`]'s).
+    pub fn cache_share(styled: &StyledGroom, share: Share) -> Result<Self, PlaybackError> {
         if styled.animation.is_empty() {
             return Err(PlaybackError::NoAnimation);
         }
@@ -107,8 +135,14 @@ impl Playback {
             source: Source::Cache { frame: 0 },
             frames: styled.animation.frames(),
             fps: styled.animation.fps as f32,
+            plays: plays(styled, share),
             posed: RefCell::new(None),
         })
+    }
+
+    /// The groom layers this playback plays (every sim layer, or a share's).
+    pub fn layers(&self) -> Vec<usize> {
+        (0..self.plays.len()).filter(|&l| self.plays[l]).collect()
     }
 
     pub fn frame(&self) -> usize {
@@ -167,6 +201,13 @@ impl Playback {
         out: &mut Vec<f32>,
     ) -> Result<(), GroomError> {
         let l = styled.groom.layer(layer)?;
+        if l.role == Role::Sim && !self.plays.get(layer).copied().unwrap_or(false) {
+            return Err(GroomError::InvalidParameter {
+                name: "layer of a shared playback",
+                value: layer as f64,
+                expected: "a sim layer this part plays (another part of the pool plays this one)",
+            });
+        }
         match &self.source {
             Source::Sim(t) => match t.sim().layers.iter().find(|s| s.layer == layer) {
                 Some(s) => {
@@ -279,10 +320,31 @@ impl Playback {
         }
     }
 
-    /// Sets the solver parameters of simulated layer `i` and starts over at frame 0.
-    pub fn set_params(&mut self, i: usize, params: SimParams) -> Result<(), PlaybackError> {
+    /// Sets the solver parameters of simulated layer `i` (of the whole
+    /// groom's: the `i`-th sim layer with curves) and starts over at frame 0.
+    /// A share that does not play that layer only starts over.
+    pub fn set_params(
+        &mut self,
+        styled: &StyledGroom,
+        i: usize,
+        params: SimParams,
+    ) -> Result<(), PlaybackError> {
+        let layer = styled
+            .groom
+            .layers
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.role == Role::Sim && !l.curves.is_empty())
+            .nth(i)
+            .map(|(li, _)| li);
         match &mut self.source {
-            Source::Sim(t) => Ok(t.set_params(i, params)?),
+            Source::Sim(t) => {
+                // Its place among this part's simulated layers (past the end: none).
+                let at = layer
+                    .and_then(|li| t.sim().layers.iter().position(|s| s.layer == li))
+                    .unwrap_or(usize::MAX);
+                Ok(t.set_params(at, params)?)
+            }
             Source::Cache { .. } => Err(PlaybackError::NeedsSolver {
                 what: "solver parameters",
             }),
@@ -316,7 +378,7 @@ impl Playback {
         } = mover.buffers_mut();
         let mut moved = 0;
         for (li, layer) in styled.groom.layers.iter().enumerate() {
-            if layer.role != Role::Sim {
+            if layer.role != Role::Sim || !self.plays[li] {
                 continue;
             }
             // This frame's sim guides, written in place (no new buffers per frame).
@@ -341,4 +403,13 @@ impl Playback {
         }
         Ok(moved)
     }
+}
+
+/// Per groom layer of `styled`: whether part `share` of a playback plays it.
+fn plays(styled: &StyledGroom, share: Share) -> Vec<bool> {
+    let owners = sim_owners(&styled.groom, share.of);
+    let g = &styled.groom;
+    (0..g.layers.len())
+        .map(|l| g.layers[l].role == Role::Sim && share.owns(&owners, l))
+        .collect()
 }
