@@ -9,6 +9,7 @@ const SEED = 2022;
 const STYLE = 5;
 const QUERY = `size=${SIZE}&seed=${SEED}&style=${STYLE}&hairs=5000&lod=1&points=8&restore=0`;
 
+const allStyle = (page) => page.evaluate(() => window.tuft.state().layers.map((_, l) => { const s = window.tuft.styleGuidePoints(l); return { sources: s.sources, points: Array.from(s.points) }; }));
 const allSim = (page) => page.evaluate(() => window.tuft.state().layers.map((_, l) => Array.from(window.tuft.simGuidePoints(l))));
 
 /** The core's frames in Node for the same groom: the simulation of each sim layer at `frame`. */
@@ -32,6 +33,7 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
   const tl = new TimelinePage(page);
   const rest = await allSim(page);
   const restScalp = await page.evaluate(() => Array.from(window.tuft.scalpPoints()));
+  const restStyle = await allStyle(page);
   await expect(tl.label).toHaveText('rest');
   await expect(tl.rest).toBeDisabled();
   // End is the motion's real last frame before anything plays (the core's count: 3 s + 0.5 s at 24 fps).
@@ -57,6 +59,17 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
     if (l.role === 'sim') expect(drawn[i], `layer ${l.name}`).toEqual(want.out[i]);
   });
   expect(drawn.some((l, i) => l.some((v, k) => v !== rest[i][k]))).toBe(true);
+  // The style guides move with the hair: each is its sim guide as the frame has it (pre-simulation
+  // mode sculpts the rest, which is not where the frame is).
+  const style = await allStyle(page);
+  state.layers.forEach((l, i) => {
+    const { sources, points } = style[i];
+    if (l.role !== 'sim' || !sources.length) return;
+    const n = l.points / l.curves;
+    expect(points.length, `layer ${l.name}: one style guide per source`).toBe(3 * n * sources.length);
+    sources.forEach((src, g) => expect(points.slice(3 * n * g, 3 * n * (g + 1)), `layer ${l.name}, style guide ${g}`).toEqual(drawn[i].slice(3 * n * src, 3 * n * (src + 1))));
+  });
+  expect(style.some((x, i) => x.points.some((v, k) => v !== restStyle[i].points[k]))).toBe(true);
   // The posed scalp is drawn, and the render hairs are drawn from it.
   expect(await page.evaluate(() => Array.from(window.tuft.scalpPoints()))).toEqual(want.scalp);
   const info = await page.evaluate(async () => (await window.tuft.frame(), window.tuft.renderInfo()));
@@ -86,6 +99,7 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
   await expect(tl.label).toHaveText('rest');
   expect(await allSim(page)).toEqual(rest);
   expect(await page.evaluate(() => Array.from(window.tuft.scalpPoints()))).toEqual(restScalp);
+  expect(await allStyle(page)).toEqual(restStyle);
 });
 
 test('post-simulation: with no sculpt a frame is the simulation exactly; a sculpt made on a frame rides on it and undoes exactly', async ({ page }) => {

@@ -212,6 +212,18 @@ impl WasmPlayback {
     pub fn points(&self, groom: &WasmGroom, layer: usize) -> Result<Vec<f32>, JsError> {
         self.inner.points(&groom.styled, layer).map_err(err)
     }
+    /// The style guides of groom layer `layer` at the current frame as `mover` styles it
+    /// (`Playback::style_points`).
+    #[wasm_bindgen(js_name = stylePoints)]
+    pub fn style_points(
+        &self,
+        groom: &WasmGroom,
+        mover: &WasmStyleMover,
+        layer: usize,
+    ) -> Result<Vec<f32>, JsError> {
+        let r = self.inner.style_points(&groom.styled, &mover.inner, layer);
+        r.map_err(err)
+    }
     /// Root normals (xyz per curve) of groom layer `layer` at the current frame.
     #[wasm_bindgen(js_name = rootNormals)]
     pub fn root_normals(&self, groom: &WasmGroom, layer: usize) -> Result<Vec<f32>, JsError> {

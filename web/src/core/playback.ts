@@ -125,6 +125,14 @@ export class Playback {
   points(layer: number): Float32Array {
     return this.#p.points(this.#groom.wasm, layer);
   }
+  /**
+   * The style guides of groom layer `layer` at this frame as `mover` styles it (concatenated, in
+   * its style-guide order): in post-simulation mode its tracked sculpts (after {@link applyTo}), in
+   * pre-simulation mode each style guide's sim guide as the frame has it, so they move with the hair.
+   */
+  stylePoints(mover: StyleMover, layer: number): Float32Array {
+    return this.#p.stylePoints(this.#groom.wasm, mover.wasm, layer);
+  }
   /** The scalp's positions at this frame. */
   scalp(): Float32Array {
     return this.#p.scalp(this.#groom.wasm);

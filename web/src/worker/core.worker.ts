@@ -91,7 +91,8 @@ function frameLayers(pb: Playback): FrameReply['layers'] {
       points: styled ? session.mover.moved(i) : pb.points(i),
       rootNormals: pb.rootNormals(i),
       styleSources: session.styleSources(i),
-      stylePoints: session.stylePoints(i),
+      // Where the frame has them (a pre-simulation sculpt is the rest, not the frame).
+      stylePoints: pb.stylePoints(session.mover, i),
     });
   });
   return layers;

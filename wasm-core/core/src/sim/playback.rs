@@ -238,6 +238,29 @@ impl Playback {
         Ok(out)
     }
 
+    /// The style guides of groom layer `layer` at the current frame, as
+    /// `mover` styles it: in post-simulation mode its tracked sculpts (after
+    /// [`Self::apply_to`]); in pre-simulation mode each style guide's source
+    /// sim guide as the frame has it (the sculpted rest, simulated), so they
+    /// move with the hair they style. Empty for a layer without style guides.
+    pub fn style_points(
+        &self,
+        styled: &StyledGroom,
+        mover: &GroomMover,
+        layer: usize,
+    ) -> Result<Vec<f32>, GroomError> {
+        let n = mover.style_count(layer);
+        if n == 0 {
+            styled.groom.layer(layer)?;
+            return Ok(Vec::new());
+        }
+        if mover.mode() == Mode::Post {
+            let all: Vec<u32> = (0..n as u32).collect();
+            return mover.sculpts(layer, &all);
+        }
+        mover.style_points_on(layer, &self.points(styled, layer)?)
+    }
+
     /// Root normals (xyz per curve) of groom layer `layer` at the current
     /// frame: the rest normals turned with the layer's transform (solver),
     /// or the posed scalp's (a file's animation).

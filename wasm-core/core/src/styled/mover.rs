@@ -3,6 +3,7 @@
 use crate::error::GroomError;
 use crate::groom::Groom;
 use crate::style_mover::{Mode, StyleMover};
+use glam::DVec3;
 
 /// A prefactored hair style mover over a groom's sim guides, with per layer
 /// the sim guides it applies to (the rest, or a simulated frame) and its
@@ -107,6 +108,43 @@ impl GroomMover {
             self.check_style(layer, g as usize)?;
             out.extend(
                 l.sculpt(g as usize)
+                    .iter()
+                    .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
+            );
+        }
+        Ok(out)
+    }
+
+    /// The style guides of `layer` as the sim guides `points` (the layer's
+    /// layout: a playback frame) have them: each its source sim guide there,
+    /// resampled to [`Self::points_per_style_guide`] as the mover takes a
+    /// style guide from its source.
+    pub fn style_points_on(&self, layer: usize, points: &[f32]) -> Result<Vec<f32>, GroomError> {
+        let l = self.mover.layer(layer)?;
+        let offsets = &self.offsets[layer];
+        let want = 3 * offsets.last().copied().unwrap_or(0) as usize;
+        if points.len() != want {
+            return Err(GroomError::LengthMismatch {
+                what: "sim-guide points of the layer (its curve layout)",
+                expected: want,
+                got: points.len(),
+            });
+        }
+        let n = l.points_per_style_guide();
+        let mut out = Vec::with_capacity(3 * n * l.style_count());
+        for s in self.mover.style_set(layer) {
+            let (a, b) = (
+                offsets[s as usize] as usize,
+                offsets[s as usize + 1] as usize,
+            );
+            let curve: Vec<DVec3> = (a..b)
+                .map(|k| {
+                    let p = &points[3 * k..3 * k + 3];
+                    DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+                })
+                .collect();
+            out.extend(
+                crate::style_mover::resample(&curve, n)
                     .iter()
                     .flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]),
             );

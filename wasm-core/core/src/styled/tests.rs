@@ -257,3 +257,105 @@ fn rest_style_points_are_what_a_new_mover_holds() {
     assert_eq!(t.rest_style_points(l).unwrap(), m.sculpts(l, &all).unwrap());
     assert!(s.rest_style_points(99).is_err());
 }
+
+#[test]
+fn a_playbacks_style_guides_are_where_the_frame_has_them_in_either_mode() {
+    let s = demo();
+    let l = sim_layer(&s);
+    let c = &s.groom.layers[l].curves;
+    // A sculpt: every style guide's tip raised (the rest is not the frame, in either mode).
+    let mut p = c.points().to_vec();
+    for k in 0..c.len() {
+        let (a, b) = (c.offsets()[k] as usize, c.offsets()[k + 1] as usize);
+        for i in a..b {
+            p[3 * i + 1] += 0.01 * (i - a) as f32 / (b - a) as f32;
+        }
+    }
+    for mode in [Mode::Pre, Mode::Post] {
+        let mut m = mover(&s, mode);
+        m.sculpt_from(l, &p).unwrap();
+        m.apply(l).unwrap();
+        let sculpt = m
+            .sculpts(l, &(0..m.style_count(l) as u32).collect::<Vec<_>>())
+            .unwrap();
+        let mut pb =
+            Playback::solver(&s, MotionKind::HeadTurn, 24.0, 24, SimParams::default()).unwrap();
+        if mode == Mode::Pre {
+            pb.set_rest(&m).unwrap();
+        }
+        pb.seek(0).unwrap();
+        pb.apply_to(&s, &mut m).unwrap();
+        // At rest: post-simulation, the sculpt; pre-simulation, the mover's output at
+        // the style guides' sim guides (the sculpt where the floor let it be), which the
+        // solver starts from.
+        let at0 = pb.style_points(&s, &m, l).unwrap();
+        let rest = match mode {
+            Mode::Pre => m.style_points_on(l, m.moved(l).unwrap()).unwrap(),
+            Mode::Post => sculpt.clone(),
+        };
+        let worst = at0
+            .iter()
+            .zip(&rest)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max);
+        assert!(
+            worst < 1e-5,
+            "{mode:?}: frame 0's style guides are {worst} off the sculpt"
+        );
+        pb.seek(18).unwrap();
+        pb.apply_to(&s, &mut m).unwrap();
+        let at = pb.style_points(&s, &m, l).unwrap();
+        // On a frame: each style guide is its source sim guide as drawn there.
+        let drawn = match mode {
+            Mode::Pre => pb.points(&s, l).unwrap(),
+            Mode::Post => m.moved(l).unwrap().to_vec(),
+        };
+        let n = m.points_per_style_guide(l);
+        for (g, &src) in m.style_sources(l).iter().enumerate() {
+            let (a, b) = (
+                c.offsets()[src as usize] as usize,
+                c.offsets()[src as usize + 1] as usize,
+            );
+            assert_eq!(
+                b - a,
+                n,
+                "the demo's style guides have their sim guides' points"
+            );
+            let got = &at[3 * n * g..3 * n * (g + 1)];
+            let worst = got
+                .iter()
+                .zip(&drawn[3 * a..3 * b])
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f32::max);
+            // Pre-simulation: the simulated sim guide itself. Post-simulation: the
+            // tracked sculpt brushes act on, which the moved sim guide follows to
+            // within the posed root frames' difference from the style guide's own.
+            let tol = if mode == Mode::Pre { 1e-5 } else { 5e-3 };
+            assert!(
+                worst < tol,
+                "{mode:?}: style guide {g} is {worst} off its sim guide at frame 18"
+            );
+        }
+        if mode == Mode::Post {
+            let all: Vec<u32> = (0..m.style_count(l) as u32).collect();
+            assert_eq!(at, m.sculpts(l, &all).unwrap(), "the tracked sculpts");
+        }
+        let moved = at
+            .iter()
+            .zip(&sculpt)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f32::max);
+        assert!(
+            moved > 1e-3,
+            "{mode:?}: the head turn moves the style guides ({moved})"
+        );
+        // A layer without style guides has none; a wrong layer is named.
+        if let Some(still) = (0..s.groom.layers.len()).find(|&x| m.style_count(x) == 0) {
+            assert!(pb.style_points(&s, &m, still).unwrap().is_empty());
+        }
+        assert!(pb.style_points(&s, &m, 99).is_err());
+    }
+    let m = mover(&s, Mode::Pre);
+    let e = m.style_points_on(l, &[0.0; 6]).unwrap_err().to_string();
+    assert!(e.contains("sim-guide points of the layer"), "{e}");
+}
