@@ -3,27 +3,13 @@
 //! either mode, from the solver or from a file's time samples.
 use super::motion::MotionKind;
 use super::{sim_owners, Playback, PlaybackError, SimParams};
-use crate::demo::{generate, DemoParams};
 use crate::groom::Role;
 use crate::io::document::GroomAnimation;
 use crate::progress::NoProgress;
 use crate::share::Share;
 use crate::style_mover::{Mode, MoverOptions};
+use crate::styled::tests::{demo, tips_raised};
 use crate::styled::{GroomMover, StyledGroom};
-
-fn demo() -> StyledGroom {
-    let g = generate(
-        &DemoParams {
-            size: 0.02,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
-    let mut s = StyledGroom::new(g);
-    s.select_style_guides(10.0, 1).unwrap();
-    s
-}
 
 /// A mover of `mode` with every style guide of every layer sculpted (the
 /// tips raised), the worst case of a post-simulation frame.
@@ -37,15 +23,7 @@ fn sculpted(s: &StyledGroom, mode: Mode) -> GroomMover {
         if m.style_count(l) == 0 {
             continue;
         }
-        let c = &layer.curves;
-        let mut p = c.points().to_vec();
-        for k in 0..c.len() {
-            let (a, b) = (c.offsets()[k] as usize, c.offsets()[k + 1] as usize);
-            for i in a..b {
-                p[3 * i + 1] += 0.01 * (i - a) as f32 / (b - a) as f32;
-            }
-        }
-        m.sculpt_from(l, &p).unwrap();
+        m.sculpt_from(l, &tips_raised(&layer.curves)).unwrap();
         m.apply(l).unwrap();
     }
     m

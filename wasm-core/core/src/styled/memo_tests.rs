@@ -2,25 +2,11 @@
 //! a manual add then remove, a layer split's unchanged layers) is not solved
 //! again, and the mover made on the kept weights moves the bits of one
 //! solved afresh; it keeps to its budget and to its scalp.
+use super::tests::demo;
 use super::*;
-use crate::demo::{generate, DemoParams};
 use crate::progress::NoProgress;
 use crate::style_mover::share_tests::{bits, sculpted};
 use crate::style_mover::{Mode, MoverOptions};
-
-fn demo() -> StyledGroom {
-    let g = generate(
-        &DemoParams {
-            size: 0.02,
-            ..DemoParams::default()
-        },
-        &mut NoProgress,
-    )
-    .unwrap();
-    let mut s = StyledGroom::new(g);
-    s.select_style_guides(10.0, 1).unwrap();
-    s
-}
 
 fn options(mode: Mode) -> MoverOptions {
     MoverOptions {

@@ -10,7 +10,7 @@ mod memo;
 mod memo_tests;
 mod mover;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 pub use memo::{WeightsMemo, MEMO_BUDGET};
 pub use mover::{Buffers, GroomMover};

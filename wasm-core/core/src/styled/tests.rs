@@ -8,7 +8,8 @@ use crate::sim::{Playback, PlaybackError, SimParams};
 use crate::style_mover::{Mode, MoverOptions};
 use glam::DVec2;
 
-fn demo() -> StyledGroom {
+/// The demo at 2 %, its style guides at 10 % (seed 1): the tests' small groom.
+pub(crate) fn demo() -> StyledGroom {
     let g = generate(
         &DemoParams {
             size: 0.02,
@@ -264,13 +265,7 @@ fn a_playbacks_style_guides_are_where_the_frame_has_them_in_either_mode() {
     let l = sim_layer(&s);
     let c = &s.groom.layers[l].curves;
     // A sculpt: every style guide's tip raised (the rest is not the frame, in either mode).
-    let mut p = c.points().to_vec();
-    for k in 0..c.len() {
-        let (a, b) = (c.offsets()[k] as usize, c.offsets()[k + 1] as usize);
-        for i in a..b {
-            p[3 * i + 1] += 0.01 * (i - a) as f32 / (b - a) as f32;
-        }
-    }
+    let p = tips_raised(c);
     for mode in [Mode::Pre, Mode::Post] {
         let mut m = mover(&s, mode);
         m.sculpt_from(l, &p).unwrap();
@@ -358,4 +353,20 @@ fn a_playbacks_style_guides_are_where_the_frame_has_them_in_either_mode() {
     let m = mover(&s, Mode::Pre);
     let e = m.style_points_on(l, &[0.0; 6]).unwrap_err().to_string();
     assert!(e.contains("sim-guide points of the layer"), "{e}");
+}
+
+/// `curves`' points with every curve's tip raised 1 cm, its root kept (a
+/// sculpt for [`GroomMover::sculpt_from`]).
+pub(crate) fn tips_raised(curves: &crate::curves::CurveSet) -> Vec<f32> {
+    let mut p = curves.points().to_vec();
+    for k in 0..curves.len() {
+        let (a, b) = (
+            curves.offsets()[k] as usize,
+            curves.offsets()[k + 1] as usize,
+        );
+        for i in a..b {
+            p[3 * i + 1] += 0.01 * (i - a) as f32 / (b - a) as f32;
+        }
+    }
+    p
 }
