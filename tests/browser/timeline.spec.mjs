@@ -147,6 +147,105 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
   expect(await allSim(page)).toEqual(frame20);
 });
 
+/** A comb over a visible style guide of one of `names` (the first found, from one of a few views); null where none is. */
+async function combOn(page, names) {
+  return page.evaluate(async (names) => {
+    const t = window.tuft;
+    const s = t.state();
+    for (const view of [{ azimuth: 180, elevation: 35 }, { azimuth: 0, elevation: 10 }, { azimuth: 90, elevation: 10 }, { azimuth: 270, elevation: 10 }, { azimuth: 180, elevation: -20 }]) {
+      await t.setView(view);
+      for (const name of names) {
+        const layer = s.layers.findIndex((l) => l.name === name);
+        for (const index of s.styleGuides[layer]) {
+          const q = t.screenPoint({ kind: 'styleGuides', layer, index }, 12);
+          const hit = q && (await t.pickAt(q.x, q.y));
+          if (!hit || hit.kind !== 'styleGuides' || hit.layer !== layer || hit.index !== index) continue;
+          const steps = await t.stroke('comb', [0, 1, 2, 3, 4].map((i) => [q.x + 8 * i, q.y]), { radius: 120, strength: 0.8 });
+          return { name, view, targets: steps.map((x) => x.targets) };
+        }
+      }
+    }
+    return null;
+  }, names);
+}
+
+test('a playback shared with the workers that kept the groom draws every frame as one worker does, bit for bit, in either mode, sculpted on a frame too', async ({ browser }) => {
+  const run = async (workers, names) => {
+    const page = await (await browser.newContext()).newPage();
+    const vp = new ViewportPage(page);
+    await vp.open(`${QUERY}&workers=${workers}`);
+    // The other workers keep the groom once their parts of the load are in.
+    if (workers > 1) await expect.poll(async () => (await vp.state()).pool?.moverLayers ?? 0, { timeout: 60_000 }).toBeGreaterThan(0);
+    const seen = {};
+    const record = async (key) => (seen[key] = { sim: await allSim(page), style: await allStyle(page), playback: (await vp.state()).playback });
+    // Which layers the kept workers play (a comb there needs the whole frame in the main worker).
+    await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
+    const split = (await vp.state()).playback;
+    const layerNames = (await vp.state()).layers.map((l) => l.name);
+    const theirs = names ?? split.layers.slice(1).flat().map((l) => layerNames[l]);
+    await page.evaluate(() => window.tuft.timeline.rest());
+    // Pre-simulation: a sculpt at rest, then frames forward, back past a snapshot, and on.
+    const pre = await combOn(page, theirs);
+    await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
+    for (const f of [12, 30, 5, 14]) {
+      await page.evaluate((f) => window.tuft.timeline.seek(f), f);
+      await record(`pre ${f}`);
+    }
+    // Post-simulation: a frame, a comb on it (on a layer a kept worker plays), another frame, undo.
+    await page.evaluate(() => window.tuft.setMethod('mover', 'post'));
+    await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
+    await page.evaluate(() => window.tuft.timeline.seek(20));
+    await record('post 20');
+    const post = await combOn(page, [pre.name]);
+    await record('post 20 combed');
+    await page.evaluate(() => window.tuft.timeline.seek(26));
+    await record('post 26');
+    // A pick on the frame finds a style guide of that layer where the frame draws it (the main
+    // worker's pick scene follows the kept workers' layers too).
+    const picked = await page.evaluate(async (name) => {
+      const t = window.tuft;
+      const s = t.state();
+      const layer = s.layers.findIndex((l) => l.name === name);
+      for (const index of s.styleGuides[layer]) {
+        const q = t.screenPoint({ kind: 'styleGuides', layer, index }, 12);
+        const hit = q && (await t.pickAt(q.x, q.y));
+        if (hit && hit.kind === 'styleGuides' && hit.layer === layer) return { index, hit };
+      }
+      return null;
+    }, pre.name);
+    await page.evaluate(() => window.tuft.timeline.seek(20));
+    await page.evaluate(() => window.tuft.undo());
+    await record('post 20 undone');
+    // A layer split: the groom on show is no longer the one the other workers kept, so the main
+    // worker plays every layer (the same frames).
+    await page.evaluate(() => window.tuft.timeline.rest());
+    await page.evaluate(() => window.tuft.select([0, 1, 2, 3, 4].map((index) => ({ kind: 'simGuides', layer: 0, index }))));
+    await page.evaluate(() => window.tuft.splitLayer(0, { name: 'fringe' }));
+    await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
+    await page.evaluate(() => window.tuft.timeline.seek(8));
+    await record('split 8');
+    await page.context().close();
+    return { seen, pre, post, picked, names: theirs };
+  };
+  const three = await run(3, null);
+  expect(three.pre, 'a style guide of a kept worker\'s layer was combed').not.toBeNull();
+  const one = await run(1, [three.pre.name]);
+  expect(one.pre).toEqual(three.pre);
+  expect(one.post).toEqual(three.post);
+  expect(three.picked, 'a style guide picked where the frame draws it').not.toBeNull();
+  expect(one.picked).toEqual(three.picked);
+  for (const key of Object.keys(three.seen)) {
+    const [a, b] = [one.seen[key], three.seen[key]];
+    expect(a.playback.workers, key).toBe(1);
+    expect(b.playback.workers, key).toBe(key.startsWith('split') ? 1 : 3);
+    expect(b.playback.layers.flat().sort((x, y) => x - y), key).toEqual(a.playback.layers[0]);
+    expect(b.sim, `${key}: sim guides`).toEqual(a.sim);
+    expect(b.style, `${key}: style guides`).toEqual(a.style);
+  }
+  // The sculpts showed: the combed frame and the one after it are not the plain frames.
+  expect(three.seen['post 20 combed'].sim).not.toEqual(three.seen['post 20'].sim);
+});
+
 test('a USD groom with time samples (a cache written by usd-core) plays back its own animation', async ({ page }) => {
   const vp = new ViewportPage(page);
   await vp.open(QUERY);

@@ -526,6 +526,7 @@ export class App {
       workers: this.core.workers,
       pool: this.core.lastPool && { ...this.core.lastPool },
       regenerate: this.core.lastRegenerate && { ...this.core.lastRegenerate },
+      playback: this.core.lastPlayback && { ...this.core.lastPlayback },
     };
   }
 

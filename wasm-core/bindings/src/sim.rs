@@ -270,4 +270,19 @@ impl WasmPlayback {
             .apply_to(&groom.styled, &mut mover.inner)
             .map_err(err)
     }
+    /// Post-simulation mode: styles sim layer `layer`, which another part of
+    /// a shared playback plays, from its `points` at this frame (see
+    /// `Playback::apply_given`); returns how many sim guides the sculpt moved.
+    #[wasm_bindgen(js_name = applyGiven)]
+    pub fn apply_given(
+        &self,
+        groom: &WasmGroom,
+        mover: &mut WasmStyleMover,
+        layer: usize,
+        points: &[f32],
+    ) -> Result<usize, JsError> {
+        self.inner
+            .apply_given(&groom.styled, &mut mover.inner, layer, points)
+            .map_err(err)
+    }
 }

@@ -2,6 +2,7 @@
 import { demoGroom, kmeans as wasmKmeans, meshSummary as wasmMeshSummary, WasmBrush, WasmGroom, WasmMoverWeights, type WasmSculptStep } from './pkg/tuft_wasm.js';
 import { GroomDocument } from './document.js';
 import { StyleMover } from './mover.js';
+import { takeWeights } from './weights.js';
 import { PickScene } from './pick.js';
 import { GroomSimulation, Playback, motionFrames, wasmSimParams } from './playback.js';
 import { type BrushStep, type BrushView, type CurveArrays, type DemoOptions, type KMeansResult, type LayerInfo, type MeshSummary, type MotionName, type MoverMethod, type MoverWeights, type ProgressFn, type RegenerateParts, type RenderHairArrays, type ScalpArrays, type ScalpPart, type Scope, type SimParams, type WeightsMemoInfo } from './types.js';
@@ -383,20 +384,3 @@ export class Groom {
   }
 }
 
-/** Plain arrays of the layers' weights in `w` (which is freed). */
-function takeWeights(w: WasmMoverWeights): MoverWeights[] {
-  try {
-    return Array.from(w.layers(), (layer) => ({
-      layer,
-      style: w.style(layer),
-      offsets: w.offsets(layer),
-      indices: w.indices(layer),
-      real: w.real(layer),
-      complex: w.complex(layer),
-      identity: w.identity(layer),
-      report: w.report(layer),
-    }));
-  } finally {
-    w.free();
-  }
-}

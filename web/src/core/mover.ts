@@ -1,5 +1,7 @@
 /** The hair style mover (`StyleMover`) and the brushes' parameters. */
 import { WasmStyleMover } from './pkg/tuft_wasm.js';
+import type { MoverWeights } from './types.js';
+import { takeWeights } from './weights.js';
 import type { GroomHandle } from './wasm.js';
 
 /** Carries sculpts of style guides to the sim guides. Call `dispose()` when done. */
@@ -28,6 +30,15 @@ export class StyleMover {
    */
   prepareFloor(): void {
     this.#m.prepareFloor();
+  }
+
+  /**
+   * The surface weights of every layer this mover set up (none for a kernel baseline): what
+   * {@link Groom.styleMover} takes as `weights` in another worker holding the same groom and style
+   * guides, which then solves nothing (the same bits).
+   */
+  surfaceWeights(): MoverWeights[] {
+    return takeWeights(this.#m.surfaceWeights());
   }
 
   styleCount(layer: number): number {

@@ -174,6 +174,14 @@ export class Playback {
   applyTo(mover: StyleMover): number {
     return this.#p.applyTo(this.#groom.wasm, mover.wasm);
   }
+  /**
+   * Post-simulation, for a share: styles groom layer `layer`, which another part plays, from
+   * `points` (its sim guides at this frame, that part's {@link Playback.points}) into `mover`, with the bits
+   * a playback of the whole groom gives it. Returns the sim guides the sculpt moved.
+   */
+  applyGiven(mover: StyleMover, layer: number, points: Float32Array): number {
+    return this.#p.applyGiven(this.#groom.wasm, mover.wasm, layer, points);
+  }
   dispose(): void {
     this.#inner?.free();
     this.#inner = null;

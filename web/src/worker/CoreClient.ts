@@ -11,12 +11,14 @@
  * Where the client keeps them (the standalone app), the other workers then
  * keep the groom (not its render hairs), and a regenerate's whole-groom work
  * (k-means and the new mover's set-up) is shared by layer among them and the
- * main worker. Layers are independent, so the result is the same bits with
- * one worker or many.
+ * main worker, and so is a timeline's playback: each kept worker simulates
+ * (and in post-simulation mode styles) the sim layers its part owns, from the
+ * main worker's session, and the frame is joined here. Layers are independent,
+ * so the result is the same bits with one worker or many.
  */
 import { joinRenderHairs } from '../core/shares.js';
 import type { MoverMethod, MoverWeights, RegenerateMade, RenderHairArrays } from '../core/types.js';
-import { copyHairs, hairTransferables, weightTransferables, type CompareBody, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type LayerKey, type OpenBody, type PickBody, type PlaybackOp, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
+import { LEAVES_SESSION, copyFrameLayers, copyHairs, frameTransferables, hairTransferables, weightTransferables, type CompareBody, type FramePart, type FrameReply, type KeptSession, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type LayerKey, type OpenBody, type PickBody, type PlaybackOp, type PlaybackSource, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
@@ -131,6 +133,17 @@ export class CoreClient {
   #method: MoverMethod = 'mover';
   /** The regenerate the main worker has ready (`previewRegenerate` made it; a `regenerate` with the same arguments reuses it). */
   #previewed: { percent: number; seed: number } | null = null;
+  /**
+   * The playback shared with the kept workers (null: none, or the main worker plays it all): its
+   * source, the workers, and the session revision the kept workers play from.
+   */
+  #shared: SharedPlayback | null = null;
+  /** Requests sent to the main worker that may change its session (a shared playback's kept workers then take it again). */
+  #touched = 0;
+  /** Whether a timeline's playback is shared with the kept workers (default: yes, where there are any). */
+  sharePlayback = true;
+  /** The last playback frame: the workers that made it (1: the main worker alone) and the sim layers each played (the main worker's first). */
+  lastPlayback: { workers: number; layers: number[][] } | null = null;
   /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
   onNotice: (message: string) => void = () => {};
 
@@ -145,6 +158,7 @@ export class CoreClient {
   }
 
   #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
+    if (!LEAVES_SESSION.has(type)) this.#touched++;
     return this.#main.request(type, body, progress, transfer);
   }
 
@@ -170,6 +184,7 @@ export class CoreClient {
 
   /** Stops the workers that kept the groom for regenerates. */
   #dropKeepers(): void {
+    this.#shared = null;
     this.#release([...this.#keepers]);
   }
 
@@ -319,19 +334,146 @@ export class CoreClient {
     return made;
   }
 
-  /** Starts a playback or goes to a frame (resolves with the frame to draw). */
-  playback(op: PlaybackOp): Promise<ReplyOf<'playback'>> {
-    return this.#request('playback', op);
+  /**
+   * Starts a playback or goes to a frame (resolves with the frame to draw). Where workers kept the
+   * groom (and {@link sharePlayback}), they play the sim layers their parts own and the frame is
+   * joined; a kept worker that fails or holds another groom is stopped, and the main worker plays
+   * it all again from the same frame (the same bits).
+   */
+  async playback(op: PlaybackOp): Promise<ReplyOf<'playback'>> {
+    if (op.op === 'start') {
+      this.#endShared();
+      const keepers = [...this.#keepers];
+      if (keepers.length && this.sharePlayback) {
+        try {
+          return await this.#startShared(op.source, keepers);
+        } catch (e) {
+          if (e instanceof MainFailed) throw e.cause;
+          this.#dropKeepers();
+        }
+      }
+      return this.#played(await this.#request('playback', op));
+    }
+    const shared = this.#shared;
+    if (shared) {
+      try {
+        return await this.#sharedFrame(shared, op, op);
+      } catch (e) {
+        if (e instanceof MainFailed) throw e.cause;
+        // A kept worker failed: the main worker plays every layer again, from the same frame.
+        this.#dropKeepers();
+        await this.#request('playback', { op: 'start', source: shared.source });
+      }
+    }
+    return this.#played(await this.#request('playback', op));
+  }
+
+  #played(f: FrameReply, parts?: number[][]): FrameReply {
+    this.lastPlayback = { workers: f.workers, layers: parts ?? [f.layers.map((l) => l.layer)] };
+    return f;
+  }
+
+  /** Starts a playback shared with `keepers` (they take the session on show first). */
+  async #startShared(source: PlaybackSource, keepers: Channel[]): Promise<FrameReply> {
+    const shared: SharedPlayback = { source, keepers, revision: -1, touched: this.#touched };
+    shared.revision = await this.#syncKept(keepers);
+    this.#shared = shared;
+    const op: PlaybackOp = { op: 'start', source };
+    return this.#sharedFrame(shared, op, { ...op, share: { index: 0, of: keepers.length + 1 } });
+  }
+
+  /**
+   * A frame of the shared playback (`op`; `body`: the main worker's request): the kept workers take
+   * the session first where a request since may have changed it, and again (then play the frame
+   * again) where the main worker's frame says it changed without this client knowing.
+   */
+  async #sharedFrame(shared: SharedPlayback, op: PlaybackOp, body: Protocol['playback']['body']): Promise<FrameReply> {
+    if (this.#touched !== shared.touched) {
+      shared.touched = this.#touched;
+      shared.revision = await this.#syncKept(shared.keepers);
+    }
+    const of = shared.keepers.length + 1;
+    const ask = () => shared.keepers.map((k, i) => k.request('playbackPart', { op, share: { index: i + 1, of } }));
+    let parts = ask();
+    let mine: FrameReply;
+    try {
+      mine = await this.#request('playback', body);
+    } catch (e) {
+      await Promise.allSettled(parts);
+      throw new MainFailed(e);
+    }
+    if (mine.revision !== shared.revision) {
+      await Promise.allSettled(parts);
+      shared.revision = await this.#syncKept(shared.keepers);
+      parts = ask();
+    }
+    return this.#joinFrame(mine, await Promise.all(parts));
+  }
+
+  /**
+   * The main worker's frame `f` (its part's layers) with the kept workers' parts joined in layer
+   * order; their layers are also handed to the main worker (a copy, and in post-simulation mode
+   * their unstyled sim guides), whose pick scene and edits follow the frame.
+   */
+  #joinFrame(f: FrameReply, got: (FramePart | null)[]): FrameReply {
+    const parts: FramePart[] = [];
+    for (const p of got) {
+      if (!p) throw new Error("a kept worker's part of the frame is missing");
+      if (p.frame !== f.frame) throw new Error(`a kept worker played frame ${p.frame}, not ${f.frame}`);
+      parts.push(p);
+    }
+    const others = parts.flatMap((p) => p.layers);
+    const layers = [...f.layers, ...others].sort((a, b) => a.layer - b.layer);
+    if (layers.some((l, i) => i > 0 && layers[i - 1].layer === l.layer)) throw new Error('two workers played the same layer');
+    const copy = copyFrameLayers(others);
+    const sim = parts.flatMap((p) => p.sim);
+    void this.#main.request('frameParts', { layers: copy, sim }, quiet, [...frameTransferables({ layers: copy }), ...sim.map((x) => x.points.buffer as ArrayBuffer)]).catch(() => {});
+    const joined = { ...f, layers, steps: Math.max(f.steps, ...parts.map((p) => p.steps)), ms: Math.max(f.ms, ...parts.map((p) => p.ms)), workers: parts.length + 1 };
+    return this.#played(joined, [f.layers.map((l) => l.layer), ...parts.map((p) => p.layers.map((l) => l.layer))]);
+  }
+
+  /**
+   * The kept workers take the session on show (a new set-up from the main worker's surface weights
+   * where theirs is of other style guides); resolves with its revision. Rejects where one cannot.
+   */
+  async #syncKept(keepers: Channel[]): Promise<number> {
+    let s: KeptSession & { revision: number };
+    try {
+      s = await this.#main.request('keptSession', { weights: false });
+    } catch (e) {
+      throw new MainFailed(e);
+    }
+    const ready = await Promise.all(keepers.map((k) => k.request('keepSession', s)));
+    const behind = keepers.filter((_, i) => !ready[i].ready);
+    if (behind.length) {
+      try {
+        s = await this.#main.request('keptSession', { weights: true });
+      } catch (e) {
+        throw new MainFailed(e);
+      }
+      const again = await Promise.all(behind.map((k) => k.request('keepSession', s)));
+      if (again.some((r) => !r.ready)) throw new Error('a kept worker could not take the session');
+    }
+    return s.revision;
+  }
+
+  /** The shared playback ends: the kept workers drop their parts. */
+  #endShared(): void {
+    const shared = this.#shared;
+    this.#shared = null;
+    shared?.keepers.forEach((k) => void k.request('playbackPart', { op: { op: 'stop' }, share: { index: 0, of: 1 } }).catch(() => {}));
   }
 
   /** Ends the playback: back to the rest pose (resolves with every layer to redraw). */
-  stopPlayback(): Promise<ReplyOf<'stopPlayback'>> {
-    return this.#request('stopPlayback', {});
+  async stopPlayback(): Promise<ReplyOf<'stopPlayback'>> {
+    this.#endShared();
+    return this.#seen(await this.#request('stopPlayback', {}));
   }
 
   /** Shows frame `frame` of shot `shot`: its keyed emote weights, on its motion. */
-  shotFrame(shot: string, frame: number): Promise<ReplyOf<'shotFrame'>> {
-    return this.#request('shotFrame', { shot, frame });
+  async shotFrame(shot: string, frame: number): Promise<ReplyOf<'shotFrame'>> {
+    this.#endShared();
+    return this.#seen(await this.#request('shotFrame', { shot, frame }));
   }
 
   /** Compares two sides of the groom on show at rest (methods, sessions, shot frames), with progress. */
@@ -347,6 +489,23 @@ export class CoreClient {
   dispose(): void {
     this.#main.terminate();
     this.#release([...this.#helpers]);
+  }
+}
+
+/** A playback shared with kept workers: its source, the workers, and the session revision they play from. */
+interface SharedPlayback {
+  source: PlaybackSource;
+  keepers: Channel[];
+  /** The main worker's count of session-changing requests when the kept workers took its session. */
+  revision: number;
+  /** This client's count of them then. */
+  touched: number;
+}
+
+/** The main worker's own request failed (its error is the playback's, not a kept worker's). */
+class MainFailed extends Error {
+  constructor(readonly cause: unknown) {
+    super(cause instanceof Error ? cause.message : String(cause));
   }
 }
 

@@ -9,20 +9,24 @@ import { openSession, SculptSession, type Change, type SessionShot } from '../co
 import { Workbench } from '../core/workbench.js';
 import { compareGuides, evaluateSide } from '../core/compare.js';
 import { PickSync } from './PickSync.js';
+import { dropKept, frameLayers, keepSession, keptGroom, playbackPart, setKept, simKey, startPlayback } from './kept.js';
 import {
   changeTransferables,
+  LEAVES_SESSION,
   compareTransferables,
   copyHairs,
   frameTransferables,
   hairTransferables,
   transferables,
   weightTransferables,
+  type Answer,
   type FrameReply,
   type EditOp,
   type EditReply,
   type GroomPayload,
   type HistoryInfo,
   type OpenBody,
+  type FrameSim,
   type ReplyOf,
   type RequestType,
   type WorkerRequest,
@@ -31,12 +35,6 @@ import {
 
 const post = (m: WorkerResponse, transfer: Transferable[] = []) => (self as DedicatedWorkerGlobalScope).postMessage(m, transfer);
 
-/** A handler's answer: the reply (its buffers transferred), and what to do once it is posted. */
-interface Answer<R> {
-  reply: R;
-  transfer?: Transferable[];
-  after?: () => void;
-}
 
 /**
  * The groom on show, the name it came from, its sculpting session, and what
@@ -59,14 +57,28 @@ let current: {
 let revision = 0;
 let seen: { session: SculptSession | null; revision: number } = { session: null, revision: -1 };
 
-/** The pick scene kept in step with what is drawn (see PickSync). */
-const sync = new PickSync(() => current, (pb) => frameLayers(pb));
+/** The pick scene kept in step with what is drawn (see PickSync): a shared playback's frame has the kept workers' layers too. */
+const sync = new PickSync(() => current, (pb) => [...frameLayers(pb, current!.groom, current!.session), ...(playback?.others ?? [])]);
 
 /**
  * The playback on show (timeline), and for pre-simulation mode the session
  * revision and mover whose output it runs from (a new sculpt restarts it).
+ * `share`: the part of a playback shared with kept workers that this one plays
+ * (null: all of it); `others`: their layers of the frame on show (`frameParts`).
  */
-let playback: { pb: Playback; restRevision: number; restMover: unknown; shot?: string } | null = null;
+let playback: { pb: Playback; restRevision: number; restMover: unknown; shot?: string; share: Share | null; others: FrameReply['layers']; othersSim: FrameSim } | null = null;
+
+/**
+ * Post-simulation, while a playback is shared: styles the kept workers' layers of the frame on
+ * show into the session's mover (their sim guides as sent), so that an edit, a comparison or an
+ * export finds the whole frame there, as on one worker. Once per frame.
+ */
+function settleShared(): void {
+  const p = playback;
+  if (!p || !current || !p.othersSim.length) return;
+  for (const l of p.othersSim) p.pb.applyGiven(current.session.mover, l.layer, l.points);
+  p.othersSim = [];
+}
 
 function stopPlayback(): void {
   sync.dropFrame();
@@ -74,28 +86,11 @@ function stopPlayback(): void {
   playback = null;
 }
 
-function frameReply(pb: Playback, steps: number, t0: number): FrameReply {
-  if (current!.session.mode === 'post') pb.applyTo(current!.session.mover);
-  return { frame: pb.frame, frameCount: pb.frameCount, fps: pb.fps, isCache: pb.isCache, steps, ms: performance.now() - t0, scalp: pb.scalp(), scalpNormals: pb.scalpNormals(), layers: frameLayers(pb) };
-}
-
-/** What a frame draws of each sim layer (the styled points in post-simulation mode). */
-function frameLayers(pb: Playback): FrameReply['layers'] {
+function frameReply(pb: Playback, steps: number, t0: number, of = 1): FrameReply {
   const { groom, session } = current!;
-  const layers: FrameReply['layers'] = [];
-  groom.layers.forEach((l, i) => {
-    if (l.role !== 'sim') return;
-    const styled = session.mode === 'post' && session.mover.styleCount(i) > 0;
-    layers.push({
-      layer: i,
-      points: styled ? session.mover.moved(i) : pb.points(i),
-      rootNormals: pb.rootNormals(i),
-      styleSources: session.styleSources(i),
-      // Where the frame has them (a pre-simulation sculpt is the rest, not the frame).
-      stylePoints: pb.stylePoints(session.mover, i),
-    });
-  });
-  return layers;
+  if (session.mode === 'post') pb.applyTo(session.mover);
+  const layers = frameLayers(pb, groom, session);
+  return { frame: pb.frame, frameCount: pb.frameCount, fps: pb.fps, isCache: pb.isCache, steps, ms: performance.now() - t0, scalp: pb.scalp(), scalpNormals: pb.scalpNormals(), layers, revision: epoch, workers: of };
 }
 
 /** Ends the playback: the sim guides back at rest, every layer to redraw. */
@@ -118,8 +113,8 @@ function playbackOp(req: WorkerRequest<'playback'>): Answer<ReplyOf<'playback'>>
   const { groom, session } = current;
   if (req.op === 'start') {
     stopPlayback();
-    const pb = req.source.kind === 'cache' ? groom.cachePlayback() : groom.playback({ motion: req.source.motion, fps: req.source.fps, frames: req.source.frames });
-    playback = { pb, restRevision: -1, restMover: null };
+    const share = req.share && req.share.of > 1 ? req.share : null;
+    playback = { pb: startPlayback(groom, req.source, share), restRevision: -1, restMover: null, share, others: [], othersSim: [] };
   }
   if (!playback) throw new Error('no playback: start one first');
   const p = playback;
@@ -130,7 +125,10 @@ function playbackOp(req: WorkerRequest<'playback'>): Answer<ReplyOf<'playback'>>
     p.restMover = session.mover;
   }
   const steps = req.op === 'seek' ? p.pb.seek(req.frame) : 0;
-  const reply = frameReply(p.pb, steps, t0);
+  // The kept workers' layers of the last frame are no longer on show.
+  p.others = [];
+  p.othersSim = [];
+  const reply = frameReply(p.pb, steps, t0, p.share?.of);
   sync.framePlayed(p.pb);
   return { reply, transfer: frameTransferables(reply) };
 }
@@ -171,7 +169,7 @@ function shotFrame(req: WorkerRequest<'shotFrame'>): Answer<ReplyOf<'shotFrame'>
   if (!playback || playback.shot !== key) {
     stopPlayback();
     const pb = shot.motion === 'file' ? groom.cachePlayback() : groom.playback({ motion: shot.motion, fps: 24 });
-    playback = { pb, restRevision: -1, restMover: null, shot: key };
+    playback = { pb, restRevision: -1, restMover: null, shot: key, share: null, others: [], othersSim: [] };
   }
   const p = playback;
   // The motion's frame: the file's time sample at or before f, or frames from the shot's start.
@@ -246,6 +244,7 @@ function restructured(id: number): GroomPayload {
 
 function edit(id: number, op: EditOp): Answer<ReplyOf<'edit'>> {
   if (!current) throw new Error('no groom is loaded');
+  settleShared();
   const s = current.session;
   const t0 = performance.now();
   const progress = (stage: string, f: number) => post({ type: 'progress', id, stage, fraction: f });
@@ -563,22 +562,18 @@ function adoptMover(req: WorkerRequest<'adoptMover'>): Answer<ReplyOf<'adoptMove
   return { reply: { layers: req.weights.length, ms: performance.now() - t0 } };
 }
 
-/** The groom a pool's other worker kept from `renderHairsShare` for its `moverShare`. */
-let kept: Groom | null = null;
-
 /** Part `share` of the render hairs of the groom `source` makes (a pool's other worker; the groom is dropped after). */
 function renderHairsShare(req: WorkerRequest<'renderHairsShare'>): Answer<ReplyOf<'renderHairsShare'>> {
-  kept?.dispose();
-  kept = null;
+  dropKept();
   const src = req.source;
   const groom = src.kind === 'demo' ? Groom.demo({ size: src.demo.size, seed: src.demo.seed }) : read({ ...src.files, type: 'open', id: req.id }).groom;
   try {
     const body = src.kind === 'demo' ? src.demo : src.files;
     const r = groom.renderHairs(body.renderHairs, body.seed, undefined, req.share);
-    if (req.keep) kept = groom;
+    if (req.keep) setKept(groom);
     return { reply: r, transfer: hairTransferables(r) };
   } finally {
-    if (kept !== groom) groom.dispose();
+    if (keptGroom() !== groom) groom.dispose();
   }
 }
 
@@ -587,8 +582,8 @@ function renderHairsShare(req: WorkerRequest<'renderHairsShare'>): Answer<ReplyO
  * style guides (the groom is dropped after, unless `keep`: it stays for `regenerateShare`).
  */
 function moverShare(req: WorkerRequest<'moverShare'>): Answer<ReplyOf<'moverShare'>> {
-  const groom = kept;
-  if (!req.keep) kept = null;
+  const groom = keptGroom();
+  if (!req.keep) setKept(null);
   if (!groom) throw new Error('no groom kept for the mover\'s set-up');
   try {
     if (req.styleGuides.length !== groom.layers.length) throw new Error(`style guides for ${req.styleGuides.length} layers; the groom has ${groom.layers.length}`);
@@ -596,7 +591,7 @@ function moverShare(req: WorkerRequest<'moverShare'>): Answer<ReplyOf<'moverShar
     const w = groom.moverWeights(req.share);
     return { reply: w, transfer: weightTransferables(w) };
   } finally {
-    if (kept !== groom) groom.dispose();
+    if (keptGroom() !== groom) groom.dispose();
   }
 }
 
@@ -605,7 +600,7 @@ function moverShare(req: WorkerRequest<'moverShare'>): Answer<ReplyOf<'moverShar
  * a pool's other worker on the groom it kept.
  */
 function regenerateShare(req: WorkerRequest<'regenerateShare'>): Answer<ReplyOf<'regenerateShare'>> {
-  const groom = current?.groom ?? kept;
+  const groom = current?.groom ?? keptGroom();
   if (!groom) throw new Error('no groom to regenerate style guides on');
   const method = current ? current.session.method : req.method;
   const progress = (stage: string, f: number) => post({ type: 'progress', id: req.id, stage, fraction: f });
@@ -687,10 +682,28 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
   },
   edit: (req) => edit(req.id, req),
   playback: (req) => playbackOp(req),
+  keptSession: (req) => {
+    if (!current) throw new Error('no groom is loaded');
+    const { groom, session } = current;
+    const weights = req.weights ? session.mover.surfaceWeights() : null;
+    const reply = { state: session.state(), method: session.method, mode: session.mode, weights, layers: simKey(groom), revision: epoch };
+    return { reply, transfer: weights ? weightTransferables(weights) : [] };
+  },
+  frameParts: (req) => {
+    if (playback) {
+      playback.others = req.layers;
+      playback.othersSim = current?.session.mode === 'post' ? req.sim : [];
+      sync.framePlayed(playback.pb);
+    }
+    return { reply: null };
+  },
+  keepSession: (req) => keepSession(req),
+  playbackPart: (req) => playbackPart(req),
   stopPlayback: () => backToRest(),
   shotFrame: (req) => shotFrame(req),
   compare: (req) => {
     if (!current) throw new Error('no groom is loaded');
+    settleShared();
     const t0 = performance.now();
     const { groom, session } = current;
     const progress = (lo: number) => (stage: string, f: number) => post({ type: 'progress', id: req.id, stage: `side ${lo ? 'B' : 'A'}: ${stage}`, fraction: lo + 0.45 * f });
@@ -715,6 +728,7 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
   regenerateShare: (req) => regenerateShare(req),
   export: (req) => {
     if (!current) throw new Error('no groom is loaded');
+    settleShared();
     const doc = current.groom.toDocument(current.session.mover);
     try {
       // The session's emotes go with the groom (USD keeps them; Alembic has no place for them).
@@ -766,7 +780,11 @@ const PARTS: ReadonlySet<RequestType> = new Set(['adoptHairs', 'adoptMover', 're
 /** Whether the groom just shown still waits for its mover's set-up (requests other than its parts wait too). */
 const holding = () => !!awaiting && !awaiting.moverIn;
 
+/** Requests taken so far that may change the session on show (see `LEAVES_SESSION`). */
+let epoch = 0;
+
 function run(req: WorkerRequest): void {
+  if (!LEAVES_SESSION.has(req.type)) epoch++;
   try {
     const a = handle(req);
     post({ type: 'reply', id: req.id, reply: a.reply }, a.transfer ?? []);

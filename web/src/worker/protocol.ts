@@ -125,6 +125,36 @@ export type PlaybackSource = { kind: 'sim'; motion: MotionName; fps: number; fra
 export type PlaybackOp = { op: 'start'; source: PlaybackSource } | { op: 'seek'; frame: number };
 
 /**
+ * The session a pool's kept worker plays its part of a playback from (`keepSession`): the main
+ * worker's state, method and mode, and the mover's surface weights when the kept worker's set-up
+ * is of other style guides (null until it says so).
+ */
+export interface KeptSession {
+  state: StyleState;
+  method: MoverMethod;
+  mode: 'pre' | 'post';
+  weights: MoverWeights[] | null;
+  /** The groom on show's layers: a kept groom of others (a layer split) refuses the session. */
+  layers: SimKey;
+}
+
+/** A groom's layers as a shared playback's parts name them (their curves and roles decide who plays which). */
+export type SimKey = { curves: number; role: string }[];
+
+/** A kept worker's part of a playback frame: the layers it plays, as {@link FrameReply} has them. */
+export interface FramePart {
+  frame: number;
+  steps: number;
+  ms: number;
+  layers: FrameReply['layers'];
+  /** Post-simulation: the sim guides of its layers before styling (the main worker styles them before an edit). */
+  sim: FrameSim;
+}
+
+/** Sim layers' guides at a frame as the solver (or the file) has them, before any styling. */
+export type FrameSim = { layer: number; points: Float32Array }[];
+
+/**
  * Frame `frame` of shot `shot`: the keys' blend posed, on the shot's motion when it has one (a
  * `frame` to draw), else at rest (a `change` to draw).
  */
@@ -181,6 +211,10 @@ export interface FrameReply {
   scalpNormals: Float32Array;
   /** Every sim layer's guides as drawn (the simulation; post-simulation: with the sculpt on it), their root normals, and its style guides. */
   layers: { layer: number; points: Float32Array; rootNormals: Float32Array; styleSources: Uint32Array; stylePoints: Float32Array }[];
+  /** How many requests that may change the session the worker had taken when it made the frame (a shared playback's kept workers must play from the same). */
+  revision: number;
+  /** The workers that made the frame (1: the main worker alone; more: its layers shared with kept workers). */
+  workers: number;
 }
 
 /** The undo history as the UI shows it. */
@@ -263,8 +297,19 @@ export interface Protocol {
   export: { body: { encoding: ExportFormat }; reply: FileBytes };
   /** An edit of the sculpting session. */
   edit: { body: EditOp; reply: EditReply };
-  /** Starts a playback or goes to a frame. */
-  playback: { body: PlaybackOp; reply: FrameReply };
+  /** Starts a playback or goes to a frame; a start with `share` plays only that part's sim layers (the rest are kept workers'). */
+  playback: { body: PlaybackOp & { share?: Share }; reply: FrameReply };
+  /** The session on show as a kept worker plays from it (with the mover's surface weights if `weights`), and its revision. */
+  keptSession: { body: { weights: boolean }; reply: KeptSession & { revision: number } };
+  /** The kept workers' layers of the frame on show (a shared playback's): the pick scene follows them too. */
+  frameParts: { body: { layers: FrameReply['layers']; sim: FrameSim }; reply: null };
+  /**
+   * A pool's kept worker: its session becomes `body`'s (on the groom it kept). `ready` false: its
+   * set-up is of other style guides and `weights` was null (send them). Throws for another groom's layers.
+   */
+  keepSession: { body: KeptSession; reply: { ready: boolean } };
+  /** A pool's kept worker: part `share` of a playback (start, seek or stop: null), from the session `keepSession` gave. */
+  playbackPart: { body: { op: PlaybackOp | { op: 'stop' }; share: Share }; reply: FramePart | null };
   /** Ends the playback: back to the rest pose, every layer to redraw. */
   stopPlayback: { body: Record<never, never>; reply: EditReply };
   /** Shows a frame of a shot (its keyed emote weights, on its motion). */
@@ -306,6 +351,12 @@ export interface Protocol {
 }
 
 export type RequestType = keyof Protocol;
+
+/**
+ * Requests that leave the session on show as it is (every other one may change it): a playback
+ * shared with kept workers brings them the session again after any other.
+ */
+export const LEAVES_SESSION: ReadonlySet<RequestType> = new Set(['playback', 'pick', 'frameParts', 'keptSession', 'export', 'compare', 'regenerateShare', 'playbackPart', 'keepSession']);
 export type ReplyOf<K extends RequestType> = Protocol[K]['reply'];
 /** A request as posted to the worker (one type per member of `Protocol`). */
 export type WorkerRequest<K extends RequestType = RequestType> = K extends RequestType ? Protocol[K]['body'] & { type: K; id: number } : never;
@@ -316,6 +367,13 @@ export type WorkerResponse =
   | { type: 'notice'; id: 0; message: string }
   | { type: 'reply'; id: number; reply: ReplyOf<RequestType> }
   | { type: 'error'; id: number; message: string };
+
+/** A worker handler's answer: the reply (its buffers transferred), and what to do once it is posted. */
+export interface Answer<R> {
+  reply: R;
+  transfer?: Transferable[];
+  after?: () => void;
+}
 
 /** Every typed-array buffer of some mover weights, for a zero-copy transfer. */
 export function weightTransferables(w: MoverWeights[]): ArrayBuffer[] {
@@ -359,8 +417,15 @@ export function compareTransferables(c: CompareReply): ArrayBuffer[] {
 }
 
 /** Every typed-array buffer of a frame, for a zero-copy transfer. */
-export function frameTransferables(f: FrameReply): ArrayBuffer[] {
-  const set = new Set<ArrayBuffer>([f.scalp.buffer as ArrayBuffer, f.scalpNormals.buffer as ArrayBuffer]);
+export function frameTransferables(f: Pick<FrameReply, 'layers'> & Partial<Pick<FrameReply, 'scalp' | 'scalpNormals'>>): ArrayBuffer[] {
+  const set = new Set<ArrayBuffer>();
+  if (f.scalp) set.add(f.scalp.buffer as ArrayBuffer);
+  if (f.scalpNormals) set.add(f.scalpNormals.buffer as ArrayBuffer);
   for (const l of f.layers) for (const a of [l.points, l.rootNormals, l.styleSources, l.stylePoints]) set.add(a.buffer as ArrayBuffer);
   return [...set];
+}
+
+/** Frame layers in buffers of their own (a copy to hand on while the originals are drawn). */
+export function copyFrameLayers(layers: FrameReply['layers']): FrameReply['layers'] {
+  return layers.map((l) => ({ layer: l.layer, points: l.points.slice(), rootNormals: l.rootNormals.slice(), styleSources: l.styleSources.slice(), stylePoints: l.stylePoints.slice() }));
 }

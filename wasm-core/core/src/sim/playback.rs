@@ -385,46 +385,96 @@ impl Playback {
         styled: &StyledGroom,
         mover: &mut GroomMover,
     ) -> Result<usize, GroomError> {
-        if mover.mode() != Mode::Post {
-            return Ok(0);
-        }
-        let posed = self.posed_mesh(styled)?;
-        let transforms = match &self.source {
-            Source::Sim(t) => Some(t.transforms()),
-            Source::Cache { .. } => None,
-        };
-        let crate::styled::Buffers {
-            mover: m,
-            offsets,
-            current,
-            out,
-        } = mover.buffers_mut();
         let mut moved = 0;
         for (li, layer) in styled.groom.layers.iter().enumerate() {
             if layer.role != Role::Sim || !self.plays[li] {
                 continue;
             }
             // This frame's sim guides, written in place (no new buffers per frame).
-            self.write_points(styled, li, &mut current[li])?;
-            let Some(lm) = m.layers[li].as_mut() else {
-                out[li].clone_from(&current[li]);
-                continue;
-            };
-            let frames = match (&self.source, &transforms) {
-                (Source::Sim(t), Some((h, b))) => {
-                    let i = t.sim().layers.iter().position(|s| s.layer == li);
-                    i.and_then(|i| {
-                        rotate_frames(lm.rest_frames(), t.sim().layer_transform(i, h, b).rotation)
-                    })
-                }
-                _ => posed.as_deref().map(|p| posed_root_frames(p, &layer.roots)),
-            };
-            out[li].resize(current[li].len(), 0.0);
-            moved += lm
-                .post_frame(&current[li], &offsets[li], frames, &mut out[li])?
-                .len();
+            moved +=
+                self.style_layer(styled, mover, li, |out| self.write_points(styled, li, out))?;
         }
         Ok(moved)
+    }
+
+    /// [`Self::apply_to`] for one sim layer that another part of a shared
+    /// playback plays: `points` are its sim guides at this frame as that
+    /// part has them ([`Self::points`] there), and `mover` styles them as a
+    /// playback of the whole groom would (the same bits). The worker showing
+    /// the groom gives its mover the whole frame this way before an edit.
+    /// Returns how many sim guides the sculpt moved.
+    pub fn apply_given(
+        &self,
+        styled: &StyledGroom,
+        mover: &mut GroomMover,
+        layer: usize,
+        points: &[f32],
+    ) -> Result<usize, GroomError> {
+        let l = styled.groom.layer(layer)?;
+        let want = l.curves.points().len();
+        if l.role != Role::Sim || points.len() != want {
+            return Err(GroomError::InvalidParameter {
+                name: "points of a shared playback's layer",
+                value: points.len() as f64,
+                expected: "a sim layer's points at this frame (3 floats per point of the layer)",
+            });
+        }
+        self.style_layer(styled, mover, layer, |out| {
+            out.clear();
+            out.extend_from_slice(points);
+            Ok(())
+        })
+    }
+
+    /// Post-simulation styling of groom layer `li` at this frame: `fill`
+    /// writes its sim guides into the mover's current buffer, then the style
+    /// guides track them and the sculpt rides on top.
+    fn style_layer(
+        &self,
+        styled: &StyledGroom,
+        mover: &mut GroomMover,
+        li: usize,
+        fill: impl FnOnce(&mut Vec<f32>) -> Result<(), GroomError>,
+    ) -> Result<usize, GroomError> {
+        if mover.mode() != Mode::Post {
+            return Ok(0);
+        }
+        let layer = styled.groom.layer(li)?;
+        let crate::styled::Buffers {
+            mover: m,
+            offsets,
+            current,
+            out,
+        } = mover.buffers_mut();
+        fill(&mut current[li])?;
+        let Some(lm) = m.layers[li].as_mut() else {
+            out[li].clone_from(&current[li]);
+            return Ok(0);
+        };
+        let frames = match &self.source {
+            Source::Sim(t) => {
+                let (h, b) = t.transforms();
+                // The layer's transform as the solver has it; a layer another
+                // part simulates follows the head or the body by its scope,
+                // as the solver's does.
+                let r = match t.sim().layers.iter().position(|s| s.layer == li) {
+                    Some(i) => Some(t.sim().layer_transform(i, &h, &b).rotation),
+                    // One of this part's that the solver has not (no curves).
+                    None if self.plays[li] => None,
+                    None if follows_head(layer.scope) => Some(h.rotation),
+                    None => Some(b.rotation),
+                };
+                r.and_then(|r| rotate_frames(lm.rest_frames(), r))
+            }
+            Source::Cache { .. } => self
+                .posed_mesh(styled)?
+                .as_deref()
+                .map(|p| posed_root_frames(p, &layer.roots)),
+        };
+        out[li].resize(current[li].len(), 0.0);
+        Ok(lm
+            .post_frame(&current[li], &offsets[li], frames, &mut out[li])?
+            .len())
     }
 }
 

@@ -191,10 +191,80 @@ fn a_shared_playback_of_a_files_samples_styles_each_layer_as_the_whole() {
     let mut movers: Vec<GroomMover> = (0..3).map(|_| sculpted(&s, Mode::Post)).collect();
     for f in [2, 0, 1] {
         same_frame(&s, &mut whole, &mut parts, &mut movers, f);
+        given_is_whole(&s, &mut whole, &mut parts, f);
     }
     // A pre-simulation rest needs the solver, in a share as in the whole.
     assert!(matches!(
         parts[0].set_rest(&movers[1]),
         Err(PlaybackError::NeedsSolver { .. })
     ));
+}
+
+/// Part 0's mover given every other part's layers at `frame`
+/// ([`Playback::apply_given`]) is the whole playback's mover there, bit for
+/// bit on every sim layer (the worker showing the groom before an edit).
+fn given_is_whole(s: &StyledGroom, whole: &mut Playback, parts: &mut [Playback], frame: usize) {
+    let mut want = sculpted(s, Mode::Post);
+    let mut mine = sculpted(s, Mode::Post);
+    whole.seek(frame).unwrap();
+    whole.apply_to(s, &mut want).unwrap();
+    for p in parts.iter_mut() {
+        p.seek(frame).unwrap();
+    }
+    parts[0].apply_to(s, &mut mine).unwrap();
+    for p in &parts[1..] {
+        for l in p.layers() {
+            let points = p.points(s, l).unwrap();
+            parts[0].apply_given(s, &mut mine, l, &points).unwrap();
+        }
+    }
+    for l in sim_layers(s) {
+        let (a, b) = (want.moved(l).unwrap(), mine.moved(l).unwrap());
+        assert!(
+            a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "frame {frame}, layer {l}: styled from another part's points, not the whole's bits"
+        );
+    }
+}
+
+#[test]
+fn a_part_given_the_other_parts_frames_styles_every_layer_as_the_whole_playback() {
+    let s = demo();
+    let mut whole = solver(&s, Share::WHOLE);
+    let mut parts: Vec<Playback> = (0..3)
+        .map(|i| solver(&s, Share::new(i, 3).unwrap()))
+        .collect();
+    // The others' layers include some that follow the head and some the body.
+    let others: Vec<usize> = parts[1..].iter().flat_map(|p| p.layers()).collect();
+    let heads = others
+        .iter()
+        .filter(|&&l| super::motion::follows_head(s.groom.layers[l].scope))
+        .count();
+    assert!(
+        heads > 0 && heads < others.len(),
+        "{others:?}: {heads} follow the head"
+    );
+    for f in [9, 4, 12] {
+        given_is_whole(&s, &mut whole, &mut parts, f);
+    }
+    // Points of another length, or of a layer that is not simulated, are refused by what they are.
+    let mut m = sculpted(&s, Mode::Post);
+    let l = others[0];
+    let short = vec![0.0; 6];
+    let e = parts[0]
+        .apply_given(&s, &mut m, l, &short)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a sim layer's points at this frame"), "{e}");
+    // A pre-simulation mover is left as it is.
+    let mut pre = sculpted(&s, Mode::Pre);
+    let before = pre.moved(l).unwrap().to_vec();
+    let points = parts[1..]
+        .iter()
+        .find(|p| p.layers().contains(&l))
+        .unwrap()
+        .points(&s, l)
+        .unwrap();
+    assert_eq!(parts[0].apply_given(&s, &mut pre, l, &points).unwrap(), 0);
+    assert_eq!(pre.moved(l).unwrap(), &before[..]);
 }
