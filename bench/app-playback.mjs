@@ -2,14 +2,19 @@
 // shared by layer with the workers that kept the groom (each simulates, and in post-simulation
 // mode styles, the sim layers its part owns; the main worker joins them).
 //
-//   node bench/app-playback.mjs [--size 1] [--frames 24] [--workers 1,2] [--json]
+//   node bench/app-playback.mjs [--size 1] [--frames 24] [--workers 1,2] [--hairs] [--json]
+//
+// The render hairs are hidden (every scope) unless `--hairs`: WebGL runs on the CPU here
+// (SwiftShader), and drawing 2,000,000 hairs a frame takes the cores the workers would use.
 //
 // For each worker count: the full demo is opened, then the head turn is played frame by frame
 // (1…frames, each seek awaited) in pre-simulation mode unsculpted, and in post-simulation mode
 // with every style guide sculpted (the tips raised, imported as a session), the worst case of a
 // post-simulation frame. Figures per count: `pre_frame_ms`, `post_frame_ms` (median time from
-// the seek to the frame drawn, UI thread), `pre_core_ms`, `post_core_ms` (median core time of a
-// frame: the slowest part's), and `workers` as the frames report them.
+// the seek to the frame handed to the viewport, UI thread; each seek once the last frame is
+// rendered, since SwiftShader renders on the same cores), `pre_core_ms`, `post_core_ms` (median core time of a
+// frame: the slowest part's), `pre_parts_ms`, `post_parts_ms` (each worker's median core time,
+// the main worker's first), and `workers` as the frames report them.
 //
 // Needs the built app (npm run build) and Debian's chromium; WebGL is SwiftShader (the CPU) here.
 import { chromium } from '@playwright/test';
@@ -20,6 +25,7 @@ const size = arg('size', 1);
 const frames = arg('frames', 24);
 const wi = process.argv.indexOf('--workers');
 const counts = wi > 0 ? process.argv[wi + 1].split(',').map(Number) : [1, 2];
+const hairs = process.argv.includes('--hairs');
 const server = await previewServer(4181);
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: chromiumArgs });
 
@@ -30,15 +36,19 @@ async function play(page, n) {
     await t.timeline.setSource('head-turn');
     const wall = [];
     const core = [];
+    const parts = [];
     for (let f = 1; f <= n; f++) {
+      // The last frame rendered first: SwiftShader renders on the CPU, beside the workers.
+      await t.frame();
       const a = performance.now();
       const r = await t.timeline.seek(f);
       wall.push(performance.now() - a);
       core.push(r.ms);
+      parts.push(t.state().playback.ms);
     }
     await t.timeline.rest();
     const med = (xs) => [...xs].sort((x, y) => x - y)[Math.floor(xs.length / 2)];
-    return { wall: med(wall), core: med(core), workers: t.state().playback.workers };
+    return { wall: med(wall), core: med(core), parts: parts[0].map((_, i) => +med(parts.map((p) => p[i])).toFixed(1)), workers: t.state().playback.workers };
   }, n);
 }
 
@@ -51,6 +61,9 @@ try {
     await page.evaluate(() => window.tuft.ready);
     // The other workers keep the groom once their parts of the load are in.
     for (let i = 0; w > 1 && i < 600 && !((await page.evaluate(() => window.tuft.state().pool?.moverLayers)) > 0); i++) await page.waitForTimeout(100);
+    if (!hairs) await page.evaluate(async () => {
+      for (const s of ['head', 'eye', 'face', 'body']) await window.tuft.setScopeToggle(s, 'renderHairs', 'visible', false);
+    });
     const pre = await play(page, frames);
     // Every style guide sculpted: the tips raised by a tenth of the strand's height span.
     await page.evaluate(async () => {
@@ -69,7 +82,7 @@ try {
       await t.setMethod('mover', 'post');
     });
     const post = await play(page, frames);
-    by[w] = { pre_frame_ms: +pre.wall.toFixed(1), pre_core_ms: +pre.core.toFixed(1), post_frame_ms: +post.wall.toFixed(1), post_core_ms: +post.core.toFixed(1), workers: post.workers };
+    by[w] = { pre_frame_ms: +pre.wall.toFixed(1), pre_core_ms: +pre.core.toFixed(1), pre_parts_ms: pre.parts, post_frame_ms: +post.wall.toFixed(1), post_core_ms: +post.core.toFixed(1), post_parts_ms: post.parts, workers: post.workers };
     console.error(`workers ${w}: ${JSON.stringify(by[w])}`);
     await page.close();
   }
@@ -78,8 +91,8 @@ try {
   server.stop();
 }
 const [a, b] = [by[counts[0]], by[counts.at(-1)]];
-await report({ frames, size, by_workers: by, pre_speedup: +(a.pre_frame_ms / b.pre_frame_ms).toFixed(2), post_speedup: +(a.post_frame_ms / b.post_frame_ms).toFixed(2) }, () => {
-  console.log(`app playback, ${frames} frames of the head turn, size ${size}`);
+await report({ frames, size, hairs, by_workers: by, pre_speedup: +(a.pre_frame_ms / b.pre_frame_ms).toFixed(2), post_speedup: +(a.post_frame_ms / b.post_frame_ms).toFixed(2) }, () => {
+  console.log(`app playback, ${frames} frames of the head turn, size ${size}, render hairs ${hairs ? 'drawn' : 'hidden'}`);
   for (const [w, x] of Object.entries(by)) console.log(`  workers ${w} (frames by ${x.workers}): pre ${x.pre_frame_ms} ms (core ${x.pre_core_ms}), post, every style guide sculpted ${x.post_frame_ms} ms (core ${x.post_core_ms})`);
   console.log(`  ${counts[0]} -> ${counts.at(-1)} workers: pre ${(a.pre_frame_ms / b.pre_frame_ms).toFixed(2)}x, post ${(a.post_frame_ms / b.post_frame_ms).toFixed(2)}x`);
 });

@@ -168,8 +168,8 @@ export interface AppState {
    * to the reply, the time the pool's parts took (0 on one worker) and the edit's core time, in ms.
    */
   regenerate: { workers: number; ms: number; partsMs: number; editMs: number } | null;
-  /** The last playback frame: the workers that made it (1: the main worker alone) and the sim layers each played, the main worker's first. */
-  playback: { workers: number; layers: number[][] } | null;
+  /** The last playback frame: the workers that made it (1: the main worker alone), the sim layers each played and the core time each took (ms), the main worker's first. */
+  playback: { workers: number; layers: number[][]; ms: number[] } | null;
 }
 
 /** One recorded brush step, as sent to the core (to replay it elsewhere). */

@@ -18,7 +18,7 @@
  */
 import { joinRenderHairs } from '../core/shares.js';
 import type { MoverMethod, MoverWeights, RegenerateMade, RenderHairArrays } from '../core/types.js';
-import { LEAVES_SESSION, copyFrameLayers, copyHairs, frameTransferables, hairTransferables, weightTransferables, type CompareBody, type FramePart, type FrameReply, type KeptSession, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type LayerKey, type OpenBody, type PickBody, type PlaybackOp, type PlaybackSource, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
+import { leavesSession, copyFrameLayers, copyHairs, frameTransferables, hairTransferables, weightTransferables, type CompareBody, type FramePart, type FrameReply, type KeptSession, type DemoBody, type EditOp, type ExportFormat, type FileBytes, type GroomPayload, type GroomSource, type LayerKey, type OpenBody, type PickBody, type PlaybackOp, type PlaybackSource, type Protocol, type ReplyOf, type RequestType, type WorkerRequest, type WorkerResponse } from './protocol.js';
 
 export type Progress = (stage: string, fraction: number) => void;
 
@@ -142,8 +142,8 @@ export class CoreClient {
   #touched = 0;
   /** Whether a timeline's playback is shared with the kept workers (default: yes, where there are any). */
   sharePlayback = true;
-  /** The last playback frame: the workers that made it (1: the main worker alone) and the sim layers each played (the main worker's first). */
-  lastPlayback: { workers: number; layers: number[][] } | null = null;
+  /** The last playback frame: the workers that made it (1: the main worker alone), the sim layers each played and the core time each took, the main worker's first. */
+  lastPlayback: { workers: number; layers: number[][]; ms: number[] } | null = null;
   /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
   onNotice: (message: string) => void = () => {};
 
@@ -158,7 +158,7 @@ export class CoreClient {
   }
 
   #request<K extends RequestType>(type: K, body: Protocol[K]['body'], progress: Progress = quiet, transfer: Transferable[] = []): Promise<ReplyOf<K>> {
-    if (!LEAVES_SESSION.has(type)) this.#touched++;
+    if (!leavesSession(type, body)) this.#touched++;
     return this.#main.request(type, body, progress, transfer);
   }
 
@@ -368,8 +368,8 @@ export class CoreClient {
     return this.#played(await this.#request('playback', op));
   }
 
-  #played(f: FrameReply, parts?: number[][]): FrameReply {
-    this.lastPlayback = { workers: f.workers, layers: parts ?? [f.layers.map((l) => l.layer)] };
+  #played(f: FrameReply, parts?: { layers: number[][]; ms: number[] }): FrameReply {
+    this.lastPlayback = { workers: f.workers, ...(parts ?? { layers: [f.layers.map((l) => l.layer)], ms: [f.ms] }) };
     return f;
   }
 
@@ -429,7 +429,7 @@ export class CoreClient {
     const sim = parts.flatMap((p) => p.sim);
     void this.#main.request('frameParts', { layers: copy, sim }, quiet, [...frameTransferables({ layers: copy }), ...sim.map((x) => x.points.buffer as ArrayBuffer)]).catch(() => {});
     const joined = { ...f, layers, steps: Math.max(f.steps, ...parts.map((p) => p.steps)), ms: Math.max(f.ms, ...parts.map((p) => p.ms)), workers: parts.length + 1 };
-    return this.#played(joined, [f.layers.map((l) => l.layer), ...parts.map((p) => p.layers.map((l) => l.layer))]);
+    return this.#played(joined, { layers: [f.layers.map((l) => l.layer), ...parts.map((p) => p.layers.map((l) => l.layer))], ms: [f.ms, ...parts.map((p) => p.ms)] });
   }
 
   /**

@@ -12,7 +12,7 @@ import { PickSync } from './PickSync.js';
 import { dropKept, frameLayers, keepSession, keptGroom, playbackPart, setKept, simKey, startPlayback } from './kept.js';
 import {
   changeTransferables,
-  LEAVES_SESSION,
+  leavesSession,
   compareTransferables,
   copyHairs,
   frameTransferables,
@@ -780,11 +780,11 @@ const PARTS: ReadonlySet<RequestType> = new Set(['adoptHairs', 'adoptMover', 're
 /** Whether the groom just shown still waits for its mover's set-up (requests other than its parts wait too). */
 const holding = () => !!awaiting && !awaiting.moverIn;
 
-/** Requests taken so far that may change the session on show (see `LEAVES_SESSION`). */
+/** Requests taken so far that may change the session on show (see `leavesSession`). */
 let epoch = 0;
 
 function run(req: WorkerRequest): void {
-  if (!LEAVES_SESSION.has(req.type)) epoch++;
+  if (!leavesSession(req.type, req)) epoch++;
   try {
     const a = handle(req);
     post({ type: 'reply', id: req.id, reply: a.reply }, a.transfer ?? []);

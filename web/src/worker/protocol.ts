@@ -352,11 +352,17 @@ export interface Protocol {
 
 export type RequestType = keyof Protocol;
 
+/** Request types that leave the session on show as it is. */
+const LEAVES_SESSION: ReadonlySet<RequestType> = new Set(['playback', 'pick', 'frameParts', 'keptSession', 'export', 'compare', 'regenerateShare', 'playbackPart', 'keepSession']);
+
 /**
- * Requests that leave the session on show as it is (every other one may change it): a playback
- * shared with kept workers brings them the session again after any other.
+ * Whether a request leaves the session on show as it is (every other one may change it): a
+ * playback shared with kept workers brings them the session again after any other. Reading the
+ * state (autosave, a session file) is one.
  */
-export const LEAVES_SESSION: ReadonlySet<RequestType> = new Set(['playback', 'pick', 'frameParts', 'keptSession', 'export', 'compare', 'regenerateShare', 'playbackPart', 'keepSession']);
+export function leavesSession(type: RequestType, body: unknown): boolean {
+  return LEAVES_SESSION.has(type) || (type === 'edit' && (body as EditOp).op === 'state');
+}
 export type ReplyOf<K extends RequestType> = Protocol[K]['reply'];
 /** A request as posted to the worker (one type per member of `Protocol`). */
 export type WorkerRequest<K extends RequestType = RequestType> = K extends RequestType ? Protocol[K]['body'] & { type: K; id: number } : never;
