@@ -135,6 +135,10 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
   });
   const combed = await allSim(page);
   expect(combed.some((l, i) => l.some((v, k) => v !== frame20[i][k]))).toBe(true);
+  // The comb's rows are as the frame styled again has them (no floor of the rest scalp on a frame).
+  await page.evaluate(() => window.tuft.timeline.seek(21));
+  await page.evaluate(() => window.tuft.timeline.seek(20));
+  expect(worstOff(await allSim(page), combed)).toBeLessThan(1e-5);
   // The sculpt rides along to another frame (it is not the plain simulation there).
   await page.evaluate(() => window.tuft.timeline.seek(30));
   const at30 = await allSim(page);
@@ -146,6 +150,9 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
   await page.evaluate(() => window.tuft.undo());
   expect(await allSim(page)).toEqual(frame20);
 });
+
+/** The largest coordinate difference between two sets of layers' points. */
+const worstOff = (a, b) => Math.max(0, ...a.flatMap((l, i) => l.map((v, k) => Math.abs(v - b[i][k]))));
 
 /** A comb over a visible style guide of one of `names` (the first found, from one of a few views); null where none is. */
 async function combOn(page, names) {
@@ -244,6 +251,8 @@ test('a playback shared with the workers that kept the groom draws every frame a
   }
   // The sculpts showed: the combed frame and the one after it are not the plain frames.
   expect(three.seen['post 20 combed'].sim).not.toEqual(three.seen['post 20'].sim);
+  // Undo on the frame takes the comb off, over the sculpt made before (to rounding).
+  expect(worstOff(three.seen['post 20 undone'].sim, three.seen['post 20'].sim)).toBeLessThan(1e-5);
 });
 
 test('a USD groom with time samples (a cache written by usd-core) plays back its own animation', async ({ page }) => {

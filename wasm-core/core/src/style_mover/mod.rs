@@ -218,6 +218,9 @@ pub struct LayerMover {
     /// Post-simulation: the sim roots' frames on the posed scalp of the last
     /// tracked frame (`None`: the rest scalp).
     pose: Option<Vec<Frame>>,
+    /// Post-simulation: whether the last tracked sim guides were a playback's
+    /// frame (`post_frame`), not the rest (`at_rest`).
+    on_frame: bool,
     /// Post-simulation: sim roots whose interpolated rest and sculpt were not
     /// refreshed by the last tracked frame because no sculpted style guide
     /// influences them (so they are the identity); refreshed on demand.
@@ -497,7 +500,15 @@ impl StyleMover {
         out: &mut [f32],
         rows: &[u32],
     ) -> Result<crate::floor::FloorReport, GroomError> {
-        self.layer(l)?.apply_rows(offsets, current, out, rows)?;
+        let layer = self.layer(l)?;
+        layer.apply_rows(offsets, current, out, rows)?;
+        // On a post-simulation frame the rows are as styling the frame leaves them
+        // (`post_frame`, which has no floor: the solver keeps the hair off its colliders, and the
+        // rest scalp is not where a moved one is), so an edit on the frame and the frame styled
+        // again are the same.
+        if layer.on_frame {
+            return Ok(crate::floor::FloorReport::default());
+        }
         // The floor leaves a row the mover left where it was as it is (its
         // contract: where it was, or above), so until the floor is built,
         // rows that did not move do not build it: an unsculpted groom never
@@ -619,6 +630,7 @@ impl LayerMover {
             ],
             degenerate_segments: std::cell::Cell::new(0),
             pose: None,
+            on_frame: false,
             stale: vec![false; n],
             drifted: vec![false; n],
             stroke: Default::default(),

@@ -45,6 +45,7 @@ impl LayerMover {
             });
         }
         self.pose = frames;
+        self.on_frame = false;
         let mut rest = Vec::with_capacity(self.points);
         let mut hit = vec![false; n];
         for g in 0..self.style.len() {
@@ -170,6 +171,7 @@ impl LayerMover {
         out: &mut [f32],
     ) -> Result<Vec<u32>, GroomError> {
         let rows = self.track(sim_points, offsets, frames)?;
+        self.on_frame = true;
         if out.len() != sim_points.len() {
             return Err(GroomError::LengthMismatch {
                 what: "post-simulation output buffer",

@@ -370,3 +370,55 @@ pub(crate) fn tips_raised(curves: &crate::curves::CurveSet) -> Vec<f32> {
     }
     p
 }
+
+/// The largest coordinate difference of two point arrays.
+fn worst_off(a: &[f32], b: &[f32]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn post_simulation_rows_moved_on_a_frame_are_styled_in_the_frames_pose_as_the_whole_frame() {
+    // A sculpt set again on a turned head's frame (an undo, a brush step) moves the rows it
+    // touches as styling that frame does: in the frame's root frames, not the rest's.
+    let s = demo();
+    let l = sim_layer(&s);
+    let mut m = mover(&s, Mode::Post);
+    m.sculpt_from(l, &tips_raised(&s.groom.layers[l].curves))
+        .unwrap();
+    m.apply(l).unwrap();
+    let mut pb =
+        Playback::solver(&s, MotionKind::HeadTurn, 24.0, 24, SimParams::default()).unwrap();
+    pb.seek(18).unwrap();
+    pb.apply_to(&s, &mut m).unwrap();
+    let framed = m.moved(l).unwrap().to_vec();
+    let guides: Vec<u32> = (0..m.style_count(l) as u32).collect();
+    let sculpts = m.sculpts(l, &guides).unwrap();
+    let rows = m
+        .mover
+        .layer_mut(l)
+        .unwrap()
+        .set_sculpts(&guides, &sculpts)
+        .unwrap();
+    assert!(!rows.is_empty());
+    m.apply_rows(l, &rows).unwrap();
+    let worst = worst_off(m.moved(l).unwrap(), &framed);
+    assert!(
+        worst < 1e-5,
+        "rows moved again on the frame are {worst} off the frame's styling"
+    );
+    // The whole layer applied on the frame: the same.
+    m.apply(l).unwrap();
+    let worst = worst_off(m.moved(l).unwrap(), &framed);
+    assert!(
+        worst < 1e-5,
+        "the layer applied on the frame is {worst} off the frame's styling"
+    );
+    // Back at rest the rest's frames again.
+    m.at_rest(&s.groom).unwrap();
+    let at_rest = m.moved(l).unwrap().to_vec();
+    m.apply_rows(l, &rows).unwrap();
+    assert_eq!(m.moved(l).unwrap(), &at_rest[..]);
+}
