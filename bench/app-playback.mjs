@@ -19,7 +19,7 @@
 // Needs the built app (npm run build) and Debian's chromium; WebGL is SwiftShader (the CPU) here.
 import { chromium } from '@playwright/test';
 import { chromiumArgs } from '../tests/browser/chromium.mjs';
-import { arg, median, previewServer, report } from './util.mjs';
+import { arg, previewServer, report } from './util.mjs';
 
 const size = arg('size', 1);
 const frames = arg('frames', 24);
