@@ -140,8 +140,6 @@ export class CoreClient {
   #shared: SharedPlayback | null = null;
   /** Requests sent to the main worker that may change its session (a shared playback's kept workers then take it again). */
   #touched = 0;
-  /** Whether a timeline's playback is shared with the kept workers (default: yes, where there are any). */
-  sharePlayback = true;
   /** The last playback frame: the workers that made it (1: the main worker alone), the sim layers each played and the core time each took, the main worker's first. */
   lastPlayback: { workers: number; layers: number[][]; ms: number[] } | null = null;
   /** Told what the worker says of the groom on show outside a reply (e.g. sculpting on a fallback method). */
@@ -336,7 +334,7 @@ export class CoreClient {
 
   /**
    * Starts a playback or goes to a frame (resolves with the frame to draw). Where workers kept the
-   * groom (and {@link sharePlayback}), they play the sim layers their parts own and the frame is
+   * groom, they play the sim layers their parts own and the frame is
    * joined; a kept worker that fails or holds another groom is stopped, and the main worker plays
    * it all again from the same frame (the same bits).
    */
@@ -344,7 +342,7 @@ export class CoreClient {
     if (op.op === 'start') {
       this.#endShared();
       const keepers = [...this.#keepers];
-      if (keepers.length && this.sharePlayback) {
+      if (keepers.length) {
         try {
           return await this.#startShared(op.source, keepers);
         } catch (e) {

@@ -58,15 +58,16 @@ let revision = 0;
 let seen: { session: SculptSession | null; revision: number } = { session: null, revision: -1 };
 
 /** The pick scene kept in step with what is drawn (see PickSync): a shared playback's frame has the kept workers' layers too. */
-const sync = new PickSync(() => current, (pb) => [...frameLayers(pb, current!.groom, current!.session), ...(playback?.others ?? [])]);
+const sync = new PickSync(() => current, (pb) => [...frameLayers(pb, current!.session), ...(playback?.others ?? [])]);
 
 /**
  * The playback on show (timeline), and for pre-simulation mode the session
  * revision and mover whose output it runs from (a new sculpt restarts it).
  * `share`: the part of a playback shared with kept workers that this one plays
- * (null: all of it); `others`: their layers of the frame on show (`frameParts`).
+ * (null: all of it); `others`: their layers of the frame on show (`frameParts`), `othersSim` the
+ * styled ones' sim guides before styling, and `settled` whether they are in the session's mover.
  */
-let playback: { pb: Playback; restRevision: number; restMover: unknown; shot?: string; share: Share | null; others: FrameReply['layers']; othersSim: FrameSim } | null = null;
+let playback: { pb: Playback; restRevision: number; restMover: unknown; shot?: string; share: Share | null; others: FrameReply['layers']; othersSim: FrameSim; settled: boolean } | null = null;
 
 /**
  * Post-simulation, while a playback is shared: styles the kept workers' layers of the frame on
@@ -75,9 +76,11 @@ let playback: { pb: Playback; restRevision: number; restMover: unknown; shot?: s
  */
 function settleShared(): void {
   const p = playback;
-  if (!p || !current || !p.othersSim.length) return;
-  for (const l of p.othersSim) p.pb.applyGiven(current.session.mover, l.layer, l.points);
-  p.othersSim = [];
+  if (!p || !current || p.settled || current.session.mode !== 'post') return;
+  const sim = new Map(p.othersSim.map((l) => [l.layer, l.points]));
+  // An unstyled layer's drawn points are its sim guides.
+  for (const l of p.others) p.pb.applyGiven(current.session.mover, l.layer, sim.get(l.layer) ?? l.points);
+  p.settled = true;
 }
 
 function stopPlayback(): void {
@@ -87,9 +90,9 @@ function stopPlayback(): void {
 }
 
 function frameReply(pb: Playback, steps: number, t0: number, of = 1): FrameReply {
-  const { groom, session } = current!;
+  const { session } = current!;
   if (session.mode === 'post') pb.applyTo(session.mover);
-  const layers = frameLayers(pb, groom, session);
+  const layers = frameLayers(pb, session);
   return { frame: pb.frame, frameCount: pb.frameCount, fps: pb.fps, isCache: pb.isCache, steps, ms: performance.now() - t0, scalp: pb.scalp(), scalpNormals: pb.scalpNormals(), layers, revision: epoch, workers: of };
 }
 
@@ -114,7 +117,7 @@ function playbackOp(req: WorkerRequest<'playback'>): Answer<ReplyOf<'playback'>>
   if (req.op === 'start') {
     stopPlayback();
     const share = req.share && req.share.of > 1 ? req.share : null;
-    playback = { pb: startPlayback(groom, req.source, share), restRevision: -1, restMover: null, share, others: [], othersSim: [] };
+    playback = { pb: startPlayback(groom, req.source, share), restRevision: -1, restMover: null, share, others: [], othersSim: [], settled: true };
   }
   if (!playback) throw new Error('no playback: start one first');
   const p = playback;
@@ -128,6 +131,7 @@ function playbackOp(req: WorkerRequest<'playback'>): Answer<ReplyOf<'playback'>>
   // The kept workers' layers of the last frame are no longer on show.
   p.others = [];
   p.othersSim = [];
+  p.settled = true;
   const reply = frameReply(p.pb, steps, t0, p.share?.of);
   sync.framePlayed(p.pb);
   return { reply, transfer: frameTransferables(reply) };
@@ -169,7 +173,7 @@ function shotFrame(req: WorkerRequest<'shotFrame'>): Answer<ReplyOf<'shotFrame'>
   if (!playback || playback.shot !== key) {
     stopPlayback();
     const pb = shot.motion === 'file' ? groom.cachePlayback() : groom.playback({ motion: shot.motion, fps: 24 });
-    playback = { pb, restRevision: -1, restMover: null, shot: key, share: null, others: [], othersSim: [] };
+    playback = { pb, restRevision: -1, restMover: null, shot: key, share: null, others: [], othersSim: [], settled: true };
   }
   const p = playback;
   // The motion's frame: the file's time sample at or before f, or frames from the shot's start.
@@ -692,7 +696,8 @@ const handlers: { [K in RequestType]: (req: WorkerRequest<K>) => Answer<ReplyOf<
   frameParts: (req) => {
     if (playback) {
       playback.others = req.layers;
-      playback.othersSim = current?.session.mode === 'post' ? req.sim : [];
+      playback.othersSim = req.sim;
+      playback.settled = false;
       sync.framePlayed(playback.pb);
     }
     return { reply: null };

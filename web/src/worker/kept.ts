@@ -8,8 +8,8 @@ import { SculptSession } from '../core/session.js';
 import { frameTransferables, type Answer, type FrameReply, type KeptSession, type PlaybackSource, type ReplyOf, type SimKey, type WorkerRequest } from './protocol.js';
 
 /** What a frame draws of each sim layer `pb` plays (the styled points in post-simulation mode), after `applyTo` there. */
-export function frameLayers(pb: Playback, groom: Groom, session: SculptSession): FrameReply['layers'] {
-  return pb.layers.filter((i) => groom.layers[i]?.role === 'sim').map((i) => {
+export function frameLayers(pb: Playback, session: SculptSession): FrameReply['layers'] {
+  return pb.layers.map((i) => {
     const styled = session.mode === 'post' && session.mover.styleCount(i) > 0;
     return {
       layer: i,
@@ -84,7 +84,6 @@ export function keepSession(req: KeptSession): Answer<ReplyOf<'keepSession'>> {
     // The part of a playback stays (a switch of mode mid-playback plays on from the new session).
     const pb = keeper?.pb ?? null;
     keeper?.session.dispose();
-    keeper = null;
     req.state.styleGuides.forEach((g, l) => groom.setStyleGuides(l, g));
     keeper = { session: new SculptSession(groom, { method: req.method, mode: req.mode, weights: req.weights ?? undefined }), revision: 0, pb, restRevision: -1 };
   }
@@ -126,8 +125,9 @@ export function playbackPart(req: WorkerRequest<'playbackPart'>): Answer<ReplyOf
   const steps = op.op === 'seek' ? pb.seek(op.frame) : 0;
   const post = session.mode === 'post';
   if (post) pb.applyTo(session.mover);
-  const layers = frameLayers(pb, groom, session);
-  const sim = post ? pb.layers.filter((l) => groom.layers[l]?.role === 'sim').map((layer) => ({ layer, points: pb.points(layer) })) : [];
+  const layers = frameLayers(pb, session);
+  // The styled layers' sim guides before styling (an unstyled layer's drawn points are its own).
+  const sim = post ? pb.layers.filter((l) => session.mover.styleCount(l) > 0).map((layer) => ({ layer, points: pb.points(layer) })) : [];
   const transfer = [...frameTransferables({ layers }), ...sim.map((x) => x.points.buffer as ArrayBuffer)];
   return { reply: { frame: pb.frame, steps, ms: performance.now() - t0, layers, sim }, transfer };
 }

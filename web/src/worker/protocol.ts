@@ -147,7 +147,7 @@ export interface FramePart {
   steps: number;
   ms: number;
   layers: FrameReply['layers'];
-  /** Post-simulation: the sim guides of its layers before styling (the main worker styles them before an edit). */
+  /** Post-simulation: the sim guides of its styled layers before styling (the main worker styles them before an edit; an unstyled layer's `points` are its own). */
   sim: FrameSim;
 }
 
