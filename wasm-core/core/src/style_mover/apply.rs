@@ -91,6 +91,8 @@ impl LayerMover {
         let mut valid: Vec<bool> = Vec::with_capacity(self.segs);
         let mut scales: Vec<f64> = Vec::with_capacity(self.segs);
         let mut source: Vec<u32> = Vec::with_capacity(self.segs);
+        // The row's interpolated rest and sculpt, widened once.
+        let (mut ra, mut rb): (Vec<Enc>, Vec<Enc>) = Default::default();
         for &r in rows {
             let r = r as usize;
             let (s, e) = (offsets[r] as usize, offsets[r + 1] as usize);
@@ -110,8 +112,11 @@ impl LayerMover {
                         continue;
                     }
                     let f = posed.map_or_else(|| self.sim_frame(r), |fr| fr[r]);
-                    let ra = &self.rest_at_sim[r * self.segs..(r + 1) * self.segs];
-                    let rb = &self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs];
+                    let at = r * self.segs..(r + 1) * self.segs;
+                    ra.clear();
+                    ra.extend(self.rest_at_sim[at.clone()].iter().map(wide));
+                    rb.clear();
+                    rb.extend(self.sculpt_at_sim[at].iter().map(wide));
                     let wsum = self.row_weight(r);
                     scales.clear();
                     scales.extend(rb.iter().map(|b| Self::segment_scale(*b, wsum)));

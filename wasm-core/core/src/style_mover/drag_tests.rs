@@ -116,8 +116,8 @@ fn check_stroke(mode: Mode, seed: u64) {
     );
     for (x, y) in ra.iter().zip(rb) {
         assert_eq!(
-            x.map(f64::to_bits),
-            y.map(f64::to_bits),
+            x.map(f32::to_bits),
+            y.map(f32::to_bits),
             "{mode:?}: settled bits"
         );
     }

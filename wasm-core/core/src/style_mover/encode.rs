@@ -46,7 +46,7 @@ impl LayerMover {
     }
 
     /// Interpolated encoding at sim root `r` (surface weights only).
-    pub(super) fn interpolate_row(&self, enc: &[Enc], r: usize, out: &mut [Enc]) {
+    pub(super) fn interpolate_row(&self, enc: &[Lane], r: usize, out: &mut [Lane]) {
         out.iter_mut().for_each(|x| *x = [0.0; 4]);
         if let Weights::Surface(s) = &self.weights {
             let inf = &s.influences;
@@ -64,7 +64,7 @@ impl LayerMover {
         }
     }
 
-    pub(super) fn interpolate_all(&self, enc: &[Enc]) -> Vec<Enc> {
+    pub(super) fn interpolate_all(&self, enc: &[Lane]) -> Vec<Lane> {
         let n = self.sim_count();
         let mut out = vec![[0.0; 4]; n * self.segs];
         for r in 0..n {
@@ -102,13 +102,13 @@ impl LayerMover {
         // Each style guide's encoding before this step (the first time it
         // appears, should it appear twice), then the change.
         let mut delta_at = vec![u32::MAX; self.style.len()];
-        let mut delta: Vec<Enc> = Vec::with_capacity(guides.len() * segs);
+        let mut delta: Vec<Lane> = Vec::with_capacity(guides.len() * segs);
         for &g in guides {
             let at = &mut delta_at[g as usize];
             if *at == u32::MAX {
                 *at = (delta.len() / segs) as u32;
                 let g = g as usize;
-                delta.extend_from_slice(&self.sculpt_enc[g * segs..(g + 1) * segs]);
+                delta.extend_from_slice(&self.sculpt_lanes[g * segs..(g + 1) * segs]);
             }
         }
         for (k, &g) in guides.iter().enumerate() {
@@ -117,7 +117,10 @@ impl LayerMover {
         for (g, &at) in delta_at.iter().enumerate() {
             if at != u32::MAX {
                 let d = &mut delta[at as usize * segs..(at as usize + 1) * segs];
-                for (d, e) in d.iter_mut().zip(&self.sculpt_enc[g * segs..(g + 1) * segs]) {
+                for (d, e) in d
+                    .iter_mut()
+                    .zip(&self.sculpt_lanes[g * segs..(g + 1) * segs])
+                {
                     *d = [e[0] - d[0], e[1] - d[1], e[2] - d[2], e[3] - d[3]];
                 }
             }
@@ -152,12 +155,12 @@ impl LayerMover {
                 continue;
             }
             // Never stale: a drag refreshes a stale root in full, unmarked.
-            self.interpolate_row(&self.sculpt_enc, r, &mut buf);
+            self.interpolate_row(&self.sculpt_lanes, r, &mut buf);
             let row = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
             if row
                 .iter()
                 .zip(&buf)
-                .any(|(a, b)| a.map(f64::to_bits) != b.map(f64::to_bits))
+                .any(|(a, b)| a.map(f32::to_bits) != b.map(f32::to_bits))
             {
                 row.copy_from_slice(&buf);
                 rows.push(r as u32);
@@ -264,7 +267,11 @@ impl LayerMover {
                 (e[3] / a[3]).ln()
             };
         }
-        self.sculpt_enc[g * self.segs..(g + 1) * self.segs].copy_from_slice(&enc);
+        let (a, b) = (g * self.segs, (g + 1) * self.segs);
+        self.sculpt_enc[a..b].copy_from_slice(&enc);
+        for (l, e) in self.sculpt_lanes[a..b].iter_mut().zip(&enc) {
+            *l = lane(e);
+        }
     }
 
     /// Recomputes the interpolated sculpt at the given sim roots from all
@@ -274,11 +281,11 @@ impl LayerMover {
         for &r in rows {
             let r = r as usize;
             if self.stale[r] {
-                self.interpolate_row(&self.rest_enc, r, &mut buf);
+                self.interpolate_row(&self.rest_lanes, r, &mut buf);
                 self.rest_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
                 self.stale[r] = false;
             }
-            self.interpolate_row(&self.sculpt_enc, r, &mut buf);
+            self.interpolate_row(&self.sculpt_lanes, r, &mut buf);
             self.sculpt_at_sim[r * self.segs..(r + 1) * self.segs].copy_from_slice(&buf);
             self.drifted[r] = false;
         }
@@ -325,6 +332,7 @@ impl LayerMover {
     pub fn reset_sculpt(&mut self) {
         self.sculpt_pts.copy_from_slice(&self.rest_pts);
         self.sculpt_enc = unsculpted(&self.rest_enc);
+        self.sculpt_lanes = unsculpted(&self.rest_lanes);
         self.sculpt_at_sim = unsculpted(&self.rest_at_sim);
         self.drifted.iter_mut().for_each(|d| *d = false);
         self.transforms.iter_mut().for_each(|t| {
@@ -431,28 +439,27 @@ impl LayerMover {
 /// Channel 3 sums lengths with `|W|`: the size the interpolated vector would
 /// have if no influence cancelled another (the cancellation test).
 ///
-/// Two `f64x2` lanes per segment ([`lanes::F2`]: wasm `simd128` in the app,
-/// the same lane arithmetic on two `f64`s natively), so `cargo test` runs the
-/// kernel's logic as the app ships it. The same products and sums as
-/// [`accumulate_scalar`] (no FMA): the two agree bit for bit (a test holds
-/// them to it). `wide::f64x2` was tried first: its lane construction cost
-/// the post-simulation frame 13 % in wasm (71 → 81 ms), so the two lane
-/// primitives are written out here, one line each.
+/// One `f32x4` per segment ([`lanes::F4`]: wasm `simd128` in the app, the
+/// same lane arithmetic on four `f32`s natively, so `cargo test` runs the
+/// kernel's logic as the app ships it): `out + (v·e + u·ẽ)` with
+/// `v = (Re Ω, Re Ω, W, |W|)`, `u = (−Im Ω, Im Ω, 0, 0)` and
+/// `ẽ = (e₁, e₀, −0, −0)`, whose last two lanes add `−0` (which leaves every
+/// value as it is). The same products and sums as [`accumulate_scalar`] (no
+/// FMA): the two agree bit for bit (a test holds them to it). The sums are
+/// `f32` (the interpolated encodings are read as `f64` by the segment
+/// transforms): four lanes to a vector and half the bytes per segment where
+/// `f64x2` took two vectors, 1.5× faster in wasm on the demo's full
+/// interpolation (BENCHMARKS.md), and the points they move are `f32`.
+/// `wide` was tried first for the `f64` kernel: its lane construction cost
+/// the post-simulation frame 13 % in wasm, so the lane primitives are
+/// written out here, one line each.
 #[inline(always)]
-pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
-    use lanes::F2;
-    let vor = F2::splat(or);
-    let voi = F2::new(-oi, oi);
-    let vw = F2::new(w, w.abs());
+pub(super) fn accumulate(out: &mut [Lane], src: &[Lane], or: f64, oi: f64, w: f64) {
+    use lanes::F4;
+    let (v, u) = F4::weights(or, oi, w);
     for (o, e) in out.iter_mut().zip(src) {
-        let z = F2::new(e[0], e[1]);
-        let zs = z.swap();
-        let h = F2::new(e[2], e[3]);
-        let r01 = F2::new(o[0], o[1]).add(vor.mul(z).add(voi.mul(zs)));
-        let r23 = F2::new(o[2], o[3]).add(vw.mul(h));
-        let (a, b) = r01.lanes();
-        let (c, d) = r23.lanes();
-        *o = [a, b, c, d];
+        let e = F4::load(e);
+        *o = F4::load(o).add(v.mul(e).add(u.mul(e.swap01()))).store();
     }
 }
 
@@ -461,28 +468,22 @@ pub(super) fn accumulate(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64)
 /// same order as two calls (so the same bits), with `out` loaded and stored
 /// once for both.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(super) fn accumulate2(
-    out: &mut [Enc],
-    a: &[Enc],
+    out: &mut [Lane],
+    a: &[Lane],
     (ar, ai, aw): (f64, f64, f64),
-    b: &[Enc],
+    b: &[Lane],
     (br, bi, bw): (f64, f64, f64),
 ) {
-    use lanes::F2;
-    let (var, vai, vaw) = (F2::splat(ar), F2::new(-ai, ai), F2::new(aw, aw.abs()));
-    let (vbr, vbi, vbw) = (F2::splat(br), F2::new(-bi, bi), F2::new(bw, bw.abs()));
+    use lanes::F4;
+    let (va, ua) = F4::weights(ar, ai, aw);
+    let (vb, ub) = F4::weights(br, bi, bw);
     for ((o, ea), eb) in out.iter_mut().zip(a).zip(b) {
-        let (za, zb) = (F2::new(ea[0], ea[1]), F2::new(eb[0], eb[1]));
-        let r01 = F2::new(o[0], o[1])
-            .add(var.mul(za).add(vai.mul(za.swap())))
-            .add(vbr.mul(zb).add(vbi.mul(zb.swap())));
-        let r23 = F2::new(o[2], o[3])
-            .add(vaw.mul(F2::new(ea[2], ea[3])))
-            .add(vbw.mul(F2::new(eb[2], eb[3])));
-        let (x, y) = r01.lanes();
-        let (z, w) = r23.lanes();
-        *o = [x, y, z, w];
+        let (ea, eb) = (F4::load(ea), F4::load(eb));
+        *o = F4::load(o)
+            .add(va.mul(ea).add(ua.mul(ea.swap01())))
+            .add(vb.mul(eb).add(ub.mul(eb.swap01())))
+            .store();
     }
 }
 
@@ -491,11 +492,11 @@ pub(super) fn accumulate2(
 /// `g`'s place in `delta` (rows as long as `out`), `u32::MAX` for none. The
 /// influences in the row's order, as a full interpolation takes them.
 pub(super) fn accumulate_changes(
-    out: &mut [Enc],
+    out: &mut [Lane],
     inf: &crate::interpolation::Influences,
     r: usize,
     delta_at: &[u32],
-    delta: &[Enc],
+    delta: &[Lane],
 ) {
     let n = out.len();
     accumulate_all(
@@ -516,8 +517,8 @@ pub(super) fn accumulate_changes(
 /// order, two per pass ([`accumulate2`]): the same bits as one call each.
 #[inline(always)]
 pub(super) fn accumulate_all<'a>(
-    out: &mut [Enc],
-    mut influences: impl Iterator<Item = (&'a [Enc], (f64, f64, f64))>,
+    out: &mut [Lane],
+    mut influences: impl Iterator<Item = (&'a [Lane], (f64, f64, f64))>,
 ) {
     while let Some((a, wa)) = influences.next() {
         match influences.next() {
@@ -527,88 +528,123 @@ pub(super) fn accumulate_all<'a>(
     }
 }
 
-/// Two `f64` lanes: `simd128` in the wasm build, a pair of `f64`s elsewhere
+/// An encoding's interpolation lanes (rounded to `f32`).
+#[inline]
+pub(super) fn lane(e: &Enc) -> Lane {
+    [e[0] as f32, e[1] as f32, e[2] as f32, e[3] as f32]
+}
+
+/// An interpolated encoding, for the segment transforms (exact: `f32` to `f64`).
+#[inline]
+pub(super) fn wide(e: &Lane) -> Enc {
+    [e[0] as f64, e[1] as f64, e[2] as f64, e[3] as f64]
+}
+
+/// Four `f32` lanes: `simd128` in the wasm build, four `f32`s elsewhere
 /// (the same IEEE operation per lane either way).
 mod lanes {
+    use super::Lane;
+
+    /// An influence's two multipliers: `(Re Ω, Re Ω, W, |W|)` and `(−Im Ω, Im Ω, 0, 0)`.
+    macro_rules! weights {
+        () => {
+            #[inline(always)]
+            pub fn weights(or: f64, oi: f64, w: f64) -> (Self, Self) {
+                let (or, oi, w) = (or as f32, oi as f32, w as f32);
+                (
+                    Self::new([or, or, w, w.abs()]),
+                    Self::new([-oi, oi, 0.0, 0.0]),
+                )
+            }
+        };
+    }
+
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     mod imp {
+        use super::Lane;
         use core::arch::wasm32::*;
 
         #[derive(Clone, Copy)]
-        pub struct F2(v128);
+        pub struct F4(v128);
 
-        impl F2 {
+        impl F4 {
+            weights!();
             #[inline(always)]
-            pub fn new(a: f64, b: f64) -> Self {
-                F2(f64x2(a, b))
+            pub fn new(a: Lane) -> Self {
+                F4(f32x4(a[0], a[1], a[2], a[3]))
             }
             #[inline(always)]
-            pub fn splat(a: f64) -> Self {
-                F2(f64x2_splat(a))
+            pub fn load(a: &Lane) -> Self {
+                // SAFETY: a `[f32; 4]` is 16 readable bytes; `v128_load` has no alignment requirement.
+                F4(unsafe { v128_load(a.as_ptr() as *const v128) })
+            }
+            #[inline(always)]
+            pub fn store(self) -> Lane {
+                let mut out = [0.0f32; 4];
+                // SAFETY: 16 writable bytes; `v128_store` has no alignment requirement.
+                unsafe { v128_store(out.as_mut_ptr() as *mut v128, self.0) };
+                out
             }
             #[inline(always)]
             pub fn add(self, o: Self) -> Self {
-                F2(f64x2_add(self.0, o.0))
+                F4(f32x4_add(self.0, o.0))
             }
             #[inline(always)]
             pub fn mul(self, o: Self) -> Self {
-                F2(f64x2_mul(self.0, o.0))
+                F4(f32x4_mul(self.0, o.0))
             }
+            /// `(x₁, x₀, −0, −0)`.
             #[inline(always)]
-            pub fn lanes(self) -> (f64, f64) {
-                (
-                    f64x2_extract_lane::<0>(self.0),
-                    f64x2_extract_lane::<1>(self.0),
-                )
-            }
-            /// The lanes exchanged.
-            #[inline(always)]
-            pub fn swap(self) -> Self {
-                F2(i64x2_shuffle::<1, 0>(self.0, self.0))
+            pub fn swap01(self) -> Self {
+                F4(i32x4_shuffle::<1, 0, 6, 7>(self.0, f32x4_splat(-0.0)))
             }
         }
     }
 
     #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     mod imp {
-        #[derive(Clone, Copy)]
-        pub struct F2([f64; 2]);
+        use super::Lane;
 
-        impl F2 {
+        #[derive(Clone, Copy)]
+        pub struct F4(Lane);
+
+        impl F4 {
+            weights!();
             #[inline(always)]
-            pub fn new(a: f64, b: f64) -> Self {
-                F2([a, b])
+            pub fn new(a: Lane) -> Self {
+                F4(a)
             }
             #[inline(always)]
-            pub fn splat(a: f64) -> Self {
-                F2([a, a])
+            pub fn load(a: &Lane) -> Self {
+                F4(*a)
+            }
+            #[inline(always)]
+            pub fn store(self) -> Lane {
+                self.0
             }
             #[inline(always)]
             pub fn add(self, o: Self) -> Self {
-                F2([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+                F4(std::array::from_fn(|k| self.0[k] + o.0[k]))
             }
             #[inline(always)]
             pub fn mul(self, o: Self) -> Self {
-                F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+                F4(std::array::from_fn(|k| self.0[k] * o.0[k]))
             }
+            /// `(x₁, x₀, −0, −0)`.
             #[inline(always)]
-            pub fn lanes(self) -> (f64, f64) {
-                (self.0[0], self.0[1])
-            }
-            /// The lanes exchanged.
-            #[inline(always)]
-            pub fn swap(self) -> Self {
-                F2([self.0[1], self.0[0]])
+            pub fn swap01(self) -> Self {
+                F4([self.0[1], self.0[0], -0.0, -0.0])
             }
         }
     }
 
-    pub use imp::F2;
+    pub use imp::F4;
 }
 
 /// [`accumulate`] written out per channel: the reference it is tested against.
 #[cfg(test)]
-pub(super) fn accumulate_scalar(out: &mut [Enc], src: &[Enc], or: f64, oi: f64, w: f64) {
+pub(super) fn accumulate_scalar(out: &mut [Lane], src: &[Lane], or: f64, oi: f64, w: f64) {
+    let (or, oi, w) = (or as f32, oi as f32, w as f32);
     for (o, e) in out.iter_mut().zip(src) {
         o[0] += or * e[0] - oi * e[1];
         o[1] += or * e[1] + oi * e[0];
@@ -658,15 +694,26 @@ mod kernel_tests {
         }
     }
 
-    /// `n` encoded segments of wild values.
-    fn row(r: &mut Rng, n: usize) -> Vec<Enc> {
+    /// `n` encoded segments of wild values (as `f32`: huge ones overflow, tiny ones flush).
+    fn row(r: &mut Rng, n: usize) -> Vec<Lane> {
         (0..n)
-            .map(|_| [wild(r), wild(r), wild(r), wild(r)])
+            .map(|_| std::array::from_fn(|_| wild_f32(r)))
             .collect()
     }
 
+    /// A value of every kind in `f32`'s range: zeros of both signs, subnormal and near overflow.
+    fn wild_f32(r: &mut Rng) -> f32 {
+        match r.next_u64() % 8 {
+            0 => 0.0,
+            1 => -0.0,
+            2 => (r.normal() * 1e-40) as f32,
+            3 => (r.normal() * 1e37) as f32,
+            _ => r.normal() as f32,
+        }
+    }
+
     /// Every channel the same bits (any NaN matching any NaN).
-    fn assert_same_bits(a: &[Enc], b: &[Enc], what: &str) {
+    fn assert_same_bits(a: &[Lane], b: &[Lane], what: &str) {
         for (x, y) in a.iter().zip(b) {
             for k in 0..4 {
                 assert!(
@@ -700,7 +747,7 @@ mod kernel_tests {
         for _ in 0..200 {
             let n = 1 + (r.next_u64() % 40) as usize;
             let m = (r.next_u64() % 7) as usize;
-            let srcs: Vec<Vec<Enc>> = (0..m).map(|_| row(&mut r, n)).collect();
+            let srcs: Vec<Vec<Lane>> = (0..m).map(|_| row(&mut r, n)).collect();
             let ws: Vec<(f64, f64, f64)> = (0..m)
                 .map(|_| (wild(&mut r), wild(&mut r), wild(&mut r)))
                 .collect();

@@ -170,6 +170,9 @@ impl Default for MoverOptions {
 
 /// One encoded segment: `(Re ζ, Im ζ, η, ℓ)`.
 type Enc = [f64; 4];
+/// An encoded segment as the interpolation sums it: `f32` lanes
+/// ([`encode::accumulate`]).
+type Lane = [f32; 4];
 
 /// Per-segment sculpt transform (post-simulation mode): rotation and scale in
 /// the root frame.
@@ -206,9 +209,12 @@ pub struct LayerMover {
     sculpt_pts: Vec<DVec3>,
     rest_enc: Vec<Enc>,
     sculpt_enc: Vec<Enc>,
+    /// `rest_enc` and `sculpt_enc` as the interpolation reads them ([`Lane`]).
+    rest_lanes: Vec<Lane>,
+    sculpt_lanes: Vec<Lane>,
     /// Interpolated encodings at each sim root (`segs` each).
-    rest_at_sim: Vec<Enc>,
-    sculpt_at_sim: Vec<Enc>,
+    rest_at_sim: Vec<Lane>,
+    sculpt_at_sim: Vec<Lane>,
     /// Style guide → sim roots it influences.
     inverse: Vec<Vec<u32>>,
     /// Post-simulation sculpt transforms per style guide and segment.
@@ -618,6 +624,8 @@ impl LayerMover {
             rest_pts,
             rest_enc: Vec::new(),
             sculpt_enc: Vec::new(),
+            rest_lanes: Vec::new(),
+            sculpt_lanes: Vec::new(),
             rest_at_sim: Vec::new(),
             sculpt_at_sim: Vec::new(),
             inverse: vec![Vec::new(); m],
@@ -638,7 +646,9 @@ impl LayerMover {
         lm.build_inverse(n);
         lm.rest_enc = lm.encode_all(&lm.rest_pts);
         lm.sculpt_enc = unsculpted(&lm.rest_enc);
-        lm.rest_at_sim = lm.interpolate_all(&lm.rest_enc);
+        lm.rest_lanes = lm.rest_enc.iter().map(encode::lane).collect();
+        lm.sculpt_lanes = lm.sculpt_enc.iter().map(encode::lane).collect();
+        lm.rest_at_sim = lm.interpolate_all(&lm.rest_lanes);
         lm.sculpt_at_sim = unsculpted(&lm.rest_at_sim);
         Ok(Some(lm))
     }
@@ -646,8 +656,10 @@ impl LayerMover {
 
 /// The sculpt encoding of an unsculpted rest encoding: the same vectors,
 /// log length ratio 0.
-fn unsculpted(rest: &[Enc]) -> Vec<Enc> {
-    rest.iter().map(|e| [e[0], e[1], e[2], 0.0]).collect()
+fn unsculpted<T: Copy + Default>(rest: &[[T; 4]]) -> Vec<[T; 4]> {
+    rest.iter()
+        .map(|e| [e[0], e[1], e[2], T::default()])
+        .collect()
 }
 
 /// The rest points of style guides `style` (sim-guide indices) of a layer

@@ -626,3 +626,67 @@ fn pre_simulation_on_a_posed_scalp_rides_the_pose() {
     let other = grid_mesh(4, |_, _| 0.0);
     assert!(warp_to_pose(&g.scalp, &other, roots, c).is_err());
 }
+
+/// The interpolation sums in `f32` lanes ([`encode::accumulate`]): on a real
+/// layer, every interpolated channel is the `f64` sum of the same terms to
+/// within the rounding of `f32` sums (`(m + 3) · 2⁻²⁴ · Σ |term|` for `m`
+/// influences), for the rest and for a sculpt.
+#[test]
+fn the_f32_interpolation_is_the_f64_sum_to_its_rounding() {
+    let g = crate::demo::small(0.05);
+    let style = select_style_guides(&g, 5.0, 2).unwrap();
+    let mut m = mover(&g, &style, MoverOptions::default());
+    let l = 9; // back
+    let lm = m.layer_mut(l).unwrap();
+    for k in 0..lm.style_count() {
+        let rest = lm.rest(k).to_vec();
+        let s = rotate_about_root(&rest, DVec3::new(0.3, 1.0, 0.2), 0.4 + 0.01 * k as f64);
+        lm.set_sculpt(k, &flat(&s)).unwrap();
+    }
+    let Weights::Surface(s) = &lm.weights else {
+        panic!("surface weights");
+    };
+    let inf = &s.influences;
+    let segs = lm.segs;
+    let mut worst = 0.0f64;
+    for (enc, got) in [
+        (&lm.rest_enc, &lm.rest_at_sim),
+        (&lm.sculpt_enc, &lm.sculpt_at_sim),
+    ] {
+        for r in 0..lm.sim_count() {
+            let count = inf.row(r).count() as f64;
+            for j in 0..segs {
+                let (mut sum, mut size) = ([0.0f64; 4], [0.0f64; 4]);
+                for k in inf.row(r) {
+                    let e = enc[inf.style[k] as usize * segs + j];
+                    let (or, oi, w) = (inf.omega[k].re, inf.omega[k].im, inf.w[k]);
+                    let terms = [
+                        [or * e[0], -oi * e[1]],
+                        [or * e[1], oi * e[0]],
+                        [w * e[2], 0.0],
+                        [w.abs() * e[3], 0.0],
+                    ];
+                    for c in 0..4 {
+                        sum[c] += terms[c][0] + terms[c][1];
+                        size[c] += terms[c][0].abs() + terms[c][1].abs();
+                    }
+                }
+                let x = got[r * segs + j];
+                for c in 0..4 {
+                    let bound = (count + 3.0) * f32::EPSILON as f64 / 2.0 * size[c];
+                    let off = (x[c] as f64 - sum[c]).abs();
+                    assert!(
+                        off <= bound,
+                        "row {r} segment {j} channel {c}: {} against {} (bound {bound})",
+                        x[c],
+                        sum[c]
+                    );
+                    if size[c] > 0.0 {
+                        worst = worst.max(off / size[c]);
+                    }
+                }
+            }
+        }
+    }
+    assert!(worst > 0.0, "the sums are f32: some channel rounds");
+}

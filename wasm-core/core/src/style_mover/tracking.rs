@@ -84,6 +84,9 @@ impl LayerMover {
             let mut enc = vec![[0.0; 4]; self.segs];
             self.encode_curve(g, &rest, &mut enc);
             self.rest_enc[a..b].copy_from_slice(&enc);
+            for (l, e) in self.rest_lanes[a..b].iter_mut().zip(&enc) {
+                *l = lane(e);
+            }
             if sculpted {
                 self.encode_sculpt(g);
                 for &r in &self.inverse[g] {
@@ -91,6 +94,8 @@ impl LayerMover {
                 }
             } else {
                 self.sculpt_enc[a..b].copy_from_slice(&unsculpted(&enc));
+                let rest = &self.rest_lanes[a..b];
+                self.sculpt_lanes[a..b].copy_from_slice(&unsculpted(rest));
             }
         }
         let rows: Vec<u32> = (0..n as u32).filter(|&r| hit[r as usize]).collect();
@@ -117,11 +122,11 @@ impl LayerMover {
         let segs = self.segs;
         // Sculpt − rest of each sculpted style guide.
         let mut delta_at = vec![u32::MAX; self.style.len()];
-        let mut delta: Vec<Enc> = Vec::new();
+        let mut delta: Vec<Lane> = Vec::new();
         for (g, at) in delta_at.iter_mut().enumerate() {
             let (a, b) = (
-                &self.rest_enc[g * segs..(g + 1) * segs],
-                &self.sculpt_enc[g * segs..(g + 1) * segs],
+                &self.rest_lanes[g * segs..(g + 1) * segs],
+                &self.sculpt_lanes[g * segs..(g + 1) * segs],
             );
             if a.iter()
                 .zip(b)
@@ -142,12 +147,12 @@ impl LayerMover {
             let r = r as usize;
             ra.iter_mut().for_each(|x| *x = [0.0; 4]);
             let weight = |k: usize| (inf.omega[k].re, inf.omega[k].im, inf.w[k]);
-            let rest_enc = &self.rest_enc;
+            let rest = &self.rest_lanes;
             accumulate_all(
                 &mut ra,
                 inf.row(r).map(|k| {
                     let g = inf.style[k] as usize;
-                    (&rest_enc[g * segs..(g + 1) * segs], weight(k))
+                    (&rest[g * segs..(g + 1) * segs], weight(k))
                 }),
             );
             let rb = &mut self.sculpt_at_sim[r * segs..(r + 1) * segs];
