@@ -94,8 +94,10 @@ fn i1_no_sculpt_leaves_sim_guides_bitwise_unchanged() {
     }
 }
 
-#[test]
-fn i2_a_style_guides_source_becomes_its_sculpt() {
+/// The small demo at 5 % style guides with every style guide of its back
+/// layer turned about its root, each a little further: the groom, the style
+/// guides, the mover, the layer and the sculpts.
+fn back_layer_turned() -> (Groom, Vec<Vec<u32>>, StyleMover, usize, Vec<Vec<DVec3>>) {
     let g = crate::demo::small(0.05);
     let style = select_style_guides(&g, 5.0, 2).unwrap();
     let mut m = mover(&g, &style, MoverOptions::default());
@@ -108,6 +110,12 @@ fn i2_a_style_guides_source_becomes_its_sculpt() {
         lm.set_sculpt(k, &flat(&s)).unwrap();
         sculpts.push(s);
     }
+    (g, style, m, l, sculpts)
+}
+
+#[test]
+fn i2_a_style_guides_source_becomes_its_sculpt() {
+    let (g, style, m, l, sculpts) = back_layer_turned();
     let out = apply_layer(&m, &g, l);
     let c = &g.layers[l].curves;
     for (k, &src) in style[l].iter().enumerate() {
@@ -633,16 +641,8 @@ fn pre_simulation_on_a_posed_scalp_rides_the_pose() {
 /// influences), for the rest and for a sculpt.
 #[test]
 fn the_f32_interpolation_is_the_f64_sum_to_its_rounding() {
-    let g = crate::demo::small(0.05);
-    let style = select_style_guides(&g, 5.0, 2).unwrap();
-    let mut m = mover(&g, &style, MoverOptions::default());
-    let l = 9; // back
-    let lm = m.layer_mut(l).unwrap();
-    for k in 0..lm.style_count() {
-        let rest = lm.rest(k).to_vec();
-        let s = rotate_about_root(&rest, DVec3::new(0.3, 1.0, 0.2), 0.4 + 0.01 * k as f64);
-        lm.set_sculpt(k, &flat(&s)).unwrap();
-    }
+    let (_, _, m, l, _) = back_layer_turned();
+    let lm = m.layer(l).unwrap();
     let Weights::Surface(s) = &lm.weights else {
         panic!("surface weights");
     };
