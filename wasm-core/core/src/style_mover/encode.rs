@@ -491,6 +491,11 @@ pub(super) fn accumulate2(
 /// terms, `Σ Ω Δ_g` over the root's influences: `delta_at[g]` is style guide
 /// `g`'s place in `delta` (rows as long as `out`), `u32::MAX` for none. The
 /// influences in the row's order, as a full interpolation takes them.
+///
+/// The changed influences are paired as they come (the pairs
+/// [`accumulate_all`] would make of them): through a filtering iterator,
+/// wasm called the filter once per influence instead of inlining it (a fifth
+/// of a whole-groom post-simulation frame, profiled).
 pub(super) fn accumulate_changes(
     out: &mut [Lane],
     inf: &crate::interpolation::Influences,
@@ -499,18 +504,27 @@ pub(super) fn accumulate_changes(
     delta: &[Lane],
 ) {
     let n = out.len();
-    accumulate_all(
-        out,
-        inf.row(r).filter_map(|k| {
-            let at = delta_at[inf.style[k] as usize] as usize;
-            (at != u32::MAX as usize).then(|| {
-                (
-                    &delta[at * n..(at + 1) * n],
-                    (inf.omega[k].re, inf.omega[k].im, inf.w[k]),
-                )
-            })
-        }),
-    );
+    let mut pending: Option<(usize, (f64, f64, f64))> = None;
+    for k in inf.row(r) {
+        let at = delta_at[inf.style[k] as usize];
+        if at == u32::MAX {
+            continue;
+        }
+        let (at, w) = (at as usize, (inf.omega[k].re, inf.omega[k].im, inf.w[k]));
+        match pending.take() {
+            None => pending = Some((at, w)),
+            Some((first, wf)) => accumulate2(
+                out,
+                &delta[first * n..(first + 1) * n],
+                wf,
+                &delta[at * n..(at + 1) * n],
+                w,
+            ),
+        }
+    }
+    if let Some((at, (or, oi, w))) = pending {
+        accumulate(out, &delta[at * n..(at + 1) * n], or, oi, w);
+    }
 }
 
 /// `Σ_k` [`accumulate`] over the influences `(source, (Re Ω, Im Ω, W))` in
@@ -761,6 +775,45 @@ mod kernel_tests {
                 accumulate_scalar(&mut b, s, w.0, w.1, w.2);
             }
             assert_same_bits(&a, &b, &format!("{m} influences"));
+        }
+    }
+
+    #[test]
+    fn changed_influences_picked_in_batches_give_the_bits_of_one_pass() {
+        let mut r = Rng::new(23);
+        for case in 0..60 {
+            let n = 1 + (r.next_u64() % 12) as usize;
+            let m = 1 + (r.next_u64() % 9) as usize; // style guides
+            let count = (case % 4) * 30 + (r.next_u64() % 20) as usize; // up to 109 influences
+            let inf = crate::interpolation::Influences {
+                offsets: vec![0, count as u32],
+                style: (0..count)
+                    .map(|_| (r.next_u64() % m as u64) as u32)
+                    .collect(),
+                w: (0..count).map(|_| wild(&mut r)).collect(),
+                omega: (0..count)
+                    .map(|_| c64::new(wild(&mut r), wild(&mut r)))
+                    .collect(),
+            };
+            let mut delta_at = vec![u32::MAX; m];
+            let mut delta = Vec::new();
+            for (g, at) in delta_at.iter_mut().enumerate() {
+                if g == 0 || r.next_u64() % 3 != 0 {
+                    *at = (delta.len() / n) as u32;
+                    delta.extend(row(&mut r, n));
+                }
+            }
+            let start = row(&mut r, n);
+            let (mut a, mut b) = (start.clone(), start);
+            accumulate_changes(&mut a, &inf, 0, &delta_at, &delta);
+            for k in inf.row(0) {
+                let at = delta_at[inf.style[k] as usize];
+                if at != u32::MAX {
+                    let src = &delta[at as usize * n..(at as usize + 1) * n];
+                    accumulate_scalar(&mut b, src, inf.omega[k].re, inf.omega[k].im, inf.w[k]);
+                }
+            }
+            assert_same_bits(&a, &b, &format!("{count} influences"));
         }
     }
 }
