@@ -105,9 +105,18 @@ test('the timeline plays, pauses and scrubs a motion; each frame is the core\'s 
 test('post-simulation: with no sculpt a frame is the simulation exactly; a sculpt made on a frame rides on it and undoes exactly', async ({ page }) => {
   const vp = new ViewportPage(page);
   await vp.open(QUERY);
+  const tl = new TimelinePage(page);
+  // The timeline says the frame it shows, through every history change (a mode switch, a stroke,
+  // an undo: each refreshes the Shots panel, which has no shot to put on the timeline).
+  const onFrame = async (f) => {
+    await expect(tl.label).toHaveText(`${f} / 84`);
+    await expect(tl.rest).toBeEnabled();
+    expect(await tl.state()).toMatchObject({ active: true, frame: f });
+  };
   await page.evaluate(() => window.tuft.setMethod('mover', 'post'));
   await page.evaluate(() => window.tuft.timeline.setSource('head-turn'));
   await page.evaluate(() => window.tuft.timeline.seek(20));
+  await onFrame(20);
   const frame20 = await allSim(page);
   const { out } = await predicted(20);
   const state = await vp.state();
@@ -135,6 +144,7 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
   });
   const combed = await allSim(page);
   expect(combed.some((l, i) => l.some((v, k) => v !== frame20[i][k]))).toBe(true);
+  await onFrame(20);
   // The comb's rows are as the frame styled again has them (no floor of the rest scalp on a frame).
   await page.evaluate(() => window.tuft.timeline.seek(21));
   await page.evaluate(() => window.tuft.timeline.seek(20));
@@ -149,6 +159,11 @@ test('post-simulation: with no sculpt a frame is the simulation exactly; a sculp
   await page.evaluate(() => window.tuft.timeline.seek(20));
   await page.evaluate(() => window.tuft.undo());
   expect(await allSim(page)).toEqual(frame20);
+  await onFrame(20);
+  // Rest: the groom as sculpted (the comb undone: the rest pose as the page opened).
+  await tl.rest.click();
+  await expect(tl.label).toHaveText('rest');
+  expect(await tl.state()).toMatchObject({ active: false, frame: 0 });
 });
 
 /** The largest coordinate difference between two sets of layers' points. */

@@ -191,11 +191,12 @@ export class Timeline {
 
   /**
    * Puts a shot on the timeline (null: none). A new shot, or one whose frames changed, goes to its
-   * first frame; the same shot with new keys stays on its frame.
+   * first frame; the same shot with new keys stays on its frame, and no shot where there was none
+   * leaves the playback as it is (every history change refreshes the shot on the timeline).
    */
   setShot(shot: TimelineShot | null): void {
     const was = this.#state.shot;
-    const same = !!shot && !!was && was.name === shot.name && was.start === shot.start && was.end === shot.end && was.motion === shot.motion;
+    const same = shot && was ? was.name === shot.name && was.start === shot.start && was.end === shot.end && was.motion === shot.motion : !shot && !was;
     this.#state.shot = shot ? { ...shot, keys: [...shot.keys] } : null;
     if (!same) {
       this.pause();
