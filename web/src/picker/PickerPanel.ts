@@ -282,7 +282,8 @@ export class PickerPanel {
   refreshCounts(): void {
     this.#layerCounts.forEach((td, l) => {
       const c = this.hooks.counts(l);
-      td.textContent = `${c.renderHairs.toLocaleString()} render · ${c.simGuides.toLocaleString()} sim · ${c.styleGuides.toLocaleString()} style`;
+      // Each count keeps its word on its line (a narrow panel wraps at the separators only).
+      td.textContent = `${c.renderHairs.toLocaleString()}\u00a0render · ${c.simGuides.toLocaleString()}\u00a0sim · ${c.styleGuides.toLocaleString()}\u00a0style`;
     });
   }
 
