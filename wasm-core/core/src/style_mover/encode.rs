@@ -267,11 +267,27 @@ impl LayerMover {
                 (e[3] / a[3]).ln()
             };
         }
-        let (a, b) = (g * self.segs, (g + 1) * self.segs);
-        self.sculpt_enc[a..b].copy_from_slice(&enc);
-        for (l, e) in self.sculpt_lanes[a..b].iter_mut().zip(&enc) {
-            *l = lane(e);
-        }
+        self.put_sculpt_enc(g, enc.into_iter());
+    }
+
+    /// Sets style guide `g`'s rest encoding and its interpolation lanes (the two kept alike).
+    pub(super) fn put_rest_enc(&mut self, g: usize, enc: impl Iterator<Item = Enc>) {
+        let at = g * self.segs..(g + 1) * self.segs;
+        put(
+            &mut self.rest_enc[at.clone()],
+            &mut self.rest_lanes[at],
+            enc,
+        );
+    }
+
+    /// Sets style guide `g`'s sculpt encoding and its interpolation lanes (the two kept alike).
+    pub(super) fn put_sculpt_enc(&mut self, g: usize, enc: impl Iterator<Item = Enc>) {
+        let at = g * self.segs..(g + 1) * self.segs;
+        put(
+            &mut self.sculpt_enc[at.clone()],
+            &mut self.sculpt_lanes[at],
+            enc,
+        );
     }
 
     /// Recomputes the interpolated sculpt at the given sim roots from all
@@ -546,6 +562,14 @@ pub(super) fn accumulate_all<'a>(
 #[inline]
 pub(super) fn lane(e: &Enc) -> Lane {
     [e[0] as f32, e[1] as f32, e[2] as f32, e[3] as f32]
+}
+
+/// Writes `enc` over `encs` and its lanes over `lanes`.
+fn put(encs: &mut [Enc], lanes: &mut [Lane], enc: impl Iterator<Item = Enc>) {
+    for ((x, l), e) in encs.iter_mut().zip(lanes).zip(enc) {
+        *x = e;
+        *l = lane(&e);
+    }
 }
 
 /// An interpolated encoding, for the segment transforms (exact: `f32` to `f64`).

@@ -80,22 +80,16 @@ impl LayerMover {
                 self.sculpt_pts[base + j + 1] = q;
             }
             self.rest_pts[base..base + self.points].copy_from_slice(&rest);
-            let (a, b) = (g * self.segs, (g + 1) * self.segs);
             let mut enc = vec![[0.0; 4]; self.segs];
             self.encode_curve(g, &rest, &mut enc);
-            self.rest_enc[a..b].copy_from_slice(&enc);
-            for (l, e) in self.rest_lanes[a..b].iter_mut().zip(&enc) {
-                *l = lane(e);
-            }
+            self.put_rest_enc(g, enc.iter().copied());
             if sculpted {
                 self.encode_sculpt(g);
                 for &r in &self.inverse[g] {
                     hit[r as usize] = true;
                 }
             } else {
-                self.sculpt_enc[a..b].copy_from_slice(&unsculpted(&enc));
-                let rest = &self.rest_lanes[a..b];
-                self.sculpt_lanes[a..b].copy_from_slice(&unsculpted(rest));
+                self.put_sculpt_enc(g, enc.iter().map(|e| [e[0], e[1], e[2], 0.0]));
             }
         }
         let rows: Vec<u32> = (0..n as u32).filter(|&r| hit[r as usize]).collect();
