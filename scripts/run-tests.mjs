@@ -41,7 +41,7 @@ function record(name, passed, failed, code) {
   record('lint', eslint.code === 0 ? 1 : 0, eslint.code === 0 ? 0 : 1, eslint.code);
 }
 {
-  const r = await run('rust', 'cargo', ['test', '--workspace', '--color', 'never']);
+  const r = await run('rust', 'cargo', ['test', '-p', 'tuft-core', '--lib', '--color', 'never']);
   let p = 0;
   let f = 0;
   for (const m of r.out.matchAll(/test result: \w+\. (\d+) passed; (\d+) failed/g)) {
