@@ -267,25 +267,11 @@ impl LayerMover {
                 (e[3] / a[3]).ln()
             };
         }
-        self.put_sculpt_enc(g, enc.into_iter());
-    }
-
-    /// Sets style guide `g`'s rest encoding and its interpolation lanes (the two kept alike).
-    pub(super) fn put_rest_enc(&mut self, g: usize, enc: impl Iterator<Item = Enc>) {
-        let at = g * self.segs..(g + 1) * self.segs;
         put(
-            &mut self.rest_enc[at.clone()],
-            &mut self.rest_lanes[at],
-            enc,
-        );
-    }
-
-    /// Sets style guide `g`'s sculpt encoding and its interpolation lanes (the two kept alike).
-    pub(super) fn put_sculpt_enc(&mut self, g: usize, enc: impl Iterator<Item = Enc>) {
-        let at = g * self.segs..(g + 1) * self.segs;
-        put(
-            &mut self.sculpt_enc[at.clone()],
-            &mut self.sculpt_lanes[at],
+            &mut self.sculpt_enc,
+            &mut self.sculpt_lanes,
+            self.segs,
+            g,
             enc,
         );
     }
@@ -564,9 +550,17 @@ pub(super) fn lane(e: &Enc) -> Lane {
     [e[0] as f32, e[1] as f32, e[2] as f32, e[3] as f32]
 }
 
-/// Writes `enc` over `encs` and its lanes over `lanes`.
-fn put(encs: &mut [Enc], lanes: &mut [Lane], enc: impl Iterator<Item = Enc>) {
-    for ((x, l), e) in encs.iter_mut().zip(lanes).zip(enc) {
+/// Writes style guide `g`'s encoding (`segs` segments of `enc`) into `encs`
+/// and its interpolation lanes into `lanes`, so the two are always kept alike.
+pub(super) fn put(
+    encs: &mut [Enc],
+    lanes: &mut [Lane],
+    segs: usize,
+    g: usize,
+    enc: impl IntoIterator<Item = Enc>,
+) {
+    let at = g * segs..(g + 1) * segs;
+    for ((x, l), e) in encs[at.clone()].iter_mut().zip(&mut lanes[at]).zip(enc) {
         *x = e;
         *l = lane(&e);
     }

@@ -82,14 +82,26 @@ impl LayerMover {
             self.rest_pts[base..base + self.points].copy_from_slice(&rest);
             let mut enc = vec![[0.0; 4]; self.segs];
             self.encode_curve(g, &rest, &mut enc);
-            self.put_rest_enc(g, enc.iter().copied());
+            put(
+                &mut self.rest_enc,
+                &mut self.rest_lanes,
+                self.segs,
+                g,
+                enc.iter().copied(),
+            );
             if sculpted {
                 self.encode_sculpt(g);
                 for &r in &self.inverse[g] {
                     hit[r as usize] = true;
                 }
             } else {
-                self.put_sculpt_enc(g, enc.iter().map(|e| [e[0], e[1], e[2], 0.0]));
+                put(
+                    &mut self.sculpt_enc,
+                    &mut self.sculpt_lanes,
+                    self.segs,
+                    g,
+                    unsculpted(&enc),
+                );
             }
         }
         let rows: Vec<u32> = (0..n as u32).filter(|&r| hit[r as usize]).collect();
