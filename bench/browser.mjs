@@ -2,6 +2,7 @@
 // (12,000 sim guides, 2,000,000 render hairs) in headless Chromium.
 //
 //   node bench/browser.mjs [--size 1] [--repeat 5] [--loads 1] [--load-only] [--workers N[,M…]]
+//                          [--hair-pick-budget 120]
 //
 // `--loads N` opens the app N times and reports the median load to first
 // frame, and to sculpting (`sculpt_ready_ms`: the session set up, which the
@@ -9,6 +10,11 @@
 // app's worker pool (`?workers=`; default: the browser's cores); with several
 // counts the loads alternate between them in the same run and each gets its
 // median (the last count goes on to the picks and the stroke).
+//
+// `--hair-pick-budget S`: the most seconds the picks with every render hair drawn may take. On
+// SwiftShader one such frame can take seconds, and a pick waits for the frame that shows it; the
+// phase stops once over its budget (or when one wait outlasts what is left of it), reports the
+// picks it made (`pick_ms` null if none, `hair_picks` how many) and the stroke is measured as usual.
 //
 // Needs the built app (npm run build) and Debian's chromium. WebGL runs on
 // SwiftShader (the CPU) here, so GPU-bound figures are the CPU renderer's;
@@ -23,6 +29,7 @@ const repeat = arg('repeat', 5);
 const hairLod = arg('hair-lod', 0.25);
 const loads = Math.max(1, arg('loads', 1));
 const loadOnly = process.argv.includes('--load-only');
+const hairPickBudgetMs = 1000 * arg('hair-pick-budget', 120);
 const wi = process.argv.indexOf('--workers');
 /** Worker counts to load with (null: the app's default). */
 const workerCounts = wi > 0 ? process.argv[wi + 1].split(',').map(Number) : [null];
@@ -97,8 +104,11 @@ try {
     server.stop();
     process.exit(0);
   }
-  const r = await page.evaluate(async ([repeat, hairLod]) => {
+  const r = await page.evaluate(async ([repeat, hairLod, hairPickBudgetMs]) => {
     const t = window.tuft;
+    /** `p`, or `late` once `ms` have passed without it. */
+    const late = Symbol('late');
+    const within = (p, ms) => Promise.race([p, new Promise((res) => setTimeout(() => res(late), Math.max(0, ms)))]);
     const canvas = document.querySelector('.tuft-viewport canvas');
     const gl = canvas.getContext('webgl2');
     const px = new Uint8Array(4);
@@ -169,17 +179,33 @@ try {
     const hairPick = [];
     const hairCore = [];
     let hairHits = 0;
+    let hairPickNote = null;
+    const hairEnd = performance.now() + hairPickBudgetMs;
     for (let i = 0; i < repeat; i++) {
-      await t.frame();
+      const a = performance.now();
+      if (a > hairEnd || (await within(t.frame(), hairEnd - a)) === late) {
+        hairPickNote = `stopped after ${i} of ${repeat} picks: over the ${hairPickBudgetMs / 1000} s budget (frames of every render hair drawn)`;
+        break;
+      }
       drain();
-      const ref = await t.pickAt(...pts[i % pts.length]);
+      const b = performance.now();
+      const ref = await within(t.pickAt(...pts[i % pts.length]), hairEnd - b);
+      if (ref === late) {
+        hairPickNote = `stopped in pick ${i + 1} of ${repeat}: its frame outlasted the ${hairPickBudgetMs / 1000} s budget`;
+        break;
+      }
       if (ref?.kind === 'renderHairs') hairHits++;
       hairPick.push(t.state().timings.pickMs);
       hairCore.push(t.state().timings.pickCoreMs);
+      console.log(`render-hair pick ${i + 1}/${repeat}: frame ${(b - a).toFixed(0)} ms, pick ${(performance.now() - b).toFixed(0)} ms`);
     }
+    if (hairPickNote) console.log(hairPickNote);
+    // Hidden first: each change below waits for a frame, and one of every render hair can take
+    // a minute on SwiftShader (this waits out the one being drawn).
+    console.log('hiding render hairs');
+    await t.setVisible('renderHairs', false);
     for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'renderHairs', 'pickable', false);
     await t.setLod({ fraction: 0.25 });
-    await t.setVisible('renderHairs', false);
     await t.selectNone();
 
     // Brush steps: a comb stroke across the back (no drains from here on, so
@@ -202,11 +228,13 @@ try {
       guidePickMs: med(guidePick),
       guidePickAll: guidePick,
       guideCoreMs: med(guideCore),
-      hairCoreMs: med(hairCore),
+      hairCoreMs: hairCore.length ? med(hairCore) : null,
+      hairPicks: hairPick.length,
+      hairPickNote,
       hairPickAll: hairPick,
       guideHits,
       linearScanMs: med(scan),
-      hairPickMs: med(hairPick),
+      hairPickMs: hairPick.length ? med(hairPick) : null,
       hairsPickable: Math.round(s0.stats.renderHairsTotal * hairLod),
       hairHits,
       brushCoreMs: med(steps.map((s) => s.coreMs)),
@@ -218,13 +246,13 @@ try {
       blockP99Ms: blocked.length ? blocked[Math.floor(0.99 * (blocked.length - 1))] : 0,
       beats: blocked.length,
     };
-  }, [repeat, hairLod]);
+  }, [repeat, hairLod, hairPickBudgetMs]);
   const ua = await page.evaluate(() => {
     const gl = document.createElement('canvas').getContext('webgl2');
     const e = gl.getExtension('WEBGL_debug_renderer_info');
     return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
   });
-  const figures = { load_first_frame_ms: readyMs, sculpt_ready_ms: sculptReadyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, long_tasks: r.longTasks, longest_block_ms: +r.longestBlockMs.toFixed(1), workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
+  const figures = { load_first_frame_ms: readyMs, sculpt_ready_ms: sculptReadyMs, brush_step_worker_ms: r.brushCoreMs, pick_ms: r.hairPickMs, hair_picks: r.hairPicks, long_tasks: r.longTasks, longest_block_ms: +r.longestBlockMs.toFixed(1), workers, wasm_memory_bytes: null, ...(perWorkers ? { by_workers: perWorkers } : {}) };
   await report(figures, () => {
     console.log(JSON.stringify({ size, readyMs, renderer: ua, ...r }, null, 1));
     console.log(`
@@ -234,7 +262,7 @@ try {
 | scope toggle, main-thread time | ${r.toggleMs.toFixed(2)} ms; on screen after ${r.framesToShow} frame |
 | pick among sim + style guides: click to reply (core BVH pick in the worker) | ${r.guidePickMs.toFixed(2)} ms (core ${r.guideCoreMs.toFixed(2)} ms; ${r.guideHits}/${repeat} hits) |
 | reference: linear scan of every sim-guide point on the main thread | ${r.linearScanMs.toFixed(1)} ms (ratio ${(r.guidePickMs / r.linearScanMs).toFixed(2)}) |
-| pick with ${r.hairsPickable.toLocaleString('en-US')} render hairs pickable and drawn: click to reply | ${r.hairPickMs.toFixed(2)} ms (core ${r.hairCoreMs.toFixed(2)} ms; ${r.hairHits}/${repeat} render-hair hits) |
+| pick with ${r.hairsPickable.toLocaleString('en-US')} render hairs pickable and drawn: click to reply | ${r.hairPickMs === null ? `not measured (${r.hairPickNote})` : `${r.hairPickMs.toFixed(2)} ms (core ${r.hairCoreMs.toFixed(2)} ms; ${r.hairHits}/${r.hairPicks} render-hair hits${r.hairPickNote ? `; ${r.hairPickNote}` : ''})`} |
 | brush step, core time in the worker (median of ${r.brushSteps}) | ${r.brushCoreMs.toFixed(1)} ms |
 | brush step, pointer to the frame that shows it (render hairs hidden) | ${r.brushFrameMs.toFixed(0)} ms |
 | main-thread long tasks (> 50 ms) during the stroke | ${r.longTasks} (longest ${r.longestTaskMs.toFixed(0)} ms) |
