@@ -180,6 +180,8 @@ try {
     const hairCore = [];
     let hairHits = 0;
     let hairPickNote = null;
+    /** A pick given up on: it still selects what it hits once its frame is drawn. */
+    let stray = null;
     const hairEnd = performance.now() + hairPickBudgetMs;
     for (let i = 0; i < repeat; i++) {
       const a = performance.now();
@@ -189,8 +191,10 @@ try {
       }
       drain();
       const b = performance.now();
-      const ref = await within(t.pickAt(...pts[i % pts.length]), hairEnd - b);
+      const pick = t.pickAt(...pts[i % pts.length]);
+      const ref = await within(pick, hairEnd - b);
       if (ref === late) {
+        stray = pick;
         hairPickNote = `stopped in pick ${i + 1} of ${repeat}: its frame outlasted the ${hairPickBudgetMs / 1000} s budget`;
         break;
       }
@@ -204,6 +208,8 @@ try {
     // a minute on SwiftShader (this waits out the one being drawn).
     console.log('hiding render hairs');
     await t.setVisible('renderHairs', false);
+    // Settled before the selection is cleared, so it cannot select a hair during the stroke.
+    await stray;
     for (const sc of ['head', 'eye', 'face', 'body']) await t.setScopeToggle(sc, 'renderHairs', 'pickable', false);
     await t.setLod({ fraction: 0.25 });
     await t.selectNone();
