@@ -102,22 +102,42 @@ pub fn upref_rotation(a: DVec3, b: DVec3) -> DMat3 {
 pub(super) enum SegXf {
     /// Rest and sculpt agree: exactly the identity.
     Identity,
-    /// `s R = Σᵢ bᵢ aᵢᵀ`: `R = F_b F_aᵀ` with the look-at frames
-    /// `F_x = [x̂, û_x, x̂ × û_x]` (the UpRef rotation when the twist weight
-    /// is 1; [`upref_xf`]), the columns of `F_a` left unnormalised and their
-    /// lengths and `s` folded into those of `F_b`: no trigonometry, two
-    /// square roots.
-    LookAt { a: [DVec3; 3], b: [DVec3; 3] },
+    /// `s R = F_b F_aᵀ` of the look-at frames `F_x = [x̂, û_x, x̂ × û_x]`
+    /// (the UpRef rotation when the twist weight is 1; [`upref_xf`]), kept
+    /// as the two directions `a`, `b` unnormalised, `q_b = |b|²`, and three
+    /// factors `k` that carry the frames' lengths and `s`: no trigonometry,
+    /// two square roots, and 25 operations a segment to apply (building and
+    /// applying the frames' nine columns took about 65).
+    LookAt {
+        a: DVec3,
+        qa: f64,
+        b: DVec3,
+        qb: f64,
+        k: [f64; 3],
+    },
     /// The general UpRef rotation (twist faded near the normal).
     Matrix { r: DMat3, s: f64 },
 }
 
 impl SegXf {
+    /// `s R e`. For the look-at form: the components of `e` along `a`,
+    /// `u_a = q_a ẑ − a a_z` (`a`'s unnormalised up vector) and
+    /// `(a_y, −a_x, 0)` (`x̂ × û` times `√k_a`) are `a·e`,
+    /// `q_a e_z − a_z (a·e)` and `a_y e_x − a_x e_y`; scaled by `k` they are
+    /// `β₀`, `β₁` and `g`, and `b β₀ + u_b β₁ + (b_y, −b_x, 0) g` is
+    /// `b (β₀ − b_z β₁) + (g b_y, −g b_x, q_b β₁)`.
     #[inline]
     pub(super) fn apply(&self, e: DVec3) -> DVec3 {
         match self {
             SegXf::Identity => e,
-            SegXf::LookAt { a, b } => b[0] * a[0].dot(e) + b[1] * a[1].dot(e) + b[2] * a[2].dot(e),
+            SegXf::LookAt { a, qa, b, qb, k } => {
+                let a0 = a.dot(e);
+                let b0 = k[0] * a0;
+                let b1 = k[1] * (*qa * e.z - a.z * a0);
+                let g = k[2] * (a.y * e.x - a.x * e.y);
+                let w = b0 - b.z * b1;
+                DVec3::new(b.x * w + g * b.y, b.y * w - g * b.x, b.z * w + *qb * b1)
+            }
             SegXf::Matrix { r, s } => (*r * e) * *s,
         }
     }
@@ -130,23 +150,26 @@ const LOOK_AT_MIN_SIN: f64 = 0.342_020_143_325_668_7;
 /// lengths) as a [`SegXf`] with scale `s`. Where both directions are at least
 /// 20° from the up axis the rotation is `F_b F_aᵀ` of their look-at frames.
 /// For `v` with `q = |v|²` and `k = q − v_z²` (`q` times the squared sine of
-/// its angle to up), `x̂ = v/√q` and `û = (q ẑ − v v_z)/√(q k)`; so
-/// `s R = Σ bᵢ aᵢᵀ` with `a = [v_a, u_a, v_a × u_a]` unnormalised and the
-/// columns of `b` scaled by `s/√(q_a q_b)`, `s/√(q_a k_a q_b k_b)` and `s`
-/// over the product of both roots (one division).
+/// its angle to up), `x̂ = v/√q`, `û = (q ẑ − v v_z)/√(q k)` and
+/// `x̂ × û = (v_y, −v_x, 0)/√k`; so the products of the lengths of the
+/// unnormalised columns that [`SegXf::apply`] uses are `r₀ = √(q_a q_b)`,
+/// `r₁ = √(q_a k_a q_b k_b)` and `√(k_a k_b) = r₀ r₁/(q_a q_b)`, and its
+/// factors `s/r₀`, `s/r₁` and `s q_a q_b/(r₀ r₁)` (one division).
 pub(super) fn upref_xf(a: DVec3, b: DVec3, s: f64) -> SegXf {
     let (qa, qb) = (a.length_squared(), b.length_squared());
     let (ka, kb) = (qa - a.z * a.z, qb - b.z * b.z);
     let lim = LOOK_AT_MIN_SIN * LOOK_AT_MIN_SIN;
     if ka >= lim * qa && kb >= lim * qb {
-        let up = |v: DVec3, q: f64| DVec3::new(-v.x * v.z, -v.y * v.z, q - v.z * v.z);
-        let (ua, ub) = (up(a, qa), up(b, qb));
-        let r0 = (qa * qb).sqrt();
-        let r1 = (qa * ka * qb * kb).sqrt();
+        let q = qa * qb;
+        let r0 = q.sqrt();
+        let r1 = (q * (ka * kb)).sqrt();
         let t = s / (r0 * r1);
         SegXf::LookAt {
-            a: [a, ua, a.cross(ua)],
-            b: [b * (t * r1), ub * (t * r0), b.cross(ub) * t],
+            a,
+            qa,
+            b,
+            qb,
+            k: [t * r1, t * r0, t * q],
         }
     } else {
         SegXf::Matrix {
