@@ -76,6 +76,47 @@ pub fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f6
 pub struct ClosestPoint {
     bvh: Bvh,
     corners: Vec<[DVec3; 3]>,
+    /// Per triangle: a point of it, its unit normal and how far the
+    /// computed normal may be off it (zero normal for a sliver). The distance
+    /// to the plane, less that error times the distance to the point, bounds
+    /// the distance to the triangle from below, for a few operations.
+    planes: Vec<Plane>,
+}
+
+#[derive(Clone, Copy)]
+struct Plane {
+    m: DVec3,
+    n: DVec3,
+    off: f64,
+}
+
+/// How much farther than the best a plane must be before its triangle is
+/// passed over: far more than the rounding of the triangle's distance, so
+/// that the plane test never passes over a triangle the full test would
+/// have taken (ties included).
+const PLANE_MARGIN: f64 = 1e-9;
+
+/// Triangle `abc`'s [`Plane`]: through its centroid, with the error of its
+/// unit normal from rounding, which grows as the triangle thins (`ε / sin`
+/// of its angle at `a`); a triangle too thin for a normal (or degenerate)
+/// gets none, and is always tested in full.
+fn plane_of(a: DVec3, b: DVec3, c: DVec3) -> Plane {
+    let m = (a + b + c) / 3.0;
+    let (ab, ac) = (b - a, c - a);
+    let cross = ab.cross(ac);
+    let sin = cross.length() / (ab.length() * ac.length());
+    if !(sin >= 1e-6) {
+        return Plane {
+            m,
+            n: DVec3::ZERO,
+            off: f64::INFINITY,
+        };
+    }
+    Plane {
+        m,
+        n: cross / cross.length(),
+        off: 64.0 * f64::EPSILON * (1.0 + 1.0 / sin),
+    }
 }
 
 /// `x` as an f32 no greater (`up`: no less) than it: moved out by a
@@ -115,9 +156,11 @@ impl ClosestPoint {
                 }
             })
             .collect();
+        let planes = corners.iter().map(|&[a, b, c]| plane_of(a, b, c)).collect();
         Self {
             bvh: Bvh::build(&boxes),
             corners,
+            planes,
         }
     }
 
@@ -128,7 +171,19 @@ impl ClosestPoint {
         }
         let (t, _) = self.bvh.nearest(
             |b| box_distance_2(b, p),
-            |t| {
+            |t, best| {
+                // A point deep under a surface is near many triangles' boxes
+                // but far from most of their planes.
+                let Plane { m, n, off } = self.planes[t as usize];
+                let q = p - m;
+                let (h, most) = (n.dot(q), best * (1.0 + PLANE_MARGIN));
+                if h * h > most {
+                    // Far enough from the computed plane: from the exact one too?
+                    let below = h.abs() - off * q.length();
+                    if below > 0.0 && below * below > most {
+                        return f64::INFINITY;
+                    }
+                }
                 let [a, b, c] = self.corners[t as usize];
                 closest_on_triangle(p, a, b, c).0.distance_squared(p)
             },
@@ -224,6 +279,56 @@ mod tests {
             }
             assert_eq!(cp.project(DVec3::NAN), None);
             assert_eq!(cp.project(DVec3::new(f64::INFINITY, 0.0, 0.0)), None);
+        }
+    }
+
+    /// The query as it was before the plane test: every triangle in an
+    /// opened leaf tested in full.
+    fn project_testing_every_triangle(cp: &ClosestPoint, p: DVec3) -> Option<(u32, f64)> {
+        cp.bvh.nearest(
+            |b| box_distance_2(b, p),
+            |t, _| {
+                let [a, b, c] = cp.corners[t as usize];
+                closest_on_triangle(p, a, b, c).0.distance_squared(p)
+            },
+        )
+    }
+
+    #[test]
+    fn the_plane_test_passes_over_no_triangle_the_full_test_would_take() {
+        use crate::mesh::nasty::{nasty_head, Defect};
+        for seed in 0..3u64 {
+            let r = nasty_head(24, 16, &Defect::ALL, 70 + seed);
+            let (mesh, _) = PolyMesh::repaired(r.offsets, r.vertices, r.positions).unwrap();
+            let cp = ClosestPoint::new(&mesh);
+            let (lo, hi) = mesh.bounds();
+            let mut rng = Rng::new(seed + 5);
+            let mut points: Vec<DVec3> = Vec::new();
+            // Deep inside (where the test passes over most triangles), around,
+            // far out, and on vertices and edges (ties between triangles).
+            for _ in 0..400 {
+                let t = DVec3::new(rng.uniform(), rng.uniform(), rng.uniform());
+                points.push(lo + (hi - lo) * (0.3 + 0.4 * t));
+                points.push(lo + (hi - lo) * (t * 1.4 - 0.2));
+                points.push(lo + (hi - lo) * (t * 30.0 - 15.0));
+            }
+            for i in (0..mesh.vertex_count()).step_by(5) {
+                points.push(mesh.position(i as u32));
+            }
+            for &[a, b, c] in mesh.triangles().iter().step_by(3) {
+                let (a, b, c) = (mesh.position(a), mesh.position(b), mesh.position(c));
+                points.push(0.5 * (a + b));
+                // Just off the face, either side: the plane and the triangle agree to rounding.
+                let n = (b - a).cross(c - a).normalize_or_zero();
+                let m = (a + b + c) / 3.0;
+                points.extend([m + n * 1e-9, m - n * 1e-9, m + n * 0.05, m - n * 0.05]);
+            }
+            for p in points {
+                let s = cp.project(p).unwrap();
+                let (t, d2) = project_testing_every_triangle(&cp, p).unwrap();
+                assert_eq!(s.triangle, t, "seed {seed}: {p}");
+                assert_eq!(s.distance, d2.sqrt(), "seed {seed}: {p}");
+            }
         }
     }
 

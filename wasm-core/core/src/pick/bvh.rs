@@ -303,11 +303,14 @@ impl Bvh {
     /// nearer boxes first: `bound` must give, for a box, a lower bound of
     /// `dist` over whatever lies in it. A box no nearer than the best found
     /// so far is never opened, so a query near the primitives opens a few
-    /// leaves. `None` for an empty tree (or where every `dist` is NaN).
+    /// leaves. `dist` is also given the best distance so far, and may answer
+    /// any value no less than it for a primitive it can tell is no nearer
+    /// (a cheap bound first). `None` for an empty tree (or where every
+    /// `dist` is NaN).
     pub fn nearest(
         &self,
         bound: impl Fn(&Aabb) -> f64,
-        mut dist: impl FnMut(u32) -> f64,
+        mut dist: impl FnMut(u32, f64) -> f64,
     ) -> Option<(u32, f64)> {
         if self.nodes.is_empty() {
             return None;
@@ -330,7 +333,7 @@ impl Bvh {
             let n = &self.nodes[i as usize];
             if n.count > 0 {
                 for &p in &self.prims[n.start as usize..(n.start + n.count) as usize] {
-                    let d = dist(p);
+                    let d = dist(p, best);
                     if d < best {
                         best = d;
                         hit = Some(p);
@@ -418,14 +421,14 @@ mod tests {
                 - Vec3::splat(2.0);
             // The distance to a box's centre: boxes bound it from below by their gap.
             let dist = |i: u32| boxes[i as usize].centre().distance(p) as f64;
-            let (i, d) = bvh.nearest(|b| gap(b, p) - 1e-6, dist).unwrap();
+            let (i, d) = bvh.nearest(|b| gap(b, p) - 1e-6, |i, _| dist(i)).unwrap();
             let scan = (0..boxes.len() as u32)
                 .map(dist)
                 .fold(f64::INFINITY, f64::min);
             assert_eq!(d, scan, "{p}");
             assert_eq!(dist(i), d);
         }
-        assert_eq!(Bvh::build(&[]).nearest(|_| 0.0, |_| 0.0), None);
+        assert_eq!(Bvh::build(&[]).nearest(|_| 0.0, |_, _| 0.0), None);
     }
 
     #[test]
