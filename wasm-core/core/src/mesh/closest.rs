@@ -243,13 +243,19 @@ mod tests {
         }
     }
 
+    /// A nasty head with every defect, repaired as an import repairs it, and its query.
+    fn nasty(u: usize, v: usize, seed: u64) -> (PolyMesh, ClosestPoint) {
+        use crate::mesh::nasty::{nasty_head, Defect};
+        let r = nasty_head(u, v, &Defect::ALL, seed);
+        let (mesh, _) = PolyMesh::repaired(r.offsets, r.vertices, r.positions).unwrap();
+        let cp = ClosestPoint::new(&mesh);
+        (mesh, cp)
+    }
+
     #[test]
     fn matches_brute_force_on_nasty_meshes_near_deep_and_far() {
-        use crate::mesh::nasty::{nasty_head, Defect};
         for seed in 0..4u64 {
-            let r = nasty_head(20, 14, &Defect::ALL, 40 + seed);
-            let (mesh, _) = PolyMesh::repaired(r.offsets, r.vertices, r.positions).unwrap();
-            let cp = ClosestPoint::new(&mesh);
+            let (mesh, cp) = nasty(20, 14, 40 + seed);
             let (lo, hi) = mesh.bounds();
             let mut rng = Rng::new(seed);
             let mut points: Vec<DVec3> = Vec::new();
@@ -296,11 +302,8 @@ mod tests {
 
     #[test]
     fn the_plane_test_passes_over_no_triangle_the_full_test_would_take() {
-        use crate::mesh::nasty::{nasty_head, Defect};
         for seed in 0..3u64 {
-            let r = nasty_head(24, 16, &Defect::ALL, 70 + seed);
-            let (mesh, _) = PolyMesh::repaired(r.offsets, r.vertices, r.positions).unwrap();
-            let cp = ClosestPoint::new(&mesh);
+            let (mesh, cp) = nasty(24, 16, 70 + seed);
             let (lo, hi) = mesh.bounds();
             let mut rng = Rng::new(seed + 5);
             let mut points: Vec<DVec3> = Vec::new();
