@@ -104,7 +104,8 @@ fn plane_of(a: DVec3, b: DVec3, c: DVec3) -> Plane {
     let m = (a + b + c) / 3.0;
     let (ab, ac) = (b - a, c - a);
     let cross = ab.cross(ac);
-    let sin = cross.length() / (ab.length() * ac.length());
+    let area2 = cross.length();
+    let sin = area2 / (ab.length() * ac.length());
     if !(sin >= 1e-6) {
         return Plane {
             m,
@@ -114,7 +115,7 @@ fn plane_of(a: DVec3, b: DVec3, c: DVec3) -> Plane {
     }
     Plane {
         m,
-        n: cross / cross.length(),
+        n: cross / area2,
         off: 64.0 * f64::EPSILON * (1.0 + 1.0 / sin),
     }
 }

@@ -104,7 +104,7 @@ pub(super) enum SegXf {
     Identity,
     /// `s R = F_b F_aᵀ` of the look-at frames `F_x = [x̂, û_x, x̂ × û_x]`
     /// (the UpRef rotation when the twist weight is 1; [`upref_xf`]), kept
-    /// as the two directions `a`, `b` unnormalised, `q_b = |b|²`, and three
+    /// as the two directions `a`, `b` unnormalised, their squared lengths, and three
     /// factors `k` that carry the frames' lengths and `s`: no trigonometry,
     /// two square roots, and 25 operations a segment to apply (building and
     /// applying the frames' nine columns took about 65).
