@@ -22,12 +22,17 @@
 //! bound of its clearance (the rest points at first, their clearance worked
 //! out the first time a point needs it; then where the floor last found them
 //! clear). A point within `c − need` of an anchor `c` above is `need` above
-//! with no query (the distance is 1-Lipschitz): on a full update of the demo
-//! (every style guide turned 0.3 rad) they spare four queries in five of the
-//! points the walk along the strand could not vouch for, and on a comb step
-//! of a stroke (2,700 sim guides, 83,000 points) 26,000 of 31,000. Like the
-//! walk and the far cells, they answer with the physical side, which differs
-//! from the closest normal's only at a medial point between two sheets.
+//! with no query (the distance is 1-Lipschitz). The anchor is asked first,
+//! by squared lengths (no square root); the walk along the strand from the
+//! point before only where it cannot tell, then the grid. On a dragged step
+//! of the core's brush bench (1,717 sim guides, 53,056 moved points) the
+//! anchors vouch for 51,301, the walk for 69, and 1,686 go to the grid; when
+//! the walk was asked first (30,000 points) each of its points moved its
+//! anchor, 21,000 writes a step, and cost a square root more. Like the walk
+//! and the far cells, they answer with the physical side, which differs from
+//! the closest normal's only at a medial point between two sheets: which of
+//! them answers a point changes such rows only (6 of 23,240 in the floor's
+//! test with anchors first, 2 with the walk first).
 //!
 //! Everything else (a point in a near cell farther than `h` from every
 //! listed triangle, a point outside the grid) takes the exact query.
@@ -636,16 +641,33 @@ fn anchor_point(a: &[f32; 4]) -> DVec3 {
 impl Floor {
     /// What anchor `a` promises of `q`: a lower bound of its clearance
     /// (physically above; 0 nothing), working out the anchor's own first.
+    #[cfg(test)]
     fn anchored(&self, a: &mut [f32; 4], q: DVec3) -> f64 {
-        let p = anchor_point(a);
+        self.anchor_clearance(a);
+        (a[3] as f64 - q.distance(anchor_point(a))).max(0.0)
+    }
+
+    /// Anchor `a`'s clearance, worked out the first time it is asked.
+    fn anchor_clearance(&self, a: &mut [f32; 4]) -> f64 {
         if a[3].is_nan() {
+            let p = anchor_point(a);
             let c = match self.bound(p) {
                 Bound::Unknown => self.past_grid(p).map_or(0.0, |d| d.depth.max(0.0)),
                 b => b.clearance(),
             };
             a[3] = down(c);
         }
-        (a[3] as f64 - q.distance(p)).max(0.0)
+        a[3] as f64
+    }
+
+    /// Whether anchor `a` promises `q` at least `need` above the surface
+    /// (and more than nothing): `|q − a| ≤ c − need` by squared lengths, with
+    /// a margin far above their rounding, so no square root.
+    /// Returns the anchor if it does.
+    #[inline]
+    fn vouches(&self, a: &mut [f32; 4], q: DVec3, need: f64) -> Option<[f32; 4]> {
+        let t = self.anchor_clearance(a) - need.max(0.0);
+        (t > 0.0 && q.distance_squared(anchor_point(a)) < t * t * (1.0 - 1e-9)).then_some(*a)
     }
 }
 
@@ -709,69 +731,74 @@ impl Floor {
             // (a lower bound; 0 unknown): a point closer to it than that
             // less the clearance is above too, with no query.
             let mut free = 0.0f64;
+            // The anchor that vouched for the previous point: `free` is what
+            // it promises there, worked out only if the next point asks.
+            let mut from: Option<[f32; 4]> = None;
             let need = clearance - self.tolerance;
             for k in s + 1..e {
                 let moved = at(out, k);
                 let mut q = moved + shift;
                 let before = at(current, k);
-                let step = q.distance(prev);
                 let mut vouched = false;
-                if free - step >= need {
-                    free -= step;
-                } else if q == before {
+                let anchor = anchors.as_deref_mut().and_then(|a| a.get_mut(k));
+                if q == before {
                     free = 0.0;
-                } else if let Some(c) = anchors
-                    .as_deref_mut()
-                    .and_then(|a| a.get_mut(k))
-                    .map(|a| self.anchored(a, q))
-                    .filter(|&c| c > 0.0 && c >= need)
-                {
+                    from = None;
+                } else if let Some(a) = anchor.and_then(|a| self.vouches(a, q, need)) {
                     // The anchor vouched for it (and stays where it is).
-                    free = c;
+                    from = Some(a);
                     vouched = true;
                 } else {
-                    let b = self.bound(q);
-                    free = b.clearance();
-                    if free < need {
-                        free = 0.0;
+                    if let Some(a) = from.take() {
+                        free = (a[3] as f64 - prev.distance(anchor_point(&a))).max(0.0);
                     }
-                    let depth = match b {
-                        _ if free > 0.0 => None,
-                        Bound::Exact(d) => Some(d),
-                        _ => self.past_grid(q),
-                    };
-                    if let Some(dq) = depth.filter(|d| d.depth < need) {
-                        let p = [current[3 * k], current[3 * k + 1], current[3 * k + 2]];
-                        let mut none = Found::Nothing;
-                        let known = match kept.as_deref_mut().and_then(|c| c.get_mut(k)) {
-                            Some(c) => {
-                                if c.p.map(f32::to_bits) != p.map(f32::to_bits) {
-                                    *c = Kept {
-                                        p,
-                                        found: Found::Nothing,
-                                    };
-                                }
-                                &mut c.found
-                            }
-                            None => &mut none,
+                    let step = q.distance(prev);
+                    if free - step >= need {
+                        free -= step;
+                    } else {
+                        let b = self.bound(q);
+                        free = b.clearance();
+                        if free < need {
+                            free = 0.0;
+                        }
+                        let depth = match b {
+                            _ if free > 0.0 => None,
+                            Bound::Exact(d) => Some(d),
+                            _ => self.past_grid(q),
                         };
-                        let want = self.keep_at(before, clearance, known);
-                        if let Some((want, slack)) = want {
-                            if dq.depth < want - slack {
-                                if !Self::lift_from(
-                                    |x| self.probe(x),
-                                    dq,
-                                    prev,
-                                    &mut q,
-                                    step,
-                                    want,
-                                    slack,
-                                ) {
-                                    cleared = false;
-                                    break;
+                        if let Some(dq) = depth.filter(|d| d.depth < need) {
+                            let p = [current[3 * k], current[3 * k + 1], current[3 * k + 2]];
+                            let mut none = Found::Nothing;
+                            let known = match kept.as_deref_mut().and_then(|c| c.get_mut(k)) {
+                                Some(c) => {
+                                    if c.p.map(f32::to_bits) != p.map(f32::to_bits) {
+                                        *c = Kept {
+                                            p,
+                                            found: Found::Nothing,
+                                        };
+                                    }
+                                    &mut c.found
                                 }
-                                lifted = true;
-                                shift = q - moved;
+                                None => &mut none,
+                            };
+                            let want = self.keep_at(before, clearance, known);
+                            if let Some((want, slack)) = want {
+                                if dq.depth < want - slack {
+                                    if !Self::lift_from(
+                                        |x| self.probe(x),
+                                        dq,
+                                        prev,
+                                        &mut q,
+                                        step,
+                                        want,
+                                        slack,
+                                    ) {
+                                        cleared = false;
+                                        break;
+                                    }
+                                    lifted = true;
+                                    shift = q - moved;
+                                }
                             }
                         }
                     }
