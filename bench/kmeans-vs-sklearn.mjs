@@ -1,11 +1,13 @@
 // Benchmark: k-means for every sim layer of a groom (the full demo by default; same k per layer,
-// n_init = 1, one thread), Tuft's wasm build against scikit-learn in the same run.
+// n_init = 1, one thread), Tuft's wasm build against scikit-learn in the same run, their runs
+// alternated round by round.
 //   node bench/kmeans-vs-sklearn.mjs [--groom FILE [--scalp MESH]] [--percent P] [--runs 5] [--json]
 //   (needs python3 with scikit-learn and threadpoolctl)
-import { execFileSync } from 'node:child_process';
+import { spawn } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { basename, join } from 'node:path';
+import { createInterface } from 'node:readline';
 import { Groom, GroomDocument, kmeans } from '../tests/node/helpers.mjs';
 import { arg, median, report } from './util.mjs';
 
@@ -48,29 +50,58 @@ const sets = groom.layers.flatMap((l, li) => {
 });
 groom.dispose();
 
-const times = [];
-const inertia = [];
-for (let seed = 0; seed < runs; seed++) {
-  const t = performance.now();
-  let total = 0;
-  for (const s of sets) total += kmeans(s.points, 3, s.k, seed).inertia;
-  times.push(performance.now() - t);
-  inertia.push(total);
-}
-
 const dir = mkdtempSync(join(os.tmpdir(), 'tuft-kmeans-'));
 const file = join(dir, 'sets.json');
 writeFileSync(file, JSON.stringify(sets.map((s) => ({ name: s.name, k: s.k, points: Array.from(s.points) }))));
 const env = { ...process.env };
 delete env.OPENBLAS_CORETYPE;
 delete env.OPENBLAS_L2_SIZE;
-let sk;
-try {
-  sk = JSON.parse(execFileSync('python3', [new URL('./sklearn_kmeans.py', import.meta.url).pathname, file, String(runs)], { env, encoding: 'utf8' }));
-} catch {
-  console.error('bench: scikit-learn is needed for the reference (pip install scikit-learn threadpoolctl)');
+// scikit-learn in one long-lived process, asked for one run at a time, so its
+// runs and Tuft's alternate (the same seed, Tuft first on even rounds): on a
+// machine whose speed drifts over minutes, both medians then sample the same
+// minutes (run one after the other, the ratio went from 0.18 to 0.42 in an hour).
+const py = spawn('python3', [new URL('./sklearn_kmeans.py', import.meta.url).pathname, file], { env, stdio: ['pipe', 'pipe', 'inherit'] });
+py.on('error', () => {
+  console.error('bench: python3 is needed for the reference (with scikit-learn and threadpoolctl)');
   process.exit(1);
+});
+const lines = createInterface({ input: py.stdout })[Symbol.asyncIterator]();
+const answer = async () => {
+  const { value, done } = await lines.next();
+  if (done) {
+    console.error('bench: scikit-learn is needed for the reference (pip install scikit-learn threadpoolctl)');
+    process.exit(1);
+  }
+  return JSON.parse(value);
+};
+const { sklearn: sklearnVersion } = await answer();
+const times = [];
+const inertia = [];
+const sk = { times_ms: [], inertia: [] };
+const ourRun = (seed) => {
+  const t = performance.now();
+  let total = 0;
+  for (const s of sets) total += kmeans(s.points, 3, s.k, seed).inertia;
+  times.push(performance.now() - t);
+  inertia.push(total);
+};
+const theirRun = async (seed) => {
+  py.stdin.write(`${seed}\n`);
+  const r = await answer();
+  sk.times_ms.push(r.ms);
+  sk.inertia.push(r.inertia);
+};
+for (let seed = 0; seed < runs; seed++) {
+  if (seed % 2 === 0) {
+    ourRun(seed);
+    await theirRun(seed);
+  } else {
+    await theirRun(seed);
+    ourRun(seed);
+  }
 }
+py.stdin.end();
+sk.sklearn = sklearnVersion;
 const ours = median(times);
 const theirs = median(sk.times_ms);
 await report({ tuft_ms: Math.round(ours * 10) / 10, sklearn_ms: Math.round(theirs * 10) / 10, ratio: +(ours / theirs).toFixed(3), inertia_ratio: +(mean(inertia) / mean(sk.inertia)).toFixed(4) }, () =>
