@@ -21,6 +21,7 @@ import os from 'node:os';
 import { Worker } from 'node:worker_threads';
 import { Groom } from '../tests/node/helpers.mjs';
 import { arg, median, report, time } from './util.mjs';
+import { brushed, rotY, turnEvery } from './mover-cases.mjs';
 
 const runs = arg('runs', 5);
 const wi = process.argv.indexOf('--workers');
@@ -29,19 +30,6 @@ const bar = (stage, f) => {
   if (process.stderr.isTTY) process.stderr.write(`\r${stage.padEnd(28)} [${'#'.repeat(Math.round(f * 30)).padEnd(30)}] ${(f * 100).toFixed(0)}%${f >= 1 ? '\n' : ''}`);
 };
 
-function rotY(p, a) {
-  const out = new Float32Array(p.length);
-  const c = Math.cos(a);
-  const s = Math.sin(a);
-  for (let i = 0; i < p.length; i += 3) {
-    const x = p[i] - p[0];
-    const z = p[i + 2] - p[2];
-    out[i] = p[0] + c * x + s * z;
-    out[i + 1] = p[i + 1];
-    out[i + 2] = p[2] - s * x + c * z;
-  }
-  return out;
-}
 
 const groom = Groom.demo({ size: 1 });
 const kmeansMs = [];
@@ -82,13 +70,7 @@ const applyMs = [];
 for (let i = 0; i < runs; i++) {
   const a = 0.2 + 0.05 * i;
   const t0 = performance.now();
-  for (const l of layers) {
-    const n = rests[l].length;
-    if (n === 0) continue;
-    const pts = new Float32Array(n * rests[l][0].length);
-    for (let g = 0; g < n; g++) pts.set(rotY(rests[l][g], a), g * rests[l][0].length);
-    mover.setSculpts(l, Uint32Array.from({ length: n }, (_, g) => g), pts);
-  }
+  turnEvery(mover, rests, a);
   const t1 = performance.now();
   for (const l of layers) mover.apply(l);
   const t2 = performance.now();
@@ -97,13 +79,7 @@ for (let i = 0; i < runs; i++) {
 }
 
 // Brush step: the 30 style guides of the back layer nearest one point.
-const back = groom.layers.findIndex((l) => l.name === 'back');
-const c = rests[back][0];
-const near = rests[back]
-  .map((p, g) => [(p[0] - c[0]) ** 2 + (p[1] - c[1]) ** 2 + (p[2] - c[2]) ** 2, g])
-  .sort((a, b) => a[0] - b[0])
-  .slice(0, 30)
-  .map((x) => x[1]);
+const { back, near } = brushed(groom, rests);
 // Each step turns them a little further, as a stroke does: first set in full
 // (`setSculpts`, every influence of each touched sim root), then dragged
 // (`dragSculpts`, the app's steps within a stroke: only the brushed style
