@@ -101,7 +101,6 @@ for (let seed = 0; seed < runs; seed++) {
   }
 }
 py.stdin.end();
-sk.sklearn = sklearnVersion;
 const ours = median(times);
 const theirs = median(sk.times_ms);
 await report({ tuft_ms: Math.round(ours * 10) / 10, sklearn_ms: Math.round(theirs * 10) / 10, ratio: +(ours / theirs).toFixed(3), inertia_ratio: +(mean(inertia) / mean(sk.inertia)).toFixed(4) }, () =>
@@ -116,7 +115,7 @@ await report({ tuft_ms: Math.round(ours * 10) / 10, sklearn_ms: Math.round(their
       k: sets.reduce((a, s) => a + s.k, 0),
       tuftWasmMs: Math.round(ours * 10) / 10,
       sklearnMs: Math.round(theirs * 10) / 10,
-      sklearnVersion: sk.sklearn,
+      sklearnVersion,
       timeRatio: +(ours / theirs).toFixed(3),
       targetTimeRatio: 0.2,
       inertiaRatio: +(mean(inertia) / mean(sk.inertia)).toFixed(4),

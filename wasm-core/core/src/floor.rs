@@ -639,15 +639,8 @@ fn anchor_point(a: &[f32; 4]) -> DVec3 {
 }
 
 impl Floor {
-    /// What anchor `a` promises of `q`: a lower bound of its clearance
-    /// (physically above; 0 nothing), working out the anchor's own first.
-    #[cfg(test)]
-    fn anchored(&self, a: &mut [f32; 4], q: DVec3) -> f64 {
-        self.anchor_clearance(a);
-        (a[3] as f64 - q.distance(anchor_point(a))).max(0.0)
-    }
-
-    /// Anchor `a`'s clearance, worked out the first time it is asked.
+    /// Anchor `a`'s clearance (a lower bound, physically above; 0 nothing),
+    /// worked out the first time it is asked.
     fn anchor_clearance(&self, a: &mut [f32; 4]) -> f64 {
         if a[3].is_nan() {
             let p = anchor_point(a);

@@ -369,7 +369,7 @@ fn anchor_clearances_are_lower_bounds() {
         for (k, p) in pts.chunks_exact(3).enumerate().step_by(7) {
             let mut a = [p[0], p[1], p[2], f32::NAN];
             let q = anchor_point(&a);
-            let c = f.anchored(&mut a, q);
+            let c = f.anchor_clearance(&mut a);
             let d = exact_depth(&g, &cp, q);
             assert!(
                 c >= 0.0 && c <= d.max(0.0) + 1e-12,
